@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(meshfit VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" MESHFIT_TOP_LEVEL)
+option(MESHFIT_BUILD_TESTS "Build the tests" ${MESHFIT_TOP_LEVEL})
+option(MESHFIT_BUILD_BENCHMARKS "Build the benchmarks" ${MESHFIT_TOP_LEVEL})
+option(MESHFIT_BUILD_EXAMPLES "Build the examples" ${MESHFIT_TOP_LEVEL})
+option(MESHFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(MESHFIT_CORPUS_DIR "$ENV{HOME}/.cache/meshfit/corpus" CACHE PATH
+    "Folder holding the dev corpus (filled by scripts/setup)")
+
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(OpenMesh REQUIRED CONFIG)
+find_package(TBB REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+
+# Flags every meshfit target gets.
+add_library(meshfit_options INTERFACE)
+target_compile_options(meshfit_options INTERFACE -Wall -Wextra -Wshadow -Wpedantic)
+if(MESHFIT_SANITIZE)
+  target_compile_options(meshfit_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                   -fno-sanitize-recover=undefined)
+  target_link_options(meshfit_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(src/meshfit)
+add_subdirectory(src/cli)
+
+if(MESHFIT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED CONFIG)
+  add_subdirectory(tests)
+endif()
+if(MESHFIT_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED CONFIG)
+  add_subdirectory(benchmarks)
+endif()
+if(MESHFIT_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

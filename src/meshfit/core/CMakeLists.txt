@@ -1,0 +1,3 @@
+meshfit_module(core
+  SOURCES error.cpp atomic_file.cpp
+  DEPS Eigen3::Eigen)

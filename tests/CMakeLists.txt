@@ -1,0 +1,26 @@
+include(GoogleTest)
+
+add_library(meshfit_test_support STATIC support/test_support.cpp)
+target_include_directories(meshfit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(meshfit_test_support PUBLIC meshfit GTest::gtest PRIVATE meshfit_options)
+target_compile_definitions(meshfit_test_support PRIVATE
+  MESHFIT_EXE="$<TARGET_FILE:meshfit_cli>"
+  MESHFIT_CORPUS_DIR="${MESHFIT_CORPUS_DIR}")
+add_dependencies(meshfit_test_support meshfit_cli)
+
+#! meshfit_test(NAME SOURCES file.cpp... [LABELS label...] [DEPS target...])
+#! One executable per test source, one ctest entry per TEST.
+function(meshfit_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LABELS;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE meshfit meshfit_test_support GTest::gtest_main ${ARG_DEPS} meshfit_options)
+  if(ARG_LABELS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${ARG_LABELS}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
+  endif()
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(mesh)
+add_subdirectory(cli)
