@@ -71,4 +71,7 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options = {}
 //! \throw InvalidInputError or TopologyError with every refused problem in the message.
 BuildResult build_mesh_or_throw(const PolygonSoup& soup, const BuildOptions& options = {});
 
+//! Throws as build_mesh_or_throw when `result` has a refused problem; does nothing otherwise.
+void throw_if_unusable(const BuildResult& result);
+
 }  // namespace meshfit

@@ -1,0 +1,2 @@
+add_executable(example_mesh_topology mesh_topology.cpp)
+target_link_libraries(example_mesh_topology PRIVATE meshfit meshfit_options)

@@ -1,0 +1,587 @@
+#include "meshfit/mesh/build_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include "meshfit/core/error.h"
+#include "meshfit/mesh/detail/connectivity.h"
+#include "meshfit/mesh/triangulate_polygon.h"
+
+namespace meshfit {
+
+const char* problem_name(MeshProblem kind) {
+  switch (kind) {
+    case MeshProblem::empty_mesh: return "empty_mesh";
+    case MeshProblem::non_finite_coordinate: return "non_finite_coordinate";
+    case MeshProblem::index_out_of_range: return "index_out_of_range";
+    case MeshProblem::too_few_vertices: return "too_few_vertices";
+    case MeshProblem::repeated_vertex: return "repeated_vertex";
+    case MeshProblem::polygon: return "polygon";
+    case MeshProblem::coincident_vertices: return "coincident_vertices";
+    case MeshProblem::zero_area_face: return "zero_area_face";
+    case MeshProblem::duplicate_face: return "duplicate_face";
+    case MeshProblem::non_manifold_edge: return "non_manifold_edge";
+    case MeshProblem::inconsistent_orientation: return "inconsistent_orientation";
+    case MeshProblem::non_orientable: return "non_orientable";
+    case MeshProblem::inward_orientation: return "inward_orientation";
+    case MeshProblem::non_manifold_vertex: return "non_manifold_vertex";
+    case MeshProblem::isolated_vertex: return "isolated_vertex";
+    case MeshProblem::several_components: return "several_components";
+  }
+  return "unknown";
+}
+
+bool BuildResult::usable() const {
+  return std::none_of(problems.begin(), problems.end(),
+                      [](const ProblemReport& p) { return p.action == ProblemAction::refused; });
+}
+
+std::string BuildResult::refusal() const {
+  std::string s;
+  for (const auto& p : problems)
+    if (p.action == ProblemAction::refused) {
+      if (!s.empty()) s += "\n";
+      s += p.message;
+    }
+  return s;
+}
+
+namespace {
+
+constexpr std::size_t max_examples = 5;
+using Tri = std::array<std::int32_t, 3>;
+
+// Collects occurrences of one kind of problem, then turns them into a report.
+struct Tally {
+  std::size_t count = 0;
+  std::vector<std::size_t> first;
+  void add(std::size_t where) {
+    ++count;
+    if (first.size() < max_examples) first.push_back(where);
+  }
+};
+
+class Reporter {
+ public:
+  explicit Reporter(const PolygonSoup& soup) : soup_(soup) {}
+
+  // `what` completes "<file>: N <what>"; the examples are soup faces (or vertices with `vertices`).
+  void add(MeshProblem kind, ProblemAction action, const Tally& t, const std::string& what, const std::string& done,
+           bool vertices = false) {
+    if (t.count == 0) return;
+    std::ostringstream s;
+    s << soup_.source << ": " << t.count << " " << what;
+    if (!t.first.empty()) {
+      s << " (first: ";
+      for (std::size_t i = 0; i < t.first.size(); ++i) {
+        if (i) s << ", ";
+        if (vertices) s << "vertex " << t.first[i];
+        else s << soup_.where(t.first[i]);
+      }
+      s << (t.count > t.first.size() ? ", ..." : "") << ")";
+    }
+    if (!done.empty()) s << "; " << done;
+    problems_.push_back({kind, action, t.count, t.first, s.str()});
+  }
+  std::vector<ProblemReport> take() {
+    std::stable_sort(problems_.begin(), problems_.end(),
+                     [](const ProblemReport& a, const ProblemReport& b) { return a.kind < b.kind; });
+    return std::move(problems_);
+  }
+  bool refused() const {
+    return std::any_of(problems_.begin(), problems_.end(),
+                       [](const ProblemReport& p) { return p.action == ProblemAction::refused; });
+  }
+
+ private:
+  const PolygonSoup& soup_;
+  std::vector<ProblemReport> problems_;
+};
+
+std::string plural(std::size_t n, const char* one, const char* many) { return n == 1 ? one : many; }
+
+// Exact duplicates of positions become one vertex: returns the representative of each vertex.
+std::vector<std::int64_t> merge_coincident(const std::vector<Vec3>& p, std::size_t& merged) {
+  std::vector<std::int64_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0);
+  auto less = [&](std::int64_t a, std::int64_t b) {
+    const Vec3& x = p[static_cast<std::size_t>(a)];
+    const Vec3& y = p[static_cast<std::size_t>(b)];
+    if (x.x() != y.x()) return x.x() < y.x();
+    if (x.y() != y.y()) return x.y() < y.y();
+    if (x.z() != y.z()) return x.z() < y.z();
+    return a < b;
+  };
+  std::sort(order.begin(), order.end(), less);
+  std::vector<std::int64_t> rep(p.size());
+  merged = 0;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const auto v = static_cast<std::size_t>(order[i]);
+    if (i > 0 && p[static_cast<std::size_t>(order[i - 1])] == p[v]) {
+      rep[v] = rep[static_cast<std::size_t>(order[i - 1])];
+      ++merged;
+    } else {
+      rep[v] = order[i];
+    }
+  }
+  return rep;
+}
+
+struct UnionFind {
+  std::vector<std::int32_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  std::int32_t find(std::int32_t x) {
+    while (parent[static_cast<std::size_t>(x)] != x) {
+      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+      x = parent[static_cast<std::size_t>(x)];
+    }
+    return x;
+  }
+  void unite(std::int32_t a, std::int32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+  }
+};
+
+std::int32_t hv(const std::vector<Tri>& t, std::int32_t h) { return t[static_cast<std::size_t>(h / 3)][static_cast<std::size_t>(h % 3)]; }
+std::int32_t hnext(std::int32_t h) { return h % 3 == 2 ? h - 2 : h + 1; }
+std::int32_t hprev(std::int32_t h) { return h % 3 == 0 ? h + 2 : h - 1; }
+
+}  // namespace
+
+BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
+  BuildResult result;
+  Reporter report(soup);
+  const std::size_t n_soup_faces = soup.n_faces();
+  const auto n_soup_vertices = static_cast<std::int64_t>(soup.n_vertices());
+
+  if (n_soup_faces == 0) {
+    report.add(MeshProblem::empty_mesh, ProblemAction::refused, Tally{1, {}},
+               std::string("mesh is empty: no faces (") + std::to_string(soup.n_vertices()) + " vertices)", "", false);
+    result.problems = report.take();
+    result.problems.front().message = soup.source + ": the mesh is empty: it has no faces";
+    return result;
+  }
+
+  // 1. Indices in range and finite coordinates: nothing else can be checked without them.
+  {
+    Tally out_of_range, non_finite, too_few;
+    for (std::size_t f = 0; f < n_soup_faces; ++f) {
+      const auto face = soup.face(f);
+      if (face.size() < 3) too_few.add(f);
+      bool bad_index = false, bad_point = false;
+      for (auto v : face) {
+        if (v < 0 || v >= n_soup_vertices) bad_index = true;
+        else if (!soup.positions[static_cast<std::size_t>(v)].allFinite()) bad_point = true;
+      }
+      if (bad_index) out_of_range.add(f);
+      if (bad_point) non_finite.add(f);
+    }
+    report.add(MeshProblem::index_out_of_range, ProblemAction::refused, out_of_range,
+               plural(out_of_range.count, "face names", "faces name") +
+                   std::string(" a vertex index outside 0..") + std::to_string(std::max<std::int64_t>(0, n_soup_vertices - 1)),
+               "");
+    report.add(MeshProblem::non_finite_coordinate, ProblemAction::refused, non_finite,
+               plural(non_finite.count, "face uses", "faces use") + std::string(" a vertex with a NaN or infinite coordinate"), "");
+    report.add(MeshProblem::too_few_vertices, ProblemAction::repaired, too_few,
+               plural(too_few.count, "face has", "faces have") + std::string(" fewer than 3 vertices"), "dropped");
+    if (report.refused()) {
+      result.problems = report.take();
+      return result;
+    }
+  }
+
+  // 2. Coincident vertices (STL): one vertex per position.
+  std::vector<std::int64_t> rep(soup.n_vertices());
+  std::iota(rep.begin(), rep.end(), 0);
+  const bool merge = options.merge_coincident_vertices.value_or(soup.merge_coincident_vertices);
+  if (merge) {
+    std::size_t merged = 0;
+    rep = merge_coincident(soup.positions, merged);
+    Tally t;
+    t.count = merged;
+    report.add(MeshProblem::coincident_vertices, ProblemAction::repaired, t,
+               plural(merged, "vertex coincides", "vertices coincide") + std::string(" with an earlier one"),
+               "merged", true);
+  }
+
+  // 3. Faces to triangles: remove repeated vertices, triangulate polygons, drop zero-area triangles.
+  std::vector<Tri> tris;
+  std::vector<std::size_t> tri_origin;
+  tris.reserve(n_soup_faces + n_soup_faces / 4);
+  tri_origin.reserve(tris.capacity());
+  {
+    Tally repeated_fixed, repeated_dropped, polygons, zero_area;
+    std::vector<std::int64_t> poly;
+    std::vector<Tri> poly_tris;
+    for (std::size_t f = 0; f < n_soup_faces; ++f) {
+      const auto face = soup.face(f);
+      if (face.size() < 3) continue;
+      poly.clear();
+      for (auto v : face) poly.push_back(rep[static_cast<std::size_t>(v)]);
+      // Consecutive repeats (cyclically) are removed; any repeat left makes the face unusable.
+      std::vector<std::int64_t> cleaned;
+      cleaned.reserve(poly.size());
+      for (std::size_t i = 0; i < poly.size(); ++i)
+        if (poly[i] != poly[(i + 1) % poly.size()]) cleaned.push_back(poly[i]);
+      bool repeats = cleaned.size() != poly.size();
+      std::vector<std::int64_t> sorted = cleaned;
+      std::sort(sorted.begin(), sorted.end());
+      const bool still_repeats = std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
+      if (repeats || still_repeats) {
+        if (cleaned.size() < 3 || still_repeats) {
+          repeated_dropped.add(f);
+          continue;
+        }
+        repeated_fixed.add(f);
+      }
+      poly_tris.clear();
+      if (cleaned.size() == 3) {
+        poly_tris.push_back({static_cast<std::int32_t>(cleaned[0]), static_cast<std::int32_t>(cleaned[1]),
+                             static_cast<std::int32_t>(cleaned[2])});
+      } else {
+        polygons.add(f);
+        triangulate_polygon(soup.positions, cleaned, poly_tris);
+      }
+      for (const Tri& t : poly_tris) {
+        const Vec3& a = soup.positions[static_cast<std::size_t>(t[0])];
+        const Vec3& b = soup.positions[static_cast<std::size_t>(t[1])];
+        const Vec3& c = soup.positions[static_cast<std::size_t>(t[2])];
+        const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+        const double cross = (b - a).cross(c - a).norm();
+        if (!(cross > 1e-12 * longest2)) {
+          zero_area.add(f);
+          continue;
+        }
+        tris.push_back(t);
+        tri_origin.push_back(f);
+      }
+    }
+    report.add(MeshProblem::repeated_vertex, ProblemAction::repaired, repeated_fixed,
+               plural(repeated_fixed.count, "face names", "faces name") + std::string(" a vertex twice in a row"),
+               "the repeat was removed");
+    report.add(MeshProblem::repeated_vertex, ProblemAction::repaired, repeated_dropped,
+               plural(repeated_dropped.count, "face repeats a vertex", "faces repeat a vertex") +
+                   std::string(" so that fewer than 3 distinct corners or a self-touching polygon remain"),
+               "dropped");
+    report.add(MeshProblem::polygon, ProblemAction::repaired, polygons,
+               plural(polygons.count, "face has", "faces have") + std::string(" more than 3 sides"), "triangulated");
+    report.add(MeshProblem::zero_area_face, ProblemAction::repaired, zero_area,
+               plural(zero_area.count, "triangle has", "triangles have") + std::string(" zero area"), "dropped");
+  }
+
+  // 4. Duplicate faces (same vertex set, either orientation): keep the first.
+  {
+    std::vector<std::pair<Tri, std::int32_t>> keys(tris.size());
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+      Tri k = tris[i];
+      std::sort(k.begin(), k.end());
+      keys[i] = {k, static_cast<std::int32_t>(i)};
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<char> drop(tris.size(), 0);
+    Tally dup;
+    for (std::size_t i = 1; i < keys.size(); ++i)
+      if (keys[i].first == keys[i - 1].first) drop[static_cast<std::size_t>(keys[i].second)] = 1;
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+      if (drop[i]) {
+        dup.add(tri_origin[i]);
+        continue;
+      }
+      tris[w] = tris[i];
+      tri_origin[w] = tri_origin[i];
+      ++w;
+    }
+    tris.resize(w);
+    tri_origin.resize(w);
+    std::sort(dup.first.begin(), dup.first.end());
+    report.add(MeshProblem::duplicate_face, ProblemAction::repaired, dup,
+               plural(dup.count, "face repeats", "faces repeat") + std::string(" the vertices of an earlier face"), "dropped");
+  }
+
+  if (tris.empty()) {
+    Tally t{1, {}};
+    report.add(MeshProblem::empty_mesh, ProblemAction::refused, t, "", "");
+    auto problems = report.take();
+    for (auto& p : problems)
+      if (p.kind == MeshProblem::empty_mesh) p.message = soup.source + ": the mesh is empty: no usable face is left";
+    result.problems = std::move(problems);
+    return result;
+  }
+
+  // 5. Isolated vertices: compact the vertex list to the used ones.
+  std::vector<std::int32_t> new_index(soup.n_vertices(), -1);
+  std::vector<std::size_t> vertex_origin;
+  {
+    std::vector<char> used(soup.n_vertices(), 0);
+    for (const Tri& t : tris)
+      for (auto v : t) used[static_cast<std::size_t>(v)] = 1;
+    Tally isolated;
+    for (std::size_t v = 0; v < soup.n_vertices(); ++v) {
+      if (used[v]) {
+        new_index[v] = static_cast<std::int32_t>(vertex_origin.size());
+        vertex_origin.push_back(v);
+      } else if (rep[v] == static_cast<std::int64_t>(v)) {
+        isolated.add(v);
+      }
+    }
+    for (Tri& t : tris)
+      for (auto& v : t) v = new_index[static_cast<std::size_t>(v)];
+    report.add(MeshProblem::isolated_vertex, ProblemAction::repaired, isolated,
+               plural(isolated.count, "vertex is", "vertices are") + std::string(" used by no face"), "dropped", true);
+  }
+  const std::size_t nv = vertex_origin.size();
+
+  // 6. Edges with 3+ faces, and orientation by a walk over manifold edges.
+  {
+    const auto out = detail::outgoing_halfedges(nv, tris);
+    const std::size_t nh = 3 * tris.size();
+    std::vector<std::int32_t> partner(nh, -1);  // the other halfedge of a 2-face edge
+    Tally non_manifold;
+    std::vector<char> nm_face(tris.size(), 0);
+    std::vector<std::int32_t> on_edge;
+    for (std::size_t hs = 0; hs < nh; ++hs) {
+      const auto h = static_cast<std::int32_t>(hs);
+      const auto a = hv(tris, h), b = hv(tris, hnext(h));
+      on_edge.clear();
+      for (auto k = out.offsets[static_cast<std::size_t>(a)]; k < out.offsets[static_cast<std::size_t>(a) + 1]; ++k) {
+        const auto g = out.halfedges[static_cast<std::size_t>(k)];
+        if (hv(tris, hnext(g)) == b) on_edge.push_back(g);
+      }
+      for (auto k = out.offsets[static_cast<std::size_t>(b)]; k < out.offsets[static_cast<std::size_t>(b) + 1]; ++k) {
+        const auto g = out.halfedges[static_cast<std::size_t>(k)];
+        if (hv(tris, hnext(g)) == a) on_edge.push_back(g);
+      }
+      if (on_edge.size() == 2) {
+        partner[hs] = on_edge[0] == h ? on_edge[1] : on_edge[0];
+      } else if (on_edge.size() > 2 && !nm_face[hs / 3]) {
+        nm_face[hs / 3] = 1;
+      }
+    }
+    std::vector<std::size_t> nm_sorted;
+    for (std::size_t f = 0; f < tris.size(); ++f)
+      if (nm_face[f]) nm_sorted.push_back(tri_origin[f]);
+    std::sort(nm_sorted.begin(), nm_sorted.end());
+    for (auto f : nm_sorted) non_manifold.add(f);
+    report.add(MeshProblem::non_manifold_edge, ProblemAction::refused, non_manifold,
+               plural(non_manifold.count, "face has", "faces have") + std::string(" an edge shared by 3 or more faces (non-manifold edge)"),
+               "");
+
+    // Walk: flip[f] says whether f must be reversed relative to the first face of its component.
+    std::vector<std::int8_t> flip(tris.size(), -1);
+    std::vector<std::int32_t> stack;
+    std::vector<char> conflict(tris.size(), 0);
+    std::size_t flipped_total = 0;
+    for (std::size_t seed = 0; seed < tris.size(); ++seed) {
+      if (flip[seed] >= 0) continue;
+      std::vector<std::int32_t> component;
+      flip[seed] = 0;
+      stack.push_back(static_cast<std::int32_t>(seed));
+      while (!stack.empty()) {
+        const auto f = stack.back();
+        stack.pop_back();
+        component.push_back(f);
+        for (int i = 0; i < 3; ++i) {
+          const auto h = 3 * f + i;
+          const auto g = partner[static_cast<std::size_t>(h)];
+          if (g < 0) continue;
+          const auto f2 = g / 3;
+          // Same direction along the edge means one of the two faces has to be reversed.
+          const bool same_direction = hv(tris, h) == hv(tris, g);
+          const std::int8_t want = static_cast<std::int8_t>(flip[static_cast<std::size_t>(f)] ^ (same_direction ? 1 : 0));
+          if (flip[static_cast<std::size_t>(f2)] < 0) {
+            flip[static_cast<std::size_t>(f2)] = want;
+            stack.push_back(f2);
+          } else if (flip[static_cast<std::size_t>(f2)] != want) {
+            conflict[static_cast<std::size_t>(std::max(f, f2))] = 1;
+          }
+        }
+      }
+      // Keep the orientation most faces of the component already have.
+      std::size_t n_flip = 0;
+      for (auto f : component) n_flip += static_cast<std::size_t>(flip[static_cast<std::size_t>(f)]);
+      if (2 * n_flip > component.size()) {
+        for (auto f : component) flip[static_cast<std::size_t>(f)] ^= 1;
+        n_flip = component.size() - n_flip;
+      }
+      flipped_total += n_flip;
+    }
+    Tally conflicts;
+    for (std::size_t f = 0; f < tris.size(); ++f)
+      if (conflict[f]) conflicts.add(tri_origin[f]);
+    if (conflicts.count > 0) {
+      report.add(MeshProblem::non_orientable, ProblemAction::refused, conflicts,
+                 plural(conflicts.count, "face", "faces") +
+                     std::string(" cannot be oriented consistently with their neighbours: the surface is not orientable"),
+                 "");
+    } else if (flipped_total > 0) {
+      Tally t;
+      for (std::size_t f = 0; f < tris.size(); ++f)
+        if (flip[f]) t.add(tri_origin[f]);
+      report.add(MeshProblem::inconsistent_orientation, ProblemAction::repaired, t,
+                 plural(t.count, "face was", "faces were") + std::string(" oriented against their neighbours"), "reversed");
+      for (std::size_t f = 0; f < tris.size(); ++f)
+        if (flip[f]) std::swap(tris[f][1], tris[f][2]);
+    }
+    if (report.refused()) {
+      result.problems = report.take();
+      return result;
+    }
+  }
+
+  // 7. Pinched vertices: the faces around a vertex must form one fan.
+  {
+    const auto out = detail::outgoing_halfedges(nv, tris);
+    const std::size_t nh = 3 * tris.size();
+    std::vector<std::int32_t> opp(nh, -1);
+    for (std::size_t hs = 0; hs < nh; ++hs) {
+      const auto h = static_cast<std::int32_t>(hs);
+      const auto a = hv(tris, h), b = hv(tris, hnext(h));
+      for (auto k = out.offsets[static_cast<std::size_t>(b)]; k < out.offsets[static_cast<std::size_t>(b) + 1]; ++k) {
+        const auto g = out.halfedges[static_cast<std::size_t>(k)];
+        if (hv(tris, hnext(g)) == a) {
+          opp[hs] = g;
+          break;
+        }
+      }
+    }
+    std::vector<char> visited(nh, 0);
+    Tally pinched;
+    std::vector<std::pair<std::int32_t, std::size_t>> splits;  // (halfedge, new vertex slot)
+    for (std::size_t v = 0; v < nv; ++v) {
+      const auto begin = static_cast<std::size_t>(out.offsets[v]), end = static_cast<std::size_t>(out.offsets[v + 1]);
+      int fans = 0;
+      // Fans that start at a boundary halfedge first, then closed ones.
+      for (int pass = 0; pass < 2; ++pass)
+        for (std::size_t k = begin; k < end; ++k) {
+          const auto start = out.halfedges[k];
+          if (visited[static_cast<std::size_t>(start)] || (pass == 0 && opp[static_cast<std::size_t>(start)] >= 0)) continue;
+          ++fans;
+          auto h = start;
+          while (h >= 0 && !visited[static_cast<std::size_t>(h)]) {
+            visited[static_cast<std::size_t>(h)] = 1;
+            if (fans > 1) splits.emplace_back(h, static_cast<std::size_t>(fans - 2));
+            h = opp[static_cast<std::size_t>(hprev(h))];
+          }
+        }
+      if (fans > 1) {
+        pinched.add(vertex_origin[v]);
+        if (options.split_non_manifold_vertices) {
+          // Every fan after the first gets a copy of the vertex.
+          std::vector<std::int32_t> copies(static_cast<std::size_t>(fans - 1));
+          for (auto& c : copies) {
+            c = static_cast<std::int32_t>(vertex_origin.size());
+            vertex_origin.push_back(vertex_origin[v]);
+          }
+          for (const auto& [h, slot] : splits)
+            tris[static_cast<std::size_t>(h / 3)][static_cast<std::size_t>(h % 3)] = copies[slot];
+        }
+      }
+      splits.clear();
+    }
+    if (options.split_non_manifold_vertices)
+      report.add(MeshProblem::non_manifold_vertex, ProblemAction::repaired, pinched,
+                 plural(pinched.count, "vertex is", "vertices are") + std::string(" non-manifold (faces around it form several fans)"),
+                 "split into one vertex per fan", true);
+    else
+      report.add(MeshProblem::non_manifold_vertex, ProblemAction::refused, pinched,
+                 plural(pinched.count, "vertex is", "vertices are") +
+                     std::string(" non-manifold (faces around it form several fans, like two cones touching at the tip)"),
+                 "use --repair to split such vertices", true);
+    if (report.refused()) {
+      result.problems = report.take();
+      return result;
+    }
+  }
+
+  // 8. Components; closed ones are turned outward.
+  std::vector<Vec3> positions(vertex_origin.size());
+  for (std::size_t v = 0; v < vertex_origin.size(); ++v) positions[v] = soup.positions[vertex_origin[v]];
+  {
+    UnionFind uf(vertex_origin.size());
+    for (const Tri& t : tris) {
+      uf.unite(t[0], t[1]);
+      uf.unite(t[1], t[2]);
+    }
+    std::map<std::int32_t, std::int32_t> component_of_root;
+    std::vector<std::int32_t> face_component(tris.size());
+    for (std::size_t f = 0; f < tris.size(); ++f) {
+      const auto root = uf.find(tris[f][0]);
+      auto it = component_of_root.try_emplace(root, static_cast<std::int32_t>(component_of_root.size())).first;
+      face_component[f] = it->second;
+    }
+    const std::size_t n_components = component_of_root.size();
+    if (n_components > 1) {
+      Tally t;
+      t.count = n_components;
+      report.add(MeshProblem::several_components, ProblemAction::noted, t, "connected components", "each is handled on its own");
+    }
+    if (options.orient_closed_outward) {
+      // A component is closed when every halfedge has an opposite: count boundary halfedges per component.
+      const auto out = detail::outgoing_halfedges(positions.size(), tris);
+      std::vector<char> open(n_components, 0);
+      for (std::size_t hs = 0; hs < 3 * tris.size(); ++hs) {
+        const auto h = static_cast<std::int32_t>(hs);
+        const auto a = hv(tris, h), b = hv(tris, hnext(h));
+        bool found = false;
+        for (auto k = out.offsets[static_cast<std::size_t>(b)]; k < out.offsets[static_cast<std::size_t>(b) + 1] && !found; ++k)
+          found = hv(tris, hnext(out.halfedges[static_cast<std::size_t>(k)])) == a;
+        if (!found) open[static_cast<std::size_t>(face_component[hs / 3])] = 1;
+      }
+      std::vector<double> volume(n_components, 0.0);
+      std::vector<Vec3> origin(n_components, Vec3::Zero());
+      for (std::size_t f = 0; f < tris.size(); ++f) origin[static_cast<std::size_t>(face_component[f])] = positions[static_cast<std::size_t>(tris[f][0])];
+      for (std::size_t f = 0; f < tris.size(); ++f) {
+        const Vec3& o = origin[static_cast<std::size_t>(face_component[f])];
+        const Vec3 a = positions[static_cast<std::size_t>(tris[f][0])] - o;
+        const Vec3 b = positions[static_cast<std::size_t>(tris[f][1])] - o;
+        const Vec3 c = positions[static_cast<std::size_t>(tris[f][2])] - o;
+        volume[static_cast<std::size_t>(face_component[f])] += a.dot(b.cross(c));
+      }
+      Tally inward;
+      std::vector<char> turn(n_components, 0);
+      for (std::size_t c = 0; c < n_components; ++c) turn[c] = !open[c] && volume[c] < 0;
+      for (std::size_t f = 0; f < tris.size(); ++f)
+        if (turn[static_cast<std::size_t>(face_component[f])]) {
+          if (inward.first.size() < max_examples && (inward.first.empty() || face_component[f] != face_component[f - 1]))
+            inward.first.push_back(tri_origin[f]);
+          std::swap(tris[f][1], tris[f][2]);
+        }
+      inward.count = static_cast<std::size_t>(std::count(turn.begin(), turn.end(), 1));
+      report.add(MeshProblem::inward_orientation, ProblemAction::repaired, inward,
+                 plural(inward.count, "closed component has", "closed components have") +
+                     std::string(" normals pointing inward (first face of each listed)"),
+                 "all its faces were reversed");
+    }
+  }
+
+  result.mesh = SurfaceMesh::from_triangles(std::move(positions), std::move(tris));
+  result.face_origin = std::move(tri_origin);
+  result.vertex_origin = std::move(vertex_origin);
+  result.problems = report.take();
+  return result;
+}
+
+BuildResult build_mesh_or_throw(const PolygonSoup& soup, const BuildOptions& options) {
+  BuildResult r = build_mesh(soup, options);
+  throw_if_unusable(r);
+  return r;
+}
+
+void throw_if_unusable(const BuildResult& r) {
+  if (r.usable()) return;
+  const bool topological = std::any_of(r.problems.begin(), r.problems.end(), [](const ProblemReport& p) {
+    return p.action == ProblemAction::refused &&
+           (p.kind == MeshProblem::non_manifold_edge || p.kind == MeshProblem::non_manifold_vertex ||
+            p.kind == MeshProblem::non_orientable);
+  });
+  if (topological) throw TopologyError(r.refusal());
+  throw InvalidInputError(r.refusal());
+}
+
+}  // namespace meshfit

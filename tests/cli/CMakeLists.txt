@@ -1,0 +1,1 @@
+meshfit_test(info_command_test SOURCES info_command_test.cpp)

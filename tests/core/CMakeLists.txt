@@ -1,0 +1,1 @@
+meshfit_test(atomic_file_test SOURCES atomic_file_test.cpp)
