@@ -1,0 +1,82 @@
+#include <cstdint>
+#include <string>
+
+#include "meshfit/mesh/detail/mesh_readers.h"
+#include "meshfit/mesh/detail/text_cursor.h"
+
+namespace meshfit::detail {
+namespace {
+
+// "i", "i/t", "i/t/n", "i//n": the part after the vertex index holds only digits, signs and slashes.
+bool valid_index_tail(std::string_view tail) {
+  if (tail.empty()) return true;
+  if (tail.front() != '/') return false;
+  int slashes = 0;
+  for (const char c : tail) {
+    if (c == '/') {
+      if (++slashes > 2) return false;
+    } else if (!(c >= '0' && c <= '9') && c != '-' && c != '+') {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+PolygonSoup read_obj(std::string_view data, std::string source) {
+  PolygonSoup soup;
+  soup.source = std::move(source);
+  soup.format = MeshFormat::obj;
+  TextCursor in(data, soup.source, {.comment = '#', .continuation = true});
+
+  while (!in.at_end()) {
+    const std::string_view keyword = in.token_in_line();
+    if (keyword == "v") {
+      // v x y z [w] or v x y z r g b: the values after z are ignored.
+      const std::string n = std::to_string(soup.positions.size() + 1);
+      Vec3 p;
+      p.x() = in.to_double(in.token_in_line(), "the x coordinate of vertex " + n);
+      p.y() = in.to_double(in.token_in_line(), "the y coordinate of vertex " + n);
+      p.z() = in.to_double(in.token_in_line(), "the z coordinate of vertex " + n);
+      soup.positions.push_back(p);
+    } else if (keyword == "f") {
+      const std::uint64_t line = in.line();
+      const auto n_known = static_cast<std::int64_t>(soup.positions.size());
+      std::size_t count = 0;
+      for (std::string_view t = in.token_in_line(); !t.empty(); t = in.token_in_line(), ++count) {
+        std::int64_t index = 0;
+        std::string_view digits = t.substr(0, t.find('/'));
+        const NumberStatus status = parse_integer(digits, index);
+        if (status == NumberStatus::out_of_range) in.fail_at(line, "vertex index out of range: " + quote_token(t));
+        if (status != NumberStatus::ok || !valid_index_tail(t.substr(digits.size()))) {
+          in.fail_at(line, "not a vertex index: " + quote_token(t) + " (expected i, i/t, i/t/n or i//n)");
+        }
+        if (index == 0) in.fail_at(line, "vertex index 0 in a face (OBJ indices start at 1)");
+        if (index < 0) {
+          // Relative: -1 is the last vertex read so far.
+          if (-index > n_known) {
+            in.fail_at(line, "relative vertex index " + std::to_string(index) + " points before the first vertex (" +
+                                 std::to_string(n_known) + " vertices read so far)");
+          }
+          index += n_known;
+        } else {
+          index -= 1;  // kept even when out of range: the mesh builder reports it
+        }
+        soup.face_indices.push_back(index);
+      }
+      if (count < 3) {
+        soup.face_indices.resize(soup.face_offsets.back());
+        in.fail_at(line, "face with " + std::to_string(count) + (count == 1 ? " vertex" : " vertices") +
+                             " (at least 3 needed)");
+      }
+      soup.face_offsets.push_back(soup.face_indices.size());
+      soup.face_lines.push_back(line);
+    }
+    // Everything else (vt vn vp g o s usemtl mtllib l p, free-form geometry) is ignored.
+    in.skip_line();
+  }
+  return soup;
+}
+
+}  // namespace meshfit::detail
