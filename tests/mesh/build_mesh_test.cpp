@@ -204,7 +204,9 @@ TEST(BuildMesh, pinched_vertex_is_refused_or_split_with_repair) {
   EXPECT_EQ(p->first_faces, (std::vector<std::size_t>{0}));  // vertex 0
   EXPECT_NE(p->message.find("vertex 0"), std::string::npos);
 
-  const BuildResult split = build_mesh(soup, {.split_non_manifold_vertices = true});
+  BuildOptions repair;
+  repair.split_non_manifold_vertices = true;
+  const BuildResult split = build_mesh(soup, repair);
   ASSERT_TRUE(split.usable()) << split.refusal();
   EXPECT_EQ(split.mesh.n_vertices(), 6u);
   EXPECT_EQ(split.vertex_origin[5], 0u);

@@ -53,8 +53,14 @@ static std::string shell_quote(const std::string& s) {
 CliResult run_cli(const std::vector<std::string>& args) {
   TempDir dir;
   std::string cmd = shell_quote(meshfit_exe().string());
-  for (const auto& a : args) cmd += " " + shell_quote(a);
-  cmd += " </dev/null >" + shell_quote((dir / "out").string()) + " 2>" + shell_quote((dir / "err").string());
+  for (const auto& a : args) {
+    cmd += ' ';
+    cmd += shell_quote(a);
+  }
+  cmd += " </dev/null >";
+  cmd += shell_quote((dir / "out").string());
+  cmd += " 2>";
+  cmd += shell_quote((dir / "err").string());
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
