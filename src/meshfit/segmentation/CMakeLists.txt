@@ -1,0 +1,4 @@
+meshfit_module(segmentation
+  SOURCES
+    cut_mesh.cpp
+  DEPS meshfit_mesh)

@@ -1,0 +1,33 @@
+#pragma once
+//! \file
+//! Cutting a mesh along curves so that every curve becomes a chain of mesh edges.
+
+#include <span>
+#include <vector>
+
+#include "meshfit/mesh/surface_mesh.h"
+#include "meshfit/mesh/surface_point.h"
+
+namespace meshfit {
+
+struct CutOptions {
+  //! A curve point inside an edge closer to an end than this fraction of the edge length is
+  //! moved onto that end vertex, so the cut makes no sliver triangles.
+  double snap_fraction = 0.02;
+};
+
+struct CutResult {
+  //! The cut mesh: the old vertices keep their indices, new ones (on old edges) follow.
+  //! It covers exactly the same point set as the input.
+  SurfaceMesh mesh;
+  std::vector<Face> face_origin;           //!< per new face, the old face it lies in
+  std::vector<std::vector<Vertex>> curves;  //!< per input curve, its chain of new-mesh vertices
+};
+
+//! Cuts `mesh` along `curves`. Each curve is a sequence of surface points in which consecutive
+//! points lie on a common face (as a walk across faces produces); curves may share end points
+//! but must not cross. New vertices lie exactly on the old edges.
+//! \throw InvalidInputError when two consecutive points share no face, or curves cross inside a face.
+CutResult cut_mesh(const SurfaceMesh& mesh, std::span<const std::vector<SurfacePoint>> curves, const CutOptions& options = {});
+
+}  // namespace meshfit

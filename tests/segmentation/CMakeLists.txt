@@ -1,0 +1,1 @@
+meshfit_test(cut_mesh_test SOURCES cut_mesh_test.cpp)
