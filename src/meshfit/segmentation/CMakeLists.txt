@@ -1,4 +1,5 @@
 meshfit_module(segmentation
   SOURCES
     cut_mesh.cpp
+    plane_walk.cpp
   DEPS meshfit_mesh)

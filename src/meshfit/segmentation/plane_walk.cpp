@@ -1,0 +1,159 @@
+#include "meshfit/segmentation/plane_walk.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace meshfit {
+
+std::optional<std::pair<Vec3, Vec3>> plane_through(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = (b - a).cross(c - a);
+  const double scale = std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (c - b).squaredNorm()});
+  if (!(n.norm() > 1e-9 * scale)) return std::nullopt;
+  return std::make_pair(a, Vec3(n.normalized()));
+}
+
+namespace {
+
+class Walker {
+ public:
+  Walker(const SurfaceMesh& mesh, const Vec3& origin, const Vec3& normal, const PlaneWalkOptions& options)
+      : mesh_(mesh), origin_(origin), normal_(normal), options_(options) {}
+
+  double distance(Vertex v) const { return (mesh_.position(v) - origin_).dot(normal_); }
+
+  // Signed distance with points close to the plane set to exactly zero.
+  double side(Vertex v) const {
+    const double d = distance(v);
+    double len = 0;
+    int n = 0;
+    mesh_.for_each_outgoing(v, [&](Halfedge h) {
+      len += (mesh_.position(mesh_.to_vertex(h)) - mesh_.position(v)).norm();
+      ++n;
+    });
+    const double tol = options_.on_plane_fraction * (n ? len / n : 1.0);
+    return std::abs(d) <= tol ? 0.0 : d;
+  }
+
+  bool allowed(Face f) const { return !options_.allowed || options_.allowed(f); }
+
+  // The point where the plane crosses the halfedge h (its ends on opposite sides).
+  SurfacePoint crossing(Halfedge h) const {
+    const double da = side(mesh_.from_vertex(h)), db = side(mesh_.to_vertex(h));
+    return SurfacePoint::on_edge(h, da / (da - db));
+  }
+
+  // Ways to leave vertex v inside the plane: for each face around v, the opposite edge's crossing
+  // or an opposite vertex on the plane.
+  struct Exit {
+    Face face;
+    SurfacePoint point;
+  };
+  std::vector<Exit> exits_from_vertex(Vertex v, Face came_from) const {
+    std::vector<Exit> out;
+    mesh_.for_each_outgoing(v, [&](Halfedge h) {
+      const Face f = mesh_.face(h);
+      if (f == came_from) return;
+      const Halfedge opp = mesh_.next(h);  // the edge of f opposite v
+      const Vertex p = mesh_.from_vertex(opp), q = mesh_.to_vertex(opp);
+      const double dp = side(p), dq = side(q);
+      if (dp == 0) out.push_back({f, SurfacePoint::at_vertex(p)});
+      if (dq == 0) out.push_back({f, SurfacePoint::at_vertex(q)});
+      if ((dp < 0 && dq > 0) || (dp > 0 && dq < 0)) out.push_back({f, crossing(opp)});
+    });
+    return out;
+  }
+
+  // Continues the walk from `first` (leaving a through face `face`) until b.
+  PlaneWalkResult follow(Vertex a, Vertex b, Exit first) const {
+    PlaneWalkResult r;
+    std::vector<SurfacePoint> pts = {SurfacePoint::at_vertex(a)};
+    Exit cur = first;
+    const std::size_t max_steps = options_.max_steps ? options_.max_steps : 4 * mesh_.n_faces() + 16;
+    for (std::size_t step = 0; step < max_steps; ++step) {
+      if (!allowed(cur.face)) {
+        r.failure = "the plane leaves the allowed faces";
+        return r;
+      }
+      pts.push_back(cur.point);
+      if (cur.point.is_vertex()) {
+        if (cur.point.vertex == b) {
+          r.points = std::move(pts);
+          return r;
+        }
+        if (cur.point.vertex == a) {
+          r.failure = "the plane curve closes on itself before reaching the end";
+          return r;
+        }
+        // Through a vertex: take the exit that does not turn back into the faces just left.
+        const auto exits = exits_from_vertex(cur.point.vertex, cur.face);
+        const Vec3 here = mesh_.position(cur.point.vertex);
+        const Vec3 back = pts[pts.size() - 2].position(mesh_);
+        const Exit* best = nullptr;
+        double best_score = -2;
+        for (const Exit& e : exits) {
+          const Vec3 d = (e.point.position(mesh_) - here).normalized();
+          const double score = -d.dot((back - here).normalized());
+          if (score > best_score) {
+            best_score = score;
+            best = &e;
+          }
+        }
+        if (!best) {
+          r.failure = "the plane curve ends at a vertex";
+          return r;
+        }
+        cur = *best;
+        continue;
+      }
+      // Across an edge: into the neighbouring face, out through its other crossed edge or vertex.
+      const Halfedge h = cur.point.halfedge;
+      const Halfedge in = mesh_.face(h) == cur.face ? mesh_.opposite(h) : h;
+      if (!in.valid()) {
+        r.failure = "the plane curve runs into the mesh boundary";
+        return r;
+      }
+      const Face f = mesh_.face(in);
+      const Vertex w = mesh_.to_vertex(mesh_.next(in));  // the vertex of f off the entry edge
+      const double dw = side(w);
+      Exit next{f, {}};
+      if (dw == 0) {
+        next.point = SurfacePoint::at_vertex(w);
+      } else {
+        const Halfedge e1 = mesh_.next(in), e2 = mesh_.prev(in);
+        const double d_in_from = side(mesh_.from_vertex(in));
+        // The entry edge's ends are on opposite sides; the exit edge joins w to the end on the other side.
+        next.point = (d_in_from > 0) != (dw > 0) ? crossing(e2) : crossing(e1);
+      }
+      cur = next;
+    }
+    r.failure = "the plane walk did not reach the end";
+    return r;
+  }
+
+ private:
+  const SurfaceMesh& mesh_;
+  Vec3 origin_, normal_;
+  const PlaneWalkOptions& options_;
+};
+
+}  // namespace
+
+PlaneWalkResult walk_plane(const SurfaceMesh& mesh, Vertex a, Vertex b, const Vec3& origin, const Vec3& normal,
+                           const PlaneWalkOptions& options) {
+  const Walker walker(mesh, origin, normal, options);
+  auto exits = walker.exits_from_vertex(a, Face());
+  const Vec3 pa = mesh.position(a), towards = mesh.position(b) - pa;
+  std::stable_sort(exits.begin(), exits.end(), [&](const auto& x, const auto& y) {
+    return (x.point.position(mesh) - pa).dot(towards) > (y.point.position(mesh) - pa).dot(towards);
+  });
+  PlaneWalkResult last;
+  last.failure = "the plane does not leave the start vertex";
+  for (const auto& e : exits) {
+    PlaneWalkResult r = walker.follow(a, b, e);
+    if (r.ok()) return r;
+    last = std::move(r);
+  }
+  return last;
+}
+
+}  // namespace meshfit
