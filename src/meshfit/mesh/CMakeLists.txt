@@ -14,4 +14,5 @@ meshfit_module(mesh
     mesh_info.cpp
     shapes.cpp
     load_mesh.cpp
+    shortest_path.cpp
   DEPS meshfit_core)
