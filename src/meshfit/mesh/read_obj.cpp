@@ -22,6 +22,18 @@ bool valid_index_tail(std::string_view tail) {
   return true;
 }
 
+// Statements other than v and f that are valid OBJ and carry nothing a surface mesh needs.
+bool is_ignored_statement(std::string_view k) {
+  static constexpr std::string_view ignored[] = {
+      "vt", "vn", "vp", "g", "o", "s", "usemtl", "mtllib", "l", "p", "mg", "lod", "maplib", "usemap",
+      "bevel", "c_interp", "d_interp", "shadow_obj", "trace_obj", "ctech", "stech", "call", "csh",
+      "cstype", "deg", "bmat", "step", "curv", "curv2", "surf", "parm", "trim", "hole", "scrv", "sp", "end", "con"};
+  for (const std::string_view i : ignored) {
+    if (k == i) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 PolygonSoup read_obj(std::string_view data, std::string source) {
@@ -72,8 +84,11 @@ PolygonSoup read_obj(std::string_view data, std::string source) {
       }
       soup.face_offsets.push_back(soup.face_indices.size());
       soup.face_lines.push_back(line);
+    } else if (!keyword.empty() && !is_ignored_statement(keyword)) {
+      // Anything else is not OBJ: refuse rather than drop content silently.
+      in.fail("unknown OBJ statement " + quote_token(keyword));
     }
-    // Everything else (vt vn vp g o s usemtl mtllib l p, free-form geometry) is ignored.
+    // vt vn vp g o s usemtl mtllib l p, free-form geometry and comments are skipped.
     in.skip_line();
   }
   return soup;

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -22,9 +23,8 @@ bool is_off_keyword(std::string_view k) {
   return prefix.empty();
 }
 
-std::string plural(std::uint64_t n, const char* word) {
-  return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
-}
+std::string vertices(std::uint64_t n) { return std::to_string(n) + (n == 1 ? " vertex" : " vertices"); }
+std::string faces(std::uint64_t n) { return std::to_string(n) + (n == 1 ? " face" : " faces"); }
 
 }  // namespace
 
@@ -49,23 +49,25 @@ PolygonSoup read_off(std::string_view data, std::string source) {
   const std::uint64_t header_line = in.line();
   in.skip_line();
 
-  // Bound the claims by the bytes left before reserving anything.
-  const std::uint64_t left = in.remaining() + 1;  // the last line may lack its newline
-  if (n_vertices > left / min_vertex_bytes || n_faces > left / min_face_bytes ||
-      n_vertices * min_vertex_bytes + n_faces * min_face_bytes > left + min_vertex_bytes + min_face_bytes) {
-    in.fail_at(header_line, "header claims " + plural(n_vertices, "vertex") + " and " + plural(n_faces, "face") +
-                                " but the file has only " + std::to_string(data.size()) + " bytes");
+  // Bound the claims by the bytes left before reserving anything. A claim far beyond what the
+  // bytes can hold is refused at once; a file a little short is read until it ends, to say where.
+  const std::uint64_t max_vertices = (in.remaining() + 1) / min_vertex_bytes;  // the last line may lack '\n'
+  const std::uint64_t max_faces = (in.remaining() + 1) / min_face_bytes;
+  if (n_vertices > 2 * max_vertices + 16 || n_faces > 2 * max_faces + 16) {
+    const std::string claim = n_vertices > 2 * max_vertices + 16 ? vertices(n_vertices) : faces(n_faces);
+    in.fail_at(header_line, "header claims " + claim + " but the file has only " + std::to_string(data.size()) +
+                                " bytes");
   }
-  soup.positions.reserve(n_vertices);
-  soup.face_offsets.reserve(n_faces + 1);
-  soup.face_lines.reserve(n_faces);
-  soup.face_indices.reserve(3 * n_faces);
+  soup.positions.reserve(std::min(n_vertices, max_vertices));
+  soup.face_offsets.reserve(std::min(n_faces, max_faces) + 1);
+  soup.face_lines.reserve(std::min(n_faces, max_faces));
+  soup.face_indices.reserve(3 * std::min(n_faces, max_faces));
 
   // Vertices: x y z, then anything (colours, normals, texture coordinates) up to the line end.
   for (std::uint64_t v = 0; v < n_vertices; ++v) {
     const std::string_view x = in.token();
     if (x.empty()) {
-      in.fail("truncated: expected " + plural(n_vertices, "vertex") + " but the file ends after " + std::to_string(v));
+      in.fail("truncated: expected " + vertices(n_vertices) + " but the file ends after " + std::to_string(v));
     }
     Vec3 p;
     p.x() = in.to_double(x, "the x coordinate of vertex " + std::to_string(v));
@@ -79,7 +81,7 @@ PolygonSoup read_off(std::string_view data, std::string source) {
   for (std::uint64_t f = 0; f < n_faces; ++f) {
     const std::string_view k_token = in.token();
     if (k_token.empty()) {
-      in.fail("truncated: expected " + plural(n_faces, "face") + " but the file ends after " + std::to_string(f));
+      in.fail("truncated: expected " + faces(n_faces) + " but the file ends after " + std::to_string(f));
     }
     const std::uint64_t line = in.line();
     const auto k = in.to_integer<std::int64_t>(k_token, "the vertex count of face " + std::to_string(f));

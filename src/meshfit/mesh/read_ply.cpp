@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstdint>
@@ -295,20 +296,33 @@ class PlyReader {
     throw InvalidInputError(soup_.source + ":" + std::to_string(el.line) + ": " + problem);
   }
 
-  void reserve_for(const PlyElement& el, std::size_t e, std::uint64_t bytes_per_index) {
+  // Reserves for at most `max_records` records: never more than the bytes left can hold.
+  void reserve_for(const PlyElement& el, std::size_t e, std::uint64_t max_records, std::uint64_t bytes_per_index) {
+    const std::uint64_t n = std::min(el.count, max_records);
     const std::uint64_t left = data_.size() - pos_;
     if (el.name == "vertex") {
-      soup_.positions.reserve(el.count);
+      soup_.positions.reserve(n);
     } else if (el.name == "face") {
-      soup_.face_offsets.reserve(el.count + 1);
-      soup_.face_lines.reserve(el.count);
+      soup_.face_offsets.reserve(n + 1);
+      soup_.face_lines.reserve(n);
       for (std::size_t i = 0; i < el.properties.size(); ++i) {
         if (roles_[e][i] == Role::indices) {
-          const std::uint64_t item = header_.format == MeshFormat::ply_ascii ? bytes_per_index : type_size(el.properties[i].type);
-          soup_.face_indices.reserve(std::min<std::uint64_t>(3 * el.count, left / item));
+          const std::uint64_t item =
+              header_.format == MeshFormat::ply_ascii ? bytes_per_index : type_size(el.properties[i].type);
+          soup_.face_indices.reserve(std::min<std::uint64_t>(3 * n, left / item));
         }
       }
     }
+  }
+
+  // A claim far beyond what the bytes left can hold is refused at once; a file a little
+  // short is read until it ends, to say where.
+  void check_claim(const PlyElement& el, std::uint64_t max_records, const std::string& record_size) const {
+    if (el.count <= 2 * max_records + 16) return;
+    throw InvalidInputError(soup_.source + ":" + std::to_string(el.line) + ": header claims " +
+                            std::to_string(el.count) + " '" + el.name + "' records of " + record_size +
+                            " but the file has only " + std::to_string(data_.size() - pos_) +
+                            " bytes left at byte offset " + std::to_string(pos_));
   }
 
   // --- binary
@@ -326,13 +340,8 @@ class PlyReader {
       const std::size_t min_size = el.min_binary_size();
       const std::uint64_t left = data_.size() - pos_;
       if (min_size == 0) continue;  // no properties: nothing stored
-      if (el.count > left / min_size) {
-        throw InvalidInputError(soup_.source + ":" + std::to_string(el.line) + ": header claims " +
-                                std::to_string(el.count) + " '" + el.name + "' records of at least " +
-                                std::to_string(min_size) + " bytes but the file has only " + std::to_string(left) +
-                                " bytes left at byte offset " + std::to_string(pos_));
-      }
-      reserve_for(el, e, 1);
+      check_claim(el, left / min_size, "at least " + std::to_string(min_size) + " bytes");
+      reserve_for(el, e, left / min_size, 1);
       const std::vector<Role>& roles = roles_[e];
       for (std::uint64_t r = 0; r < el.count; ++r) {
         const std::size_t record_start = pos_;
@@ -390,16 +399,11 @@ class PlyReader {
       const PlyElement& el = header_.elements[e];
       // Each value takes at least 2 bytes ("0 "); the last one may lack its separator.
       const std::uint64_t min_size = 2 * std::max<std::size_t>(1, el.properties.size());
-      const std::uint64_t left = in.remaining() + 1;
       if (el.properties.empty()) continue;
-      if (el.count > left / min_size) {
-        throw InvalidInputError(soup_.source + ":" + std::to_string(el.line) + ": header claims " +
-                                std::to_string(el.count) + " '" + el.name + "' records of " +
-                                std::to_string(el.properties.size()) + " values each but the file has only " +
-                                std::to_string(in.remaining()) + " bytes after the header");
-      }
       pos_ = header_.data_offset + in.offset();
-      reserve_for(el, e, 2);
+      const std::uint64_t max_records = (in.remaining() + 1) / min_size;
+      check_claim(el, max_records, std::to_string(el.properties.size()) + " values");
+      reserve_for(el, e, max_records, 2);
       const std::vector<Role>& roles = roles_[e];
       for (std::uint64_t r = 0; r < el.count; ++r) {
         Vec3 p = Vec3::Zero();

@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include <Eigen/Geometry>
+
 #include "meshfit/core/atomic_file.h"
 #include "meshfit/core/error.h"
 #include "meshfit/mesh/read_mesh.h"
