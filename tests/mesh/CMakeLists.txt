@@ -1,0 +1,7 @@
+meshfit_test(read_mesh_test SOURCES read_mesh_test.cpp)
+meshfit_test(read_obj_test SOURCES read_obj_test.cpp)
+meshfit_test(read_off_test SOURCES read_off_test.cpp)
+meshfit_test(read_ply_test SOURCES read_ply_test.cpp)
+meshfit_test(read_stl_test SOURCES read_stl_test.cpp)
+meshfit_test(write_mesh_test SOURCES write_mesh_test.cpp)
+meshfit_test(read_mesh_corpus_test SOURCES read_mesh_corpus_test.cpp LABELS corpus)

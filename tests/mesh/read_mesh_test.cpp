@@ -1,0 +1,108 @@
+#include "meshfit/mesh/read_mesh.h"
+
+#include <filesystem>
+#include <unistd.h>
+
+#include "mesh_test_util.h"
+#include "support/test_support.h"
+
+namespace meshfit {
+namespace {
+
+using test::expect_error;
+
+TEST(ReadMesh, missing_file_is_io_error) {
+  test::TempDir dir;
+  const auto path = dir / "nothing.off";
+  expect_error<IoError>([&] { read_mesh(path); }, {path.string(), "no such file"});
+}
+
+TEST(ReadMesh, directory_is_io_error) {
+  test::TempDir dir;
+  std::filesystem::create_directory(dir / "mesh.obj");
+  expect_error<IoError>([&] { read_mesh(dir / "mesh.obj"); }, {(dir / "mesh.obj").string(), "is a directory"});
+}
+
+TEST(ReadMesh, unreadable_file_is_io_error) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root can read any file";
+  test::TempDir dir;
+  test::write_file(dir / "a.off", "OFF\n0 0 0\n");
+  std::filesystem::permissions(dir / "a.off", std::filesystem::perms::none);
+  expect_error<IoError>([&] { read_mesh(dir / "a.off"); }, {(dir / "a.off").string(), "cannot open"});
+}
+
+TEST(ReadMesh, empty_file_is_invalid_input) {
+  test::TempDir dir;
+  for (const char* name : {"e.off", "e.obj", "e.ply", "e.stl", "e.bin"}) {
+    test::write_file(dir / name, "");
+    expect_error<InvalidInputError>([&] { read_mesh(dir / name); }, {(dir / name).string(), "file is empty"});
+  }
+}
+
+TEST(ReadMesh, unknown_format_is_named) {
+  test::TempDir dir;
+  test::write_file(dir / "mesh.xyz", "hello world\n1 2 3\n");
+  expect_error<InvalidInputError>([&] { read_mesh(dir / "mesh.xyz"); },
+                                  {(dir / "mesh.xyz").string(), "unknown mesh format", ".obj, .off, .ply or .stl"});
+}
+
+TEST(ReadMesh, garbage_bytes_are_refused_in_every_format) {
+  // Given bytes that are no mesh at all, under each extension.
+  test::TempDir dir;
+  std::string garbage;
+  for (int i = 0; i < 300; ++i) garbage.push_back(static_cast<char>((i * 73 + 11) % 256));
+  for (const char* name : {"g.off", "g.ply", "g.stl", "g.obj", "g.dat"}) {
+    test::write_file(dir / name, garbage);
+    // Then reading fails with bad input naming the file (never a crash or a silent empty soup).
+    expect_error<InvalidInputError>([&] { read_mesh(dir / name); }, {(dir / name).string()});
+  }
+}
+
+TEST(ReadMesh, extension_is_case_insensitive) {
+  test::TempDir dir;
+  test::write_file(dir / "tri.OFF", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const PolygonSoup soup = read_mesh(dir / "tri.OFF");
+  EXPECT_EQ(soup.format, MeshFormat::off);
+  EXPECT_EQ(soup.source, (dir / "tri.OFF").string());
+  EXPECT_EQ(soup.n_faces(), 1u);
+  EXPECT_EQ(format_from_extension("a.Ply"), MeshFormat::ply_ascii);
+  EXPECT_EQ(format_from_extension("a.STL"), MeshFormat::stl_binary);
+  EXPECT_EQ(format_from_extension("a.ObJ"), MeshFormat::obj);
+  EXPECT_FALSE(format_from_extension("a.txt").has_value());
+}
+
+TEST(ReadMesh, format_is_sniffed_without_a_known_extension) {
+  test::TempDir dir;
+  test::write_file(dir / "a.mesh", "# comment\nOFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  test::write_file(dir / "b.mesh", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                   "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                   "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  test::write_file(dir / "c.mesh", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                                   "vertex 0 1 0\nendloop\nendfacet\nendsolid x\n");
+  test::write_file(dir / "d.mesh", "# obj\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const std::pair<const char*, MeshFormat> cases[] = {
+      {"a.mesh", MeshFormat::off}, {"b.mesh", MeshFormat::ply_ascii}, {"c.mesh", MeshFormat::stl_ascii}, {"d.mesh", MeshFormat::obj}};
+  for (const auto& [name, format] : cases) {
+    const PolygonSoup soup = read_mesh(dir / name);
+    EXPECT_EQ(soup.format, format) << name;
+    EXPECT_EQ(soup.n_faces(), 1u) << name;
+    EXPECT_EQ(soup.n_vertices(), 3u) << name;
+  }
+}
+
+TEST(ReadMesh, explicit_format_overrides_the_extension) {
+  test::TempDir dir;
+  test::write_file(dir / "tri.txt", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const PolygonSoup soup = read_mesh(dir / "tri.txt", {.format = MeshFormat::obj});
+  EXPECT_EQ(soup.format, MeshFormat::obj);
+  EXPECT_EQ(soup.n_faces(), 1u);
+}
+
+TEST(ReadMesh, buffer_reader_names_the_source) {
+  expect_error<InvalidInputError>([] { read_mesh_buffer("OFF\n1 1 0\n0 0 x\n", MeshFormat::off, "memory:test"); },
+                                  {"memory:test:3:", "not a number", "'x'"});
+  expect_error<InvalidInputError>([] { read_mesh_buffer("", MeshFormat::generated, "memory:test"); }, {"memory:test"});
+}
+
+}  // namespace
+}  // namespace meshfit
