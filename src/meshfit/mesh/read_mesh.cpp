@@ -1,10 +1,13 @@
 #include "meshfit/mesh/read_mesh.h"
 
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
-#include <memory>
 #include <string>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "meshfit/core/error.h"
 #include "meshfit/mesh/detail/mesh_readers.h"
@@ -21,31 +24,55 @@ std::string lower(std::string s) {
   return s;
 }
 
-// The whole file in memory.
-std::string load_file(const fs::path& path) {
-  const std::string name = path.string();
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (status.type() == fs::file_type::not_found) throw IoError(name + ": no such file");
-  if (ec) throw IoError(name + ": cannot read: " + ec.message());
-  if (status.type() == fs::file_type::directory) throw IoError(name + ": is a directory, not a mesh file");
+// The whole file in memory: mapped when it is a regular file, read otherwise (pipes, devices).
+class FileData {
+ public:
+  explicit FileData(const fs::path& path) {
+    const std::string name = path.string();
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (status.type() == fs::file_type::not_found) throw IoError(name + ": no such file");
+    if (ec) throw IoError(name + ": cannot read: " + ec.message());
+    if (status.type() == fs::file_type::directory) throw IoError(name + ": is a directory, not a mesh file");
 
-  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(name.c_str(), "rb"), &std::fclose);
-  if (!file) throw IoError(name + ": cannot open: " + std::strerror(errno));
-  std::string content;
-  if (status.type() == fs::file_type::regular) {
-    const std::uintmax_t size = fs::file_size(path, ec);
-    if (!ec) content.reserve(size);
+    fd_ = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw IoError(name + ": cannot open: " + std::strerror(errno));
+    struct stat st {};
+    if (::fstat(fd_, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+      size_ = static_cast<std::size_t>(st.st_size);
+      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_, 0);
+      if (p != MAP_FAILED) {
+        map_ = p;
+        return;
+      }
+    }
+    // Not mappable: read it in chunks.
+    char buffer[1 << 16];
+    for (;;) {
+      const ssize_t n = ::read(fd_, buffer, sizeof buffer);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw IoError(name + ": read failed: " + std::strerror(errno));
+      if (n == 0) break;
+      content_.append(buffer, static_cast<std::size_t>(n));
+    }
   }
-  char buffer[1 << 16];
-  for (;;) {
-    const std::size_t n = std::fread(buffer, 1, sizeof buffer, file.get());
-    content.append(buffer, n);
-    if (n < sizeof buffer) break;
+  ~FileData() {
+    if (map_ != nullptr) ::munmap(map_, size_);
+    if (fd_ >= 0) ::close(fd_);
   }
-  if (std::ferror(file.get())) throw IoError(name + ": read failed: " + std::strerror(errno));
-  return content;
-}
+  FileData(const FileData&) = delete;
+  FileData& operator=(const FileData&) = delete;
+
+  std::string_view view() const {
+    return map_ != nullptr ? std::string_view(static_cast<const char*>(map_), size_) : std::string_view(content_);
+  }
+
+ private:
+  int fd_ = -1;
+  void* map_ = nullptr;
+  std::size_t size_ = 0;
+  std::string content_;
+};
 
 // The format from the first bytes, for files without a known extension.
 std::optional<MeshFormat> sniff_format(std::string_view data) {
@@ -107,7 +134,8 @@ PolygonSoup read_mesh_buffer(std::string_view data, MeshFormat format, std::stri
 
 PolygonSoup read_mesh(const fs::path& path, const ReadOptions& options) {
   const std::string name = path.string();
-  const std::string data = load_file(path);
+  const FileData file(path);
+  const std::string_view data = file.view();
   if (data.empty()) throw InvalidInputError(name + ": file is empty");
   std::optional<MeshFormat> format = options.format;
   if (!format) format = format_from_extension(path);

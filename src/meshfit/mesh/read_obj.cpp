@@ -1,4 +1,5 @@
 #include <cstdint>
+#include <cstring>
 #include <string>
 
 #include "meshfit/mesh/detail/mesh_readers.h"
@@ -34,23 +35,50 @@ bool is_ignored_statement(std::string_view k) {
   return false;
 }
 
+// Counts the lines that start with "v " and "f " (after blanks), to reserve once: at most one
+// entry per line, so never more than the file size justifies.
+void reserve(std::string_view data, PolygonSoup& soup) {
+  std::size_t n_v = 0;
+  std::size_t n_f = 0;
+  std::size_t i = 0;
+  while (i < data.size()) {
+    while (i < data.size() && (data[i] == ' ' || data[i] == '\t')) ++i;
+    if (i + 1 < data.size() && (data[i + 1] == ' ' || data[i + 1] == '\t')) {
+      n_v += data[i] == 'v';
+      n_f += data[i] == 'f';
+    }
+    const void* nl = std::memchr(data.data() + i, '\n', data.size() - i);
+    if (nl == nullptr) break;
+    i = static_cast<std::size_t>(static_cast<const char*>(nl) - data.data()) + 1;
+  }
+  soup.positions.reserve(n_v);
+  soup.face_offsets.reserve(n_f + 1);
+  soup.face_lines.reserve(n_f);
+  soup.face_indices.reserve(3 * n_f);
+}
+
 }  // namespace
 
 PolygonSoup read_obj(std::string_view data, std::string source) {
   PolygonSoup soup;
   soup.source = std::move(source);
   soup.format = MeshFormat::obj;
+  reserve(data, soup);
   TextCursor in(data, soup.source, {.comment = '#', .continuation = true});
 
   while (!in.at_end()) {
     const std::string_view keyword = in.token_in_line();
     if (keyword == "v") {
       // v x y z [w] or v x y z r g b: the values after z are ignored.
-      const std::string n = std::to_string(soup.positions.size() + 1);
+      auto what = [&](const char* axis) {
+        return [&soup, axis] {
+          return std::string("the ") + axis + " coordinate of vertex " + std::to_string(soup.positions.size() + 1);
+        };
+      };
       Vec3 p;
-      p.x() = in.to_double(in.token_in_line(), "the x coordinate of vertex " + n);
-      p.y() = in.to_double(in.token_in_line(), "the y coordinate of vertex " + n);
-      p.z() = in.to_double(in.token_in_line(), "the z coordinate of vertex " + n);
+      p.x() = in.to_double(in.token_in_line(), what("x"));
+      p.y() = in.to_double(in.token_in_line(), what("y"));
+      p.z() = in.to_double(in.token_in_line(), what("z"));
       soup.positions.push_back(p);
     } else if (keyword == "f") {
       const std::uint64_t line = in.line();

@@ -70,9 +70,9 @@ PolygonSoup read_off(std::string_view data, std::string source) {
       in.fail("truncated: expected " + vertices(n_vertices) + " but the file ends after " + std::to_string(v));
     }
     Vec3 p;
-    p.x() = in.to_double(x, "the x coordinate of vertex " + std::to_string(v));
-    p.y() = in.to_double(in.token_in_line(), "the y coordinate of vertex " + std::to_string(v));
-    p.z() = in.to_double(in.token_in_line(), "the z coordinate of vertex " + std::to_string(v));
+    p.x() = in.to_double(x, [&] { return "the x coordinate of vertex " + std::to_string(v); });
+    p.y() = in.to_double(in.token_in_line(), [&] { return "the y coordinate of vertex " + std::to_string(v); });
+    p.z() = in.to_double(in.token_in_line(), [&] { return "the z coordinate of vertex " + std::to_string(v); });
     soup.positions.push_back(p);
     in.skip_line();
   }
@@ -84,7 +84,7 @@ PolygonSoup read_off(std::string_view data, std::string source) {
       in.fail("truncated: expected " + faces(n_faces) + " but the file ends after " + std::to_string(f));
     }
     const std::uint64_t line = in.line();
-    const auto k = in.to_integer<std::int64_t>(k_token, "the vertex count of face " + std::to_string(f));
+    const auto k = in.to_integer<std::int64_t>(k_token, [&] { return "the vertex count of face " + std::to_string(f); });
     if (k < 3) in.fail("face " + std::to_string(f) + " has " + std::to_string(k) + " vertices (at least 3 needed)");
     if (static_cast<std::uint64_t>(k) > in.remaining() / 2 + 1) {
       in.fail("face " + std::to_string(f) + " claims " + std::to_string(k) + " vertices but only " +
@@ -96,7 +96,8 @@ PolygonSoup read_off(std::string_view data, std::string source) {
         in.fail("face " + std::to_string(f) + " claims " + std::to_string(k) + " vertices but the line has only " +
                 std::to_string(i));
       }
-      soup.face_indices.push_back(in.to_integer<std::int64_t>(t, "a vertex index of face " + std::to_string(f)));
+      soup.face_indices.push_back(
+          in.to_integer<std::int64_t>(t, [&] { return "a vertex index of face " + std::to_string(f); }));
     }
     soup.face_offsets.push_back(soup.face_indices.size());
     soup.face_lines.push_back(line);

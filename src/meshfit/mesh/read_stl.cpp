@@ -66,20 +66,21 @@ void read_binary(std::string_view data, PolygonSoup& soup) {
 
 void read_ascii(std::string_view data, PolygonSoup& soup) {
   TextCursor in(data, soup.source);
-  auto expect = [&](std::string_view keyword, std::string_view context) {
+  // `context` is a callable naming where we are, called only on failure.
+  auto expect = [&](std::string_view keyword, const auto& context) {
     const std::string_view t = in.token();
-    if (t.empty()) in.fail("truncated: the file ends " + std::string(context) + " (expected '" + std::string(keyword) + "')");
+    if (t.empty()) in.fail("truncated: the file ends " + context() + " (expected '" + std::string(keyword) + "')");
     if (!iequals(t, keyword)) {
-      in.fail("expected '" + std::string(keyword) + "' " + std::string(context) + " but found " + quote_token(t));
+      in.fail("expected '" + std::string(keyword) + "' " + context() + " but found " + quote_token(t));
     }
   };
   std::size_t n_solids = 0;
   while (!in.at_end()) {
-    expect("solid", n_solids == 0 ? "at the start" : "after 'endsolid'");
+    expect("solid", [&] { return std::string(n_solids == 0 ? "at the start" : "after 'endsolid'"); });
     ++n_solids;
     in.skip_line();  // the solid's name
     for (;;) {
-      const std::string where = "in facet " + std::to_string(soup.n_faces());
+      const auto where = [&soup] { return "in facet " + std::to_string(soup.n_faces()); };
       const std::string_view t = in.token();
       if (t.empty()) in.fail("truncated: the file ends inside a solid (no 'endsolid' after facet " + std::to_string(soup.n_faces()) + ")");
       if (iequals(t, "endsolid")) {
@@ -89,19 +90,21 @@ void read_ascii(std::string_view data, PolygonSoup& soup) {
       if (!iequals(t, "facet")) in.fail("expected 'facet' or 'endsolid' but found " + quote_token(t));
       const std::uint64_t line = in.line();
       expect("normal", where);
-      for (const char* c : {"x", "y", "z"}) in.to_double(in.token_in_line(), std::string("the normal's ") + c + " " + where);
+      for (const char* c : {"x", "y", "z"}) {
+        in.to_double(in.token_in_line(), [&] { return std::string("the normal's ") + c + " " + where(); });
+      }
       expect("outer", where);
       expect("loop", where);
       std::size_t k = 0;
       for (;;) {
         const std::string_view v = in.token();
-        if (v.empty()) in.fail("truncated: the file ends " + where);
+        if (v.empty()) in.fail("truncated: the file ends " + where());
         if (iequals(v, "endloop")) break;
-        if (!iequals(v, "vertex")) in.fail("expected 'vertex' or 'endloop' " + where + " but found " + quote_token(v));
+        if (!iequals(v, "vertex")) in.fail("expected 'vertex' or 'endloop' " + where() + " but found " + quote_token(v));
         Vec3 p;
-        p.x() = in.to_double(in.token_in_line(), "a vertex x coordinate " + where);
-        p.y() = in.to_double(in.token_in_line(), "a vertex y coordinate " + where);
-        p.z() = in.to_double(in.token_in_line(), "a vertex z coordinate " + where);
+        p.x() = in.to_double(in.token_in_line(), [&] { return "a vertex x coordinate " + where(); });
+        p.y() = in.to_double(in.token_in_line(), [&] { return "a vertex y coordinate " + where(); });
+        p.z() = in.to_double(in.token_in_line(), [&] { return "a vertex z coordinate " + where(); });
         soup.face_indices.push_back(static_cast<std::int64_t>(soup.positions.size()));
         soup.positions.push_back(p);
         ++k;

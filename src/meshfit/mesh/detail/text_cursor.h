@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
 
 #include "meshfit/core/error.h"
 
@@ -119,19 +120,22 @@ class TextCursor {
   std::size_t remaining() const { return data_.size() - pos_; }
   std::string_view source() const { return source_; }
 
-  //! Parses a double or throws "not a number: 'tok' (what)" / "... out of range ...".
-  double to_double(std::string_view token, std::string_view what) const {
+  //! Parses a double or throws "not a number: 'tok' (expected what)" / "number out of range ...".
+  //! `what` is a string or a callable returning one, called only on failure (no allocation
+  //! on the hot path).
+  template <class What>
+  double to_double(std::string_view token, const What& what) const {
     double v = 0;
     const NumberStatus s = parse_double(token, v);
-    if (s != NumberStatus::ok) fail_number(token, what, s);
+    if (s != NumberStatus::ok) fail_number(token, describe(what), s);
     return v;
   }
 
-  template <class Int>
-  Int to_integer(std::string_view token, std::string_view what) const {
+  template <class Int, class What>
+  Int to_integer(std::string_view token, const What& what) const {
     Int v = 0;
     const NumberStatus s = parse_integer(token, v);
-    if (s != NumberStatus::ok) fail_number(token, what, s);
+    if (s != NumberStatus::ok) fail_number(token, describe(what), s);
     return v;
   }
 
@@ -151,6 +155,15 @@ class TextCursor {
   }
 
  private:
+  template <class What>
+  static std::string describe(const What& what) {
+    if constexpr (std::is_invocable_v<const What&>) {
+      return what();
+    } else {
+      return std::string(what);
+    }
+  }
+
   static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
   bool ends_with_backslash(std::size_t newline) const {
