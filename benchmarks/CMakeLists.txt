@@ -1,0 +1,2 @@
+add_executable(meshfit_benchmarks read_mesh_benchmark.cpp)
+target_link_libraries(meshfit_benchmarks PRIVATE meshfit benchmark::benchmark_main meshfit_options)
