@@ -1,7 +1,10 @@
 #include "meshfit/mesh/read_mesh.h"
 
 #include <filesystem>
+#include <random>
 #include <unistd.h>
+
+#include "meshfit/mesh/write_mesh.h"
 
 #include "mesh_test_util.h"
 #include "support/test_support.h"
@@ -102,6 +105,46 @@ TEST(ReadMesh, buffer_reader_names_the_source) {
   expect_error<InvalidInputError>([] { read_mesh_buffer("OFF\n1 1 0\n0 0 x\n", MeshFormat::off, "memory:test"); },
                                   {"memory:test:3:", "not a number", "'x'"});
   expect_error<InvalidInputError>([] { read_mesh_buffer("", MeshFormat::generated, "memory:test"); }, {"memory:test"});
+}
+
+TEST(ReadMesh, mutated_files_give_a_valid_soup_or_invalid_input) {
+  // Given valid files of every format, damaged at random (bytes changed, cut, repeated).
+  test::TempDir dir;
+  const PolygonSoup soup = test::small_soup();
+  const std::pair<const char*, MeshFormat> formats[] = {
+      {"m.obj", MeshFormat::obj},        {"m.off", MeshFormat::off},
+      {"a.ply", MeshFormat::ply_ascii},  {"l.ply", MeshFormat::ply_binary_le},
+      {"b.ply", MeshFormat::ply_binary_be}, {"a.stl", MeshFormat::stl_ascii},
+      {"b.stl", MeshFormat::stl_binary}};
+  std::mt19937 random(12345);
+  for (const auto& [name, format] : formats) {
+    write_mesh(dir / name, soup, {.format = format});
+    const std::string original = test::read_file(dir / name);
+    for (int trial = 0; trial < 400; ++trial) {
+      std::string data = original;
+      const int n_edits = 1 + static_cast<int>(random() % 4);
+      for (int e = 0; e < n_edits && !data.empty(); ++e) {
+        const std::size_t at = random() % data.size();
+        switch (random() % 4) {
+          case 0: data[at] = static_cast<char>(random() % 256); break;
+          case 1: data.resize(at); break;
+          case 2: data.insert(at, data.substr(at, random() % 40)); break;
+          default: data[at] = "0123456789-.e \n/#"[random() % 16]; break;
+        }
+      }
+      // When read, then the result is a soup that keeps its invariants, or InvalidInputError.
+      try {
+        const PolygonSoup back = read_mesh_buffer(data, format, name);
+        ASSERT_EQ(back.face_offsets.size(), back.n_faces() + 1);
+        ASSERT_EQ(back.face_offsets.front(), 0u);
+        ASSERT_EQ(back.face_offsets.back(), back.face_indices.size());
+        ASSERT_EQ(back.face_lines.size(), back.n_faces());
+        for (std::size_t f = 0; f < back.n_faces(); ++f) ASSERT_GE(back.face(f).size(), 3u);
+      } catch (const InvalidInputError& e) {
+        EXPECT_TRUE(std::string(e.what()).starts_with(name)) << e.what();
+      }
+    }
+  }
 }
 
 }  // namespace
