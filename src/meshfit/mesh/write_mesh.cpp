@@ -30,7 +30,7 @@ class Out {
     buf_.push_back(c);
     return *this;
   }
-  //! Shortest text that reads back to the same double (or float).
+  // Shortest text that reads back to the same double (or float).
   template <class T>
   Out& number(T v) {
     char tmp[64];
@@ -55,6 +55,9 @@ class Out {
 
 void check_soup(const fs::path& path, const PolygonSoup& soup, const MeshAttributes& a) {
   const std::string name = path.string();
+  if (soup.n_vertices() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+    throw InvalidInputError(name + ": too many vertices to write (" + std::to_string(soup.n_vertices()) + ")");
+  }
   const auto n_v = static_cast<std::int64_t>(soup.n_vertices());
   for (std::size_t f = 0; f < soup.n_faces(); ++f) {
     for (const std::int64_t i : soup.face(f)) {
@@ -64,8 +67,8 @@ void check_soup(const fs::path& path, const PolygonSoup& soup, const MeshAttribu
       }
     }
   }
-  auto check_size = [&](std::size_t size, std::size_t expected, const std::string& what) {
-    if (size != 0 && size != expected) {
+  auto check_size = [&](std::size_t size, std::size_t expected, const std::string& what, bool optional = true) {
+    if ((size != 0 || !optional) && size != expected) {
       throw InvalidInputError(name + ": " + what + " has " + std::to_string(size) + " values for " +
                               std::to_string(expected) + " elements");
     }
@@ -79,13 +82,11 @@ void check_soup(const fs::path& path, const PolygonSoup& soup, const MeshAttribu
   };
   for (const auto& [n, values] : a.face_ints) {
     check_name(n);
-    if (values.size() != soup.n_faces()) check_size(values.size() == 0 ? 1 : values.size(), soup.n_faces(), "face property '" + n + "'");
+    check_size(values.size(), soup.n_faces(), "face property '" + n + "'", false);
   }
   for (const auto& [n, values] : a.vertex_doubles) {
     check_name(n);
-    if (values.size() != soup.n_vertices()) {
-      check_size(values.size() == 0 ? 1 : values.size(), soup.n_vertices(), "vertex property '" + n + "'");
-    }
+    check_size(values.size(), soup.n_vertices(), "vertex property '" + n + "'", false);
   }
 }
 
