@@ -67,14 +67,15 @@ void check_soup(const fs::path& path, const PolygonSoup& soup, const MeshAttribu
       }
     }
   }
-  auto check_size = [&](std::size_t size, std::size_t expected, const std::string& what, bool optional = true) {
-    if ((size != 0 || !optional) && size != expected) {
+  auto check_size = [&](std::size_t size, std::size_t expected, const std::string& what) {
+    if (size != expected) {
       throw InvalidInputError(name + ": " + what + " has " + std::to_string(size) + " values for " +
                               std::to_string(expected) + " elements");
     }
   };
-  check_size(a.vertex_colors.size(), soup.n_vertices(), "vertex_colors");
-  check_size(a.face_colors.size(), soup.n_faces(), "face_colors");
+  // Colours are optional (empty), named properties are not.
+  if (!a.vertex_colors.empty()) check_size(a.vertex_colors.size(), soup.n_vertices(), "vertex_colors");
+  if (!a.face_colors.empty()) check_size(a.face_colors.size(), soup.n_faces(), "face_colors");
   auto check_name = [&](const std::string& n) {
     if (n.empty() || n.find_first_of(" \t\r\n") != std::string::npos) {
       throw InvalidInputError(name + ": bad PLY property name '" + n + "'");
@@ -82,11 +83,11 @@ void check_soup(const fs::path& path, const PolygonSoup& soup, const MeshAttribu
   };
   for (const auto& [n, values] : a.face_ints) {
     check_name(n);
-    check_size(values.size(), soup.n_faces(), "face property '" + n + "'", false);
+    check_size(values.size(), soup.n_faces(), "face property '" + n + "'");
   }
   for (const auto& [n, values] : a.vertex_doubles) {
     check_name(n);
-    check_size(values.size(), soup.n_vertices(), "vertex property '" + n + "'", false);
+    check_size(values.size(), soup.n_vertices(), "vertex property '" + n + "'");
   }
 }
 
