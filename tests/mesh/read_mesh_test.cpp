@@ -26,6 +26,10 @@ TEST(ReadMesh, directory_is_io_error) {
   expect_error<IoError>([&] { read_mesh(dir / "mesh.obj"); }, {(dir / "mesh.obj").string(), "is a directory"});
 }
 
+TEST(ReadMesh, device_is_io_error) {
+  expect_error<IoError>([] { read_mesh("/dev/zero", {.format = MeshFormat::off}); }, {"/dev/zero", "not a regular file"});
+}
+
 TEST(ReadMesh, unreadable_file_is_io_error) {
   if (::geteuid() == 0) GTEST_SKIP() << "root can read any file";
   test::TempDir dir;

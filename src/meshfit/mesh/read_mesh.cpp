@@ -34,6 +34,10 @@ class FileData {
     if (status.type() == fs::file_type::not_found) throw IoError(name + ": no such file");
     if (ec) throw IoError(name + ": cannot read: " + ec.message());
     if (status.type() == fs::file_type::directory) throw IoError(name + ": is a directory, not a mesh file");
+    // Devices (/dev/zero) would never end; pipes are fine.
+    if (status.type() != fs::file_type::regular && status.type() != fs::file_type::fifo) {
+      throw IoError(name + ": is not a regular file");
+    }
 
     fd_ = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd_ < 0) throw IoError(name + ": cannot open: " + std::strerror(errno));
