@@ -97,6 +97,14 @@ TEST(ReadMesh, format_is_sniffed_without_a_known_extension) {
   }
 }
 
+TEST(ReadMesh, utf8_byte_order_mark_is_skipped_in_text_formats) {
+  const PolygonSoup off = read_mesh_buffer("\xEF\xBB\xBFOFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", MeshFormat::off, "bom");
+  EXPECT_EQ(off.n_faces(), 1u);
+  const PolygonSoup obj = read_mesh_buffer("\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", MeshFormat::obj, "bom");
+  EXPECT_EQ(obj.n_faces(), 1u);
+  EXPECT_EQ(obj.face_lines[0], 4u);
+}
+
 TEST(ReadMesh, explicit_format_overrides_the_extension) {
   test::TempDir dir;
   test::write_file(dir / "tri.txt", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");

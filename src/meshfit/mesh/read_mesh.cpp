@@ -123,6 +123,10 @@ std::optional<MeshFormat> format_from_extension(const fs::path& path) {
 }
 
 PolygonSoup read_mesh_buffer(std::string_view data, MeshFormat format, std::string source) {
+  // A UTF-8 byte order mark before an OBJ or OFF text carries no meaning.
+  if ((format == MeshFormat::obj || format == MeshFormat::off) && data.starts_with("\xEF\xBB\xBF")) {
+    data.remove_prefix(3);
+  }
   switch (format) {
     case MeshFormat::obj: return detail::read_obj(data, std::move(source));
     case MeshFormat::off: return detail::read_off(data, std::move(source));
