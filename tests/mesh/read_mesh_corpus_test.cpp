@@ -1,5 +1,6 @@
 #include <filesystem>
 
+#include "meshfit/core/error.h"
 #include "meshfit/mesh/read_mesh.h"
 #include "mesh_test_util.h"
 #include "support/test_support.h"
@@ -34,6 +35,16 @@ TEST(ReadMeshCorpus, every_corpus_file_reads) {
     const auto ext = entry.path().extension();
     if (ext != ".off" && ext != ".ply") continue;
     SCOPED_TRACE(entry.path().filename().string());
+    if (entry.path().filename() == "prim.off") {
+      // Its header announces 7 faces but the file has 8: refused rather than dropping the last one.
+      try {
+        read_mesh(entry.path());
+        ADD_FAILURE() << "prim.off has a face past its header's count and must be refused";
+      } catch (const InvalidInputError& e) {
+        EXPECT_NE(std::string(e.what()).find("header"), std::string::npos) << e.what();
+      }
+      continue;
+    }
     const PolygonSoup soup = read_mesh(entry.path());
     EXPECT_GT(soup.n_vertices(), 0u);
     expect_indices_in_range(soup);

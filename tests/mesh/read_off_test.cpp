@@ -16,7 +16,7 @@ TEST(ReadOff, header_variants_comments_and_colours) {
   const char* texts[] = {
       "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n",
       "OFF 4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3",
-      "# c\n\nOFF\n# counts\n4 2\n\n0 0 0 # v0\n1 0 0\n\n1 1 0\n0 1 0\n# faces\n3 0 1 2\n3 0 2 3\ntrailing junk\n",
+      "# c\n\nOFF\n# counts\n4 2\n\n0 0 0 # v0\n1 0 0\n\n1 1 0\n0 1 0\n# faces\n3 0 1 2\n3 0 2 3\n# end\n",
       "COFF\r\n4 2 0\r\n0 0 0 255 0 0 255\r\n1 0 0 0.9 0 0\r\n1 1 0 1 1 1 1\r\n0 1 0 0 0 0 0\r\n3 0 1 2 255 0 0\r\n"
       "3 0 2 3 0.1 0.2 0.3\r\n",
       "NOFF\n4 2 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n1 1 0 0 0 1\n0 1 0 0 0 1\n3  0 1 2\n3  0 2 3\n",
@@ -91,4 +91,23 @@ TEST(ReadOff, other_headers_are_refused_clearly) {
 }
 
 }  // namespace
+}  // namespace meshfit
+
+namespace meshfit {
+
+TEST(ReadOff, face_past_the_header_count_is_refused_not_dropped) {
+  test::TempDir dir;
+  const auto path = dir / "extra.off";
+  test::write_file(path, "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n");
+  try {
+    read_mesh(path);
+    FAIL() << "a face past the header's count was dropped silently";
+  } catch (const InvalidInputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path.string()), std::string::npos) << m;
+    EXPECT_NE(m.find(":8:"), std::string::npos) << m;
+    EXPECT_NE(m.find("header"), std::string::npos) << m;
+  }
+}
+
 }  // namespace meshfit

@@ -103,7 +103,11 @@ PolygonSoup read_off(std::string_view data, std::string source) {
     soup.face_lines.push_back(line);
     in.skip_line();
   }
-  // Anything after the last face is ignored.
+  // More after the last face means the header's counts are wrong: refuse rather than drop faces.
+  if (!in.token().empty()) {
+    in.fail("more data after the " + faces(n_faces) +
+            " the header announces: the header's counts are wrong (nothing was read past this line)");
+  }
   return soup;
 }
 
