@@ -1,0 +1,125 @@
+#pragma once
+//! \file
+//! PatchLayout: the patch graph of paper §2.3–2.4 on top of a mesh. Corners are mesh vertices,
+//! curves are paths on the mesh between two corners, patches are disks bounded by 3 or 4 curves
+//! in counter-clockwise order. Winged-edge style: every curve knows the patches on its two sides
+//! and its predecessor and successor around each of them.
+//!
+//! The layout is defined on the *base* mesh (the mesh as read): every curve is a sequence of
+//! surface points of the base mesh (vertices, or points inside its edges), so it can be stored and
+//! edited independently of any cutting. `cut()` derives the *cut mesh*, in which every curve is a
+//! chain of edges and every face lies in exactly one patch.
+//!
+//! Ids are stable: removing an element leaves a hole (`alive == false`), new elements get new ids.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "meshfit/core/types.h"
+#include "meshfit/mesh/surface_mesh.h"
+#include "meshfit/mesh/surface_point.h"
+
+namespace meshfit {
+
+struct CornerTag {};
+struct CurveTag {};
+struct PatchTag {};
+using CornerId = Id<CornerTag>;
+using CurveId = Id<CurveTag>;
+using PatchId = Id<PatchTag>;
+
+struct LayoutCorner {
+  Vertex vertex;  //!< base-mesh vertex (cut-mesh vertices keep base indices)
+  bool alive = true;
+};
+
+//! One side of a patch: a curve, traversed forward (start to end) or backward.
+struct PatchSide {
+  CurveId curve;
+  bool forward = true;
+  bool operator==(const PatchSide&) const = default;
+};
+
+struct Curve {
+  CornerId start, end;
+  //! The path on the base mesh from start's vertex to end's vertex: consecutive points share a face.
+  std::vector<SurfacePoint> path;
+  //! The patch on the left of the curve walked from start to end (the surface's orientation), and
+  //! on the right; `right` is invalid for a curve on the mesh boundary (the outside is on its right).
+  PatchId left, right;
+  //! Winged edge: the sides before and after this curve in the counter-clockwise boundary of the
+  //! left and the right patch.
+  CurveId left_prev, left_next, right_prev, right_next;
+  bool alive = true;
+  bool on_mesh_boundary() const { return !right.valid(); }
+};
+
+struct Patch {
+  std::vector<PatchSide> sides;  //!< 3 or 4, counter-clockwise seen from outside
+  bool alive = true;
+  bool is_triangle() const { return sides.size() == 3; }
+  bool is_quad() const { return sides.size() == 4; }
+};
+
+//! The cut mesh derived from a layout.
+struct CutLayout {
+  SurfaceMesh mesh;                            //!< base vertices first (same indices), then new ones on base edges
+  std::vector<Face> face_origin;               //!< per cut face, the base face it lies in
+  std::vector<PatchId> face_patch;             //!< per cut face, its patch
+  std::vector<std::vector<Vertex>> curve_vertices;  //!< per curve id, its chain of cut-mesh vertices (empty if dead)
+};
+
+class PatchLayout {
+ public:
+  PatchLayout() = default;
+  explicit PatchLayout(std::shared_ptr<const SurfaceMesh> base) : base_(std::move(base)) {}
+
+  const SurfaceMesh& base() const { return *base_; }
+  const std::shared_ptr<const SurfaceMesh>& base_ptr() const { return base_; }
+
+  std::vector<LayoutCorner> corners;
+  std::vector<Curve> curves;
+  std::vector<Patch> patches;
+
+  const LayoutCorner& corner(CornerId c) const { return corners[c.index()]; }
+  const Curve& curve(CurveId k) const { return curves[k.index()]; }
+  const Patch& patch(PatchId p) const { return patches[p.index()]; }
+
+  CornerId add_corner(Vertex v);
+  CurveId add_curve(CornerId start, CornerId end, std::vector<SurfacePoint> path);
+  //! Adds a patch with the given sides and records it as left/right patch of each side's curve.
+  PatchId add_patch(std::vector<PatchSide> sides);
+  //! Recomputes every curve's winged-edge pointers from the patches' side lists.
+  void update_wings();
+
+  std::size_t n_alive_patches() const;
+  std::size_t n_alive_curves() const;
+  std::size_t n_alive_corners() const;
+
+  //! The corner at the start of a side as the patch walks it.
+  CornerId side_start(const PatchSide& s) const { return s.forward ? curve(s.curve).start : curve(s.curve).end; }
+  CornerId side_end(const PatchSide& s) const { return s.forward ? curve(s.curve).end : curve(s.curve).start; }
+
+  //! Cuts the base mesh along every live curve and assigns every face to its patch (by flood fill
+  //! from the faces on the left/right of each curve, bounded by the curves).
+  //! \throw TopologyError when a curve path is broken or the curves do not enclose the patches.
+  CutLayout cut() const;
+
+ private:
+  std::shared_ptr<const SurfaceMesh> base_;
+};
+
+//! One failed invariant of a layout.
+struct LayoutViolation {
+  std::string message;
+};
+
+//! Checks every invariant: patches are disks bounded by 3 or 4 curves in counter-clockwise order;
+//! curves are simple and pairwise disjoint except at shared corners; each interior curve has two
+//! patches, each mesh-boundary curve one and lies on the boundary; every face is in exactly one
+//! patch; corners match curve ends; winged-edge pointers agree with the patches.
+//! Returns nothing when the layout is valid. `cut` is `layout.cut()` if already computed.
+std::vector<LayoutViolation> validate_layout(const PatchLayout& layout, const CutLayout* cut = nullptr);
+
+}  // namespace meshfit
