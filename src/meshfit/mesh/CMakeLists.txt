@@ -14,4 +14,5 @@ meshfit_module(mesh
     mesh_info.cpp
     shapes.cpp
     load_mesh.cpp
-  DEPS meshfit_core)
+    subdivide.cpp
+  DEPS meshfit_core OpenMeshCore OpenMeshTools)

@@ -1,0 +1,7 @@
+meshfit_module(segmentation
+  SOURCES
+    dual_graph.cpp
+    corners.cpp
+    grow_tiles.cpp
+    validate_tiles.cpp
+  DEPS meshfit_mesh nlohmann_json::nlohmann_json)

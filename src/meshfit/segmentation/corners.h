@@ -1,0 +1,53 @@
+#pragma once
+//! \file
+//! User corner points (paper §2.1): reading them and snapping each to the face it lies on, or the
+//! nearest face.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "meshfit/mesh/surface_mesh.h"
+
+namespace meshfit {
+
+//! A corner point as the user gave it.
+struct CornerPoint {
+  Vec3 position;
+  std::string where;  //!< "corners.txt line 4" / "corners.json corner 2", for messages
+};
+
+//! Parses corner points: JSON (`{"corners": [[x,y,z], ...]}` or a bare array `[[x,y,z], ...]`)
+//! when the text starts with `{` or `[`, otherwise lines of `x y z` with `#` comments and blank
+//! lines. An empty list is allowed.
+//! \throw InvalidInputError naming `source` and the line or corner index of what is malformed.
+std::vector<CornerPoint> parse_corner_points(std::string_view text, const std::string& source);
+
+//! Reads and parses a corner file.
+//! \throw IoError when it cannot be read; InvalidInputError as parse_corner_points.
+std::vector<CornerPoint> read_corner_points(const std::filesystem::path& path);
+
+struct SnapOptions {
+  //! Largest allowed distance from the mesh; by default `relative_tolerance` times the bounding-box diagonal.
+  std::optional<double> tolerance;
+  double relative_tolerance = 1e-3;
+};
+
+//! Where a corner point landed.
+struct SnappedCorner {
+  Face face;        //!< the face holding the closest point (ties: smallest index)
+  Vec3 closest;     //!< the closest point on the mesh
+  double distance;  //!< from the corner point to `closest`
+};
+
+//! Finds, for every point, the closest point on the mesh (a uniform grid over face bounding boxes,
+//! so many points on a big mesh stay fast).
+//! \throw InvalidInputError for the first point farther than the tolerance, naming it (where, coordinates) and its distance.
+std::vector<SnappedCorner> snap_corners(const SurfaceMesh& mesh, const std::vector<CornerPoint>& points, const SnapOptions& options = {});
+
+//! The closest point to p on triangle (a, b, c).
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+}  // namespace meshfit

@@ -1,0 +1,597 @@
+#include "meshfit/segmentation/grow_tiles.h"
+
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "meshfit/core/assert.h"
+#include "meshfit/core/error.h"
+#include "meshfit/mesh/topology.h"
+#include "meshfit/segmentation/dual_graph.h"
+
+namespace meshfit {
+
+const char* corner_reason_name(CornerReason reason) {
+  switch (reason) {
+    case CornerReason::user: return "user";
+    case CornerReason::seed: return "seed";
+    case CornerReason::non_disk: return "non_disk";
+    case CornerReason::boundary: return "boundary";
+    case CornerReason::boundary_arcs: return "boundary_arcs";
+    case CornerReason::shared_boundary: return "shared_boundary";
+    case CornerReason::closed_chain: return "closed_chain";
+    case CornerReason::more_than_four: return "more_than_four";
+    case CornerReason::few_tile_vertices: return "few_tile_vertices";
+  }
+  return "unknown";
+}
+
+const char* disk_test_name(DiskTest test) { return test == DiskTest::exact ? "exact" : "paper"; }
+
+namespace {
+
+constexpr std::int32_t kMeshBoundary = -1;
+
+//! Uniform integer in [0, n) from the generator's raw output (std::uniform_int_distribution is not
+//! the same across standard libraries): reject the lowest 2^64 mod n values, then take the remainder.
+std::uint64_t uniform_below(std::mt19937_64& rng, std::uint64_t n) {
+  const std::uint64_t reject_below = (0 - n) % n;
+  for (;;) {
+    const std::uint64_t x = rng();
+    if (x >= reject_below) return x % n;
+  }
+}
+
+std::string vec_text(const Vec3& p) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return s.str();
+}
+
+//! A corner the checks ask for, before it is added.
+struct Candidate {
+  CornerReason reason;
+  std::int32_t face;
+  std::int32_t blamed_tile;  // the tile that owns `face` (one new corner per tile and round)
+  std::string where;         // for the error message when growth does not converge
+};
+
+//! Lower value: added first when one tile is asked for several corners in one round.
+int reason_priority(CornerReason r) {
+  switch (r) {
+    case CornerReason::non_disk: return 0;
+    case CornerReason::boundary: return 1;
+    case CornerReason::closed_chain: return 2;
+    case CornerReason::shared_boundary: return 3;
+    case CornerReason::boundary_arcs: return 4;
+    case CornerReason::more_than_four: return 5;
+    case CornerReason::few_tile_vertices: return 6;
+    default: return 7;
+  }
+}
+
+class TileGrower {
+ public:
+  TileGrower(const SurfaceMesh& mesh, const TileOptions& options)
+      : mesh_(mesh),
+        options_(options),
+        graph_(build_dual_graph(mesh)),
+        dijkstra_(graph_),
+        nf_(mesh.n_faces()),
+        tile_of_site_(nf_, -1),
+        boundary_face_(nf_, 0),
+        boundary_vertex_(mesh.n_vertices(), 0),
+        face_stamp_(nf_, 0),
+        vertex_stamp_(mesh.n_vertices(), 0) {
+    for (std::size_t v = 0; v < mesh.n_vertices(); ++v) boundary_vertex_[v] = mesh.is_boundary(Vertex(v)) ? 1 : 0;
+    for (std::size_t f = 0; f < nf_; ++f)
+      for (const Vertex v : mesh.vertices(Face(f)))
+        if (boundary_vertex_[v.index()]) boundary_face_[f] = 1;
+    max_corners_ = options.max_corners ? options.max_corners : std::max<std::size_t>(64, nf_ / 8);
+  }
+
+  TilePartition run();
+
+ private:
+  std::int32_t tile_of(std::int32_t f) const { return tile_of_site_[static_cast<std::size_t>(dijkstra_.source(f))]; }
+  double dist(std::int32_t f) const { return dijkstra_.distance(f); }
+  //! (distance, face) order: "farther" wins.
+  bool farther(std::int32_t a, std::int32_t b) const {
+    return dist(a) != dist(b) ? dist(a) > dist(b) : a > b;
+  }
+  //! The tile on the other side of h, kMeshBoundary on the mesh boundary.
+  std::int32_t label(Halfedge h) const {
+    const Halfedge o = mesh_.opposite(h);
+    return o.valid() ? tile_of(mesh_.face(o).value()) : kMeshBoundary;
+  }
+  bool is_site(std::int32_t f) const { return dijkstra_.source(f) == f; }
+
+  void add_corners(const std::vector<Candidate>& found, int round);
+  void mark_changed(std::int32_t tile);
+  bool replay(std::int32_t tile, Candidate& failure);
+  bool single_fan(Vertex v, std::int32_t added_face, std::uint32_t added) const;
+  void walk_loop(std::int32_t tile, std::vector<Halfedge>& loop) const;
+  int tiles_around(Vertex v) const;
+  void check_tiles(std::vector<Candidate>& found);
+  std::string face_where(std::int32_t f) const {
+    return "face " + std::to_string(f) + " at " + vec_text(mesh_.centroid(Face(f)));
+  }
+  std::string vertex_where(Vertex v) const {
+    return "vertex " + std::to_string(v.value()) + " at " + vec_text(mesh_.position(v));
+  }
+  [[noreturn]] void fail(const std::string& bound, const std::vector<Candidate>& found) const;
+
+  const SurfaceMesh& mesh_;
+  const TileOptions& options_;
+  DualGraph graph_;
+  MultiSourceDijkstra dijkstra_;
+  std::size_t nf_;
+  std::size_t max_corners_ = 0;
+
+  std::vector<std::int32_t> tile_of_site_;  // per face: the tile whose site it is, -1
+  std::vector<Corner> corners_;
+  std::vector<std::uint8_t> boundary_face_;    // per face: has a mesh-boundary vertex
+  std::vector<std::uint8_t> boundary_vertex_;  // per vertex
+
+  // Replay scratch: face_stamp_ == 2s queued in replay s, 2s+1 added; vertex_stamp_ == s: in the tile.
+  std::vector<std::uint32_t> face_stamp_;
+  std::vector<std::uint32_t> vertex_stamp_;
+  std::uint32_t stamp_ = 0;
+  std::vector<std::pair<double, std::int32_t>> heap_;
+
+  // Per tile.
+  std::vector<std::int32_t> loop_face_;  // a face on the tile's boundary, set by a successful replay
+  std::vector<std::uint8_t> needs_replay_, needs_check_, in_check_set_;
+  std::vector<std::int32_t> replay_list_, check_list_;
+  std::vector<std::int32_t> changed_sources_;
+};
+
+void TileGrower::mark_changed(std::int32_t tile) {
+  const auto t = static_cast<std::size_t>(tile);
+  if (!needs_replay_[t]) {
+    needs_replay_[t] = 1;
+    replay_list_.push_back(tile);
+  }
+  if (!needs_check_[t]) {
+    needs_check_[t] = 1;
+    check_list_.push_back(tile);
+  }
+}
+
+void TileGrower::add_corners(const std::vector<Candidate>& found, int round) {
+  std::vector<std::int32_t> faces;
+  faces.reserve(found.size());
+  for (const auto& c : found) {
+    const auto id = static_cast<std::int32_t>(corners_.size());
+    corners_.push_back({Face(c.face), c.reason, round});
+    tile_of_site_[static_cast<std::size_t>(c.face)] = id;
+    loop_face_.push_back(-1);
+    needs_replay_.push_back(0);
+    needs_check_.push_back(0);
+    in_check_set_.push_back(0);
+    mark_changed(id);
+    faces.push_back(c.face);
+  }
+  changed_sources_.clear();
+  dijkstra_.add_sources(faces, changed_sources_);
+  for (const std::int32_t s : changed_sources_) mark_changed(tile_of_site_[static_cast<std::size_t>(s)]);
+}
+
+bool TileGrower::single_fan(Vertex v, std::int32_t added_face, std::uint32_t added) const {
+  int runs = 0;
+  bool first = true, first_in = false, prev_in = false;
+  mesh_.for_each_outgoing(v, [&](Halfedge h) {
+    const std::int32_t f = mesh_.face(h).value();
+    const bool in = f == added_face || face_stamp_[static_cast<std::size_t>(f)] == added;
+    if (first) {
+      first_in = in;
+      first = false;
+    } else if (in && !prev_in) {
+      ++runs;
+    }
+    prev_in = in;
+  });
+  // The first face starts a run unless it continues the last one around an interior vertex.
+  if (first_in && (boundary_vertex_[v.index()] || !prev_in)) ++runs;
+  return runs <= 1;
+}
+
+// Grows the tile again from its site over its own faces in (distance, face) order, as the paper's
+// simultaneous growth adds them, testing each face; stops at the first face that fails.
+bool TileGrower::replay(std::int32_t tile, Candidate& failure) {
+  ++stamp_;
+  MESHFIT_ENSURE(stamp_ < (1u << 31), "too many tile replays");
+  const std::uint32_t queued = 2 * stamp_, added = 2 * stamp_ + 1;
+  const std::int32_t site = corners_[static_cast<std::size_t>(tile)].face.value();
+  const bool site_on_boundary = boundary_face_[static_cast<std::size_t>(site)] != 0;
+  const bool paper = options_.disk_test == DiskTest::paper;
+  const auto& nbr = graph_.neighbors;
+  long n_v = 0, n_e = 0, n_f = 0;
+  std::int32_t last = site;
+
+  auto later = [](const std::pair<double, std::int32_t>& a, const std::pair<double, std::int32_t>& b) { return a > b; };
+  heap_.clear();
+  heap_.push_back({0.0, site});
+  face_stamp_[static_cast<std::size_t>(site)] = queued;
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), later);
+    const std::int32_t f = heap_.back().second;
+    heap_.pop_back();
+    const auto fu = static_cast<std::size_t>(f);
+    const auto vs = mesh_.vertices(Face(f));
+
+    // Disk test.
+    int shared_edges = 0, new_vertices = 0;
+    for (std::size_t k = 3 * fu; k < 3 * fu + 3; ++k)
+      if (nbr[k] >= 0 && face_stamp_[static_cast<std::size_t>(nbr[k])] == added) ++shared_edges;
+    for (const Vertex v : vs)
+      if (vertex_stamp_[v.index()] != stamp_) ++new_vertices;
+    bool disk = true;
+    if (paper) {
+      disk = n_f == 0 || new_vertices > 0;
+    } else {
+      const long chi = (n_v + new_vertices) - (n_e + 3 - shared_edges) + (n_f + 1);
+      disk = chi == 1;
+      // Joining across one edge with a new third vertex only extends fans; across two edges the
+      // middle vertex's fan closes or not, and the other two could pinch: check them all.
+      if (disk && shared_edges >= 2)
+        for (const Vertex v : vs) disk = disk && single_fan(v, f, added);
+    }
+    if (!disk) {
+      failure = {CornerReason::non_disk, f, tile, face_where(f)};
+      return false;
+    }
+    if (!site_on_boundary && boundary_face_[fu]) {
+      failure = {CornerReason::boundary, f, tile, face_where(f)};
+      return false;
+    }
+
+    face_stamp_[fu] = added;
+    for (const Vertex v : vs) vertex_stamp_[v.index()] = stamp_;
+    n_v += new_vertices;
+    n_e += 3 - shared_edges;
+    n_f += 1;
+    last = f;
+    for (std::size_t k = 3 * fu; k < 3 * fu + 3; ++k) {
+      const std::int32_t g = nbr[k];
+      if (g < 0 || face_stamp_[static_cast<std::size_t>(g)] >= queued || dijkstra_.source(g) != site) continue;
+      face_stamp_[static_cast<std::size_t>(g)] = queued;
+      heap_.push_back({dist(g), g});
+      std::push_heap(heap_.begin(), heap_.end(), later);
+    }
+  }
+  // The last face added has a neighbour outside the tile (it joined across at most two edges and
+  // nothing came after it), so it lies on the tile's boundary loop.
+  loop_face_[static_cast<std::size_t>(tile)] = last;
+  return true;
+}
+
+// The boundary loop of a disk tile: halfedges inside the tile whose other side is another tile or
+// the mesh boundary, in order along the loop.
+void TileGrower::walk_loop(std::int32_t tile, std::vector<Halfedge>& loop) const {
+  loop.clear();
+  const std::int32_t f = loop_face_[static_cast<std::size_t>(tile)];
+  MESHFIT_ENSURE(f >= 0, "tile " << tile << " has no boundary face");
+  Halfedge start;
+  for (int i = 0; i < 3 && !start.valid(); ++i)
+    if (label(mesh_.halfedge(Face(f), i)) != tile) start = mesh_.halfedge(Face(f), i);
+  MESHFIT_ENSURE(start.valid(), "face " << f << " is not on the boundary of tile " << tile);
+  Halfedge h = start;
+  const std::size_t limit = mesh_.n_halfedges() + 1;
+  do {
+    loop.push_back(h);
+    Halfedge n = mesh_.next(h);
+    for (;;) {
+      const Halfedge o = mesh_.opposite(n);
+      if (!o.valid() || tile_of(mesh_.face(o).value()) != tile) break;
+      n = mesh_.next(o);
+    }
+    h = n;
+    MESHFIT_ENSURE(loop.size() <= limit, "boundary loop of tile " << tile << " does not close");
+  } while (h != start);
+}
+
+// Number of tiles around v (each tile is one fan there, so: the number of runs of equal tiles).
+int TileGrower::tiles_around(Vertex v) const {
+  int runs = 0;
+  std::int32_t first = -2, prev = -2;
+  mesh_.for_each_outgoing(v, [&](Halfedge h) {
+    const std::int32_t t = tile_of(mesh_.face(h).value());
+    if (first == -2) first = t;
+    else if (t != prev) ++runs;
+    prev = t;
+  });
+  if (boundary_vertex_[v.index()] || first != prev || runs == 0) ++runs;
+  return runs;
+}
+
+void TileGrower::check_tiles(std::vector<Candidate>& found) {
+  // The tiles to check: those changed since the last check and their neighbours (a tile's tile
+  // vertices depend on the tiles around it).
+  std::vector<std::int32_t> set;
+  std::vector<Halfedge> loop;
+  for (const std::int32_t t : check_list_) {
+    in_check_set_[static_cast<std::size_t>(t)] = 1;
+    set.push_back(t);
+  }
+  for (const std::int32_t t : check_list_) {
+    walk_loop(t, loop);
+    for (const Halfedge h : loop) {
+      const std::int32_t u = label(h);
+      if (u >= 0 && !in_check_set_[static_cast<std::size_t>(u)]) {
+        in_check_set_[static_cast<std::size_t>(u)] = 1;
+        set.push_back(u);
+      }
+    }
+  }
+  std::sort(set.begin(), set.end());
+
+  struct Run {
+    std::int32_t label;
+    std::size_t start, length;  // in loop order, cyclic
+  };
+  std::vector<std::int32_t> labels;
+  std::vector<Run> runs;
+  std::vector<Vertex> crowded;
+  for (const std::int32_t t : set) {
+    const bool changed = needs_check_[static_cast<std::size_t>(t)] != 0;
+    walk_loop(t, loop);
+    const std::size_t n = loop.size();
+    labels.resize(n);
+    for (std::size_t i = 0; i < n; ++i) labels[i] = label(loop[i]);
+
+    // Runs of equal labels around the cyclic loop; each run of another tile is one shared chain,
+    // each run of kMeshBoundary one boundary arc, each label change a tile vertex.
+    runs.clear();
+    std::size_t begin = 0;
+    while (begin < n && labels[begin] == labels[(begin + n - 1) % n]) ++begin;
+    if (begin == n) {
+      runs.push_back({labels[0], 0, n});
+    } else {
+      for (std::size_t i = 0; i < n;) {
+        const std::size_t s = (begin + i) % n;
+        std::size_t len = 1;
+        while (len < n - i && labels[(s + len) % n] == labels[s]) ++len;
+        runs.push_back({labels[s], s, len});
+        i += len;
+      }
+    }
+    const std::size_t tile_vertices = runs.size() == 1 ? 0 : runs.size();
+
+    // Shared boundaries: per neighbour, count its runs; closed chain when one run is the whole loop.
+    std::vector<Run> sorted = runs;
+    std::stable_sort(sorted.begin(), sorted.end(), [](const Run& a, const Run& b) { return a.label < b.label; });
+    for (std::size_t i = 0; i < sorted.size();) {
+      std::size_t j = i;
+      while (j < sorted.size() && sorted[j].label == sorted[i].label) ++j;
+      const std::int32_t u = sorted[i].label;
+      const bool own_pair = u >= 0 && (changed || needs_check_[static_cast<std::size_t>(u)]) &&
+                            !(in_check_set_[static_cast<std::size_t>(u)] && u < t);
+      if (own_pair && (j - i > 1 || tile_vertices == 0)) {
+        // Site near the middle of the shortest chain, on the side farther from its site.
+        std::size_t best = i;
+        for (std::size_t k = i + 1; k < j; ++k)
+          if (sorted[k].length < sorted[best].length) best = k;
+        std::int32_t face = -1;
+        const CornerReason reason = j - i > 1 ? CornerReason::shared_boundary : CornerReason::closed_chain;
+        if (reason == CornerReason::shared_boundary) {
+          const Halfedge h = loop[(sorted[best].start + sorted[best].length / 2) % n];
+          const std::int32_t a = mesh_.face(h).value(), b = mesh_.face(mesh_.opposite(h)).value();
+          face = farther(a, b) ? a : b;
+          if (is_site(face)) face = face == a ? b : a;
+        } else {
+          for (const Halfedge h : loop)
+            for (const std::int32_t c : {mesh_.face(h).value(), mesh_.face(mesh_.opposite(h)).value()})
+              if (!is_site(c) && (face < 0 || farther(c, face))) face = c;
+        }
+        if (face >= 0 && !is_site(face)) {
+          const Vertex v = mesh_.from_vertex(loop[(sorted[best].start + sorted[best].length / 2) % n]);
+          found.push_back({reason, face, tile_of(face),
+                           "tiles " + std::to_string(t) + " and " + std::to_string(u) + " near " + vertex_where(v)});
+        } else {
+          found.push_back({reason, -1, t, "tiles " + std::to_string(t) + " and " + std::to_string(u)});
+        }
+      }
+      i = j;
+    }
+
+    // Mesh boundary: one arc of at least one edge, no lone boundary vertex on the loop.
+    if (changed) {
+      std::vector<std::pair<std::int32_t, std::string>> contacts;  // nearest tile face of each contact
+      for (const Run& r : runs) {
+        if (r.label != kMeshBoundary) continue;
+        std::int32_t best = -1;
+        for (std::size_t k = 0; k < r.length; ++k) {
+          const std::int32_t c = mesh_.face(loop[(r.start + k) % n]).value();
+          if (best < 0 || farther(best, c)) best = c;
+        }
+        contacts.push_back({best, "an arc near " + face_where(best)});
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vertex v = mesh_.from_vertex(loop[i]);
+        if (!boundary_vertex_[v.index()] || labels[i] == kMeshBoundary || labels[(i + n - 1) % n] == kMeshBoundary) continue;
+        std::int32_t best = -1;
+        mesh_.for_each_outgoing(v, [&](Halfedge h) {
+          const std::int32_t c = mesh_.face(h).value();
+          if (tile_of(c) == t && (best < 0 || farther(best, c))) best = c;
+        });
+        contacts.push_back({best, "a lone boundary " + vertex_where(v)});
+      }
+      std::sort(contacts.begin(), contacts.end(),
+                [&](const auto& a, const auto& b) { return farther(b.first, a.first); });
+      if (contacts.size() > 1) {
+        // The second contact in growth order gets a site, as the paper's rule for the first one.
+        std::int32_t face = contacts[1].first;
+        if (is_site(face)) face = -1;
+        found.push_back({CornerReason::boundary_arcs, face, t, "tile " + std::to_string(t) + " at " + contacts[1].second});
+      } else if (contacts.size() == 1 && runs.size() >= 1 &&
+                 std::none_of(runs.begin(), runs.end(), [](const Run& r) { return r.label == kMeshBoundary; })) {
+        // Only a lone vertex: a site on a face there with a boundary edge.
+        const Vertex v = [&] {
+          for (std::size_t i = 0; i < n; ++i)
+            if (boundary_vertex_[mesh_.from_vertex(loop[i]).index()]) return mesh_.from_vertex(loop[i]);
+          return Vertex();
+        }();
+        std::int32_t face = -1;
+        mesh_.for_each_outgoing(v, [&](Halfedge h) {
+          const std::int32_t c = mesh_.face(h).value();
+          bool edge = false;
+          for (int i = 0; i < 3; ++i) edge = edge || mesh_.is_boundary(mesh_.halfedge(Face(c), i));
+          if (edge && !is_site(c) && (face < 0 || farther(c, face))) face = c;
+        });
+        found.push_back({CornerReason::boundary_arcs, face, face >= 0 ? tile_of(face) : t,
+                         "tile " + std::to_string(t) + " at " + contacts[0].second});
+      }
+    }
+
+    // More than four tiles at a tile vertex.
+    for (std::size_t i = 0; i < n; ++i)
+      if (labels[i] != labels[(i + n - 1) % n]) {
+        const Vertex v = mesh_.from_vertex(loop[i]);
+        if (tiles_around(v) > 4) crowded.push_back(v);
+      }
+
+    // Fewer than three tile vertices: a site on the tile's boundary face farthest from its site
+    // (near one of its tile vertices, so the new tile adds tile vertices instead of splitting chains).
+    if (tile_vertices < 3) {
+      std::int32_t face = -1;
+      for (const Halfedge h : loop) {
+        const std::int32_t c = mesh_.face(h).value();
+        if (!is_site(c) && (face < 0 || farther(c, face))) face = c;
+      }
+      if (face < 0)
+        for (const Halfedge h : loop)
+          if (mesh_.opposite(h).valid()) {
+            const std::int32_t c = mesh_.face(mesh_.opposite(h)).value();
+            if (!is_site(c) && (face < 0 || farther(c, face))) face = c;
+          }
+      found.push_back({CornerReason::few_tile_vertices, face, face >= 0 ? tile_of(face) : t,
+                       "tile " + std::to_string(t) + " (site " + face_where(corners_[static_cast<std::size_t>(t)].face.value()) +
+                           ") has " + std::to_string(tile_vertices) + " tile vertices"});
+    }
+  }
+
+  std::sort(crowded.begin(), crowded.end());
+  crowded.erase(std::unique(crowded.begin(), crowded.end()), crowded.end());
+  for (const Vertex v : crowded) {
+    std::int32_t face = -1;
+    mesh_.for_each_outgoing(v, [&](Halfedge h) {
+      const std::int32_t c = mesh_.face(h).value();
+      if (!is_site(c) && (face < 0 || farther(c, face))) face = c;
+    });
+    found.push_back({CornerReason::more_than_four, face, face >= 0 ? tile_of(face) : -1,
+                     std::to_string(tiles_around(v)) + " tiles at " + vertex_where(v)});
+  }
+
+  for (const std::int32_t t : set) in_check_set_[static_cast<std::size_t>(t)] = 0;
+  for (const std::int32_t t : check_list_) needs_check_[static_cast<std::size_t>(t)] = 0;
+  check_list_.clear();
+}
+
+void TileGrower::fail(const std::string& bound, const std::vector<Candidate>& found) const {
+  std::ostringstream s;
+  s << "tile growth did not converge: " << bound << " after " << corners_.size() << " corners; still failing:";
+  std::array<int, n_corner_reasons> count{};
+  for (const auto& c : found) ++count[static_cast<std::size_t>(c.reason)];
+  for (int r = 0; r < n_corner_reasons; ++r) {
+    if (!count[static_cast<std::size_t>(r)]) continue;
+    const auto it = std::find_if(found.begin(), found.end(), [&](const Candidate& c) { return static_cast<int>(c.reason) == r; });
+    s << " " << corner_reason_name(static_cast<CornerReason>(r)) << " (" << count[static_cast<std::size_t>(r)]
+      << "x, first: " << it->where << ")";
+  }
+  throw TopologyError(s.str());
+}
+
+TilePartition TileGrower::run() {
+  // Initial sites: the user's faces, then one seeded pick in every component without one.
+  std::vector<Candidate> initial;
+  for (std::size_t i = 0; i < options_.corner_faces.size(); ++i) {
+    const Face f = options_.corner_faces[i];
+    if (!f.valid() || f.index() >= nf_)
+      throw InvalidInputError("corner " + std::to_string(i) + " names face " + std::to_string(f.value()) + " of a mesh with " +
+                              std::to_string(nf_) + " faces");
+    for (std::size_t j = 0; j < i; ++j)
+      if (options_.corner_faces[j] == f)
+        throw InvalidInputError("corners " + std::to_string(j) + " and " + std::to_string(i) + " are both on " + face_where(f.value()));
+    initial.push_back({CornerReason::user, f.value(), -1, ""});
+  }
+  const FaceComponents comps = face_components(mesh_);
+  std::vector<std::uint8_t> has_corner(comps.count, 0);
+  for (const Face f : options_.corner_faces) has_corner[static_cast<std::size_t>(comps.component[f.index()])] = 1;
+  std::vector<std::size_t> offset(comps.count + 1, 0);
+  for (std::size_t f = 0; f < nf_; ++f) ++offset[static_cast<std::size_t>(comps.component[f]) + 1];
+  for (std::size_t c = 0; c < comps.count; ++c) offset[c + 1] += offset[c];
+  std::vector<std::int32_t> by_component(nf_);
+  {
+    std::vector<std::size_t> fill(offset.begin(), offset.end() - 1);
+    for (std::size_t f = 0; f < nf_; ++f) by_component[fill[static_cast<std::size_t>(comps.component[f])]++] = static_cast<std::int32_t>(f);
+  }
+  std::mt19937_64 rng(options_.seed);
+  for (std::size_t c = 0; c < comps.count; ++c) {
+    if (has_corner[c]) continue;
+    const std::uint64_t pick = uniform_below(rng, offset[c + 1] - offset[c]);
+    initial.push_back({CornerReason::seed, by_component[offset[c] + pick], -1, ""});
+  }
+  if (initial.size() > max_corners_) fail("more than " + std::to_string(max_corners_) + " corners", initial);
+  add_corners(initial, 0);
+
+  std::vector<Candidate> found;
+  for (int round = 1;; ++round) {
+    // Phase 1: re-grow every changed tile; the first face that fails becomes a corner.
+    found.clear();
+    std::sort(replay_list_.begin(), replay_list_.end());
+    for (const std::int32_t t : replay_list_) {
+      needs_replay_[static_cast<std::size_t>(t)] = 0;
+      Candidate c;
+      if (!replay(t, c)) found.push_back(c);
+    }
+    replay_list_.clear();
+
+    // Phase 2: when every tile is a disk, check how the tiles meet.
+    if (found.empty()) {
+      check_tiles(found);
+      if (found.empty()) {
+        TilePartition p;
+        p.tile_of_face.resize(nf_);
+        for (std::size_t f = 0; f < nf_; ++f) p.tile_of_face[f] = TileId(tile_of(static_cast<std::int32_t>(f)));
+        p.corners = corners_;
+        p.rounds = round;
+        return p;
+      }
+      // One new corner per tile and round, the most important reason first.
+      std::stable_sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
+        if (reason_priority(a.reason) != reason_priority(b.reason)) return reason_priority(a.reason) < reason_priority(b.reason);
+        return a.face < b.face;
+      });
+      for (const auto& c : found)
+        if (c.face < 0) fail("no face left to put a corner on", {c});
+      std::vector<Candidate> kept;
+      std::vector<std::uint8_t> blamed(corners_.size(), 0);
+      for (const auto& c : found) {
+        if (blamed[static_cast<std::size_t>(c.blamed_tile)] || is_site(c.face)) continue;
+        blamed[static_cast<std::size_t>(c.blamed_tile)] = 1;
+        // Two reasons may pick the same face in different tiles' checks: add it once.
+        if (std::any_of(kept.begin(), kept.end(), [&](const Candidate& k) { return k.face == c.face; })) continue;
+        kept.push_back(c);
+      }
+      found.swap(kept);
+    }
+    if (round >= options_.max_rounds) fail(std::to_string(options_.max_rounds) + " rounds", found);
+    if (corners_.size() + found.size() > max_corners_) fail("more than " + std::to_string(max_corners_) + " corners", found);
+    add_corners(found, round);
+  }
+}
+
+}  // namespace
+
+TilePartition grow_tiles(const SurfaceMesh& mesh, const TileOptions& options) {
+  if (mesh.empty()) throw InvalidInputError("cannot grow tiles on an empty mesh");
+  TileGrower grower(mesh, options);
+  return grower.run();
+}
+
+}  // namespace meshfit

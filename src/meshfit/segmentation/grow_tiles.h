@@ -1,0 +1,49 @@
+#pragma once
+//! \file
+//! Disk-topology tiles (paper §2.2): grow tiles from corner faces over the dual graph, each face
+//! going to its nearest site, and add corners until every tile is a disk and the tiles can be
+//! dualised into triangle and quad patches (§2.3).
+
+#include <cstdint>
+#include <vector>
+
+#include "meshfit/mesh/surface_mesh.h"
+#include "meshfit/segmentation/tile_partition.h"
+
+namespace meshfit {
+
+//! How growth decides that a face would break its tile's disk topology.
+enum class DiskTest {
+  //! Exact: after adding face f the tile has V−E+F = 1 and every vertex of f sees the tile's faces
+  //! around it as a single fan. O(valence) per face.
+  exact,
+  //! The paper's literal rule: the three vertices of f are already in the tile. It also fires on
+  //! faces that fill a notch (join the tile across two edges), which leave the tile a disk, so it
+  //! adds corners without need; kept for comparison.
+  paper,
+};
+
+const char* disk_test_name(DiskTest test);
+
+struct TileOptions {
+  //! User corners (paper §2.1), e.g. from snap_corners. Each becomes a tile site, in this order.
+  std::vector<Face> corner_faces;
+  //! Seed of the generator that picks one face in each component without a user corner.
+  std::uint64_t seed = 20240601;
+  DiskTest disk_test = DiskTest::exact;
+  //! Growth stops with a TopologyError after this many rounds (a round re-grows the changed tiles
+  //! or checks the tile boundaries, then adds the corners that were found missing).
+  int max_rounds = 500;
+  //! ... or when the number of corners would exceed this (0: max(64, #F / 8)).
+  std::size_t max_corners = 0;
+};
+
+//! Partitions every face of the mesh into disk-topology tiles; each connected component is
+//! partitioned on its own (at least one tile each). Deterministic: the same mesh and options give
+//! the same partition.
+//! \throw InvalidInputError when a corner face is out of range or given twice.
+//! \throw TopologyError when the bounds are hit; the message names the condition that kept failing
+//!        and where (face or vertex index and position).
+TilePartition grow_tiles(const SurfaceMesh& mesh, const TileOptions& options = {});
+
+}  // namespace meshfit
