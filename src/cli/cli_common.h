@@ -32,5 +32,6 @@ nlohmann::json problems_json(const BuildResult& build);
 void write_json_file(const std::string& path, const nlohmann::json& j);
 
 Command add_info_command(CLI::App& parent);
+Command add_segment_command(CLI::App& parent);
 
 }  // namespace meshfit::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<cli::Command> commands;
   commands.push_back(cli::add_info_command(app));
+  commands.push_back(cli::add_segment_command(app));
 
   try {
     app.parse(argc, argv);

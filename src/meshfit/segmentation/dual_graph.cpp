@@ -54,6 +54,7 @@ void MultiSourceDijkstra::add_sources(std::span<const std::int32_t> sources, std
     }
   };
   for (const std::int32_t s : sources) {
+    MESHFIT_ENSURE(s >= 0 && static_cast<std::size_t>(s) < dist_.size(), "source face " << s << " out of range");
     const auto su = static_cast<std::size_t>(s);
     MESHFIT_ENSURE(source_[su] != s, "face " << s << " is already a source");
     note_loss(source_[su]);

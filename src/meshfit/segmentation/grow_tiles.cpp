@@ -113,7 +113,7 @@ class TileGrower {
   void add_corners(const std::vector<Candidate>& found, int round);
   void mark_changed(std::int32_t tile);
   bool replay(std::int32_t tile, Candidate& failure);
-  bool single_fan(Vertex v, std::int32_t added_face, std::uint32_t added) const;
+  std::pair<int, int> fans(Vertex v, std::int32_t added_face, std::uint32_t added) const;
   void walk_loop(std::int32_t tile, std::vector<Halfedge>& loop) const;
   int tiles_around(Vertex v) const;
   void check_tiles(std::vector<Candidate>& found);
@@ -142,6 +142,7 @@ class TileGrower {
   std::vector<std::uint32_t> vertex_stamp_;
   std::uint32_t stamp_ = 0;
   std::vector<std::pair<double, std::int32_t>> heap_;
+  std::vector<std::int32_t> order_;  // faces of the replayed tile in growth order
 
   // Per tile.
   std::vector<std::int32_t> loop_face_;  // a face on the tile's boundary, set by a successful replay
@@ -181,27 +182,43 @@ void TileGrower::add_corners(const std::vector<Candidate>& found, int round) {
   for (const std::int32_t s : changed_sources_) mark_changed(tile_of_site_[static_cast<std::size_t>(s)]);
 }
 
-bool TileGrower::single_fan(Vertex v, std::int32_t added_face, std::uint32_t added) const {
-  int runs = 0;
-  bool first = true, first_in = false, prev_in = false;
+// Fans of the tile around v before and after adding `added_face` (runs of tile faces in the ring,
+// cyclic around an interior vertex). O(valence).
+std::pair<int, int> TileGrower::fans(Vertex v, std::int32_t added_face, std::uint32_t added) const {
+  int before = 0, after = 0;
+  bool first = true, first_in_b = false, first_in_a = false, prev_b = false, prev_a = false;
   mesh_.for_each_outgoing(v, [&](Halfedge h) {
     const std::int32_t f = mesh_.face(h).value();
-    const bool in = f == added_face || face_stamp_[static_cast<std::size_t>(f)] == added;
+    const bool in_b = face_stamp_[static_cast<std::size_t>(f)] == added;
+    const bool in_a = in_b || f == added_face;
     if (first) {
-      first_in = in;
+      first_in_b = in_b;
+      first_in_a = in_a;
       first = false;
-    } else if (in && !prev_in) {
-      ++runs;
+    } else {
+      before += in_b && !prev_b;
+      after += in_a && !prev_a;
     }
-    prev_in = in;
+    prev_b = in_b;
+    prev_a = in_a;
   });
   // The first face starts a run unless it continues the last one around an interior vertex.
-  if (first_in && (boundary_vertex_[v.index()] || !prev_in)) ++runs;
-  return runs <= 1;
+  const bool open = boundary_vertex_[v.index()] != 0;
+  before += first_in_b && (open || !prev_b);
+  after += first_in_a && (open || !prev_a);
+  if (after == 0 && first_in_a) after = 1;  // the whole ring
+  if (before == 0 && first_in_b) before = 1;
+  return {before, after};
 }
 
 // Grows the tile again from its site over its own faces in (distance, face) order, as the paper's
-// simultaneous growth adds them, testing each face; stops at the first face that fails.
+// simultaneous growth adds them.
+// Exact test: the tile is a Voronoi cell, so only its final shape matters. Growth often goes round
+// a vertex from both sides and pinches it for a while before the fan closes; that is not a defect.
+// So the replay tracks V−E+F and the number of pinched vertices face by face (O(valence) each) and,
+// when the whole cell is not a disk, returns the face after which the tile never was a disk again.
+// Paper test: the first face whose three vertices are already in the tile.
+// Boundary rule (paper): the first boundary face reached when the site is not on the boundary.
 bool TileGrower::replay(std::int32_t tile, Candidate& failure) {
   ++stamp_;
   MESHFIT_ENSURE(stamp_ < (1u << 31), "too many tile replays");
@@ -210,11 +227,12 @@ bool TileGrower::replay(std::int32_t tile, Candidate& failure) {
   const bool site_on_boundary = boundary_face_[static_cast<std::size_t>(site)] != 0;
   const bool paper = options_.disk_test == DiskTest::paper;
   const auto& nbr = graph_.neighbors;
-  long n_v = 0, n_e = 0, n_f = 0;
-  std::int32_t last = site;
+  long n_v = 0, n_e = 0, n_f = 0, pinched = 0;
+  std::int32_t broken_at = -1;  // face after which the tile has not been a disk since
 
   auto later = [](const std::pair<double, std::int32_t>& a, const std::pair<double, std::int32_t>& b) { return a > b; };
   heap_.clear();
+  order_.clear();
   heap_.push_back({0.0, site});
   face_stamp_[static_cast<std::size_t>(site)] = queued;
   while (!heap_.empty()) {
@@ -224,26 +242,21 @@ bool TileGrower::replay(std::int32_t tile, Candidate& failure) {
     const auto fu = static_cast<std::size_t>(f);
     const auto vs = mesh_.vertices(Face(f));
 
-    // Disk test.
     int shared_edges = 0, new_vertices = 0;
     for (std::size_t k = 3 * fu; k < 3 * fu + 3; ++k)
       if (nbr[k] >= 0 && face_stamp_[static_cast<std::size_t>(nbr[k])] == added) ++shared_edges;
     for (const Vertex v : vs)
       if (vertex_stamp_[v.index()] != stamp_) ++new_vertices;
-    bool disk = true;
     if (paper) {
-      disk = n_f == 0 || new_vertices > 0;
+      if (n_f > 0 && new_vertices == 0) {
+        failure = {CornerReason::non_disk, f, tile, face_where(f)};
+        return false;
+      }
     } else {
-      const long chi = (n_v + new_vertices) - (n_e + 3 - shared_edges) + (n_f + 1);
-      disk = chi == 1;
-      // Joining across one edge with a new third vertex only extends fans; across two edges the
-      // middle vertex's fan closes or not, and the other two could pinch: check them all.
-      if (disk && shared_edges >= 2)
-        for (const Vertex v : vs) disk = disk && single_fan(v, f, added);
-    }
-    if (!disk) {
-      failure = {CornerReason::non_disk, f, tile, face_where(f)};
-      return false;
+      for (const Vertex v : vs) {
+        const auto [before, after] = fans(v, f, added);
+        pinched += (after > 1) - (before > 1);
+      }
     }
     if (!site_on_boundary && boundary_face_[fu]) {
       failure = {CornerReason::boundary, f, tile, face_where(f)};
@@ -255,7 +268,10 @@ bool TileGrower::replay(std::int32_t tile, Candidate& failure) {
     n_v += new_vertices;
     n_e += 3 - shared_edges;
     n_f += 1;
-    last = f;
+    order_.push_back(f);
+    const bool disk = n_v - n_e + n_f == 1 && pinched == 0;
+    if (disk) broken_at = -1;
+    else if (broken_at < 0) broken_at = f;
     for (std::size_t k = 3 * fu; k < 3 * fu + 3; ++k) {
       const std::int32_t g = nbr[k];
       if (g < 0 || face_stamp_[static_cast<std::size_t>(g)] >= queued || dijkstra_.source(g) != site) continue;
@@ -264,10 +280,22 @@ bool TileGrower::replay(std::int32_t tile, Candidate& failure) {
       std::push_heap(heap_.begin(), heap_.end(), later);
     }
   }
-  // The last face added has a neighbour outside the tile (it joined across at most two edges and
-  // nothing came after it), so it lies on the tile's boundary loop.
-  loop_face_[static_cast<std::size_t>(tile)] = last;
-  return true;
+  if (broken_at >= 0) {
+    failure = {CornerReason::non_disk, broken_at, tile, face_where(broken_at)};
+    return false;
+  }
+  // A face on the tile's boundary loop, to start walking it from: the latest added with a
+  // neighbour outside the tile.
+  for (auto it = order_.rbegin(); it != order_.rend(); ++it) {
+    const auto fu = static_cast<std::size_t>(*it);
+    bool outside = false;
+    for (std::size_t k = 3 * fu; k < 3 * fu + 3; ++k) outside = outside || nbr[k] < 0 || face_stamp_[static_cast<std::size_t>(nbr[k])] != added;
+    if (outside) {
+      loop_face_[static_cast<std::size_t>(tile)] = *it;
+      return true;
+    }
+  }
+  MESHFIT_ENSURE(false, "disk tile " << tile << " has no boundary face");
 }
 
 // The boundary loop of a disk tile: halfedges inside the tile whose other side is another tile or
@@ -478,10 +506,17 @@ void TileGrower::check_tiles(std::vector<Candidate>& found) {
   std::sort(crowded.begin(), crowded.end());
   crowded.erase(std::unique(crowded.begin(), crowded.end()), crowded.end());
   for (const Vertex v : crowded) {
+    // The face whose centroid is nearest the vertex, so the new tile takes the faces around it
+    // (the farthest face can be a sliver whose centroid lies far from the vertex).
     std::int32_t face = -1;
+    double best = std::numeric_limits<double>::infinity();
     mesh_.for_each_outgoing(v, [&](Halfedge h) {
       const std::int32_t c = mesh_.face(h).value();
-      if (!is_site(c) && (face < 0 || farther(c, face))) face = c;
+      const double d = (mesh_.centroid(Face(c)) - mesh_.position(v)).squaredNorm();
+      if (!is_site(c) && d < best) {
+        best = d;
+        face = c;
+      }
     });
     found.push_back({CornerReason::more_than_four, face, face >= 0 ? tile_of(face) : -1,
                      std::to_string(tiles_around(v)) + " tiles at " + vertex_where(v)});

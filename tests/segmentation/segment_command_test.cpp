@@ -1,0 +1,85 @@
+// `meshfit segment`: exit codes, the tiles PLY, the report.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "meshfit/mesh/read_mesh.h"
+#include "support/test_support.h"
+
+namespace meshfit {
+namespace {
+
+TEST(SegmentCommand, writes_tiles_and_a_report) {
+  test::TempDir dir;
+  const auto r = test::run_cli({"segment", "shape:torus", "--tiles", (dir / "t.ply").string(), "--report", (dir / "r.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
+  for (const char* key : {"tiles", "corners", "corners_by_reason", "valid", "rounds", "seconds"}) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"read", "tiles"}) EXPECT_TRUE(j["seconds"].contains(key)) << key;
+  EXPECT_TRUE(j["valid"].get<bool>());
+  std::size_t sum = 0;
+  for (const auto& [k, v] : j["corners_by_reason"].items()) sum += v.get<std::size_t>();
+  EXPECT_EQ(sum, j["corners"].get<std::size_t>());
+  EXPECT_EQ(j["corners_by_reason"]["seed"], 1);
+  // The PLY holds every face with its tile id.
+  const std::string ply = test::read_file(dir / "t.ply");
+  EXPECT_NE(ply.find("property int tile"), std::string::npos);
+  EXPECT_NE(ply.find("property uchar red"), std::string::npos);
+  EXPECT_EQ(read_mesh(dir / "t.ply").n_faces(), j["faces"].get<std::size_t>());
+}
+
+TEST(SegmentCommand, user_corners_from_a_file) {
+  test::TempDir dir;
+  test::write_file(dir / "c.txt", "# two corners on the unit sphere\n0 0 1\n0 0 -1\n");
+  const auto r = test::run_cli({"segment", "shape:icosphere", "--corners", (dir / "c.txt").string(), "--tiles", (dir / "t.ply").string(),
+                                "--report", (dir / "r.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
+  EXPECT_EQ(j["corners_by_reason"]["user"], 2);
+  EXPECT_EQ(j["corners_by_reason"]["seed"], 0);
+  EXPECT_TRUE(j["valid"].get<bool>());
+}
+
+TEST(SegmentCommand, a_corner_off_the_mesh_exits_3_naming_it) {
+  test::TempDir dir;
+  test::write_file(dir / "c.json", R"({"corners": [[0, 0, 1], [5, 5, 5]]})");
+  const auto r = test::run_cli({"segment", "shape:icosphere", "--corners", (dir / "c.json").string(), "--tiles", (dir / "t.ply").string()});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("corner 1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(5, 5, 5)"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.ply"));
+}
+
+TEST(SegmentCommand, usage_and_input_errors) {
+  test::TempDir dir;
+  EXPECT_EQ(test::run_cli({"segment", "shape:torus"}).exit_code, 2);  // --tiles missing
+  EXPECT_EQ(test::run_cli({"segment", "shape:torus", "--tiles", (dir / "t.ply").string(), "--disk-test", "fuzzy"}).exit_code, 2);
+  EXPECT_EQ(test::run_cli({"segment", (dir / "missing.off").string(), "--tiles", (dir / "t.ply").string()}).exit_code, 3);
+  test::write_file(dir / "bad.txt", "1 2\n");
+  const auto r = test::run_cli({"segment", "shape:torus", "--corners", (dir / "bad.txt").string(), "--tiles", (dir / "t.ply").string()});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("line 1"), std::string::npos) << r.err;
+}
+
+TEST(SegmentCommand, same_seed_same_tiles) {
+  test::TempDir dir;
+  for (const char* name : {"a.ply", "b.ply"})
+    ASSERT_EQ(test::run_cli({"segment", "shape:two_spheres", "--seed", "11", "--tiles", (dir / name).string()}).exit_code, 0);
+  EXPECT_EQ(test::read_file(dir / "a.ply"), test::read_file(dir / "b.ply"));
+}
+
+TEST(SegmentCommand, paper_disk_test_option) {
+  test::TempDir dir;
+  const auto r = test::run_cli({"segment", "shape:plane", "--disk-test", "paper", "--tiles", (dir / "t.ply").string(), "--report",
+                                (dir / "r.json").string()});
+  // The literal test may not converge on a dense grid; either way the outcome is clear.
+  if (r.exit_code == 0) {
+    EXPECT_EQ(nlohmann::json::parse(test::read_file(dir / "r.json"))["disk_test"], "paper");
+  } else {
+    EXPECT_EQ(r.exit_code, 3);
+    EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace meshfit
