@@ -15,4 +15,5 @@ meshfit_module(mesh
     shapes.cpp
     load_mesh.cpp
     shortest_path.cpp
-  DEPS meshfit_core)
+    subdivide.cpp
+  DEPS meshfit_core OpenMeshCore OpenMeshTools)

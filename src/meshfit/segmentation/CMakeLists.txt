@@ -1,5 +1,9 @@
 meshfit_module(segmentation
   SOURCES
+    dual_graph.cpp
+    corners.cpp
+    grow_tiles.cpp
+    validate_tiles.cpp
     cut_mesh.cpp
     plane_walk.cpp
-  DEPS meshfit_mesh)
+  DEPS meshfit_mesh nlohmann_json::nlohmann_json)
