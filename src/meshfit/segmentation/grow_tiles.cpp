@@ -86,7 +86,8 @@ class TileGrower {
         boundary_face_(nf_, 0),
         boundary_vertex_(mesh.n_vertices(), 0),
         face_stamp_(nf_, 0),
-        vertex_stamp_(mesh.n_vertices(), 0) {
+        vertex_stamp_(mesh.n_vertices(), 0),
+        fan_count_(mesh.n_vertices(), 0) {
     for (std::size_t v = 0; v < mesh.n_vertices(); ++v) boundary_vertex_[v] = mesh.is_boundary(Vertex(v)) ? 1 : 0;
     for (std::size_t f = 0; f < nf_; ++f)
       for (const Vertex v : mesh.vertices(Face(f)))
@@ -113,7 +114,6 @@ class TileGrower {
   void add_corners(const std::vector<Candidate>& found, int round);
   void mark_changed(std::int32_t tile);
   bool replay(std::int32_t tile, Candidate& failure);
-  std::pair<int, int> fans(Vertex v, std::int32_t added_face, std::uint32_t added) const;
   void walk_loop(std::int32_t tile, std::vector<Halfedge>& loop) const;
   int tiles_around(Vertex v) const;
   void check_tiles(std::vector<Candidate>& found);
@@ -140,6 +140,7 @@ class TileGrower {
   // Replay scratch: face_stamp_ == 2s queued in replay s, 2s+1 added; vertex_stamp_ == s: in the tile.
   std::vector<std::uint32_t> face_stamp_;
   std::vector<std::uint32_t> vertex_stamp_;
+  std::vector<std::int32_t> fan_count_;  // per vertex, valid where vertex_stamp_ == stamp_
   std::uint32_t stamp_ = 0;
   std::vector<std::pair<double, std::int32_t>> heap_;
   std::vector<std::int32_t> order_;  // faces of the replayed tile in growth order
@@ -182,40 +183,11 @@ void TileGrower::add_corners(const std::vector<Candidate>& found, int round) {
   for (const std::int32_t s : changed_sources_) mark_changed(tile_of_site_[static_cast<std::size_t>(s)]);
 }
 
-// Fans of the tile around v before and after adding `added_face` (runs of tile faces in the ring,
-// cyclic around an interior vertex). O(valence).
-std::pair<int, int> TileGrower::fans(Vertex v, std::int32_t added_face, std::uint32_t added) const {
-  int before = 0, after = 0;
-  bool first = true, first_in_b = false, first_in_a = false, prev_b = false, prev_a = false;
-  mesh_.for_each_outgoing(v, [&](Halfedge h) {
-    const std::int32_t f = mesh_.face(h).value();
-    const bool in_b = face_stamp_[static_cast<std::size_t>(f)] == added;
-    const bool in_a = in_b || f == added_face;
-    if (first) {
-      first_in_b = in_b;
-      first_in_a = in_a;
-      first = false;
-    } else {
-      before += in_b && !prev_b;
-      after += in_a && !prev_a;
-    }
-    prev_b = in_b;
-    prev_a = in_a;
-  });
-  // The first face starts a run unless it continues the last one around an interior vertex.
-  const bool open = boundary_vertex_[v.index()] != 0;
-  before += first_in_b && (open || !prev_b);
-  after += first_in_a && (open || !prev_a);
-  if (after == 0 && first_in_a) after = 1;  // the whole ring
-  if (before == 0 && first_in_b) before = 1;
-  return {before, after};
-}
-
 // Grows the tile again from its site over its own faces in (distance, face) order, as the paper's
 // simultaneous growth adds them.
 // Exact test: the tile is a Voronoi cell, so only its final shape matters. Growth often goes round
 // a vertex from both sides and pinches it for a while before the fan closes; that is not a defect.
-// So the replay tracks V−E+F and the number of pinched vertices face by face (O(valence) each) and,
+// So the replay tracks V−E+F and the number of pinched vertices face by face (O(1) each, see below) and,
 // when the whole cell is not a disk, returns the face after which the tile never was a disk again.
 // Paper test: the first face whose three vertices are already in the tile.
 // Boundary rule (paper): the first boundary face reached when the site is not on the boundary.
@@ -253,9 +225,18 @@ bool TileGrower::replay(std::int32_t tile, Candidate& failure) {
         return false;
       }
     } else {
-      for (const Vertex v : vs) {
-        const auto [before, after] = fans(v, f, added);
+      // Fans (runs of tile faces around a vertex) after adding f, from f's two neighbours at the
+      // vertex: none in the tile starts a run, one extends it, two join two runs into one (or
+      // close the last gap of a single run into the whole ring).
+      for (std::size_t i = 0; i < 3; ++i) {
+        const std::int32_t n1 = nbr[3 * fu + i], n2 = nbr[3 * fu + (i + 2) % 3];
+        const bool in1 = n1 >= 0 && face_stamp_[static_cast<std::size_t>(n1)] == added;
+        const bool in2 = n2 >= 0 && face_stamp_[static_cast<std::size_t>(n2)] == added;
+        const auto vu = vs[i].index();
+        const std::int32_t before = vertex_stamp_[vu] == stamp_ ? fan_count_[vu] : 0;
+        const std::int32_t after = in1 && in2 ? std::max(1, before - 1) : in1 || in2 ? before : before + 1;
         pinched += (after > 1) - (before > 1);
+        fan_count_[vu] = after;
       }
     }
     if (!site_on_boundary && boundary_face_[fu]) {
