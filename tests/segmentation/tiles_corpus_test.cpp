@@ -1,5 +1,6 @@
 // Every dev-corpus mesh: tile growth converges and the partition passes validate_tiles.
 
+#include <cctype>
 #include <chrono>
 #include <iostream>
 
@@ -55,8 +56,8 @@ TEST_P(TilesCorpus, paper_test_adds_at_least_as_many_corners_or_does_not_converg
 }
 
 INSTANTIATE_TEST_SUITE_P(DevCorpus, TilesCorpus, ::testing::ValuesIn(test::dev_corpus()),
-                         [](const auto& info) {
-                           std::string n = info.param.substr(0, info.param.find('.'));
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           std::string n = param_info.param.substr(0, param_info.param.find('.'));
                            for (char& ch : n)
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return n;
