@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <numeric>
 #include <sstream>
 
@@ -434,11 +433,12 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
     }
   }
 
-  // 7. Pinched vertices: the faces around a vertex must form one fan.
+  // 7. Pinched vertices: the faces around a vertex must form one fan. `opp` (opposite halfedges)
+  //    stays valid through the vertex splits and is used again for closed components below.
+  std::vector<std::int32_t> opp(3 * tris.size(), -1);
   {
     const auto out = detail::outgoing_halfedges(nv, tris);
     const std::size_t nh = 3 * tris.size();
-    std::vector<std::int32_t> opp(nh, -1);
     for (std::size_t hs = 0; hs < nh; ++hs) {
       const auto h = static_cast<std::int32_t>(hs);
       const auto a = hv(tris, h), b = hv(tris, hnext(h));
@@ -508,14 +508,14 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
       uf.unite(t[0], t[1]);
       uf.unite(t[1], t[2]);
     }
-    std::map<std::int32_t, std::int32_t> component_of_root;
+    std::vector<std::int32_t> component_of_root(vertex_origin.size(), -1);
     std::vector<std::int32_t> face_component(tris.size());
+    std::size_t n_components = 0;
     for (std::size_t f = 0; f < tris.size(); ++f) {
-      const auto root = uf.find(tris[f][0]);
-      auto it = component_of_root.try_emplace(root, static_cast<std::int32_t>(component_of_root.size())).first;
-      face_component[f] = it->second;
+      auto& c = component_of_root[static_cast<std::size_t>(uf.find(tris[f][0]))];
+      if (c < 0) c = static_cast<std::int32_t>(n_components++);
+      face_component[f] = c;
     }
-    const std::size_t n_components = component_of_root.size();
     if (n_components > 1) {
       Tally t;
       t.count = n_components;
@@ -523,16 +523,9 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
     }
     if (options.orient_closed_outward) {
       // A component is closed when every halfedge has an opposite: count boundary halfedges per component.
-      const auto out = detail::outgoing_halfedges(positions.size(), tris);
       std::vector<char> open(n_components, 0);
-      for (std::size_t hs = 0; hs < 3 * tris.size(); ++hs) {
-        const auto h = static_cast<std::int32_t>(hs);
-        const auto a = hv(tris, h), b = hv(tris, hnext(h));
-        bool found = false;
-        for (auto k = out.offsets[static_cast<std::size_t>(b)]; k < out.offsets[static_cast<std::size_t>(b) + 1] && !found; ++k)
-          found = hv(tris, hnext(out.halfedges[static_cast<std::size_t>(k)])) == a;
-        if (!found) open[static_cast<std::size_t>(face_component[hs / 3])] = 1;
-      }
+      for (std::size_t hs = 0; hs < 3 * tris.size(); ++hs)
+        if (opp[hs] < 0) open[static_cast<std::size_t>(face_component[hs / 3])] = 1;
       std::vector<double> volume(n_components, 0.0);
       std::vector<Vec3> origin(n_components, Vec3::Zero());
       for (std::size_t f = 0; f < tris.size(); ++f) origin[static_cast<std::size_t>(face_component[f])] = positions[static_cast<std::size_t>(tris[f][0])];
