@@ -1,0 +1,42 @@
+#pragma once
+//! \file
+//! The rough segmentation of paper §2.3: the dual of the disk tiles. Every vertex where three or
+//! four tiles meet becomes a triangle or quad patch whose corners are those tiles' sites, moved to
+//! a mesh vertex; adjacent tiles' corners are joined by a curve routed inside the two tiles across
+//! their shared boundary and smoothed by plane intersection (Fig. 2).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "meshfit/layout/patch_layout.h"
+#include "meshfit/segmentation/tile_partition.h"
+
+namespace meshfit {
+
+struct RoughLayoutOptions {
+  //! Replace each interior curve by the plane through its ends and middle vertex (Fig. 2).
+  bool smooth = true;
+};
+
+struct RoughLayoutReport {
+  std::size_t triangles = 0, quads = 0, curves = 0;
+  std::size_t smoothed = 0;             //!< interior curves replaced by their plane curve
+  std::vector<CurveId> smoothed_curves; //!< which ones
+  std::size_t smoothing_fallbacks = 0;  //!< interior curves that kept their shortest path
+  std::vector<std::string> fallback_reasons;  //!< one line per fallback ("curve 7: the plane leaves ...")
+};
+
+struct RoughLayout {
+  PatchLayout layout;
+  std::vector<CornerId> corner_of_tile;  //!< per tile, its corner
+  RoughLayoutReport report;
+};
+
+//! Builds the dual layout of a valid tile partition (see validate_tiles).
+//! \throw TopologyError when a curve cannot be routed without touching another one, or a tile has
+//!        no vertex of its own for its corner; the message names the tiles and where.
+RoughLayout build_rough_layout(std::shared_ptr<const SurfaceMesh> mesh, const TilePartition& tiles,
+                               const RoughLayoutOptions& options = {});
+
+}  // namespace meshfit
