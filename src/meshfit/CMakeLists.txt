@@ -9,7 +9,8 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(mesh)
+add_subdirectory(spline)
 
 add_library(meshfit INTERFACE)
 add_library(meshfit::meshfit ALIAS meshfit)
-target_link_libraries(meshfit INTERFACE meshfit_core meshfit_mesh)
+target_link_libraries(meshfit INTERFACE meshfit_core meshfit_mesh meshfit_spline)

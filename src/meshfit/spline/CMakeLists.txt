@@ -1,0 +1,7 @@
+meshfit_module(spline
+  SOURCES
+    knot_vector.cpp
+    basis.cpp
+    bspline_curve.cpp
+    bspline_surface.cpp
+  DEPS meshfit_core)
