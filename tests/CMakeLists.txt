@@ -23,4 +23,5 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(mesh)
+add_subdirectory(spline)
 add_subdirectory(cli)

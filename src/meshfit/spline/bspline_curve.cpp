@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "meshfit/core/assert.h"
@@ -66,6 +67,13 @@ void BSplineCurve::evaluate_derivatives(double u, int order, std::span<Vec3> der
 
 namespace {
 
+// Rounding error of |p - q|^2: steps that change it by less cannot be judged by its value, and
+// are accepted (near the minimum the Newton step is then exact to rounding).
+double rounding_noise(double f, const Vec3& q, const Vec3& p) {
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  return 8.0 * eps * (f + std::sqrt(f) * std::max(q.lpNorm<Eigen::Infinity>(), p.lpNorm<Eigen::Infinity>()));
+}
+
 struct CurveState {
   double u;
   Vec3 point;
@@ -101,7 +109,7 @@ CurveState newton(const BSplineCurve& curve, const Vec3& q, double u, const Clos
       if (std::abs(un - s.u) <= tol) break;
       const Vec3 pn = curve.evaluate(un);
       const double fn = (pn - q).squaredNorm();
-      if (fn <= s.f) {
+      if (fn <= s.f + rounding_noise(s.f, q, pn)) {
         moved = std::abs(un - s.u) > tol;
         s = {un, pn, fn};
         break;

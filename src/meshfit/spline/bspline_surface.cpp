@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "meshfit/core/assert.h"
@@ -217,6 +218,13 @@ std::vector<double> sample_parameters(const std::vector<double>& knots, int degr
   return t;
 }
 
+// Rounding error of |p - q|^2: steps that change it by less cannot be judged by its value, and
+// are accepted (near the minimum the Newton step is then exact to rounding).
+double rounding_noise(double f, const Vec3& q, const Vec3& p) {
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  return 8.0 * eps * (f + std::sqrt(f) * std::max(q.lpNorm<Eigen::Infinity>(), p.lpNorm<Eigen::Infinity>()));
+}
+
 enum class LineSearch { accepted, converged };
 
 // Moves s along (du, dv), halving until |S - q|^2 does not grow; `converged` when the step
@@ -230,7 +238,7 @@ LineSearch line_search(const BSplineSurface& surface, const Vec3& q, double du, 
     if (std::abs(un - s.u) <= tol_u && std::abs(vn - s.v) <= tol_v) return LineSearch::converged;
     const Vec3 pn = surface.evaluate(un, vn);
     const double fn = (pn - q).squaredNorm();
-    if (fn <= s.f) {
+    if (fn <= s.f + rounding_noise(s.f, q, pn)) {
       s = {un, vn, pn, fn};
       return LineSearch::accepted;
     }

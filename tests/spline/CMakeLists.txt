@@ -1,0 +1,4 @@
+meshfit_test(knot_vector_test SOURCES knot_vector_test.cpp)
+meshfit_test(bspline_basis_test SOURCES bspline_basis_test.cpp)
+meshfit_test(bspline_curve_test SOURCES bspline_curve_test.cpp)
+meshfit_test(bspline_surface_test SOURCES bspline_surface_test.cpp)
