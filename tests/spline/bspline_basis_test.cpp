@@ -169,7 +169,7 @@ TEST(BSplineBasis, derivatives_match_central_differences) {
       basis_derivatives(c.knots, p, span, u + h, order, d_plus);
       basis_derivatives(c.knots, p, span, u - h, order, d_minus);
       basis_functions(c.knots, p, span, u, values);
-      for (int j = 0; j <= p; ++j) EXPECT_NEAR(d[j], values[j], 1e-15);
+      for (int j = 0; j <= p; ++j) EXPECT_EQ(d[j], values[j]);  // the same recurrence, bitwise
       for (int k = 1; k <= p; ++k) {
         double scale = 1.0;
         for (int j = 0; j <= p; ++j) scale = std::max(scale, std::abs(d[k * stride + j]));

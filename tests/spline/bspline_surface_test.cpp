@@ -216,7 +216,7 @@ TEST(BSplineSurface, derivatives_match_central_differences) {
       const SurfaceDerivatives vp = s.evaluate_derivatives(u, v + h);
       const SurfaceDerivatives vm = s.evaluate_derivatives(u, v - h);
       const double tol = 1e-5;
-      EXPECT_LT((d.s - s.evaluate(u, v)).norm(), 1e-14);
+      EXPECT_EQ(d.s, s.evaluate(u, v));  // bitwise: both sum in the same order
       EXPECT_LT((d.s_u - (up.s - um.s) / (2 * h)).norm(), tol * (1 + d.s_u.norm()));
       EXPECT_LT((d.s_v - (vp.s - vm.s) / (2 * h)).norm(), tol * (1 + d.s_v.norm()));
       EXPECT_LT((d.s_uu - (up.s_u - um.s_u) / (2 * h)).norm(), tol * (1 + d.s_uu.norm()));

@@ -35,8 +35,13 @@ int find_span(std::span<const double> knots, int degree, double u) {
   return static_cast<int>(std::upper_bound(first, last, u) - knots.begin()) - 1;
 }
 
-void basis_functions(std::span<const double> knots, int degree, int span, double u, std::span<double> values) {
-  const int p = degree;
+namespace {
+
+// The algorithms with the degree known at compile time (Fixed > 0) or at run time (Fixed == 0):
+// the common degrees get fully unrolled loops.
+template <int Fixed>
+void basis_functions_impl(std::span<const double> knots, int degree, int span, double u, std::span<double> values) {
+  const int p = Fixed > 0 ? Fixed : degree;
   MESHFIT_ASSERT(p >= 1 && p <= max_spline_degree, "degree " << p);
   MESHFIT_ASSERT(static_cast<int>(values.size()) >= p + 1, "basis buffer too small");
   MESHFIT_ASSERT(span >= p && span <= static_cast<int>(knots.size()) - p - 2, "span " << span);
@@ -62,9 +67,10 @@ void basis_functions(std::span<const double> knots, int degree, int span, double
   }
 }
 
-void basis_derivatives(std::span<const double> knots, int degree, int span, double u, int order,
-                       std::span<double> derivatives) {
-  const int p = degree;
+template <int Fixed>
+void basis_derivatives_impl(std::span<const double> knots, int degree, int span, double u, int order,
+                            std::span<double> derivatives) {
+  const int p = Fixed > 0 ? Fixed : degree;
   const int stride = p + 1;
   MESHFIT_ASSERT(p >= 1 && p <= max_spline_degree, "degree " << p);
   MESHFIT_ASSERT(order >= 0, "derivative order " << order);
@@ -128,6 +134,31 @@ void basis_derivatives(std::span<const double> knots, int degree, int span, doub
   }
   for (int k = top + 1; k <= order; ++k)
     for (int j = 0; j <= p; ++j) derivatives[k * stride + j] = 0.0;
+}
+
+}  // namespace
+
+void basis_functions(std::span<const double> knots, int degree, int span, double u, std::span<double> values) {
+  switch (degree) {
+    case 1: return basis_functions_impl<1>(knots, degree, span, u, values);
+    case 2: return basis_functions_impl<2>(knots, degree, span, u, values);
+    case 3: return basis_functions_impl<3>(knots, degree, span, u, values);
+    case 4: return basis_functions_impl<4>(knots, degree, span, u, values);
+    case 5: return basis_functions_impl<5>(knots, degree, span, u, values);
+    default: return basis_functions_impl<0>(knots, degree, span, u, values);
+  }
+}
+
+void basis_derivatives(std::span<const double> knots, int degree, int span, double u, int order,
+                       std::span<double> derivatives) {
+  switch (degree) {
+    case 1: return basis_derivatives_impl<1>(knots, degree, span, u, order, derivatives);
+    case 2: return basis_derivatives_impl<2>(knots, degree, span, u, order, derivatives);
+    case 3: return basis_derivatives_impl<3>(knots, degree, span, u, order, derivatives);
+    case 4: return basis_derivatives_impl<4>(knots, degree, span, u, order, derivatives);
+    case 5: return basis_derivatives_impl<5>(knots, degree, span, u, order, derivatives);
+    default: return basis_derivatives_impl<0>(knots, degree, span, u, order, derivatives);
+  }
 }
 
 }  // namespace meshfit

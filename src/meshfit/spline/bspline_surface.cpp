@@ -77,14 +77,13 @@ Vec3 BSplineSurface::evaluate(double u, double v) const {
   std::array<double, buffer_size> nv;
   basis_functions(knots_u_, pu, span_u, u, nu);
   basis_functions(knots_v_, pv, span_v, v, nv);
-  // Sum along v first, then along u: on a boundary the unit basis makes this the boundary
-  // curve's own sum, term by term (see boundary_curve).
+  // Sum along u first, then along v, as evaluate_derivatives does (so both give bitwise the same
+  // point). On a boundary the unit basis makes this the boundary curve's own sum, term by term.
   Vec3 point = Vec3::Zero();
-  for (int r = 0; r <= pu; ++r) {
-    const Vec3* row = control_points_.data() + index(span_u - pu + r, span_v - pv);
+  for (int s = 0; s <= pv; ++s) {
     Vec3 temp = Vec3::Zero();
-    for (int s = 0; s <= pv; ++s) temp += nv[s] * row[s];
-    point += nu[r] * temp;
+    for (int r = 0; r <= pu; ++r) temp += nu[r] * control_points_[index(span_u - pu + r, span_v - pv + s)];
+    point += nv[s] * temp;
   }
   return point;
 }
@@ -228,18 +227,26 @@ double rounding_noise(double f, const Vec3& q, const Vec3& p) {
 enum class LineSearch { accepted, converged };
 
 // Moves s along (du, dv), halving until |S - q|^2 does not grow; `converged` when the step
-// falls below the tolerance first.
+// falls below the tolerance first. The full step is tried with derivatives, which the next
+// Newton iteration reuses when it is accepted (`derivatives` then holds them).
 LineSearch line_search(const BSplineSurface& surface, const Vec3& q, double du, double dv, double tol_u,
-                       double tol_v, SurfaceState& s) {
+                       double tol_v, SurfaceState& s, SurfaceDerivatives& derivatives, bool& have_derivatives) {
   double t = 1.0;
   for (int halving = 0; halving < 60; ++halving, t *= 0.5) {
     const double un = std::clamp(s.u + t * du, surface.u_min(), surface.u_max());
     const double vn = std::clamp(s.v + t * dv, surface.v_min(), surface.v_max());
     if (std::abs(un - s.u) <= tol_u && std::abs(vn - s.v) <= tol_v) return LineSearch::converged;
-    const Vec3 pn = surface.evaluate(un, vn);
+    Vec3 pn;
+    if (halving == 0) {
+      derivatives = surface.evaluate_derivatives(un, vn);
+      pn = derivatives.s;
+    } else {
+      pn = surface.evaluate(un, vn);
+    }
     const double fn = (pn - q).squaredNorm();
     if (fn <= s.f + rounding_noise(s.f, q, pn)) {
       s = {un, vn, pn, fn};
+      have_derivatives = halving == 0;
       return LineSearch::accepted;
     }
   }
@@ -260,8 +267,11 @@ SurfaceClosestPoint refine_closest_point(const BSplineSurface& surface, const Ve
   s.point = surface.evaluate(s.u, s.v);
   s.f = (s.point - query).squaredNorm();
 
+  SurfaceDerivatives d;
+  bool have_derivatives = false;  // d holds the derivatives at s
   for (int it = 0; it < options.max_iterations; ++it) {
-    const SurfaceDerivatives d = surface.evaluate_derivatives(s.u, s.v);
+    if (!have_derivatives) d = surface.evaluate_derivatives(s.u, s.v);
+    have_derivatives = false;
     const Vec3 r = d.s - query;
     // Half the gradient and Hessian of f = |S - q|^2; the Gauss-Newton part drops the r terms.
     const double g_u = d.s_u.dot(r);
@@ -307,7 +317,10 @@ SurfaceClosestPoint refine_closest_point(const BSplineSurface& surface, const Ve
       step_v = -gv / scale;
     }
     SurfaceState next = s;
-    if (line_search(surface, query, step_u, step_v, tol_u, tol_v, next) == LineSearch::accepted) {
+    SurfaceDerivatives d_next;
+    if (line_search(surface, query, step_u, step_v, tol_u, tol_v, next, d_next, have_derivatives) ==
+        LineSearch::accepted) {
+      if (have_derivatives) d = d_next;
       s = next;
       continue;
     }
@@ -315,7 +328,10 @@ SurfaceClosestPoint refine_closest_point(const BSplineSurface& surface, const Ve
     const double scale = a_uu + a_vv;
     if (!(scale > 0.0)) break;
     next = s;
-    if (line_search(surface, query, -gu / scale, -gv / scale, tol_u, tol_v, next) != LineSearch::accepted) break;
+    if (line_search(surface, query, -gu / scale, -gv / scale, tol_u, tol_v, next, d_next, have_derivatives) !=
+        LineSearch::accepted)
+      break;
+    if (have_derivatives) d = d_next;
     s = next;
   }
   return finish(s);
