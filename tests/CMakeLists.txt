@@ -23,5 +23,6 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(mesh)
+add_subdirectory(segmentation)
 add_subdirectory(spline)
 add_subdirectory(cli)

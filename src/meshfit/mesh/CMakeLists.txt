@@ -14,4 +14,6 @@ meshfit_module(mesh
     mesh_info.cpp
     shapes.cpp
     load_mesh.cpp
-  DEPS meshfit_core)
+    shortest_path.cpp
+    subdivide.cpp
+  DEPS meshfit_core OpenMeshCore OpenMeshTools)
