@@ -130,3 +130,22 @@ TEST(WriteMesh, non_finite_values_survive_text_round_trips) {
 
 }  // namespace
 }  // namespace meshfit
+
+namespace meshfit {
+
+TEST(WritePolylines, obj_has_one_line_statement_per_polyline) {
+  test::TempDir dir;
+  const std::vector<std::vector<Vec3>> lines = {{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0)}, {Vec3(0.5, 0.25, 1e-17), Vec3(2, 2, 2)}};
+  write_polylines_obj(dir / "c.obj", lines, {"curve_0", "curve_1"});
+  const std::string text = test::read_file(dir / "c.obj");
+  EXPECT_NE(text.find("o curve_0\n"), std::string::npos);
+  EXPECT_NE(text.find("l 1 2 3\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("l 4 5\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("v 0.5 0.25 1e-17\n"), std::string::npos) << text;  // exact, shortest round trip
+  // The reader takes the vertices and skips the line statements: a soup with 5 positions, no faces.
+  const PolygonSoup soup = read_mesh(dir / "c.obj");
+  EXPECT_EQ(soup.n_vertices(), 5u);
+  EXPECT_EQ(soup.n_faces(), 0u);
+}
+
+}  // namespace meshfit

@@ -283,4 +283,27 @@ void write_mesh(const fs::path& path, const PolygonSoup& soup, const WriteOption
   write_file_atomically(path, content);
 }
 
+void write_polylines_obj(const fs::path& path, const std::vector<std::vector<Vec3>>& polylines,
+                         const std::vector<std::string>& names) {
+  Out out;
+  out << "# meshfit polylines\n";
+  std::size_t base = 1;
+  for (std::size_t k = 0; k < polylines.size(); ++k) {
+    if (k < names.size()) out << "o " << names[k] << '\n';
+    for (const Vec3& p : polylines[k]) {
+      out << "v ";
+      out.number(p.x()) << ' ';
+      out.number(p.y()) << ' ';
+      out.number(p.z()) << '\n';
+    }
+    if (polylines[k].size() >= 2) {
+      out << 'l';
+      for (std::size_t i = 0; i < polylines[k].size(); ++i) out << ' ' << std::to_string(base + i);
+      out << '\n';
+    }
+    base += polylines[k].size();
+  }
+  write_file_atomically(path, out.str());
+}
+
 }  // namespace meshfit

@@ -31,4 +31,10 @@ struct WriteOptions {
 void write_mesh(const std::filesystem::path& path, const PolygonSoup& soup, const WriteOptions& options = {},
                 const MeshAttributes& attributes = {});
 
+//! Writes polylines as an OBJ file of `v` and `l` statements, one `l` per polyline (with an
+//! `o NAME` line before it when names are given), e.g. the curves of a patch layout.
+//! \throw IoError when the file cannot be written.
+void write_polylines_obj(const std::filesystem::path& path, const std::vector<std::vector<Vec3>>& polylines,
+                         const std::vector<std::string>& names = {});
+
 }  // namespace meshfit
