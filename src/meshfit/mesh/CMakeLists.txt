@@ -16,4 +16,5 @@ meshfit_module(mesh
     load_mesh.cpp
     shortest_path.cpp
     subdivide.cpp
+    refine.cpp
   DEPS meshfit_core OpenMeshCore OpenMeshTools)
