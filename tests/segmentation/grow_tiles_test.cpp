@@ -3,6 +3,7 @@
 #include "meshfit/segmentation/grow_tiles.h"
 
 #include <algorithm>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -173,6 +174,48 @@ TEST(GrowTiles, bounds_stop_with_a_topology_error_naming_the_condition) {
   o.max_rounds = 500;
   o.max_corners = 2;
   EXPECT_THROW(grow_tiles(mesh, o), TopologyError);
+}
+
+TEST(GrowTiles, bounds_report_which_bound_and_the_failing_places) {
+  const SurfaceMesh mesh = mesh_of(shapes::torus(40, 14));
+  auto bound_of = [&](const TileOptions& o) {
+    try {
+      grow_tiles(mesh, o);
+    } catch (const TileGrowthError& e) {
+      EXPECT_FALSE(e.failures().empty());
+      for (const GrowthFailure& g : e.failures()) {
+        EXPECT_TRUE(g.face.valid() || g.vertex.valid());
+        EXPECT_TRUE(!g.face.valid() || g.face.index() < mesh.n_faces());
+        EXPECT_TRUE(!g.vertex.valid() || g.vertex.index() < mesh.n_vertices());
+      }
+      return e.bound();
+    }
+    ADD_FAILURE() << "expected a TileGrowthError";
+    return GrowthBound::no_free_face;
+  };
+  TileOptions o;
+  o.max_rounds = 2;
+  EXPECT_EQ(bound_of(o), GrowthBound::rounds);
+  o.max_rounds = 500;
+  o.max_corners = 2;
+  EXPECT_EQ(bound_of(o), GrowthBound::corners);
+}
+
+TEST(GrowTiles, a_handle_one_face_thick_runs_out_of_faces_at_the_crowded_vertices) {
+  // Given a genus-1 plate one cell thick, the tiles around its hole shrink to single faces and
+  // still more than four meet at a vertex: growth stops, naming those vertices.
+  const SurfaceMesh mesh = mesh_of(shapes::holed_plate(1, 1));
+  try {
+    grow_tiles(mesh);
+    FAIL() << "expected a TileGrowthError";
+  } catch (const TileGrowthError& e) {
+    EXPECT_EQ(e.bound(), GrowthBound::no_free_face) << e.what();
+    ASSERT_FALSE(e.failures().empty());
+    const GrowthFailure& first = e.failures().front();
+    EXPECT_EQ(first.condition, CornerReason::more_than_four);
+    ASSERT_TRUE(first.vertex.valid());
+    EXPECT_NE(std::string(e.what()).find("vertex " + std::to_string(first.vertex.value())), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

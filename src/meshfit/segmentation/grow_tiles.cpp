@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -31,6 +32,15 @@ const char* corner_reason_name(CornerReason reason) {
 
 const char* disk_test_name(DiskTest test) { return test == DiskTest::exact ? "exact" : "paper"; }
 
+const char* growth_bound_name(GrowthBound bound) {
+  switch (bound) {
+    case GrowthBound::no_free_face: return "no_free_face";
+    case GrowthBound::rounds: return "rounds";
+    case GrowthBound::corners: return "corners";
+  }
+  return "unknown";
+}
+
 namespace {
 
 constexpr std::int32_t kMeshBoundary = -1;
@@ -58,6 +68,8 @@ struct Candidate {
   std::int32_t face;
   std::int32_t blamed_tile;  // the tile that owns `face` (one new corner per tile and round)
   std::string where;         // for the error message when growth does not converge
+  std::int32_t vertex = -1;  // the vertex where the condition fails, if there is one
+  std::int32_t near = -1;    // when face < 0: a face of the place, for GrowthFailure
 };
 
 //! Lower value: added first when one tile is asked for several corners in one round.
@@ -123,7 +135,7 @@ class TileGrower {
   std::string vertex_where(Vertex v) const {
     return "vertex " + std::to_string(v.value()) + " at " + vec_text(mesh_.position(v));
   }
-  [[noreturn]] void fail(const std::string& bound, const std::vector<Candidate>& found) const;
+  [[noreturn]] void fail(GrowthBound bound, const std::string& text, const std::vector<Candidate>& found) const;
 
   const SurfaceMesh& mesh_;
   const TileOptions& options_;
@@ -397,12 +409,14 @@ void TileGrower::check_tiles(std::vector<Candidate>& found) {
             for (const std::int32_t c : {mesh_.face(h).value(), mesh_.face(mesh_.opposite(h)).value()})
               if (!is_site(c) && (face < 0 || farther(c, face))) face = c;
         }
+        const Halfedge middle = loop[(sorted[best].start + sorted[best].length / 2) % n];
+        const Vertex v = mesh_.from_vertex(middle);
         if (face >= 0 && !is_site(face)) {
-          const Vertex v = mesh_.from_vertex(loop[(sorted[best].start + sorted[best].length / 2) % n]);
           found.push_back({reason, face, tile_of(face),
-                           "tiles " + std::to_string(t) + " and " + std::to_string(u) + " near " + vertex_where(v)});
+                           "tiles " + std::to_string(t) + " and " + std::to_string(u) + " near " + vertex_where(v), v.value()});
         } else {
-          found.push_back({reason, -1, t, "tiles " + std::to_string(t) + " and " + std::to_string(u)});
+          found.push_back({reason, -1, t, "tiles " + std::to_string(t) + " and " + std::to_string(u) + " near " + vertex_where(v),
+                           v.value(), mesh_.face(middle).value()});
         }
       }
       i = j;
@@ -436,7 +450,8 @@ void TileGrower::check_tiles(std::vector<Candidate>& found) {
         // The second contact in growth order gets a site, as the paper's rule for the first one.
         std::int32_t face = contacts[1].first;
         if (is_site(face)) face = -1;
-        found.push_back({CornerReason::boundary_arcs, face, t, "tile " + std::to_string(t) + " at " + contacts[1].second});
+        found.push_back({CornerReason::boundary_arcs, face, t, "tile " + std::to_string(t) + " at " + contacts[1].second, -1,
+                         contacts[1].first});
       } else if (contacts.size() == 1 && runs.size() >= 1 &&
                  std::none_of(runs.begin(), runs.end(), [](const Run& r) { return r.label == kMeshBoundary; })) {
         // Only a lone vertex: a site on a face there with a boundary edge.
@@ -453,7 +468,7 @@ void TileGrower::check_tiles(std::vector<Candidate>& found) {
           if (edge && !is_site(c) && (face < 0 || farther(c, face))) face = c;
         });
         found.push_back({CornerReason::boundary_arcs, face, face >= 0 ? tile_of(face) : t,
-                         "tile " + std::to_string(t) + " at " + contacts[0].second});
+                         "tile " + std::to_string(t) + " at " + contacts[0].second, v.value(), contacts[0].first});
       }
     }
 
@@ -478,9 +493,11 @@ void TileGrower::check_tiles(std::vector<Candidate>& found) {
             const std::int32_t c = mesh_.face(mesh_.opposite(h)).value();
             if (!is_site(c) && (face < 0 || farther(c, face))) face = c;
           }
+      const std::int32_t site = corners_[static_cast<std::size_t>(t)].face.value();
       found.push_back({CornerReason::few_tile_vertices, face, face >= 0 ? tile_of(face) : t,
-                       "tile " + std::to_string(t) + " (site " + face_where(corners_[static_cast<std::size_t>(t)].face.value()) +
-                           ") has " + std::to_string(tile_vertices) + " tile vertices"});
+                       "tile " + std::to_string(t) + " (site " + face_where(site) + ") has " + std::to_string(tile_vertices) +
+                           " tile vertices",
+                       -1, site});
     }
   }
 
@@ -500,7 +517,7 @@ void TileGrower::check_tiles(std::vector<Candidate>& found) {
       }
     });
     found.push_back({CornerReason::more_than_four, face, face >= 0 ? tile_of(face) : -1,
-                     std::to_string(tiles_around(v)) + " tiles at " + vertex_where(v)});
+                     std::to_string(tiles_around(v)) + " tiles at " + vertex_where(v), v.value(), mesh_.face(mesh_.vertex_halfedge(v)).value()});
   }
 
   for (const std::int32_t t : set) in_check_set_[static_cast<std::size_t>(t)] = 0;
@@ -508,9 +525,9 @@ void TileGrower::check_tiles(std::vector<Candidate>& found) {
   check_list_.clear();
 }
 
-void TileGrower::fail(const std::string& bound, const std::vector<Candidate>& found) const {
+void TileGrower::fail(GrowthBound bound, const std::string& text, const std::vector<Candidate>& found) const {
   std::ostringstream s;
-  s << "tile growth did not converge: " << bound << " after " << corners_.size() << " corners; still failing:";
+  s << "tile growth did not converge: " << text << " after " << corners_.size() << " corners; still failing:";
   std::array<int, n_corner_reasons> count{};
   for (const auto& c : found) ++count[static_cast<std::size_t>(c.reason)];
   for (int r = 0; r < n_corner_reasons; ++r) {
@@ -519,7 +536,10 @@ void TileGrower::fail(const std::string& bound, const std::vector<Candidate>& fo
     s << " " << corner_reason_name(static_cast<CornerReason>(r)) << " (" << count[static_cast<std::size_t>(r)]
       << "x, first: " << it->where << ")";
   }
-  throw TopologyError(s.str());
+  std::vector<GrowthFailure> failures;
+  failures.reserve(found.size());
+  for (const auto& c : found) failures.push_back({c.reason, Face(c.face >= 0 ? c.face : c.near), Vertex(c.vertex)});
+  throw TileGrowthError(s.str(), bound, std::move(failures));
 }
 
 TilePartition TileGrower::run() {
@@ -552,7 +572,7 @@ TilePartition TileGrower::run() {
     const std::uint64_t pick = uniform_below(rng, offset[c + 1] - offset[c]);
     initial.push_back({CornerReason::seed, by_component[offset[c] + pick], -1, ""});
   }
-  if (initial.size() > max_corners_) fail("more than " + std::to_string(max_corners_) + " corners", initial);
+  if (initial.size() > max_corners_) fail(GrowthBound::corners, "more than " + std::to_string(max_corners_) + " corners", initial);
   add_corners(initial, 0);
 
   std::vector<Candidate> found;
@@ -583,8 +603,11 @@ TilePartition TileGrower::run() {
         if (reason_priority(a.reason) != reason_priority(b.reason)) return reason_priority(a.reason) < reason_priority(b.reason);
         return a.face < b.face;
       });
-      for (const auto& c : found)
-        if (c.face < 0) fail("no face left to put a corner on", {c});
+      // Every place that asks for a corner where all faces are sites already, so a caller can
+      // refine them all at once.
+      std::vector<Candidate> stuck;
+      std::copy_if(found.begin(), found.end(), std::back_inserter(stuck), [](const Candidate& c) { return c.face < 0; });
+      if (!stuck.empty()) fail(GrowthBound::no_free_face, "no face left to put a corner on", stuck);
       std::vector<Candidate> kept;
       std::vector<std::uint8_t> blamed(corners_.size(), 0);
       for (const auto& c : found) {
@@ -596,8 +619,8 @@ TilePartition TileGrower::run() {
       }
       found.swap(kept);
     }
-    if (round >= options_.max_rounds) fail(std::to_string(options_.max_rounds) + " rounds", found);
-    if (corners_.size() + found.size() > max_corners_) fail("more than " + std::to_string(max_corners_) + " corners", found);
+    if (round >= options_.max_rounds) fail(GrowthBound::rounds, std::to_string(options_.max_rounds) + " rounds", found);
+    if (corners_.size() + found.size() > max_corners_) fail(GrowthBound::corners, "more than " + std::to_string(max_corners_) + " corners", found);
     add_corners(found, round);
   }
 }

@@ -5,8 +5,11 @@
 //! dualised into triangle and quad patches (§2.3).
 
 #include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "meshfit/core/error.h"
 #include "meshfit/mesh/surface_mesh.h"
 #include "meshfit/segmentation/tile_partition.h"
 
@@ -38,12 +41,44 @@ struct TileOptions {
   std::size_t max_corners = 0;
 };
 
+//! Which bound stopped tile growth.
+enum class GrowthBound {
+  //! A condition asked for a corner where every face is a site already: the tiles there are as
+  //! small as the mesh allows (e.g. a handle a few faces thick). Finer faces there can help.
+  no_free_face,
+  rounds,   //!< TileOptions::max_rounds
+  corners,  //!< TileOptions::max_corners
+};
+
+const char* growth_bound_name(GrowthBound bound);
+
+//! One place where a condition kept failing when growth stopped.
+struct GrowthFailure {
+  CornerReason condition;
+  Face face;      //!< the face that was to become a corner, or (no free face) a face of the place; may be invalid
+  Vertex vertex;  //!< the vertex where the condition fails (too many tiles, a chain's middle), may be invalid
+};
+
+//! Tile growth hit a bound. `what()` says which condition kept failing and where; `failures()`
+//! lists every such place, so a caller can act on them (e.g. refine the mesh there).
+class TileGrowthError : public TopologyError {
+ public:
+  TileGrowthError(const std::string& message, GrowthBound bound, std::vector<GrowthFailure> failures)
+      : TopologyError(message), bound_(bound), failures_(std::move(failures)) {}
+  GrowthBound bound() const noexcept { return bound_; }
+  const std::vector<GrowthFailure>& failures() const noexcept { return failures_; }
+
+ private:
+  GrowthBound bound_;
+  std::vector<GrowthFailure> failures_;
+};
+
 //! Partitions every face of the mesh into disk-topology tiles; each connected component is
 //! partitioned on its own (at least one tile each). Deterministic: the same mesh and options give
 //! the same partition.
 //! \throw InvalidInputError when a corner face is out of range or given twice.
-//! \throw TopologyError when the bounds are hit; the message names the condition that kept failing
-//!        and where (face or vertex index and position).
+//! \throw TileGrowthError (a TopologyError) when a bound is hit; the message names the condition
+//!        that kept failing and where (face or vertex index and position).
 TilePartition grow_tiles(const SurfaceMesh& mesh, const TileOptions& options = {});
 
 }  // namespace meshfit
