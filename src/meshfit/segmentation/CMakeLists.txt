@@ -3,6 +3,7 @@ meshfit_module(segmentation
     dual_graph.cpp
     corners.cpp
     grow_tiles.cpp
+    segment_tiles.cpp
     validate_tiles.cpp
     cut_mesh.cpp
     plane_walk.cpp
