@@ -1,4 +1,4 @@
-// meshfit segment INPUT [--corners FILE] [--seed N] [--disk-test exact|paper] --tiles OUT.ply [--report FILE]
+// meshfit segment INPUT [--corners FILE] [--seed N] [--disk-test exact|paper] [--max-refinements N] --tiles OUT.ply [--report FILE]
 
 #include <array>
 #include <chrono>
@@ -11,6 +11,7 @@
 #include "meshfit/mesh/write_mesh.h"
 #include "meshfit/segmentation/corners.h"
 #include "meshfit/segmentation/grow_tiles.h"
+#include "meshfit/segmentation/segment_tiles.h"
 #include "meshfit/segmentation/validate_tiles.h"
 
 namespace meshfit::cli {
@@ -22,6 +23,7 @@ struct SegmentArgs {
   std::optional<double> corner_tolerance;
   std::uint64_t seed = TileOptions{}.seed;
   DiskTest disk_test = DiskTest::exact;
+  int max_refinements = SegmentTilesOptions{}.max_refinements;
   std::string tiles;
   std::string report;
 };
@@ -53,25 +55,27 @@ int run_segment(const SegmentArgs& args) {
   const LoadedMesh loaded = load_mesh_or_throw(args.input.input, args.input.load_options());
   seconds["read"] = loaded.read_seconds;
   seconds["build"] = loaded.build_seconds;
-  const SurfaceMesh& mesh = loaded.build.mesh;
+  // Not owning: `loaded` outlives the result.
+  const std::shared_ptr<const SurfaceMesh> input(std::shared_ptr<const SurfaceMesh>(), &loaded.build.mesh);
 
-  TileOptions options;
-  options.seed = args.seed;
-  options.disk_test = args.disk_test;
-  std::size_t n_user = 0;
+  SegmentTilesOptions options;
+  options.tiles.seed = args.seed;
+  options.tiles.disk_test = args.disk_test;
+  options.max_refinements = args.max_refinements;
+  options.snap.tolerance = args.corner_tolerance;
   if (!args.corners.empty()) {
     auto t0 = std::chrono::steady_clock::now();
-    const auto points = read_corner_points(args.corners);
-    SnapOptions snap;
-    snap.tolerance = args.corner_tolerance;
-    for (const auto& s : snap_corners(mesh, points, snap)) options.corner_faces.push_back(s.face);
-    n_user = points.size();
+    options.corners = read_corner_points(args.corners);
     seconds["corners"] = seconds_since(t0);
   }
+  const std::size_t n_user = options.corners.size();
 
+  // Tiles (snapping the corners, and refining the mesh where the tiles run out of faces).
   auto t0 = std::chrono::steady_clock::now();
-  const TilePartition tiles = grow_tiles(mesh, options);
+  const TiledMesh tiled = segment_tiles(input, options);
   seconds["tiles"] = seconds_since(t0);
+  const SurfaceMesh& mesh = *tiled.mesh;
+  const TilePartition& tiles = tiled.tiles;
 
   t0 = std::chrono::steady_clock::now();
   const TileValidation validation = validate_tiles(mesh, tiles);
@@ -99,7 +103,11 @@ int run_segment(const SegmentArgs& args) {
   if (!args.report.empty()) {
     nlohmann::json j;
     j["input"] = loaded.source;
-    j["faces"] = mesh.n_faces();
+    j["input_faces"] = input->n_faces();
+    j["faces"] = mesh.n_faces();  // of the partitioned (written) mesh
+    j["refinements"] = tiled.refinements;
+    j["refined_faces"] = tiled.refined_faces;
+    j["refined_because"] = tiled.refined_because;
     j["user_corners"] = n_user;
     j["seed"] = args.seed;
     j["disk_test"] = disk_test_name(args.disk_test);
@@ -116,6 +124,9 @@ int run_segment(const SegmentArgs& args) {
     j["seconds"] = seconds;
     write_json_file(args.report, j);
   }
+  if (tiled.refinements > 0)
+    std::cout << "refined: " << tiled.refinements << " passes, " << tiled.refined_faces << " of " << input->n_faces()
+              << " faces split, " << mesh.n_faces() << " faces now\n";
   std::cout << "tiles: " << tiles.n_tiles() << " (" << tiles.rounds << " rounds; corners:";
   for (int r = 0; r < n_corner_reasons; ++r)
     if (by_reason[static_cast<std::size_t>(r)]) std::cout << " " << corner_reason_name(static_cast<CornerReason>(r)) << " " << by_reason[static_cast<std::size_t>(r)];
@@ -142,7 +153,13 @@ Command add_segment_command(CLI::App& parent) {
   const std::map<std::string, DiskTest> tests{{"exact", DiskTest::exact}, {"paper", DiskTest::paper}};
   app->add_option("--disk-test", args->disk_test, "exact (default) or paper (the paper's literal test)")
       ->transform(CLI::CheckedTransformer(tests, CLI::ignore_case));
-  app->add_option("--tiles", args->tiles, "output PLY: the mesh with a colour and an int 'tile' per face")->required();
+  app->add_option("--max-refinements", args->max_refinements,
+                  "refine the mesh (midpoint splits) at most this many times where the tiles run out of faces; 0: never")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--tiles", args->tiles,
+                  "output PLY: the partitioned mesh (refined if it had to be) with a colour and an int 'tile' per face")
+      ->required();
   app->add_option("--report", args->report, "write a JSON report");
   return {app, [args] { return run_segment(*args); }};
 }

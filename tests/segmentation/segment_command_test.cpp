@@ -1,9 +1,13 @@
 // `meshfit segment`: exit codes, the tiles PLY, the report.
 
+#include <filesystem>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "meshfit/mesh/read_mesh.h"
+#include "meshfit/mesh/shapes.h"
+#include "meshfit/mesh/write_mesh.h"
 #include "support/test_support.h"
 
 namespace meshfit {
@@ -79,6 +83,38 @@ TEST(SegmentCommand, paper_disk_test_option) {
     EXPECT_EQ(r.exit_code, 3);
     EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
   }
+}
+
+TEST(SegmentCommand, a_tiny_handle_is_refined_and_the_refined_mesh_written) {
+  // Given a genus-1 plate one cell thick, where tiles run out of faces around the hole,
+  test::TempDir dir;
+  write_mesh(dir / "plate.off", shapes::holed_plate(1, 1));
+  // when segmenting it, the mesh is refined there and the written PLY is the refined mesh;
+  const auto r = test::run_cli({"segment", (dir / "plate.off").string(), "--tiles", (dir / "t.ply").string(), "--report",
+                                (dir / "r.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
+  EXPECT_TRUE(j["valid"].get<bool>());
+  EXPECT_GE(j["refinements"].get<int>(), 1);
+  EXPECT_EQ(j["refined_because"].size(), j["refinements"].get<std::size_t>());
+  EXPECT_GT(j["faces"].get<std::size_t>(), j["input_faces"].get<std::size_t>());
+  EXPECT_EQ(read_mesh(dir / "t.ply").n_faces(), j["faces"].get<std::size_t>());
+  // and with refinement switched off it fails, saying which condition and where.
+  const auto off = test::run_cli({"segment", (dir / "plate.off").string(), "--max-refinements", "0", "--tiles", (dir / "u.ply").string()});
+  EXPECT_EQ(off.exit_code, 3);
+  EXPECT_NE(off.err.find("did not converge"), std::string::npos) << off.err;
+  EXPECT_NE(off.err.find("more_than_four"), std::string::npos) << off.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "u.ply"));
+}
+
+TEST(SegmentCommand, report_counts_no_refinement_when_none_is_needed) {
+  test::TempDir dir;
+  const auto r = test::run_cli({"segment", "shape:torus", "--tiles", (dir / "t.ply").string(), "--report", (dir / "r.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
+  EXPECT_EQ(j["refinements"], 0);
+  EXPECT_EQ(j["refined_faces"], 0);
+  EXPECT_EQ(j["faces"], j["input_faces"]);
 }
 
 }  // namespace
