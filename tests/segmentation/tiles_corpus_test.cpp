@@ -1,8 +1,10 @@
-// Every dev-corpus mesh: tile growth converges and the partition passes validate_tiles.
+// Every dev-corpus mesh: tile growth (refining the mesh where tiles run out of faces) converges and
+// the partition passes validate_tiles on the mesh that was partitioned.
 
 #include <cctype>
 #include <chrono>
 #include <iostream>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -10,6 +12,7 @@
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/read_mesh.h"
 #include "meshfit/segmentation/grow_tiles.h"
+#include "meshfit/segmentation/segment_tiles.h"
 #include "meshfit/segmentation/validate_tiles.h"
 #include "support/test_support.h"
 
@@ -27,20 +30,34 @@ std::string reasons(const TilePartition& p) {
   return s;
 }
 
+std::shared_ptr<const SurfaceMesh> corpus_mesh(const std::string& name) {
+  return std::make_shared<const SurfaceMesh>(build_mesh_or_throw(read_mesh(test::corpus_mesh(name))).mesh);
+}
+
 TEST_P(TilesCorpus, exact_test_converges_to_valid_tiles) {
-  const SurfaceMesh mesh = build_mesh_or_throw(read_mesh(test::corpus_mesh(GetParam()))).mesh;
+  const auto input = corpus_mesh(GetParam());
   const auto t0 = std::chrono::steady_clock::now();
-  const TilePartition p = grow_tiles(mesh);
+  const TiledMesh r = segment_tiles(input);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  const TileValidation v = validate_tiles(mesh, p);
+  const TileValidation v = validate_tiles(*r.mesh, r.tiles);
   EXPECT_TRUE(v.valid()) << v.summary();
-  std::cout << "[tiles] " << GetParam() << " faces=" << mesh.n_faces() << " tiles=" << p.n_tiles() << " rounds=" << p.rounds
+  ASSERT_EQ(r.face_origin.size(), r.mesh->n_faces());
+  if (r.refinements == 0) {
+    EXPECT_EQ(r.mesh, input);
+  } else {
+    EXPECT_GT(r.mesh->n_faces(), input->n_faces());
+  }
+  const TilePartition& p = r.tiles;
+  std::cout << "[tiles] " << GetParam() << " faces=" << input->n_faces() << " tiles=" << p.n_tiles() << " rounds=" << p.rounds
+            << " refinements=" << r.refinements << " refined_faces=" << r.refined_faces << " faces_after=" << r.mesh->n_faces()
             << " ms=" << ms << reasons(p) << "\n";
 }
 
 TEST_P(TilesCorpus, paper_test_adds_at_least_as_many_corners_or_does_not_converge) {
-  const SurfaceMesh mesh = build_mesh_or_throw(read_mesh(test::corpus_mesh(GetParam()))).mesh;
-  const TilePartition exact = grow_tiles(mesh);
+  // Both tests on the mesh the exact one partitions (refined where it had to be).
+  const TiledMesh tiled = segment_tiles(corpus_mesh(GetParam()));
+  const SurfaceMesh& mesh = *tiled.mesh;
+  const TilePartition& exact = tiled.tiles;
   TileOptions o;
   o.disk_test = DiskTest::paper;
   try {
