@@ -15,4 +15,5 @@ meshfit_module(mesh
     shapes.cpp
     load_mesh.cpp
     shortest_path.cpp
+    mesh_hash.cpp
   DEPS meshfit_core)
