@@ -90,7 +90,8 @@ class PatchLayout {
   CurveId add_curve(CornerId start, CornerId end, std::vector<SurfacePoint> path);
   //! Adds a patch with the given sides and records it as left/right patch of each side's curve.
   PatchId add_patch(std::vector<PatchSide> sides);
-  //! Recomputes every curve's winged-edge pointers from the patches' side lists.
+  //! Recomputes every curve's winged-edge pointers (left/right prev/next) from the live patches'
+  //! side lists; pointers no live patch supports become invalid. `left`/`right` are left as they are.
   void update_wings();
 
   std::size_t n_alive_patches() const;
@@ -120,6 +121,12 @@ struct LayoutViolation {
 //! patches, each mesh-boundary curve one and lies on the boundary; every face is in exactly one
 //! patch; corners match curve ends; winged-edge pointers agree with the patches.
 //! Returns nothing when the layout is valid. `cut` is `layout.cut()` if already computed.
+//! Without `cut`, the checks that need the cut mesh cut it themselves (they do not need the
+//! faces' assignment to patches, so they still say what is wrong when `cut()` would throw).
 std::vector<LayoutViolation> validate_layout(const PatchLayout& layout, const CutLayout* cut = nullptr);
+
+//! `validate_layout`, throwing when anything is wrong.
+//! \throw TopologyError listing every violation, one per line.
+void validate_layout_or_throw(const PatchLayout& layout, const CutLayout* cut = nullptr);
 
 }  // namespace meshfit

@@ -1,0 +1,5 @@
+meshfit_module(layout
+  SOURCES
+    patch_layout.cpp
+    validate_layout.cpp
+  DEPS meshfit_segmentation nlohmann_json::nlohmann_json)
