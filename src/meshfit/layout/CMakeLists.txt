@@ -2,4 +2,5 @@ meshfit_module(layout
   SOURCES
     patch_layout.cpp
     validate_layout.cpp
+    layout_json.cpp
   DEPS meshfit_segmentation nlohmann_json::nlohmann_json)
