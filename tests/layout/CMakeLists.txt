@@ -1,0 +1,3 @@
+meshfit_test(patch_layout_test SOURCES patch_layout_test.cpp)
+meshfit_test(validate_layout_test SOURCES validate_layout_test.cpp)
+meshfit_test(layout_json_test SOURCES layout_json_test.cpp)
