@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -101,6 +102,12 @@ TEST(LayoutJson, save_and_load_a_file) {
   save_layout(dir / "layout.json", l);
   const PatchLayout loaded = load_layout(dir / "layout.json", l.base_ptr());
   expect_same_layout(l, loaded);
+  // The file is the layout's JSON, format first, one line per element.
+  const std::string text = test::read_file(dir / "layout.json");
+  EXPECT_EQ(json::parse(text), layout_to_json(l));
+  EXPECT_EQ(text.rfind("{\n \"format\": \"meshfit-layout/1\",\n", 0), 0u) << text.substr(0, 80);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')),
+            l.corners.size() + l.curves.size() + l.patches.size() + 2 * 3 + 4);
   EXPECT_EQ(layout_to_json(loaded), layout_to_json(l));
   // Saving again over it replaces it whole and leaves no temporary file behind.
   save_layout(dir / "layout.json", loaded);

@@ -269,7 +269,7 @@ TEST(ValidateLayout, dangling_references_are_caught) {
   l.corners.push_back({Vertex(3), true});
   const auto v = validate_layout(l);
   EXPECT_VIOLATION(v, "curve 0: its start corner 99 is out of range");
-  EXPECT_VIOLATION(v, "patch 1: side 2", "is missing");
+  EXPECT_VIOLATION(v, "patch 1: side 2 names no curve");
   EXPECT_VIOLATION(v, "corner " + id(l.corners.size() - 1) + " is the end of no curve");
 }
 

@@ -290,8 +290,20 @@ PatchLayout layout_from_json(const json& j, std::shared_ptr<const SurfaceMesh> b
   return layout;
 }
 
+std::string layout_to_text(const PatchLayout& layout) {
+  const json j = layout_to_json(layout);
+  std::string out = "{\n \"format\": " + j.at("format").dump() + ",\n \"mesh\": " + j.at("mesh").dump();
+  for (const char* key : {"corners", "curves", "patches"}) {
+    const json& a = j.at(key);
+    out += ",\n \"" + std::string(key) + "\": [";
+    for (std::size_t i = 0; i < a.size(); ++i) out += (i == 0 ? "\n  " : ",\n  ") + a[i].dump();
+    out += a.empty() ? "]" : "\n ]";
+  }
+  return out + "\n}\n";
+}
+
 void save_layout(const std::filesystem::path& path, const PatchLayout& layout) {
-  write_file_atomically(path, layout_to_json(layout).dump(1) + "\n");
+  write_file_atomically(path, layout_to_text(layout));
 }
 
 PatchLayout load_layout(const std::filesystem::path& path, std::shared_ptr<const SurfaceMesh> base) {

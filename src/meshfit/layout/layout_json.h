@@ -40,7 +40,10 @@ nlohmann::json layout_to_json(const PatchLayout& layout);
 //!        (every violation is listed).
 PatchLayout layout_from_json(const nlohmann::json& json, std::shared_ptr<const SurfaceMesh> base, const std::string& source);
 
-//! Writes `layout_to_json(layout)` to `path`, whole or not at all.
+//! `layout_to_json(layout)` as text: the format first, then one line per corner, curve and patch.
+std::string layout_to_text(const PatchLayout& layout);
+
+//! Writes `layout_to_text(layout)` to `path`, whole or not at all.
 //! \throw IoError when the file cannot be written.
 void save_layout(const std::filesystem::path& path, const PatchLayout& layout);
 

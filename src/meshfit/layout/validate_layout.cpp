@@ -107,13 +107,15 @@ class Checker {
       bool ends_ok = true;
       for (const auto& [c, role] : {std::pair{k.start, "start"}, std::pair{k.end, "end"}}) {
         if (!corner_ok(c)) {
-          add(name + ": its " + role + " corner " + str(c) + " " + why_bad(c, L_.corners.size()));
+          add(c.valid() ? name + ": its " + role + " corner " + str(c) + " " + why_bad(c, L_.corners.size())
+                        : name + " has no " + role + " corner");
           ends_ok = false;
         }
       }
       if (ends_ok && k.start == k.end) add(name + " starts and ends at the same corner " + str(k.start));
       // Patches on its sides.
-      if (!patch_ok(k.left)) add(name + ": its left patch " + str(k.left) + " " + why_bad(k.left, L_.patches.size()));
+      if (!k.left.valid()) add(name + " has no left patch (every curve has a patch on its left)");
+      else if (!patch_ok(k.left)) add(name + ": its left patch " + str(k.left) + " " + why_bad(k.left, L_.patches.size()));
       if (k.right.valid() && !patch_ok(k.right))
         add(name + ": its right patch " + str(k.right) + " " + why_bad(k.right, L_.patches.size()));
       if (k.left.valid() && k.left == k.right) add(name + " has patch " + str(k.left) + " on both sides");
@@ -176,8 +178,8 @@ class Checker {
       for (std::size_t i = 0; i < n; ++i) {
         const PatchSide& s = p.sides[i];
         if (!curve_ok(s.curve)) {
-          add(name + ": side " + str(static_cast<std::int64_t>(i)) + " names curve " + str(s.curve) + ", which " +
-              why_bad(s.curve, n_curves));
+          add(name + ": side " + str(static_cast<std::int64_t>(i)) +
+              (s.curve.valid() ? " names curve " + str(s.curve) + ", which " + why_bad(s.curve, n_curves) : " names no curve"));
           sides_ok = false;
           continue;
         }
