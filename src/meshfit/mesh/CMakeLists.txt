@@ -17,4 +17,5 @@ meshfit_module(mesh
     shortest_path.cpp
     subdivide.cpp
     refine.cpp
+    mesh_hash.cpp
   DEPS meshfit_core OpenMeshCore OpenMeshTools)

@@ -1,0 +1,7 @@
+meshfit_module(layout
+  SOURCES
+    patch_layout.cpp
+    validate_layout.cpp
+    layout_json.cpp
+    rough_layout.cpp
+  DEPS meshfit_segmentation nlohmann_json::nlohmann_json)

@@ -1,0 +1,4 @@
+meshfit_test(patch_layout_test SOURCES patch_layout_test.cpp)
+meshfit_test(validate_layout_test SOURCES validate_layout_test.cpp)
+meshfit_test(layout_json_test SOURCES layout_json_test.cpp)
+meshfit_test(rough_layout_test SOURCES rough_layout_test.cpp)
