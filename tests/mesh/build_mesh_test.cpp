@@ -10,6 +10,7 @@
 #include "meshfit/core/error.h"
 #include "meshfit/mesh/mesh_info.h"
 #include "meshfit/mesh/shapes.h"
+#include "meshfit/mesh/triangulate_polygon.h"
 
 namespace meshfit {
 namespace {
@@ -278,6 +279,33 @@ TEST(BuildMesh, every_soup_face_is_kept_or_reported) {
         (p.kind == MeshProblem::repeated_vertex && p.message.find("dropped") != std::string::npos))
       dropped += p.count;
   EXPECT_EQ(r.mesh.n_faces() + dropped, soup.n_faces());
+}
+
+}  // namespace meshfit
+
+namespace meshfit {
+
+TEST(TriangulatePolygon, midpoints_on_edges_never_give_degenerate_triangles) {
+  // A triangle with the midpoint of each edge inserted (as cutting does): the midpoints are
+  // collinear with their edges only up to rounding, and no triangle of the result may be flat.
+  for (int trial = 0; trial < 200; ++trial) {
+    const double s = 0.37 + trial * 0.013;
+    std::vector<Vec3> pos = {Vec3(0.1 * s, -0.3, 0.7 * s), Vec3(1.3, 0.2 * s, -0.1), Vec3(0.4, 1.1 * s, 0.3)};
+    pos.push_back((pos[0] + pos[1]) / 2);
+    pos.push_back((pos[1] + pos[2]) / 2);
+    const std::vector<std::int64_t> poly = trial % 2 ? std::vector<std::int64_t>{0, 3, 1, 4, 2} : std::vector<std::int64_t>{0, 1, 4, 2};
+    std::vector<std::array<std::int32_t, 3>> tris;
+    triangulate_polygon(pos, poly, tris);
+    ASSERT_EQ(tris.size(), poly.size() - 2);
+    const double full = (pos[1] - pos[0]).cross(pos[2] - pos[0]).norm();
+    double total = 0;
+    for (const auto& t : tris) {
+      const double a = (pos[t[1]] - pos[t[0]]).cross(pos[t[2]] - pos[t[0]]).norm();
+      EXPECT_GT(a, 1e-6 * full) << "flat triangle in trial " << trial;
+      total += a;
+    }
+    EXPECT_NEAR(total, full, 1e-12 * full);
+  }
 }
 
 }  // namespace meshfit

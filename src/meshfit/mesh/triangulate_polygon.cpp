@@ -9,8 +9,10 @@ double cross2(const Vec2& a, const Vec2& b, const Vec2& c) {
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
 }
 
-bool inside_triangle(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c) {
-  return cross2(a, b, p) >= 0 && cross2(b, c, p) >= 0 && cross2(c, a, p) >= 0;
+// Inside or on the boundary, with orientations within `eps` of zero counted as on it (points
+// computed as edge midpoints are collinear with the edge only up to rounding).
+bool inside_triangle(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c, double eps) {
+  return cross2(a, b, p) >= -eps && cross2(b, c, p) >= -eps && cross2(c, a, p) >= -eps;
 }
 
 }  // namespace
@@ -47,7 +49,15 @@ void triangulate_polygon(std::span<const Vec3> positions, std::span<const std::i
     const Vec3& q = positions[static_cast<std::size_t>(polygon[i])];
     p[i] = Vec2(q.dot(e1), q.dot(e2));
   }
-  // Ear clipping over a ring of remaining corners (counter-clockwise in this frame).
+  Vec2 lo = p[0], hi = p[0];
+  for (const Vec2& q : p) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const double eps = 1e-12 * (hi - lo).squaredNorm();
+  // Ear clipping over a ring of remaining corners (counter-clockwise in this frame). An ear must
+  // have a clearly positive area, so collinear corners (points inside an edge) are never clipped
+  // as degenerate triangles.
   std::vector<std::size_t> ring(n);
   for (std::size_t i = 0; i < n; ++i) ring[i] = i;
   const std::size_t start_size = out.size();
@@ -55,10 +65,10 @@ void triangulate_polygon(std::span<const Vec3> positions, std::span<const std::i
     bool clipped = false;
     for (std::size_t k = 0; k < ring.size(); ++k) {
       const std::size_t a = ring[(k + ring.size() - 1) % ring.size()], b = ring[k], c = ring[(k + 1) % ring.size()];
-      if (cross2(p[a], p[b], p[c]) <= 0) continue;
+      if (cross2(p[a], p[b], p[c]) <= eps) continue;
       bool empty = true;
       for (std::size_t j : ring)
-        if (j != a && j != b && j != c && inside_triangle(p[j], p[a], p[b], p[c])) {
+        if (j != a && j != b && j != c && inside_triangle(p[j], p[a], p[b], p[c], eps)) {
           empty = false;
           break;
         }
