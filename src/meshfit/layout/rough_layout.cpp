@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <deque>
+#include <functional>
 #include <map>
+#include <queue>
 #include <string>
 
 #include "meshfit/core/error.h"
-#include "meshfit/mesh/shortest_path.h"
 #include "meshfit/mesh/topology.h"
+#include "meshfit/segmentation/cut_mesh.h"
 #include "meshfit/segmentation/plane_walk.h"
 
 namespace meshfit {
@@ -33,10 +36,33 @@ struct Chain {
 // Where segments of curves lie inside faces, to tell whether a new path touches or crosses them.
 class Occupancy {
  public:
-  explicit Occupancy(const SurfaceMesh& m) : m_(m), face_segments_(m.n_faces()), vertex_curves_(m.n_vertices()) {}
+  explicit Occupancy(const SurfaceMesh& m)
+      : m_(m), face_segments_(m.n_faces()), vertex_curves_(m.n_vertices()), edge_curves_(m.n_edges(), 0) {}
 
   void add(CurveId k, const std::vector<SurfacePoint>& path) { visit(k, path, true); }
+  bool vertex_taken(Vertex v) const { return !vertex_curves_[v.index()].empty(); }
+  //! Some curve runs along the edge or crosses it.
+  bool edge_taken(Edge e) const { return edge_curves_[e.index()] > 0; }
   void remove(CurveId k, const std::vector<SurfacePoint>& path) { visit(k, path, false); }
+
+  // Whether the segment p-q (consecutive points of a curve whose end corners are ca and cb) touches
+  // or crosses a segment of another curve than k.
+  bool segment_conflicts(CurveId k, const SurfacePoint& x, const SurfacePoint& y, Vertex ca, Vertex cb) const {
+    std::vector<Face> faces;
+    segment_faces(x, y, faces);
+    auto shared_corner = [&](const SurfacePoint& pt) { return pt.is_vertex() && (pt.vertex == ca || pt.vertex == cb); };
+    for (Face f : faces) {
+      const double p = param(f, x), q = param(f, y);
+      for (const Segment& s : face_segments_[f.index()]) {
+        if (s.curve == k) continue;
+        // Touching at a shared end corner is allowed; anywhere else it is not.
+        const bool touch_p = (p == s.p || p == s.q) && !shared_corner(x);
+        const bool touch_q = (q == s.p || q == s.q) && !shared_corner(y);
+        if (touch_p || touch_q || interleaved(p, q, s.p, s.q)) return true;
+      }
+    }
+    return false;
+  }
 
   // Whether `path` (for curve k, ends at corners) touches or crosses any other curve.
   bool conflicts(CurveId k, const std::vector<SurfacePoint>& path) const {
@@ -45,24 +71,28 @@ class Occupancy {
       if (path[i].is_vertex())
         for (CurveId other : vertex_curves_[path[i].vertex.index()])
           if (other != k) return true;
-    std::vector<Face> faces;
-    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-      segment_faces(path[i], path[i + 1], faces);
-      for (Face f : faces) {
-        const double p = param(f, path[i]), q = param(f, path[i + 1]);
-        for (const Segment& s : face_segments_[f.index()]) {
-          if (s.curve == k) continue;
-          // Touching at a shared end corner is allowed; anywhere else it is not.
-          auto shared_corner = [&](double x, const SurfacePoint& pt) {
-            return pt.is_vertex() && (pt.vertex == a || pt.vertex == b) && x == std::floor(x);
-          };
-          const bool touch_p = (p == s.p || p == s.q) && !shared_corner(p, path[i]);
-          const bool touch_q = (q == s.p || q == s.q) && !shared_corner(q, path[i + 1]);
-          if (touch_p || touch_q || interleaved(p, q, s.p, s.q)) return true;
-        }
-      }
-    }
+    for (std::size_t i = 0; i + 1 < path.size(); ++i)
+      if (segment_conflicts(k, path[i], path[i + 1], a, b)) return true;
     return false;
+  }
+
+  //! Faces in which the segment between two consecutive path points lies (two along an interior edge).
+  void segment_faces(const SurfacePoint& x, const SurfacePoint& y, std::vector<Face>& out) const {
+    out.clear();
+    auto faces_of = [&](const SurfacePoint& p, std::vector<Face>& fs) {
+      fs.clear();
+      if (p.is_vertex()) {
+        m_.for_each_outgoing(p.vertex, [&](Halfedge h) { fs.push_back(m_.face(h)); });
+      } else {
+        fs.push_back(m_.face(p.halfedge));
+        if (!m_.is_boundary(p.halfedge)) fs.push_back(m_.face(m_.opposite(p.halfedge)));
+      }
+    };
+    std::vector<Face> fx, fy;
+    faces_of(x, fx);
+    faces_of(y, fy);
+    for (Face f : fx)
+      if (std::find(fy.begin(), fy.end(), f) != fy.end()) out.push_back(f);
   }
 
  private:
@@ -91,25 +121,6 @@ class Occupancy {
     return -1;  // not on this face (never for the faces segment_faces returns)
   }
 
-  // Faces in which the segment between two consecutive path points lies (two along an interior edge).
-  void segment_faces(const SurfacePoint& x, const SurfacePoint& y, std::vector<Face>& out) const {
-    out.clear();
-    auto faces_of = [&](const SurfacePoint& p, std::vector<Face>& fs) {
-      fs.clear();
-      if (p.is_vertex()) {
-        m_.for_each_outgoing(p.vertex, [&](Halfedge h) { fs.push_back(m_.face(h)); });
-      } else {
-        fs.push_back(m_.face(p.halfedge));
-        if (!m_.is_boundary(p.halfedge)) fs.push_back(m_.face(m_.opposite(p.halfedge)));
-      }
-    };
-    std::vector<Face> fx, fy;
-    faces_of(x, fx);
-    faces_of(y, fy);
-    for (Face f : fx)
-      if (std::find(fy.begin(), fy.end(), f) != fy.end()) out.push_back(f);
-  }
-
   void visit(CurveId k, const std::vector<SurfacePoint>& path, bool add) {
     for (const SurfacePoint& pt : path)
       if (pt.is_vertex()) {
@@ -117,6 +128,18 @@ class Occupancy {
         if (add) list.push_back(k);
         else list.erase(std::remove(list.begin(), list.end(), k), list.end());
       }
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      if (!path[i].is_vertex()) edge_curves_[m_.edge(path[i].halfedge).index()] += add ? 1 : -1;
+      if (i + 1 < path.size() && path[i].is_vertex() && path[i + 1].is_vertex()) {
+        // Along an edge between two vertices.
+        m_.for_each_outgoing(path[i].vertex, [&](Halfedge h) {
+          if (m_.to_vertex(h) == path[i + 1].vertex) edge_curves_[m_.edge(h).index()] += add ? 1 : -1;
+        });
+        m_.for_each_outgoing(path[i + 1].vertex, [&](Halfedge h) {
+          if (m_.to_vertex(h) == path[i].vertex && m_.is_boundary(h)) edge_curves_[m_.edge(h).index()] += add ? 1 : -1;
+        });
+      }
+    }
     std::vector<Face> faces;
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
       segment_faces(path[i], path[i + 1], faces);
@@ -131,6 +154,7 @@ class Occupancy {
   const SurfaceMesh& m_;
   std::vector<std::vector<Segment>> face_segments_;
   std::vector<std::vector<CurveId>> vertex_curves_;
+  std::vector<int> edge_curves_;  // curves along or across each edge
 };
 
 class Builder {
@@ -214,10 +238,12 @@ class Builder {
     // A tile's own vertices: every face around them is in the tile (on the boundary: boundary vertices only).
     std::vector<Vertex> best(n_tiles);
     std::vector<double> best_d(n_tiles, std::numeric_limits<double>::infinity());
+    owner_.assign(m_.n_vertices(), -1);
     for (std::size_t vs = 0; vs < m_.n_vertices(); ++vs) {
       const Vertex v(vs);
       const auto around = tiles_around(v);
       if (around.size() != 1) continue;
+      owner_[vs] = around[0];
       const auto t = static_cast<std::size_t>(around[0]);
       if (boundary_tile[t] && !m_.is_boundary(v)) continue;
       const double d = (m_.position(v) - m_.centroid(tiles_.site(TileId(t)))).squaredNorm();
@@ -232,8 +258,6 @@ class Builder {
                             ") has no vertex of its own to put its corner on" +
                             (boundary_tile[t] ? " on the mesh boundary" : "") + "; the mesh is too coarse for its tiles");
       r.corner_of_tile.push_back(r.layout.add_corner(best[t]));
-      blocked_.resize(m_.n_vertices(), 0);
-      blocked_[best[t].index()] = 1;
     }
   }
 
@@ -255,47 +279,115 @@ class Builder {
     return {};
   }
 
-  std::vector<Vertex> route(Vertex from, Vertex to, int tile, const TilePair& pair) const {
-    EdgePathOptions o;
-    o.allowed = [&](Halfedge h) {
-      const Vertex u = m_.from_vertex(h), v = m_.to_vertex(h);
-      for (Vertex w : {u, v})
-        if (blocked_[w.index()] && w != from && w != to) return false;
-      if (tile_[m_.face(h).index()] == tile) return true;
-      return !m_.is_boundary(h) && tile_[m_.face(m_.opposite(h)).index()] == tile;
+  // The shortest path from corner ca to corner cb through faces of tiles a and b, in the graph of
+  // mesh vertices and edge midpoints (two nodes are joined when they lie on a common face), so a
+  // path can cross a face where a path along edges would have to touch a crowded vertex. It avoids
+  // reserved vertices (tile vertices, the mesh boundary, other corners) and, with `occupancy`,
+  // every point and segment of the curves placed so far. Empty when there is no such path.
+  std::vector<SurfacePoint> route(Vertex ca, Vertex cb, int a, int b, const Occupancy* occupancy, CurveId k) const {
+    const std::size_t nv = m_.n_vertices(), nn = nv + m_.n_edges();
+    auto point = [&](std::size_t n) {
+      return n < nv ? SurfacePoint::at_vertex(Vertex(n)) : SurfacePoint::on_edge(m_.halfedge(Edge(n - nv)), 0.5);
     };
-    auto path = shortest_edge_path(m_, from, to, o);
-    if (path.empty())
-      throw TopologyError("rough layout: cannot route the curve between the corners of tiles " + std::to_string(pair.first) + " and " +
-                          std::to_string(pair.second) + " inside tile " + std::to_string(tile) + " from " + at(m_, from) +
-                          " to " + at(m_, to) + " without touching another curve");
+    auto node_ok = [&](std::size_t n) {
+      if (n < nv) {
+        const Vertex v(n);
+        if (v == ca || v == cb) return true;
+        return !reserved_[n] && !(occupancy && occupancy->vertex_taken(v));
+      }
+      return !m_.is_boundary(Edge(n - nv));
+    };
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<double> dist(nn, inf);
+    std::vector<std::int64_t> parent(nn, -1);
+    using Item = std::pair<double, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    dist[ca.index()] = 0;
+    queue.emplace(0.0, ca.index());
+    std::vector<Face> faces;
+    std::vector<std::size_t> next;
+    while (!queue.empty()) {
+      const auto [d, u] = queue.top();
+      queue.pop();
+      if (d > dist[u]) continue;
+      if (u == cb.index()) break;
+      // Nodes sharing a face with u: the face's vertices and edge midpoints.
+      next.clear();
+      auto add_face = [&](Face f) {
+        const int t = tile_[f.index()];
+        if (t != a && t != b) return;
+        for (int i = 0; i < 3; ++i) {
+          const Halfedge h = m_.halfedge(f, i);
+          next.push_back(m_.from_vertex(h).index());
+          next.push_back(nv + m_.edge(h).index());
+        }
+      };
+      if (u < nv) {
+        m_.for_each_outgoing(Vertex(u), [&](Halfedge h) { add_face(m_.face(h)); });
+      } else {
+        const Halfedge h = m_.halfedge(Edge(u - nv));
+        add_face(m_.face(h));
+        if (!m_.is_boundary(h)) add_face(m_.face(m_.opposite(h)));
+      }
+      const SurfacePoint pu = point(u);
+      const Vec3 xu = pu.position(m_);
+      for (std::size_t w : next) {
+        if (w == u || !node_ok(w)) continue;
+        if (u < nv && w < nv) continue;  // vertex to vertex goes through the edge's midpoint
+        const SurfacePoint pw = point(w);
+        const double nd = d + (pw.position(m_) - xu).norm();
+        if (!(nd < dist[w])) continue;
+        if (occupancy && occupancy->segment_conflicts(k, pu, pw, ca, cb)) continue;
+        dist[w] = nd;
+        parent[w] = static_cast<std::int64_t>(u);
+        queue.emplace(nd, w);
+      }
+    }
+    if (!std::isfinite(dist[cb.index()])) return {};
+    std::vector<SurfacePoint> path;
+    for (std::int64_t n = static_cast<std::int64_t>(cb.index()); n >= 0; n = parent[static_cast<std::size_t>(n)]) {
+      path.push_back(point(static_cast<std::size_t>(n)));
+      if (static_cast<std::size_t>(n) == ca.index()) break;
+    }
+    std::reverse(path.begin(), path.end());
     return path;
   }
 
+  // The plane through the curve's ends and its middle point, walked inside tiles a and b (Fig. 2).
+  PlaneWalkResult smoothed(const std::vector<SurfacePoint>& path, const std::function<bool(Face)>& allowed) const {
+    PlaneWalkResult none;
+    double total = 0;
+    std::vector<double> acc = {0};
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      total += (path[i + 1].position(m_) - path[i].position(m_)).norm();
+      acc.push_back(total);
+    }
+    if (path.size() < 3) {
+      none.failure = "no middle point";
+      return none;
+    }
+    std::size_t mid = 1;
+    for (std::size_t i = 1; i + 1 < path.size(); ++i)
+      if (std::abs(acc[i] - total / 2) < std::abs(acc[mid] - total / 2)) mid = i;
+    const auto plane = plane_through(path.front().position(m_), path.back().position(m_), path[mid].position(m_));
+    if (!plane) {
+      none.failure = "its ends and middle are collinear (degenerate plane)";
+      return none;
+    }
+    PlaneWalkOptions o;
+    o.allowed = allowed;
+    return walk_plane(m_, path.front().vertex, path.back().vertex, plane->first, plane->second, o);
+  }
+
   void route_curves(RoughLayout& r) {
-    // Tile vertices, boundary vertices and the crossing vertices of all chains are reserved.
+    // Tile vertices and the mesh boundary are reserved: curves inside the mesh must not touch them.
+    reserved_.assign(m_.n_vertices(), 0);
     for (std::size_t vs = 0; vs < m_.n_vertices(); ++vs) {
       const Vertex v(vs);
-      if (m_.is_boundary(v) || tiles_around(v).size() >= 3) blocked_[vs] = 1;
+      if (m_.is_boundary(v) || tiles_around(v).size() >= 3) reserved_[vs] = 1;
     }
-    std::map<TilePair, std::size_t> crossing;  // chain -> index of its crossing vertex (0: cross an edge)
-    for (auto& [pair, c] : chains_) {
-      if (c.vertices.size() < 3) {
-        crossing[pair] = 0;
-        continue;
-      }
-      double total = 0;
-      std::vector<double> acc = {0};
-      for (std::size_t i = 0; i + 1 < c.vertices.size(); ++i) {
-        total += (m_.position(c.vertices[i + 1]) - m_.position(c.vertices[i])).norm();
-        acc.push_back(total);
-      }
-      std::size_t best = 1;
-      for (std::size_t i = 1; i + 1 < c.vertices.size(); ++i)
-        if (std::abs(acc[i] - total / 2) < std::abs(acc[best] - total / 2)) best = i;
-      crossing[pair] = best;
-      blocked_[c.vertices[best].index()] = 1;
-    }
+    for (const LayoutCorner& c : r.layout.corners) reserved_[c.vertex.index()] = 1;
+    Occupancy occupancy(m_);
 
     // Chains that reach the mesh boundary: the curve is the boundary arc between the two corners.
     for (auto& [pair, c] : chains_) {
@@ -317,44 +409,94 @@ class Builder {
       std::vector<SurfacePoint> pts;
       for (Vertex v : path) pts.push_back(SurfacePoint::at_vertex(v));
       c.curve = r.layout.add_curve(start, end, std::move(pts));
+      occupancy.add(c.curve, r.layout.curve(c.curve).path);
     }
 
-    // The others: corner -> crossing inside the first tile, crossing -> corner inside the second.
-    for (auto& [pair, c] : chains_) {
-      if (c.curve.valid()) continue;
+    // Interior chains: the shortest path from corner to corner inside the two tiles that touches no
+    // curve placed before it (the paper's rough curve). Inside a tile these paths are radii from its
+    // corner to its boundary. When one cannot be placed, the curves already placed at its two
+    // corners are taken out and placed again after it (rip-up and reroute), a bounded number of times.
+    std::vector<TilePair> pairs;
+    for (auto& [pair, c] : chains_)
+      if (!c.curve.valid()) pairs.push_back(pair);
+    const std::size_t base_id = r.layout.curves.size();
+    std::vector<std::vector<SurfacePoint>> paths(pairs.size());
+    std::deque<std::size_t> todo;
+    for (std::size_t i = 0; i < pairs.size(); ++i) todo.push_back(i);
+    const std::size_t max_attempts = 10 * pairs.size() + 20;
+    std::size_t attempts = 0;
+    while (!todo.empty()) {
+      const std::size_t i = todo.front();
+      todo.pop_front();
+      const Chain& c = chains_[pairs[i]];
       const Vertex ca = corner_vertex(r, c.a), cb = corner_vertex(r, c.b);
-      std::vector<SurfacePoint> pts;
-      auto append = [&](const std::vector<Vertex>& part) {
-        for (Vertex v : part)
-          if (pts.empty() || !pts.back().is_vertex() || pts.back().vertex != v) pts.push_back(SurfacePoint::at_vertex(v));
-      };
-      const std::size_t ci = crossing[pair];
-      if (ci > 0) {
-        const Vertex x = c.vertices[ci];
-        const auto first = route(ca, x, c.a, pair);
-        for (Vertex v : first) blocked_[v.index()] = 1;
-        const auto second = route(x, cb, c.b, pair);
-        append(first);
-        append(second);
-      } else {
-        // A one-edge boundary: cross it at its midpoint, between the two faces' far vertices.
-        const Halfedge h = c.halfedges.front();
-        const Vertex wa = m_.to_vertex(m_.next(h)), wb = m_.to_vertex(m_.next(m_.opposite(h)));
-        for (Vertex w : {wa, wb})
-          if (blocked_[w.index()] && w != ca && w != cb)
-            throw TopologyError("rough layout: tiles " + std::to_string(c.a) + " and " + std::to_string(c.b) +
-                                " share a single edge whose neighbourhood is taken by other curves (near " + at(m_, w) + ")");
-        const auto first = route(ca, wa, c.a, pair);
-        for (Vertex v : first) blocked_[v.index()] = 1;
-        const auto second = route(wb, cb, c.b, pair);
-        append(first);
-        pts.push_back(SurfacePoint::on_edge(h, 0.5));
-        append(second);
+      paths[i] = route(ca, cb, c.a, c.b, &occupancy, CurveId(base_id + i));
+      if (!paths[i].empty()) {
+        occupancy.add(CurveId(base_id + i), paths[i]);
+        continue;
       }
-      for (const SurfacePoint& p : pts)
-        if (p.is_vertex()) blocked_[p.vertex.index()] = 1;
+      std::vector<std::size_t> ripped;
+      for (std::size_t j = 0; j < pairs.size(); ++j) {
+        if (paths[j].empty()) continue;
+        const Vertex ja = paths[j].front().vertex, jb = paths[j].back().vertex;
+        if (ja == ca || ja == cb || jb == ca || jb == cb) ripped.push_back(j);
+      }
+      if (ripped.empty() || ++attempts > max_attempts)
+        throw TopologyError("rough layout: cannot route the curve between the corners of tiles " + std::to_string(c.a) + " and " +
+                            std::to_string(c.b) + " (" + at(m_, ca) + ", " + at(m_, cb) + ") without touching another curve" +
+                            (route(ca, cb, c.a, c.b, nullptr, CurveId()).empty() ? " (no route even alone)" : "") +
+                            " after " + std::to_string(attempts) + " rip-ups");
+      for (std::size_t j : ripped) {
+        occupancy.remove(CurveId(base_id + j), paths[j]);
+        paths[j].clear();
+        todo.push_back(j);
+      }
+      todo.push_front(i);
+    }
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      Chain& c = chains_[pairs[i]];
       c.curve = r.layout.add_curve(r.corner_of_tile[static_cast<std::size_t>(c.a)], r.corner_of_tile[static_cast<std::size_t>(c.b)],
-                                   std::move(pts));
+                                   std::move(paths[i]));
+    }
+  }
+
+  // Smoothing (Fig. 2): each interior curve is replaced by the plane through its ends and its middle
+  // point, walked inside the two patches it separates, unless the plane curve leaves them, is
+  // degenerate or meets another curve. Since every other curve stays where it is or moves only
+  // inside its own two patches, the layout stays valid.
+  void smooth_curves(RoughLayout& r) {
+    const CutLayout cut = r.layout.cut();
+    std::vector<std::vector<PatchId>> face_patches(m_.n_faces());
+    for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f) {
+      auto& list = face_patches[cut.face_origin[f].index()];
+      if (std::find(list.begin(), list.end(), cut.face_patch[f]) == list.end()) list.push_back(cut.face_patch[f]);
+    }
+    Occupancy occupancy(m_);
+    for (std::size_t k = 0; k < r.layout.curves.size(); ++k) occupancy.add(CurveId(k), r.layout.curves[k].path);
+    for (std::size_t ks = 0; ks < r.layout.curves.size(); ++ks) {
+      Curve& curve = r.layout.curves[ks];
+      if (!curve.alive || curve.on_mesh_boundary()) continue;
+      const CurveId k(ks);
+      const PatchId left = curve.left, right = curve.right;
+      PlaneWalkResult walk = smoothed(curve.path, [&](Face f) {
+        for (PatchId p : face_patches[f.index()])
+          if (p == left || p == right) return true;
+        return false;
+      });
+      std::string failure = walk.failure;
+      // Judge the curve as the cut will make it (edge points next to a vertex move onto it).
+      if (walk.ok()) walk.points = snap_path(m_, walk.points, CutOptions{}.snap_fraction);
+      if (walk.ok() && occupancy.conflicts(k, walk.points)) failure = "the plane curve meets another curve";
+      if (!failure.empty()) {
+        ++r.report.smoothing_fallbacks;
+        r.report.fallback_reasons.push_back("curve " + std::to_string(ks) + ": " + failure);
+        continue;
+      }
+      occupancy.remove(k, curve.path);
+      curve.path = walk.points;
+      occupancy.add(k, curve.path);
+      ++r.report.smoothed;
+      r.report.smoothed_curves.push_back(k);
     }
   }
 
@@ -381,76 +523,14 @@ class Builder {
     }
   }
 
-  void smooth_curves(RoughLayout& r) {
-    // The faces of each patch, from the cut of the unsmoothed layout (a base face split by a curve
-    // belongs to the patches of all its pieces).
-    const CutLayout cut = r.layout.cut();
-    std::vector<std::vector<PatchId>> face_patches(m_.n_faces());
-    for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f) {
-      auto& list = face_patches[cut.face_origin[f].index()];
-      if (std::find(list.begin(), list.end(), cut.face_patch[f]) == list.end()) list.push_back(cut.face_patch[f]);
-    }
-    Occupancy occupancy(m_);
-    for (std::size_t k = 0; k < r.layout.curves.size(); ++k) occupancy.add(CurveId(k), r.layout.curves[k].path);
-    for (std::size_t ks = 0; ks < r.layout.curves.size(); ++ks) {
-      Curve& curve = r.layout.curves[ks];
-      if (!curve.alive || curve.on_mesh_boundary()) continue;
-      const CurveId k(ks);
-      auto fallback = [&](const std::string& why) {
-        ++r.report.smoothing_fallbacks;
-        r.report.fallback_reasons.push_back("curve " + std::to_string(ks) + ": " + why);
-      };
-      const Vertex a = r.layout.corner(curve.start).vertex, b = r.layout.corner(curve.end).vertex;
-      // C: the path's vertex nearest to half its length.
-      double total = 0;
-      std::vector<double> acc = {0};
-      for (std::size_t i = 0; i + 1 < curve.path.size(); ++i) {
-        total += (curve.path[i + 1].position(m_) - curve.path[i].position(m_)).norm();
-        acc.push_back(total);
-      }
-      std::size_t mid = 0;
-      for (std::size_t i = 1; i + 1 < curve.path.size(); ++i)
-        if (curve.path[i].is_vertex() && (mid == 0 || std::abs(acc[i] - total / 2) < std::abs(acc[mid] - total / 2))) mid = i;
-      if (mid == 0) {
-        fallback("no middle vertex");
-        continue;
-      }
-      const auto plane = plane_through(m_.position(a), m_.position(b), curve.path[mid].position(m_));
-      if (!plane) {
-        fallback("its ends and middle are collinear (degenerate plane)");
-        continue;
-      }
-      PlaneWalkOptions o;
-      const PatchId left = curve.left, right = curve.right;
-      o.allowed = [&](Face f) {
-        for (PatchId p : face_patches[f.index()])
-          if (p == left || p == right) return true;
-        return false;
-      };
-      const PlaneWalkResult walk = walk_plane(m_, a, b, plane->first, plane->second, o);
-      if (!walk.ok()) {
-        fallback(walk.failure);
-        continue;
-      }
-      if (occupancy.conflicts(k, walk.points)) {
-        fallback("the plane curve meets another curve");
-        continue;
-      }
-      occupancy.remove(k, curve.path);
-      curve.path = walk.points;
-      occupancy.add(k, curve.path);
-      ++r.report.smoothed;
-      r.report.smoothed_curves.push_back(k);
-    }
-  }
-
   std::shared_ptr<const SurfaceMesh> mesh_ptr_;
   const SurfaceMesh& m_;
   const TilePartition& tiles_;
   const RoughLayoutOptions& options_;
   std::vector<int> tile_;
   std::map<TilePair, Chain> chains_;
-  std::vector<char> blocked_;
+  std::vector<char> reserved_;
+  std::vector<int> owner_;  // per vertex, the tile all its faces are in, or -1
 };
 
 }  // namespace

@@ -50,6 +50,16 @@ bool along_edge(const SurfaceMesh& mesh, const SurfacePoint& a, const SurfacePoi
 
 }  // namespace
 
+std::vector<SurfacePoint> snap_path(const SurfaceMesh& mesh, const std::vector<SurfacePoint>& path, double snap_fraction) {
+  std::vector<SurfacePoint> out;
+  out.reserve(path.size());
+  for (const SurfacePoint& raw : path) {
+    const SurfacePoint p = canonical(mesh, raw, snap_fraction);
+    if (out.empty() || !same_point(out.back(), p)) out.push_back(p);
+  }
+  return out;
+}
+
 CutResult cut_mesh(const SurfaceMesh& mesh, std::span<const std::vector<SurfacePoint>> curves, const CutOptions& options) {
   CutResult result;
   std::vector<Vec3> positions(mesh.positions().begin(), mesh.positions().end());
@@ -69,12 +79,8 @@ CutResult cut_mesh(const SurfaceMesh& mesh, std::span<const std::vector<SurfaceP
   };
   result.curves.resize(curves.size());
   for (std::size_t c = 0; c < curves.size(); ++c) {
-    for (const SurfacePoint& raw : curves[c]) {
-      const SurfacePoint p = canonical(mesh, raw, options.snap_fraction);
-      if (!clean[c].empty() && same_point(clean[c].back(), p)) continue;
-      clean[c].push_back(p);
-      result.curves[c].push_back(Vertex(vertex_of(p)));
-    }
+    clean[c] = snap_path(mesh, curves[c], options.snap_fraction);
+    for (const SurfacePoint& p : clean[c]) result.curves[c].push_back(Vertex(vertex_of(p)));
   }
 
   // 2. Chords: curve segments that run through the inside of a face.

@@ -24,6 +24,10 @@ struct CutResult {
   std::vector<std::vector<Vertex>> curves;  //!< per input curve, its chain of new-mesh vertices
 };
 
+//! A curve's points as cut_mesh will use them: edge points within `snap_fraction` of an end moved
+//! onto that vertex, edge points on the edge's own halfedge, consecutive repeats removed.
+std::vector<SurfacePoint> snap_path(const SurfaceMesh& mesh, const std::vector<SurfacePoint>& path, double snap_fraction);
+
 //! Cuts `mesh` along `curves`. Each curve is a sequence of surface points in which consecutive
 //! points lie on a common face (as a walk across faces produces); curves may share end points
 //! but must not cross. New vertices lie exactly on the old edges.
