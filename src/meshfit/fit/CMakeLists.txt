@@ -1,0 +1,7 @@
+meshfit_module(fit
+  SOURCES
+    fit_input.cpp
+    parametrize.cpp
+    patch_fitter.cpp
+    fit_patches.cpp
+  DEPS meshfit_spline meshfit_mesh TBB::tbb)

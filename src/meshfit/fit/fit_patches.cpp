@@ -1,0 +1,301 @@
+#include "meshfit/fit/fit_patches.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include <tbb/parallel_for.h>
+
+#include "meshfit/core/error.h"
+#include "meshfit/spline/knot_vector.h"
+
+namespace meshfit {
+
+BSplineCurve PatchNetwork::curve(std::size_t c) const {
+  std::vector<Vec3> cps;
+  cps.reserve(map.curve[c].size());
+  for (const std::int32_t g : map.curve[c]) cps.push_back(unknowns[static_cast<std::size_t>(g)]);
+  return BSplineCurve::clamped_uniform(map.degree, std::move(cps));
+}
+
+FitPoints make_fit_points(const SurfaceMesh& mesh, const FitInput& input, const std::vector<PatchParametrization>& params,
+                          int n, double min_points_per_control_point) {
+  FitPoints pts;
+  const double factor = min_points_per_control_point;
+  // Curve points: interior chain vertices, each corner once, and edge midpoints where the chain is sparse.
+  std::vector<bool> used(input.n_curves(), false);
+  for (const auto& sides : input.patch_sides)
+    for (const PatchSide& s : sides) used[s.curve.index()] = true;
+  std::unordered_set<std::int32_t> corner_done;
+  pts.curve_begin.push_back(0);
+  for (std::size_t c = 0; c < input.n_curves(); ++c) {
+    if (used[c]) {
+      const auto& chain = input.curve_vertices[c];
+      const std::vector<double> t = arc_length_parameters(mesh, chain);
+      const std::size_t m = chain.size();
+      auto add = [&](const Vec3& x, double tc, bool fixed) {
+        pts.curve_positions.push_back(x);
+        pts.curve_t.push_back(tc);
+        pts.curve_fixed.push_back(fixed ? 1 : 0);
+      };
+      if (corner_done.insert(chain.front().value()).second) add(mesh.position(chain.front()), 0.0, true);
+      if (corner_done.insert(chain.back().value()).second) add(mesh.position(chain.back()), 1.0, true);
+      for (std::size_t i = 1; i + 1 < m; ++i) add(mesh.position(chain[i]), t[i], false);
+      if (static_cast<double>(m) - 2.0 < factor * n)
+        for (std::size_t i = 0; i + 1 < m; ++i)
+          add(0.5 * (mesh.position(chain[i]) + mesh.position(chain[i + 1])), 0.5 * (t[i] + t[i + 1]), false);
+    }
+    pts.curve_begin.push_back(pts.curve_positions.size());
+  }
+  // Patch points: interior vertices, then centroids and interior-edge midpoints where sparse.
+  pts.patch_begin.push_back(0);
+  for (std::size_t p = 0; p < input.n_patches(); ++p) {
+    const PatchParametrization& pp = params[p];
+    const PatchDisk& disk = pp.disk;
+    for (std::size_t i = disk.n_boundary; i < disk.vertices.size(); ++i) {
+      pts.patch_positions.push_back(mesh.position(disk.vertices[i]));
+      pts.patch_uv.push_back(pp.uv[i]);
+    }
+    const double wanted = factor * n * n;
+    if (static_cast<double>(disk.vertices.size()) < wanted) {
+      std::unordered_map<std::int32_t, std::size_t> index;
+      for (std::size_t i = 0; i < disk.vertices.size(); ++i) index.emplace(disk.vertices[i].value(), i);
+      auto uv_of = [&](Vertex v) { return pp.uv[index.at(v.value())]; };
+      for (const Face f : disk.faces) {
+        const auto vs = mesh.vertices(f);
+        pts.patch_positions.push_back(mesh.centroid(f));
+        pts.patch_uv.push_back((uv_of(vs[0]) + uv_of(vs[1]) + uv_of(vs[2])) / 3.0);
+      }
+      if (static_cast<double>(disk.vertices.size() + disk.faces.size()) < wanted)
+        for (const Face f : disk.faces)
+          for (int k = 0; k < 3; ++k) {
+            const Halfedge h = mesh.halfedge(f, k);
+            const Halfedge o = mesh.opposite(h);
+            // Each interior edge once: from the halfedge with the smaller index.
+            if (!o.valid() || input.face_patch[mesh.face(o).index()].index() != p || o < h) continue;
+            const Vertex a = mesh.from_vertex(h), b = mesh.to_vertex(h);
+            pts.patch_positions.push_back(0.5 * (mesh.position(a) + mesh.position(b)));
+            pts.patch_uv.push_back(0.5 * (uv_of(a) + uv_of(b)));
+          }
+    }
+    pts.patch_begin.push_back(pts.patch_positions.size());
+  }
+  return pts;
+}
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct SideRef {
+  std::size_t patch;
+  int side;
+  bool forward;
+};
+
+PatchNetwork build_network(const ControlPointMap& map, std::vector<Vec3> unknowns) {
+  PatchNetwork net;
+  net.map = map;
+  net.unknowns = std::move(unknowns);
+  const int n = map.n;
+  for (const auto& local : map.patch) {
+    std::vector<Vec3> cps;
+    cps.reserve(local.size());
+    for (const std::int32_t g : local) cps.push_back(net.unknowns[static_cast<std::size_t>(g)]);
+    net.patches.push_back(BSplineSurface::clamped_uniform(map.degree, n, n, std::move(cps)));
+  }
+  return net;
+}
+
+//! Distances of the points to the network; moves every free parameter to its closest point.
+struct Projection {
+  std::vector<double> patch_distance, curve_distance;
+  double rms = 0, max = 0;
+};
+
+Projection project(const PatchNetwork& net, FitPoints& pts, const ClosestPointOptions& options) {
+  Projection pr;
+  pr.patch_distance.assign(pts.patch_positions.size(), 0.0);
+  pr.curve_distance.assign(pts.curve_positions.size(), 0.0);
+  const std::size_t n_patches = net.patches.size(), n_curves = pts.curve_begin.size() - 1;
+  tbb::parallel_for(std::size_t{0}, n_patches, [&](std::size_t p) {
+    tbb::parallel_for(pts.patch_begin[p], pts.patch_begin[p + 1], [&](std::size_t k) {
+      const SurfaceClosestPoint cp = refine_closest_point(net.patches[p], pts.patch_positions[k], pts.patch_uv[k].x(),
+                                                          pts.patch_uv[k].y(), options);
+      pts.patch_uv[k] = Vec2(cp.u, cp.v);
+      pr.patch_distance[k] = cp.distance;
+    });
+  });
+  tbb::parallel_for(std::size_t{0}, n_curves, [&](std::size_t c) {
+    if (pts.curve_begin[c] == pts.curve_begin[c + 1]) return;
+    const BSplineCurve curve = net.curve(c);
+    tbb::parallel_for(pts.curve_begin[c], pts.curve_begin[c + 1], [&](std::size_t k) {
+      if (pts.curve_fixed[k]) {
+        pr.curve_distance[k] = (curve.evaluate(pts.curve_t[k]) - pts.curve_positions[k]).norm();
+        return;
+      }
+      const CurveClosestPoint cp = refine_closest_point(curve, pts.curve_positions[k], pts.curve_t[k], options);
+      pts.curve_t[k] = cp.u;
+      pr.curve_distance[k] = cp.distance;
+    });
+  });
+  double sum = 0;
+  for (const double d : pr.patch_distance) sum += d * d, pr.max = std::max(pr.max, d);
+  for (const double d : pr.curve_distance) sum += d * d, pr.max = std::max(pr.max, d);
+  const std::size_t count = pr.patch_distance.size() + pr.curve_distance.size();
+  pr.rms = count ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
+  return pr;
+}
+
+double bounding_box_diagonal(const SurfaceMesh& mesh) {
+  Eigen::AlignedBox3d box;
+  for (const Vec3& x : mesh.positions()) box.extend(x);
+  return box.isEmpty() ? 0.0 : box.diagonal().norm();
+}
+
+void check_options(const FitOptions& o) {
+  std::ostringstream m;
+  if (o.degree < 1 || o.degree > max_spline_degree) m << "degree must be in 1.." << max_spline_degree;
+  else if (o.control_points < o.degree + 1) m << "control points per side must be at least degree + 1 = " << o.degree + 1;
+  else if (o.tolerance && !(*o.tolerance > 0)) m << "tolerance must be positive";
+  else if (o.tolerance && o.max_control_points < o.control_points) m << "max control points must be at least control points";
+  else if (!(o.smoothing >= 0) || !std::isfinite(o.smoothing)) m << "smoothing must be finite and >= 0";
+  else if (o.max_corrections < 0) m << "max corrections must be >= 0";
+  if (!m.str().empty()) throw InvalidInputError("fit options: " + m.str());
+}
+
+}  // namespace
+
+FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
+  check_options(options);
+  validate_fit_input(mesh, input);
+  FitReport report;
+  report.degree = options.degree;
+  report.parametrization = options.parametrization;
+  report.diagonal = bounding_box_diagonal(mesh);
+
+  // Initial parameters, per patch (independent of n).
+  const auto t_param = std::chrono::steady_clock::now();
+  std::vector<std::vector<Face>> faces(input.n_patches());
+  for (std::size_t f = 0; f < input.face_patch.size(); ++f) faces[input.face_patch[f].index()].emplace_back(f);
+  std::vector<PatchParametrization> params(input.n_patches());
+  const ParametrizeOptions popts{.method = options.parametrization};
+  tbb::parallel_for(std::size_t{0}, input.n_patches(), [&](std::size_t p) {
+    params[p] = parametrize_patch(mesh, input, p, patch_disk(mesh, input, p, std::move(faces[p])), popts);
+  });
+  for (const auto& pp : params) report.flipped_faces += pp.flipped_faces;
+  report.seconds.parametrization = seconds_since(t_param);
+
+  // Which patch sides each curve is.
+  std::vector<std::vector<SideRef>> curve_sides(input.n_curves());
+  for (std::size_t p = 0; p < input.n_patches(); ++p)
+    for (int k = 0; k < 4; ++k) {
+      const PatchSide& s = input.patch_sides[p][static_cast<std::size_t>(k)];
+      curve_sides[s.curve.index()].push_back({p, k, s.forward});
+    }
+
+  if (options.tolerance) report.tolerance = options.absolute_tolerance ? *options.tolerance : *options.tolerance * report.diagonal;
+  int n = options.control_points;
+  FitResult result;
+  FitPoints final_points;
+  Projection final_projection;
+  for (;;) {
+    report.tried_control_points.push_back(n);
+    FitPoints pts = make_fit_points(mesh, input, params, n, options.min_points_per_control_point);
+    PatchFitter fitter(number_control_points(input, n, options.degree), pts, options.smoothing);
+    auto fit_once = [&](FitPoints& at) {
+      std::vector<Vec3> x = fitter.solve(at);
+      report.seconds.assembly += fitter.assembly_seconds();
+      report.seconds.solve += fitter.solve_seconds();
+      PatchNetwork net = build_network(fitter.map(), std::move(x));
+      const auto t_proj = std::chrono::steady_clock::now();
+      Projection pr = project(net, at, options.projection);
+      report.seconds.projection += seconds_since(t_proj);
+      return std::pair{std::move(net), std::move(pr)};
+    };
+    auto [net, pr] = fit_once(pts);
+    std::vector<double> history{pr.rms};
+    int corrections = 0;
+    for (int k = 1; k <= options.max_corrections; ++k) {
+      FitPoints next_pts = pts;
+      auto [next_net, next_pr] = fit_once(next_pts);
+      if (!(next_pr.rms <= pr.rms)) break;  // no better: keep the previous fit
+      const bool small_gain = pr.rms - next_pr.rms < options.min_improvement * pr.rms;
+      net = std::move(next_net);
+      pr = std::move(next_pr);
+      pts = std::move(next_pts);
+      history.push_back(pr.rms);
+      corrections = k;
+      if (small_gain) break;
+    }
+    result.network = std::move(net);
+    final_points = std::move(pts);
+    final_projection = std::move(pr);
+    report.control_points = n;
+    report.corrections = corrections;
+    report.rms_history = std::move(history);
+    if (!report.tolerance || final_projection.max <= *report.tolerance) break;
+    if (n >= options.max_control_points) {
+      report.tolerance_met = false;
+      break;
+    }
+    // Next n: predicted from the convergence order (degree + 1), at least n + 1, at most 2n.
+    const double ratio = final_projection.max / *report.tolerance;
+    const int predicted = static_cast<int>(std::ceil(1.1 * n * std::pow(ratio, 1.0 / (options.degree + 1))));
+    n = std::min(options.max_control_points, std::clamp(predicted, n + 1, 2 * n));
+  }
+
+  // Report.
+  report.n_points = final_points.size();
+  report.n_unknowns = result.network.map.n_unknowns;
+  report.max_distance = final_projection.max;
+  report.rms_distance = final_projection.rms;
+  report.patches.resize(input.n_patches());
+  std::vector<double> sum2(input.n_patches(), 0.0);
+  for (std::size_t p = 0; p < input.n_patches(); ++p) {
+    PatchFitReport& pr = report.patches[p];
+    pr.flipped_faces = params[p].flipped_faces;
+    for (std::size_t k = final_points.patch_begin[p]; k < final_points.patch_begin[p + 1]; ++k) {
+      const double d = final_projection.patch_distance[k];
+      sum2[p] += d * d, pr.max_distance = std::max(pr.max_distance, d), ++pr.n_points;
+    }
+  }
+  for (std::size_t c = 0; c < input.n_curves(); ++c)
+    for (const SideRef& s : curve_sides[c])
+      for (std::size_t k = final_points.curve_begin[c]; k < final_points.curve_begin[c + 1]; ++k) {
+        const double d = final_projection.curve_distance[k];
+        PatchFitReport& pr = report.patches[s.patch];
+        sum2[s.patch] += d * d, pr.max_distance = std::max(pr.max_distance, d), ++pr.n_points;
+      }
+  for (std::size_t p = 0; p < input.n_patches(); ++p)
+    report.patches[p].rms_distance = report.patches[p].n_points ? std::sqrt(sum2[p] / static_cast<double>(report.patches[p].n_points)) : 0.0;
+
+  // C0 gap: both patches of each shared curve at the same curve parameters.
+  for (std::size_t c = 0; c < input.n_curves(); ++c) {
+    if (curve_sides[c].size() != 2) continue;
+    std::vector<double> ts(final_points.curve_t.begin() + static_cast<std::ptrdiff_t>(final_points.curve_begin[c]),
+                           final_points.curve_t.begin() + static_cast<std::ptrdiff_t>(final_points.curve_begin[c + 1]));
+    for (int i = 0; i <= 32; ++i) ts.push_back(i / 32.0);
+    const SideRef& a = curve_sides[c][0];
+    const SideRef& b = curve_sides[c][1];
+    for (const double t : ts) {
+      const Vec2 ua = side_to_square(a.side, a.forward ? t : 1.0 - t);
+      const Vec2 ub = side_to_square(b.side, b.forward ? t : 1.0 - t);
+      const double gap = (result.network.patches[a.patch].evaluate(ua.x(), ua.y()) -
+                          result.network.patches[b.patch].evaluate(ub.x(), ub.y())).norm();
+      report.c0_gap = std::max(report.c0_gap, gap);
+    }
+  }
+  report.seconds.total = seconds_since(t_start);
+  result.report = std::move(report);
+  return result;
+}
+
+}  // namespace meshfit

@@ -1,0 +1,104 @@
+#pragma once
+//! \file
+//! Fitting a network of clamped uniform B-spline patches to a mesh split into quad patches
+//! (paper §3): initial parameters, global least squares with shared boundary unknowns (exact C0),
+//! thin-plate fairness, parameter correction, and resolution by control point count or tolerance.
+
+#include <optional>
+#include <vector>
+
+#include "meshfit/fit/fit_input.h"
+#include "meshfit/fit/parametrize.h"
+#include "meshfit/fit/patch_fitter.h"
+#include "meshfit/spline/bspline_curve.h"
+#include "meshfit/spline/bspline_surface.h"
+
+namespace meshfit {
+
+struct FitOptions {
+  int degree = 3;
+  //! Control points per side (the same for all patches); with a tolerance, the first n tried.
+  int control_points = 8;
+  //! Maximum point-to-surface distance to reach by raising n; relative to the bounding-box
+  //! diagonal unless `absolute_tolerance`. Unset: fit with `control_points` only.
+  std::optional<double> tolerance{};
+  bool absolute_tolerance = false;
+  //! Highest n tried in tolerance mode.
+  int max_control_points = 40;
+  Parametrization parametrization = Parametrization::harmonic;
+  //! Thin-plate weight, scale-free (see PatchFitter): 0 turns fairness off.
+  double smoothing = 1e-5;
+  //! Parameter corrections (paper Step 2) at most, per n.
+  int max_corrections = 20;
+  //! Stop correcting when the RMS distance falls by less than this fraction.
+  double min_improvement = 1e-3;
+  //! A patch with fewer than this many points per control point gets its face centroids, then its
+  //! interior edges' midpoints, as extra points (paper §3.1); a curve with fewer than this many per
+  //! control point of its side gets its edges' midpoints.
+  double min_points_per_control_point = 2.0;
+  //! Projection (parameter correction and error measurement).
+  ClosestPointOptions projection{};
+};
+
+//! The fitted network: one surface per patch on [0,1]^2 (fit_input.h's domain convention) and the
+//! shared unknowns they were made from: patches[p].control_points()[a] == unknowns[map.patch[p][a]],
+//! so neighbours' boundary control points are bitwise equal.
+struct PatchNetwork {
+  std::vector<BSplineSurface> patches;
+  ControlPointMap map;
+  std::vector<Vec3> unknowns;
+  //! Curve c as a B-spline from its start corner to its end corner: the common boundary of its patches.
+  //! \pre curve c is a side of some patch (map.curve[c] not empty).
+  BSplineCurve curve(std::size_t c) const;
+};
+
+struct PatchFitReport {
+  std::size_t n_points = 0;     //!< patch points plus the points on its sides
+  double max_distance = 0;      //!< point to surface (closest point), absolute
+  double rms_distance = 0;
+  std::size_t flipped_faces = 0;  //!< of the initial parametrization (0: one-to-one)
+};
+
+struct FitReport {
+  int control_points = 0;  //!< final n
+  int degree = 3;
+  Parametrization parametrization = Parametrization::harmonic;
+  int corrections = 0;     //!< parameter corrections at the final n
+  double diagonal = 0;     //!< bounding-box diagonal of the mesh
+  double max_distance = 0;  //!< over all points, absolute
+  double rms_distance = 0;
+  double max_relative() const { return diagonal > 0 ? max_distance / diagonal : 0.0; }
+  double rms_relative() const { return diagonal > 0 ? rms_distance / diagonal : 0.0; }
+  std::optional<double> tolerance;  //!< absolute tolerance, when one was asked for
+  bool tolerance_met = true;        //!< false when the tolerance was not met by max_control_points
+  //! Largest distance between the two patches of a shared curve, both evaluated at the same curve
+  //! parameters (curve points and uniform samples). Rounding only: the control points are the same.
+  double c0_gap = 0;
+  std::size_t flipped_faces = 0;   //!< over all patches
+  std::size_t n_points = 0;
+  std::size_t n_unknowns = 0;
+  std::vector<double> rms_history;  //!< RMS after the first solve and after each correction (final n)
+  std::vector<int> tried_control_points;
+  std::vector<PatchFitReport> patches;
+  struct Seconds {
+    double parametrization = 0, assembly = 0, solve = 0, projection = 0, total = 0;
+  } seconds;
+};
+
+struct FitResult {
+  PatchNetwork network;
+  FitReport report;
+};
+
+//! Fits every patch of `input` on `mesh`.
+//! \throw InvalidInputError for an invalid input (validate_fit_input) or options (degree < 1,
+//!        control_points < degree + 1, negative smoothing or tolerance); TopologyError when a patch
+//!        is not enclosed by its sides; SolverError when the least squares cannot be solved.
+FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitOptions& options = {});
+
+//! Fitting points for n control points per side from the patches' parametrizations (see FitPoints
+//! and FitOptions::min_points_per_control_point). `params[p]` is patch p's.
+FitPoints make_fit_points(const SurfaceMesh& mesh, const FitInput& input, const std::vector<PatchParametrization>& params,
+                          int n, double min_points_per_control_point);
+
+}  // namespace meshfit

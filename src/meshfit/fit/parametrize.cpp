@@ -1,0 +1,286 @@
+#include "meshfit/fit/parametrize.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <unordered_map>
+
+#include <Eigen/SparseLU>
+#include <tbb/parallel_for.h>
+
+#include "meshfit/core/error.h"
+
+namespace meshfit {
+
+const char* parametrization_name(Parametrization method) {
+  return method == Parametrization::coons ? "coons" : "harmonic";
+}
+
+std::vector<double> arc_length_parameters(const SurfaceMesh& mesh, const std::vector<Vertex>& chain) {
+  std::vector<double> t(chain.size(), 0.0);
+  if (chain.size() < 2) return t;
+  for (std::size_t i = 1; i < chain.size(); ++i) t[i] = t[i - 1] + (mesh.position(chain[i]) - mesh.position(chain[i - 1])).norm();
+  const double total = t.back();
+  for (std::size_t i = 1; i + 1 < chain.size(); ++i)
+    t[i] = total > 0 ? t[i] / total : static_cast<double>(i) / static_cast<double>(chain.size() - 1);
+  t.back() = 1.0;
+  return t;
+}
+
+Vec2 side_to_square(int k, double s) {
+  switch (k) {
+    case 0: return {s, 0.0};
+    case 1: return {1.0, s};
+    case 2: return {1.0 - s, 1.0};
+    default: return {0.0, 1.0 - s};
+  }
+}
+
+PatchDisk patch_disk(const SurfaceMesh& mesh, const FitInput& input, std::size_t p) {
+  std::vector<Face> faces;
+  for (std::size_t f = 0; f < input.face_patch.size(); ++f)
+    if (input.face_patch[f].index() == p) faces.emplace_back(f);
+  return patch_disk(mesh, input, p, std::move(faces));
+}
+
+PatchDisk patch_disk(const SurfaceMesh& mesh, const FitInput& input, std::size_t p, std::vector<Face> faces) {
+  PatchDisk disk;
+  disk.faces = std::move(faces);
+  std::unordered_map<std::int32_t, std::size_t> index;
+  for (int k = 0; k < 4; ++k) {
+    const std::vector<Vertex> chain = side_vertices(input, p, k);
+    disk.corners[static_cast<std::size_t>(k)] = disk.vertices.size();
+    for (std::size_t i = 0; i + 1 < chain.size(); ++i)
+      if (index.emplace(chain[i].value(), disk.vertices.size()).second) disk.vertices.push_back(chain[i]);
+  }
+  disk.n_boundary = disk.vertices.size();
+  std::vector<Vertex> interior;
+  for (const Face f : disk.faces)
+    for (const Vertex v : mesh.vertices(f))
+      if (!index.contains(v.value())) interior.push_back(v);
+  std::sort(interior.begin(), interior.end());
+  interior.erase(std::unique(interior.begin(), interior.end()), interior.end());
+  for (const Vertex v : interior) {
+    bool enclosed = !mesh.is_boundary(v);
+    mesh.for_each_outgoing(v, [&](Halfedge h) {
+      if (input.face_patch[mesh.face(h).index()].index() != p) enclosed = false;
+    });
+    if (!enclosed) {
+      std::ostringstream m;
+      m << "fit input: vertex " << v.value() << " of patch " << p
+        << " is not on the patch's sides but touches another patch or the mesh boundary";
+      throw TopologyError(m.str());
+    }
+    disk.vertices.push_back(v);
+  }
+  return disk;
+}
+
+std::size_t count_flipped_faces(const SurfaceMesh& mesh, const PatchDisk& disk, const std::vector<Vec2>& uv) {
+  std::unordered_map<std::int32_t, std::size_t> index;
+  for (std::size_t i = 0; i < disk.vertices.size(); ++i) index.emplace(disk.vertices[i].value(), i);
+  std::size_t flipped = 0;
+  for (const Face f : disk.faces) {
+    const auto vs = mesh.vertices(f);
+    const Vec2& a = uv[index.at(vs[0].value())];
+    const Vec2& b = uv[index.at(vs[1].value())];
+    const Vec2& c = uv[index.at(vs[2].value())];
+    const double area2 = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+    if (!(area2 > 0)) ++flipped;
+  }
+  return flipped;
+}
+
+namespace {
+
+//! A side's polyline with its arc-length parameters s (increasing from 0 to 1).
+struct Polyline {
+  std::vector<double> s;
+  std::vector<Vec3> p;
+  //! Point and derivative at parameter x in [0,1] (derivative of the segment holding x).
+  void evaluate(double x, Vec3& point, Vec3& derivative) const {
+    const std::size_t n = s.size();
+    std::size_t i = static_cast<std::size_t>(std::upper_bound(s.begin(), s.end(), x) - s.begin());
+    i = std::clamp<std::size_t>(i, 1, n - 1);
+    // Skip zero-length segments so the derivative stays finite.
+    while (i + 1 < n && s[i] <= s[i - 1]) ++i;
+    const double len = s[i] - s[i - 1];
+    if (len <= 0) {
+      point = p[i];
+      derivative.setZero();
+      return;
+    }
+    const double a = std::clamp((x - s[i - 1]) / len, 0.0, 1.0);
+    point = (1 - a) * p[i - 1] + a * p[i];
+    derivative = (p[i] - p[i - 1]) / len;
+  }
+};
+
+//! Bilinearly blended Coons patch of the four sides: bottom(u) = side 0, right(v) = side 1,
+//! top(u) = side 2 at 1 - u, left(v) = side 3 at 1 - v.
+struct CoonsPatch {
+  std::array<Polyline, 4> side;
+  Vec3 c00, c10, c11, c01;
+
+  void evaluate(double u, double v, Vec3& s, Vec3& su, Vec3& sv) const {
+    Vec3 b, db, r, dr, t, dt, l, dl;
+    side[0].evaluate(u, b, db);
+    side[1].evaluate(v, r, dr);
+    side[2].evaluate(1 - u, t, dt);
+    dt = -dt;
+    side[3].evaluate(1 - v, l, dl);
+    dl = -dl;
+    s = (1 - v) * b + v * t + (1 - u) * l + u * r -
+        ((1 - u) * (1 - v) * c00 + u * (1 - v) * c10 + (1 - u) * v * c01 + u * v * c11);
+    su = (1 - v) * db + v * dt - l + r - (-(1 - v) * c00 + (1 - v) * c10 - v * c01 + v * c11);
+    sv = -b + t + (1 - u) * dl + u * dr - (-(1 - u) * c00 - u * c10 + (1 - u) * c01 + u * c11);
+  }
+};
+
+void parametrize_coons(const SurfaceMesh& mesh, const FitInput& input, std::size_t p, const PatchDisk& disk,
+                       std::vector<Vec2>& uv, const ParametrizeOptions& options) {
+  CoonsPatch coons;
+  for (int k = 0; k < 4; ++k) {
+    const PatchSide& ps = input.patch_sides[p][static_cast<std::size_t>(k)];
+    const std::vector<Vertex>& chain = input.curve_vertices[ps.curve.index()];
+    const std::vector<double> t = arc_length_parameters(mesh, chain);
+    Polyline& line = coons.side[static_cast<std::size_t>(k)];
+    const std::size_t m = chain.size();
+    for (std::size_t i = 0; i < m; ++i) {
+      const std::size_t c = ps.forward ? i : m - 1 - i;
+      line.s.push_back(ps.forward ? t[c] : 1.0 - t[c]);
+      line.p.push_back(mesh.position(chain[c]));
+    }
+  }
+  coons.c00 = mesh.position(disk.vertices[disk.corners[0]]);
+  coons.c10 = mesh.position(disk.vertices[disk.corners[1]]);
+  coons.c11 = mesh.position(disk.vertices[disk.corners[2]]);
+  coons.c01 = mesh.position(disk.vertices[disk.corners[3]]);
+
+  const int g = std::max(options.coons_grid, 1);
+  std::vector<Vec3> samples(static_cast<std::size_t>((g + 1) * (g + 1)));
+  for (int a = 0; a <= g; ++a)
+    for (int b = 0; b <= g; ++b) {
+      Vec3 su, sv;
+      coons.evaluate(static_cast<double>(a) / g, static_cast<double>(b) / g, samples[static_cast<std::size_t>(a * (g + 1) + b)], su, sv);
+    }
+  const std::size_t first = disk.n_boundary;
+  tbb::parallel_for(first, disk.vertices.size(), [&](std::size_t i) {
+    const Vec3& q = mesh.position(disk.vertices[i]);
+    // Start: the nearest sample.
+    std::size_t best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const double d = (samples[k] - q).squaredNorm();
+      if (d < best_d) best_d = d, best = k;
+    }
+    double u = static_cast<double>(best / static_cast<std::size_t>(g + 1)) / g;
+    double v = static_cast<double>(best % static_cast<std::size_t>(g + 1)) / g;
+    // Gauss-Newton on |C(u,v) - q|^2, clamped to the square, step halved until the distance drops.
+    Vec3 s, su, sv;
+    coons.evaluate(u, v, s, su, sv);
+    double d = (s - q).squaredNorm();
+    for (int it = 0; it < options.coons_iterations; ++it) {
+      const Vec3 r = q - s;
+      Eigen::Matrix2d jtj;
+      jtj << su.dot(su), su.dot(sv), su.dot(sv), sv.dot(sv);
+      const Vec2 jtr(su.dot(r), sv.dot(r));
+      Vec2 step = jtj.ldlt().solve(jtr);
+      if (!step.allFinite()) break;
+      bool accepted = false;
+      for (int h = 0; h < 30 && !accepted; ++h, step *= 0.5) {
+        const double un = std::clamp(u + step.x(), 0.0, 1.0), vn = std::clamp(v + step.y(), 0.0, 1.0);
+        Vec3 sn, sun, svn;
+        coons.evaluate(un, vn, sn, sun, svn);
+        const double dn = (sn - q).squaredNorm();
+        if (dn < d) {
+          accepted = true;
+          const double moved = std::abs(un - u) + std::abs(vn - v);
+          u = un, v = vn, s = sn, su = sun, sv = svn, d = dn;
+          if (moved < 1e-13) it = options.coons_iterations;
+        }
+      }
+      if (!accepted) break;
+    }
+    uv[i] = Vec2(u, v);
+  });
+}
+
+void parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std::vector<Vec2>& uv) {
+  const std::size_t nb = disk.n_boundary;
+  const std::size_t m = disk.vertices.size() - nb;
+  if (m == 0) return;
+  std::unordered_map<std::int32_t, std::size_t> index;
+  for (std::size_t i = 0; i < disk.vertices.size(); ++i) index.emplace(disk.vertices[i].value(), i);
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
+  // Row of interior vertex i: sum_j w_ij (x_i - x_j) = 0, w_ij = (tan(a/2) + tan(b/2)) / |x_i - x_j|,
+  // a, b the angles at i next to edge ij; each face adds its angle's half-tangent to both edges at i.
+  for (const Face f : disk.faces) {
+    const auto vs = mesh.vertices(f);
+    for (int c = 0; c < 3; ++c) {
+      const std::size_t i = index.at(vs[static_cast<std::size_t>(c)].value());
+      if (i < nb) continue;
+      const std::size_t j = index.at(vs[static_cast<std::size_t>((c + 1) % 3)].value());
+      const std::size_t k = index.at(vs[static_cast<std::size_t>((c + 2) % 3)].value());
+      const Vec3 a = mesh.position(disk.vertices[j]) - mesh.position(disk.vertices[i]);
+      const Vec3 b = mesh.position(disk.vertices[k]) - mesh.position(disk.vertices[i]);
+      const double la = a.norm(), lb = b.norm();
+      const double denom = la * lb + a.dot(b);
+      const double half_tan = denom > 0 ? a.cross(b).norm() / denom : 1e12;
+      const auto row = static_cast<Eigen::Index>(i - nb);
+      for (const auto& [other, len] : {std::pair{j, la}, std::pair{k, lb}}) {
+        const double w = half_tan / std::max(len, std::numeric_limits<double>::min());
+        triplets.emplace_back(row, row, w);
+        if (other < nb)
+          rhs.row(row) += w * uv[other].transpose();
+        else
+          triplets.emplace_back(row, static_cast<Eigen::Index>(other - nb), -w);
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+  a.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  lu.compute(a);
+  if (lu.info() != Eigen::Success) throw SolverError("mean-value parametrization: the system could not be factorized");
+  const Eigen::MatrixX2d x = lu.solve(rhs);
+  if (lu.info() != Eigen::Success || !x.allFinite()) throw SolverError("mean-value parametrization: solve failed");
+  for (std::size_t i = 0; i < m; ++i) uv[nb + i] = Vec2(std::clamp(x(static_cast<Eigen::Index>(i), 0), 0.0, 1.0),
+                                                      std::clamp(x(static_cast<Eigen::Index>(i), 1), 0.0, 1.0));
+}
+
+}  // namespace
+
+PatchParametrization parametrize_patch(const SurfaceMesh& mesh, const FitInput& input, std::size_t p,
+                                       const ParametrizeOptions& options) {
+  return parametrize_patch(mesh, input, p, patch_disk(mesh, input, p), options);
+}
+
+PatchParametrization parametrize_patch(const SurfaceMesh& mesh, const FitInput& input, std::size_t p, PatchDisk disk,
+                                       const ParametrizeOptions& options) {
+  PatchParametrization result;
+  result.disk = std::move(disk);
+  const PatchDisk& d = result.disk;
+  result.uv.assign(d.vertices.size(), Vec2::Zero());
+  // Boundary: each side by its curve's arc length in the curve's own direction.
+  std::size_t at = 0;
+  for (int k = 0; k < 4; ++k) {
+    const PatchSide& ps = input.patch_sides[p][static_cast<std::size_t>(k)];
+    const std::vector<double> t = arc_length_parameters(mesh, input.curve_vertices[ps.curve.index()]);
+    const std::size_t m = t.size();
+    for (std::size_t i = 0; i + 1 < m && at < d.n_boundary; ++i, ++at) {
+      const double s = ps.forward ? t[i] : 1.0 - t[m - 1 - i];
+      result.uv[at] = side_to_square(k, s);
+    }
+  }
+  if (options.method == Parametrization::coons)
+    parametrize_coons(mesh, input, p, d, result.uv, options);
+  else
+    parametrize_mean_value(mesh, d, result.uv);
+  result.flipped_faces = count_flipped_faces(mesh, d, result.uv);
+  return result;
+}
+
+}  // namespace meshfit

@@ -1,0 +1,326 @@
+#include "meshfit/fit/patch_fitter.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include <tbb/parallel_for.h>
+
+#include "meshfit/core/assert.h"
+#include "meshfit/core/error.h"
+#include "meshfit/spline/basis.h"
+#include "meshfit/spline/knot_vector.h"
+
+namespace meshfit {
+
+int side_control_point(int side, int k, int n) {
+  switch (side) {
+    case 0: return k * n;
+    case 1: return (n - 1) * n + k;
+    case 2: return (n - 1 - k) * n + (n - 1);
+    default: return n - 1 - k;
+  }
+}
+
+ControlPointMap number_control_points(const FitInput& input, int n, int degree) {
+  ControlPointMap map;
+  map.degree = degree;
+  map.n = n;
+  std::vector<bool> used(input.n_curves(), false);
+  for (const auto& sides : input.patch_sides)
+    for (const PatchSide& s : sides) used[s.curve.index()] = true;
+  std::int32_t next = 0;
+  std::map<std::int32_t, std::int32_t> corner;  // corner vertex -> unknown
+  auto corner_unknown = [&](Vertex v) {
+    auto [it, inserted] = corner.try_emplace(v.value(), next);
+    if (inserted) ++next;
+    return it->second;
+  };
+  map.curve.resize(input.n_curves());
+  for (std::size_t c = 0; c < input.n_curves(); ++c) {
+    if (!used[c]) continue;
+    map.curve[c].assign(static_cast<std::size_t>(n), -1);
+    map.curve[c].front() = corner_unknown(input.curve_vertices[c].front());
+    map.curve[c].back() = corner_unknown(input.curve_vertices[c].back());
+  }
+  map.n_corners = static_cast<std::size_t>(next);
+  for (std::size_t c = 0; c < input.n_curves(); ++c)
+    for (int k = 1; used[c] && k + 1 < n; ++k) map.curve[c][static_cast<std::size_t>(k)] = next++;
+  map.patch.resize(input.n_patches());
+  for (std::size_t p = 0; p < input.n_patches(); ++p) {
+    auto& local = map.patch[p];
+    local.assign(static_cast<std::size_t>(n * n), -1);
+    for (int side = 0; side < 4; ++side) {
+      const PatchSide& s = input.patch_sides[p][static_cast<std::size_t>(side)];
+      for (int k = 0; k < n; ++k) {
+        const int ck = s.forward ? k : n - 1 - k;
+        local[static_cast<std::size_t>(side_control_point(side, k, n))] = map.curve[s.curve.index()][static_cast<std::size_t>(ck)];
+      }
+    }
+    for (int i = 1; i + 1 < n; ++i)
+      for (int j = 1; j + 1 < n; ++j) local[static_cast<std::size_t>(i * n + j)] = next++;
+  }
+  map.n_unknowns = static_cast<std::size_t>(next);
+  return map;
+}
+
+namespace {
+
+//! Gauss-Legendre nodes and weights on [0,1] with m points (exact for degree 2m - 1).
+void gauss_legendre(int m, std::vector<double>& nodes, std::vector<double>& weights) {
+  nodes.assign(static_cast<std::size_t>(m), 0.0);
+  weights.assign(static_cast<std::size_t>(m), 0.0);
+  for (int i = 0; i < m; ++i) {
+    double x = std::cos(std::numbers::pi * (i + 0.75) / (m + 0.5));
+    double dp = 1.0;
+    for (int it = 0; it < 100; ++it) {
+      double p0 = 1.0, p1 = x;
+      for (int k = 2; k <= m; ++k) {
+        const double pk = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+        p0 = p1;
+        p1 = pk;
+      }
+      if (m == 1) p1 = x, p0 = 1.0;
+      dp = m * (x * p1 - p0) / (x * x - 1);
+      const double dx = p1 / dp;
+      x -= dx;
+      if (std::abs(dx) < 1e-16) break;
+    }
+    nodes[static_cast<std::size_t>(i)] = 0.5 * (1 - x);
+    weights[static_cast<std::size_t>(i)] = 1.0 / ((1 - x * x) * dp * dp);  // 2 / ((1-x^2) P'^2), halved for [0,1]
+  }
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+std::array<std::vector<double>, 3> basis_gram_matrices(int degree, int n) {
+  const std::vector<double> knots = clamped_uniform_knots(degree, n);
+  std::array<std::vector<double>, 3> gram;
+  for (auto& g : gram) g.assign(static_cast<std::size_t>(n * n), 0.0);
+  std::vector<double> nodes, weights;
+  gauss_legendre(degree + 1, nodes, weights);
+  const int p1 = degree + 1;
+  std::vector<double> ders(static_cast<std::size_t>(3 * p1));
+  for (int span = degree; span < n; ++span) {
+    const double a = knots[static_cast<std::size_t>(span)], b = knots[static_cast<std::size_t>(span + 1)];
+    if (!(b > a)) continue;
+    for (std::size_t q = 0; q < nodes.size(); ++q) {
+      const double u = a + (b - a) * nodes[q], w = (b - a) * weights[q];
+      basis_derivatives(knots, degree, span, u, 2, ders);
+      for (int d = 0; d < 3; ++d)
+        for (int r = 0; r < p1; ++r)
+          for (int s = 0; s < p1; ++s)
+            gram[static_cast<std::size_t>(d)][static_cast<std::size_t>((span - degree + r) * n + (span - degree + s))] +=
+                w * (ders[static_cast<std::size_t>(d * p1 + r)] * ders[static_cast<std::size_t>(d * p1 + s)]);
+    }
+  }
+  return gram;
+}
+
+PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing)
+    : map_(std::move(map)), band_(2 * map_.degree + 1) {
+  const int n = map_.n, p = map_.degree, b = band_;
+  const std::size_t n_patches = map_.patch.size(), n_curves = map_.curve.size();
+  // Fairness weights: smoothing times the patch's points (inside and on its sides) per unit domain area.
+  lambda_.assign(n_patches, 0.0);
+  for (std::size_t q = 0; q < n_patches; ++q) lambda_[q] = static_cast<double>(points.patch_begin[q + 1] - points.patch_begin[q]);
+  // Curve points count for both patches of the curve: find them through the shared unknowns.
+  {
+    std::vector<std::vector<std::size_t>> curve_patches(n_curves);
+    std::map<std::pair<std::int32_t, std::int32_t>, std::size_t> curve_of_ends;
+    for (std::size_t c = 0; c < n_curves; ++c)
+      if (!map_.curve[c].empty() && n > 2) curve_of_ends.emplace(std::pair{map_.curve[c][1], map_.curve[c][1]}, c);
+    for (std::size_t q = 0; q < n_patches; ++q)
+      for (int side = 0; side < 4; ++side) {
+        const std::int32_t g = map_.patch[q][static_cast<std::size_t>(side_control_point(side, 1, n))];
+        if (auto it = curve_of_ends.find({g, g}); it != curve_of_ends.end()) curve_patches[it->second].push_back(q);
+      }
+    for (std::size_t c = 0; c < n_curves; ++c)
+      for (const std::size_t q : curve_patches[c])
+        lambda_[q] += static_cast<double>(points.curve_begin[c + 1] - points.curve_begin[c]);
+  }
+  // lambda_p = smoothing * N_p * h^4 (h = 1 / (n - degree), the knot spacing): the fairness term's
+  // diagonal is then about `smoothing` times the data term's whatever n, the point count or the scale.
+  const double h = 1.0 / (n - p);
+  for (double& l : lambda_) l *= smoothing * h * h * h * h;
+
+  // Thin-plate band of one patch: K_(ij)(kl) = G2_ik G0_jl + 2 G1_ik G1_jl + G0_ik G2_jl.
+  const auto gram = basis_gram_matrices(p, n);
+  fairness_.assign(static_cast<std::size_t>(n * n * b * b), 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int di = -p; di <= p; ++di)
+        for (int dj = -p; dj <= p; ++dj) {
+          const int k = i + di, l = j + dj;
+          if (k < 0 || k >= n || l < 0 || l >= n) continue;
+          const auto ik = static_cast<std::size_t>(i * n + k), jl = static_cast<std::size_t>(j * n + l);
+          fairness_[static_cast<std::size_t>((i * n + j) * b * b + (di + p) * b + (dj + p))] =
+              gram[2][ik] * gram[0][jl] + 2 * gram[1][ik] * gram[1][jl] + gram[0][ik] * gram[2][jl];
+        }
+
+  // Sparsity pattern (lower triangle) and the slots of every local band entry.
+  std::vector<Eigen::Triplet<double, std::int32_t>> triplets;
+  for (std::size_t q = 0; q < n_patches; ++q)
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int di = -p; di <= p; ++di)
+          for (int dj = -p; dj <= p; ++dj) {
+            const int k = i + di, l = j + dj;
+            if (k < 0 || k >= n || l < 0 || l >= n) continue;
+            const std::int32_t r = map_.patch[q][static_cast<std::size_t>(i * n + j)], c = map_.patch[q][static_cast<std::size_t>(k * n + l)];
+            if (r >= c) triplets.emplace_back(r, c, 0.0);
+          }
+  for (std::size_t c = 0; c < n_curves; ++c)
+    for (int i = 0; i < n && !map_.curve[c].empty(); ++i)
+      for (int d = -p; d <= p; ++d) {
+        const int k = i + d;
+        if (k < 0 || k >= n) continue;
+        const std::int32_t r = map_.curve[c][static_cast<std::size_t>(i)], col = map_.curve[c][static_cast<std::size_t>(k)];
+        if (r >= col) triplets.emplace_back(r, col, 0.0);
+      }
+  const auto size = static_cast<Eigen::Index>(map_.n_unknowns);
+  matrix_.resize(size, size);
+  matrix_.setFromTriplets(triplets.begin(), triplets.end());
+  matrix_.makeCompressed();
+  auto slot = [&](std::int32_t r, std::int32_t c) -> std::int32_t {
+    if (r < c) return -1;
+    const int* begin = matrix_.innerIndexPtr() + matrix_.outerIndexPtr()[c];
+    const int* end = matrix_.innerIndexPtr() + matrix_.outerIndexPtr()[c + 1];
+    const int* it = std::lower_bound(begin, end, r);
+    MESHFIT_ENSURE(it != end && *it == r, "normal matrix pattern misses an entry");
+    return static_cast<std::int32_t>(it - matrix_.innerIndexPtr());
+  };
+  patch_slots_.resize(n_patches);
+  for (std::size_t q = 0; q < n_patches; ++q) {
+    auto& slots = patch_slots_[q];
+    slots.assign(static_cast<std::size_t>(n * n * b * b), -1);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int di = -p; di <= p; ++di)
+          for (int dj = -p; dj <= p; ++dj) {
+            const int k = i + di, l = j + dj;
+            if (k < 0 || k >= n || l < 0 || l >= n) continue;
+            slots[static_cast<std::size_t>((i * n + j) * b * b + (di + p) * b + (dj + p))] =
+                slot(map_.patch[q][static_cast<std::size_t>(i * n + j)], map_.patch[q][static_cast<std::size_t>(k * n + l)]);
+          }
+  }
+  curve_slots_.resize(n_curves);
+  for (std::size_t c = 0; c < n_curves; ++c) {
+    if (map_.curve[c].empty()) continue;
+    auto& slots = curve_slots_[c];
+    slots.assign(static_cast<std::size_t>(n * b), -1);
+    for (int i = 0; i < n; ++i)
+      for (int d = -p; d <= p; ++d) {
+        const int k = i + d;
+        if (k < 0 || k >= n) continue;
+        slots[static_cast<std::size_t>(i * b + d + p)] = slot(map_.curve[c][static_cast<std::size_t>(i)], map_.curve[c][static_cast<std::size_t>(k)]);
+      }
+  }
+}
+
+std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = map_.n, p = map_.degree, b = band_, p1 = p + 1;
+  const std::size_t n_patches = map_.patch.size(), n_curves = map_.curve.size();
+  const std::vector<double> knots = clamped_uniform_knots(p, n);
+  const std::size_t patch_band = static_cast<std::size_t>(n * n * b * b), curve_band = static_cast<std::size_t>(n * b);
+
+  // Local normal equations per patch and per curve, in parallel, each in its own buffer.
+  std::vector<std::vector<double>> patch_a(n_patches), curve_a(n_curves);
+  std::vector<std::vector<Vec3>> patch_r(n_patches), curve_r(n_curves);
+  tbb::parallel_for(std::size_t{0}, n_patches, [&](std::size_t q) {
+    auto& a = patch_a[q];
+    auto& r = patch_r[q];
+    a.assign(patch_band, 0.0);
+    r.assign(static_cast<std::size_t>(n * n), Vec3::Zero());
+    std::array<double, max_spline_degree + 1> nu{}, nv{};
+    for (std::size_t k = points.patch_begin[q]; k < points.patch_begin[q + 1]; ++k) {
+      const Vec2& uv = points.patch_uv[k];
+      const int su = find_span(knots, p, uv.x()), sv = find_span(knots, p, uv.y());
+      basis_functions(knots, p, su, uv.x(), nu);
+      basis_functions(knots, p, sv, uv.y(), nv);
+      const Vec3& x = points.patch_positions[k];
+      for (int i = 0; i < p1; ++i)
+        for (int j = 0; j < p1; ++j) {
+          const double w = nu[static_cast<std::size_t>(i)] * nv[static_cast<std::size_t>(j)];
+          const auto row = static_cast<std::size_t>((su - p + i) * n + (sv - p + j));
+          r[row] += w * x;
+          double* band_row = a.data() + row * static_cast<std::size_t>(b * b);
+          for (int k2 = 0; k2 < p1; ++k2) {
+            const double wk = w * nu[static_cast<std::size_t>(k2)];
+            double* cell = band_row + (k2 - i + p) * b + (p - j);
+            for (int l2 = 0; l2 < p1; ++l2) cell[l2] += wk * nv[static_cast<std::size_t>(l2)];
+          }
+        }
+    }
+    const double lambda = lambda_[q];
+    if (lambda != 0)
+      for (std::size_t e = 0; e < patch_band; ++e) a[e] += lambda * fairness_[e];
+  });
+  tbb::parallel_for(std::size_t{0}, n_curves, [&](std::size_t c) {
+    if (map_.curve[c].empty()) return;
+    auto& a = curve_a[c];
+    auto& r = curve_r[c];
+    a.assign(curve_band, 0.0);
+    r.assign(static_cast<std::size_t>(n), Vec3::Zero());
+    std::array<double, max_spline_degree + 1> nt{};
+    for (std::size_t k = points.curve_begin[c]; k < points.curve_begin[c + 1]; ++k) {
+      const double t = points.curve_t[k];
+      const int s = find_span(knots, p, t);
+      basis_functions(knots, p, s, t, nt);
+      for (int i = 0; i < p1; ++i) {
+        const auto row = static_cast<std::size_t>(s - p + i);
+        r[row] += nt[static_cast<std::size_t>(i)] * points.curve_positions[k];
+        for (int j = 0; j < p1; ++j) a[row * static_cast<std::size_t>(b) + static_cast<std::size_t>(j - i + p)] += nt[static_cast<std::size_t>(i)] * nt[static_cast<std::size_t>(j)];
+      }
+    }
+  });
+  // Sum into the global system in a fixed order.
+  double* values = matrix_.valuePtr();
+  std::fill(values, values + matrix_.nonZeros(), 0.0);
+  Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(static_cast<Eigen::Index>(map_.n_unknowns), 3);
+  for (std::size_t q = 0; q < n_patches; ++q) {
+    const auto& slots = patch_slots_[q];
+    for (std::size_t e = 0; e < patch_band; ++e)
+      if (slots[e] >= 0) values[slots[e]] += patch_a[q][e];
+    for (std::size_t k = 0; k < patch_r[q].size(); ++k) rhs.row(map_.patch[q][k]) += patch_r[q][k].transpose();
+  }
+  for (std::size_t c = 0; c < n_curves; ++c) {
+    if (map_.curve[c].empty()) continue;
+    const auto& slots = curve_slots_[c];
+    for (std::size_t e = 0; e < curve_band; ++e)
+      if (slots[e] >= 0) values[slots[e]] += curve_a[c][e];
+    for (std::size_t k = 0; k < curve_r[c].size(); ++k) rhs.row(map_.curve[c][k]) += curve_r[c][k].transpose();
+  }
+  assembly_seconds_ = seconds_since(t0);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  if (!analyzed_) {
+    llt_.analyzePattern(matrix_);
+    analyzed_ = true;
+  }
+  llt_.factorize(matrix_);
+  if (llt_.info() != Eigen::Success) {
+    std::ostringstream m;
+    m << "fit: the normal matrix (" << map_.n_unknowns << " unknowns, " << map_.n << "x" << map_.n
+      << " control points per patch) is not positive definite: too few points for the control points; "
+         "use fewer control points or a positive smoothing";
+    throw SolverError(m.str());
+  }
+  const Eigen::MatrixX3d x = llt_.solve(rhs);
+  solve_seconds_ = seconds_since(t1);
+  if (!x.allFinite()) throw SolverError("fit: the least-squares solution is not finite");
+  std::vector<Vec3> result(map_.n_unknowns);
+  for (std::size_t k = 0; k < result.size(); ++k) result[k] = x.row(static_cast<Eigen::Index>(k)).transpose();
+  return result;
+}
+
+}  // namespace meshfit

@@ -1,0 +1,110 @@
+#pragma once
+//! \file
+//! Global least squares over a quad patch network with shared boundary unknowns (paper §3.2,
+//! Step 1): every patch n by n control points on the same clamped uniform knots; corners shared by
+//! all patches around them, curve-interior control points by the curve's two patches, the rest
+//! owned by one patch. One sparse SPD normal matrix, one factorization, three right-hand sides.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include "meshfit/core/types.h"
+#include "meshfit/fit/fit_input.h"
+
+namespace meshfit {
+
+//! Patch-local control points to global unknowns.
+//! Unknowns are numbered corners first (in order of first appearance over the curves' ends), then
+//! each curve's n - 2 interior control points (curve order), then each patch's (n-2)^2 interior ones.
+struct ControlPointMap {
+  int degree = 3;
+  int n = 0;  //!< control points per side, the same for every patch and both directions
+  std::size_t n_unknowns = 0;
+  std::size_t n_corners = 0;
+  //! patch[p][i * n + j]: unknown of patch p's control point P_ij (i along u, j along v).
+  std::vector<std::vector<std::int32_t>> patch;
+  //! curve[c][k]: unknown of curve c's k-th control point, k = 0 at the curve's start; empty for an
+  //! unused curve id. The side k of a patch holds these in its own direction (reversed when
+  //! backward), in the row/column given by fit_input.h's domain convention.
+  std::vector<std::vector<std::int32_t>> curve;
+};
+
+//! \pre validate_fit_input passed, n >= degree + 1, degree >= 1.
+ControlPointMap number_control_points(const FitInput& input, int n, int degree = 3);
+
+//! Patch-local index i * n + j of the control point that is the k-th (in the side's traversal
+//! order) control point of side `side`.
+int side_control_point(int side, int k, int n);
+
+//! The points being fitted and their parameters.
+//! Patch points lie inside a patch and have (u,v) on its square; curve points lie on a curve (its
+//! chain's interior vertices, and each corner once, on the first curve that ends there) and have a
+//! parameter t along the curve in the curve's own direction. A curve point depends only on the
+//! curve's n control points, which both patches share, so it has one parameter for both patches.
+struct FitPoints {
+  std::vector<std::size_t> patch_begin;  //!< patch p owns [patch_begin[p], patch_begin[p + 1]); size #patches + 1
+  std::vector<Vec3> patch_positions;
+  std::vector<Vec2> patch_uv;             //!< in [0,1]^2
+  std::vector<std::size_t> curve_begin;  //!< curve c owns [curve_begin[c], curve_begin[c + 1]); size #curves + 1
+  std::vector<Vec3> curve_positions;
+  std::vector<double> curve_t;            //!< in [0,1], curve direction
+  std::vector<std::uint8_t> curve_fixed;  //!< 1 for corners: t stays 0 or 1
+  std::size_t size() const { return patch_positions.size() + curve_positions.size(); }
+};
+
+//! Minimizes  sum_points |S(params) - point|^2 + sum_patches lambda_p E_tp(S_p)  over the shared
+//! unknowns, E_tp = integral over [0,1]^2 of |S_uu|^2 + 2 |S_uv|^2 + |S_vv|^2 (exact, Gauss-Legendre
+//! with degree + 1 nodes per knot span) and lambda_p = smoothing * N_p * h^4, N_p the points of
+//! patch p (including those on its sides) per unit domain area and h = 1 / (n - degree) the knot
+//! spacing. Normalization: both terms scale with length^2 (the domain is the unit square whatever
+//! the patch's size), so the result scales with the mesh; N_p makes the weight independent of the
+//! sampling density and h^4 of the resolution (the thin-plate band of one control point grows like
+//! (n - degree)^2 while the data's shrinks like N_p / (n - degree)^2): the fairness term is about
+//! `smoothing` times the data term on the diagonal. The thin plate pulls curvature to zero at patch
+//! sides (its natural boundary condition), a bias of about smoothing * h^2 * |S_uu| there.
+//!
+//! The normal matrix depends on the parameters: each `solve` re-assembles and refactorizes it
+//! numerically, reusing the fill-reducing ordering and symbolic factorization of the first call.
+//! Assembly runs per patch and per curve in parallel (TBB) into private buffers summed in a fixed
+//! order, so results do not depend on the thread count.
+class PatchFitter {
+ public:
+  //! \pre `map` and the point counts in `points` stay as given for the fitter's life (only the
+  //!      parameters may change between solves).
+  PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing);
+
+  //! Control points of all unknowns at the points' current parameters: result.size() == n_unknowns.
+  //! \throw SolverError when the normal matrix is not positive definite (too few points for the
+  //!        control points and no smoothing) or the solution is not finite.
+  std::vector<Vec3> solve(const FitPoints& points);
+
+  const ControlPointMap& map() const { return map_; }
+  //! The fairness weights lambda_p.
+  const std::vector<double>& fairness_weights() const { return lambda_; }
+  //! Seconds spent in the last solve: assembling, and factorizing + solving.
+  double assembly_seconds() const { return assembly_seconds_; }
+  double solve_seconds() const { return solve_seconds_; }
+
+ private:
+  ControlPointMap map_;
+  int band_;  //!< 2 * degree + 1
+  std::vector<double> lambda_;
+  std::vector<double> fairness_;  //!< n^2 by band^2 local thin-plate band, the same for every patch
+  //! Per patch: n^2 * band^2 slots into matrix_ values (-1: outside the grid or upper triangle).
+  std::vector<std::vector<std::int32_t>> patch_slots_;
+  std::vector<std::vector<std::int32_t>> curve_slots_;  //!< per curve: n * band
+  Eigen::SparseMatrix<double> matrix_;  //!< lower triangle of the normal matrix
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> llt_;
+  bool analyzed_ = false;
+  double assembly_seconds_ = 0;
+  double solve_seconds_ = 0;
+};
+
+//! 1D Gram matrices of the clamped uniform basis: gram[d][i * n + k] = integral over [0,1] of
+//! N_i^(d) N_k^(d), d = 0, 1, 2 (dense n by n, zero outside |i - k| <= degree).
+std::array<std::vector<double>, 3> basis_gram_matrices(int degree, int n);
+
+}  // namespace meshfit

@@ -1,0 +1,180 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <tbb/global_control.h>
+
+#include "fit_test_meshes.h"
+#include "meshfit/core/error.h"
+#include "meshfit/fit/fit_patches.h"
+
+namespace meshfit {
+namespace {
+
+// The k-th control point of side `side` of a patch, in the side's traversal order.
+const Vec3& side_point(const BSplineSurface& s, int side, int k) {
+  const int n = s.n_u();
+  const int a = side_control_point(side, k, n);
+  return s.control_point(a / n, a % n);
+}
+
+TEST(FitPatches, plane_is_fitted_exactly) {
+  const auto net = test::grid_network(12, 12, 2, 2);
+  const FitResult r = fit_patches(net.mesh, net.input, {.control_points = 5});
+  EXPECT_LT(r.report.max_distance, 1e-12);
+  // Shared control points are bitwise equal; evaluating a side backwards rounds differently.
+  EXPECT_LE(r.report.c0_gap, 1e-15 * r.report.diagonal);
+  EXPECT_EQ(r.report.flipped_faces, 0u);
+  for (const auto& s : r.network.patches)
+    for (const Vec3& c : s.control_points()) EXPECT_NEAR(c.z(), 0.0, 1e-14);
+}
+
+TEST(FitPatches, neighbours_share_boundary_control_points_bitwise_on_a_closed_layout) {
+  // Given a sphere as 6 quad patches (every curve has two patches)
+  const auto net = test::cube_network(10, true);
+  const FitResult r = fit_patches(net.mesh, net.input, {.control_points = 7});
+  const int n = 7;
+  // Then for every curve, its two sides have bitwise equal control points, in opposite directions
+  std::vector<std::vector<std::pair<std::size_t, int>>> sides(net.input.n_curves());
+  for (std::size_t p = 0; p < net.input.n_patches(); ++p)
+    for (int k = 0; k < 4; ++k) sides[net.input.patch_sides[p][static_cast<std::size_t>(k)].curve.index()].push_back({p, k});
+  for (std::size_t c = 0; c < sides.size(); ++c) {
+    ASSERT_EQ(sides[c].size(), 2u);
+    const auto [pa, ka] = sides[c][0];
+    const auto [pb, kb] = sides[c][1];
+    const bool same_direction = net.input.patch_sides[pa][static_cast<std::size_t>(ka)].forward ==
+                                net.input.patch_sides[pb][static_cast<std::size_t>(kb)].forward;
+    EXPECT_FALSE(same_direction) << "an oriented closed surface walks each curve both ways";
+    for (int i = 0; i < n; ++i) {
+      const Vec3& a = side_point(r.network.patches[pa], ka, i);
+      const Vec3& b = side_point(r.network.patches[pb], kb, same_direction ? i : n - 1 - i);
+      EXPECT_TRUE(a.x() == b.x() && a.y() == b.y() && a.z() == b.z()) << "curve " << c << " point " << i;
+    }
+  }
+  // And the measured gap is rounding at most (the same control points, evaluated from both sides)
+  EXPECT_LE(r.report.c0_gap, 1e-15 * r.report.diagonal);
+  for (std::size_t p = 0; p < r.network.patches.size(); ++p)
+    for (std::size_t a = 0; a < r.network.patches[p].control_points().size(); ++a)
+      EXPECT_EQ(r.network.patches[p].control_points()[a], r.network.unknowns[static_cast<std::size_t>(r.network.map.patch[p][a])]);
+}
+
+TEST(FitPatches, parameter_correction_lowers_the_error) {
+  const auto net = test::grid_network(24, 24, 2, 2, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+  const FitResult once = fit_patches(net.mesh, net.input, {.control_points = 6, .max_corrections = 0});
+  const FitResult corrected = fit_patches(net.mesh, net.input, {.control_points = 6});
+  EXPECT_GT(corrected.report.corrections, 0);
+  EXPECT_LT(corrected.report.rms_distance, once.report.rms_distance);
+  EXPECT_LT(corrected.report.max_distance, once.report.max_distance);
+  const auto& h = corrected.report.rms_history;
+  for (std::size_t i = 1; i < h.size(); ++i) EXPECT_LE(h[i], h[i - 1]);
+}
+
+TEST(FitPatches, error_falls_with_the_control_points) {
+  // A fine sphere mesh, so the discretization error stays below the spline error.
+  const auto net = test::cube_network(40, true);
+  double previous = INFINITY;
+  std::vector<double> errors;
+  for (const int n : {4, 6, 9, 13}) {
+    const FitResult r = fit_patches(net.mesh, net.input, {.control_points = n});
+    EXPECT_LT(r.report.max_distance, previous) << "n = " << n;
+    previous = r.report.max_distance;
+    errors.push_back(r.report.max_distance);
+  }
+  // Roughly fourth order: doubling-ish n divides the error by far more than a second-order fit would.
+  EXPECT_GT(errors[0] / errors[2], 10.0);
+}
+
+TEST(FitPatches, tolerance_mode_meets_the_tolerance_on_a_sphere) {
+  const auto net = test::cube_network(24, true);
+  const double tol = 1e-4;
+  const FitResult r = fit_patches(net.mesh, net.input, {.control_points = 4, .tolerance = tol});
+  EXPECT_TRUE(r.report.tolerance_met);
+  ASSERT_TRUE(r.report.tolerance.has_value());
+  EXPECT_NEAR(*r.report.tolerance, tol * r.report.diagonal, 1e-15);
+  EXPECT_LE(r.report.max_distance, tol * r.report.diagonal);
+  EXPECT_GT(r.report.control_points, 4);
+  EXPECT_GT(r.report.tried_control_points.size(), 1u);
+  for (const auto& p : r.report.patches) EXPECT_LE(p.max_distance, r.report.max_distance);
+}
+
+TEST(FitPatches, unmet_tolerance_is_reported) {
+  const auto net = test::cube_network(8, true);
+  const FitResult r = fit_patches(net.mesh, net.input, {.control_points = 4, .tolerance = 1e-9, .max_control_points = 6});
+  EXPECT_FALSE(r.report.tolerance_met);
+  EXPECT_EQ(r.report.control_points, 6);
+  EXPECT_GT(r.report.max_distance, *r.report.tolerance);
+}
+
+TEST(FitPatches, result_scales_with_the_mesh) {
+  // Given the same sphere network at scale 1 and 1000
+  const auto a = test::cube_network(12, true, 1.0);
+  const auto b = test::cube_network(12, true, 1000.0);
+  const FitOptions options{.control_points = 7, .smoothing = 1e-4};
+  const FitResult ra = fit_patches(a.mesh, a.input, options);
+  const FitResult rb = fit_patches(b.mesh, b.input, options);
+  // Then control points and errors scale by 1000 and the iterations agree
+  EXPECT_EQ(ra.report.corrections, rb.report.corrections);
+  ASSERT_EQ(ra.network.unknowns.size(), rb.network.unknowns.size());
+  for (std::size_t i = 0; i < ra.network.unknowns.size(); ++i)
+    EXPECT_LT((1000.0 * ra.network.unknowns[i] - rb.network.unknowns[i]).norm(), 1e-9 * 1000.0);
+  EXPECT_NEAR(rb.report.max_distance / ra.report.max_distance, 1000.0, 1e-6 * 1000.0);
+  EXPECT_NEAR(rb.report.max_relative(), ra.report.max_relative(), 1e-9 * ra.report.max_relative());
+}
+
+TEST(FitPatches, fairness_keeps_sparse_patches_sane) {
+  // Few points for many control points: densification and fairness keep the fit close and finite.
+  const auto net = test::cube_network(3, true);
+  const FitResult r = fit_patches(net.mesh, net.input, {.control_points = 10});
+  for (const Vec3& c : r.network.unknowns) EXPECT_LT(c.norm(), 1.5);
+  EXPECT_LT(r.report.max_relative(), 1e-2);
+}
+
+TEST(FitPatches, coons_and_harmonic_both_fit_gentle_patches) {
+  const auto net = test::cube_network(16, true);
+  const FitResult c = fit_patches(net.mesh, net.input, {.control_points = 8, .parametrization = Parametrization::coons});
+  const FitResult h = fit_patches(net.mesh, net.input, {.control_points = 8, .parametrization = Parametrization::harmonic});
+  EXPECT_EQ(c.report.flipped_faces, 0u);
+  EXPECT_EQ(h.report.flipped_faces, 0u);
+  EXPECT_LT(c.report.max_relative(), 1e-3);
+  EXPECT_LT(h.report.max_relative(), 1e-3);
+  EXPECT_LT(c.report.max_distance, 3 * h.report.max_distance);
+  EXPECT_LT(h.report.max_distance, 3 * c.report.max_distance);
+}
+
+TEST(FitPatches, folded_initial_parameters_are_reported) {
+  const auto net = test::open_box_patch(8);
+  const FitResult c = fit_patches(net.mesh, net.input, {.control_points = 8, .parametrization = Parametrization::coons});
+  const FitResult h = fit_patches(net.mesh, net.input, {.control_points = 8, .parametrization = Parametrization::harmonic});
+  EXPECT_GT(c.report.flipped_faces, 0u);
+  EXPECT_EQ(c.report.patches[0].flipped_faces, c.report.flipped_faces);
+  EXPECT_EQ(h.report.flipped_faces, 0u);
+}
+
+TEST(FitPatches, same_result_for_any_thread_count) {
+  const auto net = test::cube_network(16, true);
+  const FitOptions options{.control_points = 8, .parametrization = Parametrization::coons};
+  std::vector<Vec3> reference;
+  for (const int threads : {1, 2, 4}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    const FitResult r = fit_patches(net.mesh, net.input, options);
+    if (reference.empty()) {
+      reference = r.network.unknowns;
+      continue;
+    }
+    ASSERT_EQ(r.network.unknowns.size(), reference.size());
+    for (std::size_t i = 0; i < reference.size(); ++i)
+      EXPECT_TRUE(r.network.unknowns[i] == reference[i]) << threads << " threads, unknown " << i;
+  }
+}
+
+TEST(FitPatches, invalid_options_and_inputs_are_refused) {
+  const auto net = test::grid_network(4, 4, 2, 2);
+  EXPECT_THROW(fit_patches(net.mesh, net.input, {.control_points = 3}), InvalidInputError);
+  EXPECT_THROW(fit_patches(net.mesh, net.input, {.smoothing = -1}), InvalidInputError);
+  FitInput broken = net.input;
+  std::swap(broken.patch_sides[0][0], broken.patch_sides[0][1]);
+  EXPECT_THROW(fit_patches(net.mesh, broken, {}), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace meshfit

@@ -1,0 +1,89 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fit_test_meshes.h"
+#include "meshfit/fit/parametrize.h"
+
+namespace meshfit {
+namespace {
+
+// The parameters of a grid patch are its own (x, y) rescaled to the unit square.
+void expect_grid_parameters(const PatchParametrization& pp, const SurfaceMesh& mesh, double x0, double y0, double w,
+                            double tol) {
+  ASSERT_EQ(pp.uv.size(), pp.disk.vertices.size());
+  for (std::size_t i = 0; i < pp.uv.size(); ++i) {
+    const Vec3& x = mesh.position(pp.disk.vertices[i]);
+    EXPECT_NEAR(pp.uv[i].x(), (x.x() - x0) / w, tol) << "vertex " << i;
+    EXPECT_NEAR(pp.uv[i].y(), (x.y() - y0) / w, tol) << "vertex " << i;
+  }
+}
+
+TEST(Parametrize, harmonic_of_a_regular_grid_patch_is_the_grid) {
+  // Given a flat 16x16 grid split into 2x2 patches
+  const auto net = test::grid_network(16, 16, 2, 2);
+  for (std::size_t p = 0; p < 4; ++p) {
+    // When each patch is parametrized by mean-value weights
+    const auto pp = parametrize_patch(net.mesh, net.input, p, {.method = Parametrization::harmonic});
+    // Then the parameters are the grid (mean-value coordinates reproduce linear functions)
+    EXPECT_EQ(pp.flipped_faces, 0u);
+    expect_grid_parameters(pp, net.mesh, 0.5 * static_cast<double>(p % 2), 0.5 * static_cast<double>(p / 2), 0.5, 1e-12);
+  }
+}
+
+TEST(Parametrize, coons_of_a_flat_grid_patch_is_the_grid) {
+  const auto net = test::grid_network(12, 12, 2, 2);
+  for (std::size_t p = 0; p < 4; ++p) {
+    const auto pp = parametrize_patch(net.mesh, net.input, p, {.method = Parametrization::coons});
+    EXPECT_EQ(pp.flipped_faces, 0u);
+    expect_grid_parameters(pp, net.mesh, 0.5 * static_cast<double>(p % 2), 0.5 * static_cast<double>(p / 2), 0.5, 1e-10);
+  }
+}
+
+TEST(Parametrize, boundary_follows_each_curve_by_arc_length_in_the_curve_direction) {
+  // A curved height field: the boundary parameters are arc length, not x.
+  const auto net = test::grid_network(12, 12, 2, 2, [](double x, double y) { return 0.4 * std::sin(3 * x) * y; });
+  for (std::size_t p = 0; p < net.input.n_patches(); ++p) {
+    const auto pp = parametrize_patch(net.mesh, net.input, p);
+    for (int k = 0; k < 4; ++k) {
+      const PatchSide& s = net.input.patch_sides[p][static_cast<std::size_t>(k)];
+      const auto& chain = net.input.curve_vertices[s.curve.index()];
+      const auto t = arc_length_parameters(net.mesh, chain);
+      for (std::size_t c = 0; c < chain.size(); ++c) {
+        std::size_t i = 0;
+        while (pp.disk.vertices[i] != chain[c]) ++i;
+        const Vec2 expected = side_to_square(k, s.forward ? t[c] : 1.0 - t[c]);
+        // Corners exactly; other points to rounding of 1 - t.
+        EXPECT_NEAR((pp.uv[i] - expected).norm(), 0.0, 1e-15);
+      }
+    }
+  }
+}
+
+TEST(Parametrize, both_methods_are_one_to_one_on_gentle_patches) {
+  const auto net = test::cube_network(8, true);
+  for (const auto method : {Parametrization::coons, Parametrization::harmonic})
+    for (std::size_t p = 0; p < net.input.n_patches(); ++p) {
+      const auto pp = parametrize_patch(net.mesh, net.input, p, {.method = method});
+      EXPECT_EQ(pp.flipped_faces, 0u) << parametrization_name(method) << " patch " << p;
+      for (const Vec2& uv : pp.uv) {
+        EXPECT_GE(uv.minCoeff(), 0.0);
+        EXPECT_LE(uv.maxCoeff(), 1.0);
+      }
+    }
+}
+
+TEST(Parametrize, harmonic_stays_one_to_one_where_coons_folds) {
+  // Given 5/6 of a sphere as one patch bounded by a small loop: the Coons patch of that loop is
+  // nearly flat and the whole cap projects onto it from both sides
+  const auto net = test::open_box_patch(8);
+  const auto coons = parametrize_patch(net.mesh, net.input, 0, {.method = Parametrization::coons});
+  const auto harmonic = parametrize_patch(net.mesh, net.input, 0, {.method = Parametrization::harmonic});
+  // Then the fold is detected and reported, and the mean-value map has none
+  EXPECT_GT(coons.flipped_faces, 0u);
+  EXPECT_EQ(harmonic.flipped_faces, 0u);
+  EXPECT_EQ(count_flipped_faces(net.mesh, harmonic.disk, harmonic.uv), 0u);
+}
+
+}  // namespace
+}  // namespace meshfit

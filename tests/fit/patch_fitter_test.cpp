@@ -1,0 +1,103 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "fit_test_meshes.h"
+#include "meshfit/core/error.h"
+#include "meshfit/fit/fit_patches.h"
+#include "meshfit/fit/patch_fitter.h"
+
+namespace meshfit {
+namespace {
+
+TEST(PatchFitter, shared_sides_map_to_the_same_unknowns) {
+  const auto net = test::cube_network(4, true);
+  const int n = 7;
+  const ControlPointMap map = number_control_points(net.input, n, 3);
+  // Every unknown is used, and corners + curve interiors + patch interiors account for all of them.
+  EXPECT_EQ(map.n_unknowns, map.n_corners + 12 * static_cast<std::size_t>(n - 2) + 6 * static_cast<std::size_t>((n - 2) * (n - 2)));
+  std::vector<int> uses(map.n_unknowns, 0);
+  for (const auto& local : map.patch)
+    for (const auto g : local) {
+      ASSERT_GE(g, 0);
+      ++uses[static_cast<std::size_t>(g)];
+    }
+  for (const int u : uses) EXPECT_GE(u, 1);
+  // Side k of patch p holds its curve's unknowns in its own direction.
+  for (std::size_t p = 0; p < net.input.n_patches(); ++p)
+    for (int k = 0; k < 4; ++k) {
+      const PatchSide& s = net.input.patch_sides[p][static_cast<std::size_t>(k)];
+      for (int i = 0; i < n; ++i)
+        EXPECT_EQ(map.patch[p][static_cast<std::size_t>(side_control_point(k, i, n))],
+                  map.curve[s.curve.index()][static_cast<std::size_t>(s.forward ? i : n - 1 - i)]);
+    }
+}
+
+TEST(PatchFitter, gram_matrices_follow_partition_of_unity) {
+  for (const int n : {4, 7, 12}) {
+    const auto g = basis_gram_matrices(3, n);
+    double sum0 = 0, sum1 = 0, sum2 = 0;
+    for (int i = 0; i < n * n; ++i) sum0 += g[0][static_cast<std::size_t>(i)], sum1 += g[1][static_cast<std::size_t>(i)], sum2 += g[2][static_cast<std::size_t>(i)];
+    // sum_i N_i = 1, so sum_ik integral N_i N_k = 1 and the derivatives' sums vanish.
+    EXPECT_NEAR(sum0, 1.0, 1e-14);
+    EXPECT_NEAR(sum1, 0.0, 1e-10 * n * n);
+    EXPECT_NEAR(sum2, 0.0, 1e-8 * n * n * n * n);
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < n; ++k) EXPECT_EQ(g[1][static_cast<std::size_t>(i * n + k)], g[1][static_cast<std::size_t>(k * n + i)]);
+  }
+}
+
+double cubic(double x, double y) { return 0.3 + x - 0.5 * y + 0.7 * x * x * y - 0.4 * y * y * y + 0.2 * x * y; }
+
+TEST(PatchFitter, cubic_height_field_is_reproduced_with_exact_parameters) {
+  // Given a cubic height field over a 2x2 network, points with their exact parameters
+  const auto net = test::grid_network(16, 16, 2, 2, cubic);
+  const int n = 6;
+  std::vector<PatchParametrization> params;
+  for (std::size_t p = 0; p < 4; ++p) params.push_back(parametrize_patch(net.mesh, net.input, p));
+  // No densification: chord midpoints are not on the height field.
+  FitPoints pts = make_fit_points(net.mesh, net.input, params, n, 0.0);
+  for (std::size_t p = 0; p < 4; ++p)
+    for (std::size_t k = pts.patch_begin[p]; k < pts.patch_begin[p + 1]; ++k) {
+      const Vec3& x = pts.patch_positions[k];
+      pts.patch_uv[k] = Vec2(2 * x.x() - static_cast<double>(p % 2), 2 * x.y() - static_cast<double>(p / 2));
+    }
+  for (std::size_t c = 0; c < net.input.n_curves(); ++c) {
+    const auto& chain = net.input.curve_vertices[c];
+    const Vec3 a = net.mesh.position(chain.front()), b = net.mesh.position(chain.back());
+    for (std::size_t k = pts.curve_begin[c]; k < pts.curve_begin[c + 1]; ++k)
+      pts.curve_t[k] = (pts.curve_positions[k] - a).head<2>().norm() / (b - a).head<2>().norm();
+  }
+  // When fitted without fairness
+  PatchFitter fitter(number_control_points(net.input, n, 3), pts, 0.0);
+  const std::vector<Vec3> x = fitter.solve(pts);
+  // Then every patch is the height field (bicubic in u, v) to rounding
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> r(0.0, 1.0);
+  for (std::size_t p = 0; p < 4; ++p) {
+    std::vector<Vec3> cps;
+    for (const auto g : fitter.map().patch[p]) cps.push_back(x[static_cast<std::size_t>(g)]);
+    const auto s = BSplineSurface::clamped_uniform(3, n, n, cps);
+    for (int i = 0; i < 50; ++i) {
+      const double u = r(rng), v = r(rng);
+      const double px = 0.5 * (u + static_cast<double>(p % 2)), py = 0.5 * (v + static_cast<double>(p / 2));
+      EXPECT_LT((s.evaluate(u, v) - Vec3(px, py, cubic(px, py))).norm(), 1e-10);
+    }
+  }
+}
+
+TEST(PatchFitter, too_few_points_without_smoothing_is_a_solver_error) {
+  const auto net = test::grid_network(2, 2, 1, 1);
+  std::vector<PatchParametrization> params{parametrize_patch(net.mesh, net.input, 0)};
+  const int n = 12;
+  FitPoints pts = make_fit_points(net.mesh, net.input, params, n, 0.0);
+  PatchFitter fitter(number_control_points(net.input, n, 3), pts, 0.0);
+  EXPECT_THROW(fitter.solve(pts), SolverError);
+  // With fairness the same data gives a finite answer.
+  PatchFitter fair(number_control_points(net.input, n, 3), pts, 1e-3);
+  for (const Vec3& c : fair.solve(pts)) EXPECT_TRUE(c.allFinite());
+}
+
+}  // namespace
+}  // namespace meshfit
