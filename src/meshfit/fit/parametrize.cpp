@@ -6,6 +6,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 #include <tbb/parallel_for.h>
 
@@ -242,11 +243,32 @@ void parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std:
   }
   Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
   a.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-  lu.compute(a);
-  if (lu.info() != Eigen::Success) throw SolverError("mean-value parametrization: the system could not be factorized");
-  const Eigen::MatrixX2d x = lu.solve(rhs);
-  if (lu.info() != Eigen::Success || !x.allFinite()) throw SolverError("mean-value parametrization: solve failed");
+  // Preconditioned Richardson iteration with the Cholesky factorization of the symmetric part
+  // (mean-value weights are nearly symmetric on fair meshes, so few steps suffice); SparseLU when
+  // that does not converge.
+  Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
+  bool solved = false;
+  {
+    const Eigen::SparseMatrix<double> sym = 0.5 * (a + Eigen::SparseMatrix<double>(a.transpose()));
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(sym);
+    const double b_norm = rhs.norm();
+    if (ldlt.info() == Eigen::Success && b_norm > 0) {
+      for (int it = 0; it < 100 && !solved; ++it) {
+        const Eigen::MatrixX2d r = rhs - a * x;
+        if (r.norm() <= 1e-14 * b_norm) solved = true;
+        else x += ldlt.solve(r);
+        if (!x.allFinite()) break;
+      }
+    }
+    if (b_norm == 0) solved = true;
+  }
+  if (!solved) {
+    Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+    lu.compute(a);
+    if (lu.info() != Eigen::Success) throw SolverError("mean-value parametrization: the system could not be factorized");
+    x = lu.solve(rhs);
+    if (lu.info() != Eigen::Success || !x.allFinite()) throw SolverError("mean-value parametrization: solve failed");
+  }
   for (std::size_t i = 0; i < m; ++i) uv[nb + i] = Vec2(std::clamp(x(static_cast<Eigen::Index>(i), 0), 0.0, 1.0),
                                                       std::clamp(x(static_cast<Eigen::Index>(i), 1), 0.0, 1.0));
 }

@@ -1,0 +1,101 @@
+// Fitting: least-squares assembly + solve, parameter correction, and the whole fit, on one patch
+// sampled from z = 0.3 sin(3x) cos(2y) over [0,1]^2 with noise 1e-4 (issue 6's benchmark shape),
+// 10 x 10 cubic control points, for growing point counts (grid of (m+1)^2 vertices).
+
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <tbb/parallel_for.h>
+
+#include "meshfit/fit/fit_patches.h"
+
+namespace {
+
+using namespace meshfit;
+
+struct OnePatch {
+  SurfaceMesh mesh;
+  FitInput input;
+};
+
+OnePatch noisy_wave(int m) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> noise(-1e-4, 1e-4);
+  std::vector<Vec3> pos;
+  for (int j = 0; j <= m; ++j)
+    for (int i = 0; i <= m; ++i) {
+      const double x = static_cast<double>(i) / m, y = static_cast<double>(j) / m;
+      pos.emplace_back(x, y, 0.3 * std::sin(3 * x) * std::cos(2 * y) + noise(rng));
+    }
+  auto id = [&](int i, int j) { return j * (m + 1) + i; };
+  std::vector<std::array<std::int32_t, 3>> tris;
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i) {
+      tris.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      tris.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  std::array<std::vector<Vertex>, 4> s;
+  for (int i = 0; i <= m; ++i) s[0].emplace_back(id(i, 0));
+  for (int j = 0; j <= m; ++j) s[1].emplace_back(id(m, j));
+  for (int i = m; i >= 0; --i) s[2].emplace_back(id(i, m));
+  for (int j = m; j >= 0; --j) s[3].emplace_back(id(0, j));
+  OnePatch p{SurfaceMesh::from_triangles(pos, tris), {}};
+  p.input = fit_input_from_side_chains(std::vector<PatchId>(tris.size(), PatchId(0)), {s});
+  return p;
+}
+
+constexpr int n_control = 10;
+
+void BM_fit_assembly_solve(benchmark::State& state) {
+  const OnePatch p = noisy_wave(static_cast<int>(state.range(0)));
+  const std::vector<PatchParametrization> params{parametrize_patch(p.mesh, p.input, 0)};
+  const FitPoints pts = make_fit_points(p.mesh, p.input, params, n_control, 2.0);
+  PatchFitter fitter(number_control_points(p.input, n_control, 3), pts, 1e-5);
+  for (auto _ : state) benchmark::DoNotOptimize(fitter.solve(pts));
+  state.counters["points"] = static_cast<double>(pts.size());
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(pts.size()));
+}
+BENCHMARK(BM_fit_assembly_solve)->Arg(50)->Arg(100)->Arg(141)->Arg(200)->Unit(benchmark::kMillisecond);
+
+void BM_fit_parameter_correction(benchmark::State& state) {
+  // One projection pass of every patch point onto the fitted surface, warm-started.
+  const OnePatch p = noisy_wave(static_cast<int>(state.range(0)));
+  const FitResult fit = fit_patches(p.mesh, p.input, {.control_points = n_control, .max_corrections = 0});
+  const std::vector<PatchParametrization> params{parametrize_patch(p.mesh, p.input, 0)};
+  const FitPoints pts = make_fit_points(p.mesh, p.input, params, n_control, 2.0);
+  std::vector<Vec2> uv(pts.patch_uv.size());
+  const BSplineSurface& s = fit.network.patches[0];
+  for (auto _ : state) {
+    tbb::parallel_for(std::size_t{0}, uv.size(), [&](std::size_t k) {
+      const SurfaceClosestPoint cp = refine_closest_point(s, pts.patch_positions[k], pts.patch_uv[k].x(), pts.patch_uv[k].y());
+      uv[k] = Vec2(cp.u, cp.v);
+    });
+    benchmark::DoNotOptimize(uv.data());
+  }
+  state.counters["points"] = static_cast<double>(uv.size());
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(uv.size()));
+}
+BENCHMARK(BM_fit_parameter_correction)->Arg(50)->Arg(100)->Arg(141)->Arg(200)->Unit(benchmark::kMillisecond);
+
+void BM_fit_patches(benchmark::State& state) {
+  // The whole fit with exactly 5 parameter corrections (min_improvement 0).
+  const OnePatch p = noisy_wave(static_cast<int>(state.range(0)));
+  const FitOptions options{.control_points = n_control, .max_corrections = 5, .min_improvement = 0.0};
+  FitReport last;
+  for (auto _ : state) last = fit_patches(p.mesh, p.input, options).report;
+  state.counters["points"] = static_cast<double>(last.n_points);
+  state.counters["rms"] = last.rms_distance;
+  state.counters["max"] = last.max_distance;
+  state.counters["corrections"] = last.corrections;
+  state.counters["param_ms"] = 1e3 * last.seconds.parametrization;
+  state.counters["assembly_ms"] = 1e3 * last.seconds.assembly;
+  state.counters["solve_ms"] = 1e3 * last.seconds.solve;
+  state.counters["projection_ms"] = 1e3 * last.seconds.projection;
+}
+BENCHMARK(BM_fit_patches)->Arg(50)->Arg(100)->Arg(141)->Arg(200)->Unit(benchmark::kMillisecond);
+
+}  // namespace
