@@ -28,7 +28,7 @@ Built build(const PolygonSoup& soup, const RoughLayoutOptions& options = {}) {
   return b;
 }
 
-void expect_valid_dual(const Built& b) {
+void expect_valid_dual(const Built& b, bool smooth = true) {
   const PatchLayout& layout = b.rough.layout;
   const auto violations = validate_layout(layout);
   for (const auto& v : violations) ADD_FAILURE() << v.message;
@@ -46,7 +46,7 @@ void expect_valid_dual(const Built& b) {
   for (const Patch& p : layout.patches) EXPECT_TRUE(p.is_triangle() || p.is_quad());
   std::size_t interior = 0;
   for (const Curve& k : layout.curves) interior += k.on_mesh_boundary() ? 0 : 1;
-  EXPECT_EQ(r.smoothed + r.smoothing_fallbacks, interior);
+  EXPECT_EQ(r.smoothed + r.smoothing_fallbacks, smooth ? interior : 0u);
   EXPECT_EQ(r.fallback_reasons.size(), r.smoothing_fallbacks);
 }
 
@@ -79,7 +79,7 @@ TEST(RoughLayout, unsmoothed_layout_is_valid_too) {
   RoughLayoutOptions o;
   o.smooth = false;
   const Built b = build(shapes::torus(48, 16), o);
-  expect_valid_dual(b);
+  expect_valid_dual(b, false);
   EXPECT_EQ(b.rough.report.smoothed, 0u);
 }
 
@@ -90,19 +90,29 @@ TEST(RoughLayout, smoothing_straightens_curves_on_a_sphere) {
   expect_valid_dual(b);
   EXPECT_GT(b.rough.report.smoothed, b.rough.report.smoothing_fallbacks);
   ASSERT_EQ(b.rough.report.smoothed_curves.size(), b.rough.report.smoothed);
+  // Edge points of a smoothed curve lie exactly on one plane with its ends; points the cut snaps onto
+  // a nearby vertex (within 2% of an edge) lie close to it.
+  double mean_edge = 0;
+  for (std::size_t e = 0; e < b.mesh->n_edges(); ++e) {
+    const Halfedge h = b.mesh->halfedge(Edge(e));
+    mean_edge += (b.mesh->position(b.mesh->to_vertex(h)) - b.mesh->position(b.mesh->from_vertex(h))).norm();
+  }
+  mean_edge /= static_cast<double>(b.mesh->n_edges());
   for (CurveId k : b.rough.report.smoothed_curves) {
     const auto& path = b.rough.layout.curve(k).path;
     const Vec3 a = path.front().position(*b.mesh), e = path.back().position(*b.mesh);
-    // The point farthest from the chord fixes the plane; all others must lie on it.
     Vec3 far = a;
     double best = -1;
     for (const SurfacePoint& p : path) {
+      if (p.is_vertex()) continue;
       const Vec3 q = p.position(*b.mesh);
       const double d = (q - a).cross(e - a).norm();
       if (d > best) best = d, far = q;
     }
+    if (best <= 0) continue;
     const Vec3 n = (e - a).cross(far - a).normalized();
-    for (const SurfacePoint& p : path) EXPECT_NEAR((p.position(*b.mesh) - a).dot(n), 0.0, 1e-9) << "curve " << k.value();
+    for (const SurfacePoint& p : path)
+      EXPECT_NEAR((p.position(*b.mesh) - a).dot(n), 0.0, p.is_vertex() ? 0.05 * mean_edge : 1e-9) << "curve " << k.value();
   }
 }
 

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
 #include <limits>
 #include <deque>
 #include <functional>
@@ -252,10 +255,28 @@ class Builder {
         best[t] = v;
       }
     }
+    // A tile too thin to own a vertex: its corner goes on its boundary, at a vertex where exactly two
+    // tiles meet (inside a chain, off the mesh boundary), nearest its site.
+    for (std::size_t vs = 0; vs < m_.n_vertices(); ++vs) {
+      const Vertex v(vs);
+      if (m_.is_boundary(v)) continue;
+      const auto around = tiles_around(v);
+      if (around.size() != 2) continue;
+      for (int t : around) {
+        const auto ts = static_cast<std::size_t>(t);
+        if (best[ts].valid() && owner_[best[ts].index()] == t) continue;
+        const double d = (m_.position(v) - m_.centroid(tiles_.site(TileId(ts)))).squaredNorm();
+        const bool taken = std::any_of(best.begin(), best.end(), [&](Vertex w) { return w == v; });
+        if (!taken && d < best_d[ts]) {
+          best_d[ts] = d;
+          best[ts] = v;
+        }
+      }
+    }
     for (std::size_t t = 0; t < n_tiles; ++t) {
       if (!best[t].valid())
         throw TopologyError("rough layout: tile " + std::to_string(t) + " (site face " + std::to_string(tiles_.site(TileId(t)).value()) +
-                            ") has no vertex of its own to put its corner on" +
+                            ") has no vertex to put its corner on" +
                             (boundary_tile[t] ? " on the mesh boundary" : "") + "; the mesh is too coarse for its tiles");
       r.corner_of_tile.push_back(r.layout.add_corner(best[t]));
     }
@@ -379,6 +400,136 @@ class Builder {
     return walk_plane(m_, path.front().vertex, path.back().vertex, plane->first, plane->second, o);
   }
 
+  // Tutte's embedding of one tile (a disk) in the unit disk: its boundary loop on the circle by arc
+  // length, every inner vertex at the average of its neighbours. `uv_` holds the result for the
+  // tile's vertices, `in_tile_` marks them. Returns false when the tile's boundary is not one loop.
+  bool embed_tile(int tile, const std::vector<Face>& faces) {
+    for (Vertex v : tile_vertices_) in_tile_[v.index()] = 0;
+    tile_vertices_.clear();
+    auto inside = [&](Halfedge h) { return h.valid() && tile_[m_.face(h).index()] == tile; };
+    Halfedge start;
+    for (Face f : faces)
+      for (int i = 0; i < 3; ++i) {
+        const Halfedge h = m_.halfedge(f, i);
+        if (!in_tile_[m_.from_vertex(h).index()]) {
+          in_tile_[m_.from_vertex(h).index()] = 1;
+          tile_vertices_.push_back(m_.from_vertex(h));
+        }
+        if (!start.valid() && !inside(m_.opposite(h))) start = h;
+      }
+    if (!start.valid()) return false;
+    // The boundary loop, with the tile on its left.
+    std::vector<Vertex> loop;
+    Halfedge h = start;
+    do {
+      loop.push_back(m_.from_vertex(h));
+      Halfedge g = m_.next(h);
+      while (inside(m_.opposite(g))) g = m_.next(m_.opposite(g));
+      h = g;
+      if (loop.size() > tile_vertices_.size()) return false;
+    } while (h != start);
+    std::vector<char> fixed(0);
+    double total = 0;
+    std::vector<double> acc = {0};
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      total += (m_.position(loop[(i + 1) % loop.size()]) - m_.position(loop[i])).norm();
+      acc.push_back(total);
+    }
+    for (Vertex v : tile_vertices_) slot_[v.index()] = -1;
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      if (slot_[loop[i].index()] != -1) return false;  // the loop passes a vertex twice
+      slot_[loop[i].index()] = -2;
+      const double a = 2 * 3.14159265358979323846 * acc[i] / total;
+      uv_[loop[i].index()] = Vec2(std::cos(a), std::sin(a));
+    }
+    std::vector<Vertex> inner;
+    for (Vertex v : tile_vertices_)
+      if (slot_[v.index()] == -1) {
+        slot_[v.index()] = static_cast<std::int32_t>(inner.size());
+        inner.push_back(v);
+      }
+    if (inner.empty()) return true;
+    std::vector<Eigen::Triplet<double>> triplets;
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(inner.size()), 2);
+    for (std::size_t i = 0; i < inner.size(); ++i) {
+      double degree = 0;
+      m_.for_each_outgoing(inner[i], [&](Halfedge g) {
+        const Vertex w = m_.to_vertex(g);
+        degree += 1;
+        if (slot_[w.index()] >= 0) triplets.emplace_back(static_cast<int>(i), slot_[w.index()], -1.0);
+        else rhs.row(static_cast<Eigen::Index>(i)) += uv_[w.index()].transpose();
+      });
+      triplets.emplace_back(static_cast<int>(i), static_cast<int>(i), degree);
+    }
+    Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(inner.size()), static_cast<Eigen::Index>(inner.size()));
+    a.setFromTriplets(triplets.begin(), triplets.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(a);
+    if (solver.info() != Eigen::Success) return false;
+    const Eigen::MatrixXd x = solver.solve(rhs);
+    for (std::size_t i = 0; i < inner.size(); ++i) uv_[inner[i].index()] = x.row(static_cast<Eigen::Index>(i)).transpose();
+    return true;
+  }
+
+  // The straight segment from the corner's image to the crossing's image in the tile's embedding,
+  // traced back onto the mesh. Radii of one tile share only the corner: straight segments from one
+  // point to distinct points of a convex domain's boundary do not meet elsewhere.
+  std::vector<SurfacePoint> trace_radius(int tile, Vertex corner, const SurfacePoint& crossing) const {
+    const Vec2 p = uv_[corner.index()];
+    const Vec2 q = crossing.is_vertex() ? uv_[crossing.vertex.index()]
+                                        : Vec2(0.5 * (uv_[m_.from_vertex(crossing.halfedge).index()] + uv_[m_.to_vertex(crossing.halfedge).index()]));
+    const Vec2 d = q - p;
+    const double tol = 1e-12 * d.norm();
+    auto value = [&](Vertex v) {
+      if (!in_tile_[v.index()]) return 1.0;
+      if (v == corner || (crossing.is_vertex() && v == crossing.vertex)) return 0.0;
+      const Vec2 w = uv_[v.index()] - p;
+      const double c = d.x() * w.y() - d.y() * w.x();
+      return std::abs(c) <= tol ? 0.0 : c;
+    };
+    PlaneWalkOptions o;
+    o.allowed = [&](Face f) { return tile_[f.index()] == tile; };
+    const PlaneWalkResult walk = walk_zero_set(m_, corner, crossing, value, o);
+    return walk.points;
+  }
+
+  // Interior curves as two radii: corner a to the chain's crossing in tile a's embedding, and the
+  // crossing to corner b in tile b's. Chains whose radii cannot be traced are left without a curve.
+  void route_by_embedding(RoughLayout& r, std::map<TilePair, std::vector<SurfacePoint>>& curves) {
+    std::map<TilePair, SurfacePoint> crossing;
+    std::vector<std::vector<TilePair>> chains_of_tile(tiles_.n_tiles());
+    for (auto& [pair, c] : chains_) {
+      if (c.curve.valid()) continue;
+      // The chain's middle vertex, or the middle of its middle edge when that vertex is reserved.
+      const std::size_t mid = c.vertices.size() / 2;
+      if (c.vertices.size() >= 3 && !reserved_[c.vertices[mid].index()]) crossing[pair] = SurfacePoint::at_vertex(c.vertices[mid]);
+      else crossing[pair] = SurfacePoint::on_edge(c.halfedges[std::min(mid, c.halfedges.size() - 1)], 0.5);
+      chains_of_tile[static_cast<std::size_t>(c.a)].push_back(pair);
+      chains_of_tile[static_cast<std::size_t>(c.b)].push_back(pair);
+    }
+    std::vector<std::vector<Face>> faces_of_tile(tiles_.n_tiles());
+    for (std::size_t f = 0; f < m_.n_faces(); ++f) faces_of_tile[static_cast<std::size_t>(tile_[f])].push_back(Face(f));
+    uv_.assign(m_.n_vertices(), Vec2::Zero());
+    in_tile_.assign(m_.n_vertices(), 0);
+    slot_.assign(m_.n_vertices(), -1);
+    std::map<std::pair<TilePair, int>, std::vector<SurfacePoint>> radii;  // (chain, tile) -> corner ... crossing
+    for (std::size_t t = 0; t < tiles_.n_tiles(); ++t) {
+      if (chains_of_tile[t].empty() || !embed_tile(static_cast<int>(t), faces_of_tile[t])) continue;
+      const Vertex corner = corner_vertex(r, static_cast<int>(t));
+      for (const TilePair& pair : chains_of_tile[t]) {
+        auto path = trace_radius(static_cast<int>(t), corner, crossing[pair]);
+        if (!path.empty()) radii[{pair, static_cast<int>(t)}] = std::move(path);
+      }
+    }
+    for (auto& [pair, x] : crossing) {
+      auto ia = radii.find({pair, pair.first}), ib = radii.find({pair, pair.second});
+      if (ia == radii.end() || ib == radii.end()) continue;
+      std::vector<SurfacePoint> path = ia->second;
+      for (auto it = ib->second.rbegin() + 1; it != ib->second.rend(); ++it) path.push_back(*it);
+      // Judged and kept as the cut will make it (edge points next to a vertex move onto it).
+      curves[pair] = snap_path(m_, path, CutOptions{}.snap_fraction);
+    }
+  }
+
   void route_curves(RoughLayout& r) {
     // Tile vertices and the mesh boundary are reserved: curves inside the mesh must not touch them.
     reserved_.assign(m_.n_vertices(), 0);
@@ -416,13 +567,24 @@ class Builder {
     // curve placed before it (the paper's rough curve). Inside a tile these paths are radii from its
     // corner to its boundary. When one cannot be placed, the curves already placed at its two
     // corners are taken out and placed again after it (rip-up and reroute), a bounded number of times.
+    std::map<TilePair, std::vector<SurfacePoint>> embedded;
+    route_by_embedding(r, embedded);
     std::vector<TilePair> pairs;
     for (auto& [pair, c] : chains_)
       if (!c.curve.valid()) pairs.push_back(pair);
     const std::size_t base_id = r.layout.curves.size();
     std::vector<std::vector<SurfacePoint>> paths(pairs.size());
     std::deque<std::size_t> todo;
-    for (std::size_t i = 0; i < pairs.size(); ++i) todo.push_back(i);
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      auto it = embedded.find(pairs[i]);
+      if (it != embedded.end() && !occupancy.conflicts(CurveId(base_id + i), it->second)) {
+        paths[i] = std::move(it->second);
+        occupancy.add(CurveId(base_id + i), paths[i]);
+      } else {
+        todo.push_back(i);
+        ++r.report.routed_by_search;
+      }
+    }
     const std::size_t max_attempts = 10 * pairs.size() + 20;
     std::size_t attempts = 0;
     while (!todo.empty()) {
@@ -530,7 +692,11 @@ class Builder {
   std::vector<int> tile_;
   std::map<TilePair, Chain> chains_;
   std::vector<char> reserved_;
-  std::vector<int> owner_;  // per vertex, the tile all its faces are in, or -1
+  std::vector<int> owner_;
+  std::vector<Vec2> uv_;             // per vertex, its place in the embedding of the tile being traced
+  std::vector<char> in_tile_;        // per vertex, whether it belongs to that tile
+  std::vector<std::int32_t> slot_;   // per vertex, scratch index for the embedding
+  std::vector<Vertex> tile_vertices_;  // per vertex, the tile all its faces are in, or -1
 };
 
 }  // namespace

@@ -21,6 +21,7 @@ struct RoughLayoutOptions {
 
 struct RoughLayoutReport {
   std::size_t triangles = 0, quads = 0, curves = 0;
+  std::size_t routed_by_search = 0;     //!< interior curves not traced in their tiles' embedding but searched
   std::size_t smoothed = 0;             //!< interior curves replaced by their plane curve
   std::vector<CurveId> smoothed_curves; //!< which ones
   std::size_t smoothing_fallbacks = 0;  //!< interior curves that kept their shortest path

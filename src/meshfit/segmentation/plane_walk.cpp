@@ -16,23 +16,11 @@ namespace {
 
 class Walker {
  public:
-  Walker(const SurfaceMesh& mesh, const Vec3& origin, const Vec3& normal, const PlaneWalkOptions& options)
-      : mesh_(mesh), origin_(origin), normal_(normal), options_(options) {}
+  // `value(v)`: the function whose zero set is followed, already snapped to exactly 0 near it.
+  Walker(const SurfaceMesh& mesh, std::function<double(Vertex)> value, const PlaneWalkOptions& options)
+      : mesh_(mesh), value_(std::move(value)), options_(options) {}
 
-  double distance(Vertex v) const { return (mesh_.position(v) - origin_).dot(normal_); }
-
-  // Signed distance with points close to the plane set to exactly zero.
-  double side(Vertex v) const {
-    const double d = distance(v);
-    double len = 0;
-    int n = 0;
-    mesh_.for_each_outgoing(v, [&](Halfedge h) {
-      len += (mesh_.position(mesh_.to_vertex(h)) - mesh_.position(v)).norm();
-      ++n;
-    });
-    const double tol = options_.on_plane_fraction * (n ? len / n : 1.0);
-    return std::abs(d) <= tol ? 0.0 : d;
-  }
+  double side(Vertex v) const { return value_(v); }
 
   bool allowed(Face f) const { return !options_.allowed || options_.allowed(f); }
 
@@ -64,7 +52,8 @@ class Walker {
   }
 
   // Continues the walk from `first` (leaving a through face `face`) until b.
-  PlaneWalkResult follow(Vertex a, Vertex b, Exit first) const {
+  PlaneWalkResult follow(Vertex a, const SurfacePoint& end, Exit first) const {
+    const Vertex b = end.is_vertex() ? end.vertex : Vertex();
     PlaneWalkResult r;
     std::vector<SurfacePoint> pts = {SurfacePoint::at_vertex(a)};
     Exit cur = first;
@@ -72,6 +61,11 @@ class Walker {
     for (std::size_t step = 0; step < max_steps; ++step) {
       if (!allowed(cur.face)) {
         r.failure = "the plane leaves the allowed faces";
+        return r;
+      }
+      if (!end.is_vertex() && !cur.point.is_vertex() && mesh_.edge(cur.point.halfedge) == mesh_.edge(end.halfedge)) {
+        pts.push_back(end);  // the zero set crosses the end edge at the end point (up to rounding)
+        r.points = std::move(pts);
         return r;
       }
       pts.push_back(cur.point);
@@ -132,28 +126,45 @@ class Walker {
 
  private:
   const SurfaceMesh& mesh_;
-  Vec3 origin_, normal_;
+  std::function<double(Vertex)> value_;
   const PlaneWalkOptions& options_;
 };
 
 }  // namespace
 
-PlaneWalkResult walk_plane(const SurfaceMesh& mesh, Vertex a, Vertex b, const Vec3& origin, const Vec3& normal,
-                           const PlaneWalkOptions& options) {
-  const Walker walker(mesh, origin, normal, options);
+PlaneWalkResult walk_zero_set(const SurfaceMesh& mesh, Vertex a, const SurfacePoint& end, const std::function<double(Vertex)>& value,
+                              const PlaneWalkOptions& options) {
+  const Walker walker(mesh, value, options);
   auto exits = walker.exits_from_vertex(a, Face());
-  const Vec3 pa = mesh.position(a), towards = mesh.position(b) - pa;
+  const Vec3 pa = mesh.position(a), towards = end.position(mesh) - pa;
   std::stable_sort(exits.begin(), exits.end(), [&](const auto& x, const auto& y) {
     return (x.point.position(mesh) - pa).dot(towards) > (y.point.position(mesh) - pa).dot(towards);
   });
   PlaneWalkResult last;
-  last.failure = "the plane does not leave the start vertex";
+  last.failure = "the curve does not leave the start vertex";
   for (const auto& e : exits) {
-    PlaneWalkResult r = walker.follow(a, b, e);
+    PlaneWalkResult r = walker.follow(a, end, e);
     if (r.ok()) return r;
     last = std::move(r);
   }
   return last;
+}
+
+PlaneWalkResult walk_plane(const SurfaceMesh& mesh, Vertex a, Vertex b, const Vec3& origin, const Vec3& normal,
+                           const PlaneWalkOptions& options) {
+  // Signed distance to the plane, with vertices within a small fraction of their edge lengths set to 0.
+  auto value = [&](Vertex v) {
+    const double d = (mesh.position(v) - origin).dot(normal);
+    double len = 0;
+    int n = 0;
+    mesh.for_each_outgoing(v, [&](Halfedge h) {
+      len += (mesh.position(mesh.to_vertex(h)) - mesh.position(v)).norm();
+      ++n;
+    });
+    const double tol = options.on_plane_fraction * (n ? len / n : 1.0);
+    return std::abs(d) <= tol ? 0.0 : d;
+  };
+  return walk_zero_set(mesh, a, SurfacePoint::at_vertex(b), value, options);
 }
 
 }  // namespace meshfit

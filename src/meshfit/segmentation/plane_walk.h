@@ -28,6 +28,13 @@ struct PlaneWalkResult {
   bool ok() const { return !points.empty(); }
 };
 
+//! Walks from vertex `a` along the zero set of a function that is linear on each face (given by its
+//! values at the vertices, which the caller snaps to exactly 0 where it counts as zero) until `end`:
+//! a vertex, or a point inside an edge, reached when the zero set crosses that edge. Each direction
+//! the zero set leaves `a` in is tried, the one heading towards `end` first.
+PlaneWalkResult walk_zero_set(const SurfaceMesh& mesh, Vertex a, const SurfacePoint& end, const std::function<double(Vertex)>& value,
+                              const PlaneWalkOptions& options = {});
+
 //! The plane through a, b and c; nothing when they are (nearly) collinear.
 std::optional<std::pair<Vec3, Vec3>> plane_through(const Vec3& a, const Vec3& b, const Vec3& c);
 
