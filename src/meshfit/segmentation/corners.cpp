@@ -226,6 +226,7 @@ std::vector<CornerPoint> parse_corner_points(std::string_view text, const std::s
 
 std::vector<CornerPoint> read_corner_points(const std::filesystem::path& path) {
   std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw IoError(path.string() + ": no such corner file");
   if (std::filesystem::is_directory(path, ec)) throw IoError(path.string() + ": is a directory, not a corner file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path.string() + ": cannot open the corner file");
