@@ -1,13 +1,22 @@
-// meshfit segment INPUT [--corners FILE] [--seed N] [--disk-test exact|paper] [--max-refinements N] --tiles OUT.ply [--report FILE]
+// meshfit segment INPUT [--corners FILE] [--seed N] [--disk-test exact|paper] [--max-refinements N]
+//                 [-o LAYOUT.json] [--tiles OUT.ply] [--colored OUT.ply] [--curves OUT.obj] [--no-smooth] [--report FILE]
 
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "cli_common.h"
+#include "meshfit/core/error.h"
+#include "meshfit/layout/layout_json.h"
+#include "meshfit/layout/patch_layout.h"
+#include "meshfit/layout/rough_layout.h"
+#include "meshfit/mesh/mesh_hash.h"
 #include "meshfit/mesh/write_mesh.h"
 #include "meshfit/segmentation/corners.h"
 #include "meshfit/segmentation/grow_tiles.h"
@@ -24,18 +33,22 @@ struct SegmentArgs {
   std::uint64_t seed = TileOptions{}.seed;
   DiskTest disk_test = DiskTest::exact;
   int max_refinements = SegmentTilesOptions{}.max_refinements;
+  bool no_smooth = false;
+  std::string layout;   // -o
   std::string tiles;
+  std::string colored;
+  std::string curves;
   std::string report;
+  //! The layout is built only for the outputs that need it; --tiles alone stops after the tiles.
+  bool wants_layout() const { return !layout.empty() || !colored.empty() || !curves.empty(); }
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-//! A colour per tile: hues spaced by the golden angle, so neighbouring ids look different.
-std::array<std::uint8_t, 3> tile_color(std::size_t tile) {
-  const double h = std::fmod(static_cast<double>(tile) * 0.6180339887498949, 1.0) * 6.0;
-  const double s = tile % 2 ? 0.55 : 0.8, v = tile % 3 == 1 ? 0.8 : 0.95;
+//! HSV (h in [0, 6), s, v in [0, 1]) to 8-bit RGB.
+std::array<std::uint8_t, 3> hsv_color(double h, double s, double v) {
   const double c = v * s, x = c * (1 - std::fabs(std::fmod(h, 2.0) - 1)), m = v - c;
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(h)) {
@@ -48,6 +61,77 @@ std::array<std::uint8_t, 3> tile_color(std::size_t tile) {
   }
   auto byte = [&](double t) { return static_cast<std::uint8_t>(std::lround(255.0 * (t + m))); };
   return {byte(r), byte(g), byte(b)};
+}
+
+//! Hue spaced by the golden angle, so neighbouring ids look different.
+double golden_hue(std::size_t id) { return std::fmod(static_cast<double>(id) * 0.6180339887498949, 1.0) * 6.0; }
+
+//! A colour per tile.
+std::array<std::uint8_t, 3> tile_color(std::size_t tile) {
+  return hsv_color(golden_hue(tile), tile % 2 ? 0.55 : 0.8, tile % 3 == 1 ? 0.8 : 0.95);
+}
+
+//! A colour per patch: quads saturated and a little dark, triangles pastel (low saturation, full
+//! brightness), so the two kinds stay apart whatever the hue.
+std::array<std::uint8_t, 3> patch_color(std::size_t patch, bool triangle) {
+  if (triangle) return hsv_color(golden_hue(patch), patch % 2 ? 0.22 : 0.32, 1.0);
+  return hsv_color(golden_hue(patch), patch % 2 ? 0.75 : 0.9, patch % 3 == 1 ? 0.65 : 0.8);
+}
+
+//! The layout and what was derived from it, when the outputs ask for one.
+struct LayoutResult {
+  RoughLayout rough;
+  std::optional<CutLayout> cut;  //!< empty when cutting failed (the violations say why)
+  std::vector<std::string> violations;
+};
+
+LayoutResult build_layout(const TiledMesh& tiled, const SegmentArgs& args, nlohmann::json& seconds) {
+  LayoutResult result;
+  RoughLayoutOptions options;
+  options.smooth = !args.no_smooth;
+  auto t0 = std::chrono::steady_clock::now();
+  result.rough = build_rough_layout(tiled.mesh, tiled.tiles, options);  // TopologyError: exit 3
+  seconds["layout"] = seconds_since(t0);
+
+  // Validated before anything is written; a layout built from valid tiles that breaks its
+  // invariants is a bug (exit 1), reported with every violation.
+  t0 = std::chrono::steady_clock::now();
+  const PatchLayout& layout = result.rough.layout;
+  try {
+    result.cut = layout.cut();
+  } catch (const TopologyError& e) {
+    result.violations.push_back(std::string("cut: ") + e.what());
+  }
+  seconds["cut"] = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  for (const LayoutViolation& v : validate_layout(layout, result.cut ? &*result.cut : nullptr)) result.violations.push_back(v.message);
+  seconds["validate"] = seconds["validate"].get<double>() + seconds_since(t0);
+  return result;
+}
+
+void write_colored(const std::string& path, const PatchLayout& layout, const CutLayout& cut, const std::string& source) {
+  MeshAttributes attributes;
+  std::vector<std::int32_t> ids(cut.mesh.n_faces());
+  attributes.face_colors.resize(cut.mesh.n_faces());
+  for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f) {
+    const PatchId p = cut.face_patch[f];
+    ids[f] = p.value();
+    attributes.face_colors[f] = patch_color(p.index(), layout.patch(p).is_triangle());
+  }
+  attributes.face_ints.emplace_back("patch", std::move(ids));
+  write_mesh(path, to_soup(cut.mesh, source), {}, attributes);
+}
+
+void write_curves(const std::string& path, const PatchLayout& layout, const CutLayout& cut) {
+  std::vector<std::vector<Vec3>> polylines;
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < layout.curves.size(); ++k) {
+    if (!layout.curves[k].alive) continue;
+    std::vector<Vec3>& line = polylines.emplace_back();
+    for (const Vertex v : cut.curve_vertices[k]) line.push_back(cut.mesh.position(v));
+    names.push_back("curve_" + std::to_string(k));
+  }
+  write_polylines_obj(path, polylines, names);
 }
 
 int run_segment(const SegmentArgs& args) {
@@ -65,7 +149,7 @@ int run_segment(const SegmentArgs& args) {
   options.snap.tolerance = args.corner_tolerance;
   if (!args.corners.empty()) {
     auto t0 = std::chrono::steady_clock::now();
-    options.corners = read_corner_points(args.corners);
+    options.corners = read_corner_points(args.corners);  // IoError (exit 3) for a missing file
     seconds["corners"] = seconds_since(t0);
   }
   const std::size_t n_user = options.corners.size();
@@ -81,16 +165,31 @@ int run_segment(const SegmentArgs& args) {
   const TileValidation validation = validate_tiles(mesh, tiles);
   seconds["validate"] = seconds_since(t0);
 
+  // The layout (only from valid tiles: invalid ones are reported below).
+  std::optional<LayoutResult> layout;
+  if (args.wants_layout() && validation.valid()) layout = build_layout(tiled, args, seconds);
+  const bool layout_valid = layout && layout->violations.empty();
+
+  // Outputs: the tiles always (they are valid, or the evidence of a bug); the layout files only
+  // when the layout is valid.
   t0 = std::chrono::steady_clock::now();
-  MeshAttributes attributes;
-  std::vector<std::int32_t> ids(mesh.n_faces());
-  attributes.face_colors.resize(mesh.n_faces());
-  for (std::size_t f = 0; f < mesh.n_faces(); ++f) {
-    ids[f] = tiles.tile_of_face[f].value();
-    attributes.face_colors[f] = tile_color(tiles.tile_of_face[f].index());
+  if (!args.tiles.empty()) {
+    MeshAttributes attributes;
+    std::vector<std::int32_t> ids(mesh.n_faces());
+    attributes.face_colors.resize(mesh.n_faces());
+    for (std::size_t f = 0; f < mesh.n_faces(); ++f) {
+      ids[f] = tiles.tile_of_face[f].value();
+      attributes.face_colors[f] = tile_color(tiles.tile_of_face[f].index());
+    }
+    attributes.face_ints.emplace_back("tile", std::move(ids));
+    write_mesh(args.tiles, to_soup(mesh, loaded.source), {}, attributes);
   }
-  attributes.face_ints.emplace_back("tile", std::move(ids));
-  write_mesh(args.tiles, to_soup(mesh, loaded.source), {}, attributes);
+  if (layout_valid) {
+    const PatchLayout& pl = layout->rough.layout;
+    if (!args.layout.empty()) save_layout(args.layout, pl);
+    if (!args.colored.empty()) write_colored(args.colored, pl, *layout->cut, loaded.source);
+    if (!args.curves.empty()) write_curves(args.curves, pl, *layout->cut);
+  }
   seconds["write"] = seconds_since(t0);
 
   std::array<std::size_t, n_corner_reasons> by_reason{};
@@ -116,9 +215,30 @@ int run_segment(const SegmentArgs& args) {
     j["corners_by_reason"] = reasons;
     j["sites"] = sites;
     j["rounds"] = tiles.rounds;
-    j["valid"] = validation.valid();
+    // "valid" and "violations" cover every check that ran: the tiles, and the layout when built.
     nlohmann::json violations = nlohmann::json::array();
     for (const auto& v : validation.violations) violations.push_back({{"kind", v.kind}, {"message", v.message}});
+    if (layout) {
+      for (const auto& v : layout->violations) violations.push_back({{"kind", "layout"}, {"message", v}});
+      const RoughLayoutReport& r = layout->rough.report;
+      const PatchLayout& pl = layout->rough.layout;
+      j["patches"] = {{"triangles", r.triangles}, {"quads", r.quads}};
+      j["curves"] = pl.n_alive_curves();
+      j["smoothed"] = r.smoothed;
+      j["smoothing_fallbacks"] = r.smoothing_fallbacks;
+      j["fallback_reasons"] = r.fallback_reasons;
+      if (layout->cut) j["cut_faces"] = layout->cut->mesh.n_faces();
+      // The mesh the layout belongs to (load_layout checks it): the input, or the refined mesh,
+      // which only --tiles writes.
+      j["layout_mesh"] = {{"refined", tiled.refinements > 0},
+                          {"hash", mesh_hash(mesh)},
+                          {"vertices", mesh.n_vertices()},
+                          {"faces", mesh.n_faces()},
+                          {"file", tiled.refinements == 0 ? nlohmann::json(loaded.source)
+                                   : args.tiles.empty()   ? nlohmann::json(nullptr)
+                                                          : nlohmann::json(args.tiles)}};
+    }
+    j["valid"] = validation.valid() && (!layout || layout_valid);
     j["violations"] = violations;
     j["problems"] = problems_json(loaded.build);
     j["seconds"] = seconds;
@@ -130,10 +250,30 @@ int run_segment(const SegmentArgs& args) {
   std::cout << "tiles: " << tiles.n_tiles() << " (" << tiles.rounds << " rounds; corners:";
   for (int r = 0; r < n_corner_reasons; ++r)
     if (by_reason[static_cast<std::size_t>(r)]) std::cout << " " << corner_reason_name(static_cast<CornerReason>(r)) << " " << by_reason[static_cast<std::size_t>(r)];
-  std::cout << ")\nwritten: " << args.tiles << "\n";
+  std::cout << ")\n";
+  if (layout) {
+    const RoughLayoutReport& r = layout->rough.report;
+    std::cout << "patches: " << r.triangles + r.quads << " (" << r.triangles << " triangles, " << r.quads << " quads), curves: "
+              << layout->rough.layout.n_alive_curves() << " (" << r.smoothed << " smoothed, " << r.smoothing_fallbacks
+              << " kept their shortest path)\n";
+  }
   if (!validation.valid()) {
     std::cerr << "meshfit: error: internal: the tiles break their invariants:\n" << validation.summary();
     return 1;
+  }
+  if (layout && !layout_valid) {
+    std::cerr << "meshfit: error: internal: the layout breaks its invariants (no layout file written):\n";
+    for (const auto& v : layout->violations) std::cerr << "  " << v << "\n";
+    return 1;
+  }
+  for (const std::string* path : {&args.tiles, &args.layout, &args.colored, &args.curves})
+    if (!path->empty()) std::cout << "written: " << *path << "\n";
+  if (layout && tiled.refinements > 0) {
+    if (args.tiles.empty())
+      std::cerr << "meshfit: warning: the mesh was refined, so the layout belongs to the refined mesh, which was not written:"
+                   " add --tiles OUT.ply to be able to load the layout again\n";
+    else
+      std::cout << "note: the mesh was refined; the layout belongs to the refined mesh in " << args.tiles << "\n";
   }
   return 0;
 }
@@ -142,10 +282,17 @@ int run_segment(const SegmentArgs& args) {
 
 Command add_segment_command(CLI::App& parent) {
   auto args = std::make_shared<SegmentArgs>();
-  CLI::App* app = parent.add_subcommand("segment", "Partition a mesh into disk-topology tiles (paper 2.1-2.2)");
+  CLI::App* app = parent.add_subcommand(
+      "segment", "Partition a mesh into disk-topology tiles and build the rough patch layout, their dual (paper 2.1-2.3)");
+  app->footer(
+      "The tiles PLY is the mesh that was partitioned. Where the tiles ran out of faces the mesh is refined first\n"
+      "(midpoint splits, same surface; the report says so in \"refinements\"), and then the tiles, the layout and\n"
+      "the cut mesh all belong to the refined mesh: a layout file records that mesh's hash, so to load the layout\n"
+      "again, also write --tiles and load the layout against that PLY. Without refinement the layout belongs to INPUT.\n"
+      "With --tiles as the only output the layout is not built.");
   args->input.add_to(*app);
-  app->add_option("--corners", args->corners, "corner points: lines of 'x y z' (# comments) or JSON {\"corners\": [[x,y,z],...]}")
-      ->check(CLI::ExistingFile);
+  app->add_option("--corners", args->corners,
+                  "corner points: lines of 'x y z' (# comments) or JSON {\"corners\": [[x,y,z],...]}");
   app->add_option("--corner-tolerance", args->corner_tolerance,
                   "largest distance of a corner point from the mesh (default 1e-3 x bounding-box diagonal)")
       ->check(CLI::PositiveNumber);
@@ -157,9 +304,16 @@ Command add_segment_command(CLI::App& parent) {
                   "refine the mesh (midpoint splits) at most this many times where the tiles run out of faces; 0: never")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app->add_option("--tiles", args->tiles,
-                  "output PLY: the partitioned mesh (refined if it had to be) with a colour and an int 'tile' per face")
-      ->required();
+  app->add_flag("--no-smooth", args->no_smooth, "keep every curve's shortest path (no plane smoothing, Fig. 2)");
+  CLI::Option_group* outputs = app->add_option_group("Outputs");
+  outputs->add_option("-o,--layout", args->layout, "output JSON: the patch layout (meshfit-layout/1) of the partitioned mesh");
+  outputs->add_option("--tiles", args->tiles,
+                      "output PLY: the partitioned mesh (refined if it had to be) with a colour and an int 'tile' per face");
+  outputs->add_option("--colored", args->colored,
+                      "output PLY: the cut mesh (every curve a chain of edges) with a colour and an int 'patch' per face;"
+                      " quads saturated, triangles pastel");
+  outputs->add_option("--curves", args->curves, "output OBJ: every curve as a polyline 'curve_<id>' on the cut mesh");
+  outputs->require_option(1, 0);
   app->add_option("--report", args->report, "write a JSON report");
   return {app, [args] { return run_segment(*args); }};
 }
