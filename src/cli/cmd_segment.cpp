@@ -204,6 +204,7 @@ int run_segment(const SegmentArgs& args) {
     j["input"] = loaded.source;
     j["input_faces"] = input->n_faces();
     j["faces"] = mesh.n_faces();  // of the partitioned (written) mesh
+    j["mesh_hash"] = mesh_hash(mesh);  // of the same; a layout file records it
     j["refinements"] = tiled.refinements;
     j["refined_faces"] = tiled.refined_faces;
     j["refined_because"] = tiled.refined_because;
@@ -224,6 +225,7 @@ int run_segment(const SegmentArgs& args) {
       const PatchLayout& pl = layout->rough.layout;
       j["patches"] = {{"triangles", r.triangles}, {"quads", r.quads}};
       j["curves"] = pl.n_alive_curves();
+      j["smooth"] = !args.no_smooth;
       j["smoothed"] = r.smoothed;
       j["smoothing_fallbacks"] = r.smoothing_fallbacks;
       j["fallback_reasons"] = r.fallback_reasons;
