@@ -20,6 +20,7 @@
 #include "meshfit/mesh/write_mesh.h"
 #include "meshfit/segmentation/corners.h"
 #include "meshfit/segmentation/grow_tiles.h"
+#include "meshfit/layout/segment_layout.h"
 #include "meshfit/segmentation/segment_tiles.h"
 #include "meshfit/segmentation/validate_tiles.h"
 
@@ -85,17 +86,13 @@ struct LayoutResult {
   std::vector<std::string> violations;
 };
 
-LayoutResult build_layout(const TiledMesh& tiled, const SegmentArgs& args, nlohmann::json& seconds) {
+LayoutResult check_layout(RoughLayout rough, nlohmann::json& seconds) {
   LayoutResult result;
-  RoughLayoutOptions options;
-  options.smooth = !args.no_smooth;
-  auto t0 = std::chrono::steady_clock::now();
-  result.rough = build_rough_layout(tiled.mesh, tiled.tiles, options);  // TopologyError: exit 3
-  seconds["layout"] = seconds_since(t0);
+  result.rough = std::move(rough);
 
   // Validated before anything is written; a layout built from valid tiles that breaks its
   // invariants is a bug (exit 1), reported with every violation.
-  t0 = std::chrono::steady_clock::now();
+  auto t0 = std::chrono::steady_clock::now();
   const PatchLayout& layout = result.rough.layout;
   try {
     result.cut = layout.cut();
@@ -154,10 +151,27 @@ int run_segment(const SegmentArgs& args) {
   }
   const std::size_t n_user = options.corners.size();
 
-  // Tiles (snapping the corners, and refining the mesh where the tiles run out of faces).
+  // Tiles (snapping the corners, and refining the mesh where the tiles run out of faces), and the
+  // layout when an output needs it (refining again where the layout has no room).
   auto t0 = std::chrono::steady_clock::now();
-  const TiledMesh tiled = segment_tiles(input, options);
-  seconds["tiles"] = seconds_since(t0);
+  std::optional<SegmentedLayout> segmented;
+  TiledMesh tiles_only;
+  if (args.wants_layout()) {
+    SegmentLayoutOptions layout_options;
+    layout_options.tiles = options;
+    layout_options.layout.smooth = !args.no_smooth;
+    layout_options.max_layout_refinements = args.max_refinements;
+    segmented = segment_layout(input, layout_options);  // TopologyError: exit 3
+    seconds["tiles"] = segmented->tiles_seconds;
+    seconds["layout"] = segmented->layout_seconds;
+  } else {
+    tiles_only = segment_tiles(input, options);
+    seconds["tiles"] = seconds_since(t0);
+  }
+  const TiledMesh& tiled = segmented ? segmented->tiled : tiles_only;
+  const bool refined = tiled.mesh.get() != input.get();
+  std::vector<std::string> refined_because = tiled.refined_because;
+  if (segmented) refined_because.insert(refined_because.end(), segmented->refined_because.begin(), segmented->refined_because.end());
   const SurfaceMesh& mesh = *tiled.mesh;
   const TilePartition& tiles = tiled.tiles;
 
@@ -167,7 +181,7 @@ int run_segment(const SegmentArgs& args) {
 
   // The layout (only from valid tiles: invalid ones are reported below).
   std::optional<LayoutResult> layout;
-  if (args.wants_layout() && validation.valid()) layout = build_layout(tiled, args, seconds);
+  if (segmented && validation.valid()) layout = check_layout(std::move(segmented->rough), seconds);
   const bool layout_valid = layout && layout->violations.empty();
 
   // Outputs: the tiles always (they are valid, or the evidence of a bug); the layout files only
@@ -205,9 +219,9 @@ int run_segment(const SegmentArgs& args) {
     j["input_faces"] = input->n_faces();
     j["faces"] = mesh.n_faces();  // of the partitioned (written) mesh
     j["mesh_hash"] = mesh_hash(mesh);  // of the same; a layout file records it
-    j["refinements"] = tiled.refinements;
+    j["refinements"] = refined_because.size();
     j["refined_faces"] = tiled.refined_faces;
-    j["refined_because"] = tiled.refined_because;
+    j["refined_because"] = refined_because;
     j["user_corners"] = n_user;
     j["seed"] = args.seed;
     j["disk_test"] = disk_test_name(args.disk_test);
@@ -232,11 +246,11 @@ int run_segment(const SegmentArgs& args) {
       if (layout->cut) j["cut_faces"] = layout->cut->mesh.n_faces();
       // The mesh the layout belongs to (load_layout checks it): the input, or the refined mesh,
       // which only --tiles writes.
-      j["layout_mesh"] = {{"refined", tiled.refinements > 0},
+      j["layout_mesh"] = {{"refined", refined},
                           {"hash", mesh_hash(mesh)},
                           {"vertices", mesh.n_vertices()},
                           {"faces", mesh.n_faces()},
-                          {"file", tiled.refinements == 0 ? nlohmann::json(loaded.source)
+                          {"file", !refined             ? nlohmann::json(loaded.source)
                                    : args.tiles.empty()   ? nlohmann::json(nullptr)
                                                           : nlohmann::json(args.tiles)}};
     }
@@ -246,9 +260,9 @@ int run_segment(const SegmentArgs& args) {
     j["seconds"] = seconds;
     write_json_file(args.report, j);
   }
-  if (tiled.refinements > 0)
-    std::cout << "refined: " << tiled.refinements << " passes, " << tiled.refined_faces << " of " << input->n_faces()
-              << " faces split, " << mesh.n_faces() << " faces now\n";
+  if (refined)
+    std::cout << "refined: " << refined_because.size() << " passes, " << mesh.n_faces() << " faces now (from " << input->n_faces()
+              << ")\n";
   std::cout << "tiles: " << tiles.n_tiles() << " (" << tiles.rounds << " rounds; corners:";
   for (int r = 0; r < n_corner_reasons; ++r)
     if (by_reason[static_cast<std::size_t>(r)]) std::cout << " " << corner_reason_name(static_cast<CornerReason>(r)) << " " << by_reason[static_cast<std::size_t>(r)];
@@ -270,7 +284,7 @@ int run_segment(const SegmentArgs& args) {
   }
   for (const std::string* path : {&args.tiles, &args.layout, &args.colored, &args.curves})
     if (!path->empty()) std::cout << "written: " << *path << "\n";
-  if (layout && tiled.refinements > 0) {
+  if (layout && refined) {
     if (args.tiles.empty())
       std::cerr << "meshfit: warning: the mesh was refined, so the layout belongs to the refined mesh, which was not written:"
                    " add --tiles OUT.ply to be able to load the layout again\n";

@@ -22,13 +22,11 @@ class SegmentLayoutCommand : public testing::TestWithParam<std::string> {};
 
 TEST_P(SegmentLayoutCommand, outputs_agree_with_the_layout) { test::expect_consistent_segment_outputs(GetParam()); }
 
-// shape:cylinder is left out while the curve routing fails on it (build_rough_layout: "cannot
-// route the curve between the corners of tiles 2 and 4"); see DISABLED_cylinder below.
 INSTANTIATE_TEST_SUITE_P(Shapes, SegmentLayoutCommand,
                          testing::Values("shape:icosphere", "shape:plane", "shape:height_field", "shape:torus"),
                          [](const testing::TestParamInfo<std::string>& p) { return p.param.substr(6); });
 
-TEST(SegmentLayoutCommandKnownFailure, DISABLED_cylinder) { test::expect_consistent_segment_outputs("shape:cylinder"); }
+TEST(SegmentLayoutCommand, cylinder) { test::expect_consistent_segment_outputs("shape:cylinder"); }
 
 TEST(SegmentLayoutCommand, no_smooth_keeps_every_shortest_path) {
   const auto j = test::expect_consistent_segment_outputs("shape:icosphere", {"--no-smooth"});
@@ -82,7 +80,7 @@ TEST(SegmentLayoutCommand, the_tiles_ply_of_a_refined_mesh_is_the_mesh_a_layout_
 
 // build_rough_layout fails on every refined mesh tried (holed_plate(1, 1), (2, 1), (1, 2), torus(40, 3)):
 // "cannot route" or "tile N has no vertex of its own". Enable when it lays them out.
-TEST(SegmentLayoutCommandKnownFailure, DISABLED_a_layout_of_a_refined_mesh_loads_against_the_tiles_ply) {
+TEST(SegmentLayoutCommand, a_layout_of_a_refined_mesh_loads_against_the_tiles_ply) {
   test::TempDir dir;
   write_mesh(dir / "plate.off", shapes::holed_plate(1, 1));
   const std::string input = (dir / "plate.off").string();
@@ -107,14 +105,13 @@ TEST(SegmentLayoutCommand, tiles_alone_do_not_build_the_layout) {
   EXPECT_FALSE(j["seconds"].contains("layout"));
 }
 
-TEST(SegmentLayoutCommand, a_layout_that_cannot_be_routed_is_bad_input_and_writes_nothing) {
-  // shape:cylinder fails in build_rough_layout today (TopologyError); when routing is fixed this
-  // test has no failing input left and passes trivially on the first branch.
+TEST(SegmentLayoutCommand, a_mesh_too_coarse_without_refinement_is_bad_input_and_writes_nothing) {
+  // femur.off has two tunnels a few faces wide: without refinement neither tiles nor curves fit.
   test::TempDir dir;
-  const auto r = test::run_cli({"segment", "shape:cylinder", "-o", (dir / "l.json").string(), "--tiles", (dir / "t.ply").string()});
-  if (r.exit_code == 0) GTEST_SKIP() << "shape:cylinder routes now: enable DISABLED_cylinder";
-  EXPECT_EQ(r.exit_code, 3);
-  EXPECT_NE(r.err.find("rough layout"), std::string::npos) << r.err;
+  const auto r = test::run_cli({"segment", test::corpus_mesh("femur.off").string(), "--max-refinements", "0", "-o",
+                                (dir / "l.json").string(), "--tiles", (dir / "t.ply").string()});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("error"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir / "l.json"));
   EXPECT_FALSE(std::filesystem::exists(dir / "t.ply"));
 }

@@ -4,4 +4,5 @@ meshfit_module(layout
     validate_layout.cpp
     layout_json.cpp
     rough_layout.cpp
+    segment_layout.cpp
   DEPS meshfit_segmentation nlohmann_json::nlohmann_json)

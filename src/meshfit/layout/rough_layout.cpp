@@ -273,11 +273,21 @@ class Builder {
         }
       }
     }
+    // Every tile without a place for its corner is reported at once, so one refinement fixes them all.
+    std::vector<Face> stuck;
+    std::string first;
+    for (std::size_t t = 0; t < n_tiles; ++t)
+      if (!best[t].valid()) {
+        if (stuck.empty())
+          first = "tile " + std::to_string(t) + " (site face " + std::to_string(tiles_.site(TileId(t)).value()) + ")" +
+                  (boundary_tile[t] ? " on the mesh boundary" : "");
+        stuck.push_back(tiles_.site(TileId(t)));
+      }
+    if (!stuck.empty())
+      throw RoughLayoutError("rough layout: " + std::to_string(stuck.size()) + " tiles have no vertex to put their corner on (first: " +
+                                 first + "); the mesh is too coarse for its tiles",
+                             stuck, {});
     for (std::size_t t = 0; t < n_tiles; ++t) {
-      if (!best[t].valid())
-        throw TopologyError("rough layout: tile " + std::to_string(t) + " (site face " + std::to_string(tiles_.site(TileId(t)).value()) +
-                            ") has no vertex to put its corner on" +
-                            (boundary_tile[t] ? " on the mesh boundary" : "") + "; the mesh is too coarse for its tiles");
       r.corner_of_tile.push_back(r.layout.add_corner(best[t]));
     }
   }
@@ -604,10 +614,9 @@ class Builder {
         if (ja == ca || ja == cb || jb == ca || jb == cb) ripped.push_back(j);
       }
       if (ripped.empty() || ++attempts > max_attempts)
-        throw TopologyError("rough layout: cannot route the curve between the corners of tiles " + std::to_string(c.a) + " and " +
-                            std::to_string(c.b) + " (" + at(m_, ca) + ", " + at(m_, cb) + ") without touching another curve" +
-                            (route(ca, cb, c.a, c.b, nullptr, CurveId()).empty() ? " (no route even alone)" : "") +
-                            " after " + std::to_string(attempts) + " rip-ups");
+        throw RoughLayoutError("rough layout: cannot route the curve between the corners of tiles " + std::to_string(c.a) + " and " +
+                                   std::to_string(c.b) + " (" + at(m_, ca) + ", " + at(m_, cb) + ") without touching another curve",
+                               {}, {ca, cb});
       for (std::size_t j : ripped) {
         occupancy.remove(CurveId(base_id + j), paths[j]);
         paths[j].clear();

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "meshfit/core/error.h"
 #include "meshfit/layout/patch_layout.h"
 #include "meshfit/segmentation/tile_partition.h"
 
@@ -34,8 +35,23 @@ struct RoughLayout {
   RoughLayoutReport report;
 };
 
+//! The layout could not be built because the mesh is too coarse somewhere (a tile with no vertex for
+//! its corner, a curve with no room left); `faces()` and `vertices()` say where, so a caller can
+//! refine the mesh there and try again (see segment_layout).
+class RoughLayoutError : public TopologyError {
+ public:
+  RoughLayoutError(const std::string& message, std::vector<Face> faces, std::vector<Vertex> vertices)
+      : TopologyError(message), faces_(std::move(faces)), vertices_(std::move(vertices)) {}
+  const std::vector<Face>& faces() const { return faces_; }
+  const std::vector<Vertex>& vertices() const { return vertices_; }
+
+ private:
+  std::vector<Face> faces_;
+  std::vector<Vertex> vertices_;
+};
+
 //! Builds the dual layout of a valid tile partition (see validate_tiles).
-//! \throw TopologyError when a curve cannot be routed without touching another one, or a tile has
+//! \throw RoughLayoutError when a curve cannot be routed without touching another one, or a tile has
 //!        no vertex of its own for its corner; the message names the tiles and where.
 RoughLayout build_rough_layout(std::shared_ptr<const SurfaceMesh> mesh, const TilePartition& tiles,
                                const RoughLayoutOptions& options = {});

@@ -91,4 +91,29 @@ RefineResult refine_faces(const SurfaceMesh& mesh, std::span<const char> marked_
   return r;
 }
 
+std::vector<char> mark_faces_near(const SurfaceMesh& mesh, std::span<const Face> faces, std::span<const Vertex> vertices, int rings) {
+  std::vector<char> marked(mesh.n_faces(), 0);
+  std::vector<char> seen_vertex(mesh.n_vertices(), 0);
+  std::vector<std::int32_t> front;
+  auto mark = [&](Face f) {
+    if (!f.valid() || f.index() >= mesh.n_faces() || marked[f.index()]) return;
+    marked[f.index()] = 1;
+    front.push_back(f.value());
+  };
+  auto mark_around = [&](Vertex v) {
+    if (!v.valid() || v.index() >= mesh.n_vertices() || seen_vertex[v.index()]) return;
+    seen_vertex[v.index()] = 1;
+    mesh.for_each_outgoing(v, [&](Halfedge h) { mark(mesh.face(h)); });
+  };
+  for (Face f : faces) mark(f);
+  for (Vertex v : vertices) mark_around(v);
+  for (int ring = 0; ring < rings; ++ring) {
+    std::vector<std::int32_t> current;
+    current.swap(front);
+    for (const std::int32_t f : current)
+      for (const Vertex v : mesh.vertices(Face(f))) mark_around(v);
+  }
+  return marked;
+}
+
 }  // namespace meshfit

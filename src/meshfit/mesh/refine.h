@@ -31,4 +31,8 @@ struct RefineResult {
 //! \throw InvalidInputError when the sizes differ.
 RefineResult refine_faces(const SurfaceMesh& mesh, std::span<const char> marked_faces);
 
+//! Per face, whether it lies within `rings` vertex rings of the given places (ring 0: the faces
+//! themselves and the faces around the vertices). Invalid or out-of-range places are ignored.
+std::vector<char> mark_faces_near(const SurfaceMesh& mesh, std::span<const Face> faces, std::span<const Vertex> vertices, int rings);
+
 }  // namespace meshfit

@@ -10,33 +10,15 @@
 namespace meshfit {
 namespace {
 
-//! Marks the faces within `rings` vertex rings of the failing places (ring 0: the failing face and
-//! the faces around the failing vertex).
+//! The faces within `rings` vertex rings of the failing places.
 std::vector<char> faces_near(const SurfaceMesh& mesh, const std::vector<GrowthFailure>& failures, int rings) {
-  std::vector<char> marked(mesh.n_faces(), 0);
-  std::vector<char> seen_vertex(mesh.n_vertices(), 0);
-  std::vector<std::int32_t> front;
-  auto mark = [&](Face f) {
-    if (!f.valid() || f.index() >= mesh.n_faces() || marked[f.index()]) return;
-    marked[f.index()] = 1;
-    front.push_back(f.value());
-  };
-  auto mark_around = [&](Vertex v) {
-    if (!v.valid() || v.index() >= mesh.n_vertices() || seen_vertex[v.index()]) return;
-    seen_vertex[v.index()] = 1;
-    mesh.for_each_outgoing(v, [&](Halfedge h) { mark(mesh.face(h)); });
-  };
+  std::vector<Face> faces;
+  std::vector<Vertex> vertices;
   for (const GrowthFailure& g : failures) {
-    mark(g.face);
-    mark_around(g.vertex);
+    faces.push_back(g.face);
+    vertices.push_back(g.vertex);
   }
-  for (int ring = 0; ring < rings; ++ring) {
-    std::vector<std::int32_t> current;
-    current.swap(front);
-    for (const std::int32_t f : current)
-      for (const Vertex v : mesh.vertices(Face(f))) mark_around(v);
-  }
-  return marked;
+  return mark_faces_near(mesh, faces, vertices, rings);
 }
 
 bool refinement_may_help(GrowthBound bound) { return bound == GrowthBound::no_free_face || bound == GrowthBound::corners; }

@@ -1,0 +1,86 @@
+// Tiles and their dual layout in one call, refining the mesh where it is too coarse; on every
+// dev-corpus mesh the layout is valid and has the topology of the surface.
+
+#include "meshfit/layout/segment_layout.h"
+
+#include <gtest/gtest.h>
+
+#include "meshfit/mesh/build_mesh.h"
+#include "meshfit/mesh/load_mesh.h"
+#include "meshfit/mesh/mesh_info.h"
+#include "meshfit/mesh/shapes.h"
+#include "support/test_support.h"
+
+namespace meshfit {
+namespace {
+
+double area(const SurfaceMesh& m) {
+  double a = 0;
+  for (std::size_t f = 0; f < m.n_faces(); ++f) a += m.face_area(Face(f));
+  return a;
+}
+
+// The layout is valid, one corner per tile, and corners - curves + patches is the Euler
+// characteristic of the surface; refinement kept the surface.
+void expect_valid(const std::shared_ptr<const SurfaceMesh>& input, const SegmentedLayout& s) {
+  const PatchLayout& layout = s.rough.layout;
+  for (const auto& v : validate_layout(layout)) ADD_FAILURE() << v.message;
+  EXPECT_EQ(layout.n_alive_corners(), s.tiled.tiles.n_tiles());
+  long chi = 0;
+  for (const auto& c : compute_mesh_info(*input).components) chi += c.euler_characteristic;
+  EXPECT_EQ(static_cast<long>(layout.n_alive_corners()) - static_cast<long>(layout.n_alive_curves()) +
+                static_cast<long>(layout.n_alive_patches()),
+            chi);
+  EXPECT_NEAR(area(*s.tiled.mesh), area(*input), 1e-9 * area(*input));
+  EXPECT_EQ(s.tiled.face_origin.size(), s.tiled.mesh->n_faces());
+  for (Face f : s.tiled.face_origin) EXPECT_LT(f.index(), input->n_faces());
+}
+
+}  // namespace
+
+TEST(SegmentLayout, coarse_handles_are_refined_until_the_layout_fits) {
+  // Tubes three or four faces around: too thin for tiles and curves as they are.
+  for (const PolygonSoup& soup : {shapes::torus(40, 3), shapes::torus(40, 4), shapes::holed_plate(2, 1)}) {
+    SCOPED_TRACE(soup.source);
+    const auto mesh = std::make_shared<const SurfaceMesh>(build_mesh_or_throw(soup).mesh);
+    const SegmentedLayout s = segment_layout(mesh);
+    expect_valid(mesh, s);
+    if (soup.n_faces() == 240) {
+      EXPECT_GT(s.tiled.mesh->n_faces(), mesh->n_faces());  // torus(40, 3) needs it
+    }
+  }
+}
+
+TEST(SegmentLayout, without_refinement_a_coarse_mesh_fails_clearly) {
+  const auto mesh = std::make_shared<const SurfaceMesh>(build_mesh_or_throw(shapes::torus(40, 3)).mesh);
+  SegmentLayoutOptions o;
+  o.tiles.max_refinements = 0;
+  o.max_layout_refinements = 0;
+  try {
+    segment_layout(mesh, o);
+    FAIL() << "a torus 3 faces around cannot be laid out without refinement";
+  } catch (const TopologyError& e) {
+    EXPECT_NE(std::string(e.what()).find(" at ("), std::string::npos) << "the message names no place: " << e.what();
+  }
+}
+
+TEST(SegmentLayout, meshes_that_fit_are_not_refined) {
+  const auto mesh = std::make_shared<const SurfaceMesh>(build_mesh_or_throw(shapes::icosphere(3)).mesh);
+  const SegmentedLayout s = segment_layout(mesh);
+  EXPECT_EQ(s.tiled.mesh.get(), mesh.get());
+  EXPECT_EQ(s.layout_refinements, 0);
+  expect_valid(mesh, s);
+}
+
+TEST(SegmentLayoutCorpus, every_dev_mesh_gets_a_valid_layout) {
+  for (const std::string& name : test::dev_corpus()) {
+    SCOPED_TRACE(name);
+    const auto mesh = std::make_shared<const SurfaceMesh>(load_mesh_or_throw(test::corpus_mesh(name).string()).build.mesh);
+    const SegmentedLayout s = segment_layout(mesh);
+    expect_valid(mesh, s);
+    const RoughLayoutReport& r = s.rough.report;
+    EXPECT_EQ(r.triangles + r.quads, s.rough.layout.n_alive_patches());
+  }
+}
+
+}  // namespace meshfit
