@@ -48,6 +48,7 @@ void expect_valid_dual(const Built& b, bool smooth = true) {
   for (const Curve& k : layout.curves) interior += k.on_mesh_boundary() ? 0 : 1;
   EXPECT_EQ(r.smoothed + r.smoothing_fallbacks, smooth ? interior : 0u);
   EXPECT_EQ(r.fallback_reasons.size(), r.smoothing_fallbacks);
+  for (double ratio : r.length_ratios) EXPECT_LE(ratio, 1.2);
 }
 
 }  // namespace

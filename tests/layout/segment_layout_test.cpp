@@ -2,6 +2,7 @@
 // dev-corpus mesh the layout is valid and has the topology of the surface.
 
 #include "meshfit/layout/segment_layout.h"
+#include "meshfit/layout/layout_json.h"
 
 #include <gtest/gtest.h>
 
@@ -32,6 +33,22 @@ void expect_valid(const std::shared_ptr<const SurfaceMesh>& input, const Segment
                 static_cast<long>(layout.n_alive_patches()),
             chi);
   EXPECT_NEAR(area(*s.tiled.mesh), area(*input), 1e-9 * area(*input));
+  // The patches cover the surface: their areas add up to the mesh's.
+  const CutLayout cut = layout.cut();
+  std::vector<double> patch_area(layout.patches.size(), 0.0);
+  for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f) patch_area[cut.face_patch[f].index()] += cut.mesh.face_area(Face(f));
+  double total = 0;
+  for (std::size_t p = 0; p < patch_area.size(); ++p) {
+    EXPECT_GT(patch_area[p], 0.0) << "patch " << p;
+    total += patch_area[p];
+  }
+  EXPECT_NEAR(total, area(*input), 1e-9 * area(*input));
+  // Smoothing never makes a curve much longer than the path it replaced.
+  ASSERT_EQ(s.rough.report.length_ratios.size(), s.rough.report.smoothed);
+  for (double ratio : s.rough.report.length_ratios) EXPECT_LE(ratio, 1.2);
+  // The layout file round-trips exactly.
+  const nlohmann::json j = layout_to_json(layout);
+  EXPECT_EQ(layout_to_json(layout_from_json(j, s.tiled.mesh, "round trip")).dump(), j.dump());
   EXPECT_EQ(s.tiled.face_origin.size(), s.tiled.mesh->n_faces());
   for (Face f : s.tiled.face_origin) EXPECT_LT(f.index(), input->n_faces());
 }

@@ -657,7 +657,15 @@ class Builder {
       std::string failure = walk.failure;
       // Judge the curve as the cut will make it (edge points next to a vertex move onto it).
       if (walk.ok()) walk.points = snap_path(m_, walk.points, CutOptions{}.snap_fraction);
+      auto length = [&](const std::vector<SurfacePoint>& path) {
+        double l = 0;
+        for (std::size_t i = 0; i + 1 < path.size(); ++i) l += (path[i + 1].position(m_) - path[i].position(m_)).norm();
+        return l;
+      };
+      const double rough_length = length(curve.path);
       if (walk.ok() && occupancy.conflicts(k, walk.points)) failure = "the plane curve meets another curve";
+      if (failure.empty() && length(walk.points) > options_.max_length_ratio * rough_length)
+        failure = "the plane curve is more than " + std::to_string(options_.max_length_ratio) + " times as long as the shortest path";
       if (!failure.empty()) {
         ++r.report.smoothing_fallbacks;
         r.report.fallback_reasons.push_back("curve " + std::to_string(ks) + ": " + failure);
@@ -668,6 +676,7 @@ class Builder {
       occupancy.add(k, curve.path);
       ++r.report.smoothed;
       r.report.smoothed_curves.push_back(k);
+      r.report.length_ratios.push_back(length(curve.path) / rough_length);
     }
   }
 

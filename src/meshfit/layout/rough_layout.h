@@ -18,6 +18,8 @@ namespace meshfit {
 struct RoughLayoutOptions {
   //! Replace each interior curve by the plane through its ends and middle vertex (Fig. 2).
   bool smooth = true;
+  //! A plane curve longer than this many times the path it replaces is not taken.
+  double max_length_ratio = 1.2;
 };
 
 struct RoughLayoutReport {
@@ -25,6 +27,7 @@ struct RoughLayoutReport {
   std::size_t routed_by_search = 0;     //!< interior curves not traced in their tiles' embedding but searched
   std::size_t smoothed = 0;             //!< interior curves replaced by their plane curve
   std::vector<CurveId> smoothed_curves; //!< which ones
+  std::vector<double> length_ratios;    //!< per smoothed curve: its length over the path it replaced
   std::size_t smoothing_fallbacks = 0;  //!< interior curves that kept their shortest path
   std::vector<std::string> fallback_reasons;  //!< one line per fallback ("curve 7: the plane leaves ...")
 };
