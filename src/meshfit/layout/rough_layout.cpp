@@ -51,7 +51,8 @@ class Occupancy {
   // Whether the segment p-q (consecutive points of a curve whose end corners are ca and cb) touches
   // or crosses a segment of another curve than k.
   bool segment_conflicts(CurveId k, const SurfacePoint& x, const SurfacePoint& y, Vertex ca, Vertex cb) const {
-    std::vector<Face> faces;
+    if (n_segments_ == 0) return false;
+    thread_local std::vector<Face> faces;
     segment_faces(x, y, faces);
     auto shared_corner = [&](const SurfacePoint& pt) { return pt.is_vertex() && (pt.vertex == ca || pt.vertex == cb); };
     for (Face f : faces) {
@@ -91,7 +92,7 @@ class Occupancy {
         if (!m_.is_boundary(p.halfedge)) fs.push_back(m_.face(m_.opposite(p.halfedge)));
       }
     };
-    std::vector<Face> fx, fy;
+    thread_local std::vector<Face> fx, fy;
     faces_of(x, fx);
     faces_of(y, fy);
     for (Face f : fx)
@@ -148,8 +149,10 @@ class Occupancy {
       segment_faces(path[i], path[i + 1], faces);
       for (Face f : faces) {
         auto& list = face_segments_[f.index()];
+        const std::size_t before = list.size();
         if (add) list.push_back({k, param(f, path[i]), param(f, path[i + 1])});
         else list.erase(std::remove_if(list.begin(), list.end(), [&](const Segment& s) { return s.curve == k; }), list.end());
+        n_segments_ += list.size() - before;
       }
     }
   }
@@ -158,6 +161,7 @@ class Occupancy {
   std::vector<std::vector<Segment>> face_segments_;
   std::vector<std::vector<CurveId>> vertex_curves_;
   std::vector<int> edge_curves_;  // curves along or across each edge
+  std::size_t n_segments_ = 0;    // in all faces
 };
 
 class Builder {
@@ -316,32 +320,48 @@ class Builder {
   // reserved vertices (tile vertices, the mesh boundary, other corners) and, with `occupancy`,
   // every point and segment of the curves placed so far. Empty when there is no such path.
   std::vector<SurfacePoint> route(Vertex ca, Vertex cb, int a, int b, const Occupancy* occupancy, CurveId k) const {
+    return route_nodes(ca.index(), cb.index(), a, b, occupancy, k, ca, cb);
+  }
+
+  std::size_t node_of(const SurfacePoint& p) const {
+    return p.is_vertex() ? p.vertex.index() : m_.n_vertices() + m_.edge(p.halfedge).index();
+  }
+
+  // A* from node `from` to node `to` (vertex i is node i, the midpoint of edge e is node #V + e)
+  // through faces of tiles a and b; `ca` and `cb` are the curve's ends, allowed to touch other curves.
+  std::vector<SurfacePoint> route_nodes(std::size_t from, std::size_t to, int a, int b, const Occupancy* occupancy, CurveId k, Vertex ca,
+                                        Vertex cb) const {
     const std::size_t nv = m_.n_vertices(), nn = nv + m_.n_edges();
     auto point = [&](std::size_t n) {
       return n < nv ? SurfacePoint::at_vertex(Vertex(n)) : SurfacePoint::on_edge(m_.halfedge(Edge(n - nv)), 0.5);
     };
     auto node_ok = [&](std::size_t n) {
-      if (n < nv) {
-        const Vertex v(n);
-        if (v == ca || v == cb) return true;
-        return !reserved_[n] && !(occupancy && occupancy->vertex_taken(v));
-      }
-      return !m_.is_boundary(Edge(n - nv));
+      if (n == from || n == to) return true;
+      if (n < nv) return !reserved_[n] && !(occupancy && occupancy->vertex_taken(Vertex(n)));
+      return !m_.is_boundary(Edge(n - nv)) && !reserved_midpoint_[n - nv];
     };
     const double inf = std::numeric_limits<double>::infinity();
-    std::vector<double> dist(nn, inf);
-    std::vector<std::int64_t> parent(nn, -1);
-    using Item = std::pair<double, std::size_t>;
+    if (dist_.size() != nn) {
+      dist_.assign(nn, inf);
+      parent_.assign(nn, -1);
+    }
+    for (std::size_t n : touched_) {
+      dist_[n] = inf;
+      parent_[n] = -1;
+    }
+    touched_.clear();
+    const Vec3 goal = point(to).position(m_);
+    using Item = std::pair<double, std::size_t>;  // (distance + remaining straight-line distance, node)
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-    dist[ca.index()] = 0;
-    queue.emplace(0.0, ca.index());
-    std::vector<Face> faces;
+    dist_[from] = 0;
+    touched_.push_back(from);
+    queue.emplace((point(from).position(m_) - goal).norm(), from);
     std::vector<std::size_t> next;
     while (!queue.empty()) {
-      const auto [d, u] = queue.top();
+      const std::size_t u = queue.top().second;
       queue.pop();
-      if (d > dist[u]) continue;
-      if (u == cb.index()) break;
+      if (u == to) break;
+      const double d = dist_[u];
       // Nodes sharing a face with u: the face's vertices and edge midpoints.
       next.clear();
       auto add_face = [&](Face f) {
@@ -366,19 +386,21 @@ class Builder {
         if (w == u || !node_ok(w)) continue;
         if (u < nv && w < nv) continue;  // vertex to vertex goes through the edge's midpoint
         const SurfacePoint pw = point(w);
-        const double nd = d + (pw.position(m_) - xu).norm();
-        if (!(nd < dist[w])) continue;
+        const Vec3 xw = pw.position(m_);
+        const double nd = d + (xw - xu).norm();
+        if (!(nd < dist_[w])) continue;
         if (occupancy && occupancy->segment_conflicts(k, pu, pw, ca, cb)) continue;
-        dist[w] = nd;
-        parent[w] = static_cast<std::int64_t>(u);
-        queue.emplace(nd, w);
+        if (!std::isfinite(dist_[w])) touched_.push_back(w);
+        dist_[w] = nd;
+        parent_[w] = static_cast<std::int64_t>(u);
+        queue.emplace(nd + (xw - goal).norm(), w);
       }
     }
-    if (!std::isfinite(dist[cb.index()])) return {};
+    if (!std::isfinite(dist_[to])) return {};
     std::vector<SurfacePoint> path;
-    for (std::int64_t n = static_cast<std::int64_t>(cb.index()); n >= 0; n = parent[static_cast<std::size_t>(n)]) {
+    for (std::int64_t n = static_cast<std::int64_t>(to); n >= 0; n = parent_[static_cast<std::size_t>(n)]) {
       path.push_back(point(static_cast<std::size_t>(n)));
-      if (static_cast<std::size_t>(n) == ca.index()) break;
+      if (static_cast<std::size_t>(n) == from) break;
     }
     std::reverse(path.begin(), path.end());
     return path;
@@ -504,7 +526,7 @@ class Builder {
 
   // Interior curves as two radii: corner a to the chain's crossing in tile a's embedding, and the
   // crossing to corner b in tile b's. Chains whose radii cannot be traced are left without a curve.
-  void route_by_embedding(RoughLayout& r, std::map<TilePair, std::vector<SurfacePoint>>& curves) {
+  void route_by_embedding(RoughLayout& r, std::map<TilePair, std::vector<SurfacePoint>>& curves, Occupancy& occupancy) {
     std::map<TilePair, SurfacePoint> crossing;
     std::vector<std::vector<TilePair>> chains_of_tile(tiles_.n_tiles());
     for (auto& [pair, c] : chains_) {
@@ -518,18 +540,65 @@ class Builder {
     }
     std::vector<std::vector<Face>> faces_of_tile(tiles_.n_tiles());
     for (std::size_t f = 0; f < m_.n_faces(); ++f) faces_of_tile[static_cast<std::size_t>(tile_[f])].push_back(Face(f));
+    // Crossings belong to their own curve only.
+    reserved_midpoint_.assign(m_.n_edges(), 0);
+    for (const auto& [pair, x] : crossing) {
+      if (x.is_vertex()) reserved_[x.vertex.index()] = 1;
+      else reserved_midpoint_[m_.edge(x.halfedge).index()] = 1;
+    }
+    std::map<std::pair<TilePair, int>, std::vector<SurfacePoint>> radii;  // (chain, tile) -> corner ... crossing
+    std::map<TilePair, std::size_t> pair_index;
+    for (const auto& [pair, x] : crossing) pair_index.emplace(pair, pair_index.size());
+    auto radius_id = [&](const TilePair& pair, int t) {
+      return CurveId(r.layout.curves.size() + 2 * pair_index[pair] + (t == pair.first ? 0 : 1));
+    };
+    // First the shortest radii in each tile, one after the other (cheap: A* towards the crossing).
+    std::vector<std::size_t> to_embed;
+    for (std::size_t t = 0; t < tiles_.n_tiles(); ++t) {
+      const int ti = static_cast<int>(t);
+      const Vertex corner = corner_vertex(r, ti);
+      auto order = chains_of_tile[t];
+      std::stable_sort(order.begin(), order.end(), [&](const TilePair& x, const TilePair& y) {
+        return (crossing[x].position(m_) - m_.position(corner)).squaredNorm() < (crossing[y].position(m_) - m_.position(corner)).squaredNorm();
+      });
+      bool ok = true;
+      for (const TilePair& pair : order) {
+        const SurfacePoint& x = crossing[pair];
+        auto path = route_nodes(corner.index(), node_of(x), ti, ti, &occupancy, radius_id(pair, ti), corner,
+                                x.is_vertex() ? x.vertex : Vertex());
+        if (path.empty()) {
+          ok = false;
+          break;
+        }
+        occupancy.add(radius_id(pair, ti), path);
+        radii[{pair, ti}] = std::move(path);
+      }
+      if (ok) continue;
+      for (const TilePair& pair : chains_of_tile[t]) {
+        auto it = radii.find({pair, ti});
+        if (it == radii.end()) continue;
+        occupancy.remove(radius_id(pair, ti), it->second);
+        radii.erase(it);
+      }
+      to_embed.push_back(t);
+    }
+    // Where that fails, straight radii in the tile's Tutte embedding, which cannot meet.
     uv_.assign(m_.n_vertices(), Vec2::Zero());
     in_tile_.assign(m_.n_vertices(), 0);
     slot_.assign(m_.n_vertices(), -1);
-    std::map<std::pair<TilePair, int>, std::vector<SurfacePoint>> radii;  // (chain, tile) -> corner ... crossing
-    for (std::size_t t = 0; t < tiles_.n_tiles(); ++t) {
-      if (chains_of_tile[t].empty() || !embed_tile(static_cast<int>(t), faces_of_tile[t])) continue;
-      const Vertex corner = corner_vertex(r, static_cast<int>(t));
+    for (std::size_t t : to_embed) {
+      const int ti = static_cast<int>(t);
+      if (!embed_tile(ti, faces_of_tile[t])) continue;
+      const Vertex corner = corner_vertex(r, ti);
       for (const TilePair& pair : chains_of_tile[t]) {
-        auto path = trace_radius(static_cast<int>(t), corner, crossing[pair]);
-        if (!path.empty()) radii[{pair, static_cast<int>(t)}] = std::move(path);
+        auto path = snap_path(m_, trace_radius(ti, corner, crossing[pair]), CutOptions{}.snap_fraction);
+        if (path.empty() || occupancy.conflicts(radius_id(pair, ti), path)) continue;
+        occupancy.add(radius_id(pair, ti), path);
+        radii[{pair, ti}] = std::move(path);
       }
     }
+    // The radii go: the curves made of them are added by the caller.
+    for (const auto& [key, path] : radii) occupancy.remove(radius_id(key.first, key.second), path);
     for (auto& [pair, x] : crossing) {
       auto ia = radii.find({pair, pair.first}), ib = radii.find({pair, pair.second});
       if (ia == radii.end() || ib == radii.end()) continue;
@@ -578,7 +647,7 @@ class Builder {
     // corner to its boundary. When one cannot be placed, the curves already placed at its two
     // corners are taken out and placed again after it (rip-up and reroute), a bounded number of times.
     std::map<TilePair, std::vector<SurfacePoint>> embedded;
-    route_by_embedding(r, embedded);
+    route_by_embedding(r, embedded, occupancy);
     std::vector<TilePair> pairs;
     for (auto& [pair, c] : chains_)
       if (!c.curve.valid()) pairs.push_back(pair);
@@ -714,7 +783,12 @@ class Builder {
   std::vector<Vec2> uv_;             // per vertex, its place in the embedding of the tile being traced
   std::vector<char> in_tile_;        // per vertex, whether it belongs to that tile
   std::vector<std::int32_t> slot_;   // per vertex, scratch index for the embedding
-  std::vector<Vertex> tile_vertices_;  // per vertex, the tile all its faces are in, or -1
+  std::vector<Vertex> tile_vertices_;
+  std::vector<char> reserved_midpoint_;  // per edge, its midpoint is a crossing
+  // Search state reused between routes (only the touched entries are reset).
+  mutable std::vector<double> dist_;
+  mutable std::vector<std::int64_t> parent_;
+  mutable std::vector<std::size_t> touched_;  // per vertex, the tile all its faces are in, or -1
 };
 
 }  // namespace
