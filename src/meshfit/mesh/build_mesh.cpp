@@ -215,7 +215,7 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
   tri_origin.reserve(tris.capacity());
   {
     Tally repeated_fixed, repeated_dropped, polygons, zero_area;
-    std::vector<std::int64_t> poly;
+    std::vector<std::int64_t> poly, cleaned, sorted;
     std::vector<Tri> poly_tris;
     for (std::size_t f = 0; f < n_soup_faces; ++f) {
       const auto face = soup.face(f);
@@ -223,14 +223,18 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
       poly.clear();
       for (auto v : face) poly.push_back(rep[static_cast<std::size_t>(v)]);
       // Consecutive repeats (cyclically) are removed; any repeat left makes the face unusable.
-      std::vector<std::int64_t> cleaned;
-      cleaned.reserve(poly.size());
+      cleaned.clear();
       for (std::size_t i = 0; i < poly.size(); ++i)
         if (poly[i] != poly[(i + 1) % poly.size()]) cleaned.push_back(poly[i]);
       bool repeats = cleaned.size() != poly.size();
-      std::vector<std::int64_t> sorted = cleaned;
-      std::sort(sorted.begin(), sorted.end());
-      const bool still_repeats = std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
+      bool still_repeats = false;
+      if (cleaned.size() > 3) {
+        sorted.assign(cleaned.begin(), cleaned.end());
+        std::sort(sorted.begin(), sorted.end());
+        still_repeats = std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
+      } else if (cleaned.size() == 3) {
+        still_repeats = cleaned[0] == cleaned[2];  // consecutive pairs differ already
+      }
       if (repeats || still_repeats) {
         if (cleaned.size() < 3 || still_repeats) {
           repeated_dropped.add(f);
