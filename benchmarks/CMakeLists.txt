@@ -3,6 +3,8 @@ add_executable(meshfit_benchmarks
   build_mesh_benchmark.cpp
   read_mesh_benchmark.cpp
   tiles_benchmark.cpp
+  layout_benchmark.cpp
+  benchmark_meshes.cpp
   spline_benchmark.cpp
   fit_benchmark.cpp)
 target_link_libraries(meshfit_benchmarks PRIVATE meshfit benchmark::benchmark_main meshfit_options)

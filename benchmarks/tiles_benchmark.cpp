@@ -8,6 +8,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "benchmark_meshes.h"
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/read_mesh.h"
 #include "meshfit/mesh/shapes.h"
@@ -37,12 +38,7 @@ void run(benchmark::State& state, const SurfaceMesh& mesh) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(mesh.n_faces()));
 }
 
-const SurfaceMesh& cached(const std::string& key, const std::function<SurfaceMesh()>& make) {
-  static std::map<std::string, SurfaceMesh> cache;
-  auto it = cache.find(key);
-  if (it == cache.end()) it = cache.emplace(key, make()).first;
-  return it->second;
-}
+using bench::cached;
 
 void BM_GrowTiles_Icosphere(benchmark::State& state) {
   const int level = static_cast<int>(state.range(0));
@@ -58,14 +54,12 @@ BENCHMARK(BM_GrowTiles_Torus)->Arg(32)->Arg(100)->Arg(320)->Arg(580)->Unit(bench
 
 //! bunny00 (75k faces) Loop-subdivided twice: 1.2M faces.
 void BM_GrowTiles_SubdividedBunny(benchmark::State& state) {
-  const int iterations = static_cast<int>(state.range(0));
-  const std::filesystem::path corpus = std::filesystem::path(MESHFIT_CORPUS_DIR) / "bunny00.off";
-  if (!std::filesystem::exists(corpus)) {
+  const SurfaceMesh* mesh = bench::subdivided_bunny(static_cast<int>(state.range(0)));
+  if (!mesh) {
     state.SkipWithError("dev corpus missing: run scripts/setup");
     return;
   }
-  run(state, cached("bunny" + std::to_string(iterations),
-                    [&] { return loop_subdivide(build_mesh_or_throw(read_mesh(corpus)).mesh, iterations); }));
+  run(state, *mesh);
 }
 BENCHMARK(BM_GrowTiles_SubdividedBunny)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
