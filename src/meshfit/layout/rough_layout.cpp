@@ -83,18 +83,9 @@ class Occupancy {
   //! Faces in which the segment between two consecutive path points lies (two along an interior edge).
   void segment_faces(const SurfacePoint& x, const SurfacePoint& y, std::vector<Face>& out) const {
     out.clear();
-    auto faces_of = [&](const SurfacePoint& p, std::vector<Face>& fs) {
-      fs.clear();
-      if (p.is_vertex()) {
-        m_.for_each_outgoing(p.vertex, [&](Halfedge h) { fs.push_back(m_.face(h)); });
-      } else {
-        fs.push_back(m_.face(p.halfedge));
-        if (!m_.is_boundary(p.halfedge)) fs.push_back(m_.face(m_.opposite(p.halfedge)));
-      }
-    };
     thread_local std::vector<Face> fx, fy;
-    faces_of(x, fx);
-    faces_of(y, fy);
+    faces_containing(m_, x, fx);
+    faces_containing(m_, y, fy);
     for (Face f : fx)
       if (std::find(fy.begin(), fy.end(), f) != fy.end()) out.push_back(f);
   }

@@ -17,17 +17,6 @@ std::string str(Id<Tag> id) {
   return std::to_string(id.value());
 }
 
-// Faces of the base mesh that contain a point.
-void faces_of(const SurfaceMesh& mesh, const SurfacePoint& p, std::vector<Face>& out) {
-  out.clear();
-  if (p.is_vertex()) {
-    mesh.for_each_outgoing(p.vertex, [&](Halfedge h) { out.push_back(mesh.face(h)); });
-  } else {
-    out.push_back(mesh.face(p.halfedge));
-    if (!mesh.is_boundary(p.halfedge)) out.push_back(mesh.face(mesh.opposite(p.halfedge)));
-  }
-}
-
 std::string describe(const SurfaceMesh& mesh, const SurfacePoint& p) {
   if (p.is_vertex()) return "vertex " + str(p.vertex);
   return "a point on the edge " + str(mesh.from_vertex(p.halfedge)) + "-" + str(mesh.to_vertex(p.halfedge));
@@ -148,8 +137,8 @@ class Checker {
           edge_points.emplace_back(e.value(), base().halfedge(e) == p.halfedge ? p.t : 1 - p.t);
         }
         if (i + 1 == k.path.size()) continue;
-        faces_of(base(), p, fa);
-        faces_of(base(), k.path[i + 1], fb);
+        faces_containing(base(), p, fa);
+        faces_containing(base(), k.path[i + 1], fb);
         const bool share = std::any_of(fa.begin(), fa.end(), [&](Face f) { return std::find(fb.begin(), fb.end(), f) != fb.end(); });
         if (!share) {
           add(name + ": its path points " + str(static_cast<std::int64_t>(i)) + " and " + str(static_cast<std::int64_t>(i + 1)) +

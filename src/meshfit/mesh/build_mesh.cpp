@@ -7,6 +7,7 @@
 
 #include "meshfit/core/error.h"
 #include "meshfit/mesh/detail/connectivity.h"
+#include "meshfit/core/union_find.h"
 #include "meshfit/mesh/triangulate_polygon.h"
 
 namespace meshfit {
@@ -128,23 +129,6 @@ std::vector<std::int64_t> merge_coincident(const std::vector<Vec3>& p, std::size
   }
   return rep;
 }
-
-struct UnionFind {
-  std::vector<std::int32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  std::int32_t find(std::int32_t x) {
-    while (parent[static_cast<std::size_t>(x)] != x) {
-      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-      x = parent[static_cast<std::size_t>(x)];
-    }
-    return x;
-  }
-  void unite(std::int32_t a, std::int32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-  }
-};
 
 std::int32_t hv(const std::vector<Tri>& t, std::int32_t h) { return t[static_cast<std::size_t>(h / 3)][static_cast<std::size_t>(h % 3)]; }
 std::int32_t hnext(std::int32_t h) { return h % 3 == 2 ? h - 2 : h + 1; }

@@ -2,6 +2,8 @@
 //! \file
 //! A point on a mesh's edge graph: a vertex, or a point inside an edge.
 
+#include <vector>
+
 #include "meshfit/mesh/surface_mesh.h"
 
 namespace meshfit {
@@ -21,5 +23,16 @@ struct SurfacePoint {
     return (1 - t) * mesh.position(mesh.from_vertex(halfedge)) + t * mesh.position(mesh.to_vertex(halfedge));
   }
 };
+
+//! The faces that contain a point: the fan of a vertex, the one or two faces of an edge point.
+inline void faces_containing(const SurfaceMesh& mesh, const SurfacePoint& p, std::vector<Face>& out) {
+  out.clear();
+  if (p.is_vertex()) {
+    mesh.for_each_outgoing(p.vertex, [&](Halfedge h) { out.push_back(mesh.face(h)); });
+  } else {
+    out.push_back(mesh.face(p.halfedge));
+    if (!mesh.is_boundary(p.halfedge)) out.push_back(mesh.face(mesh.opposite(p.halfedge)));
+  }
+}
 
 }  // namespace meshfit

@@ -27,17 +27,6 @@ bool same_point(const SurfacePoint& a, const SurfacePoint& b) {
   return a.is_vertex() ? a.vertex == b.vertex : (a.halfedge == b.halfedge && a.t == b.t);
 }
 
-// Faces that contain a point (1 or 2 for an edge point, the fan for a vertex).
-void faces_of(const SurfaceMesh& mesh, const SurfacePoint& p, std::vector<Face>& out) {
-  out.clear();
-  if (p.is_vertex()) {
-    mesh.for_each_outgoing(p.vertex, [&](Halfedge h) { out.push_back(mesh.face(h)); });
-  } else {
-    out.push_back(mesh.face(p.halfedge));
-    if (!mesh.is_boundary(p.halfedge)) out.push_back(mesh.face(mesh.opposite(p.halfedge)));
-  }
-}
-
 // Is the segment between a and b part of an edge of the mesh (so it needs no cut)?
 bool along_edge(const SurfaceMesh& mesh, const SurfacePoint& a, const SurfacePoint& b) {
   auto on = [&](const SurfacePoint& v, const SurfacePoint& e) {  // vertex v is an end of e's edge
@@ -90,8 +79,8 @@ CutResult cut_mesh(const SurfaceMesh& mesh, std::span<const std::vector<SurfaceP
     for (std::size_t i = 0; i + 1 < clean[c].size(); ++i) {
       const SurfacePoint& a = clean[c][i];
       const SurfacePoint& b = clean[c][i + 1];
-      faces_of(mesh, a, fa);
-      faces_of(mesh, b, fb);
+      faces_containing(mesh, a, fa);
+      faces_containing(mesh, b, fb);
       Face common;
       for (Face f : fa)
         if (std::find(fb.begin(), fb.end(), f) != fb.end()) common = f;
