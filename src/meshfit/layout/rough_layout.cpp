@@ -397,30 +397,35 @@ class Builder {
     return path;
   }
 
-  // The plane through the curve's ends and its middle point, walked inside tiles a and b (Fig. 2).
-  PlaneWalkResult smoothed(const std::vector<SurfacePoint>& path, const std::function<bool(Face)>& allowed) const {
-    PlaneWalkResult none;
-    double total = 0;
-    std::vector<double> acc = {0};
-    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-      total += (path[i + 1].position(m_) - path[i].position(m_)).norm();
-      acc.push_back(total);
+  // Planes to smooth a curve with, best first: the paper's (Fig. 2), through the curve's ends and
+  // its middle point; then the normal section through the ends, containing the mean surface normal
+  // there, which leaves a corner closer to the surface's own direction towards the other end.
+  std::vector<std::pair<Vec3, Vec3>> smoothing_planes(const std::vector<SurfacePoint>& path, std::string& failure) const {
+    std::vector<std::pair<Vec3, Vec3>> planes;
+    const Vec3 a = path.front().position(m_), b = path.back().position(m_);
+    if (path.size() >= 3) {
+      double total = 0;
+      std::vector<double> acc = {0};
+      for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+        total += (path[i + 1].position(m_) - path[i].position(m_)).norm();
+        acc.push_back(total);
+      }
+      std::size_t mid = 1;
+      for (std::size_t i = 1; i + 1 < path.size(); ++i)
+        if (std::abs(acc[i] - total / 2) < std::abs(acc[mid] - total / 2)) mid = i;
+      if (const auto plane = plane_through(a, b, path[mid].position(m_))) planes.push_back(*plane);
+      else failure = "its ends and middle are collinear (degenerate plane)";
+    } else {
+      failure = "no middle point";
     }
-    if (path.size() < 3) {
-      none.failure = "no middle point";
-      return none;
-    }
-    std::size_t mid = 1;
-    for (std::size_t i = 1; i + 1 < path.size(); ++i)
-      if (std::abs(acc[i] - total / 2) < std::abs(acc[mid] - total / 2)) mid = i;
-    const auto plane = plane_through(path.front().position(m_), path.back().position(m_), path[mid].position(m_));
-    if (!plane) {
-      none.failure = "its ends and middle are collinear (degenerate plane)";
-      return none;
-    }
-    PlaneWalkOptions o;
-    o.allowed = allowed;
-    return walk_plane(m_, path.front().vertex, path.back().vertex, plane->first, plane->second, o);
+    Vec3 normal = Vec3::Zero();
+    for (const SurfacePoint& end : {path.front(), path.back()})
+      m_.for_each_outgoing(end.vertex, [&](Halfedge h) {
+        const Vec3 p0 = m_.position(m_.from_vertex(h));
+        normal += (m_.position(m_.to_vertex(h)) - p0).cross(m_.position(m_.to_vertex(m_.next(h))) - p0);
+      });
+    if (const auto plane = plane_through(a, b, a + normal.normalized() * (b - a).norm())) planes.push_back(*plane);
+    return planes;
   }
 
   // Tutte's embedding of one tile (a disk) in the unit disk: its boundary loop on the circle by arc
@@ -709,26 +714,40 @@ class Builder {
       if (!curve.alive || curve.on_mesh_boundary()) continue;
       const CurveId k(ks);
       const PatchId left = curve.left, right = curve.right;
-      PlaneWalkResult walk = smoothed(curve.path, [&](Face f) {
+      auto allowed = [&](Face f) {
         for (PatchId p : face_patches[f.index()])
           if (p == left || p == right) return true;
         return false;
-      });
-      std::string failure = walk.failure;
-      // Judge the curve as the cut will make it (edge points next to a vertex move onto it).
-      if (walk.ok()) walk.points = snap_path(m_, walk.points, CutOptions{}.snap_fraction);
+      };
       auto length = [&](const std::vector<SurfacePoint>& path) {
         double l = 0;
         for (std::size_t i = 0; i + 1 < path.size(); ++i) l += (path[i + 1].position(m_) - path[i].position(m_)).norm();
         return l;
       };
       const double rough_length = length(curve.path);
-      if (walk.ok() && occupancy.conflicts(k, walk.points)) failure = "the plane curve meets another curve";
-      if (failure.empty() && length(walk.points) > options_.max_length_ratio * rough_length)
-        failure = "the plane curve is more than " + std::to_string(options_.max_length_ratio) + " times as long as the shortest path";
-      if (!failure.empty()) {
+      // The first plane whose curve stays in the two patches, meets no other curve and is not much longer.
+      std::string failure;
+      const auto planes = smoothing_planes(curve.path, failure);
+      PlaneWalkResult walk;
+      for (const auto& [origin, normal] : planes) {
+        PlaneWalkOptions o;
+        o.allowed = allowed;
+        PlaneWalkResult candidate = walk_plane(m_, curve.path.front().vertex, curve.path.back().vertex, origin, normal, o);
+        std::string why = candidate.failure;
+        // Judged as the cut will make it (edge points next to a vertex move onto it).
+        if (candidate.ok()) candidate.points = snap_path(m_, candidate.points, CutOptions{}.snap_fraction);
+        if (candidate.ok() && occupancy.conflicts(k, candidate.points)) why = "the plane curve meets another curve";
+        if (why.empty() && length(candidate.points) > options_.max_length_ratio * rough_length)
+          why = "the plane curve is more than " + std::to_string(options_.max_length_ratio) + " times as long as the shortest path";
+        if (why.empty()) {
+          walk = std::move(candidate);
+          break;
+        }
+        if (failure.empty()) failure = why;
+      }
+      if (!walk.ok()) {
         ++r.report.smoothing_fallbacks;
-        r.report.fallback_reasons.push_back("curve " + std::to_string(ks) + ": " + failure);
+        r.report.fallback_reasons.push_back("curve " + std::to_string(ks) + ": " + (failure.empty() ? "no plane" : failure));
         continue;
       }
       occupancy.remove(k, curve.path);
