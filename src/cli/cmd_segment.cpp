@@ -243,6 +243,8 @@ int run_segment(const SegmentArgs& args) {
       j["smoothed"] = r.smoothed;
       j["smoothing_fallbacks"] = r.smoothing_fallbacks;
       j["fallback_reasons"] = r.fallback_reasons;
+      j["embedded_tiles"] = r.embedded_tiles;
+      j["routed_whole"] = r.routed_by_search;
       if (layout->cut) j["cut_faces"] = layout->cut->mesh.n_faces();
       // The mesh the layout belongs to (load_layout checks it): the input, or the refined mesh,
       // which only --tiles writes.

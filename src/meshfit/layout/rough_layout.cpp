@@ -520,9 +520,11 @@ class Builder {
     return walk.points;
   }
 
-  // Interior curves as two radii: corner a to the chain's crossing in tile a's embedding, and the
-  // crossing to corner b in tile b's. Chains whose radii cannot be traced are left without a curve.
-  void route_by_embedding(RoughLayout& r, std::map<TilePair, std::vector<SurfacePoint>>& curves, Occupancy& occupancy) {
+  // Interior curves as two radii: corner a to the chain's crossing inside tile a, and the crossing to
+  // corner b inside tile b. A tile's radii are first searched (A*, avoiding everything placed), and
+  // where that gets stuck traced straight in the tile's Tutte embedding. Chains whose radii cannot be
+  // placed are left without a curve (the caller routes them as a whole).
+  void route_radii(RoughLayout& r, std::map<TilePair, std::vector<SurfacePoint>>& curves, Occupancy& occupancy) {
     std::map<TilePair, SurfacePoint> crossing;
     std::vector<std::vector<TilePair>> chains_of_tile(tiles_.n_tiles());
     for (auto& [pair, c] : chains_) {
@@ -578,6 +580,7 @@ class Builder {
       }
       to_embed.push_back(t);
     }
+    r.report.embedded_tiles = to_embed.size();
     // Where that fails, straight radii in the tile's Tutte embedding, which cannot meet.
     uv_.assign(m_.n_vertices(), Vec2::Zero());
     in_tile_.assign(m_.n_vertices(), 0);
@@ -643,7 +646,7 @@ class Builder {
     // corner to its boundary. When one cannot be placed, the curves already placed at its two
     // corners are taken out and placed again after it (rip-up and reroute), a bounded number of times.
     std::map<TilePair, std::vector<SurfacePoint>> embedded;
-    route_by_embedding(r, embedded, occupancy);
+    route_radii(r, embedded, occupancy);
     std::vector<TilePair> pairs;
     for (auto& [pair, c] : chains_)
       if (!c.curve.valid()) pairs.push_back(pair);

@@ -4,6 +4,13 @@
 //! four tiles meet becomes a triangle or quad patch whose corners are those tiles' sites, moved to
 //! a mesh vertex; adjacent tiles' corners are joined by a curve routed inside the two tiles across
 //! their shared boundary and smoothed by plane intersection (Fig. 2).
+//!
+//! Routing: a chain reaching the mesh boundary gives the boundary arc between the two corners; any
+//! other curve is two radii, corner -> the middle of the shared chain -> corner, each inside its
+//! own tile: shortest paths (A*) in the graph of mesh vertices and edge midpoints that avoid every
+//! curve placed before, or, in a tile where that gets stuck, straight segments in the tile's Tutte
+//! embedding (which cannot meet). Curves that still cannot be placed are routed whole, with
+//! rip-up and reroute. Smoothing keeps every curve inside the two patches it separates.
 
 #include <memory>
 #include <string>
@@ -24,7 +31,8 @@ struct RoughLayoutOptions {
 
 struct RoughLayoutReport {
   std::size_t triangles = 0, quads = 0, curves = 0;
-  std::size_t routed_by_search = 0;     //!< interior curves not traced in their tiles' embedding but searched
+  std::size_t embedded_tiles = 0;       //!< tiles whose radii needed the Tutte embedding
+  std::size_t routed_by_search = 0;     //!< interior curves not made of two radii but routed as a whole
   std::size_t smoothed = 0;             //!< interior curves replaced by their plane curve
   std::vector<CurveId> smoothed_curves; //!< which ones
   std::vector<double> length_ratios;    //!< per smoothed curve: its length over the path it replaced
