@@ -303,7 +303,7 @@ Command add_segment_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "segment", "Partition a mesh into disk-topology tiles and build the rough patch layout, their dual (paper 2.1-2.3)");
   app->footer(
-      "The tiles PLY is the mesh that was partitioned. Where the tiles ran out of faces the mesh is refined first\n"
+      "The tiles PLY is the mesh that was partitioned. Where the tiles or the curves ran out of room the mesh is refined first\n"
       "(midpoint splits, same surface; the report says so in \"refinements\"), and then the tiles, the layout and\n"
       "the cut mesh all belong to the refined mesh: a layout file records that mesh's hash, so to load the layout\n"
       "again, also write --tiles and load the layout against that PLY. Without refinement the layout belongs to INPUT.\n"
@@ -319,7 +319,7 @@ Command add_segment_command(CLI::App& parent) {
   app->add_option("--disk-test", args->disk_test, "exact (default) or paper (the paper's literal test)")
       ->transform(CLI::CheckedTransformer(tests, CLI::ignore_case));
   app->add_option("--max-refinements", args->max_refinements,
-                  "refine the mesh (midpoint splits) at most this many times where the tiles run out of faces; 0: never")
+                  "refine the mesh (midpoint splits) at most this many times where the tiles, and again where the curves, run out of room; 0: never")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app->add_flag("--no-smooth", args->no_smooth, "keep every curve's shortest path (no plane smoothing, Fig. 2)");
