@@ -18,8 +18,10 @@ namespace meshfit::detail {
 //! Outcome of parsing one token as a number.
 enum class NumberStatus { ok, not_a_number, out_of_range };
 
-//! Parses the whole token as a double ("+1.5", "-2e-3", "inf", "nan" accepted).
-inline NumberStatus parse_double(std::string_view token, double& value) {
+//! Parses the whole token as a number of type T with std::from_chars (a leading '+' accepted;
+//! for doubles also "inf" and "nan").
+template <class T>
+NumberStatus parse_number(std::string_view token, T& value) {
   if (!token.empty() && token.front() == '+') token.remove_prefix(1);
   const char* end = token.data() + token.size();
   const auto [ptr, ec] = std::from_chars(token.data(), end, value);
@@ -28,15 +30,11 @@ inline NumberStatus parse_double(std::string_view token, double& value) {
   return NumberStatus::ok;
 }
 
-//! Parses the whole token as a decimal integer (a leading '+' accepted).
+inline NumberStatus parse_double(std::string_view token, double& value) { return parse_number(token, value); }
+
 template <class Int>
 NumberStatus parse_integer(std::string_view token, Int& value) {
-  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-  const char* end = token.data() + token.size();
-  const auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  if (ec == std::errc::result_out_of_range) return NumberStatus::out_of_range;
-  if (ec != std::errc() || ptr != end || token.empty()) return NumberStatus::not_a_number;
-  return NumberStatus::ok;
+  return parse_number(token, value);
 }
 
 //! The token quoted for a message: at most 40 characters, unprintable bytes as \xNN.
