@@ -1,7 +1,6 @@
 meshfit_test(surface_mesh_test SOURCES surface_mesh_test.cpp)
 meshfit_test(build_mesh_test SOURCES build_mesh_test.cpp)
 meshfit_test(shapes_test SOURCES shapes_test.cpp)
-meshfit_test(shortest_path_test SOURCES shortest_path_test.cpp)
 meshfit_test(refine_test SOURCES refine_test.cpp)
 meshfit_test(read_mesh_test SOURCES read_mesh_test.cpp)
 meshfit_test(read_obj_test SOURCES read_obj_test.cpp)

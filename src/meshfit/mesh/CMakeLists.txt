@@ -14,7 +14,6 @@ meshfit_module(mesh
     mesh_info.cpp
     shapes.cpp
     load_mesh.cpp
-    shortest_path.cpp
     subdivide.cpp
     refine.cpp
     mesh_hash.cpp
