@@ -164,6 +164,8 @@ class Builder {
     RoughLayout r{PatchLayout(mesh_ptr_), {}, {}};
     tile_.resize(m_.n_faces());
     for (std::size_t f = 0; f < m_.n_faces(); ++f) tile_[f] = tiles_.tile_of_face[f].value();
+    n_around_.resize(m_.n_vertices());
+    for (std::size_t v = 0; v < m_.n_vertices(); ++v) n_around_[v] = tiles_around(Vertex(v)).size();
     collect_chains();
     place_corners(r);
     route_curves(r);
@@ -239,10 +241,10 @@ class Builder {
     owner_.assign(m_.n_vertices(), -1);
     for (std::size_t vs = 0; vs < m_.n_vertices(); ++vs) {
       const Vertex v(vs);
-      const auto around = tiles_around(v);
-      if (around.size() != 1) continue;
-      owner_[vs] = around[0];
-      const auto t = static_cast<std::size_t>(around[0]);
+      if (n_around_[vs] != 1) continue;
+      const int tile = tile_[m_.face(m_.vertex_halfedge(v)).index()];
+      owner_[vs] = tile;
+      const auto t = static_cast<std::size_t>(tile);
       if (boundary_tile[t] && !m_.is_boundary(v)) continue;
       const double d = (m_.position(v) - m_.centroid(tiles_.site(TileId(t)))).squaredNorm();
       if (d < best_d[t]) {
@@ -252,19 +254,19 @@ class Builder {
     }
     // A tile too thin to own a vertex: its corner goes on its boundary, at a vertex where exactly two
     // tiles meet (inside a chain, off the mesh boundary), nearest its site.
+    std::vector<int> chosen_for(m_.n_vertices(), -1);  // the tile a boundary vertex is the corner of
     for (std::size_t vs = 0; vs < m_.n_vertices(); ++vs) {
       const Vertex v(vs);
-      if (m_.is_boundary(v)) continue;
-      const auto around = tiles_around(v);
-      if (around.size() != 2) continue;
-      for (int t : around) {
+      if (m_.is_boundary(v) || n_around_[vs] != 2) continue;
+      for (int t : tiles_around(v)) {
         const auto ts = static_cast<std::size_t>(t);
         if (best[ts].valid() && owner_[best[ts].index()] == t) continue;
         const double d = (m_.position(v) - m_.centroid(tiles_.site(TileId(ts)))).squaredNorm();
-        const bool taken = std::any_of(best.begin(), best.end(), [&](Vertex w) { return w == v; });
-        if (!taken && d < best_d[ts]) {
+        if (chosen_for[vs] < 0 && d < best_d[ts]) {
+          if (best[ts].valid()) chosen_for[best[ts].index()] = -1;
           best_d[ts] = d;
           best[ts] = v;
+          chosen_for[vs] = t;
         }
       }
     }
@@ -613,7 +615,7 @@ class Builder {
     reserved_.assign(m_.n_vertices(), 0);
     for (std::size_t vs = 0; vs < m_.n_vertices(); ++vs) {
       const Vertex v(vs);
-      if (m_.is_boundary(v) || tiles_around(v).size() >= 3) reserved_[vs] = 1;
+      if (m_.is_boundary(v) || n_around_[vs] >= 3) reserved_[vs] = 1;
     }
     for (const LayoutCorner& c : r.layout.corners) reserved_[c.vertex.index()] = 1;
     Occupancy occupancy(m_);
@@ -765,9 +767,8 @@ class Builder {
   void make_patches(RoughLayout& r) {
     for (std::size_t vs = 0; vs < m_.n_vertices(); ++vs) {
       const Vertex v(vs);
-      if (m_.is_boundary(v)) continue;
+      if (m_.is_boundary(v) || n_around_[vs] < 3) continue;
       const auto around = tiles_around(v);
-      if (around.size() < 3) continue;
       if (around.size() > 4)
         throw TopologyError("rough layout: " + std::to_string(around.size()) + " tiles meet at " + at(m_, v) + " (at most 4 allowed)");
       std::vector<PatchSide> sides;
@@ -793,6 +794,7 @@ class Builder {
   std::map<TilePair, Chain> chains_;
   std::vector<char> reserved_;
   std::vector<int> owner_;
+  std::vector<std::size_t> n_around_;  // per vertex, how many tiles meet there (a split fan counts twice)
   std::vector<Vec2> uv_;             // per vertex, its place in the embedding of the tile being traced
   std::vector<char> in_tile_;        // per vertex, whether it belongs to that tile
   std::vector<std::int32_t> slot_;   // per vertex, scratch index for the embedding
