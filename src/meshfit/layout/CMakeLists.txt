@@ -5,4 +5,5 @@ meshfit_module(layout
     layout_json.cpp
     rough_layout.cpp
     segment_layout.cpp
+    edit_transaction.cpp
   DEPS meshfit_segmentation nlohmann_json::nlohmann_json)

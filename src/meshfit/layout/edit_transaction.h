@@ -1,0 +1,53 @@
+#pragma once
+//! \file
+//! Transactional layout edits (paper §2.4). Every editing operation works on a copy of the layout;
+//! the copy's winged-edge pointers are recomputed and `validate_layout` is run on it, and only a
+//! valid result replaces the layout. A refused edit leaves the layout exactly as it was.
+
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "meshfit/core/error.h"
+#include "meshfit/layout/patch_layout.h"
+
+namespace meshfit {
+
+//! An edit that would break the layout (crossing curves, a patch with 2 or 5+ sides, a non-disk
+//! patch, a curve the plane cannot route, ...). `what()` starts with the operation's name.
+class EditRefused : public TopologyError {
+ public:
+  using TopologyError::TopologyError;
+};
+
+namespace detail {
+//! Validates `edited` (after `update_wings`) and throws EditRefused listing every violation.
+void check_edited_layout(PatchLayout& edited, std::string_view operation);
+}  // namespace detail
+
+//! Applies `edit` (a callable taking `PatchLayout&`) to a copy of `layout` and commits the copy
+//! when it is valid.
+//! \throw EditRefused (prefixed with `operation`) when the edit throws TopologyError or the result
+//!        is invalid; InvalidInputError from the edit (unknown ids, bad arguments) passes through.
+//!        In every case `layout` is unchanged.
+template <class Edit>
+void apply_edit(PatchLayout& layout, std::string_view operation, Edit&& edit) {
+  PatchLayout copy = layout;
+  try {
+    std::forward<Edit>(edit)(copy);
+  } catch (const EditRefused&) {
+    throw;
+  } catch (const TopologyError& e) {
+    throw EditRefused(std::string(operation) + ": " + e.what());
+  }
+  detail::check_edited_layout(copy, operation);
+  layout = std::move(copy);
+}
+
+//! The live patch / curve / corner with this id.
+//! \throw InvalidInputError naming `operation` when there is none (out of range or removed).
+const Patch& live_patch(const PatchLayout& layout, PatchId p, std::string_view operation);
+const Curve& live_curve(const PatchLayout& layout, CurveId k, std::string_view operation);
+const LayoutCorner& live_corner(const PatchLayout& layout, CornerId c, std::string_view operation);
+
+}  // namespace meshfit
