@@ -47,7 +47,7 @@ PatchLayout with_dead_slots() {
 }  // namespace
 
 TEST(LayoutJson, round_trip_is_identical) {
-  for (const PatchLayout& l : {four_quads(), two_triangles(), octahedron(3), with_dead_slots()}) {
+  for (const PatchLayout& l : {four_quads(), two_triangles(), octahedron(3), with_dead_slots(), test::two_quads_at_an_edge_point()}) {
     // Given a valid layout, when it is written as text and read back
     const json j = layout_to_json(l);
     const json back = json::parse(j.dump());
@@ -114,6 +114,27 @@ TEST(LayoutJson, save_and_load_a_file) {
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path())) ++files;
   EXPECT_EQ(files, 1u);
+}
+
+TEST(LayoutJson, corners_are_written_like_path_points_and_old_vertex_corners_are_read) {
+  const PatchLayout l = test::two_quads_at_an_edge_point();
+  json j = layout_to_json(l);
+  const SurfacePoint p = l.corners[4].point;
+  EXPECT_EQ(j["corners"][4]["point"], json({{"e", {l.base().from_vertex(p.halfedge).value(), l.base().to_vertex(p.halfedge).value()}}, {"t", p.t}}));
+  EXPECT_EQ(j["corners"][0]["point"], json({{"v", l.corners[0].point.vertex.value()}}));
+  // A file from before corners could lie inside edges: {"vertex": index}.
+  for (std::size_t i = 0; i < 4; ++i) {
+    json& c = j["corners"][i];
+    c["vertex"] = c["point"]["v"];
+    c.erase("point");
+  }
+  expect_same_layout(l, layout_from_json(j, l.base_ptr(), "old.json"));
+  json both = j;
+  both["corners"][0]["point"] = {{"v", 0}};
+  expect_refused(both, l.base_ptr(), {"corners[0]", "both \"point\" and \"vertex\""});
+  json none = j;
+  none["corners"][0].erase("vertex");
+  expect_refused(none, l.base_ptr(), {"corners[0]", "missing key \"point\""});
 }
 
 TEST(LayoutJson, missing_wings_are_derived_from_the_patches) {

@@ -50,6 +50,7 @@ class LayoutBuilder {
   explicit LayoutBuilder(std::shared_ptr<const SurfaceMesh> mesh) : layout_(std::move(mesh)) {}
 
   CornerId corner(Vertex v) { return layout_.add_corner(v); }
+  CornerId corner(const SurfacePoint& p) { return layout_.add_corner(p); }
 
   PatchId patch(const std::vector<CornerId>& cycle, const Route& route) {
     std::vector<PatchSide> sides;
@@ -61,7 +62,7 @@ class LayoutBuilder {
         sides.push_back({jt->second, false});
       } else {
         const SurfaceMesh& m = layout_.base();
-        const CurveId k = layout_.add_curve(a, b, route(m, layout_.corner(a).vertex, layout_.corner(b).vertex));
+        const CurveId k = layout_.add_curve(a, b, route(m, layout_.corner(a).point.vertex, layout_.corner(b).point.vertex));
         curves_[{a.value(), b.value()}] = k;
         sides.push_back({k, true});
       }
@@ -130,16 +131,44 @@ inline PatchLayout two_triangles(int n = 8) {
   const Route walk = plane_route([](const Vec3& a, const Vec3&) { return Vec3(a + Vec3::UnitZ()); });
   const Route line = grid_route(n);
   // The anti-diagonal first, along the plane; the rest along grid lines.
-  b.layout().add_curve(c10, c01, walk(b.layout().base(), b.layout().corner(c10).vertex, b.layout().corner(c01).vertex));
+  b.layout().add_curve(c10, c01, walk(b.layout().base(), b.layout().corner(c10).point.vertex, b.layout().corner(c01).point.vertex));
   PatchLayout& l = b.layout();
-  const CurveId bottom = l.add_curve(c00, c10, line(l.base(), l.corner(c00).vertex, l.corner(c10).vertex));
-  const CurveId right = l.add_curve(c10, c11, line(l.base(), l.corner(c10).vertex, l.corner(c11).vertex));
-  const CurveId top = l.add_curve(c11, c01, line(l.base(), l.corner(c11).vertex, l.corner(c01).vertex));
-  const CurveId left = l.add_curve(c01, c00, line(l.base(), l.corner(c01).vertex, l.corner(c00).vertex));
+  const CurveId bottom = l.add_curve(c00, c10, line(l.base(), l.corner(c00).point.vertex, l.corner(c10).point.vertex));
+  const CurveId right = l.add_curve(c10, c11, line(l.base(), l.corner(c10).point.vertex, l.corner(c11).point.vertex));
+  const CurveId top = l.add_curve(c11, c01, line(l.base(), l.corner(c11).point.vertex, l.corner(c01).point.vertex));
+  const CurveId left = l.add_curve(c01, c00, line(l.base(), l.corner(c01).point.vertex, l.corner(c00).point.vertex));
   const CurveId diagonal(0);
   l.add_patch({{bottom, true}, {diagonal, true}, {left, true}});
   l.add_patch({{right, true}, {top, true}, {diagonal, false}});
   return b.finish();
+}
+
+//! (b') two_triangles with the diagonal split by hand at the edge point of its path nearest the
+//! middle: corner 4 is that point (inside an edge), curve 0 runs from (1, 0) to it and curve 5 on
+//! to (0, 1), and both patches are quads. With `flip_end`, curve 0's last point gives the same
+//! point on the opposite halfedge (1 - t).
+inline PatchLayout two_quads_at_an_edge_point(int n = 8, bool flip_end = false) {
+  PatchLayout l = two_triangles(n);
+  const SurfaceMesh& m = l.base();
+  std::vector<SurfacePoint> path = l.curves[0].path;
+  std::size_t mid = 0;
+  for (std::size_t i = 1; i + 1 < path.size(); ++i)
+    if (!path[i].is_vertex() && (mid == 0 || std::abs(double(i) - double(path.size()) / 2) < std::abs(double(mid) - double(path.size()) / 2)))
+      mid = i;
+  EXPECT_GT(mid, 0u) << "the diagonal has no edge point";
+  const CornerId c = l.add_corner(path[mid]);
+  std::vector<SurfacePoint> first(path.begin(), path.begin() + static_cast<std::ptrdiff_t>(mid) + 1), second(path.begin() + static_cast<std::ptrdiff_t>(mid), path.end());
+  if (flip_end) first.back() = SurfacePoint::on_edge(m.opposite(first.back().halfedge), 1 - first.back().t);
+  const CornerId end = l.curves[0].end;
+  l.curves[0].path = std::move(first);
+  l.curves[0].end = c;
+  const CurveId k = l.add_curve(c, end, std::move(second));
+  l.curves[k.index()].left = PatchId(0);
+  l.curves[k.index()].right = PatchId(1);
+  l.patches[0].sides = {{CurveId(1), true}, {CurveId(0), true}, {k, true}, {CurveId(4), true}};
+  l.patches[1].sides = {{CurveId(2), true}, {CurveId(3), true}, {k, false}, {CurveId(0), false}};
+  l.update_wings();
+  return l;
 }
 
 //! (c) The octahedral layout of an icosphere: corners at the vertices nearest to +-x, +-y, +-z,
@@ -186,7 +215,10 @@ inline void expect_same_layout(const PatchLayout& a, const PatchLayout& b) {
   for (std::size_t i = 0; i < a.corners.size(); ++i) {
     EXPECT_EQ(a.corners[i].alive, b.corners[i].alive) << "corner " << i;
     if (a.corners[i].alive) {
-      EXPECT_EQ(a.corners[i].vertex, b.corners[i].vertex) << "corner " << i;
+      const SurfacePoint &p = a.corners[i].point, &q = b.corners[i].point;
+      EXPECT_EQ(p.vertex, q.vertex) << "corner " << i;
+      EXPECT_EQ(p.halfedge, q.halfedge) << "corner " << i;
+      EXPECT_EQ(p.t, q.t) << "corner " << i;  // bitwise
     }
   }
   for (std::size_t i = 0; i < a.curves.size(); ++i) {

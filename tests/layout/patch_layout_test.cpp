@@ -52,8 +52,8 @@ void expect_consistent_cut(const PatchLayout& layout, const CutLayout& cut) {
       continue;
     }
     ASSERT_GE(chain.size(), 2u) << "curve " << k;
-    EXPECT_EQ(chain.front(), layout.corner(c.start).vertex);
-    EXPECT_EQ(chain.back(), layout.corner(c.end).vertex);
+    EXPECT_EQ(chain.front(), layout.corner(c.start).point.vertex);
+    EXPECT_EQ(chain.back(), layout.corner(c.end).point.vertex);
     for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
       const Halfedge uv = find_halfedge(cut.mesh, chain[i], chain[i + 1]), vu = find_halfedge(cut.mesh, chain[i + 1], chain[i]);
       ASSERT_TRUE(uv.valid()) << "curve " << k << " has no face on its left at " << i;

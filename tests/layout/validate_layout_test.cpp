@@ -70,6 +70,40 @@ TEST(ValidateLayout, a_given_cut_is_checked_too) {
   EXPECT_VIOLATION(v, "wrong patch", "face 0");
 }
 
+TEST(ValidateLayout, corners_may_lie_inside_edges) {
+  for (bool flip : {false, true}) {
+    // Given two quads meeting at a corner inside an edge (one curve naming it on the other halfedge)
+    const PatchLayout l = test::two_quads_at_an_edge_point(8, flip);
+    ASSERT_FALSE(l.corners[4].point.is_vertex());
+    // it is valid, and the cut gives both curves the same end vertex there
+    const auto v = validate_layout(l);
+    EXPECT_TRUE(v.empty()) << list_violations(v);
+    const CutLayout cut = l.cut();
+    EXPECT_EQ(cut.curve_vertices[0].back(), cut.curve_vertices[5].front());
+    EXPECT_GE(cut.curve_vertices[0].back().index(), l.base().n_vertices());  // a new vertex on the edge
+  }
+}
+
+TEST(ValidateLayout, corners_inside_edges_are_checked) {
+  PatchLayout l = test::two_quads_at_an_edge_point();
+  const SurfacePoint p = l.corners[4].point;
+  {  // the same point on the other halfedge is the same corner
+    PatchLayout twin = l;
+    twin.corners.push_back({SurfacePoint::on_edge(l.base().opposite(p.halfedge), 1 - p.t), true});
+    EXPECT_VIOLATION(validate_layout(twin), "corners 4 and 5 are both at a point on the edge");
+  }
+  {  // a curve that does not end at its corner's point
+    PatchLayout moved = l;
+    moved.corners[4].point.t = p.t == 0.5 ? 0.25 : 0.5;
+    EXPECT_VIOLATION(validate_layout(moved), "curve 0: its path ends at a point on the edge", "not at its end corner 4");
+  }
+  {  // a corner outside the mesh
+    PatchLayout bad = l;
+    bad.corners[4].point = SurfacePoint::on_edge(p.halfedge, 1.5);
+    EXPECT_VIOLATION(validate_layout(bad), "corner 4 has edge parameter t = 1.5");
+  }
+}
+
 TEST(ValidateLayout, dead_elements_are_ignored) {
   // Given a valid layout with a dead corner, curve and patch that nothing refers to
   PatchLayout l = four_quads();
@@ -119,7 +153,7 @@ TEST(ValidateLayout, curves_crossing_inside_faces_are_caught) {
   // through an edge the equator runs along).
   PatchLayout l = octahedron(3);
   const SurfaceMesh& m = l.base();
-  const Vertex top = l.corner(CornerId(4)).vertex, bottom = l.corner(CornerId(5)).vertex;
+  const Vertex top = l.corner(CornerId(4)).point.vertex, bottom = l.corner(CornerId(5)).point.vertex;
   const auto walk = test::plane_route([](const Vec3& a, const Vec3&) { return Vec3(a + Vec3(1, 2, 0)); })(m, top, bottom);
   ASSERT_FALSE(walk.empty());
   l.add_curve(CornerId(4), CornerId(5), walk);
@@ -156,7 +190,7 @@ TEST(ValidateLayout, patches_with_two_or_five_sides_are_caught) {
     std::vector<PatchSide> sides;
     for (std::size_t i = 0; i < cycle.size(); ++i) {
       const CornerId from = cycle[i], to = cycle[(i + 1) % cycle.size()];
-      sides.push_back({l.add_curve(from, to, along_boundary(l.base(), l.corner(from).vertex, l.corner(to).vertex)), true});
+      sides.push_back({l.add_curve(from, to, along_boundary(l.base(), l.corner(from).point.vertex, l.corner(to).point.vertex)), true});
     }
     l.add_patch(sides);
     l.update_wings();
@@ -266,7 +300,7 @@ TEST(ValidateLayout, dangling_references_are_caught) {
   PatchLayout l = four_quads();
   l.curves[0].start = CornerId(99);
   l.patches[1].sides[2].curve = CurveId(-1);
-  l.corners.push_back({Vertex(3), true});
+  l.corners.push_back({SurfacePoint::at_vertex(Vertex(3)), true});
   const auto v = validate_layout(l);
   EXPECT_VIOLATION(v, "curve 0: its start corner 99 is out of range");
   EXPECT_VIOLATION(v, "patch 1: side 2 names no curve");

@@ -129,9 +129,9 @@ json layout_to_json(const PatchLayout& layout) {
       corners.push_back({{"id", i}, {"alive", false}});
       continue;
     }
-    json e = {{"id", i}, {"vertex", id_json(c.vertex)}};
-    if (c.vertex.valid() && c.vertex.index() < mesh.n_vertices()) {
-      const Vec3& p = mesh.position(c.vertex);
+    json e = {{"id", i}, {"point", point_json(mesh, c.point)}};
+    if (detail::point_problem(mesh, c.point).empty()) {
+      const Vec3 p = c.point.position(mesh);
       e["position"] = {p.x(), p.y(), p.z()};
     }
     corners.push_back(std::move(e));
@@ -209,14 +209,20 @@ PatchLayout layout_from_json(const json& j, std::shared_ptr<const SurfaceMesh> b
     LayoutCorner& c = layout.corners[i];
     c.alive = r.entry(e, where, i);
     if (!c.alive) continue;
-    c.vertex = r.vertex(r.member(e, "vertex", where), where + ".vertex");
+    // Written like a path point; files from before corners could lie inside edges have "vertex".
+    if (e.contains("vertex") && e.contains("point")) r.fail(where, "has both \"point\" and \"vertex\"");
+    if (e.contains("vertex")) c.point = SurfacePoint::at_vertex(r.vertex(e["vertex"], where + ".vertex"));
+    else c.point = canonical_point(mesh, r.point(r.member(e, "point", where), where + ".point"));
     if (const auto pos = e.find("position"); pos != e.end()) {
       if (!pos->is_array() || pos->size() != 3) r.fail(where + ".position", "expected [x, y, z]");
       const Vec3 p(r.number((*pos)[0], where + ".position[0]"), r.number((*pos)[1], where + ".position[1]"),
                    r.number((*pos)[2], where + ".position[2]"));
-      if (p != mesh.position(c.vertex))
-        r.fail(where, "position " + detail::format_position(p) + " is not the position " +
-                          detail::format_position(mesh.position(c.vertex)) + " of vertex " + std::to_string(c.vertex.value()));
+      // Exact for a vertex; an edge point's position is recomputed from t, so allow rounding.
+      const Vec3 want = c.point.position(mesh);
+      const double tolerance = c.point.is_vertex() ? 0.0 : 1e-12 * (1 + want.cwiseAbs().maxCoeff());
+      if (!((p - want).cwiseAbs().maxCoeff() <= tolerance))
+        r.fail(where, "position " + detail::format_position(p) + " is not the position " + detail::format_position(want) +
+                          " of its point");
     }
   }
 

@@ -5,7 +5,8 @@
 //! \code{.json}
 //! {"format": "meshfit-layout/1",
 //!  "mesh": {"hash": "<16 hex digits, mesh_hash>", "vertices": 1089, "faces": 2048},
-//!  "corners": [{"id": 0, "vertex": 12, "position": [x, y, z]}, {"id": 1, "alive": false}, ...],
+//!  "corners": [{"id": 0, "point": {"v": 12}, "position": [x, y, z]}, {"id": 1, "alive": false},
+//!              {"id": 2, "point": {"e": [40, 41], "t": 0.25}, "position": [x, y, z]}, ...],
 //!  "curves": [{"id": 0, "start": 0, "end": 2, "left": 0, "right": null,
 //!              "left_prev": 3, "left_next": 1, "right_prev": null, "right_next": null,
 //!              "path": [{"v": 12}, {"e": [40, 41], "t": 0.25}, ..., {"v": 30}]}, ...],
@@ -14,7 +15,9 @@
 //! Ids are the positions in the arrays; a dead element keeps its slot as {"id": i, "alive": false}
 //! (its other data is not stored). Invalid ids are null. A path point is a base-mesh vertex
 //! {"v": index} or the point (1 - t) * from + t * to inside the edge {"e": [from, to], "t": t};
-//! doubles are written so that they read back bitwise equal. The wing keys may be left out when
+//! doubles are written so that they read back bitwise equal. A corner's "point" is written like a
+//! path point; files written before corners could lie inside edges give {"vertex": index} instead,
+//! which is still read. The wing keys may be left out when
 //! writing a layout by hand: missing ones are derived from the patches' side lists.
 
 #include <filesystem>

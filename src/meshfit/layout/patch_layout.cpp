@@ -20,20 +20,20 @@ Halfedge find_halfedge(const SurfaceMesh& mesh, Vertex u, Vertex v) {
   return found;
 }
 
-std::string path_problem(const SurfaceMesh& base, const std::vector<SurfacePoint>& path) {
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const SurfacePoint& p = path[i];
-    if (p.is_vertex()) {
-      if (p.vertex.index() >= base.n_vertices())
-        return "point " + std::to_string(i) + " is vertex " + std::to_string(p.vertex.value()) + " of a mesh with " +
-               std::to_string(base.n_vertices()) + " vertices";
-    } else {
-      if (!p.halfedge.valid() || p.halfedge.index() >= base.n_halfedges())
-        return "point " + std::to_string(i) + " is neither a vertex nor on a halfedge of the mesh";
-      if (!(p.t > 0 && p.t < 1))
-        return "point " + std::to_string(i) + " has edge parameter t = " + std::to_string(p.t) + " outside (0, 1)";
-    }
+std::string point_problem(const SurfaceMesh& base, const SurfacePoint& p) {
+  if (p.is_vertex()) {
+    if (p.vertex.index() >= base.n_vertices())
+      return "is vertex " + std::to_string(p.vertex.value()) + " of a mesh with " + std::to_string(base.n_vertices()) + " vertices";
+    return {};
   }
+  if (!p.halfedge.valid() || p.halfedge.index() >= base.n_halfedges()) return "is neither a vertex nor on a halfedge of the mesh";
+  if (!(p.t > 0 && p.t < 1)) return "has edge parameter t = " + std::to_string(p.t) + " outside (0, 1)";
+  return {};
+}
+
+std::string path_problem(const SurfaceMesh& base, const std::vector<SurfacePoint>& path) {
+  for (std::size_t i = 0; i < path.size(); ++i)
+    if (const std::string why = point_problem(base, path[i]); !why.empty()) return "point " + std::to_string(i) + " " + why;
   return {};
 }
 
@@ -64,8 +64,8 @@ std::string format_position(const Vec3& p) {
 
 }  // namespace detail
 
-CornerId PatchLayout::add_corner(Vertex v) {
-  corners.push_back({v, true});
+CornerId PatchLayout::add_corner(const SurfacePoint& p) {
+  corners.push_back({base_ ? canonical_point(*base_, p) : p, true});
   return CornerId(corners.size() - 1);
 }
 

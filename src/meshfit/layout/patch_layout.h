@@ -1,7 +1,7 @@
 #pragma once
 //! \file
-//! PatchLayout: the patch graph of paper §2.3–2.4 on top of a mesh. Corners are mesh vertices,
-//! curves are paths on the mesh between two corners, patches are disks bounded by 3 or 4 curves
+//! PatchLayout: the patch graph of paper §2.3–2.4 on top of a mesh. Corners are mesh vertices or
+//! points inside mesh edges (where a curve was split), curves are paths on the mesh between two corners, patches are disks bounded by 3 or 4 curves
 //! in counter-clockwise order. Winged-edge style: every curve knows the patches on its two sides
 //! and its predecessor and successor around each of them.
 //!
@@ -30,7 +30,10 @@ using CurveId = Id<CurveTag>;
 using PatchId = Id<PatchTag>;
 
 struct LayoutCorner {
-  Vertex vertex;  //!< base-mesh vertex (cut-mesh vertices keep base indices)
+  //! A base-mesh vertex (cut-mesh vertices keep base indices) or a point inside a base edge, never
+  //! inside a face; edge points are kept in canonical form (canonical_point). The curves ending at
+  //! the corner start or end with this point (same_point).
+  SurfacePoint point;
   bool alive = true;
 };
 
@@ -43,7 +46,7 @@ struct PatchSide {
 
 struct Curve {
   CornerId start, end;
-  //! The path on the base mesh from start's vertex to end's vertex: consecutive points share a face.
+  //! The path on the base mesh from start's point to end's point: consecutive points share a face.
   std::vector<SurfacePoint> path;
   //! The patch on the left of the curve walked from start to end (the surface's orientation), and
   //! on the right; `right` is invalid for a curve on the mesh boundary (the outside is on its right).
@@ -86,7 +89,9 @@ class PatchLayout {
   const Curve& curve(CurveId k) const { return curves[k.index()]; }
   const Patch& patch(PatchId p) const { return patches[p.index()]; }
 
-  CornerId add_corner(Vertex v);
+  //! A new corner at `p` (stored in canonical form).
+  CornerId add_corner(const SurfacePoint& p);
+  CornerId add_corner(Vertex v) { return add_corner(SurfacePoint::at_vertex(v)); }
   CurveId add_curve(CornerId start, CornerId end, std::vector<SurfacePoint> path);
   //! Adds a patch with the given sides and records it as left/right patch of each side's curve.
   PatchId add_patch(std::vector<PatchSide> sides);

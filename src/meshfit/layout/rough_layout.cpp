@@ -290,7 +290,7 @@ class Builder {
   }
 
   Vertex corner_vertex(const RoughLayout& r, int tile) const {
-    return r.layout.corner(r.corner_of_tile[static_cast<std::size_t>(tile)]).vertex;
+    return r.layout.corner(r.corner_of_tile[static_cast<std::size_t>(tile)]).point.vertex;
   }
 
   // The mesh-boundary path from `from` to `to` inside tiles a and b, walking with the surface on the left.
@@ -617,7 +617,7 @@ class Builder {
       const Vertex v(vs);
       if (m_.is_boundary(v) || n_around_[vs] >= 3) reserved_[vs] = 1;
     }
-    for (const LayoutCorner& c : r.layout.corners) reserved_[c.vertex.index()] = 1;
+    for (const LayoutCorner& c : r.layout.corners) reserved_[c.point.vertex.index()] = 1;
     Occupancy occupancy(m_);
 
     // Chains that reach the mesh boundary: the curve is the boundary arc between the two corners.

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <map>
 #include <string>
 
 #include "meshfit/core/error.h"
@@ -59,19 +60,21 @@ class Checker {
     return "is dead";
   }
 
-  // --- corners: on mesh vertices, one per vertex, each the end of some curve
+  // --- corners: on mesh vertices or inside edges, distinct (as the cut places them), each the end of some curve
   void check_corners() {
     std::vector<std::int32_t> corner_at(base().n_vertices(), -1);
+    std::map<std::pair<std::int32_t, double>, std::int32_t> corner_on_edge;  // (edge, canonical t) -> corner
     for (std::size_t i = 0; i < L_.corners.size(); ++i) {
       const LayoutCorner& c = L_.corners[i];
       if (!c.alive) continue;
-      if (!c.vertex.valid() || c.vertex.index() >= base().n_vertices()) {
-        add("corner " + str(i) + ": vertex " + str(c.vertex) + " is not a vertex of the mesh (" + str(base().n_vertices()) +
-            " vertices)");
+      if (const std::string why = detail::point_problem(base(), c.point); !why.empty()) {
+        add("corner " + str(i) + " " + why);
         continue;
       }
-      std::int32_t& other = corner_at[c.vertex.index()];
-      if (other >= 0) add("corners " + str(other) + " and " + str(i) + " are both at vertex " + str(c.vertex));
+      const SurfacePoint p = snap_point(base(), c.point, CutOptions{}.snap_fraction);
+      std::int32_t& other = p.is_vertex() ? corner_at[p.vertex.index()]
+                                          : corner_on_edge.try_emplace({base().edge(p.halfedge).value(), p.t}, -1).first->second;
+      if (other >= 0) add("corners " + str(other) + " and " + str(i) + " are both at " + describe(base(), p));
       else other = static_cast<std::int32_t>(i);
     }
     std::vector<char> used(L_.corners.size(), 0);
@@ -119,12 +122,12 @@ class Checker {
         continue;
       }
       const SurfacePoint &first = k.path.front(), &last = k.path.back();
-      if (corner_ok(k.start) && !(first.is_vertex() && first.vertex == L_.corner(k.start).vertex))
-        add(name + ": its path starts at " + describe(base(), first) + ", not at its start corner " + str(k.start) +
-            " (vertex " + str(L_.corner(k.start).vertex) + ")");
-      if (corner_ok(k.end) && !(last.is_vertex() && last.vertex == L_.corner(k.end).vertex))
-        add(name + ": its path ends at " + describe(base(), last) + ", not at its end corner " + str(k.end) + " (vertex " +
-            str(L_.corner(k.end).vertex) + ")");
+      if (corner_ok(k.start) && !same_point(base(), first, L_.corner(k.start).point))
+        add(name + ": its path starts at " + describe(base(), first) + ", not at its start corner " + str(k.start) + " (" +
+            describe(base(), L_.corner(k.start).point) + ")");
+      if (corner_ok(k.end) && !same_point(base(), last, L_.corner(k.end).point))
+        add(name + ": its path ends at " + describe(base(), last) + ", not at its end corner " + str(k.end) + " (" +
+            describe(base(), L_.corner(k.end).point) + ")");
       edge_points.clear();
       bool simple = true;
       for (std::size_t i = 0; i < k.path.size(); ++i) {
@@ -287,9 +290,25 @@ class Checker {
 
     // 1. Chains: simple, joined by edges, disjoint except at corners; boundary curves on the boundary.
     std::vector<std::int32_t> corner_at(m.n_vertices(), -1), touched(m.n_vertices(), -1), visited(m.n_vertices(), -1);
+    // A corner's cut-mesh vertex is where its curves' chains end (its own index for a vertex).
+    std::vector<std::int32_t> cut_vertex_of(L_.corners.size(), -1);
     for (std::size_t i = 0; i < L_.corners.size(); ++i)
-      if (L_.corners[i].alive && L_.corners[i].vertex.index() < m.n_vertices())
-        corner_at[L_.corners[i].vertex.index()] = static_cast<std::int32_t>(i);
+      if (L_.corners[i].alive && L_.corners[i].point.is_vertex() && L_.corners[i].point.vertex.index() < m.n_vertices())
+        cut_vertex_of[i] = L_.corners[i].point.vertex.value();
+    for (std::size_t ki = 0; ki < L_.curves.size(); ++ki) {
+      const Curve& k = L_.curves[ki];
+      const auto& chain = (*chains)[ki];
+      if (!k.alive || chain.size() < 2) continue;
+      for (const auto& [c, v] : {std::pair{k.start, chain.front()}, std::pair{k.end, chain.back()}}) {
+        if (!corner_ok(c)) continue;
+        std::int32_t& have = cut_vertex_of[c.index()];
+        if (have >= 0 && have != v.value())
+          add("curve " + str(ki) + " ends at " + at(v) + " in the cut mesh, but its corner " + str(c) + " is at " + at(Vertex(have)));
+        else have = v.value();
+      }
+    }
+    for (std::size_t i = 0; i < L_.corners.size(); ++i)
+      if (cut_vertex_of[i] >= 0) corner_at[static_cast<std::size_t>(cut_vertex_of[i])] = static_cast<std::int32_t>(i);
     std::vector<std::int32_t> edge_owner(m.n_edges(), -1);
     bool chains_ok = true;
     for (std::size_t ki = 0; ki < L_.curves.size(); ++ki) {

@@ -24,6 +24,25 @@ struct SurfacePoint {
   }
 };
 
+//! The same point written on its edge's own halfedge (`mesh.halfedge(mesh.edge(h))`, with t
+//! replaced by 1 - t when it was given on the opposite halfedge); vertices are returned unchanged.
+//! Two points are the same exactly when their canonical forms are equal.
+inline SurfacePoint canonical_point(const SurfaceMesh& mesh, const SurfacePoint& p) {
+  if (p.is_vertex()) return p;
+  const Halfedge h = mesh.halfedge(mesh.edge(p.halfedge));
+  return h == p.halfedge ? p : SurfacePoint::on_edge(h, 1 - p.t);
+}
+
+//! Whether a and b are the same point: the same vertex, or the same edge point given on either of
+//! its edge's halfedges (compared exactly in canonical form).
+inline bool same_point(const SurfaceMesh& mesh, const SurfacePoint& a, const SurfacePoint& b) {
+  if (a.is_vertex() != b.is_vertex()) return false;
+  if (a.is_vertex()) return a.vertex == b.vertex;
+  if (a.halfedge == b.halfedge) return a.t == b.t;
+  const SurfacePoint ca = canonical_point(mesh, a), cb = canonical_point(mesh, b);
+  return ca.halfedge == cb.halfedge && ca.t == cb.t;
+}
+
 //! The faces that contain a point: the fan of a vertex, the one or two faces of an edge point.
 inline void faces_containing(const SurfaceMesh& mesh, const SurfacePoint& p, std::vector<Face>& out) {
   out.clear();

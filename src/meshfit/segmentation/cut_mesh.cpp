@@ -12,20 +12,6 @@ namespace {
 
 using Tri = std::array<std::int32_t, 3>;
 
-// An edge point in canonical form: on the edge's own halfedge, 0 < t < 1.
-SurfacePoint canonical(const SurfaceMesh& mesh, SurfacePoint p, double snap) {
-  if (p.is_vertex()) return p;
-  if (p.t <= snap) return SurfacePoint::at_vertex(mesh.from_vertex(p.halfedge));
-  if (p.t >= 1 - snap) return SurfacePoint::at_vertex(mesh.to_vertex(p.halfedge));
-  const Halfedge h = mesh.halfedge(mesh.edge(p.halfedge));
-  if (h != p.halfedge) return SurfacePoint::on_edge(h, 1 - p.t);
-  return p;
-}
-
-bool same_point(const SurfacePoint& a, const SurfacePoint& b) {
-  if (a.is_vertex() != b.is_vertex()) return false;
-  return a.is_vertex() ? a.vertex == b.vertex : (a.halfedge == b.halfedge && a.t == b.t);
-}
 
 // Is the segment between a and b part of an edge of the mesh (so it needs no cut)?
 bool along_edge(const SurfaceMesh& mesh, const SurfacePoint& a, const SurfacePoint& b) {
@@ -39,12 +25,19 @@ bool along_edge(const SurfaceMesh& mesh, const SurfacePoint& a, const SurfacePoi
 
 }  // namespace
 
+SurfacePoint snap_point(const SurfaceMesh& mesh, const SurfacePoint& p, double snap_fraction) {
+  if (p.is_vertex()) return p;
+  if (p.t <= snap_fraction) return SurfacePoint::at_vertex(mesh.from_vertex(p.halfedge));
+  if (p.t >= 1 - snap_fraction) return SurfacePoint::at_vertex(mesh.to_vertex(p.halfedge));
+  return canonical_point(mesh, p);
+}
+
 std::vector<SurfacePoint> snap_path(const SurfaceMesh& mesh, const std::vector<SurfacePoint>& path, double snap_fraction) {
   std::vector<SurfacePoint> out;
   out.reserve(path.size());
   for (const SurfacePoint& raw : path) {
-    const SurfacePoint p = canonical(mesh, raw, snap_fraction);
-    if (out.empty() || !same_point(out.back(), p)) out.push_back(p);
+    const SurfacePoint p = snap_point(mesh, raw, snap_fraction);
+    if (out.empty() || !same_point(mesh, out.back(), p)) out.push_back(p);
   }
   return out;
 }

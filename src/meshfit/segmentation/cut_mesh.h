@@ -24,6 +24,10 @@ struct CutResult {
   std::vector<std::vector<Vertex>> curves;  //!< per input curve, its chain of new-mesh vertices
 };
 
+//! A point as cut_mesh will use it: an edge point within `snap_fraction` of an end moved onto that
+//! vertex, any other edge point on the edge's own halfedge (canonical_point).
+SurfacePoint snap_point(const SurfaceMesh& mesh, const SurfacePoint& p, double snap_fraction);
+
 //! A curve's points as cut_mesh will use them: edge points within `snap_fraction` of an end moved
 //! onto that vertex, edge points on the edge's own halfedge, consecutive repeats removed.
 std::vector<SurfacePoint> snap_path(const SurfaceMesh& mesh, const std::vector<SurfacePoint>& path, double snap_fraction);

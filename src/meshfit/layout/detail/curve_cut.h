@@ -13,6 +13,9 @@ namespace meshfit::detail {
 //! The halfedge from u to v, invalid when there is none (no edge, or only v -> u).
 Halfedge find_halfedge(const SurfaceMesh& mesh, Vertex u, Vertex v);
 
+//! Why a point is not a point of the mesh ("is vertex 12 of a mesh with 10 vertices", ...), or "".
+std::string point_problem(const SurfaceMesh& base, const SurfacePoint& p);
+
 //! Why a curve's path cannot be handed to cut_mesh (an index out of range, a bad t), or "".
 std::string path_problem(const SurfaceMesh& base, const std::vector<SurfacePoint>& path);
 
