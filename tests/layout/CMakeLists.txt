@@ -6,3 +6,7 @@ meshfit_test(segment_layout_command_test SOURCES segment_layout_command_test.cpp
 meshfit_test(segment_layout_command_corpus_test SOURCES segment_layout_command_corpus_test.cpp LABELS corpus)
 meshfit_test(segment_layout_test SOURCES segment_layout_test.cpp LABELS corpus)
 meshfit_test(edit_transaction_test SOURCES edit_transaction_test.cpp)
+meshfit_test(merge_patches_test SOURCES merge_patches_test.cpp)
+meshfit_test(split_patch_test SOURCES split_patch_test.cpp)
+meshfit_test(quadrangulate_test SOURCES quadrangulate_test.cpp)
+meshfit_test(quadrangulate_corpus_test SOURCES quadrangulate_corpus_test.cpp LABELS corpus)

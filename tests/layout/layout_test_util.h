@@ -191,6 +191,60 @@ inline PatchLayout octahedron(int level = 3) {
   return b.finish();
 }
 
+//! The unit square as one quad patch: corners at the grid's four corners, sides along the boundary.
+inline PatchLayout one_quad(int n = 8) {
+  LayoutBuilder b(make_mesh(shapes::plane_grid(n, n)));
+  auto c = [&](int i, int j) { return b.corner(grid_vertex(n, i, j)); };
+  const CornerId a = c(0, 0), e = c(n, 0), f = c(n, n), g = c(0, n);
+  b.patch({a, e, f, g}, grid_route(n));
+  return b.finish();
+}
+
+//! The unit square as a triangle (left half: corners (0,0), (1/2,0), (1/2,1); its third side runs
+//! along the top and the left boundary) beside a quad (the right half). n even.
+inline PatchLayout triangle_beside_quad(int n = 8) {
+  LayoutBuilder b(make_mesh(shapes::plane_grid(n, n)));
+  const int h = n / 2;
+  auto c = [&](int i, int j) { return b.corner(grid_vertex(n, i, j)); };
+  const CornerId a = c(0, 0), bottom = c(h, 0), se = c(n, 0), ne = c(n, n), top = c(h, n);
+  b.patch({bottom, se, ne, top}, grid_route(n));
+  // The triangle's side from `top` to `a`: along the top row to (0, 1), then down the left column.
+  PatchLayout& l = b.layout();
+  std::vector<SurfacePoint> around = grid_line(n, grid_vertex(n, h, n), grid_vertex(n, 0, n));
+  const std::vector<SurfacePoint> down = grid_line(n, grid_vertex(n, 0, n), grid_vertex(n, 0, 0));
+  around.insert(around.end(), down.begin() + 1, down.end());
+  const CurveId back = l.add_curve(top, a, std::move(around));
+  const CurveId first = l.add_curve(a, bottom, grid_line(n, grid_vertex(n, 0, 0), grid_vertex(n, h, 0)));
+  l.add_patch({{first, true}, {b.curve(bottom, top), false}, {back, true}});
+  return b.finish();
+}
+
+//! Total area of a mesh's faces.
+inline double mesh_area(const SurfaceMesh& m) {
+  double a = 0;
+  for (std::size_t f = 0; f < m.n_faces(); ++f) a += m.face_area(Face(f));
+  return a;
+}
+
+//! The layout is valid, every live patch has positive area and together they cover the mesh.
+inline void expect_valid_cover(const PatchLayout& layout) {
+  const auto violations = validate_layout(layout);
+  for (const auto& v : violations) ADD_FAILURE() << v.message;
+  if (!violations.empty()) return;
+  const CutLayout cut = layout.cut();
+  std::vector<double> area(layout.patches.size(), 0.0);
+  for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f) area[cut.face_patch[f].index()] += cut.mesh.face_area(Face(f));
+  double total = 0;
+  for (std::size_t p = 0; p < area.size(); ++p) {
+    if (layout.patches[p].alive) {
+      EXPECT_GT(area[p], 0.0) << "patch " << p;
+    }
+    total += area[p];
+  }
+  const double want = mesh_area(layout.base());
+  EXPECT_NEAR(total, want, 1e-9 * want);
+}
+
 //! True when some violation's message contains every part.
 inline bool has_violation(const std::vector<LayoutViolation>& violations, const std::vector<std::string>& parts) {
   for (const auto& v : violations) {

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
 #include <limits>
 #include <deque>
 #include <functional>
@@ -13,6 +11,7 @@
 #include <string>
 
 #include "meshfit/core/error.h"
+#include "meshfit/layout/detail/disk_embedding.h"
 #include "meshfit/mesh/topology.h"
 #include "meshfit/segmentation/cut_mesh.h"
 #include "meshfit/segmentation/plane_walk.h"
@@ -430,96 +429,11 @@ class Builder {
     return planes;
   }
 
-  // Tutte's embedding of one tile (a disk) in the unit disk: its boundary loop on the circle by arc
-  // length, every inner vertex at the average of its neighbours. `uv_` holds the result for the
-  // tile's vertices, `in_tile_` marks them. Returns false when the tile's boundary is not one loop.
-  bool embed_tile(int tile, const std::vector<Face>& faces) {
-    for (Vertex v : tile_vertices_) in_tile_[v.index()] = 0;
-    tile_vertices_.clear();
-    auto inside = [&](Halfedge h) { return h.valid() && tile_[m_.face(h).index()] == tile; };
-    Halfedge start;
-    for (Face f : faces)
-      for (int i = 0; i < 3; ++i) {
-        const Halfedge h = m_.halfedge(f, i);
-        if (!in_tile_[m_.from_vertex(h).index()]) {
-          in_tile_[m_.from_vertex(h).index()] = 1;
-          tile_vertices_.push_back(m_.from_vertex(h));
-        }
-        if (!start.valid() && !inside(m_.opposite(h))) start = h;
-      }
-    if (!start.valid()) return false;
-    // The boundary loop, with the tile on its left.
-    std::vector<Vertex> loop;
-    Halfedge h = start;
-    do {
-      loop.push_back(m_.from_vertex(h));
-      Halfedge g = m_.next(h);
-      while (inside(m_.opposite(g))) g = m_.next(m_.opposite(g));
-      h = g;
-      if (loop.size() > tile_vertices_.size()) return false;
-    } while (h != start);
-    std::vector<char> fixed(0);
-    double total = 0;
-    std::vector<double> acc = {0};
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      total += (m_.position(loop[(i + 1) % loop.size()]) - m_.position(loop[i])).norm();
-      acc.push_back(total);
-    }
-    for (Vertex v : tile_vertices_) slot_[v.index()] = -1;
-    for (std::size_t i = 0; i < loop.size(); ++i) {
-      if (slot_[loop[i].index()] != -1) return false;  // the loop passes a vertex twice
-      slot_[loop[i].index()] = -2;
-      const double a = 2 * 3.14159265358979323846 * acc[i] / total;
-      uv_[loop[i].index()] = Vec2(std::cos(a), std::sin(a));
-    }
-    std::vector<Vertex> inner;
-    for (Vertex v : tile_vertices_)
-      if (slot_[v.index()] == -1) {
-        slot_[v.index()] = static_cast<std::int32_t>(inner.size());
-        inner.push_back(v);
-      }
-    if (inner.empty()) return true;
-    std::vector<Eigen::Triplet<double>> triplets;
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(inner.size()), 2);
-    for (std::size_t i = 0; i < inner.size(); ++i) {
-      double degree = 0;
-      m_.for_each_outgoing(inner[i], [&](Halfedge g) {
-        const Vertex w = m_.to_vertex(g);
-        degree += 1;
-        if (slot_[w.index()] >= 0) triplets.emplace_back(static_cast<int>(i), slot_[w.index()], -1.0);
-        else rhs.row(static_cast<Eigen::Index>(i)) += uv_[w.index()].transpose();
-      });
-      triplets.emplace_back(static_cast<int>(i), static_cast<int>(i), degree);
-    }
-    Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(inner.size()), static_cast<Eigen::Index>(inner.size()));
-    a.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(a);
-    if (solver.info() != Eigen::Success) return false;
-    const Eigen::MatrixXd x = solver.solve(rhs);
-    for (std::size_t i = 0; i < inner.size(); ++i) uv_[inner[i].index()] = x.row(static_cast<Eigen::Index>(i)).transpose();
-    return true;
-  }
-
   // The straight segment from the corner's image to the crossing's image in the tile's embedding,
   // traced back onto the mesh. Radii of one tile share only the corner: straight segments from one
   // point to distinct points of a convex domain's boundary do not meet elsewhere.
-  std::vector<SurfacePoint> trace_radius(int tile, Vertex corner, const SurfacePoint& crossing) const {
-    const Vec2 p = uv_[corner.index()];
-    const Vec2 q = crossing.is_vertex() ? uv_[crossing.vertex.index()]
-                                        : Vec2(0.5 * (uv_[m_.from_vertex(crossing.halfedge).index()] + uv_[m_.to_vertex(crossing.halfedge).index()]));
-    const Vec2 d = q - p;
-    const double tol = 1e-12 * d.norm();
-    auto value = [&](Vertex v) {
-      if (!in_tile_[v.index()]) return 1.0;
-      if (v == corner || (crossing.is_vertex() && v == crossing.vertex)) return 0.0;
-      const Vec2 w = uv_[v.index()] - p;
-      const double c = d.x() * w.y() - d.y() * w.x();
-      return std::abs(c) <= tol ? 0.0 : c;
-    };
-    PlaneWalkOptions o;
-    o.allowed = [&](Face f) { return tile_[f.index()] == tile; };
-    const PlaneWalkResult walk = walk_zero_set(m_, corner, crossing, value, o);
-    return walk.points;
+  std::vector<SurfacePoint> trace_radius(const detail::DiskEmbedding& embedding, int tile, Vertex corner, const SurfacePoint& crossing) const {
+    return embedding.trace(corner, crossing, [&](Face f) { return tile_[f.index()] == tile; });
   }
 
   // Interior curves as two radii: corner a to the chain's crossing inside tile a, and the crossing to
@@ -584,15 +498,13 @@ class Builder {
     }
     r.report.embedded_tiles = to_embed.size();
     // Where that fails, straight radii in the tile's Tutte embedding, which cannot meet.
-    uv_.assign(m_.n_vertices(), Vec2::Zero());
-    in_tile_.assign(m_.n_vertices(), 0);
-    slot_.assign(m_.n_vertices(), -1);
+    detail::DiskEmbedding embedding(m_);
     for (std::size_t t : to_embed) {
       const int ti = static_cast<int>(t);
-      if (!embed_tile(ti, faces_of_tile[t])) continue;
+      if (!embedding.embed(faces_of_tile[t], [&](Face f) { return tile_[f.index()] == ti; })) continue;
       const Vertex corner = corner_vertex(r, ti);
       for (const TilePair& pair : chains_of_tile[t]) {
-        auto path = snap_path(m_, trace_radius(ti, corner, crossing[pair]), CutOptions{}.snap_fraction);
+        auto path = snap_path(m_, trace_radius(embedding, ti, corner, crossing[pair]), CutOptions{}.snap_fraction);
         if (path.empty() || occupancy.conflicts(radius_id(pair, ti), path)) continue;
         occupancy.add(radius_id(pair, ti), path);
         radii[{pair, ti}] = std::move(path);
@@ -795,10 +707,6 @@ class Builder {
   std::vector<char> reserved_;
   std::vector<int> owner_;
   std::vector<std::size_t> n_around_;  // per vertex, how many tiles meet there (a split fan counts twice)
-  std::vector<Vec2> uv_;             // per vertex, its place in the embedding of the tile being traced
-  std::vector<char> in_tile_;        // per vertex, whether it belongs to that tile
-  std::vector<std::int32_t> slot_;   // per vertex, scratch index for the embedding
-  std::vector<Vertex> tile_vertices_;
   std::vector<char> reserved_midpoint_;  // per edge, its midpoint is a crossing
   // Search state reused between routes (only the touched entries are reset).
   mutable std::vector<double> dist_;

@@ -1,0 +1,59 @@
+#pragma once
+//! \file
+//! Automatic all-quad layouts (paper §2.4, for fully automatic runs): adjacent triangle patches are
+//! paired by a matching and merged into quads; each triangle left over is split into three quads
+//! (a corner at the middle of each side, a centre corner, three curves), and every split side is
+//! carried straight through the quads beyond it (a quad crossed once becomes two quads, crossed in
+//! both directions four) until the strip reaches the mesh boundary, a side split already, or another
+//! left-over triangle. The result has quads only, on any valid layout (open or closed, any genus,
+//! several components).
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "meshfit/layout/edit_transaction.h"
+#include "meshfit/layout/patch_layout.h"
+
+namespace meshfit {
+
+struct QuadrangulateOptions {
+  //! Pair adjacent triangles first (off: every triangle is split into three quads).
+  bool merge = true;
+  //! Smooth the curves that cross a quad by plane intersection (§2.3) when the plane curve stays
+  //! inside the quad and is at most max_length_ratio times the straight route.
+  bool smooth = true;
+  double max_length_ratio = 1.2;
+};
+
+//! Shape statistics of a layout's quads. A corner angle is the angle between the two sides' first
+//! fifths (their chords from the corner to the point at 20% of their arc length); a quad's side
+//! ratio is its longest side's arc length over its shortest's. All zero when there are no quads.
+struct QuadQuality {
+  std::size_t quads = 0;
+  double angle_min = 0, angle_max = 0, angle_median = 0;  //!< degrees
+  double ratio_max = 0, ratio_median = 0;
+};
+
+struct QuadrangulateReport {
+  std::size_t triangles_before = 0, quads_before = 0;
+  std::size_t pairs_merged = 0;       //!< triangle pairs merged into a quad
+  std::size_t triangles_split = 0;    //!< left-over triangles split into three quads
+  std::size_t quads_split_two = 0;    //!< quads crossed by one strip (into two)
+  std::size_t quads_split_four = 0;   //!< quads crossed by two strips (into four)
+  std::size_t quads_after = 0;
+  std::size_t smoothed = 0;           //!< strip curves replaced by their plane curve
+  QuadQuality before, after;          //!< of the input's quads, of the result's
+};
+
+//! Makes every patch of `layout` a quad (see the file comment). Untouched quads keep their ids; a
+//! merged pair keeps the smaller id; a split patch keeps its id for one of its pieces.
+//! \throw EditRefused when the layout cannot be quadrangulated: a patch with no mesh vertex inside
+//!        for a centre corner, a side that crosses a single mesh face (no point to split it at), or
+//!        an invalid result (a bug); `layout` is unchanged. The message names the patch or curve.
+QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOptions& options = {});
+
+//! The quad-shape statistics of a layout.
+QuadQuality quad_quality(const PatchLayout& layout);
+
+}  // namespace meshfit

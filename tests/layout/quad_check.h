@@ -1,0 +1,42 @@
+#pragma once
+// Checks on a quadrangulated layout shared by the quadrangulate tests.
+
+#include <gtest/gtest.h>
+
+#include "layout/layout_test_util.h"
+#include "meshfit/layout/quadrangulate.h"
+
+namespace meshfit::test {
+
+//! quadrangulate(layout) gives quads only, a valid layout covering the mesh, and a consistent report.
+inline QuadrangulateReport expect_quadrangulated(PatchLayout& layout, const QuadrangulateOptions& options = {}) {
+  const std::size_t patches_before = layout.n_alive_patches();
+  const long chi = static_cast<long>(layout.n_alive_corners()) - static_cast<long>(layout.n_alive_curves()) +
+                   static_cast<long>(layout.n_alive_patches());
+  const QuadrangulateReport r = quadrangulate(layout, options);
+  for (const Patch& p : layout.patches)
+    if (p.alive) {
+      EXPECT_TRUE(p.is_quad()) << p.sides.size() << " sides";
+    }
+  expect_valid_cover(layout);
+  EXPECT_EQ(r.quads_after, layout.n_alive_patches());
+  EXPECT_EQ(r.triangles_before + r.quads_before, patches_before);
+  // Each step's patch count: a merge -1, a triangle +2, a crossed quad +1, a doubly crossed one +3.
+  EXPECT_EQ(patches_before - r.pairs_merged + 2 * r.triangles_split + r.quads_split_two + 3 * r.quads_split_four, r.quads_after);
+  EXPECT_EQ(r.triangles_before, 2 * r.pairs_merged + r.triangles_split);
+  // The Euler characteristic is kept.
+  EXPECT_EQ(static_cast<long>(layout.n_alive_corners()) - static_cast<long>(layout.n_alive_curves()) +
+                static_cast<long>(layout.n_alive_patches()),
+            chi);
+  if (r.quads_after > 0) {
+    EXPECT_GT(r.after.angle_min, 0.0);
+    EXPECT_LE(r.after.angle_min, r.after.angle_median);
+    EXPECT_LE(r.after.angle_median, r.after.angle_max);
+    EXPECT_LE(r.after.angle_max, 180.0);
+    EXPECT_GE(r.after.ratio_median, 1.0);
+    EXPECT_LE(r.after.ratio_median, r.after.ratio_max);
+  }
+  return r;
+}
+
+}  // namespace meshfit::test

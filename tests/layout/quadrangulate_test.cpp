@@ -1,0 +1,137 @@
+#include "meshfit/layout/quadrangulate.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "layout/layout_test_util.h"
+#include "layout/quad_check.h"
+#include "meshfit/layout/segment_layout.h"
+#include "meshfit/mesh/build_mesh.h"
+#include "meshfit/mesh/shapes.h"
+
+namespace meshfit {
+namespace {
+
+using test::expect_quadrangulated;
+using test::expect_same_layout;
+
+}  // namespace
+
+TEST(Quadrangulate, an_all_quad_layout_is_left_as_it_is) {
+  PatchLayout l = test::four_quads();
+  const PatchLayout before = l;
+  const QuadrangulateReport r = expect_quadrangulated(l);
+  expect_same_layout(before, l);
+  EXPECT_EQ(r.pairs_merged + r.triangles_split, 0u);
+  EXPECT_EQ(r.before.quads, 4u);
+  EXPECT_NEAR(r.before.angle_min, 90.0, 1e-9);
+  EXPECT_NEAR(r.before.angle_max, 90.0, 1e-9);
+  EXPECT_NEAR(r.before.ratio_max, 1.0, 1e-12);
+}
+
+TEST(Quadrangulate, adjacent_triangles_are_paired) {
+  for (PatchLayout l : {test::two_triangles(), test::octahedron(3)}) {
+    const std::size_t triangles = l.n_alive_patches();
+    const QuadrangulateReport r = expect_quadrangulated(l);
+    // Both have perfect matchings: nothing is left over.
+    EXPECT_EQ(r.pairs_merged, triangles / 2);
+    EXPECT_EQ(r.triangles_split, 0u);
+  }
+}
+
+TEST(Quadrangulate, a_left_over_triangle_is_split_and_its_strip_carried_through_the_quad) {
+  PatchLayout l = test::triangle_beside_quad(8);
+  const QuadrangulateReport r = expect_quadrangulated(l);
+  EXPECT_EQ(r.triangles_split, 1u);
+  EXPECT_EQ(r.quads_split_two, 1u);
+  EXPECT_EQ(r.quads_after, 5u);
+}
+
+TEST(Quadrangulate, without_merging_every_triangle_is_split) {
+  PatchLayout l = test::octahedron(3);
+  QuadrangulateOptions o;
+  o.merge = false;
+  const QuadrangulateReport r = expect_quadrangulated(l, o);
+  EXPECT_EQ(r.triangles_split, 8u);
+  EXPECT_EQ(r.quads_after, 24u);
+}
+
+TEST(Quadrangulate, a_mesh_too_coarse_for_a_centre_is_refused_unchanged) {
+  // The unit square as two faces, the layout its two triangles: no vertex inside either for a centre.
+  test::LayoutBuilder b(test::make_mesh(shapes::plane_grid(1, 1)));
+  const SurfaceMesh& m = b.layout().base();
+  CornerId c[4];
+  for (int i = 0; i < 4; ++i) c[i] = b.corner(Vertex(i));
+  const test::Route edge = [](const SurfaceMesh&, Vertex from, Vertex to) {
+    return std::vector<SurfacePoint>{SurfacePoint::at_vertex(from), SurfacePoint::at_vertex(to)};
+  };
+  // Split along whichever diagonal is a mesh edge.
+  const bool diag03 = [&] {
+    bool found = false;
+    m.for_each_outgoing(Vertex(0), [&](Halfedge h) { found |= m.to_vertex(h) == Vertex(3); });
+    return found;
+  }();
+  if (diag03) {
+    b.patch({c[0], c[1], c[3]}, edge);
+    b.patch({c[0], c[3], c[2]}, edge);
+  } else {
+    b.patch({c[0], c[1], c[2]}, edge);
+    b.patch({c[1], c[3], c[2]}, edge);
+  }
+  PatchLayout l = b.finish();
+  ASSERT_TRUE(validate_layout(l).empty()) << test::list_violations(validate_layout(l));
+  const PatchLayout before = l;
+  QuadrangulateOptions o;
+  o.merge = false;
+  try {
+    quadrangulate(l, o);
+    FAIL() << "quadrangulated a layout with no room for centre corners";
+  } catch (const EditRefused& e) {
+    EXPECT_NE(std::string(e.what()).find("no mesh vertex inside the patch and no edge across it"), std::string::npos) << e.what();
+  }
+  expect_same_layout(before, l);
+  // Merged instead, they are one quad.
+  expect_quadrangulated(l);
+}
+
+struct Shape {
+  std::string name;
+  std::function<PolygonSoup()> make;
+};
+
+void PrintTo(const Shape& s, std::ostream* out) { *out << s.name; }
+
+class QuadrangulateShapes : public ::testing::TestWithParam<Shape> {};
+
+TEST_P(QuadrangulateShapes, automatic_layouts_become_all_quad) {
+  const PolygonSoup soup = GetParam().make();
+  const auto mesh = std::make_shared<const SurfaceMesh>(build_mesh_or_throw(soup).mesh);
+  PatchLayout l = segment_layout(mesh).rough.layout;
+  expect_quadrangulated(l);
+  // And again with every triangle split, which always carries strips through quads.
+  PatchLayout all = segment_layout(mesh).rough.layout;
+  QuadrangulateOptions o;
+  o.merge = false;
+  expect_quadrangulated(all, o);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, QuadrangulateShapes,
+                         ::testing::Values(Shape{"plane", [] { return shapes::plane_grid(24, 24); }},
+                                           Shape{"height_field", [] { return shapes::height_field(24, 24, [](double x, double y) {
+                                                   return 0.2 * std::sin(6 * x) * std::cos(5 * y);
+                                                 }); }},
+                                           Shape{"icosphere2", [] { return shapes::icosphere(2); }},
+                                           Shape{"icosphere3", [] { return shapes::icosphere(3); }},
+                                           Shape{"icosphere4", [] { return shapes::icosphere(4); }},
+                                           Shape{"open_cylinder", [] { return shapes::open_cylinder(32, 16); }},
+                                           Shape{"torus", [] { return shapes::torus(48, 16); }},
+                                           Shape{"holed_plate2", [] { return shapes::holed_plate(2, 4); }},
+                                           Shape{"holed_plate3", [] { return shapes::holed_plate(3, 4); }},
+                                           Shape{"disjoint_union", [] {
+                                                   return shapes::disjoint_union({shapes::icosphere(3), shapes::plane_grid(16, 16)});
+                                                 }}),
+                         [](const ::testing::TestParamInfo<Shape>& shape) { return shape.param.name; });
+
+}  // namespace meshfit
