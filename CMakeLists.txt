@@ -23,6 +23,8 @@ find_package(OpenMesh REQUIRED CONFIG)
 find_package(TBB REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+# Debian's OpenCASCADE config wants all modules or none; its targets carry no include directories.
+find_package(OpenCASCADE REQUIRED CONFIG)
 
 # Flags every meshfit target gets.
 add_library(meshfit_options INTERFACE)

@@ -8,6 +8,11 @@ target_compile_definitions(meshfit_test_support PRIVATE
   MESHFIT_CORPUS_DIR="${MESHFIT_CORPUS_DIR}")
 add_dependencies(meshfit_test_support meshfit_cli)
 
+# The hand-built patch networks of the fit tests, for other test folders too.
+add_library(meshfit_fit_test_meshes STATIC fit/fit_test_meshes.cpp)
+target_include_directories(meshfit_fit_test_meshes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/fit)
+target_link_libraries(meshfit_fit_test_meshes PUBLIC meshfit PRIVATE meshfit_options)
+
 #! meshfit_test(NAME SOURCES file.cpp... [LABELS label...] [DEPS target...])
 #! One executable per test source, one ctest entry per TEST.
 function(meshfit_test name)
@@ -27,4 +32,5 @@ add_subdirectory(segmentation)
 add_subdirectory(spline)
 add_subdirectory(layout)
 add_subdirectory(fit)
+add_subdirectory(export)
 add_subdirectory(cli)

@@ -9,7 +9,7 @@
 namespace meshfit {
 namespace fs = std::filesystem;
 
-void write_file_atomically(const fs::path& path, const std::function<void(std::ostream&)>& write) {
+void write_path_atomically(const fs::path& path, const std::function<void(const fs::path&)>& write) {
   static std::atomic<unsigned> counter{0};
   fs::path tmp = path;
   tmp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
@@ -18,13 +18,7 @@ void write_file_atomically(const fs::path& path, const std::function<void(std::o
     fs::remove(tmp, ec);
   };
   try {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw IoError(path.string() + ": cannot create the file");
-    write(out);
-    out.flush();
-    if (!out) throw IoError(path.string() + ": write failed");
-    out.close();
-    if (!out) throw IoError(path.string() + ": write failed on close");
+    write(tmp);
   } catch (...) {
     remove_tmp();
     throw;
@@ -35,6 +29,18 @@ void write_file_atomically(const fs::path& path, const std::function<void(std::o
     remove_tmp();
     throw IoError(path.string() + ": cannot move the finished file into place: " + ec.message());
   }
+}
+
+void write_file_atomically(const fs::path& path, const std::function<void(std::ostream&)>& write) {
+  write_path_atomically(path, [&](const fs::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw IoError(path.string() + ": cannot create the file");
+    write(out);
+    out.flush();
+    if (!out) throw IoError(path.string() + ": write failed");
+    out.close();
+    if (!out) throw IoError(path.string() + ": write failed on close");
+  });
 }
 
 void write_file_atomically(const fs::path& path, std::string_view content) {

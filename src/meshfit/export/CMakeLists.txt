@@ -1,0 +1,13 @@
+meshfit_module(export
+  SOURCES
+    detail/occt_shape.cpp
+    brep_shape.cpp
+    build_brep.cpp
+    write_cad.cpp
+    read_cad.cpp
+    deviation.cpp
+  DEPS meshfit_fit meshfit_mesh meshfit_spline TBB::tbb)
+target_include_directories(meshfit_export SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(meshfit_export PRIVATE
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKShHealing TKXSBase TKSTEP TKIGES)
+target_compile_definitions(meshfit_export PRIVATE MESHFIT_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,47 @@
+#pragma once
+//! \file
+//! BrepShape: an OpenCASCADE boundary representation (faces, shells, solids) held behind an
+//! opaque handle, so that users of this header need no OpenCASCADE headers; and its summary.
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+namespace meshfit {
+
+//! What a B-rep holds, counted over the whole shape.
+struct ShapeSummary {
+  std::size_t faces = 0;
+  std::size_t shells = 0;
+  std::size_t closed_shells = 0;  //!< shells in which every edge is shared by two faces
+  std::size_t solids = 0;
+  //! Sum of the solids' volumes (BRepGProp): positive unless a solid is inside out.
+  double volume = 0;
+  //! Edges on one face only (seam and degenerate edges excluded).
+  std::size_t free_edges = 0;
+  //! The free edges joined into wires (ShapeAnalysis_FreeBounds): closed loops plus open chains.
+  std::size_t free_edge_loops = 0;
+  std::size_t open_free_edge_chains = 0;  //!< the part of free_edge_loops that is not closed
+  bool valid = false;          //!< BRepCheck_Analyzer found no problem
+  std::string check_message;   //!< the analyzer's first problems (sub-shape and status); empty when valid
+};
+
+//! An OpenCASCADE shape (TopoDS_Shape). Move-only; the empty handle holds a null shape.
+class BrepShape {
+ public:
+  struct Impl;  //!< defined in detail/occt_shape.h
+  BrepShape();
+  explicit BrepShape(std::unique_ptr<Impl> impl);
+  ~BrepShape();
+  BrepShape(BrepShape&&) noexcept;
+  BrepShape& operator=(BrepShape&&) noexcept;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+//! Counts the shape's faces, shells, solids and free edges and checks it with BRepCheck_Analyzer.
+ShapeSummary summarize_shape(const BrepShape& shape);
+
+}  // namespace meshfit

@@ -1,0 +1,95 @@
+#include "meshfit/export/deviation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <tbb/parallel_for.h>
+
+#include "meshfit/core/error.h"
+#include "meshfit/mesh/polygon_soup.h"
+#include "meshfit/mesh/write_mesh.h"
+
+namespace meshfit {
+
+std::vector<std::vector<std::size_t>> vertex_patches(const SurfaceMesh& mesh, const FitInput& input) {
+  std::vector<std::vector<std::size_t>> result(mesh.n_vertices());
+  for (std::size_t f = 0; f < mesh.n_faces(); ++f) {
+    const std::size_t p = input.face_patch[f].index();
+    for (const Vertex v : mesh.vertices(Face(static_cast<std::int32_t>(f)))) {
+      auto& list = result[v.index()];
+      if (std::find(list.begin(), list.end(), p) == list.end()) list.push_back(p);
+    }
+  }
+  for (auto& list : result) std::sort(list.begin(), list.end());
+  return result;
+}
+
+std::vector<double> vertex_deviation(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
+                                     const ClosestPointOptions& options) {
+  if (input.face_patch.size() != mesh.n_faces() || network.patches.size() != input.n_patches()) {
+    std::ostringstream m;
+    m << "deviation: " << network.patches.size() << " surfaces for " << input.n_patches() << " patches, "
+      << input.face_patch.size() << " face patches for " << mesh.n_faces() << " faces";
+    throw InvalidInputError(m.str());
+  }
+  for (std::size_t f = 0; f < input.face_patch.size(); ++f)
+    if (!input.face_patch[f].valid() || input.face_patch[f].index() >= input.n_patches()) {
+      std::ostringstream m;
+      m << "deviation: face " << f << " has no patch";
+      throw InvalidInputError(m.str());
+    }
+  const auto patches_of = vertex_patches(mesh, input);
+  std::vector<SurfaceProjector> projectors;
+  projectors.reserve(network.patches.size());
+  for (const BSplineSurface& s : network.patches) projectors.emplace_back(s, options);
+  std::vector<double> distances(mesh.n_vertices(), 0.0);
+  tbb::parallel_for(std::size_t{0}, mesh.n_vertices(), [&](std::size_t v) {
+    double d = std::numeric_limits<double>::infinity();
+    for (const std::size_t p : patches_of[v]) d = std::min(d, projectors[p].closest_point(mesh.positions()[v]).distance);
+    distances[v] = patches_of[v].empty() ? 0.0 : d;
+  });
+  return distances;
+}
+
+std::array<std::uint8_t, 3> deviation_color(double distance, double scale) {
+  const double t = distance / scale;
+  if (!(t <= 1.0)) return {255, 0, 255};
+  static const double stops[5][3] = {{0, 0, 255}, {0, 255, 255}, {0, 255, 0}, {255, 255, 0}, {255, 0, 0}};
+  const double x = std::max(t, 0.0) * 4.0;
+  const int i = std::min(static_cast<int>(x), 3);
+  const double w = x - i;
+  std::array<std::uint8_t, 3> c{};
+  for (int k = 0; k < 3; ++k)
+    c[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(std::lround((1 - w) * stops[i][k] + w * stops[i + 1][k]));
+  return c;
+}
+
+void write_deviation_ply(const std::filesystem::path& path, const SurfaceMesh& mesh, const std::vector<double>& distances,
+                         double scale) {
+  if (!(scale > 0) || !std::isfinite(scale)) {
+    std::ostringstream m;
+    m << path.string() << ": deviation colour scale must be positive and finite, not " << scale;
+    throw InvalidInputError(m.str());
+  }
+  if (distances.size() != mesh.n_vertices()) {
+    std::ostringstream m;
+    m << path.string() << ": " << distances.size() << " distances for " << mesh.n_vertices() << " vertices";
+    throw InvalidInputError(m.str());
+  }
+  MeshAttributes attributes;
+  attributes.vertex_colors.reserve(distances.size());
+  for (std::size_t v = 0; v < distances.size(); ++v) {
+    if (!(distances[v] >= 0) || !std::isfinite(distances[v])) {
+      std::ostringstream m;
+      m << path.string() << ": vertex " << v << " has distance " << distances[v];
+      throw InvalidInputError(m.str());
+    }
+    attributes.vertex_colors.push_back(deviation_color(distances[v], scale));
+  }
+  attributes.vertex_doubles.emplace_back("deviation", distances);
+  write_mesh(path, to_soup(mesh, "deviation"), {.format = MeshFormat::ply_binary_le}, attributes);
+}
+
+}  // namespace meshfit

@@ -1,0 +1,42 @@
+#pragma once
+//! \file
+//! Deviation of a mesh from its fitted patch network: per vertex, the distance to the surfaces of
+//! the patches it belongs to, and a PLY picture of it.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "meshfit/fit/fit_input.h"
+#include "meshfit/fit/fit_patches.h"
+#include "meshfit/mesh/surface_mesh.h"
+
+namespace meshfit {
+
+//! Per mesh vertex, the patches of its faces (ascending, no repeats): one for an inner vertex of a
+//! patch, two or more on curves and at corners.
+//! \pre input.face_patch.size() == mesh.n_faces()
+std::vector<std::vector<std::size_t>> vertex_patches(const SurfaceMesh& mesh, const FitInput& input);
+
+//! Per mesh vertex, min over vertex_patches of the distance to that patch's surface (closest point,
+//! SurfaceProjector). Parallel over vertices (TBB); the result does not depend on the thread count.
+//! \throw InvalidInputError when `network` does not have one surface per patch of `input` or
+//!        input.face_patch does not match the mesh.
+std::vector<double> vertex_deviation(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
+                                     const ClosestPointOptions& options = {});
+
+//! The colour scale of write_deviation_ply, for a distance d >= 0 and scale s > 0: t = d / s runs
+//! through blue (0, 0, 255) at t = 0, cyan (0, 255, 255) at 1/4, green (0, 255, 0) at 1/2, yellow
+//! (255, 255, 0) at 3/4 to red (255, 0, 0) at t = 1, linearly in between (rounded); d > s is
+//! magenta (255, 0, 255).
+std::array<std::uint8_t, 3> deviation_color(double distance, double scale);
+
+//! Writes `mesh` as binary PLY with per-vertex colour deviation_color(distances[v], scale) and the
+//! distance as the double vertex property "deviation".
+//! \throw InvalidInputError when distances.size() != mesh.n_vertices(), a distance is negative or not
+//!        finite, or scale is not positive and finite; IoError when the file cannot be written.
+void write_deviation_ply(const std::filesystem::path& path, const SurfaceMesh& mesh, const std::vector<double>& distances,
+                         double scale);
+
+}  // namespace meshfit

@@ -1,0 +1,33 @@
+#pragma once
+//! \file
+//! Reading STEP and IGES files back with OpenCASCADE (to verify what was written), and distances
+//! from points to the faces of a shape.
+
+#include <cstddef>
+#include <filesystem>
+#include <vector>
+
+#include "meshfit/core/types.h"
+#include "meshfit/export/brep_shape.h"
+#include "meshfit/export/write_cad.h"
+
+namespace meshfit {
+
+//! Reads a `.step`/`.stp` or `.iges`/`.igs` file (by extension, any case): all its roots as one
+//! shape, coordinates in `units` (the file's declared unit converted to it).
+//! \throw IoError naming the path when it cannot be read or holds no shape; InvalidInputError for
+//!        another extension.
+BrepShape read_cad(const std::filesystem::path& path, LengthUnit units = LengthUnit::mm);
+
+//! Per point, its distance to the nearest of the shape's faces (faces numbered in TopExp::MapShapes
+//! order, which for a shape from build_brep and its STEP read-back is the patch order): the closest
+//! point on each face's surface within its parameter bounds (GeomAPI_ProjectPointOnSurf) or on its
+//! edges (GeomAPI_ProjectPointOnCurve) or vertices, so a point beyond a face's boundary gets its
+//! distance to the boundary. Exact for untrimmed faces; faces are projected in parallel.
+//! `candidate_faces[i]` lists the faces to consider for point i; empty: all faces.
+//! \throw InvalidInputError when candidate_faces is neither empty nor one list per point, or names
+//!        a face that does not exist.
+std::vector<double> distances_to_faces(const BrepShape& shape, const std::vector<Vec3>& points,
+                                       const std::vector<std::vector<std::size_t>>& candidate_faces = {});
+
+}  // namespace meshfit

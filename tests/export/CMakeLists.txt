@@ -1,0 +1,8 @@
+# Checks of written CAD files that other test folders can call (see export_check.h).
+add_library(meshfit_export_check STATIC export_check.cpp)
+target_include_directories(meshfit_export_check PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(meshfit_export_check PUBLIC meshfit meshfit_test_support meshfit_fit_test_meshes GTest::gtest PRIVATE meshfit_options)
+
+meshfit_test(build_brep_test SOURCES build_brep_test.cpp DEPS meshfit_export_check)
+meshfit_test(write_cad_test SOURCES write_cad_test.cpp DEPS meshfit_export_check)
+#meshfit_test(deviation_test SOURCES deviation_test.cpp DEPS meshfit_export_check)

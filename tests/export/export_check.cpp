@@ -1,0 +1,98 @@
+#include "export_check.h"
+
+#include <algorithm>
+
+#include <gtest/gtest.h>
+
+#include "meshfit/export/build_brep.h"
+#include "meshfit/export/deviation.h"
+#include "meshfit/export/read_cad.h"
+#include "meshfit/export/write_cad.h"
+#include "meshfit/mesh/topology.h"
+
+namespace meshfit::test {
+
+FittedNetwork fit_test_network(TestNetwork net, const FitOptions& options) {
+  FitResult fit = fit_patches(net.mesh, net.input, options);
+  return {std::move(net.mesh), std::move(net.input), std::move(fit.network)};
+}
+
+TestNetwork disjoint_union(const TestNetwork& a, const TestNetwork& b, const Vec3& offset) {
+  std::vector<Vec3> pos(a.mesh.positions().begin(), a.mesh.positions().end());
+  for (const Vec3& x : b.mesh.positions()) pos.push_back(x + offset);
+  std::vector<std::array<std::int32_t, 3>> tris(a.mesh.triangles().begin(), a.mesh.triangles().end());
+  const auto nv = static_cast<std::int32_t>(a.mesh.n_vertices());
+  for (const auto& t : b.mesh.triangles()) tris.push_back({t[0] + nv, t[1] + nv, t[2] + nv});
+  TestNetwork u{SurfaceMesh::from_triangles(std::move(pos), std::move(tris)), a.input};
+  const auto np = static_cast<std::int32_t>(a.input.n_patches());
+  const auto nc = static_cast<std::int32_t>(a.input.n_curves());
+  for (const PatchId p : b.input.face_patch) u.input.face_patch.emplace_back(p.value() + np);
+  for (auto sides : b.input.patch_sides) {
+    for (PatchSide& s : sides) s.curve = CurveId(s.curve.value() + nc);
+    u.input.patch_sides.push_back(sides);
+  }
+  for (auto chain : b.input.curve_vertices) {
+    for (Vertex& v : chain) v = Vertex(v.value() + nv);
+    u.input.curve_vertices.push_back(std::move(chain));
+  }
+  return u;
+}
+
+namespace {
+
+double diagonal(const SurfaceMesh& mesh) {
+  Vec3 lo = mesh.positions()[0], hi = lo;
+  for (const Vec3& x : mesh.positions()) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  return (hi - lo).norm();
+}
+
+}  // namespace
+
+void check_cad_export(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
+                      const std::filesystem::path& dir) {
+  // Expected: per mesh component closed or open; boundary loops.
+  const FaceComponents components = face_components(mesh);
+  const auto loops = boundary_loops(mesh);
+  std::vector<bool> open(components.count, false);
+  for (const auto& loop : loops) open[static_cast<std::size_t>(components.component[mesh.face(loop.front()).index()])] = true;
+  const auto n_open = static_cast<std::size_t>(std::count(open.begin(), open.end(), true));
+  const std::size_t n_closed = components.count - n_open;
+
+  const BrepShape shape = build_brep(network, input.patch_sides);
+  const ShapeSummary built = summarize_shape(shape);
+  EXPECT_TRUE(built.valid) << built.check_message;
+
+  const auto step = dir / "check.step";
+  write_step(step, shape);
+  const BrepShape step_back = read_cad(step);
+  const ShapeSummary s = summarize_shape(step_back);
+  EXPECT_TRUE(s.valid) << s.check_message;
+  EXPECT_EQ(s.faces, network.patches.size());
+  EXPECT_EQ(s.shells, components.count);
+  EXPECT_EQ(s.closed_shells, n_closed);
+  EXPECT_EQ(s.solids, n_closed);
+  EXPECT_EQ(s.free_edge_loops, loops.size());
+  EXPECT_EQ(s.open_free_edge_chains, 0u);
+  if (loops.empty()) {
+    EXPECT_EQ(s.free_edges, 0u);
+  }
+
+  const std::vector<Vec3> points(mesh.positions().begin(), mesh.positions().end());
+  const auto patches = vertex_patches(mesh, input);
+  const std::vector<double> fitted = vertex_deviation(mesh, input, network);
+  const std::vector<double> read_back = distances_to_faces(step_back, points, patches);
+  const double tol = 1e-9 * diagonal(mesh);
+  std::size_t bad = 0;
+  for (std::size_t v = 0; v < points.size(); ++v)
+    if (!(std::abs(fitted[v] - read_back[v]) <= tol) && bad++ < 5)
+      ADD_FAILURE() << "vertex " << v << ": fitted network " << fitted[v] << ", STEP read-back " << read_back[v];
+  EXPECT_EQ(bad, 0u) << "vertices whose distances disagree by more than " << tol;
+
+  const auto iges = dir / "check.iges";
+  write_iges(iges, shape);
+  const ShapeSummary i = summarize_shape(read_cad(iges));
+  EXPECT_TRUE(i.valid) << i.check_message;
+  EXPECT_EQ(i.faces, network.patches.size());
+}
+
+}  // namespace meshfit::test

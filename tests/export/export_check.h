@@ -1,0 +1,35 @@
+#pragma once
+// Checks of the export against OpenCASCADE read-backs, for shapes made in code and for fitted
+// corpus meshes (call check_cad_export from any test that has a fitted network).
+
+#include <filesystem>
+
+#include "fit_test_meshes.h"
+#include "meshfit/fit/fit_patches.h"
+
+namespace meshfit::test {
+
+struct FittedNetwork {
+  SurfaceMesh mesh;
+  FitInput input;
+  PatchNetwork network;
+};
+
+// Fits `net` with fit_patches (6 control points per side unless told otherwise).
+FittedNetwork fit_test_network(TestNetwork net, const FitOptions& options = {.control_points = 6});
+
+// `a` and `b` side by side as one mesh and one network (b's vertices, patches and curves renumbered
+// after a's), b moved by `offset`.
+TestNetwork disjoint_union(const TestNetwork& a, const TestNetwork& b, const Vec3& offset);
+
+// Writes the network's B-rep as STEP and IGES under `dir`, reads both back with OpenCASCADE and
+// checks (gtest EXPECTs) that:
+// - STEP: valid (BRepCheck); one face per patch; each closed mesh component a closed shell and a
+//   solid, each open one an open shell; free edges only on open components, one free-edge loop per
+//   mesh boundary loop; per mesh vertex, its distance to the read-back faces of its patches equals
+//   vertex_deviation within 1e-9 of the mesh's bounding-box diagonal;
+// - IGES: valid, one face per patch.
+void check_cad_export(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
+                      const std::filesystem::path& dir);
+
+}  // namespace meshfit::test
