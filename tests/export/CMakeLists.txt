@@ -5,4 +5,7 @@ target_link_libraries(meshfit_export_check PUBLIC meshfit meshfit_test_support m
 
 meshfit_test(build_brep_test SOURCES build_brep_test.cpp DEPS meshfit_export_check)
 meshfit_test(write_cad_test SOURCES write_cad_test.cpp DEPS meshfit_export_check)
-#meshfit_test(deviation_test SOURCES deviation_test.cpp DEPS meshfit_export_check)
+meshfit_test(deviation_test SOURCES deviation_test.cpp DEPS meshfit_export_check TBB::tbb)
+meshfit_test(network_obj_test SOURCES network_obj_test.cpp DEPS meshfit_export_check)
+meshfit_test(network_json_test SOURCES network_json_test.cpp DEPS meshfit_export_check nlohmann_json::nlohmann_json)
+meshfit_test(export_network_test SOURCES export_network_test.cpp DEPS meshfit_export_check)

@@ -1,3 +1,3 @@
 meshfit_module(core
-  SOURCES error.cpp atomic_file.cpp
-  DEPS Eigen3::Eigen)
+  SOURCES error.cpp atomic_file.cpp json_file.cpp
+  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -6,7 +6,10 @@ meshfit_module(export
     write_cad.cpp
     read_cad.cpp
     deviation.cpp
-  DEPS meshfit_fit meshfit_mesh meshfit_spline TBB::tbb)
+    network_obj.cpp
+    network_json.cpp
+    export_network.cpp
+  DEPS meshfit_fit meshfit_mesh meshfit_spline nlohmann_json::nlohmann_json TBB::tbb)
 target_include_directories(meshfit_export SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(meshfit_export PRIVATE
   TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKShHealing TKXSBase TKSTEP TKIGES)

@@ -1,12 +1,12 @@
 #include "meshfit/layout/layout_json.h"
 
 #include <cmath>
-#include <fstream>
 #include <optional>
 #include <sstream>
 
 #include "meshfit/core/atomic_file.h"
 #include "meshfit/core/error.h"
+#include "meshfit/core/json_file.h"
 #include "meshfit/layout/detail/curve_cut.h"
 #include "meshfit/mesh/mesh_hash.h"
 
@@ -307,23 +307,7 @@ void save_layout(const std::filesystem::path& path, const PatchLayout& layout) {
 }
 
 PatchLayout load_layout(const std::filesystem::path& path, std::shared_ptr<const SurfaceMesh> base) {
-  const std::string name = path.string();
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (status.type() == std::filesystem::file_type::not_found) throw IoError(name + ": no such file");
-  if (status.type() == std::filesystem::file_type::directory) throw IoError(name + ": is a directory, not a layout file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(name + ": cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw IoError(name + ": read failed");
-  json j;
-  try {
-    j = json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    throw InvalidInputError(name + ": not valid JSON (" + e.what() + ")");
-  }
-  return layout_from_json(j, std::move(base), name);
+  return layout_from_json(read_json_file(path, "layout file"), std::move(base), path.string());
 }
 
 }  // namespace meshfit
