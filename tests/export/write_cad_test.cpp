@@ -1,6 +1,7 @@
 #include "meshfit/export/write_cad.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include "export_check.h"
 #include "meshfit/core/error.h"
@@ -90,6 +91,20 @@ TEST(WriteCad, units_are_declared_and_the_geometry_kept) {
   }
   const std::string text = test::read_file(dir / "m.step");
   EXPECT_NE(text.find("INCH"), std::string::npos);
+}
+
+TEST(WriteCad, step_data_is_the_same_whatever_the_thread_count) {
+  const TempDir dir;
+  const auto f = fit_test_network(cube_network(5, true));
+  write_step(dir / "a.step", build_brep(f.network, f.input.patch_sides));
+  {
+    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    const auto g = fit_test_network(cube_network(5, true));
+    write_step(dir / "b.step", build_brep(g.network, g.input.patch_sides));
+  }
+  // Only the header (file name, time stamp) may differ.
+  auto data = [](const std::string& text) { return text.substr(text.find("DATA;")); };
+  EXPECT_EQ(data(test::read_file(dir / "a.step")), data(test::read_file(dir / "b.step")));
 }
 
 TEST(WriteCad, length_units_parse_by_name) {

@@ -106,7 +106,7 @@ ShapeSummary summarize_shape(const BrepShape& brep) {
     s.free_edge_loops = closed + s.open_free_edge_chains;
   }
 
-  BRepCheck_Analyzer analyzer(shape);
+  BRepCheck_Analyzer analyzer(shape, Standard_True, Standard_True);
   s.valid = analyzer.IsValid();
   if (!s.valid) s.check_message = check_problems(analyzer, shape, 5);
   return s;
