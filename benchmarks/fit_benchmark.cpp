@@ -81,12 +81,20 @@ void BM_fit_parameter_correction(benchmark::State& state) {
 }
 BENCHMARK(BM_fit_parameter_correction)->Arg(50)->Arg(100)->Arg(141)->Arg(200)->Unit(benchmark::kMillisecond);
 
+// The benchmark: the whole fit with exactly 5 parameter corrections (min_improvement 0), on
+// a grid of (m+1)^2 vertices whose four boundary corners are its only patch's corners; range(1)
+// is the parametrization (0 coons, 1 harmonic, 2 auto).
 void BM_fit_patches(benchmark::State& state) {
-  // The whole fit with exactly 5 parameter corrections (min_improvement 0).
   const OnePatch p = noisy_wave(static_cast<int>(state.range(0)));
-  const FitOptions options{.control_points = n_control, .max_corrections = 5, .min_improvement = 0.0};
+  const auto method = static_cast<Parametrization>(state.range(1));
+  if (p.input.n_patches() != 1 || p.input.n_curves() != 4) {
+    state.SkipWithError("the grid is not one quad patch bounded by its four sides");
+    return;
+  }
+  const FitOptions options{.control_points = n_control, .parametrization = method, .max_corrections = 5, .min_improvement = 0.0};
   FitReport last;
   for (auto _ : state) last = fit_patches(p.mesh, p.input, options).report;
+  state.SetLabel(parametrization_name(last.patches[0].parametrization));
   state.counters["points"] = static_cast<double>(last.n_points);
   state.counters["rms"] = last.rms_distance;
   state.counters["max"] = last.max_distance;
@@ -96,6 +104,9 @@ void BM_fit_patches(benchmark::State& state) {
   state.counters["solve_ms"] = 1e3 * last.seconds.solve;
   state.counters["projection_ms"] = 1e3 * last.seconds.projection;
 }
-BENCHMARK(BM_fit_patches)->Arg(50)->Arg(100)->Arg(141)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_fit_patches)
+    ->ArgsProduct({{50, 100, 141, 200}, {0, 1, 2}})
+    ->ArgNames({"m", "param"})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "meshfit/core/error.h"
 #include "meshfit/spline/knot_vector.h"
+#include "meshfit/spline/uniform_basis.h"
 
 namespace meshfit {
 
@@ -125,8 +126,9 @@ Projection project(const PatchNetwork& net, FitPoints& pts, const ClosestPointOp
   pr.curve_distance.assign(pts.curve_positions.size(), 0.0);
   const std::size_t n_patches = net.patches.size(), n_curves = pts.curve_begin.size() - 1;
   tbb::parallel_for(std::size_t{0}, n_patches, [&](std::size_t p) {
+    const UniformSurface surface(net.patches[p]);
     tbb::parallel_for(pts.patch_begin[p], pts.patch_begin[p + 1], [&](std::size_t k) {
-      const SurfaceClosestPoint cp = refine_closest_point(net.patches[p], pts.patch_positions[k], pts.patch_uv[k].x(),
+      const SurfaceClosestPoint cp = refine_closest_point(surface, pts.patch_positions[k], pts.patch_uv[k].x(),
                                                           pts.patch_uv[k].y(), options);
       pts.patch_uv[k] = Vec2(cp.u, cp.v);
       pr.patch_distance[k] = cp.distance;
@@ -262,6 +264,9 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
   for (std::size_t p = 0; p < input.n_patches(); ++p) {
     PatchFitReport& pr = report.patches[p];
     pr.flipped_faces = params[p].flipped_faces;
+    pr.parametrization = params[p].method;
+    pr.coons_flipped_faces = params[p].coons_flipped_faces;
+    if (options.parametrization == Parametrization::automatic && params[p].method == Parametrization::harmonic) ++report.harmonic_fallbacks;
     for (std::size_t k = final_points.patch_begin[p]; k < final_points.patch_begin[p + 1]; ++k) {
       const double d = final_projection.patch_distance[k];
       sum2[p] += d * d, pr.max_distance = std::max(pr.max_distance, d), ++pr.n_points;

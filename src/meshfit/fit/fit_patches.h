@@ -57,12 +57,18 @@ struct PatchFitReport {
   double max_distance = 0;      //!< point to surface (closest point), absolute
   double rms_distance = 0;
   std::size_t flipped_faces = 0;  //!< of the initial parametrization (0: one-to-one)
+  //! The initial parametrization's method: coons or harmonic (FitOptions::parametrization
+  //! automatic picks one per patch).
+  Parametrization parametrization = Parametrization::harmonic;
+  //! Faces the Coons map folded when it was tried (coons, automatic; else 0): with automatic, a
+  //! positive count is why the patch got the harmonic map.
+  std::size_t coons_flipped_faces = 0;
 };
 
 struct FitReport {
   int control_points = 0;  //!< final n
   int degree = 3;
-  Parametrization parametrization = Parametrization::harmonic;
+  Parametrization parametrization = Parametrization::harmonic;  //!< as asked (per patch: patches[p])
   int corrections = 0;     //!< parameter corrections at the final n
   double diagonal = 0;     //!< bounding-box diagonal of the mesh
   double max_distance = 0;  //!< over all points, absolute
@@ -75,6 +81,8 @@ struct FitReport {
   //! parameters (curve points and uniform samples). Rounding only: the control points are the same.
   double c0_gap = 0;
   std::size_t flipped_faces = 0;   //!< over all patches
+  //! Patches whose Coons map folded so that automatic used the harmonic map instead.
+  std::size_t harmonic_fallbacks = 0;
   std::size_t n_points = 0;
   std::size_t n_unknowns = 0;
   std::vector<double> rms_history;  //!< RMS after the first solve and after each correction (final n)

@@ -6,6 +6,8 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "meshfit/core/types.h"
@@ -21,10 +23,14 @@ enum class Parametrization {
   //! Mean-value (Floater) weights, boundary fixed on the square by arc length: a convex
   //! combination map with positive weights, hence one-to-one (Tutte/Floater).
   harmonic,
+  //! Per patch: coons unless that folds a face, then harmonic.
+  automatic,
 };
 
-//! "coons" / "harmonic".
+//! "coons" / "harmonic" / "auto".
 const char* parametrization_name(Parametrization method);
+//! The method named "coons", "harmonic" or "auto"; nullopt for any other text.
+std::optional<Parametrization> parse_parametrization(std::string_view name);
 
 //! A patch as a disk of faces with its boundary loop.
 struct PatchDisk {
@@ -66,6 +72,11 @@ struct PatchParametrization {
   std::vector<Vec2> uv;
   //! Faces whose (u,v) triangle has non-positive signed area: 0 means the map is one-to-one.
   std::size_t flipped_faces = 0;
+  //! The method that made `uv`: coons or harmonic (automatic picks one of them).
+  Parametrization method = Parametrization::harmonic;
+  //! Faces the Coons map folded when it was computed (coons, automatic), else 0: with automatic, a
+  //! positive count is why harmonic was used.
+  std::size_t coons_flipped_faces = 0;
 };
 
 //! Parametrizes patch p of the input onto the unit square.

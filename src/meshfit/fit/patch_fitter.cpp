@@ -99,6 +99,35 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+//! Local normal equations (half band, see PatchFitter::half_band) of the patch points [begin, end),
+//! added to a and r; the degree fixed at compile time (Fixed > 0) or taken from the basis.
+template <int Fixed>
+void accumulate_patch_points(const UniformBasis& basis, const FitPoints& points, std::size_t begin, std::size_t end,
+                             double* a, Vec3* r) {
+  const int p = Fixed > 0 ? Fixed : basis.degree(), p1 = p + 1, b = 2 * p + 1, half = p1 * b, n = basis.n();
+  std::array<double, max_spline_degree + 1> nu{}, nv{};
+  for (std::size_t k = begin; k < end; ++k) {
+    const Vec2& uv = points.patch_uv[k];
+    const int iu = basis.evaluate(uv.x(), 0, nu), iv = basis.evaluate(uv.y(), 0, nv);
+    const Vec3& x = points.patch_positions[k];
+    for (int i = 0; i < p1; ++i)
+      for (int j = 0; j < p1; ++j) {
+        const double w = nu[static_cast<std::size_t>(i)] * nv[static_cast<std::size_t>(j)];
+        const std::ptrdiff_t row = (iu + i) * n + (iv + j);
+        r[row] += w * x;
+        double* band_row = a + row * half;
+        // (k2, l2) after (i, j) in local order: the rest of row i, then the full rows below.
+        const double wi = w * nu[static_cast<std::size_t>(i)];
+        for (int l2 = j; l2 < p1; ++l2) band_row[p + l2 - j] += wi * nv[static_cast<std::size_t>(l2)];
+        for (int k2 = i + 1; k2 < p1; ++k2) {
+          const double wk = w * nu[static_cast<std::size_t>(k2)];
+          double* cell = band_row + (k2 - i) * b + (p - j);
+          for (int l2 = 0; l2 < p1; ++l2) cell[l2] += wk * nv[static_cast<std::size_t>(l2)];
+        }
+      }
+  }
+}
+
 }  // namespace
 
 std::array<std::vector<double>, 3> basis_gram_matrices(int degree, int n) {
@@ -126,7 +155,7 @@ std::array<std::vector<double>, 3> basis_gram_matrices(int degree, int n) {
 }
 
 PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing)
-    : map_(std::move(map)), band_(2 * map_.degree + 1) {
+    : map_(std::move(map)), band_(2 * map_.degree + 1), basis_(map_.degree, map_.n, 0) {
   const int n = map_.n, p = map_.degree, b = band_;
   const std::size_t n_patches = map_.patch.size(), n_curves = map_.curve.size();
   // Fairness weights: smoothing times the patch's points (inside and on its sides) per unit domain area.
@@ -154,20 +183,24 @@ PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double sm
 
   // Thin-plate band of one patch: K_(ij)(kl) = G2_ik G0_jl + 2 G1_ik G1_jl + G0_ik G2_jl.
   const auto gram = basis_gram_matrices(p, n);
-  fairness_.assign(static_cast<std::size_t>(n * n * b * b), 0.0);
+  // Half band as the data term (see solve).
+  fairness_.assign(static_cast<std::size_t>(n * n * half_band()), 0.0);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
-      for (int di = -p; di <= p; ++di)
-        for (int dj = -p; dj <= p; ++dj) {
+      for (int di = 0; di <= p; ++di)
+        for (int dj = di == 0 ? 0 : -p; dj <= p; ++dj) {
           const int k = i + di, l = j + dj;
-          if (k < 0 || k >= n || l < 0 || l >= n) continue;
+          if (k >= n || l < 0 || l >= n) continue;
           const auto ik = static_cast<std::size_t>(i * n + k), jl = static_cast<std::size_t>(j * n + l);
-          fairness_[static_cast<std::size_t>((i * n + j) * b * b + (di + p) * b + (dj + p))] =
+          fairness_[static_cast<std::size_t>((i * n + j) * half_band() + di * b + (dj + p))] =
               gram[2][ik] * gram[0][jl] + 2 * gram[1][ik] * gram[1][jl] + gram[0][ik] * gram[2][jl];
         }
 
   // Sparsity pattern (lower triangle) and the slots of every local band entry.
   std::vector<Eigen::Triplet<double, std::int32_t>> triplets;
+  auto add_pair = [&](std::int32_t r, std::int32_t c) {
+    if (r >= c) triplets.emplace_back(r, c, 0.0);
+  };
   for (std::size_t q = 0; q < n_patches; ++q)
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j)
@@ -175,91 +208,103 @@ PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double sm
           for (int dj = -p; dj <= p; ++dj) {
             const int k = i + di, l = j + dj;
             if (k < 0 || k >= n || l < 0 || l >= n) continue;
-            const std::int32_t r = map_.patch[q][static_cast<std::size_t>(i * n + j)], c = map_.patch[q][static_cast<std::size_t>(k * n + l)];
-            if (r >= c) triplets.emplace_back(r, c, 0.0);
+            add_pair(map_.patch[q][static_cast<std::size_t>(i * n + j)], map_.patch[q][static_cast<std::size_t>(k * n + l)]);
           }
   for (std::size_t c = 0; c < n_curves; ++c)
     for (int i = 0; i < n && !map_.curve[c].empty(); ++i)
       for (int d = -p; d <= p; ++d) {
         const int k = i + d;
         if (k < 0 || k >= n) continue;
-        const std::int32_t r = map_.curve[c][static_cast<std::size_t>(i)], col = map_.curve[c][static_cast<std::size_t>(k)];
-        if (r >= col) triplets.emplace_back(r, col, 0.0);
+        add_pair(map_.curve[c][static_cast<std::size_t>(i)], map_.curve[c][static_cast<std::size_t>(k)]);
       }
   const auto size = static_cast<Eigen::Index>(map_.n_unknowns);
   matrix_.resize(size, size);
   matrix_.setFromTriplets(triplets.begin(), triplets.end());
   matrix_.makeCompressed();
+  // Slot of the unordered pair {r, c} in the lower triangle.
   auto slot = [&](std::int32_t r, std::int32_t c) -> std::int32_t {
-    if (r < c) return -1;
+    if (r < c) std::swap(r, c);
     const int* begin = matrix_.innerIndexPtr() + matrix_.outerIndexPtr()[c];
     const int* end = matrix_.innerIndexPtr() + matrix_.outerIndexPtr()[c + 1];
     const int* it = std::lower_bound(begin, end, r);
     MESHFIT_ENSURE(it != end && *it == r, "normal matrix pattern misses an entry");
     return static_cast<std::int32_t>(it - matrix_.innerIndexPtr());
   };
+  // The local systems are symmetric: only the half band (k, l) >= (i, j) in local order is
+  // accumulated, each off-diagonal entry standing for its mirror too. Where both local control
+  // points are one unknown (a patch with a curve on two of its sides), the entry lands on the
+  // diagonal twice.
+  const int half = half_band();
   patch_slots_.resize(n_patches);
+  patch_twice_.resize(n_patches);
   for (std::size_t q = 0; q < n_patches; ++q) {
     auto& slots = patch_slots_[q];
-    slots.assign(static_cast<std::size_t>(n * n * b * b), -1);
+    slots.assign(static_cast<std::size_t>(n * n * half), -1);
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j)
-        for (int di = -p; di <= p; ++di)
-          for (int dj = -p; dj <= p; ++dj) {
+        for (int di = 0; di <= p; ++di)
+          for (int dj = di == 0 ? 0 : -p; dj <= p; ++dj) {
             const int k = i + di, l = j + dj;
-            if (k < 0 || k >= n || l < 0 || l >= n) continue;
-            slots[static_cast<std::size_t>((i * n + j) * b * b + (di + p) * b + (dj + p))] =
-                slot(map_.patch[q][static_cast<std::size_t>(i * n + j)], map_.patch[q][static_cast<std::size_t>(k * n + l)]);
+            if (k >= n || l < 0 || l >= n) continue;
+            const std::int32_t g = map_.patch[q][static_cast<std::size_t>(i * n + j)], other = map_.patch[q][static_cast<std::size_t>(k * n + l)];
+            const auto e = static_cast<std::size_t>((i * n + j) * half + di * b + (dj + p));
+            slots[e] = slot(g, other);
+            if (g == other && (di != 0 || dj != 0)) patch_twice_[q].push_back(static_cast<std::int32_t>(e));
           }
   }
   curve_slots_.resize(n_curves);
+  curve_twice_.resize(n_curves);
   for (std::size_t c = 0; c < n_curves; ++c) {
     if (map_.curve[c].empty()) continue;
     auto& slots = curve_slots_[c];
-    slots.assign(static_cast<std::size_t>(n * b), -1);
+    slots.assign(static_cast<std::size_t>(n * (p + 1)), -1);
     for (int i = 0; i < n; ++i)
-      for (int d = -p; d <= p; ++d) {
-        const int k = i + d;
-        if (k < 0 || k >= n) continue;
-        slots[static_cast<std::size_t>(i * b + d + p)] = slot(map_.curve[c][static_cast<std::size_t>(i)], map_.curve[c][static_cast<std::size_t>(k)]);
+      for (int d = 0; d <= p && i + d < n; ++d) {
+        const std::int32_t g = map_.curve[c][static_cast<std::size_t>(i)], other = map_.curve[c][static_cast<std::size_t>(i + d)];
+        const auto e = static_cast<std::size_t>(i * (p + 1) + d);
+        slots[e] = slot(g, other);
+        if (g == other && d != 0) curve_twice_[c].push_back(static_cast<std::int32_t>(e));  // a closed curve with n <= degree + 1
       }
   }
 }
 
 std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
   const auto t0 = std::chrono::steady_clock::now();
-  const int n = map_.n, p = map_.degree, b = band_, p1 = p + 1;
+  const int n = map_.n, p = map_.degree, b = band_, p1 = p + 1, half = half_band();
   const std::size_t n_patches = map_.patch.size(), n_curves = map_.curve.size();
-  const std::vector<double> knots = clamped_uniform_knots(p, n);
-  const std::size_t patch_band = static_cast<std::size_t>(n * n * b * b), curve_band = static_cast<std::size_t>(n * b);
+  const std::size_t patch_band = static_cast<std::size_t>(n * n * half), curve_band = static_cast<std::size_t>(n * p1);
 
-  // Local normal equations per patch and per curve, in parallel, each in its own buffer.
-  std::vector<std::vector<double>> patch_a(n_patches), curve_a(n_curves);
-  std::vector<std::vector<Vec3>> patch_r(n_patches), curve_r(n_curves);
+  auto accumulate_patch = [&](std::size_t begin, std::size_t end, double* a, Vec3* r) {
+    if (p == 3) accumulate_patch_points<3>(basis_, points, begin, end, a, r);
+    else accumulate_patch_points<0>(basis_, points, begin, end, a, r);
+  };
+  // Per patch, in parallel; a patch with many points is summed over fixed chunks of points (the
+  // same chunks for any thread count) in chunk order, so results do not depend on the threads.
+  patch_a_.resize(n_patches);
+  patch_r_.resize(n_patches);
+  curve_a_.resize(n_curves);
+  curve_r_.resize(n_curves);
   tbb::parallel_for(std::size_t{0}, n_patches, [&](std::size_t q) {
-    auto& a = patch_a[q];
-    auto& r = patch_r[q];
+    auto& a = patch_a_[q];
+    auto& r = patch_r_[q];
     a.assign(patch_band, 0.0);
     r.assign(static_cast<std::size_t>(n * n), Vec3::Zero());
-    std::array<double, max_spline_degree + 1> nu{}, nv{};
-    for (std::size_t k = points.patch_begin[q]; k < points.patch_begin[q + 1]; ++k) {
-      const Vec2& uv = points.patch_uv[k];
-      const int su = find_span(knots, p, uv.x()), sv = find_span(knots, p, uv.y());
-      basis_functions(knots, p, su, uv.x(), nu);
-      basis_functions(knots, p, sv, uv.y(), nv);
-      const Vec3& x = points.patch_positions[k];
-      for (int i = 0; i < p1; ++i)
-        for (int j = 0; j < p1; ++j) {
-          const double w = nu[static_cast<std::size_t>(i)] * nv[static_cast<std::size_t>(j)];
-          const auto row = static_cast<std::size_t>((su - p + i) * n + (sv - p + j));
-          r[row] += w * x;
-          double* band_row = a.data() + row * static_cast<std::size_t>(b * b);
-          for (int k2 = 0; k2 < p1; ++k2) {
-            const double wk = w * nu[static_cast<std::size_t>(k2)];
-            double* cell = band_row + (k2 - i + p) * b + (p - j);
-            for (int l2 = 0; l2 < p1; ++l2) cell[l2] += wk * nv[static_cast<std::size_t>(l2)];
-          }
-        }
+    const std::size_t begin = points.patch_begin[q], end = points.patch_begin[q + 1];
+    const std::size_t n_chunks = (end - begin + chunk_points - 1) / chunk_points;
+    if (n_chunks <= 1) {
+      accumulate_patch(begin, end, a.data(), r.data());
+    } else {
+      std::vector<std::vector<double>> chunk_a(n_chunks);
+      std::vector<std::vector<Vec3>> chunk_r(n_chunks);
+      tbb::parallel_for(std::size_t{0}, n_chunks, [&](std::size_t c) {
+        chunk_a[c].assign(patch_band, 0.0);
+        chunk_r[c].assign(static_cast<std::size_t>(n * n), Vec3::Zero());
+        accumulate_patch(begin + c * chunk_points, std::min(end, begin + (c + 1) * chunk_points), chunk_a[c].data(), chunk_r[c].data());
+      });
+      for (std::size_t c = 0; c < n_chunks; ++c) {
+        for (std::size_t e = 0; e < patch_band; ++e) a[e] += chunk_a[c][e];
+        for (std::size_t e = 0; e < r.size(); ++e) r[e] += chunk_r[c][e];
+      }
     }
     const double lambda = lambda_[q];
     if (lambda != 0)
@@ -267,19 +312,17 @@ std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
   });
   tbb::parallel_for(std::size_t{0}, n_curves, [&](std::size_t c) {
     if (map_.curve[c].empty()) return;
-    auto& a = curve_a[c];
-    auto& r = curve_r[c];
+    auto& a = curve_a_[c];
+    auto& r = curve_r_[c];
     a.assign(curve_band, 0.0);
     r.assign(static_cast<std::size_t>(n), Vec3::Zero());
     std::array<double, max_spline_degree + 1> nt{};
     for (std::size_t k = points.curve_begin[c]; k < points.curve_begin[c + 1]; ++k) {
-      const double t = points.curve_t[k];
-      const int s = find_span(knots, p, t);
-      basis_functions(knots, p, s, t, nt);
+      const int first = basis_.evaluate(points.curve_t[k], 0, nt);
       for (int i = 0; i < p1; ++i) {
-        const auto row = static_cast<std::size_t>(s - p + i);
+        const auto row = static_cast<std::size_t>(first + i);
         r[row] += nt[static_cast<std::size_t>(i)] * points.curve_positions[k];
-        for (int j = 0; j < p1; ++j) a[row * static_cast<std::size_t>(b) + static_cast<std::size_t>(j - i + p)] += nt[static_cast<std::size_t>(i)] * nt[static_cast<std::size_t>(j)];
+        for (int j = i; j < p1; ++j) a[row * static_cast<std::size_t>(p1) + static_cast<std::size_t>(j - i)] += nt[static_cast<std::size_t>(i)] * nt[static_cast<std::size_t>(j)];
       }
     }
   });
@@ -289,16 +332,19 @@ std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
   Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(static_cast<Eigen::Index>(map_.n_unknowns), 3);
   for (std::size_t q = 0; q < n_patches; ++q) {
     const auto& slots = patch_slots_[q];
+    const auto& a = patch_a_[q];
     for (std::size_t e = 0; e < patch_band; ++e)
-      if (slots[e] >= 0) values[slots[e]] += patch_a[q][e];
-    for (std::size_t k = 0; k < patch_r[q].size(); ++k) rhs.row(map_.patch[q][k]) += patch_r[q][k].transpose();
+      if (slots[e] >= 0) values[slots[e]] += a[e];
+    for (const std::int32_t e : patch_twice_[q]) values[slots[static_cast<std::size_t>(e)]] += a[static_cast<std::size_t>(e)];
+    for (std::size_t k = 0; k < patch_r_[q].size(); ++k) rhs.row(map_.patch[q][k]) += patch_r_[q][k].transpose();
   }
   for (std::size_t c = 0; c < n_curves; ++c) {
     if (map_.curve[c].empty()) continue;
     const auto& slots = curve_slots_[c];
     for (std::size_t e = 0; e < curve_band; ++e)
-      if (slots[e] >= 0) values[slots[e]] += curve_a[c][e];
-    for (std::size_t k = 0; k < curve_r[c].size(); ++k) rhs.row(map_.curve[c][k]) += curve_r[c][k].transpose();
+      if (slots[e] >= 0) values[slots[e]] += curve_a_[c][e];
+    for (const std::int32_t e : curve_twice_[c]) values[slots[static_cast<std::size_t>(e)]] += curve_a_[c][static_cast<std::size_t>(e)];
+    for (std::size_t k = 0; k < curve_r_[c].size(); ++k) rhs.row(map_.curve[c][k]) += curve_r_[c][k].transpose();
   }
   assembly_seconds_ = seconds_since(t0);
 

@@ -13,6 +13,7 @@
 
 #include "meshfit/core/types.h"
 #include "meshfit/fit/fit_input.h"
+#include "meshfit/spline/uniform_basis.h"
 
 namespace meshfit {
 
@@ -68,8 +69,9 @@ struct FitPoints {
 //!
 //! The normal matrix depends on the parameters: each `solve` re-assembles and refactorizes it
 //! numerically, reusing the fill-reducing ordering and symbolic factorization of the first call.
-//! Assembly runs per patch and per curve in parallel (TBB) into private buffers summed in a fixed
-//! order, so results do not depend on the thread count.
+//! Assembly runs per patch and per curve in parallel (TBB), a patch with many points over fixed
+//! chunks of them, into private buffers summed in a fixed order, so results do not depend on the
+//! thread count. Only the upper half of each symmetric local band is accumulated.
 class PatchFitter {
  public:
   //! \pre `map` and the point counts in `points` stay as given for the fitter's life (only the
@@ -89,13 +91,26 @@ class PatchFitter {
   double solve_seconds() const { return solve_seconds_; }
 
  private:
+  //! Points per chunk of a patch's assembly.
+  static constexpr std::size_t chunk_points = 4096;
+  //! Entries per local row: (k, l) with k - i in 0..degree and l - j in -degree..degree (only l >= j
+  //! when k == i), at (k - i) * band + (l - j + degree).
+  int half_band() const { return (map_.degree + 1) * band_; }
+
   ControlPointMap map_;
   int band_;  //!< 2 * degree + 1
+  UniformBasis basis_;
   std::vector<double> lambda_;
-  std::vector<double> fairness_;  //!< n^2 by band^2 local thin-plate band, the same for every patch
-  //! Per patch: n^2 * band^2 slots into matrix_ values (-1: outside the grid or upper triangle).
+  std::vector<double> fairness_;  //!< n^2 by half_band() local thin-plate band, the same for every patch
+  //! Per patch: n^2 * half_band() slots into matrix_ values (-1: outside the grid).
   std::vector<std::vector<std::int32_t>> patch_slots_;
-  std::vector<std::vector<std::int32_t>> curve_slots_;  //!< per curve: n * band
+  //! Per patch: entries whose two control points are one unknown off the diagonal (added twice).
+  std::vector<std::vector<std::int32_t>> patch_twice_;
+  std::vector<std::vector<std::int32_t>> curve_slots_;  //!< per curve: n * (degree + 1), entry (i, i + d) at i * (degree + 1) + d
+  std::vector<std::vector<std::int32_t>> curve_twice_;
+  //! Assembly buffers, kept across solves.
+  std::vector<std::vector<double>> patch_a_, curve_a_;
+  std::vector<std::vector<Vec3>> patch_r_, curve_r_;
   Eigen::SparseMatrix<double> matrix_;  //!< lower triangle of the normal matrix
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> llt_;
   bool analyzed_ = false;

@@ -4,4 +4,5 @@ meshfit_module(spline
     basis.cpp
     bspline_curve.cpp
     bspline_surface.cpp
+    uniform_basis.cpp
   DEPS meshfit_core)

@@ -10,6 +10,7 @@
 #include "meshfit/core/error.h"
 #include "meshfit/spline/basis.h"
 #include "meshfit/spline/knot_vector.h"
+#include "meshfit/spline/surface_newton.h"
 
 namespace meshfit {
 namespace {
@@ -195,15 +196,6 @@ BSplineCurve BSplineSurface::iso_curve_v(double v) const {
 
 namespace {
 
-struct SurfaceState {
-  double u;
-  double v;
-  Vec3 point;
-  double f;  // |S(u, v) - q|^2
-};
-
-SurfaceClosestPoint finish(const SurfaceState& s) { return {s.u, s.v, s.point, std::sqrt(s.f)}; }
-
 // Samples at per_span points per non-empty knot span, end point included.
 std::vector<double> sample_parameters(const std::vector<double>& knots, int degree, int n, int per_span) {
   std::vector<double> t;
@@ -217,124 +209,11 @@ std::vector<double> sample_parameters(const std::vector<double>& knots, int degr
   return t;
 }
 
-// Rounding error of |p - q|^2: steps that change it by less cannot be judged by its value, and
-// are accepted (near the minimum the Newton step is then exact to rounding).
-double rounding_noise(double f, const Vec3& q, const Vec3& p) {
-  constexpr double eps = std::numeric_limits<double>::epsilon();
-  return 8.0 * eps * (f + std::sqrt(f) * std::max(q.lpNorm<Eigen::Infinity>(), p.lpNorm<Eigen::Infinity>()));
-}
-
-enum class LineSearch { accepted, converged };
-
-// Moves s along (du, dv), halving until |S - q|^2 does not grow; `converged` when the step
-// falls below the tolerance first. The full step is tried with derivatives, which the next
-// Newton iteration reuses when it is accepted (`derivatives` then holds them).
-LineSearch line_search(const BSplineSurface& surface, const Vec3& q, double du, double dv, double tol_u,
-                       double tol_v, SurfaceState& s, SurfaceDerivatives& derivatives, bool& have_derivatives) {
-  double t = 1.0;
-  for (int halving = 0; halving < 60; ++halving, t *= 0.5) {
-    const double un = std::clamp(s.u + t * du, surface.u_min(), surface.u_max());
-    const double vn = std::clamp(s.v + t * dv, surface.v_min(), surface.v_max());
-    if (std::abs(un - s.u) <= tol_u && std::abs(vn - s.v) <= tol_v) return LineSearch::converged;
-    Vec3 pn;
-    if (halving == 0) {
-      derivatives = surface.evaluate_derivatives(un, vn);
-      pn = derivatives.s;
-    } else {
-      pn = surface.evaluate(un, vn);
-    }
-    const double fn = (pn - q).squaredNorm();
-    if (fn <= s.f + rounding_noise(s.f, q, pn)) {
-      s = {un, vn, pn, fn};
-      have_derivatives = halving == 0;
-      return LineSearch::accepted;
-    }
-  }
-  return LineSearch::converged;
-}
-
 }  // namespace
 
 SurfaceClosestPoint refine_closest_point(const BSplineSurface& surface, const Vec3& query, double u_start,
                                          double v_start, const ClosestPointOptions& options) {
-  const double lo_u = surface.u_min();
-  const double hi_u = surface.u_max();
-  const double lo_v = surface.v_min();
-  const double hi_v = surface.v_max();
-  const double tol_u = options.parameter_tolerance * (hi_u - lo_u);
-  const double tol_v = options.parameter_tolerance * (hi_v - lo_v);
-  SurfaceState s{std::clamp(u_start, lo_u, hi_u), std::clamp(v_start, lo_v, hi_v), Vec3::Zero(), 0.0};
-  s.point = surface.evaluate(s.u, s.v);
-  s.f = (s.point - query).squaredNorm();
-
-  SurfaceDerivatives d;
-  bool have_derivatives = false;  // d holds the derivatives at s
-  for (int it = 0; it < options.max_iterations; ++it) {
-    if (!have_derivatives) d = surface.evaluate_derivatives(s.u, s.v);
-    have_derivatives = false;
-    const Vec3 r = d.s - query;
-    // Half the gradient and Hessian of f = |S - q|^2; the Gauss-Newton part drops the r terms.
-    const double g_u = d.s_u.dot(r);
-    const double g_v = d.s_v.dot(r);
-    const double a_uu = d.s_u.squaredNorm();
-    const double a_uv = d.s_u.dot(d.s_v);
-    const double a_vv = d.s_v.squaredNorm();
-    const double h_uu = a_uu + d.s_uu.dot(r);
-    const double h_uv = a_uv + d.s_uv.dot(r);
-    const double h_vv = a_vv + d.s_vv.dot(r);
-    // A parameter at a bound whose descent direction leaves the domain is held there.
-    const bool free_u = !((s.u <= lo_u && g_u > 0.0) || (s.u >= hi_u && g_u < 0.0));
-    const bool free_v = !((s.v <= lo_v && g_v > 0.0) || (s.v >= hi_v && g_v < 0.0));
-    const double gu = free_u ? g_u : 0.0;
-    const double gv = free_v ? g_v : 0.0;
-    if (gu == 0.0 && gv == 0.0) break;
-
-    // Step of the quadratic model with matrix [[m_uu, m_uv], [m_uv, m_vv]] on the free parameters;
-    // false when that matrix is not positive definite there.
-    auto model_step = [&](double m_uu, double m_uv, double m_vv, double& step_u, double& step_v) {
-      step_u = step_v = 0.0;
-      if (free_u && free_v) {
-        const double det = m_uu * m_vv - m_uv * m_uv;
-        if (!(m_uu > 0.0) || !(det > 1e-14 * m_uu * m_vv)) return false;
-        step_u = -(m_vv * gu - m_uv * gv) / det;
-        step_v = -(m_uu * gv - m_uv * gu) / det;
-      } else if (free_u) {
-        if (!(m_uu > 0.0)) return false;
-        step_u = -gu / m_uu;
-      } else {
-        if (!(m_vv > 0.0)) return false;
-        step_v = -gv / m_vv;
-      }
-      return true;
-    };
-    double step_u = 0.0;
-    double step_v = 0.0;
-    if (!model_step(h_uu, h_uv, h_vv, step_u, step_v) && !model_step(a_uu, a_uv, a_vv, step_u, step_v)) {
-      // Steepest descent, scaled to parameter units by the first derivatives' size.
-      const double scale = a_uu + a_vv;
-      if (!(scale > 0.0)) break;
-      step_u = -gu / scale;
-      step_v = -gv / scale;
-    }
-    SurfaceState next = s;
-    SurfaceDerivatives d_next;
-    if (line_search(surface, query, step_u, step_v, tol_u, tol_v, next, d_next, have_derivatives) ==
-        LineSearch::accepted) {
-      if (have_derivatives) d = d_next;
-      s = next;
-      continue;
-    }
-    // No decrease along the model step: one try along the gradient before giving up.
-    const double scale = a_uu + a_vv;
-    if (!(scale > 0.0)) break;
-    next = s;
-    if (line_search(surface, query, -gu / scale, -gv / scale, tol_u, tol_v, next, d_next, have_derivatives) !=
-        LineSearch::accepted)
-      break;
-    if (have_derivatives) d = d_next;
-    s = next;
-  }
-  return finish(s);
+  return detail::surface_newton(surface, query, u_start, v_start, options);
 }
 
 SurfaceProjector::SurfaceProjector(const BSplineSurface& surface, const ClosestPointOptions& options)

@@ -1,0 +1,147 @@
+#include "meshfit/spline/uniform_basis.h"
+
+#include <algorithm>
+#include <array>
+#include <sstream>
+
+#include "meshfit/core/error.h"
+#include "meshfit/spline/basis.h"
+#include "meshfit/spline/knot_vector.h"
+#include "meshfit/spline/surface_newton.h"
+
+namespace meshfit {
+
+UniformBasis::UniformBasis(int degree, int n, int max_order) : p_(degree), n_(n), spans_(n - degree), max_order_(max_order) {
+  const std::vector<double> knots = clamped_uniform_knots(degree, n);
+  if (max_order < 0 || max_order > degree) {
+    std::ostringstream m;
+    m << "uniform basis: derivative order " << max_order << " is not in 0.." << degree;
+    throw InvalidInputError(m.str());
+  }
+  const int p1 = p_ + 1;
+  const auto block = static_cast<std::size_t>(p1 * p1);
+  coefficients_.assign(static_cast<std::size_t>(max_order + 1) * static_cast<std::size_t>(spans_) * block, 0.0);
+  std::vector<double> ders(block);
+  for (int q = 0; q < spans_; ++q) {
+    // Taylor coefficients at the span's start in t: N_j(u0 + t h) = sum_i N_j^(i)(u0) h^i / i! t^i.
+    const int span = q + p_;
+    basis_derivatives(knots, p_, span, knots[static_cast<std::size_t>(span)], p_, ders);
+    const double h = 1.0 / spans_;
+    std::vector<double> taylor(block);  // [j][i]
+    for (int j = 0; j < p1; ++j) {
+      double scale = 1.0;  // h^i / i!
+      for (int i = 0; i < p1; ++i) {
+        taylor[static_cast<std::size_t>(j * p1 + i)] = ders[static_cast<std::size_t>(i * p1 + j)] * scale;
+        scale *= h / (i + 1);
+      }
+    }
+    // Order k: d^k/du^k = spans^k d^k/dt^k; the coefficient of t^i is c_(i+k) (i+k)! / i!.
+    for (int k = 0; k <= max_order; ++k) {
+      double* out = coefficients_.data() + (static_cast<std::size_t>(k) * static_cast<std::size_t>(spans_) + static_cast<std::size_t>(q)) * block;
+      double spans_k = 1.0;
+      for (int r = 0; r < k; ++r) spans_k *= spans_;
+      for (int j = 0; j < p1; ++j)
+        for (int i = 0; i + k < p1; ++i) {
+          double falling = 1.0;
+          for (int r = 1; r <= k; ++r) falling *= i + r;
+          out[j * p1 + i] = taylor[static_cast<std::size_t>(j * p1 + i + k)] * falling * spans_k;
+        }
+    }
+  }
+}
+
+namespace {
+
+UniformBasis surface_basis(const std::vector<double>& knots, int degree, int n, const char* direction) {
+  if (knots != clamped_uniform_knots(degree, n)) {
+    std::ostringstream m;
+    m << "uniform surface: the " << direction << " knot vector is not the clamped uniform one";
+    throw InvalidInputError(m.str());
+  }
+  return UniformBasis(degree, n, std::min(2, degree));
+}
+
+}  // namespace
+
+UniformSurface::UniformSurface(const BSplineSurface& surface)
+    : pu_(surface.degree_u()), pv_(surface.degree_v()), mu_(surface.n_u() - pu_), mv_(surface.n_v() - pv_) {
+  const UniformBasis bu = surface_basis(surface.knots_u(), pu_, surface.n_u(), "u");
+  const UniformBasis bv = surface_basis(surface.knots_v(), pv_, surface.n_v(), "v");
+  const int su = pu_ + 1, sv = pv_ + 1;
+  coefficients_.assign(static_cast<std::size_t>(mu_ * mv_ * su * sv), Vec3::Zero());
+  // Cell (a, b): coefficient [k][m] = sum_(j,l) cu[j][k] cv[l][m] P(a + j, b + l), cu[j][k] the
+  // coefficient of s^k in N_(a + j) on span a.
+  for (int a = 0; a < mu_; ++a) {
+    const std::span<const double> cu = bu.power_coefficients(a);
+    for (int b = 0; b < mv_; ++b) {
+      const std::span<const double> cv = bv.power_coefficients(b);
+      Vec3* out = coefficients_.data() + static_cast<std::ptrdiff_t>((a * mv_ + b) * su * sv);
+      for (int j = 0; j < su; ++j)
+        for (int l = 0; l < sv; ++l) {
+          const Vec3& cp = surface.control_point(a + j, b + l);
+          for (int k = 0; k < su; ++k) {
+            const double wu = cu[static_cast<std::size_t>(j * su + k)];
+            if (wu == 0.0) continue;
+            for (int m = 0; m < sv; ++m) out[k * sv + m] += (wu * cv[static_cast<std::size_t>(l * sv + m)]) * cp;
+          }
+        }
+    }
+  }
+}
+
+const Vec3* UniformSurface::cell(double u, double v, double& s, double& t) const {
+  const double x = (u > 0.0 ? (u < 1.0 ? u : 1.0) : 0.0) * mu_;
+  const double y = (v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0) * mv_;
+  const int a = std::min(static_cast<int>(x), mu_ - 1), b = std::min(static_cast<int>(y), mv_ - 1);
+  s = x - a;
+  t = y - b;
+  return coefficients_.data() + static_cast<std::ptrdiff_t>((a * mv_ + b) * (pu_ + 1) * (pv_ + 1));
+}
+
+Vec3 UniformSurface::evaluate(double u, double v) const {
+  double s, t;
+  const Vec3* c = cell(u, v, s, t);
+  const int sv = pv_ + 1;
+  Vec3 point = Vec3::Zero();
+  for (int k = pu_; k >= 0; --k) {
+    const Vec3* row = c + k * sv;
+    Vec3 r = row[pv_];
+    for (int l = pv_ - 1; l >= 0; --l) r = r * t + row[l];
+    point = point * s + r;
+  }
+  return point;
+}
+
+SurfaceDerivatives UniformSurface::evaluate_derivatives(double u, double v) const {
+  double s, t;
+  const Vec3* c = cell(u, v, s, t);
+  const int sv = pv_ + 1;
+  // Horner in t for each power of s (value, first and second derivative), then in s.
+  Vec3 p0 = Vec3::Zero(), p1 = Vec3::Zero(), p2 = Vec3::Zero();    // sum_k R_k s^k, its d/ds, d2/ds2
+  Vec3 q0 = Vec3::Zero(), q1 = Vec3::Zero();                       // sum_k R'_k s^k, its d/ds
+  Vec3 w0 = Vec3::Zero();                                           // sum_k R''_k s^k
+  for (int k = pu_; k >= 0; --k) {
+    const Vec3* row = c + k * sv;
+    Vec3 r = row[pv_], dr = Vec3::Zero(), ddr = Vec3::Zero();
+    for (int l = pv_ - 1; l >= 0; --l) {
+      ddr = ddr * t + 2.0 * dr;
+      dr = dr * t + r;
+      r = r * t + row[l];
+    }
+    p2 = p2 * s + 2.0 * p1;
+    p1 = p1 * s + p0;
+    p0 = p0 * s + r;
+    q1 = q1 * s + q0;
+    q0 = q0 * s + dr;
+    w0 = w0 * s + ddr;
+  }
+  const double mu = mu_, mv = mv_;
+  return {p0, mu * p1, mv * q0, (mu * mu) * p2, (mu * mv) * q1, (mv * mv) * w0};
+}
+
+SurfaceClosestPoint refine_closest_point(const UniformSurface& surface, const Vec3& query, double u_start,
+                                         double v_start, const ClosestPointOptions& options) {
+  return detail::surface_newton(surface, query, u_start, v_start, options);
+}
+
+}  // namespace meshfit

@@ -1,0 +1,100 @@
+#pragma once
+//! \file
+//! The clamped uniform basis on [0,1] tabulated per knot span, for the hot loops of fitting
+//! (assembly of the normal equations, parameter correction): the span of a parameter in O(1) and
+//! the basis functions and their derivatives by Horner's rule, without a division. Agrees with
+//! basis_functions / basis_derivatives to rounding, not bitwise: the exact evaluation of a surface
+//! (and its bitwise boundary curves) stays BSplineSurface's.
+
+#include <span>
+#include <vector>
+
+#include "meshfit/core/types.h"
+#include "meshfit/spline/bspline_curve.h"
+#include "meshfit/spline/bspline_surface.h"
+
+namespace meshfit {
+
+//! The basis of clamped_uniform_knots(degree, n) as, per span, p + 1 polynomials of degree p in the
+//! span's local parameter t = u (n - p) - span index, t in [0,1]: their Taylor coefficients at the
+//! span's start (from basis_derivatives), one table per derivative order 0..max_order.
+class UniformBasis {
+ public:
+  //! \throw InvalidInputError as clamped_uniform_knots (degree < 1, > max_spline_degree, n < degree + 1),
+  //!        or when max_order is not in 0..degree.
+  UniformBasis(int degree, int n, int max_order = 2);
+
+  int degree() const { return p_; }
+  int n() const { return n_; }
+  int max_order() const { return max_order_; }
+
+  //! out[k * (p + 1) + j] = d^k/du^k N_{first + j}(u) for k = 0..order, j = 0..p, with u clamped to
+  //! [0,1]; returns `first`, the index of the first non-zero function (find_span - p).
+  //! \pre 0 <= order <= max_order(), out.size() >= (order + 1) * (p + 1)
+  int evaluate(double u, int order, std::span<double> out) const {
+    const double x = (u > 0.0 ? (u < 1.0 ? u : 1.0) : 0.0) * spans_;
+    int q = static_cast<int>(x);
+    if (q > spans_ - 1) q = spans_ - 1;
+    const double t = x - q;
+    const int p1 = p_ + 1;
+    for (int k = 0; k <= order; ++k) {
+      const double* c = coefficients_.data() + (static_cast<std::size_t>(k) * static_cast<std::size_t>(spans_) +
+                                                static_cast<std::size_t>(q)) * static_cast<std::size_t>(p1 * p1);
+      double* o = out.data() + k * p1;
+      for (int j = 0; j < p1; ++j, c += p1) {
+        double v = c[p_];
+        for (int i = p_ - 1; i >= 0; --i) v = v * t + c[i];
+        o[j] = v;
+      }
+    }
+    return q;
+  }
+
+  //! Span q's table of order 0: element j * (p + 1) + i is the coefficient of t^i in N_(q + j).
+  //! \pre 0 <= q < n - p
+  std::span<const double> power_coefficients(int q) const {
+    const auto block = static_cast<std::size_t>((p_ + 1) * (p_ + 1));
+    return {coefficients_.data() + static_cast<std::size_t>(q) * block, block};
+  }
+
+ private:
+  int p_;
+  int n_;
+  int spans_;  //!< n - p
+  int max_order_;
+  //! [order][span][function j][power i], the order-k table already differentiated and scaled by spans^k.
+  std::vector<double> coefficients_;
+};
+
+//! A surface on clamped uniform knots in power form per knot cell: on cell (a, b) with local
+//! parameters s = u m_u - a, t = v m_v - b in [0,1] (m = n - degree spans),
+//! S = sum_(k,l) coefficient(a, b)[k][l] s^k t^l, from UniformBasis's Taylor tables.
+class UniformSurface {
+ public:
+  //! \throw InvalidInputError when the surface's knot vectors are not clamped_uniform_knots of its
+  //!        degrees and control point counts.
+  explicit UniformSurface(const BSplineSurface& surface);
+
+  double u_min() const { return 0.0; }
+  double u_max() const { return 1.0; }
+  double v_min() const { return 0.0; }
+  double v_max() const { return 1.0; }
+  //! S(u, v), (u, v) clamped to [0,1]^2.
+  Vec3 evaluate(double u, double v) const;
+  //! S and its first and second partial derivatives at (u, v), clamped to [0,1]^2.
+  SurfaceDerivatives evaluate_derivatives(double u, double v) const;
+
+ private:
+  int pu_, pv_, mu_, mv_;
+  //! Per cell (a * mv_ + b), (pu_ + 1) by (pv_ + 1) coefficients, row k (power of s) major.
+  std::vector<Vec3> coefficients_;
+  //! The cell of (u, v), clamped to the domain, and the local parameters.
+  const Vec3* cell(double u, double v, double& s, double& t) const;
+};
+
+//! refine_closest_point (bspline_surface.h) on a UniformSurface: the same safeguarded, bound-constrained
+//! Newton iteration, faster; results agree to rounding.
+SurfaceClosestPoint refine_closest_point(const UniformSurface& surface, const Vec3& query, double u_start,
+                                         double v_start, const ClosestPointOptions& options = {});
+
+}  // namespace meshfit
