@@ -6,4 +6,7 @@ meshfit_module(layout
     rough_layout.cpp
     segment_layout.cpp
     edit_transaction.cpp
+    edit_routing.cpp
+    edit_corner.cpp
+    edit_curve.cpp
   DEPS meshfit_segmentation nlohmann_json::nlohmann_json)

@@ -51,11 +51,41 @@ class Walker {
     return out;
   }
 
-  // Continues the walk from `first` (leaving a through face `face`) until b.
-  PlaneWalkResult follow(Vertex a, const SurfacePoint& end, Exit first) const {
+  // Ways to leave a point inside edge h in the plane: into each face of the edge, out through the
+  // face's other crossed edge or its vertex on the plane.
+  std::vector<Exit> exits_from_edge_point(Halfedge h) const {
+    std::vector<Exit> out;
+    for (const Halfedge in : {h, mesh_.opposite(h)}) {
+      if (!in.valid()) continue;
+      const double da = side(mesh_.from_vertex(in)), db = side(mesh_.to_vertex(in));
+      if ((da < 0 && db > 0) || (da > 0 && db < 0)) out.push_back(exit_through(in));
+    }
+    return out;
+  }
+
+  // Entering face(in) across the edge `in` (whose ends are on opposite sides): where the plane leaves it.
+  Exit exit_through(Halfedge in) const {
+    const Face f = mesh_.face(in);
+    const Vertex w = mesh_.to_vertex(mesh_.next(in));  // the vertex of f off the entry edge
+    const double dw = side(w);
+    Exit next{f, {}};
+    if (dw == 0) {
+      next.point = SurfacePoint::at_vertex(w);
+    } else {
+      const Halfedge e1 = mesh_.next(in), e2 = mesh_.prev(in);
+      const double d_in_from = side(mesh_.from_vertex(in));
+      // The exit edge joins w to the end of the entry edge on the other side.
+      next.point = (d_in_from > 0) != (dw > 0) ? crossing(e2) : crossing(e1);
+    }
+    return next;
+  }
+
+  // Continues the walk from `first` (leaving `start` through face `first.face`) until `end`.
+  PlaneWalkResult follow(const SurfacePoint& start, const SurfacePoint& end, Exit first) const {
     const Vertex b = end.is_vertex() ? end.vertex : Vertex();
+    const Vertex a = start.is_vertex() ? start.vertex : Vertex();
     PlaneWalkResult r;
-    std::vector<SurfacePoint> pts = {SurfacePoint::at_vertex(a)};
+    std::vector<SurfacePoint> pts = {start};
     Exit cur = first;
     const std::size_t max_steps = options_.max_steps ? options_.max_steps : 4 * mesh_.n_faces() + 16;
     for (std::size_t step = 0; step < max_steps; ++step) {
@@ -66,6 +96,10 @@ class Walker {
       if (!end.is_vertex() && !cur.point.is_vertex() && mesh_.edge(cur.point.halfedge) == mesh_.edge(end.halfedge)) {
         pts.push_back(end);  // the zero set crosses the end edge at the end point (up to rounding)
         r.points = std::move(pts);
+        return r;
+      }
+      if (!start.is_vertex() && !cur.point.is_vertex() && mesh_.edge(cur.point.halfedge) == mesh_.edge(start.halfedge)) {
+        r.failure = "the plane curve closes on itself before reaching the end";
         return r;
       }
       pts.push_back(cur.point);
@@ -106,19 +140,7 @@ class Walker {
         r.failure = "the plane curve runs into the mesh boundary";
         return r;
       }
-      const Face f = mesh_.face(in);
-      const Vertex w = mesh_.to_vertex(mesh_.next(in));  // the vertex of f off the entry edge
-      const double dw = side(w);
-      Exit next{f, {}};
-      if (dw == 0) {
-        next.point = SurfacePoint::at_vertex(w);
-      } else {
-        const Halfedge e1 = mesh_.next(in), e2 = mesh_.prev(in);
-        const double d_in_from = side(mesh_.from_vertex(in));
-        // The entry edge's ends are on opposite sides; the exit edge joins w to the end on the other side.
-        next.point = (d_in_from > 0) != (dw > 0) ? crossing(e2) : crossing(e1);
-      }
-      cur = next;
+      cur = exit_through(in);
     }
     r.failure = "the plane walk did not reach the end";
     return r;
@@ -134,16 +156,21 @@ class Walker {
 
 PlaneWalkResult walk_zero_set(const SurfaceMesh& mesh, Vertex a, const SurfacePoint& end, const std::function<double(Vertex)>& value,
                               const PlaneWalkOptions& options) {
+  return walk_zero_set(mesh, SurfacePoint::at_vertex(a), end, value, options);
+}
+
+PlaneWalkResult walk_zero_set(const SurfaceMesh& mesh, const SurfacePoint& start, const SurfacePoint& end,
+                              const std::function<double(Vertex)>& value, const PlaneWalkOptions& options) {
   const Walker walker(mesh, value, options);
-  auto exits = walker.exits_from_vertex(a, Face());
-  const Vec3 pa = mesh.position(a), towards = end.position(mesh) - pa;
+  auto exits = start.is_vertex() ? walker.exits_from_vertex(start.vertex, Face()) : walker.exits_from_edge_point(start.halfedge);
+  const Vec3 pa = start.position(mesh), towards = end.position(mesh) - pa;
   std::stable_sort(exits.begin(), exits.end(), [&](const auto& x, const auto& y) {
     return (x.point.position(mesh) - pa).dot(towards) > (y.point.position(mesh) - pa).dot(towards);
   });
   PlaneWalkResult last;
   last.failure = "the curve does not leave the start vertex";
   for (const auto& e : exits) {
-    PlaneWalkResult r = walker.follow(a, end, e);
+    PlaneWalkResult r = walker.follow(start, end, e);
     if (r.ok()) return r;
     last = std::move(r);
   }
@@ -152,6 +179,11 @@ PlaneWalkResult walk_zero_set(const SurfaceMesh& mesh, Vertex a, const SurfacePo
 
 PlaneWalkResult walk_plane(const SurfaceMesh& mesh, Vertex a, Vertex b, const Vec3& origin, const Vec3& normal,
                            const PlaneWalkOptions& options) {
+  return walk_plane(mesh, SurfacePoint::at_vertex(a), SurfacePoint::at_vertex(b), origin, normal, options);
+}
+
+PlaneWalkResult walk_plane(const SurfaceMesh& mesh, const SurfacePoint& a, const SurfacePoint& b, const Vec3& origin,
+                           const Vec3& normal, const PlaneWalkOptions& options) {
   // Signed distance to the plane, with vertices within a small fraction of their edge lengths set to 0.
   auto value = [&](Vertex v) {
     const double d = (mesh.position(v) - origin).dot(normal);
@@ -164,7 +196,7 @@ PlaneWalkResult walk_plane(const SurfaceMesh& mesh, Vertex a, Vertex b, const Ve
     const double tol = options.on_plane_fraction * (n ? len / n : 1.0);
     return std::abs(d) <= tol ? 0.0 : d;
   };
-  return walk_zero_set(mesh, a, SurfacePoint::at_vertex(b), value, options);
+  return walk_zero_set(mesh, a, b, value, options);
 }
 
 }  // namespace meshfit

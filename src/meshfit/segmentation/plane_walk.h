@@ -35,6 +35,12 @@ struct PlaneWalkResult {
 PlaneWalkResult walk_zero_set(const SurfaceMesh& mesh, Vertex a, const SurfacePoint& end, const std::function<double(Vertex)>& value,
                               const PlaneWalkOptions& options = {});
 
+//! `walk_zero_set` from any surface point: a vertex, or a point inside an edge that the zero set
+//! crosses there (the edge's ends on opposite sides); from an edge point the zero set is followed
+//! into each of the edge's faces in turn.
+PlaneWalkResult walk_zero_set(const SurfaceMesh& mesh, const SurfacePoint& start, const SurfacePoint& end,
+                              const std::function<double(Vertex)>& value, const PlaneWalkOptions& options = {});
+
 //! The plane through a, b and c; nothing when they are (nearly) collinear.
 std::optional<std::pair<Vec3, Vec3>> plane_through(const Vec3& a, const Vec3& b, const Vec3& c);
 
@@ -44,5 +50,10 @@ std::optional<std::pair<Vec3, Vec3>> plane_through(const Vec3& a, const Vec3& b,
 //! `b` without leaving the allowed faces or the mesh is returned.
 PlaneWalkResult walk_plane(const SurfaceMesh& mesh, Vertex a, Vertex b, const Vec3& origin, const Vec3& normal,
                            const PlaneWalkOptions& options = {});
+
+//! `walk_plane` between any two surface points on the plane (vertices, or points inside edges,
+//! such as the points of a curve plane-walked before).
+PlaneWalkResult walk_plane(const SurfaceMesh& mesh, const SurfacePoint& a, const SurfacePoint& b, const Vec3& origin,
+                           const Vec3& normal, const PlaneWalkOptions& options = {});
 
 }  // namespace meshfit

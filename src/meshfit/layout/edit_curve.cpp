@@ -1,0 +1,124 @@
+#include "meshfit/layout/edit_curve.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "meshfit/layout/detail/curve_cut.h"
+#include "meshfit/layout/detail/edit_routing.h"
+#include "meshfit/segmentation/plane_walk.h"
+
+namespace meshfit {
+namespace {
+
+using detail::CandidatePlane;
+using detail::corner_point;
+using detail::point_text;
+
+std::string str(std::size_t i) { return std::to_string(i); }
+std::string str(CurveId k) { return std::to_string(k.value()); }
+
+void refuse_on_boundary(const Curve& c, CurveId k) {
+  if (c.on_mesh_boundary()) throw TopologyError("curve " + str(k) + " lies on the mesh boundary, which it must follow");
+}
+
+// The base faces of the curve's two patches, where its new route may run.
+std::vector<char> faces_beside(const PatchLayout& l, const Curve& c) {
+  const PatchId sides[] = {c.left, c.right};
+  return detail::base_faces_of(l, l.cut(), sides);
+}
+
+// The point of `path[first..last]` halfway along it by length.
+Vec3 middle_of(const SurfaceMesh& mesh, const std::vector<SurfacePoint>& path, std::size_t first, std::size_t last) {
+  double total = 0;
+  for (std::size_t i = first; i < last; ++i) total += (path[i + 1].position(mesh) - path[i].position(mesh)).norm();
+  double run = 0;
+  for (std::size_t i = first; i < last; ++i) {
+    const Vec3 p = path[i].position(mesh), q = path[i + 1].position(mesh);
+    const double l = (q - p).norm();
+    if (run + l >= total / 2 && l > 0) return p + (total / 2 - run) / l * (q - p);
+    run += l;
+  }
+  return path[last].position(mesh);
+}
+
+}  // namespace
+
+void reroute_curve(PatchLayout& layout, CurveId k, const Vec3& through) {
+  constexpr const char* op = "reroute_curve";
+  live_curve(layout, k, op);
+  const SurfaceMesh& mesh = layout.base();
+  const detail::MeshTarget target =
+      detail::snap_to_mesh(mesh, through, std::string(op) + ": the point curve " + str(k) + " is to pass through");
+  apply_edit(layout, op, [&](PatchLayout& l) {
+    Curve& c = l.curves[k.index()];
+    refuse_on_boundary(c, k);
+    const SurfacePoint a = corner_point(l, c.start), b = corner_point(l, c.end), p = SurfacePoint::at_vertex(target.vertex);
+    if (detail::same_point(a, p) || detail::same_point(b, p))
+      throw TopologyError("the point " + point_text(mesh, p) + " (vertex " + std::to_string(target.vertex.value()) +
+                          ") is an end of curve " + str(k));
+    const std::vector<char> allowed = faces_beside(l, c);
+    // The paper's plane for both halves; where it does not cut the surface (flat regions), each
+    // half's own normal section.
+    const CandidatePlane plane{plane_through(a.position(mesh), b.position(mesh), p.position(mesh)),
+                               "the plane through its ends and " + point_text(mesh, p)};
+    auto half = [&](const SurfacePoint& x, const SurfacePoint& y, const char* which) {
+      return detail::route_on_planes(mesh, x, y, {plane, {detail::normal_section(mesh, x, y), "the normal section through " + std::string(which)}},
+                                     allowed, "curve " + str(k) + ", " + which);
+    };
+    std::vector<SurfacePoint> path = half(a, p, "its start and the point");
+    if (std::any_of(path.begin(), path.end(), [&](const SurfacePoint& q) { return detail::same_point(q, b); }))
+      throw TopologyError("curve " + str(k) + ": the plane reaches the curve's end before the point " + point_text(mesh, p));
+    detail::append_path(path, half(p, b, "the point and its end"));
+    c.path = std::move(path);
+  });
+}
+
+void replace_segment(PatchLayout& layout, CurveId k, const Vec3& from, const Vec3& to, const std::vector<Vec3>& via) {
+  constexpr const char* op = "replace_segment";
+  const Curve& curve = live_curve(layout, k, op);
+  const SurfaceMesh& mesh = layout.base();
+  auto nearest = [&](const Vec3& q) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < curve.path.size(); ++i)
+      if ((curve.path[i].position(mesh) - q).squaredNorm() < (curve.path[best].position(mesh) - q).squaredNorm()) best = i;
+    return best;
+  };
+  std::size_t first = nearest(from), last = nearest(to);
+  if (first == last)
+    throw InvalidInputError(std::string(op) + ": the segment's ends " + detail::format_position(from) + " and " +
+                            detail::format_position(to) + " land on the same point " + point_text(mesh, curve.path[first]) +
+                            " of curve " + str(k));
+  std::vector<SurfacePoint> through;
+  for (std::size_t i = 0; i < via.size(); ++i)
+    through.push_back(SurfacePoint::at_vertex(
+        detail::snap_to_mesh(mesh, via[i], std::string(op) + ": via point " + str(i) + " of curve " + str(k)).vertex));
+  if (first > last) {
+    std::swap(first, last);
+    std::reverse(through.begin(), through.end());
+  }
+  apply_edit(layout, op, [&](PatchLayout& l) {
+    Curve& c = l.curves[k.index()];
+    refuse_on_boundary(c, k);
+    const std::vector<char> allowed = faces_beside(l, c);
+    std::vector<SurfacePoint> stops = {c.path[first]};
+    detail::append_path(stops, through);
+    detail::append_path(stops, {c.path[last]});
+    std::vector<SurfacePoint> path(c.path.begin(), c.path.begin() + static_cast<std::ptrdiff_t>(first));
+    for (std::size_t i = 0; i + 1 < stops.size(); ++i) {
+      const SurfacePoint &a = stops[i], &b = stops[i + 1];
+      std::vector<CandidatePlane> planes;
+      if (through.empty()) {
+        const Vec3 middle = middle_of(mesh, c.path, first, last);
+        planes.push_back({plane_through(a.position(mesh), b.position(mesh), middle),
+                          "the plane through the segment's ends and its old middle " + detail::format_position(middle)});
+      }
+      planes.push_back({detail::normal_section(mesh, a, b), "the normal section through the piece's ends"});
+      detail::append_path(path, detail::route_on_planes(mesh, a, b, planes, allowed,
+                                                        "curve " + str(k) + ", new segment piece " + str(i)));
+    }
+    detail::append_path(path, std::vector<SurfacePoint>(c.path.begin() + static_cast<std::ptrdiff_t>(last), c.path.end()));
+    c.path = std::move(path);
+  });
+}
+
+}  // namespace meshfit

@@ -1,0 +1,184 @@
+#include "meshfit/layout/edit_corner.h"
+
+#include <gtest/gtest.h>
+
+#include "edit_test_util.h"
+#include "meshfit/segmentation/corners.h"
+
+namespace meshfit {
+namespace {
+
+using test::grid_vertex;
+
+// Every point of the curve lies on the straight segment between its ends (flat meshes).
+void expect_straight(const PatchLayout& l, CurveId k) {
+  const SurfaceMesh& m = l.base();
+  const Curve& c = l.curve(k);
+  const Vec3 a = c.path.front().position(m), b = c.path.back().position(m);
+  for (const SurfacePoint& p : c.path) EXPECT_LT((p.position(m) - a).cross(b - a).norm() / (b - a).norm(), 1e-12) << "curve " << k.value();
+}
+
+// Every point of the curve lies in the plane through o with normal n, within tol.
+void expect_in_plane(const PatchLayout& l, CurveId k, const Vec3& o, const Vec3& n, double tol) {
+  for (const SurfacePoint& p : l.curve(k).path) EXPECT_LT(std::abs((p.position(l.base()) - o).dot(n)), tol) << "curve " << k.value();
+}
+
+std::vector<CurveId> curves_at(const PatchLayout& l, CornerId c) {
+  std::vector<CurveId> out;
+  for (std::size_t k = 0; k < l.curves.size(); ++k)
+    if (l.curves[k].alive && (l.curves[k].start == c || l.curves[k].end == c)) out.push_back(CurveId(k));
+  return out;
+}
+
+// Curves not at the corner are untouched.
+void expect_others_unchanged(const PatchLayout& before, const PatchLayout& after, CornerId c, bool boundary_curves_may_change) {
+  for (std::size_t k = 0; k < before.curves.size(); ++k) {
+    const Curve& x = before.curves[k];
+    if (x.start == c || x.end == c) continue;
+    if (boundary_curves_may_change && x.on_mesh_boundary()) continue;
+    ASSERT_EQ(x.path.size(), after.curves[k].path.size()) << "curve " << k;
+    for (std::size_t i = 0; i < x.path.size(); ++i) EXPECT_TRUE(x.path[i].vertex == after.curves[k].path[i].vertex);
+  }
+}
+
+CornerId far_end(const Curve& k, CornerId c) { return k.start == c ? k.end : k.start; }
+
+// The tetrahedral layout of an icosphere: 4 corners of valence 3, curves on planes through the centre.
+PatchLayout tetrahedron(int level = 3) {
+  test::LayoutBuilder b(test::make_mesh(shapes::icosphere(level)));
+  const SurfaceMesh& m = b.layout().base();
+  const std::array<Vec3, 4> dirs = {Vec3(1, 1, 1), Vec3(1, -1, -1), Vec3(-1, 1, -1), Vec3(-1, -1, 1)};
+  std::array<CornerId, 4> c;
+  for (int i = 0; i < 4; ++i) c[i] = b.corner(test::nearest_vertex(m, dirs[i].normalized()));
+  const test::Route walk = test::plane_route([](const Vec3&, const Vec3&) { return Vec3::Zero(); });
+  for (int skip = 0; skip < 4; ++skip) {
+    std::vector<int> t;
+    for (int i = 0; i < 4; ++i)
+      if (i != skip) t.push_back(i);
+    // Counter-clockwise seen from outside: the normal points away from the skipped corner.
+    const Vec3 n = (dirs[t[1]] - dirs[t[0]]).cross(dirs[t[2]] - dirs[t[0]]);
+    if (n.dot(dirs[t[0]] - dirs[skip]) < 0) std::swap(t[1], t[2]);
+    b.patch({c[t[0]], c[t[1]], c[t[2]]}, walk);
+  }
+  return b.finish();
+}
+
+TEST(MoveCorner, even_valence_corner_on_a_flat_grid) {
+  // Given the four quads; when the centre corner (valence 4) is dragged to (0.63, 0.37)
+  PatchLayout l = test::four_quads(8);
+  const PatchLayout before = l;
+  const CornerId mid(8);
+  ASSERT_EQ(l.corner(mid).vertex, grid_vertex(8, 4, 4));
+  move_corner(l, mid, Vec3(0.63, 0.37, 0));
+  // Then it sits at the nearest grid vertex, its four curves are straight (the paper's plane is the
+  // grid's own there, so the normal sections are taken), the rest is untouched, the layout is valid.
+  EXPECT_EQ(l.corner(mid).vertex, grid_vertex(8, 5, 3));
+  for (CurveId k : curves_at(l, mid)) expect_straight(l, k);
+  expect_others_unchanged(before, l, mid, false);
+  test::expect_valid_cover(l);
+}
+
+TEST(MoveCorner, boundary_corner_slides_along_the_boundary) {
+  PatchLayout l = test::four_quads(8);
+  const PatchLayout before = l;
+  const CornerId s(1);  // at (1/2, 0)
+  move_corner(l, s, Vec3(0.76, 0.01, 0));
+  EXPECT_EQ(l.corner(s).vertex, grid_vertex(8, 6, 0));
+  for (CurveId k : curves_at(l, s)) {
+    const Curve& c = l.curve(k);
+    if (c.on_mesh_boundary()) {
+      for (const SurfacePoint& p : c.path) EXPECT_TRUE(p.is_vertex() && l.base().is_boundary(p.vertex));
+    } else {
+      expect_straight(l, k);
+    }
+  }
+  expect_others_unchanged(before, l, s, false);
+  test::expect_valid_cover(l);
+}
+
+TEST(MoveCorner, even_valence_on_a_sphere_keeps_opposite_curves_in_one_plane) {
+  PatchLayout l = test::octahedron(3);
+  const SurfaceMesh& m = l.base();
+  const CornerId top(4);  // +z
+  const Vec3 to = m.position(test::nearest_vertex(m, Vec3(0.25, 0.15, 1).normalized()));
+  move_corner(l, top, to);
+  const Vec3 a = m.position(l.corner(top).vertex);
+  EXPECT_EQ(a, to);
+  EXPECT_NE(l.corner(top).vertex, test::octahedron(3).corner(top).vertex);
+  // Opposite curves: the ones to +x and -x, and to +y and -y.
+  const std::vector<CurveId> at = curves_at(l, top);
+  ASSERT_EQ(at.size(), 4u);
+  for (int axis = 0; axis < 2; ++axis) {
+    const Vec3 b = m.position(l.corner(CornerId(2 * axis)).vertex), c = m.position(l.corner(CornerId(2 * axis + 1)).vertex);
+    const Vec3 n = (b - a).cross(c - a).normalized();
+    int in_plane = 0;
+    for (CurveId k : at) {
+      const CornerId e = far_end(l.curve(k), top);
+      if (e != CornerId(2 * axis) && e != CornerId(2 * axis + 1)) continue;
+      expect_in_plane(l, k, a, n, 0.02 * test::longest_edge(m));  // up to the cut's snapping
+      ++in_plane;
+    }
+    EXPECT_EQ(in_plane, 2);
+  }
+  test::expect_valid_cover(l);
+}
+
+TEST(MoveCorner, odd_valence_on_a_sphere_follows_the_plane_through_the_projected_midpoint) {
+  PatchLayout l = tetrahedron(3);
+  const SurfaceMesh& m = l.base();
+  const CornerId c(0);
+  const Vec3 to = m.position(test::nearest_vertex(m, Vec3(1, 0.7, 1.1).normalized()));
+  move_corner(l, c, to);
+  const Vec3 a = m.position(l.corner(c).vertex);
+  EXPECT_EQ(a, to);
+  const std::vector<CurveId> at = curves_at(l, c);
+  ASSERT_EQ(at.size(), 3u);
+  for (CurveId k : at) {
+    // The plane through A, B and the point of the mesh closest to the midpoint of A and B.
+    const Vec3 b = m.position(l.corner(far_end(l.curve(k), c)).vertex), mid = 0.5 * (a + b);
+    Vec3 projected = m.position(Vertex(0));
+    for (std::size_t f = 0; f < m.n_faces(); ++f) {
+      const auto v = m.vertices(Face(f));
+      const Vec3 q = closest_point_on_triangle(mid, m.position(v[0]), m.position(v[1]), m.position(v[2]));
+      if ((q - mid).norm() < (projected - mid).norm()) projected = q;
+    }
+    // (Up to the cut's snapping of points within 2% of an edge's end onto it.)
+    expect_in_plane(l, k, a, (b - a).cross(projected - a).normalized(), 0.02 * test::longest_edge(m));
+  }
+  test::expect_valid_cover(l);
+}
+
+TEST(MoveCorner, odd_valence_on_a_flat_grid) {
+  // Three patches around an interior corner of valence 3.
+  test::LayoutBuilder b(test::make_mesh(shapes::plane_grid(8, 8)));
+  auto c = [&](int i, int j) { return b.corner(grid_vertex(8, i, j)); };
+  const CornerId sw = c(0, 0), s = c(4, 0), se = c(8, 0), ne = c(8, 8), nw = c(0, 8), m = c(4, 4);
+  const test::Route r = test::plane_route([](const Vec3& a, const Vec3&) { return Vec3(a + Vec3::UnitZ()); });
+  b.patch({s, se, ne, m}, r);
+  b.patch({m, ne, nw}, r);
+  b.patch({sw, s, m, nw}, r);
+  PatchLayout l = b.finish();
+  test::expect_valid_cover(l);
+  move_corner(l, m, Vec3(0.374, 0.626, 0));
+  EXPECT_EQ(l.corner(m).vertex, grid_vertex(8, 3, 5));
+  for (CurveId k : curves_at(l, m)) expect_straight(l, k);
+  test::expect_valid_cover(l);
+}
+
+TEST(MoveCorner, refusals_leave_the_layout_as_it_was) {
+  PatchLayout l = test::four_quads(8);
+  test::expect_refused(l, [](PatchLayout& x) { move_corner(x, CornerId(8), Vec3(1, 0.5, 0)); }, "onto the mesh boundary");
+  PatchLayout o = test::octahedron(3);
+  const Vec3 plus_x = o.base().position(o.corner(CornerId(0)).vertex);
+  test::expect_refused(o, [&](PatchLayout& x) { move_corner(x, CornerId(4), plus_x); }, "is where corner 0 is");
+}
+
+TEST(MoveCorner, bad_arguments_are_invalid_input) {
+  PatchLayout l = test::four_quads(8);
+  EXPECT_THROW(move_corner(l, CornerId(99), Vec3(0.5, 0.5, 0)), InvalidInputError);
+  EXPECT_THROW(move_corner(l, CornerId(8), Vec3(0.5, 0.5, 0.5)), InvalidInputError);  // off the mesh
+  test::expect_same_layout(l, test::four_quads(8));
+}
+
+}  // namespace
+}  // namespace meshfit

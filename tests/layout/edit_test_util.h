@@ -1,0 +1,66 @@
+#pragma once
+// Checks shared by the editing tests.
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "layout_test_util.h"
+#include "meshfit/layout/edit_transaction.h"
+#include "meshfit/layout/patch_layout.h"
+
+namespace meshfit::test {
+
+inline double mesh_area(const SurfaceMesh& m) {
+  double a = 0;
+  for (std::size_t f = 0; f < m.n_faces(); ++f) a += m.face_area(Face(f));
+  return a;
+}
+
+//! The layout is valid, every live patch has area, and the patches' areas (from the cut mesh) sum to the mesh's.
+inline void expect_valid_cover(const PatchLayout& layout) {
+  const auto violations = validate_layout(layout);
+  ASSERT_TRUE(violations.empty()) << list_violations(violations);
+  const CutLayout cut = layout.cut();
+  std::vector<double> area(layout.patches.size(), 0.0);
+  for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f) area[cut.face_patch[f].index()] += cut.mesh.face_area(Face(f));
+  double total = 0;
+  for (std::size_t p = 0; p < area.size(); ++p) {
+    if (!layout.patches[p].alive) continue;
+    EXPECT_GT(area[p], 0.0) << "patch " << p;
+    total += area[p];
+  }
+  EXPECT_NEAR(total, mesh_area(layout.base()), 1e-9 * mesh_area(layout.base()));
+}
+
+//! The distance from p to the nearest point of the curve's path.
+inline double distance_to_path(const PatchLayout& layout, CurveId k, const Vec3& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const SurfacePoint& q : layout.curve(k).path) best = std::min(best, (q.position(layout.base()) - p).norm());
+  return best;
+}
+
+//! The longest edge of the mesh.
+inline double longest_edge(const SurfaceMesh& m) {
+  double l = 0;
+  for (std::size_t e = 0; e < m.n_edges(); ++e) {
+    const Halfedge h = m.halfedge(Edge(e));
+    l = std::max(l, (m.position(m.to_vertex(h)) - m.position(m.from_vertex(h))).norm());
+  }
+  return l;
+}
+
+//! Runs `edit`, expects EditRefused whose message contains `part`, and the layout as before.
+template <class Edit>
+void expect_refused(PatchLayout& layout, Edit&& edit, const std::string& part) {
+  const PatchLayout before = layout;
+  try {
+    edit(layout);
+    ADD_FAILURE() << "the edit was not refused";
+  } catch (const EditRefused& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+  expect_same_layout(layout, before);
+}
+
+}  // namespace meshfit::test
