@@ -7,3 +7,4 @@ meshfit_test(segment_layout_command_corpus_test SOURCES segment_layout_command_c
 meshfit_test(segment_layout_test SOURCES segment_layout_test.cpp LABELS corpus)
 meshfit_test(edit_transaction_test SOURCES edit_transaction_test.cpp)
 meshfit_test(edit_corner_test SOURCES edit_corner_test.cpp)
+meshfit_test(edit_curve_test SOURCES edit_curve_test.cpp)
