@@ -180,6 +180,8 @@ inline std::string list_violations(const std::vector<LayoutViolation>& violation
 
 //! Same ids, alive flags and, for live elements, the same data.
 inline void expect_same_layout(const PatchLayout& a, const PatchLayout& b) {
+  ASSERT_EQ(a.base().n_faces(), b.base().n_faces()) << "the layouts belong to different meshes";
+  EXPECT_EQ(a.user_corners, b.user_corners);
   ASSERT_EQ(a.corners.size(), b.corners.size());
   ASSERT_EQ(a.curves.size(), b.curves.size());
   ASSERT_EQ(a.patches.size(), b.patches.size());

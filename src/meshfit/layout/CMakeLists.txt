@@ -9,4 +9,5 @@ meshfit_module(layout
     edit_routing.cpp
     edit_corner.cpp
     edit_curve.cpp
+    edit_user_corners.cpp
   DEPS meshfit_segmentation nlohmann_json::nlohmann_json)

@@ -167,6 +167,10 @@ json layout_to_json(const PatchLayout& layout) {
     for (const PatchSide& s : p.sides) sides.push_back({id_json(s.curve), s.forward});
     patches.push_back({{"id", i}, {"sides", std::move(sides)}});
   }
+  if (!layout.user_corners.empty()) {
+    json& user = j["user_corners"] = json::array();
+    for (const Vec3& p : layout.user_corners) user.push_back({p.x(), p.y(), p.z()});
+  }
   return j;
 }
 
@@ -265,6 +269,16 @@ PatchLayout layout_from_json(const json& j, std::shared_ptr<const SurfaceMesh> b
     }
   }
 
+  if (const auto user = j.find("user_corners"); user != j.end()) {
+    if (!user->is_array()) r.fail("user_corners", "expected an array of [x, y, z]");
+    for (std::size_t i = 0; i < user->size(); ++i) {
+      const std::string where = "user_corners[" + std::to_string(i) + "]";
+      const json& p = (*user)[i];
+      if (!p.is_array() || p.size() != 3) r.fail(where, "expected [x, y, z]");
+      layout.user_corners.emplace_back(r.number(p[0], where + "[0]"), r.number(p[1], where + "[1]"), r.number(p[2], where + "[2]"));
+    }
+  }
+
   // 3. Wings left out are derived from the patches.
   if (any_missing) {
     PatchLayout derived = layout;
@@ -293,7 +307,8 @@ PatchLayout layout_from_json(const json& j, std::shared_ptr<const SurfaceMesh> b
 std::string layout_to_text(const PatchLayout& layout) {
   const json j = layout_to_json(layout);
   std::string out = "{\n \"format\": " + j.at("format").dump() + ",\n \"mesh\": " + j.at("mesh").dump();
-  for (const char* key : {"corners", "curves", "patches"}) {
+  for (const char* key : {"corners", "curves", "patches", "user_corners"}) {
+    if (!j.contains(key)) continue;
     const json& a = j.at(key);
     out += ",\n \"" + std::string(key) + "\": [";
     for (std::size_t i = 0; i < a.size(); ++i) out += (i == 0 ? "\n  " : ",\n  ") + a[i].dump();

@@ -9,13 +9,16 @@
 //!  "curves": [{"id": 0, "start": 0, "end": 2, "left": 0, "right": null,
 //!              "left_prev": 3, "left_next": 1, "right_prev": null, "right_next": null,
 //!              "path": [{"v": 12}, {"e": [40, 41], "t": 0.25}, ..., {"v": 30}]}, ...],
-//!  "patches": [{"id": 0, "sides": [[0, true], [1, false], [2, true]]}, ...]}
+//!  "patches": [{"id": 0, "sides": [[0, true], [1, false], [2, true]]}, ...],
+//!  "user_corners": [[x, y, z], ...]}
 //! \endcode
 //! Ids are the positions in the arrays; a dead element keeps its slot as {"id": i, "alive": false}
 //! (its other data is not stored). Invalid ids are null. A path point is a base-mesh vertex
 //! {"v": index} or the point (1 - t) * from + t * to inside the edge {"e": [from, to], "t": t};
 //! doubles are written so that they read back bitwise equal. The wing keys may be left out when
 //! writing a layout by hand: missing ones are derived from the patches' side lists.
+//! "user_corners" (optional, written only when there are any) are the user's corner points the
+//! layout was segmented with (PatchLayout::user_corners); readers that do not know it ignore it.
 
 #include <filesystem>
 #include <memory>

@@ -81,6 +81,10 @@ class PatchLayout {
   std::vector<LayoutCorner> corners;
   std::vector<Curve> curves;
   std::vector<Patch> patches;
+  //! The user's corner points (paper §2.1) the layout was segmented with, as points on the mesh;
+  //! kept so that adding or removing one can segment again (see edit_user_corners.h). Empty for a
+  //! layout made without them.
+  std::vector<Vec3> user_corners;
 
   const LayoutCorner& corner(CornerId c) const { return corners[c.index()]; }
   const Curve& curve(CurveId k) const { return curves[k.index()]; }
