@@ -10,4 +10,5 @@ meshfit_module(layout
     edit_corner.cpp
     edit_curve.cpp
     edit_user_corners.cpp
+    edit_script.cpp
   DEPS meshfit_segmentation nlohmann_json::nlohmann_json)

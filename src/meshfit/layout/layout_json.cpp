@@ -1,11 +1,10 @@
 #include "meshfit/layout/layout_json.h"
 
 #include <cmath>
-#include <fstream>
 #include <optional>
-#include <sstream>
 
 #include "meshfit/core/atomic_file.h"
+#include "meshfit/core/text_file.h"
 #include "meshfit/core/error.h"
 #include "meshfit/layout/detail/curve_cut.h"
 #include "meshfit/mesh/mesh_hash.h"
@@ -323,18 +322,10 @@ void save_layout(const std::filesystem::path& path, const PatchLayout& layout) {
 
 PatchLayout load_layout(const std::filesystem::path& path, std::shared_ptr<const SurfaceMesh> base) {
   const std::string name = path.string();
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (status.type() == std::filesystem::file_type::not_found) throw IoError(name + ": no such file");
-  if (status.type() == std::filesystem::file_type::directory) throw IoError(name + ": is a directory, not a layout file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(name + ": cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw IoError(name + ": read failed");
+  const std::string text = read_text_file(path, "a layout file");
   json j;
   try {
-    j = json::parse(text.str());
+    j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw InvalidInputError(name + ": not valid JSON (" + e.what() + ")");
   }
