@@ -13,6 +13,7 @@
 
 #include "cli_common.h"
 #include "meshfit/core/error.h"
+#include "meshfit/layout/edit_script.h"
 #include "meshfit/layout/layout_json.h"
 #include "meshfit/layout/patch_layout.h"
 #include "meshfit/layout/rough_layout.h"
@@ -40,8 +41,9 @@ struct SegmentArgs {
   std::string colored;
   std::string curves;
   std::string report;
+  std::string edits;
   //! The layout is built only for the outputs that need it; --tiles alone stops after the tiles.
-  bool wants_layout() const { return !layout.empty() || !colored.empty() || !curves.empty(); }
+  bool wants_layout() const { return !layout.empty() || !colored.empty() || !curves.empty() || !edits.empty(); }
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -150,14 +152,16 @@ int run_segment(const SegmentArgs& args) {
     seconds["corners"] = seconds_since(t0);
   }
   const std::size_t n_user = options.corners.size();
+  std::optional<EditScript> script;
+  if (!args.edits.empty()) script = read_edit_script(args.edits);  // before the work: a bad script is exit 3 at once
 
   // Tiles (snapping the corners, and refining the mesh where the tiles run out of faces), and the
   // layout when an output needs it (refining again where the layout has no room).
   auto t0 = std::chrono::steady_clock::now();
   std::optional<SegmentedLayout> segmented;
   TiledMesh tiles_only;
+  SegmentLayoutOptions layout_options;
   if (args.wants_layout()) {
-    SegmentLayoutOptions layout_options;
     layout_options.tiles = options;
     layout_options.layout.smooth = !args.no_smooth;
     layout_options.max_layout_refinements = args.max_refinements;
@@ -183,6 +187,22 @@ int run_segment(const SegmentArgs& args) {
   std::optional<LayoutResult> layout;
   if (segmented && validation.valid()) layout = check_layout(std::move(segmented->rough), seconds);
   const bool layout_valid = layout && layout->violations.empty();
+
+  // The edit script, all or nothing (EditScriptError: exit 3, nothing written yet).
+  EditScriptReport edited;
+  if (layout_valid && script) {
+    t0 = std::chrono::steady_clock::now();
+    EditScriptOptions edit_options;
+    edit_options.segment = layout_options;
+    PatchLayout& pl = layout->rough.layout;
+    edited = apply_edit_script(pl, *script, edit_options);
+    layout->cut = pl.cut();
+    RoughLayoutReport& r = layout->rough.report;
+    r.triangles = r.quads = 0;
+    for (const Patch& p : pl.patches)
+      if (p.alive) (p.is_triangle() ? r.triangles : r.quads) += 1;
+    seconds["edits"] = seconds_since(t0);
+  }
 
   // Outputs: the tiles always (they are valid, or the evidence of a bug); the layout files only
   // when the layout is valid.
@@ -223,6 +243,7 @@ int run_segment(const SegmentArgs& args) {
     j["refined_faces"] = tiled.refined_faces;
     j["refined_because"] = refined_because;
     j["user_corners"] = n_user;
+    if (script) j["edits_applied"] = edited.applied;
     j["seed"] = args.seed;
     j["disk_test"] = disk_test_name(args.disk_test);
     j["tiles"] = tiles.n_tiles();
@@ -286,6 +307,9 @@ int run_segment(const SegmentArgs& args) {
   }
   for (const std::string* path : {&args.tiles, &args.layout, &args.colored, &args.curves})
     if (!path->empty()) std::cout << "written: " << *path << "\n";
+  if (edited.applied > 0) std::cout << "edits: " << edited.applied << " applied from " << args.edits << "\n";
+  if (edited.mesh_changed)
+    std::cerr << "meshfit: warning: the edits segmented again on a refined mesh; the layout belongs to that mesh, which is not written\n";
   if (layout && refined) {
     if (args.tiles.empty())
       std::cerr << "meshfit: warning: the mesh was refined, so the layout belongs to the refined mesh, which was not written:"
@@ -323,6 +347,9 @@ Command add_segment_command(CLI::App& parent) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app->add_flag("--no-smooth", args->no_smooth, "keep every curve's shortest path (no plane smoothing, Fig. 2)");
+  app->add_option("--edits", args->edits,
+                  "an edit script (meshfit-edits/1, docs/edit-scripts.md) applied to the layout before it is written;"
+                  " an edit that fails stops the command (exit 3) with nothing written");
   CLI::Option_group* outputs = app->add_option_group("Outputs");
   outputs->add_option("-o,--layout", args->layout, "output JSON: the patch layout (meshfit-layout/1) of the partitioned mesh");
   outputs->add_option("--tiles", args->tiles,

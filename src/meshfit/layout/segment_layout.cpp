@@ -22,6 +22,8 @@ SegmentedLayout segment_layout(std::shared_ptr<const SurfaceMesh> mesh, const Se
       for (Face& f : result.tiled.face_origin) f = origin[f.index()];
     try {
       result.rough = build_rough_layout(result.tiled.mesh, result.tiled.tiles, options.layout);
+      for (const SnappedCorner& s : snap_corners(*result.tiled.mesh, options.tiles.corners, options.tiles.snap))
+        result.rough.layout.user_corners.push_back(s.closest);
       layout_time();
       return result;
     } catch (const RoughLayoutError& e) {

@@ -23,7 +23,7 @@ struct SegmentLayoutOptions {
 
 struct SegmentedLayout {
   TiledMesh tiled;                           //!< the mesh partitioned (input, or refined) and its tiles
-  RoughLayout rough;                         //!< the layout, on `*tiled.mesh`
+  RoughLayout rough;                         //!< the layout, on `*tiled.mesh`; its user_corners are the corner points snapped to it
   int layout_refinements = 0;                //!< passes asked for by the layout
   std::vector<std::string> refined_because;  //!< per such pass, the failure that asked for it
   double tiles_seconds = 0, layout_seconds = 0;  //!< over all passes
