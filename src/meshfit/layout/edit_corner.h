@@ -23,8 +23,9 @@ namespace meshfit {
 //! - odd valence, and interior curves at a boundary corner: the plane through A, B and M', the point of
 //!   those patches closest to the midpoint of the straight segment AB ("project the middle point of
 //!   the straight line connecting A and B to M", Fig. 4b).
-//! When that plane is degenerate (A, B and C or M' collinear, as on a flat region) or its walk fails,
-//! the normal section through A and B (the plane containing the mean surface normal at them) is tried.
+//! When that plane is degenerate (A, B and C or M' collinear), nearly tangent to the surface at A or
+//! B (on a flat region the paper's plane is the surface's own plane), or its walk fails, the normal
+//! section through A and B (the plane containing the mean surface normal at them) is tried.
 //! Of the two ways a plane leaves A, the one reaching B inside the patches is taken. Boundary curves
 //! keep following the boundary.
 //! \throw InvalidInputError for an unknown corner, or `to` off the mesh.
