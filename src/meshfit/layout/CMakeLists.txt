@@ -11,4 +11,9 @@ meshfit_module(layout
     merge_patches.cpp
     split_patch.cpp
     quadrangulate.cpp
+    edit_routing.cpp
+    edit_corner.cpp
+    edit_curve.cpp
+    edit_user_corners.cpp
+    edit_script.cpp
   DEPS meshfit_segmentation nlohmann_json::nlohmann_json)
