@@ -1,6 +1,11 @@
 #include "cli_common.h"
 
+#include <sys/resource.h>
+
+#include <map>
+
 #include "meshfit/core/atomic_file.h"
+#include "meshfit/segmentation/corners.h"
 
 namespace meshfit::cli {
 
@@ -13,6 +18,40 @@ LoadOptions InputOptions::load_options() const {
   LoadOptions o;
   o.build.split_non_manifold_vertices = repair;
   return o;
+}
+
+void SegmentationArgs::add_to(CLI::App& app) {
+  app.add_option("--corners", corners, "corner points: lines of 'x y z' (# comments) or JSON {\"corners\": [[x,y,z],...]}");
+  app.add_option("--corner-tolerance", corner_tolerance,
+                 "largest distance of a corner point from the mesh (default 1e-3 x bounding-box diagonal)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "seed for the face picked in components without corners")->capture_default_str();
+  const std::map<std::string, DiskTest> tests{{"exact", DiskTest::exact}, {"paper", DiskTest::paper}};
+  app.add_option("--disk-test", disk_test, "exact (default) or paper (the paper's literal test)")
+      ->transform(CLI::CheckedTransformer(tests, CLI::ignore_case));
+  app.add_option("--max-refinements", max_refinements,
+                 "refine the mesh (midpoint splits) at most this many times where the tiles, and again where the curves, run out of room; 0: never")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_flag("--no-smooth", no_smooth, "keep every curve's shortest path (no plane smoothing, Fig. 2)");
+}
+
+SegmentLayoutOptions SegmentationArgs::options() const {
+  SegmentLayoutOptions o;
+  o.tiles.tiles.seed = seed;
+  o.tiles.tiles.disk_test = disk_test;
+  o.tiles.max_refinements = max_refinements;
+  o.tiles.snap.tolerance = corner_tolerance;
+  if (!corners.empty()) o.tiles.corners = read_corner_points(corners);  // IoError (exit 3) for a missing file
+  o.layout.smooth = !no_smooth;
+  o.max_layout_refinements = max_refinements;
+  return o;
+}
+
+std::size_t peak_rss_bytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<std::size_t>(usage.ru_maxrss) * 1024;  // kilobytes on Linux
 }
 
 nlohmann::json problems_json(const BuildResult& build) {

@@ -1,12 +1,15 @@
 #pragma once
 // Shared pieces of the `meshfit` subcommands.
 
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "meshfit/layout/segment_layout.h"
 #include "meshfit/mesh/load_mesh.h"
 
 namespace meshfit::cli {
@@ -25,6 +28,23 @@ struct InputOptions {
   LoadOptions load_options() const;
 };
 
+//! The automatic segmentation's options (paper 2.1-2.3), shared by `segment` and `fit`: user
+//! corners, seed, disk test, refinement bound, smoothing.
+struct SegmentationArgs {
+  std::string corners;
+  std::optional<double> corner_tolerance;
+  std::uint64_t seed = TileOptions{}.seed;
+  DiskTest disk_test = DiskTest::exact;
+  int max_refinements = SegmentTilesOptions{}.max_refinements;
+  bool no_smooth = false;
+  void add_to(CLI::App& app);
+  //! The options, with the corner file read (IoError / InvalidInputError naming it).
+  SegmentLayoutOptions options() const;
+};
+
+//! The process's peak resident memory so far, in bytes (getrusage).
+std::size_t peak_rss_bytes();
+
 //! The problems of a build as JSON (kind, action, count, first, message).
 nlohmann::json problems_json(const BuildResult& build);
 
@@ -34,5 +54,6 @@ void write_json_file(const std::string& path, const nlohmann::json& j);
 Command add_info_command(CLI::App& parent);
 Command add_segment_command(CLI::App& parent);
 Command add_edit_command(CLI::App& parent);
+Command add_fit_command(CLI::App& parent);
 
 }  // namespace meshfit::cli

@@ -30,12 +30,7 @@ namespace {
 
 struct SegmentArgs {
   InputOptions input;
-  std::string corners;
-  std::optional<double> corner_tolerance;
-  std::uint64_t seed = TileOptions{}.seed;
-  DiskTest disk_test = DiskTest::exact;
-  int max_refinements = SegmentTilesOptions{}.max_refinements;
-  bool no_smooth = false;
+  SegmentationArgs segmentation;
   std::string layout;   // -o
   std::string tiles;
   std::string colored;
@@ -141,30 +136,20 @@ int run_segment(const SegmentArgs& args) {
   // Not owning: `loaded` outlives the result.
   const std::shared_ptr<const SurfaceMesh> input(std::shared_ptr<const SurfaceMesh>(), &loaded.build.mesh);
 
-  SegmentTilesOptions options;
-  options.tiles.seed = args.seed;
-  options.tiles.disk_test = args.disk_test;
-  options.max_refinements = args.max_refinements;
-  options.snap.tolerance = args.corner_tolerance;
-  if (!args.corners.empty()) {
-    auto t0 = std::chrono::steady_clock::now();
-    options.corners = read_corner_points(args.corners);  // IoError (exit 3) for a missing file
-    seconds["corners"] = seconds_since(t0);
-  }
+  auto t0 = std::chrono::steady_clock::now();
+  SegmentLayoutOptions layout_options = args.segmentation.options();  // reads the corner file
+  if (!args.segmentation.corners.empty()) seconds["corners"] = seconds_since(t0);
+  const SegmentTilesOptions& options = layout_options.tiles;
   const std::size_t n_user = options.corners.size();
   std::optional<EditScript> script;
   if (!args.edits.empty()) script = read_edit_script(args.edits);  // before the work: a bad script is exit 3 at once
 
   // Tiles (snapping the corners, and refining the mesh where the tiles run out of faces), and the
   // layout when an output needs it (refining again where the layout has no room).
-  auto t0 = std::chrono::steady_clock::now();
+  t0 = std::chrono::steady_clock::now();
   std::optional<SegmentedLayout> segmented;
   TiledMesh tiles_only;
-  SegmentLayoutOptions layout_options;
   if (args.wants_layout()) {
-    layout_options.tiles = options;
-    layout_options.layout.smooth = !args.no_smooth;
-    layout_options.max_layout_refinements = args.max_refinements;
     segmented = segment_layout(input, layout_options);  // TopologyError: exit 3
     seconds["tiles"] = segmented->tiles_seconds;
     seconds["layout"] = segmented->layout_seconds;
@@ -244,8 +229,8 @@ int run_segment(const SegmentArgs& args) {
     j["refined_because"] = refined_because;
     j["user_corners"] = n_user;
     if (script) j["edits_applied"] = edited.applied;
-    j["seed"] = args.seed;
-    j["disk_test"] = disk_test_name(args.disk_test);
+    j["seed"] = args.segmentation.seed;
+    j["disk_test"] = disk_test_name(args.segmentation.disk_test);
     j["tiles"] = tiles.n_tiles();
     j["corners"] = tiles.corners.size();
     j["corners_by_reason"] = reasons;
@@ -260,7 +245,7 @@ int run_segment(const SegmentArgs& args) {
       const PatchLayout& pl = layout->rough.layout;
       j["patches"] = {{"triangles", r.triangles}, {"quads", r.quads}};
       j["curves"] = pl.n_alive_curves();
-      j["smooth"] = !args.no_smooth;
+      j["smooth"] = !args.segmentation.no_smooth;
       j["smoothed"] = r.smoothed;
       j["smoothing_fallbacks"] = r.smoothing_fallbacks;
       j["fallback_reasons"] = r.fallback_reasons;
@@ -333,20 +318,7 @@ Command add_segment_command(CLI::App& parent) {
       "again, also write --tiles and load the layout against that PLY. Without refinement the layout belongs to INPUT.\n"
       "With --tiles as the only output the layout is not built.");
   args->input.add_to(*app);
-  app->add_option("--corners", args->corners,
-                  "corner points: lines of 'x y z' (# comments) or JSON {\"corners\": [[x,y,z],...]}");
-  app->add_option("--corner-tolerance", args->corner_tolerance,
-                  "largest distance of a corner point from the mesh (default 1e-3 x bounding-box diagonal)")
-      ->check(CLI::PositiveNumber);
-  app->add_option("--seed", args->seed, "seed for the face picked in components without corners")->capture_default_str();
-  const std::map<std::string, DiskTest> tests{{"exact", DiskTest::exact}, {"paper", DiskTest::paper}};
-  app->add_option("--disk-test", args->disk_test, "exact (default) or paper (the paper's literal test)")
-      ->transform(CLI::CheckedTransformer(tests, CLI::ignore_case));
-  app->add_option("--max-refinements", args->max_refinements,
-                  "refine the mesh (midpoint splits) at most this many times where the tiles, and again where the curves, run out of room; 0: never")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app->add_flag("--no-smooth", args->no_smooth, "keep every curve's shortest path (no plane smoothing, Fig. 2)");
+  args->segmentation.add_to(*app);
   app->add_option("--edits", args->edits,
                   "an edit script (meshfit-edits/1, docs/edit-scripts.md) applied to the layout before it is written;"
                   " an edit that fails stops the command (exit 3) with nothing written");

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::add_info_command(app));
   commands.push_back(cli::add_segment_command(app));
   commands.push_back(cli::add_edit_command(app));
+  commands.push_back(cli::add_fit_command(app));
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,307 @@
+// meshfit fit INPUT -o OUT... : the whole job. Read and check the mesh, segment it (or load a
+// layout), apply an edit script, make every patch a quad, fit the B-spline network and write it
+// (STEP, IGES, OBJ, JSON), with a deviation picture and a JSON report.
+
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli_common.h"
+#include "progress.h"
+#include "meshfit/core/error.h"
+#include "meshfit/export/deviation.h"
+#include "meshfit/export/export_network.h"
+#include "meshfit/fit/fit_input.h"
+#include "meshfit/fit/fit_patches.h"
+#include "meshfit/layout/edit_script.h"
+#include "meshfit/layout/layout_json.h"
+#include "meshfit/layout/quadrangulate.h"
+#include "meshfit/layout/segment_layout.h"
+#include "meshfit/mesh/mesh_hash.h"
+#include "meshfit/mesh/mesh_info.h"
+
+namespace meshfit::cli {
+namespace {
+
+struct FitArgs {
+  InputOptions input;
+  SegmentationArgs segmentation;
+  std::string layout;  // --layout: use this layout instead of segmenting
+  std::string edits;
+  std::optional<int> control_points;
+  std::optional<double> tolerance;
+  bool absolute = false;
+  Parametrization parametrization = FitOptions{}.parametrization;
+  double smoothing = FitOptions{}.smoothing;
+  int max_control_points = FitOptions{}.max_control_points;
+  int threads = 0;
+  std::vector<std::string> outputs;
+  std::string deviation;
+  std::optional<double> deviation_scale;
+  std::string units = "mm";
+  std::string product;
+  int obj_resolution = ExportOptions{}.obj_resolution;
+  std::string report;
+  bool quiet = false;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+nlohmann::json quality_json(const QuadQuality& q) {
+  return {{"quads", q.quads}, {"angle_min", q.angle_min}, {"angle_max", q.angle_max}, {"angle_median", q.angle_median},
+          {"side_ratio_max", q.ratio_max}, {"side_ratio_median", q.ratio_median}};
+}
+
+nlohmann::json quadrangulate_json(const QuadrangulateReport& r) {
+  return {{"triangles_before", r.triangles_before}, {"quads_before", r.quads_before}, {"pairs_merged", r.pairs_merged},
+          {"triangles_split", r.triangles_split}, {"quads_split_two", r.quads_split_two}, {"quads_split_four", r.quads_split_four},
+          {"quads_after", r.quads_after}, {"smoothed", r.smoothed}, {"quality_before", quality_json(r.before)},
+          {"quality_after", quality_json(r.after)}};
+}
+
+nlohmann::json shape_json(const ShapeSummary& s) {
+  return {{"faces", s.faces},           {"shells", s.shells},
+          {"closed_shells", s.closed_shells}, {"solids", s.solids},
+          {"volume", s.volume},         {"free_edges", s.free_edges},
+          {"free_edge_loops", s.free_edge_loops}, {"valid", s.valid}};
+}
+
+struct Stats {
+  double max = 0, rms = 0;
+};
+Stats stats(const std::vector<double>& d, std::size_t n) {
+  Stats s;
+  double sum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    s.max = std::max(s.max, d[i]);
+    sum += d[i] * d[i];
+  }
+  s.rms = n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+  return s;
+}
+
+int run_fit(const FitArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  std::optional<tbb::global_control> threads;
+  if (args.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(args.threads));
+  Progress progress(args.quiet);
+  nlohmann::json seconds = nlohmann::json::object();
+
+  // 0. Everything that can be checked before the work: output extensions, the unit, the scripts.
+  std::vector<std::filesystem::path> outputs(args.outputs.begin(), args.outputs.end());
+  for (const auto& o : outputs) export_format(o);  // InvalidInputError for an unknown extension
+  ExportOptions export_options;
+  export_options.cad.units = parse_length_unit(args.units);
+  export_options.obj_resolution = args.obj_resolution;
+  std::optional<EditScript> script;
+  if (!args.edits.empty()) script = read_edit_script(args.edits);
+
+  // 1. Read and check the mesh.
+  progress.stage("read");
+  const LoadedMesh loaded = load_mesh_or_throw(args.input.input, args.input.load_options());
+  seconds["read"] = loaded.read_seconds;
+  seconds["build"] = loaded.build_seconds;
+  const std::shared_ptr<const SurfaceMesh> input(std::shared_ptr<const SurfaceMesh>(), &loaded.build.mesh);
+  const MeshInfo info = compute_mesh_info(*input);
+  if (!args.product.empty()) export_options.cad.product_name = args.product;
+  else export_options.cad.product_name = std::filesystem::path(loaded.source).stem().string();
+
+  // 2. The layout: segmented (tiles, their dual, smoothing: paper 2.1-2.3) or loaded.
+  SegmentLayoutOptions segment_options = args.segmentation.options();
+  PatchLayout layout;
+  std::size_t tiles = 0, refinements = 0;
+  if (args.layout.empty()) {
+    progress.stage("segment");
+    SegmentedLayout segmented = segment_layout(input, segment_options);
+    seconds["tiles"] = segmented.tiles_seconds;
+    seconds["layout"] = segmented.layout_seconds;
+    tiles = segmented.tiled.tiles.n_tiles();
+    refinements = segmented.tiled.refined_because.size() + segmented.refined_because.size();
+    layout = std::move(segmented.rough.layout);
+  } else {
+    progress.stage("layout");
+    auto t0 = std::chrono::steady_clock::now();
+    layout = load_layout(args.layout, input);
+    seconds["layout"] = seconds_since(t0);
+  }
+  const std::size_t corners = layout.n_alive_corners();
+
+  // 3. The user's edits (paper 2.4), replayed in order; all or nothing.
+  if (script) {
+    progress.stage("edits");
+    auto t0 = std::chrono::steady_clock::now();
+    EditScriptOptions edit_options;
+    edit_options.segment = segment_options;
+    apply_edit_script(layout, *script, edit_options);
+    seconds["edits"] = seconds_since(t0);
+  }
+
+  // 4. Quads only.
+  progress.stage("quadrangulate");
+  auto t0 = std::chrono::steady_clock::now();
+  const QuadrangulateReport quads = quadrangulate(layout);
+  seconds["quadrangulate"] = seconds_since(t0);
+
+  // 5. Cut and fit (paper 3).
+  progress.stage("cut");
+  t0 = std::chrono::steady_clock::now();
+  const CutLayout cut = layout.cut();
+  const FitInput fit_input = fit_input_from_layout(layout, cut);
+  seconds["cut"] = seconds_since(t0);
+
+  progress.stage("fit");
+  FitOptions fit_options;
+  if (args.control_points) fit_options.control_points = *args.control_points;
+  fit_options.tolerance = args.tolerance;
+  fit_options.absolute_tolerance = args.absolute;
+  fit_options.max_control_points = args.max_control_points;
+  fit_options.parametrization = args.parametrization;
+  fit_options.smoothing = args.smoothing;
+  t0 = std::chrono::steady_clock::now();
+  const FitResult fitted = fit_patches(cut.mesh, fit_input, fit_options);
+  seconds["fit"] = seconds_since(t0);
+  const FitReport& fr = fitted.report;
+
+  // 6. Deviation of the input's vertices (the cut mesh keeps them first, with their indices).
+  progress.stage("deviation");
+  t0 = std::chrono::steady_clock::now();
+  const std::vector<double> distances = vertex_deviation(cut.mesh, fit_input, fitted.network);
+  const std::size_t n_input = input->n_vertices();
+  const Stats dev = stats(distances, n_input);
+  seconds["deviation"] = seconds_since(t0);
+
+  // 7. Outputs: the shape is built and checked once, each file is written whole or not at all.
+  progress.stage("export");
+  t0 = std::chrono::steady_clock::now();
+  std::optional<ShapeSummary> shape;
+  if (!outputs.empty()) shape = export_network(outputs, fitted.network, fit_input.patch_sides, export_options);
+  if (!args.deviation.empty()) {
+    const double scale = args.deviation_scale ? *args.deviation_scale : fr.tolerance ? *fr.tolerance : std::max(dev.max, 1e-300);
+    write_deviation_ply(args.deviation, *input, std::vector<double>(distances.begin(), distances.begin() + n_input), scale);
+  }
+  seconds["export"] = seconds_since(t0);
+  progress.done();
+  seconds["total"] = seconds_since(start);
+
+  const double diagonal = info.diagonal;
+  auto relative = [&](double d) { return diagonal > 0 ? d / diagonal : 0.0; };
+  if (!args.report.empty()) {
+    nlohmann::json j;
+    j["input"] = loaded.source;
+    j["mesh_hash"] = mesh_hash(*input);
+    j["faces"] = input->n_faces();
+    j["vertices"] = input->n_vertices();
+    j["components"] = info.components.size();
+    std::size_t genus = 0;
+    for (const auto& c : info.components) genus += c.genus;
+    j["genus"] = genus;
+    j["boundary_loops"] = info.boundary_loops;
+    j["diagonal"] = diagonal;
+    j["tiles"] = tiles;
+    j["refinements"] = refinements;
+    j["corners"] = layout.n_alive_corners();
+    j["corners_before_quadrangulation"] = corners;
+    j["patches"] = fit_input.n_patches();
+    j["quadrangulation"] = quadrangulate_json(quads);
+    j["control_points"] = fr.control_points;
+    j["degree"] = fr.degree;
+    j["parametrization"] = parametrization_name(fr.parametrization);
+    j["corrections"] = fr.corrections;
+    j["tried_control_points"] = fr.tried_control_points;
+    j["rms_history"] = fr.rms_history;
+    j["tolerance"] = fr.tolerance ? nlohmann::json(*fr.tolerance) : nlohmann::json(nullptr);
+    j["tolerance_met"] = fr.tolerance_met;
+    j["c0_gap"] = fr.c0_gap;
+    j["flipped_faces"] = fr.flipped_faces;
+    j["fit_points"] = {{"count", fr.n_points}, {"max", fr.max_distance}, {"rms", fr.rms_distance},
+                       {"max_relative", fr.max_relative()}, {"rms_relative", fr.rms_relative()}};
+    j["deviation"] = {{"vertices", n_input}, {"max", dev.max}, {"rms", dev.rms},
+                      {"max_relative", relative(dev.max)}, {"rms_relative", relative(dev.rms)}};
+    nlohmann::json per_patch = nlohmann::json::array();
+    for (const auto& p : fr.patches)
+      per_patch.push_back({{"points", p.n_points}, {"max", p.max_distance}, {"rms", p.rms_distance}, {"flipped_faces", p.flipped_faces}});
+    j["per_patch"] = per_patch;
+    if (shape) j["shape"] = shape_json(*shape);
+    j["outputs"] = args.outputs;
+    if (!args.deviation.empty()) j["deviation_ply"] = args.deviation;
+    j["problems"] = problems_json(loaded.build);
+    j["seconds"] = seconds;
+    j["peak_rss_bytes"] = peak_rss_bytes();
+    write_json_file(args.report, j);
+  }
+
+  if (!args.quiet) {
+    std::cout << "mesh: " << input->n_faces() << " faces, " << info.components.size() << " components, diagonal " << diagonal << "\n";
+    std::cout << "patches: " << fit_input.n_patches() << " quads (" << quads.triangles_before << " triangles merged or split), "
+              << layout.n_alive_corners() << " corners\n";
+    std::cout << "fit: " << fr.control_points << "x" << fr.control_points << " control points per patch, "
+              << parametrization_name(fr.parametrization) << " parameters, " << fr.corrections << " corrections\n";
+    std::cout << "deviation: max " << dev.max << " (" << relative(dev.max) << " of the diagonal), rms " << dev.rms << " ("
+              << relative(dev.rms) << ")\n";
+    if (fr.tolerance)
+      std::cout << "tolerance: " << *fr.tolerance << (fr.tolerance_met ? " met" : " NOT met (raise --max-control-points)") << "\n";
+    std::cout << "C0 gap between neighbouring patches: " << fr.c0_gap << "\n";
+    if (shape)
+      std::cout << "shape: " << shape->faces << " faces, " << shape->shells << " shells (" << shape->closed_shells << " closed), "
+                << shape->solids << " solids, " << shape->free_edges << " free edges\n";
+    for (const auto& o : args.outputs) std::cout << "written: " << o << "\n";
+    if (!args.deviation.empty()) std::cout << "written: " << args.deviation << "\n";
+    std::cout << "time: " << seconds["total"].get<double>() << " s\n";
+  }
+  if (!fr.tolerance_met)
+    std::cerr << "meshfit: warning: the tolerance " << *fr.tolerance << " was not met with up to " << args.max_control_points
+              << " control points per side (max deviation " << fr.max_distance << "); raise --max-control-points or segment finer\n";
+  return 0;
+}
+
+}  // namespace
+
+Command add_fit_command(CLI::App& parent) {
+  auto args = std::make_shared<FitArgs>();
+  CLI::App* app = parent.add_subcommand("fit", "Fit a network of cubic B-spline patches to a mesh and write it as STEP, IGES, OBJ or JSON");
+  args->input.add_to(*app);
+  args->segmentation.add_to(*app);
+  app->add_option("--layout", args->layout, "use this patch layout (meshfit-layout/1, from `meshfit segment -o` or `meshfit edit`) instead of segmenting");
+  app->add_option("--edits", args->edits, "edit script (meshfit-edits/1) applied to the layout before fitting");
+  auto* n = app->add_option("--control-points", args->control_points, "control points per patch side (the same for every patch)")
+                ->check(CLI::Range(4, 200));
+  auto* t = app->add_option("--tolerance", args->tolerance,
+                            "largest allowed vertex deviation, relative to the bounding-box diagonal unless --absolute; "
+                            "raises the control points until it is met")
+                ->check(CLI::PositiveNumber);
+  n->excludes(t);
+  app->add_flag("--absolute", args->absolute, "--tolerance is a distance, not a fraction of the diagonal")->needs(t);
+  app->add_option("--max-control-points", args->max_control_points, "highest control-point count tried for --tolerance")
+      ->check(CLI::Range(4, 200))->capture_default_str();
+  const std::map<std::string, Parametrization> methods{
+      {"coons", Parametrization::coons}, {"harmonic", Parametrization::harmonic}, {"auto", Parametrization::automatic}};
+  app->add_option("--parametrization", args->parametrization,
+                  "initial parameters: coons (the paper's projection onto the boundary surface), harmonic (mean-value map, never folds)"
+                  " or auto (coons unless it folds)")
+      ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case));
+  app->add_option("--smoothing", args->smoothing, "thin-plate fairness weight (scale-free; 0: none)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app->add_option("--threads", args->threads, "worker threads (default: all cores); results do not depend on it")->check(CLI::NonNegativeNumber);
+  app->add_option("-o,--output", args->outputs, "output file(s) by extension: .step/.stp, .iges/.igs, .obj, .json (several allowed)");
+  app->add_option("--deviation", args->deviation, "output PLY: the input mesh coloured by distance to the surfaces, with the distance per vertex");
+  app->add_option("--deviation-scale", args->deviation_scale, "distance shown red in --deviation (default: the tolerance, else the largest deviation)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--units", args->units, "length unit declared in STEP/IGES: mm cm m in ft")->capture_default_str();
+  app->add_option("--product", args->product, "product name in STEP/IGES (default: the input's file name)");
+  app->add_option("--obj-resolution", args->obj_resolution, "OBJ output: segments per patch side")->check(CLI::Range(1, 1000))->capture_default_str();
+  app->add_option("--report", args->report, "write a JSON report");
+  app->add_flag("-q,--quiet", args->quiet, "no progress and no summary");
+  return {app, [args] { return run_fit(*args); }};
+}
+
+}  // namespace meshfit::cli
