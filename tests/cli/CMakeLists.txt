@@ -1,1 +1,2 @@
 meshfit_test(info_command_test SOURCES info_command_test.cpp)
+meshfit_test(fit_command_test SOURCES fit_command_test.cpp)

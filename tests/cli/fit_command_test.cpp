@@ -1,0 +1,151 @@
+// meshfit fit end to end: the written STEP / IGES read back with OpenCASCADE, reports, options,
+// refusals.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.h"
+#include "meshfit/export/read_cad.h"
+#include "meshfit/mesh/load_mesh.h"
+#include "meshfit/mesh/mesh_info.h"
+
+namespace meshfit {
+namespace {
+
+nlohmann::json read_json(const std::filesystem::path& p) { return nlohmann::json::parse(test::read_file(p)); }
+
+struct Fitted {
+  test::CliResult run;
+  nlohmann::json report;
+};
+
+Fitted fit(const std::string& input, const test::TempDir& dir, std::vector<std::string> extra = {}) {
+  std::vector<std::string> args = {"fit", input, "--report", (dir / "report.json").string(), "--quiet"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  Fitted f{test::run_cli(args), {}};
+  if (f.run.exit_code == 0) f.report = read_json(dir / "report.json");
+  return f;
+}
+
+// The distances from the input's vertices to the read-back faces agree with the report's.
+void expect_deviation_matches(const std::string& input, const BrepShape& shape, const nlohmann::json& report) {
+  const LoadedMesh mesh = load_mesh_or_throw(input);
+  std::vector<Vec3> points;
+  for (std::size_t v = 0; v < mesh.build.mesh.n_vertices(); ++v) points.push_back(mesh.build.mesh.position(Vertex(v)));
+  const std::vector<double> d = distances_to_faces(shape, points);
+  double max = 0, sum = 0;
+  for (double x : d) max = std::max(max, x), sum += x * x;
+  const double diagonal = report["diagonal"].get<double>();
+  EXPECT_NEAR(max, report["deviation"]["max"].get<double>(), 1e-9 * diagonal);
+  EXPECT_NEAR(std::sqrt(sum / static_cast<double>(d.size())), report["deviation"]["rms"].get<double>(), 1e-9 * diagonal);
+}
+
+TEST(FitCommand, closed_mesh_gives_a_valid_closed_solid_in_step_and_iges) {
+  test::TempDir dir;
+  const Fitted f = fit("shape:icosphere", dir, {"-o", (dir / "s.step").string(), "-o", (dir / "s.igs").string()});
+  ASSERT_EQ(f.run.exit_code, 0) << f.run.err;
+  const std::size_t patches = f.report["patches"].get<std::size_t>();
+  EXPECT_GE(patches, 2u);
+  EXPECT_EQ(f.report["c0_gap"].get<double>(), 0.0);
+  const ShapeSummary step = summarize_shape(read_cad(dir / "s.step"));
+  EXPECT_TRUE(step.valid) << step.check_message;
+  EXPECT_EQ(step.faces, patches);
+  EXPECT_EQ(step.solids, 1u);
+  EXPECT_EQ(step.closed_shells, 1u);
+  EXPECT_EQ(step.free_edges, 0u);
+  EXPECT_GT(step.volume, 0);
+  EXPECT_EQ(f.report["shape"]["solids"].get<std::size_t>(), 1u);
+  const ShapeSummary iges = summarize_shape(read_cad(dir / "s.igs"));
+  EXPECT_TRUE(iges.valid) << iges.check_message;
+  EXPECT_EQ(iges.faces, patches);
+  expect_deviation_matches("shape:icosphere", read_cad(dir / "s.step"), f.report);
+}
+
+TEST(FitCommand, open_mesh_keeps_its_boundary_loops_as_free_edges) {
+  test::TempDir dir;
+  const Fitted f = fit("shape:cylinder", dir, {"-o", (dir / "c.step").string()});
+  ASSERT_EQ(f.run.exit_code, 0) << f.run.err;
+  const ShapeSummary s = summarize_shape(read_cad(dir / "c.step"));
+  EXPECT_TRUE(s.valid) << s.check_message;
+  EXPECT_EQ(s.faces, f.report["patches"].get<std::size_t>());
+  EXPECT_EQ(s.solids, 0u);
+  EXPECT_EQ(s.free_edge_loops, 2u);
+  EXPECT_EQ(s.open_free_edge_chains, 0u);
+  expect_deviation_matches("shape:cylinder", read_cad(dir / "c.step"), f.report);
+}
+
+TEST(FitCommand, four_boundary_corners_on_a_disk_give_one_quad_patch) {
+  test::TempDir dir;
+  test::write_file(dir / "corners.txt", "0 0 0\n1 0 0\n1 1 0\n0 1 0\n");
+  const Fitted f = fit("shape:height_field", dir,
+                       {"--corners", (dir / "corners.txt").string(), "--control-points", "10", "-o", (dir / "h.json").string()});
+  ASSERT_EQ(f.run.exit_code, 0) << f.run.err;
+  EXPECT_EQ(f.report["patches"].get<int>(), 1);
+  EXPECT_EQ(f.report["control_points"].get<int>(), 10);
+  EXPECT_LT(f.report["deviation"]["max_relative"].get<double>(), 1e-2);
+}
+
+TEST(FitCommand, results_do_not_depend_on_the_thread_count) {
+  test::TempDir dir;
+  const Fitted one = fit("shape:torus", dir, {"--threads", "1", "-o", (dir / "one.json").string()});
+  ASSERT_EQ(one.run.exit_code, 0) << one.run.err;
+  const Fitted two = fit("shape:torus", dir, {"--threads", "2", "-o", (dir / "two.json").string()});
+  ASSERT_EQ(two.run.exit_code, 0) << two.run.err;
+  EXPECT_EQ(test::read_file(dir / "one.json"), test::read_file(dir / "two.json"));
+}
+
+TEST(FitCommand, a_saved_layout_fits_like_the_segmentation_it_came_from) {
+  test::TempDir dir;
+  ASSERT_EQ(test::run_cli({"segment", "shape:genus2", "-o", (dir / "layout.json").string()}).exit_code, 0);
+  const Fitted direct = fit("shape:genus2", dir, {"-o", (dir / "direct.json").string()});
+  ASSERT_EQ(direct.run.exit_code, 0) << direct.run.err;
+  const Fitted loaded = fit("shape:genus2", dir, {"--layout", (dir / "layout.json").string(), "-o", (dir / "loaded.json").string()});
+  ASSERT_EQ(loaded.run.exit_code, 0) << loaded.run.err;
+  EXPECT_EQ(test::read_file(dir / "direct.json"), test::read_file(dir / "loaded.json"));
+}
+
+TEST(FitCommand, edits_are_applied_before_fitting) {
+  test::TempDir dir;
+  // Splitting every triangle into three quads (no merging) gives more patches than the default.
+  const Fitted plain = fit("shape:icosphere", dir, {});
+  ASSERT_EQ(plain.run.exit_code, 0) << plain.run.err;
+  test::write_file(dir / "bad.json", R"({"format": "meshfit-edits/1", "edits": [{"op": "merge", "patches": [0, 0]}]})");
+  const Fitted bad = fit("shape:icosphere", dir, {"--edits", (dir / "bad.json").string(), "-o", (dir / "x.step").string()});
+  EXPECT_EQ(bad.run.exit_code, 3);
+  EXPECT_NE(bad.run.err.find("edit 0 (merge)"), std::string::npos) << bad.run.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.step"));
+  test::write_file(dir / "q.json", R"({"format": "meshfit-edits/1", "edits": [{"op": "quadrangulate"}]})");
+  const Fitted edited = fit("shape:icosphere", dir, {"--edits", (dir / "q.json").string()});
+  ASSERT_EQ(edited.run.exit_code, 0) << edited.run.err;
+  EXPECT_EQ(edited.report["patches"], plain.report["patches"]);
+}
+
+TEST(FitCommand, deviation_ply_has_a_distance_per_input_vertex) {
+  test::TempDir dir;
+  const Fitted f = fit("shape:icosphere", dir, {"--deviation", (dir / "d.ply").string()});
+  ASSERT_EQ(f.run.exit_code, 0) << f.run.err;
+  const std::string ply = test::read_file(dir / "d.ply");
+  EXPECT_NE(ply.find("element vertex " + std::to_string(f.report["vertices"].get<std::size_t>())), std::string::npos);
+  EXPECT_NE(ply.find("property double deviation"), std::string::npos);
+}
+
+TEST(FitCommand, bad_outputs_are_refused_and_nothing_is_left) {
+  test::TempDir dir;
+  const Fitted unknown = fit("shape:icosphere", dir, {"-o", (dir / "a.step").string(), "-o", (dir / "b.xyz").string()});
+  EXPECT_EQ(unknown.run.exit_code, 3);
+  EXPECT_NE(unknown.run.err.find("b.xyz"), std::string::npos) << unknown.run.err;
+  const Fitted unwritable = fit("shape:icosphere", dir, {"-o", (dir / "a.step").string(), "-o", (dir / "missing" / "b.step").string()});
+  EXPECT_EQ(unwritable.run.exit_code, 3);
+  EXPECT_NE(unwritable.run.err.find("missing"), std::string::npos) << unwritable.run.err;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().filename(), "report.json") << "left behind: " << e.path();
+  const test::CliResult usage = test::run_cli({"fit", "shape:icosphere", "--control-points", "8", "--tolerance", "0.01"});
+  EXPECT_EQ(usage.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace meshfit
