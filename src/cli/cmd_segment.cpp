@@ -1,5 +1,6 @@
 // meshfit segment INPUT [--corners FILE] [--seed N] [--disk-test exact|paper] [--max-refinements N]
-//                 [-o LAYOUT.json] [--tiles OUT.ply] [--colored OUT.ply] [--curves OUT.obj] [--no-smooth] [--report FILE]
+//                 [-o LAYOUT.json] [--tiles OUT.ply] [--colored OUT.ply] [--curves OUT.obj] [--no-smooth] [--quads]
+//                 [--report FILE]
 
 #include <array>
 #include <chrono>
@@ -15,6 +16,7 @@
 #include "meshfit/core/error.h"
 #include "meshfit/layout/layout_json.h"
 #include "meshfit/layout/patch_layout.h"
+#include "meshfit/layout/quadrangulate.h"
 #include "meshfit/layout/rough_layout.h"
 #include "meshfit/mesh/mesh_hash.h"
 #include "meshfit/mesh/write_mesh.h"
@@ -35,6 +37,7 @@ struct SegmentArgs {
   DiskTest disk_test = DiskTest::exact;
   int max_refinements = SegmentTilesOptions{}.max_refinements;
   bool no_smooth = false;
+  bool quads = false;   // quadrangulate the automatic layout
   std::string layout;   // -o
   std::string tiles;
   std::string colored;
@@ -104,6 +107,29 @@ LayoutResult check_layout(RoughLayout rough, nlohmann::json& seconds) {
   for (const LayoutViolation& v : validate_layout(layout, result.cut ? &*result.cut : nullptr)) result.violations.push_back(v.message);
   seconds["validate"] = seconds["validate"].get<double>() + seconds_since(t0);
   return result;
+}
+
+std::pair<std::size_t, std::size_t> patch_counts(const PatchLayout& layout) {
+  std::size_t triangles = 0, quads = 0;
+  for (const Patch& p : layout.patches)
+    if (p.alive) (p.is_triangle() ? triangles : quads) += 1;
+  return {triangles, quads};
+}
+
+nlohmann::json quality_json(const QuadQuality& q) {
+  return {{"quads", q.quads},
+          {"angle_min", q.angle_min},
+          {"angle_max", q.angle_max},
+          {"angle_median", q.angle_median},
+          {"side_ratio_max", q.ratio_max},
+          {"side_ratio_median", q.ratio_median}};
+}
+
+nlohmann::json quadrangulate_json(const QuadrangulateReport& r) {
+  return {{"triangles_before", r.triangles_before}, {"quads_before", r.quads_before},   {"pairs_merged", r.pairs_merged},
+          {"triangles_split", r.triangles_split},   {"quads_split_two", r.quads_split_two}, {"quads_split_four", r.quads_split_four},
+          {"quads_after", r.quads_after},           {"smoothed", r.smoothed},             {"quality_before", quality_json(r.before)},
+          {"quality_after", quality_json(r.after)}};
 }
 
 void write_colored(const std::string& path, const PatchLayout& layout, const CutLayout& cut, const std::string& source) {
@@ -179,6 +205,14 @@ int run_segment(const SegmentArgs& args) {
   const TileValidation validation = validate_tiles(mesh, tiles);
   seconds["validate"] = seconds_since(t0);
 
+  // All quads when asked (EditRefused, a TopologyError, when the mesh has no room: exit 3).
+  std::optional<QuadrangulateReport> quadrangulation;
+  if (segmented && validation.valid() && args.quads) {
+    t0 = std::chrono::steady_clock::now();
+    quadrangulation = quadrangulate(segmented->rough.layout);
+    seconds["quadrangulate"] = seconds_since(t0);
+  }
+
   // The layout (only from valid tiles: invalid ones are reported below).
   std::optional<LayoutResult> layout;
   if (segmented && validation.valid()) layout = check_layout(std::move(segmented->rough), seconds);
@@ -237,7 +271,9 @@ int run_segment(const SegmentArgs& args) {
       for (const auto& v : layout->violations) violations.push_back({{"kind", "layout"}, {"message", v}});
       const RoughLayoutReport& r = layout->rough.report;
       const PatchLayout& pl = layout->rough.layout;
-      j["patches"] = {{"triangles", r.triangles}, {"quads", r.quads}};
+      const auto [n_triangles, n_quads] = patch_counts(pl);
+      j["patches"] = {{"triangles", n_triangles}, {"quads", n_quads}};
+      if (quadrangulation) j["quadrangulate"] = quadrangulate_json(*quadrangulation);
       j["curves"] = pl.n_alive_curves();
       j["smooth"] = !args.no_smooth;
       j["smoothed"] = r.smoothed;
@@ -272,8 +308,14 @@ int run_segment(const SegmentArgs& args) {
   if (layout) {
     const RoughLayoutReport& r = layout->rough.report;
     std::cout << "patches: " << r.triangles + r.quads << " (" << r.triangles << " triangles, " << r.quads << " quads), curves: "
-              << layout->rough.layout.n_alive_curves() << " (" << r.smoothed << " smoothed, " << r.smoothing_fallbacks
-              << " kept their shortest path)\n";
+              << r.curves << " (" << r.smoothed << " smoothed, " << r.smoothing_fallbacks << " kept their shortest path)\n";
+    if (quadrangulation) {
+      const QuadrangulateReport& q = *quadrangulation;
+      std::cout << "quads: " << q.quads_after << " (" << q.pairs_merged << " triangle pairs merged, " << q.triangles_split
+                << " triangles split into three; corner angles " << std::lround(q.after.angle_min) << ".." << std::lround(q.after.angle_max)
+                << " degrees, median " << std::lround(q.after.angle_median) << "; side ratio median " << q.after.ratio_median << ", max "
+                << q.after.ratio_max << "), curves: " << layout->rough.layout.n_alive_curves() << "\n";
+    }
   }
   if (!validation.valid()) {
     std::cerr << "meshfit: error: internal: the tiles break their invariants:\n" << validation.summary();
@@ -323,6 +365,9 @@ Command add_segment_command(CLI::App& parent) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app->add_flag("--no-smooth", args->no_smooth, "keep every curve's shortest path (no plane smoothing, Fig. 2)");
+  app->add_flag("--quads", args->quads,
+                "make every patch a quad (pair adjacent triangles, split the rest into three quads; paper 2.4); "
+                "the report's \"quadrangulate\" says how, with the quads' corner angles and side ratios");
   CLI::Option_group* outputs = app->add_option_group("Outputs");
   outputs->add_option("-o,--layout", args->layout, "output JSON: the patch layout (meshfit-layout/1) of the partitioned mesh");
   outputs->add_option("--tiles", args->tiles,

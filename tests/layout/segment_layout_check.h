@@ -118,7 +118,13 @@ inline nlohmann::json expect_consistent_segment_outputs(const std::string& input
   const auto mesh = std::make_shared<const SurfaceMesh>(load_mesh_or_throw(mesh_file).build.mesh);
   const PatchLayout layout = load_layout(dir / "l.json", mesh);  // validates, or throws with the violations
   EXPECT_TRUE(validate_layout(layout).empty());
-  EXPECT_EQ(layout.n_alive_corners(), j["tiles"].get<std::size_t>());  // one corner per tile
+  // One corner per tile (quadrangulation adds corners where it splits).
+  const bool quadrangulated = j.contains("quadrangulate");
+  if (quadrangulated) {
+    EXPECT_GE(layout.n_alive_corners(), j["tiles"].get<std::size_t>());
+  } else {
+    EXPECT_EQ(layout.n_alive_corners(), j["tiles"].get<std::size_t>());
+  }
 
   // The report agrees with the layout.
   std::size_t triangles = 0, quads = 0, interior = 0;
@@ -130,7 +136,10 @@ inline nlohmann::json expect_consistent_segment_outputs(const std::string& input
   EXPECT_EQ(j["patches"]["quads"].get<std::size_t>(), quads);
   EXPECT_EQ(triangles + quads, layout.n_alive_patches());
   EXPECT_EQ(j["curves"].get<std::size_t>(), layout.n_alive_curves());
-  EXPECT_EQ(j["smoothed"].get<std::size_t>() + j["smoothing_fallbacks"].get<std::size_t>(), j["smooth"].get<bool>() ? interior : 0);
+  // Smoothing counts are the rough layout's (before quadrangulation changed the curves).
+  if (!quadrangulated) {
+    EXPECT_EQ(j["smoothed"].get<std::size_t>() + j["smoothing_fallbacks"].get<std::size_t>(), j["smooth"].get<bool>() ? interior : 0);
+  }
 
   // The coloured PLY is the cut mesh, with a patch id per face.
   const CutLayout cut = layout.cut();

@@ -36,6 +36,22 @@ TEST(SegmentLayoutCommand, no_smooth_keeps_every_shortest_path) {
   EXPECT_EQ(j["smoothing_fallbacks"], 0);
 }
 
+TEST(SegmentLayoutCommand, quads_makes_every_patch_a_quad) {
+  for (const char* shape : {"shape:icosphere", "shape:genus2", "shape:cylinder"}) {
+    SCOPED_TRACE(shape);
+    const auto j = test::expect_consistent_segment_outputs(shape, {"--quads"});
+    ASSERT_FALSE(j.is_null());
+    EXPECT_EQ(j["patches"]["triangles"], 0);
+    const auto& q = j["quadrangulate"];
+    EXPECT_EQ(q["quads_after"], j["patches"]["quads"]);
+    EXPECT_EQ(q["quality_after"]["quads"], q["quads_after"]);
+    EXPECT_GT(q["triangles_before"].get<int>(), 0);
+    EXPECT_EQ(q["triangles_before"].get<int>(), 2 * q["pairs_merged"].get<int>() + q["triangles_split"].get<int>());
+    EXPECT_LE(q["quality_after"]["angle_min"].get<double>(), q["quality_after"]["angle_median"].get<double>());
+    EXPECT_GT(j["seconds"]["quadrangulate"].get<double>(), 0.0);
+  }
+}
+
 TEST(SegmentLayoutCommand, layout_alone_is_enough) {
   test::TempDir dir;
   const auto r = test::run_cli({"segment", "shape:icosphere", "-o", (dir / "l.json").string()});
