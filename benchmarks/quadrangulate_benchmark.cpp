@@ -29,12 +29,15 @@ const PatchLayout& cached_layout(const std::string& key, const SurfaceMesh& mesh
   return it->second;
 }
 
-void run(benchmark::State& state, const std::string& key, const SurfaceMesh& mesh) {
+// With merge = false every triangle is split, which exercises the routing inside patches.
+void run(benchmark::State& state, const std::string& key, const SurfaceMesh& mesh, bool merge) {
   const PatchLayout& layout = cached_layout(key, mesh);
   QuadrangulateReport r;
+  QuadrangulateOptions options;
+  options.merge = merge;
   for (auto _ : state) {
     PatchLayout copy = layout;
-    r = quadrangulate(copy);
+    r = quadrangulate(copy, options);
     benchmark::DoNotOptimize(copy.patches.data());
   }
   state.counters["faces"] = static_cast<double>(layout.base().n_faces());
@@ -50,9 +53,9 @@ void BM_Quadrangulate_SubdividedBunny(benchmark::State& state) {
     state.SkipWithError("dev corpus missing: run scripts/setup");
     return;
   }
-  run(state, "bunny" + std::to_string(iterations), *mesh);
+  run(state, "bunny" + std::to_string(iterations), *mesh, state.range(1) != 0);
 }
-BENCHMARK(BM_Quadrangulate_SubdividedBunny)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Quadrangulate_SubdividedBunny)->ArgsProduct({{0, 1, 2}, {1, 0}})->ArgNames({"subdivisions", "merge"})->Unit(benchmark::kMillisecond);
 
 // bones: the corpus mesh whose layout has triangles left over after the matching.
 void BM_Quadrangulate_Bones(benchmark::State& state) {
@@ -62,8 +65,8 @@ void BM_Quadrangulate_Bones(benchmark::State& state) {
     return;
   }
   const SurfaceMesh& mesh = bench::cached("bones", [&] { return build_mesh_or_throw(read_mesh(file)).mesh; });
-  run(state, "bones", mesh);
+  run(state, "bones", mesh, state.range(0) != 0);
 }
-BENCHMARK(BM_Quadrangulate_Bones)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Quadrangulate_Bones)->Arg(1)->Arg(0)->ArgName("merge")->Unit(benchmark::kMillisecond);
 
 }  // namespace

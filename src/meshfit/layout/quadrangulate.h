@@ -27,7 +27,9 @@ struct QuadrangulateOptions {
 };
 
 //! Shape statistics of a layout's quads. A corner angle is the angle between the two sides' first
-//! fifths (their chords from the corner to the point at 20% of their arc length); a quad's side
+//! fifths (their chords from the corner to the point at 20% of their arc length), in [0, 180]
+//! (unsigned: a reflex corner reads as its complement to 360, since the surface normal at a corner
+//! on a crease is too ambiguous to orient it); a quad's side
 //! ratio is its longest side's arc length over its shortest's. All zero when there are no quads.
 struct QuadQuality {
   std::size_t quads = 0;
