@@ -128,7 +128,7 @@ nlohmann::json quality_json(const QuadQuality& q) {
 nlohmann::json quadrangulate_json(const QuadrangulateReport& r) {
   return {{"triangles_before", r.triangles_before}, {"quads_before", r.quads_before},   {"pairs_merged", r.pairs_merged},
           {"triangles_split", r.triangles_split},   {"quads_split_two", r.quads_split_two}, {"quads_split_four", r.quads_split_four},
-          {"quads_after", r.quads_after},           {"smoothed", r.smoothed},             {"quality_before", quality_json(r.before)},
+          {"quads_after", r.quads_after},           {"smoothed", r.smoothed},             {"embedded_patches", r.embedded_patches},             {"quality_before", quality_json(r.before)},
           {"quality_after", quality_json(r.after)}};
 }
 

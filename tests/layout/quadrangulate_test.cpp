@@ -115,6 +115,14 @@ TEST_P(QuadrangulateShapes, automatic_layouts_become_all_quad) {
   QuadrangulateOptions o;
   o.merge = false;
   expect_quadrangulated(all, o);
+  // And with every route searched first, as large patches are (the embedding only as the fallback).
+  PatchLayout searched = segment_layout(mesh).rough.layout;
+  o.max_embedded_faces = 0;
+  const QuadrangulateReport r = expect_quadrangulated(searched, o);
+  const std::size_t split = r.triangles_split + r.quads_split_two + r.quads_split_four;
+  if (split > 0) {
+    EXPECT_LT(r.embedded_patches, split);  // the search finds room in most
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, QuadrangulateShapes,

@@ -292,13 +292,28 @@ void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options,
       const CornerId c = l.side_start(s);
       if (is_middle[c.index()]) ms.push_back(c);
     }
-    if (!router.embed(p)) throw TopologyError(patch_name(p) + " is not a disk with one boundary loop");
     std::vector<Vertex> vs;
     for (CornerId c : ms) vs.push_back(router.cut_vertex(l.corner(c).point));
     auto fail = [&](const std::string& why) { throw TopologyError(patch_name(p) + ": " + why); };
+    // Large patches are searched first (A* along edges, near-linear); the Tutte embedding, which
+    // cannot fail but costs a sparse solve over the patch, is the fallback and the way for small ones.
+    router.select(p);
+    const bool search_first = router.n_faces(p) > options.max_embedded_faces;
+    bool embedded = false;
+    auto embed = [&] {
+      if (embedded) return;
+      if (!router.embed(p)) fail("it is not a disk with one boundary loop");
+      embedded = true;
+      ++report.embedded_patches;
+    };
     if (ms.size() == 2) {
       const SurfacePoint &xa = l.corner(ms[0]).point, &xb = l.corner(ms[1]).point;
-      std::vector<SurfacePoint> path = router.route(vs[0], SurfacePoint::at_vertex(vs[1]), xa, xb);
+      std::vector<SurfacePoint> path;
+      if (search_first) path = router.search(vs[0], vs[1], xa, xb);
+      if (path.empty()) {
+        embed();
+        path = router.route(vs[0], SurfacePoint::at_vertex(vs[1]), xa, xb);
+      }
       if (path.empty()) fail("no route between the middles of two opposite sides");
       if (options.smooth)
         if (std::vector<SurfacePoint> smooth = router.smoothed(vs[0], vs[1], path, options.max_length_ratio); !smooth.empty()) {
@@ -308,15 +323,34 @@ void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options,
       crossings.push_back({p, ms[0], ms[1], std::move(path)});
       ++report.quads_split_two;
     } else if (ms.size() == 3 || ms.size() == 4) {
-      const auto centre = router.centre(vs);
-      if (!centre) fail("no mesh vertex inside the patch and no edge across it for its centre corner (the mesh is too coarse there)");
-      Star star{p, centre->point, ms, {}};
-      for (std::size_t i = 0; i < ms.size(); ++i) {
-        // Traced from the side's middle to the centre (which may be an edge point), then reversed.
-        std::vector<SurfacePoint> spoke = router.route(vs[i], centre->cut_point, l.corner(ms[i]).point, centre->point);
-        if (spoke.empty()) fail("no route from its centre to the middle of a side");
-        std::reverse(spoke.begin(), spoke.end());
-        star.paths.push_back(std::move(spoke));
+      Star star{p, {}, ms, {}};
+      if (search_first) {
+        // Spokes one after the other from the vertex nearest to all side middles, each keeping off
+        // the ones before (vertex-disjoint paths in a disk leave the centre in the boundary's order).
+        if (const Vertex c = router.search_centre(vs); c.valid()) {
+          star.centre = router.base_point(c);
+          std::vector<char> blocked(router.n_cut_vertices(), 0);
+          blocked[c.index()] = 1;
+          for (std::size_t i = 0; i < ms.size(); ++i) {
+            std::vector<SurfacePoint> spoke = router.search(c, vs[i], star.centre, l.corner(ms[i]).point, &blocked);
+            if (spoke.empty()) break;
+            star.paths.push_back(std::move(spoke));
+          }
+        }
+        if (star.paths.size() != ms.size()) star.paths.clear();
+      }
+      if (star.paths.empty()) {
+        embed();
+        const auto centre = router.centre(vs);
+        if (!centre) fail("no mesh vertex inside the patch and no edge across it for its centre corner (the mesh is too coarse there)");
+        star.centre = centre->point;
+        for (std::size_t i = 0; i < ms.size(); ++i) {
+          // Traced from the side's middle to the centre (which may be an edge point), then reversed.
+          std::vector<SurfacePoint> spoke = router.route(vs[i], centre->cut_point, l.corner(ms[i]).point, centre->point);
+          if (spoke.empty()) fail("no route from its centre to the middle of a side");
+          std::reverse(spoke.begin(), spoke.end());
+          star.paths.push_back(std::move(spoke));
+        }
       }
       (ms.size() == 3 ? report.triangles_split : report.quads_split_four)++;
       stars.push_back(std::move(star));
@@ -358,6 +392,7 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
   report.before = quad_quality(layout);
   apply_edit(layout, "quadrangulate", [&](PatchLayout& l) {
     report.pairs_merged = report.triangles_split = report.quads_split_two = report.quads_split_four = report.smoothed = 0;
+    report.embedded_patches = 0;
     quadrangulate_in_place(l, options, report);
   });
   report.after = quad_quality(layout);

@@ -24,6 +24,10 @@ struct QuadrangulateOptions {
   //! inside the quad and is at most max_length_ratio times the straight route.
   bool smooth = true;
   double max_length_ratio = 1.2;
+  //! Patches with more faces (in the cut mesh) are routed by shortest-path search first, and embedded
+  //! (Tutte: straight segments that cannot fail, but a sparse solve over the patch) only when the
+  //! search finds no room; smaller ones are embedded straight away.
+  std::size_t max_embedded_faces = 20000;
 };
 
 //! Shape statistics of a layout's quads. A corner angle is the angle between the two sides' first
@@ -45,6 +49,7 @@ struct QuadrangulateReport {
   std::size_t quads_split_four = 0;   //!< quads crossed by two strips (into four)
   std::size_t quads_after = 0;
   std::size_t smoothed = 0;           //!< strip curves replaced by their plane curve
+  std::size_t embedded_patches = 0;   //!< split patches routed in their Tutte embedding (the others by search)
   QuadQuality before, after;          //!< of the input's quads, of the result's
 };
 

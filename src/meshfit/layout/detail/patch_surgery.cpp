@@ -1,7 +1,9 @@
 #include "meshfit/layout/detail/patch_surgery.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <queue>
 
 #include "meshfit/core/assert.h"
 #include "meshfit/segmentation/cut_mesh.h"
@@ -176,6 +178,74 @@ std::optional<PatchRouter::Centre> PatchRouter::centre(const std::vector<Vertex>
   return best;
 }
 
+std::vector<SurfacePoint> PatchRouter::search(Vertex from, Vertex to, const SurfacePoint& from_point, const SurfacePoint& to_point,
+                                              std::vector<char>* blocked) const {
+  const SurfaceMesh& m = cut_.mesh;
+  const PatchId p = embedded_;
+  const double inf = std::numeric_limits<double>::infinity();
+  if (dist_.size() != m.n_vertices()) {
+    dist_.assign(m.n_vertices(), inf);
+    parent_.assign(m.n_vertices(), -1);
+  }
+  for (std::int32_t v : touched_) {
+    dist_[static_cast<std::size_t>(v)] = inf;
+    parent_[static_cast<std::size_t>(v)] = -1;
+  }
+  touched_.clear();
+  const Vec3 goal = m.position(to);
+  using Item = std::pair<double, std::int32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  dist_[from.index()] = 0;
+  touched_.push_back(from.value());
+  queue.emplace((m.position(from) - goal).norm(), from.value());
+  while (!queue.empty()) {
+    const Vertex u(queue.top().second);
+    const double f = queue.top().first;
+    queue.pop();
+    if (u == to) break;
+    if (f > dist_[u.index()] + (m.position(u) - goal).norm() * (1 + 1e-12)) continue;  // stale
+    m.for_each_outgoing(u, [&](Halfedge h) {
+      if (cut_.face_patch[m.face(h).index()] != p) return;
+      const Vertex w = m.to_vertex(h);
+      if (w != to && (on_curve_[w.index()] || (blocked && (*blocked)[w.index()]))) return;
+      const double nd = dist_[u.index()] + (m.position(w) - m.position(u)).norm();
+      if (!(nd < dist_[w.index()])) return;
+      if (!std::isfinite(dist_[w.index()])) touched_.push_back(w.value());
+      dist_[w.index()] = nd;
+      parent_[w.index()] = u.value();
+      queue.emplace(nd + (m.position(w) - goal).norm(), w.value());
+    });
+  }
+  if (!std::isfinite(dist_[to.index()])) return {};
+  std::vector<SurfacePoint> traced;
+  for (std::int32_t v = to.value(); v >= 0; v = parent_[static_cast<std::size_t>(v)]) {
+    traced.push_back(SurfacePoint::at_vertex(Vertex(v)));
+    if (Vertex(v) == from) break;
+  }
+  std::reverse(traced.begin(), traced.end());
+  if (blocked)
+    for (std::size_t i = 1; i + 1 < traced.size(); ++i) (*blocked)[traced[i].vertex.index()] = 1;
+  return to_base_path(traced, from_point, to_point);
+}
+
+Vertex PatchRouter::search_centre(const std::vector<Vertex>& targets) const {
+  const SurfaceMesh& m = cut_.mesh;
+  Vertex best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (Face f : faces_of_patch_[embedded_.index()])
+    for (int i = 0; i < 3; ++i) {
+      const Vertex v = m.from_vertex(m.halfedge(f, i));
+      if (on_curve_[v.index()]) continue;
+      double d = 0;
+      for (Vertex t : targets) d = std::max(d, (m.position(v) - m.position(t)).squaredNorm());
+      if (d < best_d || (d == best_d && v.index() < best.index())) {
+        best_d = d;
+        best = v;
+      }
+    }
+  return best;
+}
+
 std::optional<SurfacePoint> PatchRouter::to_base(const SurfacePoint& q) const {
   if (q.is_vertex()) return base_point_[q.vertex.index()];
   const SurfaceMesh& base = layout_.base();
@@ -257,7 +327,7 @@ std::vector<SurfacePoint> PatchRouter::to_base_path(const std::vector<SurfacePoi
   std::vector<SurfacePoint> out = {from_point};
   for (std::size_t i = 1; i + 1 < traced.size(); ++i) {
     const SurfacePoint& q = traced[i];
-    if (q.is_vertex() && (on_curve_[q.vertex.index()] || embedding_.on_boundary(q.vertex))) return {};  // touches the boundary
+    if (q.is_vertex() && on_curve_[q.vertex.index()]) return {};  // touches the patch's boundary
     std::optional<SurfacePoint> b = to_base(q);
     if (!b) continue;
     if (!b->is_vertex() && (b->t <= snap || b->t >= 1 - snap)) {

@@ -43,8 +43,21 @@ class PatchRouter {
  public:
   PatchRouter(const PatchLayout& layout, const CutLayout& cut);
 
-  //! Embeds patch p; false when its faces do not form a disk with one boundary loop.
+  //! Embeds patch p; false when its faces do not form a disk with one boundary loop. Selects p for
+  //! the searches below as well.
   bool embed(PatchId p);
+  //! Selects patch p for the searches (search, search_centre, smoothed) without embedding it.
+  void select(PatchId p) { embedded_ = p; }
+  std::size_t n_faces(PatchId p) const { return faces_of_patch_[p.index()].size(); }
+  //! The shortest path (A*) along cut-mesh edges from cut vertex `from` to cut vertex `to` through
+  //! vertices inside the selected patch (on no curve) that are not `blocked`, as a base-mesh path
+  //! with ends `from_point` / `to_point`; empty when there is none. The path's inner vertices are
+  //! added to `blocked` when given, so later searches keep off it.
+  std::vector<SurfacePoint> search(Vertex from, Vertex to, const SurfacePoint& from_point, const SurfacePoint& to_point,
+                                   std::vector<char>* blocked = nullptr) const;
+  //! A vertex inside the selected patch minimizing the largest distance to `targets`; invalid if none.
+  Vertex search_centre(const std::vector<Vertex>& targets) const;
+  std::size_t n_cut_vertices() const { return base_point_.size(); }
   //! The cut-mesh vertex at a base point that is a corner or a point of a curve's snapped path; invalid if none.
   Vertex cut_vertex(const SurfacePoint& base_point) const;
   //! The base point of a cut-mesh vertex.
@@ -80,6 +93,10 @@ class PatchRouter {
   std::vector<std::vector<Face>> faces_of_patch_;
   DiskEmbedding embedding_;
   PatchId embedded_;
+  // A* state reused between searches (only the touched entries are reset).
+  mutable std::vector<double> dist_;
+  mutable std::vector<std::int32_t> parent_;
+  mutable std::vector<std::int32_t> touched_;
 };
 
 }  // namespace meshfit::detail
