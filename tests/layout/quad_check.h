@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "layout/layout_test_util.h"
+#include "meshfit/layout/layout_json.h"
 #include "meshfit/layout/quadrangulate.h"
 
 namespace meshfit::test {
@@ -28,6 +29,14 @@ inline QuadrangulateReport expect_quadrangulated(PatchLayout& layout, const Quad
   EXPECT_EQ(static_cast<long>(layout.n_alive_corners()) - static_cast<long>(layout.n_alive_curves()) +
                 static_cast<long>(layout.n_alive_patches()),
             chi);
+  // The result round-trips through its file (corners inside edges included) and is a fixed point.
+  const nlohmann::json j = layout_to_json(layout);
+  const PatchLayout loaded = layout_from_json(j, layout.base_ptr(), "quadrangulated");
+  expect_same_layout(layout, loaded);
+  PatchLayout again = layout;
+  const QuadrangulateReport twice = quadrangulate(again, options);
+  EXPECT_EQ(twice.pairs_merged + twice.triangles_split + twice.quads_split_two + twice.quads_split_four, 0u);
+  expect_same_layout(layout, again);
   if (r.quads_after > 0) {
     EXPECT_GT(r.after.angle_min, 0.0);
     EXPECT_LE(r.after.angle_min, r.after.angle_median);

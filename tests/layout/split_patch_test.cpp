@@ -71,6 +71,33 @@ TEST(SplitPatch, the_neighbouring_triangle_becomes_a_quad) {
   expect_valid_cover(l);
 }
 
+TEST(SplitPatch, on_a_sphere_a_corner_inside_an_edge_is_shared_with_the_neighbour) {
+  // Given an octant of the octahedral layout, from one corner to the point of the opposite side
+  // nearest its middle that lies inside an edge (the curves are plane-walked)
+  PatchLayout l = test::octahedron(3);
+  const Patch& p = l.patch(PatchId(0));
+  const CornerId from = l.side_start(p.sides[0]);
+  const CurveId opposite = p.sides[1].curve;
+  const auto& path = l.curve(opposite).path;
+  std::size_t mid = 0;
+  for (std::size_t i = 1; i + 1 < path.size(); ++i)
+    if (!path[i].is_vertex() && (mid == 0 || std::abs(double(i) - double(path.size()) / 2) < std::abs(double(mid) - double(path.size()) / 2)))
+      mid = i;
+  ASSERT_GT(mid, 0u);
+  const Curve before = l.curve(opposite);
+  const PatchId across = before.left == PatchId(0) ? before.right : before.left;
+  const SplitResult r = split_patch(l, PatchId(0), l.corner(from).point, path[mid]);
+  // then the new corner is that edge point, the octant is two triangles and the one across a quad
+  ASSERT_EQ(r.new_corners.size(), 1u);
+  EXPECT_FALSE(l.corner(r.new_corners[0]).point.is_vertex());
+  EXPECT_TRUE(l.patch(PatchId(0)).is_triangle());
+  EXPECT_TRUE(l.patch(r.added).is_triangle());
+  EXPECT_TRUE(l.patch(across).is_quad());
+  // The new curve lies on the sphere's surface between its ends (it is a path on the mesh).
+  EXPECT_GE(l.curve(r.curve).path.size(), 3u);
+  expect_valid_cover(l);
+}
+
 TEST(SplitPatch, positions_are_snapped_to_the_boundary) {
   const int n = 8;
   PatchLayout l = test::one_quad(n);
