@@ -327,14 +327,21 @@ void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options,
       if (search_first) {
         // Spokes one after the other from the vertex nearest to all side middles, each keeping off
         // the ones before (vertex-disjoint paths in a disk leave the centre in the boundary's order).
+        // A spoke hugging the boundary can shut a later one out: each spoke is tried first in turn.
         if (const Vertex c = router.search_centre(vs); c.valid()) {
           star.centre = router.base_point(c);
-          std::vector<char> blocked(router.n_cut_vertices(), 0);
-          blocked[c.index()] = 1;
-          for (std::size_t i = 0; i < ms.size(); ++i) {
-            std::vector<SurfacePoint> spoke = router.search(c, vs[i], star.centre, l.corner(ms[i]).point, &blocked);
-            if (spoke.empty()) break;
-            star.paths.push_back(std::move(spoke));
+          std::vector<char> blocked;
+          for (std::size_t first = 0; first < ms.size() && star.paths.empty(); ++first) {
+            blocked.assign(router.n_cut_vertices(), 0);
+            blocked[c.index()] = 1;
+            std::vector<std::vector<SurfacePoint>> paths(ms.size());
+            bool ok = true;
+            for (std::size_t j = 0; j < ms.size() && ok; ++j) {
+              const std::size_t i = (first + j) % ms.size();
+              paths[i] = router.search(c, vs[i], star.centre, l.corner(ms[i]).point, &blocked);
+              ok = !paths[i].empty();
+            }
+            if (ok) star.paths = std::move(paths);
           }
         }
         if (star.paths.size() != ms.size()) star.paths.clear();
