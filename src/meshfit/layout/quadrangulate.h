@@ -24,10 +24,16 @@ struct QuadrangulateOptions {
   //! inside the quad and is at most max_length_ratio times the straight route.
   bool smooth = true;
   double max_length_ratio = 1.2;
+  //! Patches with more faces (in the cut mesh) are routed by shortest-path search first, and embedded
+  //! (Tutte: straight segments that cannot fail, but a sparse solve over the patch) only when the
+  //! search finds no room; smaller ones are embedded straight away.
+  std::size_t max_embedded_faces = 20000;
 };
 
 //! Shape statistics of a layout's quads. A corner angle is the angle between the two sides' first
-//! fifths (their chords from the corner to the point at 20% of their arc length); a quad's side
+//! fifths (their chords from the corner to the point at 20% of their arc length), in [0, 180]
+//! (unsigned: a reflex corner reads as its complement to 360, since the surface normal at a corner
+//! on a crease is too ambiguous to orient it); a quad's side
 //! ratio is its longest side's arc length over its shortest's. All zero when there are no quads.
 struct QuadQuality {
   std::size_t quads = 0;
@@ -43,6 +49,7 @@ struct QuadrangulateReport {
   std::size_t quads_split_four = 0;   //!< quads crossed by two strips (into four)
   std::size_t quads_after = 0;
   std::size_t smoothed = 0;           //!< strip curves replaced by their plane curve
+  std::size_t embedded_patches = 0;   //!< split patches routed in their Tutte embedding (the others by search)
   QuadQuality before, after;          //!< of the input's quads, of the result's
 };
 
