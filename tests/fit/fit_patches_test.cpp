@@ -22,8 +22,8 @@ TEST(FitPatches, plane_is_fitted_exactly) {
   const auto net = test::grid_network(12, 12, 2, 2);
   const FitResult r = fit_patches(net.mesh, net.input, {.control_points = 5});
   EXPECT_LT(r.report.max_distance, 1e-12);
-  // Shared control points are bitwise equal; evaluating a side backwards rounds differently.
-  EXPECT_LE(r.report.c0_gap, 1e-15 * r.report.diagonal);
+  // Shared control points are bitwise equal, so the boundaries meet exactly.
+  EXPECT_EQ(r.report.c0_gap, 0.0);
   EXPECT_EQ(r.report.flipped_faces, 0u);
   for (const auto& s : r.network.patches)
     for (const Vec3& c : s.control_points()) EXPECT_NEAR(c.z(), 0.0, 1e-14);
@@ -51,8 +51,8 @@ TEST(FitPatches, neighbours_share_boundary_control_points_bitwise_on_a_closed_la
       EXPECT_TRUE(a.x() == b.x() && a.y() == b.y() && a.z() == b.z()) << "curve " << c << " point " << i;
     }
   }
-  // And the measured gap is rounding at most (the same control points, evaluated from both sides)
-  EXPECT_LE(r.report.c0_gap, 1e-15 * r.report.diagonal);
+  // And the measured gap is exactly 0 (each side's boundary evaluated in the curve's direction)
+  EXPECT_EQ(r.report.c0_gap, 0.0);
   for (std::size_t p = 0; p < r.network.patches.size(); ++p)
     for (std::size_t a = 0; a < r.network.patches[p].control_points().size(); ++a)
       EXPECT_EQ(r.network.patches[p].control_points()[a], r.network.unknowns[static_cast<std::size_t>(r.network.map.patch[p][a])]);
@@ -164,6 +164,85 @@ TEST(FitPatches, same_result_for_any_thread_count) {
     ASSERT_EQ(r.network.unknowns.size(), reference.size());
     for (std::size_t i = 0; i < reference.size(); ++i)
       EXPECT_TRUE(r.network.unknowns[i] == reference[i]) << threads << " threads, unknown " << i;
+  }
+}
+
+TEST(FitPatches, c0_gap_is_exactly_zero_on_open_and_closed_networks) {
+  const auto open = test::grid_network(18, 12, 3, 2, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+  const auto closed = test::cube_network(10, true);
+  for (const auto* net : {&open, &closed})
+    for (const Parametrization method : {Parametrization::coons, Parametrization::harmonic}) {
+      const FitResult r = fit_patches(net->mesh, net->input, {.control_points = 6, .parametrization = method});
+      EXPECT_EQ(r.report.c0_gap, 0.0) << parametrization_name(method);
+      // The surfaces themselves, evaluated on both sides of each shared curve, differ by rounding at most.
+      for (std::size_t c = 0; c < net->input.n_curves(); ++c) {
+        std::vector<std::pair<std::size_t, int>> sides;
+        for (std::size_t p = 0; p < net->input.n_patches(); ++p)
+          for (int k = 0; k < 4; ++k)
+            if (net->input.patch_sides[p][static_cast<std::size_t>(k)].curve.index() == c) sides.push_back({p, k});
+        if (sides.size() != 2) continue;
+        for (int i = 0; i <= 20; ++i) {
+          const double t = i / 20.0;
+          Vec3 x[2];
+          for (int s = 0; s < 2; ++s) {
+            const auto [p, k] = sides[static_cast<std::size_t>(s)];
+            const bool forward = net->input.patch_sides[p][static_cast<std::size_t>(k)].forward;
+            const Vec2 uv = side_to_square(k, forward ? t : 1 - t);
+            x[s] = r.network.patches[p].evaluate(uv.x(), uv.y());
+          }
+          EXPECT_LE((x[0] - x[1]).norm(), 4e-16 * r.report.diagonal) << "curve " << c << " t " << t;
+        }
+      }
+    }
+}
+
+TEST(FitPatches, automatic_parametrization_is_coons_unless_it_folds) {
+  // Given gentle patches, auto keeps the paper's Coons parameters
+  const auto sphere = test::cube_network(12, true);
+  const FitResult gentle = fit_patches(sphere.mesh, sphere.input, {.control_points = 7, .parametrization = Parametrization::automatic});
+  const FitResult coons = fit_patches(sphere.mesh, sphere.input, {.control_points = 7, .parametrization = Parametrization::coons});
+  EXPECT_EQ(gentle.report.parametrization, Parametrization::automatic);
+  EXPECT_EQ(gentle.report.harmonic_fallbacks, 0u);
+  for (const auto& p : gentle.report.patches) {
+    EXPECT_EQ(p.parametrization, Parametrization::coons);
+    EXPECT_EQ(p.coons_flipped_faces, 0u);
+  }
+  EXPECT_EQ(gentle.network.unknowns, coons.network.unknowns);
+  // Given a patch on which Coons folds, auto falls back to the harmonic map and says why
+  const auto box = test::open_box_patch(8);
+  const FitResult folded = fit_patches(box.mesh, box.input, {.control_points = 8, .parametrization = Parametrization::automatic});
+  const FitResult harmonic = fit_patches(box.mesh, box.input, {.control_points = 8, .parametrization = Parametrization::harmonic});
+  EXPECT_EQ(folded.report.harmonic_fallbacks, 1u);
+  EXPECT_EQ(folded.report.patches[0].parametrization, Parametrization::harmonic);
+  EXPECT_GT(folded.report.patches[0].coons_flipped_faces, 0u);
+  EXPECT_EQ(folded.report.flipped_faces, 0u);
+  EXPECT_EQ(folded.network.unknowns, harmonic.network.unknowns);
+  EXPECT_EQ(harmonic.report.patches[0].coons_flipped_faces, 0u) << "harmonic alone never tries Coons";
+}
+
+TEST(FitPatches, parametrization_names_round_trip) {
+  for (const Parametrization m : {Parametrization::coons, Parametrization::harmonic, Parametrization::automatic})
+    EXPECT_EQ(parse_parametrization(parametrization_name(m)), m);
+  EXPECT_STREQ(parametrization_name(Parametrization::automatic), "auto");
+  EXPECT_FALSE(parse_parametrization("automatic").has_value());
+  EXPECT_FALSE(parse_parametrization("").has_value());
+}
+
+TEST(FitPatches, sphere_error_converges_at_about_fourth_order) {
+  // Given a fine sphere mesh (vertices on the sphere) as 6 quads, fitted without fairness and with
+  // parameter correction run close to convergence
+  const auto net = test::cube_network(40, true);
+  std::vector<double> h, e;
+  for (const int n : {7, 10, 14}) {
+    const FitResult r = fit_patches(net.mesh, net.input, {.control_points = n, .smoothing = 0.0, .max_corrections = 40, .min_improvement = 1e-4});
+    h.push_back(1.0 / (n - 3));  // knot spacing
+    e.push_back(r.report.rms_distance);
+  }
+  // Then the RMS error falls like h^4 (cubic splines), give or take the corners where three patches meet
+  for (std::size_t i = 1; i < e.size(); ++i) {
+    const double order = std::log(e[i - 1] / e[i]) / std::log(h[i - 1] / h[i]);
+    EXPECT_GT(order, 3.0) << "errors " << e[i - 1] << " -> " << e[i];
+    EXPECT_LT(order, 5.0) << "errors " << e[i - 1] << " -> " << e[i];
   }
 }
 

@@ -1,6 +1,7 @@
 #include "meshfit/fit/fit_patches.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -99,6 +100,19 @@ struct SideRef {
   int side;
   bool forward;
 };
+
+//! Side `side` of a patch surface as its boundary curve in the direction of the side's curve:
+//! the surface's boundary row or column (bitwise, see BSplineSurface::boundary_curve), reversed
+//! where the curve runs against the surface's parameter (sides 2 and 3 run against it; a backward
+//! side once more).
+BSplineCurve side_curve(const BSplineSurface& surface, int side, bool forward) {
+  static constexpr std::array<SurfaceBoundary, 4> boundary{SurfaceBoundary::v_min, SurfaceBoundary::u_max,
+                                                           SurfaceBoundary::v_max, SurfaceBoundary::u_min};
+  BSplineCurve b = surface.boundary_curve(boundary[static_cast<std::size_t>(side)]);
+  if ((side < 2) == forward) return b;
+  std::vector<Vec3> reversed(b.control_points().rbegin(), b.control_points().rend());
+  return BSplineCurve::clamped_uniform(b.degree(), std::move(reversed));
+}
 
 PatchNetwork build_network(const ControlPointMap& map, std::vector<Vec3> unknowns) {
   PatchNetwork net;
@@ -282,20 +296,17 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
   for (std::size_t p = 0; p < input.n_patches(); ++p)
     report.patches[p].rms_distance = report.patches[p].n_points ? std::sqrt(sum2[p] / static_cast<double>(report.patches[p].n_points)) : 0.0;
 
-  // C0 gap: both patches of each shared curve at the same curve parameters.
+  // C0 gap: each side's boundary curve of its patch, taken in the curve's own direction, against the
+  // network's curve, at the curve points' parameters and uniform samples.
   for (std::size_t c = 0; c < input.n_curves(); ++c) {
-    if (curve_sides[c].size() != 2) continue;
+    if (curve_sides[c].empty()) continue;
     std::vector<double> ts(final_points.curve_t.begin() + static_cast<std::ptrdiff_t>(final_points.curve_begin[c]),
                            final_points.curve_t.begin() + static_cast<std::ptrdiff_t>(final_points.curve_begin[c + 1]));
     for (int i = 0; i <= 32; ++i) ts.push_back(i / 32.0);
-    const SideRef& a = curve_sides[c][0];
-    const SideRef& b = curve_sides[c][1];
-    for (const double t : ts) {
-      const Vec2 ua = side_to_square(a.side, a.forward ? t : 1.0 - t);
-      const Vec2 ub = side_to_square(b.side, b.forward ? t : 1.0 - t);
-      const double gap = (result.network.patches[a.patch].evaluate(ua.x(), ua.y()) -
-                          result.network.patches[b.patch].evaluate(ub.x(), ub.y())).norm();
-      report.c0_gap = std::max(report.c0_gap, gap);
+    const BSplineCurve curve = result.network.curve(c);
+    for (const SideRef& s : curve_sides[c]) {
+      const BSplineCurve side = side_curve(result.network.patches[s.patch], s.side, s.forward);
+      for (const double t : ts) report.c0_gap = std::max(report.c0_gap, (side.evaluate(t) - curve.evaluate(t)).norm());
     }
   }
   report.seconds.total = seconds_since(t_start);

@@ -77,8 +77,12 @@ struct FitReport {
   double rms_relative() const { return diagonal > 0 ? rms_distance / diagonal : 0.0; }
   std::optional<double> tolerance;  //!< absolute tolerance, when one was asked for
   bool tolerance_met = true;        //!< false when the tolerance was not met by max_control_points
-  //! Largest distance between the two patches of a shared curve, both evaluated at the same curve
-  //! parameters (curve points and uniform samples). Rounding only: the control points are the same.
+  //! Largest distance between a patch's boundary along a curve and the network's curve (so between
+  //! the two patches of a shared curve), at the curve points' parameters and 33 uniform samples:
+  //! each patch's boundary is its boundary row or column of control points as a curve
+  //! (BSplineSurface::boundary_curve, which the surface reproduces bitwise on that side), taken in
+  //! the curve's own direction. The shared control points are bitwise equal, so this is exactly 0;
+  //! anything else is a bug.
   double c0_gap = 0;
   std::size_t flipped_faces = 0;   //!< over all patches
   //! Patches whose Coons map folded so that automatic used the harmonic map instead.

@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include <Eigen/SparseCholesky>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseLU>
 #include <tbb/parallel_for.h>
 
@@ -15,7 +16,18 @@
 namespace meshfit {
 
 const char* parametrization_name(Parametrization method) {
-  return method == Parametrization::coons ? "coons" : "harmonic";
+  switch (method) {
+    case Parametrization::coons: return "coons";
+    case Parametrization::harmonic: return "harmonic";
+    case Parametrization::automatic: break;
+  }
+  return "auto";
+}
+
+std::optional<Parametrization> parse_parametrization(std::string_view name) {
+  for (const Parametrization m : {Parametrization::coons, Parametrization::harmonic, Parametrization::automatic})
+    if (name == parametrization_name(m)) return m;
+  return std::nullopt;
 }
 
 std::vector<double> arc_length_parameters(const SurfaceMesh& mesh, const std::vector<Vertex>& chain) {
@@ -208,6 +220,16 @@ void parametrize_coons(const SurfaceMesh& mesh, const FitInput& input, std::size
   });
 }
 
+//! Eigen's preconditioner interface around a factorization of the symmetric part (set `ldlt` first).
+struct SymmetricPartPreconditioner {
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+  template <class Matrix>
+  SymmetricPartPreconditioner& compute(const Matrix&) { return *this; }
+  template <class Rhs>
+  Eigen::VectorXd solve(const Rhs& r) const { return ldlt.solve(r); }
+  Eigen::ComputationInfo info() const { return ldlt.info(); }
+};
+
 void parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std::vector<Vec2>& uv) {
   const std::size_t nb = disk.n_boundary;
   const std::size_t m = disk.vertices.size() - nb;
@@ -243,24 +265,25 @@ void parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std:
   }
   Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
   a.setFromTriplets(triplets.begin(), triplets.end());
-  // Preconditioned Richardson iteration with the Cholesky factorization of the symmetric part
-  // (mean-value weights are nearly symmetric on fair meshes, so few steps suffice); SparseLU when
-  // that does not converge.
+  // BiCGSTAB preconditioned with the Cholesky factorization of the symmetric part (mean-value
+  // weights are nearly symmetric on fair meshes, so few steps suffice); SparseLU when that does
+  // not converge.
   Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
-  bool solved = false;
-  {
+  bool solved = rhs.norm() == 0;
+  if (!solved) {
     const Eigen::SparseMatrix<double> sym = 0.5 * (a + Eigen::SparseMatrix<double>(a.transpose()));
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(sym);
-    const double b_norm = rhs.norm();
-    if (ldlt.info() == Eigen::Success && b_norm > 0) {
-      for (int it = 0; it < 100 && !solved; ++it) {
-        const Eigen::MatrixX2d r = rhs - a * x;
-        if (r.norm() <= 1e-14 * b_norm) solved = true;
-        else x += ldlt.solve(r);
-        if (!x.allFinite()) break;
+    Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, SymmetricPartPreconditioner> bicg;
+    bicg.preconditioner().ldlt.compute(sym);
+    if (bicg.preconditioner().ldlt.info() == Eigen::Success) {
+      bicg.setTolerance(1e-10);
+      bicg.setMaxIterations(100);
+      bicg.compute(a);
+      solved = true;
+      for (Eigen::Index c = 0; c < 2 && solved; ++c) {
+        x.col(c) = bicg.solve(rhs.col(c));
+        solved = bicg.info() == Eigen::Success && x.col(c).allFinite();
       }
     }
-    if (b_norm == 0) solved = true;
   }
   if (!solved) {
     Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
@@ -297,10 +320,19 @@ PatchParametrization parametrize_patch(const SurfaceMesh& mesh, const FitInput& 
       result.uv[at] = side_to_square(k, s);
     }
   }
-  if (options.method == Parametrization::coons)
-    parametrize_coons(mesh, input, p, d, result.uv, options);
-  else
-    parametrize_mean_value(mesh, d, result.uv);
+  if (options.method != Parametrization::harmonic) {
+    std::vector<Vec2> uv = result.uv;
+    parametrize_coons(mesh, input, p, d, uv, options);
+    result.coons_flipped_faces = count_flipped_faces(mesh, d, uv);
+    if (options.method == Parametrization::coons || result.coons_flipped_faces == 0) {
+      result.uv = std::move(uv);
+      result.method = Parametrization::coons;
+      result.flipped_faces = result.coons_flipped_faces;
+      return result;
+    }
+  }
+  parametrize_mean_value(mesh, d, result.uv);
+  result.method = Parametrization::harmonic;
   result.flipped_faces = count_flipped_faces(mesh, d, result.uv);
   return result;
 }
