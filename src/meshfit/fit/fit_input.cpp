@@ -79,6 +79,22 @@ void validate_fit_input(const SurfaceMesh& mesh, const FitInput& input) {
       }
     }
   }
+  // Each patch's boundary loop is simple: patch_disk and the parametrization need a disk whose
+  // boundary visits every vertex once (a curve on two sides of one patch, a seam, fails here).
+  for (std::size_t p = 0; p < input.n_patches(); ++p) {
+    std::vector<std::pair<Vertex, int>> loop;  // vertex, side
+    for (int k = 0; k < 4; ++k) {
+      const auto chain = side_vertices(input, p, k);
+      for (std::size_t i = 0; i + 1 < chain.size(); ++i) loop.emplace_back(chain[i], k);
+    }
+    std::sort(loop.begin(), loop.end());
+    for (std::size_t i = 1; i < loop.size(); ++i)
+      if (loop[i].first == loop[i - 1].first) {
+        m << "patch " << p << ": its boundary passes vertex " << loop[i].first.value() << " twice (sides " << loop[i - 1].second
+          << " and " << loop[i].second << "); a patch must be a disk bounded by its four sides (cut or split it)";
+        fail(m.str());
+      }
+  }
   for (std::size_t c = 0; c < uses.size(); ++c)
     if (uses[c] > 2) {
       m << "curve " << c << " is a side of " << uses[c] << " patches (at most 2)";

@@ -38,7 +38,8 @@ std::vector<Vertex> side_vertices(const FitInput& input, std::size_t p, int k);
 
 //! Checks the invariants above: sizes and ids in range, each chain >= 2 vertices joined by edges,
 //! consecutive sides meeting at a common corner vertex, every curve on at most two patch sides,
-//! every patch owning at least one face.
+//! every patch owning at least one face, each patch's boundary loop passing every vertex once (so a
+//! curve on two sides of one patch, a seam, is refused).
 //! \throw InvalidInputError naming the first violation (patch, side, curve).
 void validate_fit_input(const SurfaceMesh& mesh, const FitInput& input);
 

@@ -270,7 +270,7 @@ PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double sm
 
 std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
   const auto t0 = std::chrono::steady_clock::now();
-  const int n = map_.n, p = map_.degree, b = band_, p1 = p + 1, half = half_band();
+  const int n = map_.n, p = map_.degree, p1 = p + 1, half = half_band();
   const std::size_t n_patches = map_.patch.size(), n_curves = map_.curve.size();
   const std::size_t patch_band = static_cast<std::size_t>(n * n * half), curve_band = static_cast<std::size_t>(n * p1);
 
