@@ -1,2 +1,4 @@
 add_executable(example_mesh_topology mesh_topology.cpp)
 target_link_libraries(example_mesh_topology PRIVATE meshfit meshfit_options)
+add_executable(example_fit_compare fit_compare.cpp)
+target_link_libraries(example_fit_compare PRIVATE meshfit meshfit_options)
