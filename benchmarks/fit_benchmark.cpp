@@ -22,7 +22,9 @@ struct OnePatch {
   FitInput input;
 };
 
-OnePatch noisy_wave(int m) {
+//! z = 0.3 sin(3x) cos(2y) + noise over [0,1]^2 as (m+1)^2 vertices, split along grid lines into
+//! k by k quad patches (k divides m).
+OnePatch noisy_wave(int m, int k = 1) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> noise(-1e-4, 1e-4);
   std::vector<Vec3> pos;
@@ -32,19 +34,28 @@ OnePatch noisy_wave(int m) {
       pos.emplace_back(x, y, 0.3 * std::sin(3 * x) * std::cos(2 * y) + noise(rng));
     }
   auto id = [&](int i, int j) { return j * (m + 1) + i; };
+  const int c = m / k;
   std::vector<std::array<std::int32_t, 3>> tris;
+  std::vector<PatchId> face_patch;
   for (int j = 0; j < m; ++j)
     for (int i = 0; i < m; ++i) {
       tris.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
       tris.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      face_patch.insert(face_patch.end(), 2, PatchId(i / c + k * (j / c)));
     }
-  std::array<std::vector<Vertex>, 4> s;
-  for (int i = 0; i <= m; ++i) s[0].emplace_back(id(i, 0));
-  for (int j = 0; j <= m; ++j) s[1].emplace_back(id(m, j));
-  for (int i = m; i >= 0; --i) s[2].emplace_back(id(i, m));
-  for (int j = m; j >= 0; --j) s[3].emplace_back(id(0, j));
+  std::vector<std::array<std::vector<Vertex>, 4>> sides;
+  for (int pj = 0; pj < k; ++pj)
+    for (int pi = 0; pi < k; ++pi) {
+      const int i0 = pi * c, i1 = i0 + c, j0 = pj * c, j1 = j0 + c;
+      std::array<std::vector<Vertex>, 4> s;
+      for (int i = i0; i <= i1; ++i) s[0].emplace_back(id(i, j0));
+      for (int j = j0; j <= j1; ++j) s[1].emplace_back(id(i1, j));
+      for (int i = i1; i >= i0; --i) s[2].emplace_back(id(i, j1));
+      for (int j = j1; j >= j0; --j) s[3].emplace_back(id(i0, j));
+      sides.push_back(s);
+    }
   OnePatch p{SurfaceMesh::from_triangles(pos, tris), {}};
-  p.input = fit_input_from_side_chains(std::vector<PatchId>(tris.size(), PatchId(0)), {s});
+  p.input = fit_input_from_side_chains(std::move(face_patch), sides);
   return p;
 }
 
@@ -108,5 +119,30 @@ BENCHMARK(BM_fit_patches)
     ->ArgsProduct({{50, 100, 141, 200}, {0, 1, 2}})
     ->ArgNames({"m", "param"})
     ->Unit(benchmark::kMillisecond);
+
+// Scaling to many patches: (m+1)^2 points as k by k patches (k^2 patches of about (m/k)^2
+// points each), 10 x 10 control points each, default options (harmonic, corrections until the
+// RMS gains less than 0.1 %).
+void BM_fit_network(benchmark::State& state) {
+  const OnePatch p = noisy_wave(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const FitOptions options{.control_points = n_control};
+  FitReport last;
+  for (auto _ : state) last = fit_patches(p.mesh, p.input, options).report;
+  state.counters["points"] = static_cast<double>(last.n_points);
+  state.counters["patches"] = static_cast<double>(last.patches.size());
+  state.counters["unknowns"] = static_cast<double>(last.n_unknowns);
+  state.counters["rms"] = last.rms_distance;
+  state.counters["corrections"] = last.corrections;
+  state.counters["param_ms"] = 1e3 * last.seconds.parametrization;
+  state.counters["assembly_ms"] = 1e3 * last.seconds.assembly;
+  state.counters["solve_ms"] = 1e3 * last.seconds.solve;
+  state.counters["projection_ms"] = 1e3 * last.seconds.projection;
+}
+BENCHMARK(BM_fit_network)
+    ->Args({300, 10})
+    ->Args({1000, 25})
+    ->ArgNames({"m", "k"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace

@@ -6,12 +6,12 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <unordered_map>
 #include <unordered_set>
 
 #include <tbb/parallel_for.h>
 
 #include "meshfit/core/error.h"
+#include "meshfit/fit/vertex_index.h"
 #include "meshfit/spline/knot_vector.h"
 #include "meshfit/spline/uniform_basis.h"
 
@@ -64,9 +64,8 @@ FitPoints make_fit_points(const SurfaceMesh& mesh, const FitInput& input, const 
     }
     const double wanted = factor * n * n;
     if (static_cast<double>(disk.vertices.size()) < wanted) {
-      std::unordered_map<std::int32_t, std::size_t> index;
-      for (std::size_t i = 0; i < disk.vertices.size(); ++i) index.emplace(disk.vertices[i].value(), i);
-      auto uv_of = [&](Vertex v) { return pp.uv[index.at(v.value())]; };
+      const detail::VertexIndex index(mesh.n_vertices(), disk.vertices);
+      auto uv_of = [&](Vertex v) { return pp.uv[static_cast<std::size_t>(index[v])]; };
       for (const Face f : disk.faces) {
         const auto vs = mesh.vertices(f);
         pts.patch_positions.push_back(mesh.centroid(f));

@@ -4,14 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <unordered_map>
 
 #include <Eigen/SparseCholesky>
-#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseLU>
 #include <tbb/parallel_for.h>
 
 #include "meshfit/core/error.h"
+#include "meshfit/fit/vertex_index.h"
 
 namespace meshfit {
 
@@ -60,18 +59,20 @@ PatchDisk patch_disk(const SurfaceMesh& mesh, const FitInput& input, std::size_t
 PatchDisk patch_disk(const SurfaceMesh& mesh, const FitInput& input, std::size_t p, std::vector<Face> faces) {
   PatchDisk disk;
   disk.faces = std::move(faces);
-  std::unordered_map<std::int32_t, std::size_t> index;
+  // The loop is simple (validate_fit_input): each side's chain without its end vertex.
   for (int k = 0; k < 4; ++k) {
     const std::vector<Vertex> chain = side_vertices(input, p, k);
     disk.corners[static_cast<std::size_t>(k)] = disk.vertices.size();
-    for (std::size_t i = 0; i + 1 < chain.size(); ++i)
-      if (index.emplace(chain[i].value(), disk.vertices.size()).second) disk.vertices.push_back(chain[i]);
+    disk.vertices.insert(disk.vertices.end(), chain.begin(), chain.end() - 1);
   }
   disk.n_boundary = disk.vertices.size();
   std::vector<Vertex> interior;
-  for (const Face f : disk.faces)
-    for (const Vertex v : mesh.vertices(f))
-      if (!index.contains(v.value())) interior.push_back(v);
+  {
+    const detail::VertexIndex boundary(mesh.n_vertices(), disk.vertices);
+    for (const Face f : disk.faces)
+      for (const Vertex v : mesh.vertices(f))
+        if (!boundary.contains(v)) interior.push_back(v);
+  }
   std::sort(interior.begin(), interior.end());
   interior.erase(std::unique(interior.begin(), interior.end()), interior.end());
   for (const Vertex v : interior) {
@@ -91,14 +92,13 @@ PatchDisk patch_disk(const SurfaceMesh& mesh, const FitInput& input, std::size_t
 }
 
 std::size_t count_flipped_faces(const SurfaceMesh& mesh, const PatchDisk& disk, const std::vector<Vec2>& uv) {
-  std::unordered_map<std::int32_t, std::size_t> index;
-  for (std::size_t i = 0; i < disk.vertices.size(); ++i) index.emplace(disk.vertices[i].value(), i);
+  const detail::VertexIndex index(mesh.n_vertices(), disk.vertices);
   std::size_t flipped = 0;
   for (const Face f : disk.faces) {
     const auto vs = mesh.vertices(f);
-    const Vec2& a = uv[index.at(vs[0].value())];
-    const Vec2& b = uv[index.at(vs[1].value())];
-    const Vec2& c = uv[index.at(vs[2].value())];
+    const Vec2& a = uv[static_cast<std::size_t>(index[vs[0]])];
+    const Vec2& b = uv[static_cast<std::size_t>(index[vs[1]])];
+    const Vec2& c = uv[static_cast<std::size_t>(index[vs[2]])];
     const double area2 = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
     if (!(area2 > 0)) ++flipped;
   }
@@ -220,22 +220,11 @@ void parametrize_coons(const SurfaceMesh& mesh, const FitInput& input, std::size
   });
 }
 
-//! Eigen's preconditioner interface around a factorization of the symmetric part (set `ldlt` first).
-struct SymmetricPartPreconditioner {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
-  template <class Matrix>
-  SymmetricPartPreconditioner& compute(const Matrix&) { return *this; }
-  template <class Rhs>
-  Eigen::VectorXd solve(const Rhs& r) const { return ldlt.solve(r); }
-  Eigen::ComputationInfo info() const { return ldlt.info(); }
-};
-
 void parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std::vector<Vec2>& uv) {
   const std::size_t nb = disk.n_boundary;
   const std::size_t m = disk.vertices.size() - nb;
   if (m == 0) return;
-  std::unordered_map<std::int32_t, std::size_t> index;
-  for (std::size_t i = 0; i < disk.vertices.size(); ++i) index.emplace(disk.vertices[i].value(), i);
+  const detail::VertexIndex index(mesh.n_vertices(), disk.vertices);
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
   // Row of interior vertex i: sum_j w_ij (x_i - x_j) = 0, w_ij = (tan(a/2) + tan(b/2)) / |x_i - x_j|,
@@ -243,10 +232,10 @@ void parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std:
   for (const Face f : disk.faces) {
     const auto vs = mesh.vertices(f);
     for (int c = 0; c < 3; ++c) {
-      const std::size_t i = index.at(vs[static_cast<std::size_t>(c)].value());
+      const std::size_t i = static_cast<std::size_t>(index[vs[static_cast<std::size_t>(c)]]);
       if (i < nb) continue;
-      const std::size_t j = index.at(vs[static_cast<std::size_t>((c + 1) % 3)].value());
-      const std::size_t k = index.at(vs[static_cast<std::size_t>((c + 2) % 3)].value());
+      const std::size_t j = static_cast<std::size_t>(index[vs[static_cast<std::size_t>((c + 1) % 3)]]);
+      const std::size_t k = static_cast<std::size_t>(index[vs[static_cast<std::size_t>((c + 2) % 3)]]);
       const Vec3 a = mesh.position(disk.vertices[j]) - mesh.position(disk.vertices[i]);
       const Vec3 b = mesh.position(disk.vertices[k]) - mesh.position(disk.vertices[i]);
       const double la = a.norm(), lb = b.norm();
@@ -265,24 +254,21 @@ void parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std:
   }
   Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
   a.setFromTriplets(triplets.begin(), triplets.end());
-  // BiCGSTAB preconditioned with the Cholesky factorization of the symmetric part (mean-value
-  // weights are nearly symmetric on fair meshes, so few steps suffice); SparseLU when that does
+  // Preconditioned Richardson iteration with the Cholesky factorization of the symmetric part
+  // (mean-value weights are nearly symmetric on fair meshes: each step gains about the asymmetry's
+  // size) to a relative residual of 1e-11, plenty for initial parameters; SparseLU when that does
   // not converge.
   Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
-  bool solved = rhs.norm() == 0;
+  const double b_norm = rhs.norm();
+  bool solved = b_norm == 0;
   if (!solved) {
     const Eigen::SparseMatrix<double> sym = 0.5 * (a + Eigen::SparseMatrix<double>(a.transpose()));
-    Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, SymmetricPartPreconditioner> bicg;
-    bicg.preconditioner().ldlt.compute(sym);
-    if (bicg.preconditioner().ldlt.info() == Eigen::Success) {
-      bicg.setTolerance(1e-10);
-      bicg.setMaxIterations(100);
-      bicg.compute(a);
-      solved = true;
-      for (Eigen::Index c = 0; c < 2 && solved; ++c) {
-        x.col(c) = bicg.solve(rhs.col(c));
-        solved = bicg.info() == Eigen::Success && x.col(c).allFinite();
-      }
+    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(sym);
+    for (int it = 0; it < 40 && ldlt.info() == Eigen::Success && !solved; ++it) {
+      const Eigen::MatrixX2d r = rhs - a * x;
+      if (r.norm() <= 1e-11 * b_norm) solved = true;
+      else x += ldlt.solve(r);
+      if (!x.allFinite()) break;
     }
   }
   if (!solved) {

@@ -89,41 +89,33 @@ UniformSurface::UniformSurface(const BSplineSurface& surface)
   }
 }
 
-const Vec3* UniformSurface::cell(double u, double v, double& s, double& t) const {
-  const double x = (u > 0.0 ? (u < 1.0 ? u : 1.0) : 0.0) * mu_;
-  const double y = (v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0) * mv_;
-  const int a = std::min(static_cast<int>(x), mu_ - 1), b = std::min(static_cast<int>(y), mv_ - 1);
-  s = x - a;
-  t = y - b;
-  return coefficients_.data() + static_cast<std::ptrdiff_t>((a * mv_ + b) * (pu_ + 1) * (pv_ + 1));
-}
+namespace {
 
-Vec3 UniformSurface::evaluate(double u, double v) const {
-  double s, t;
-  const Vec3* c = cell(u, v, s, t);
-  const int sv = pv_ + 1;
+// Horner evaluation of one cell, the degrees fixed at compile time (> 0) or given (0).
+template <int FixedU, int FixedV>
+Vec3 cell_point(const Vec3* c, int pu_run, int pv_run, double s, double t) {
+  const int pu = FixedU > 0 ? FixedU : pu_run, pv = FixedV > 0 ? FixedV : pv_run, sv = pv + 1;
   Vec3 point = Vec3::Zero();
-  for (int k = pu_; k >= 0; --k) {
+  for (int k = pu; k >= 0; --k) {
     const Vec3* row = c + k * sv;
-    Vec3 r = row[pv_];
-    for (int l = pv_ - 1; l >= 0; --l) r = r * t + row[l];
+    Vec3 r = row[pv];
+    for (int l = pv - 1; l >= 0; --l) r = r * t + row[l];
     point = point * s + r;
   }
   return point;
 }
 
-SurfaceDerivatives UniformSurface::evaluate_derivatives(double u, double v) const {
-  double s, t;
-  const Vec3* c = cell(u, v, s, t);
-  const int sv = pv_ + 1;
+template <int FixedU, int FixedV>
+SurfaceDerivatives cell_derivatives(const Vec3* c, int pu_run, int pv_run, double s, double t, double mu, double mv) {
+  const int pu = FixedU > 0 ? FixedU : pu_run, pv = FixedV > 0 ? FixedV : pv_run, sv = pv + 1;
   // Horner in t for each power of s (value, first and second derivative), then in s.
-  Vec3 p0 = Vec3::Zero(), p1 = Vec3::Zero(), p2 = Vec3::Zero();    // sum_k R_k s^k, its d/ds, d2/ds2
-  Vec3 q0 = Vec3::Zero(), q1 = Vec3::Zero();                       // sum_k R'_k s^k, its d/ds
-  Vec3 w0 = Vec3::Zero();                                           // sum_k R''_k s^k
-  for (int k = pu_; k >= 0; --k) {
+  Vec3 p0 = Vec3::Zero(), p1 = Vec3::Zero(), p2 = Vec3::Zero();  // sum_k R_k s^k, its d/ds, d2/ds2
+  Vec3 q0 = Vec3::Zero(), q1 = Vec3::Zero();                     // sum_k R'_k s^k, its d/ds
+  Vec3 w0 = Vec3::Zero();                                         // sum_k R''_k s^k
+  for (int k = pu; k >= 0; --k) {
     const Vec3* row = c + k * sv;
-    Vec3 r = row[pv_], dr = Vec3::Zero(), ddr = Vec3::Zero();
-    for (int l = pv_ - 1; l >= 0; --l) {
+    Vec3 r = row[pv], dr = Vec3::Zero(), ddr = Vec3::Zero();
+    for (int l = pv - 1; l >= 0; --l) {
       ddr = ddr * t + 2.0 * dr;
       dr = dr * t + r;
       r = r * t + row[l];
@@ -135,8 +127,23 @@ SurfaceDerivatives UniformSurface::evaluate_derivatives(double u, double v) cons
     q0 = q0 * s + dr;
     w0 = w0 * s + ddr;
   }
-  const double mu = mu_, mv = mv_;
   return {p0, mu * p1, mv * q0, (mu * mu) * p2, (mu * mv) * q1, (mv * mv) * w0};
+}
+
+}  // namespace
+
+Vec3 UniformSurface::evaluate(double u, double v) const {
+  double s, t;
+  const Vec3* c = cell(u, v, s, t);
+  if (pu_ == 3 && pv_ == 3) return cell_point<3, 3>(c, 3, 3, s, t);
+  return cell_point<0, 0>(c, pu_, pv_, s, t);
+}
+
+SurfaceDerivatives UniformSurface::evaluate_derivatives(double u, double v) const {
+  double s, t;
+  const Vec3* c = cell(u, v, s, t);
+  if (pu_ == 3 && pv_ == 3) return cell_derivatives<3, 3>(c, 3, 3, s, t, mu_, mv_);
+  return cell_derivatives<0, 0>(c, pu_, pv_, s, t, mu_, mv_);
 }
 
 SurfaceClosestPoint refine_closest_point(const UniformSurface& surface, const Vec3& query, double u_start,

@@ -89,7 +89,15 @@ class UniformSurface {
   //! Per cell (a * mv_ + b), (pu_ + 1) by (pv_ + 1) coefficients, row k (power of s) major.
   std::vector<Vec3> coefficients_;
   //! The cell of (u, v), clamped to the domain, and the local parameters.
-  const Vec3* cell(double u, double v, double& s, double& t) const;
+  const Vec3* cell(double u, double v, double& s, double& t) const {
+    const double x = (u > 0.0 ? (u < 1.0 ? u : 1.0) : 0.0) * mu_;
+    const double y = (v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0) * mv_;
+    const int a = static_cast<int>(x) < mu_ - 1 ? static_cast<int>(x) : mu_ - 1;
+    const int b = static_cast<int>(y) < mv_ - 1 ? static_cast<int>(y) : mv_ - 1;
+    s = x - a;
+    t = y - b;
+    return coefficients_.data() + static_cast<std::ptrdiff_t>((a * mv_ + b) * (pu_ + 1) * (pv_ + 1));
+  }
 };
 
 //! refine_closest_point (bspline_surface.h) on a UniformSurface: the same safeguarded, bound-constrained
