@@ -6,6 +6,7 @@ add_executable(meshfit_benchmarks
   layout_benchmark.cpp
   benchmark_meshes.cpp
   spline_benchmark.cpp
-  fit_benchmark.cpp)
+  fit_benchmark.cpp
+  ${PROJECT_SOURCE_DIR}/tests/fit/fit_test_meshes.cpp)
 target_link_libraries(meshfit_benchmarks PRIVATE meshfit benchmark::benchmark_main meshfit_options)
 target_compile_definitions(meshfit_benchmarks PRIVATE MESHFIT_CORPUS_DIR="${MESHFIT_CORPUS_DIR}")

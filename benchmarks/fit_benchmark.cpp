@@ -11,6 +11,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "../tests/fit/fit_test_meshes.h"
 #include "meshfit/fit/fit_patches.h"
 
 namespace {
@@ -22,41 +23,25 @@ struct OnePatch {
   FitInput input;
 };
 
-//! z = 0.3 sin(3x) cos(2y) + noise over [0,1]^2 as (m+1)^2 vertices, split along grid lines into
-//! k by k quad patches (k divides m).
+//! z = 0.3 sin(3x) cos(2y) + uniform noise in [-1e-4, 1e-4] over [0,1]^2 as (m+1)^2 vertices, split
+//! along grid lines into k by k quad patches (k divides m).
 OnePatch noisy_wave(int m, int k = 1) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> noise(-1e-4, 1e-4);
-  std::vector<Vec3> pos;
-  for (int j = 0; j <= m; ++j)
-    for (int i = 0; i <= m; ++i) {
-      const double x = static_cast<double>(i) / m, y = static_cast<double>(j) / m;
-      pos.emplace_back(x, y, 0.3 * std::sin(3 * x) * std::cos(2 * y) + noise(rng));
-    }
-  auto id = [&](int i, int j) { return j * (m + 1) + i; };
-  const int c = m / k;
-  std::vector<std::array<std::int32_t, 3>> tris;
-  std::vector<PatchId> face_patch;
-  for (int j = 0; j < m; ++j)
-    for (int i = 0; i < m; ++i) {
-      tris.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      tris.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-      face_patch.insert(face_patch.end(), 2, PatchId(i / c + k * (j / c)));
-    }
-  std::vector<std::array<std::vector<Vertex>, 4>> sides;
-  for (int pj = 0; pj < k; ++pj)
-    for (int pi = 0; pi < k; ++pi) {
-      const int i0 = pi * c, i1 = i0 + c, j0 = pj * c, j1 = j0 + c;
-      std::array<std::vector<Vertex>, 4> s;
-      for (int i = i0; i <= i1; ++i) s[0].emplace_back(id(i, j0));
-      for (int j = j0; j <= j1; ++j) s[1].emplace_back(id(i1, j));
-      for (int i = i1; i >= i0; --i) s[2].emplace_back(id(i, j1));
-      for (int j = j1; j >= j0; --j) s[3].emplace_back(id(i0, j));
-      sides.push_back(s);
-    }
-  OnePatch p{SurfaceMesh::from_triangles(pos, tris), {}};
-  p.input = fit_input_from_side_chains(std::move(face_patch), sides);
-  return p;
+  test::TestNetwork net = test::grid_network(m, m, k, k, [&](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y) + noise(rng); });
+  return {std::move(net.mesh), std::move(net.input)};
+}
+
+//! The report's numbers as counters.
+void report_counters(benchmark::State& state, const FitReport& r) {
+  state.counters["points"] = static_cast<double>(r.n_points);
+  state.counters["rms"] = r.rms_distance;
+  state.counters["max"] = r.max_distance;
+  state.counters["corrections"] = r.corrections;
+  state.counters["param_ms"] = 1e3 * r.seconds.parametrization;
+  state.counters["assembly_ms"] = 1e3 * r.seconds.assembly;
+  state.counters["solve_ms"] = 1e3 * r.seconds.solve;
+  state.counters["projection_ms"] = 1e3 * r.seconds.projection;
 }
 
 constexpr int n_control = 10;
@@ -106,14 +91,7 @@ void BM_fit_patches(benchmark::State& state) {
   FitReport last;
   for (auto _ : state) last = fit_patches(p.mesh, p.input, options).report;
   state.SetLabel(parametrization_name(last.patches[0].parametrization));
-  state.counters["points"] = static_cast<double>(last.n_points);
-  state.counters["rms"] = last.rms_distance;
-  state.counters["max"] = last.max_distance;
-  state.counters["corrections"] = last.corrections;
-  state.counters["param_ms"] = 1e3 * last.seconds.parametrization;
-  state.counters["assembly_ms"] = 1e3 * last.seconds.assembly;
-  state.counters["solve_ms"] = 1e3 * last.seconds.solve;
-  state.counters["projection_ms"] = 1e3 * last.seconds.projection;
+  report_counters(state, last);
 }
 BENCHMARK(BM_fit_patches)
     ->ArgsProduct({{50, 100, 141, 200}, {0, 1, 2}})
@@ -128,15 +106,9 @@ void BM_fit_network(benchmark::State& state) {
   const FitOptions options{.control_points = n_control};
   FitReport last;
   for (auto _ : state) last = fit_patches(p.mesh, p.input, options).report;
-  state.counters["points"] = static_cast<double>(last.n_points);
+  report_counters(state, last);
   state.counters["patches"] = static_cast<double>(last.patches.size());
   state.counters["unknowns"] = static_cast<double>(last.n_unknowns);
-  state.counters["rms"] = last.rms_distance;
-  state.counters["corrections"] = last.corrections;
-  state.counters["param_ms"] = 1e3 * last.seconds.parametrization;
-  state.counters["assembly_ms"] = 1e3 * last.seconds.assembly;
-  state.counters["solve_ms"] = 1e3 * last.seconds.solve;
-  state.counters["projection_ms"] = 1e3 * last.seconds.projection;
 }
 BENCHMARK(BM_fit_network)
     ->Args({300, 10})
