@@ -246,6 +246,24 @@ TEST(FitPatches, sphere_error_converges_at_about_fourth_order) {
   }
 }
 
+TEST(FitPatches, same_result_for_any_thread_count_with_a_patch_assembled_in_chunks) {
+  // One patch of 81^2 = 6561 points: its normal equations are summed over more than one chunk.
+  const auto net = test::grid_network(80, 80, 1, 1, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+  std::vector<Vec3> reference;
+  double reference_rms = 0;
+  for (const int threads : {1, 2, 3}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    const FitResult r = fit_patches(net.mesh, net.input, {.control_points = 10});
+    if (reference.empty()) {
+      reference = r.network.unknowns;
+      reference_rms = r.report.rms_distance;
+      continue;
+    }
+    EXPECT_TRUE(r.network.unknowns == reference) << threads << " threads";
+    EXPECT_EQ(r.report.rms_distance, reference_rms) << threads << " threads";
+  }
+}
+
 TEST(FitPatches, invalid_options_and_inputs_are_refused) {
   const auto net = test::grid_network(4, 4, 2, 2);
   EXPECT_THROW(fit_patches(net.mesh, net.input, {.control_points = 3}), InvalidInputError);
