@@ -9,7 +9,7 @@ add_executable(meshfit_benchmarks
   spline_benchmark.cpp
   fit_benchmark.cpp
   export_benchmark.cpp
-  # The fit tests' hand-built patch networks (grids of patches) for the export benchmark.
+  # The fit tests' hand-built patch networks (grids of patches) for the fit and export benchmarks.
   ${PROJECT_SOURCE_DIR}/tests/fit/fit_test_meshes.cpp)
 target_link_libraries(meshfit_benchmarks PRIVATE meshfit benchmark::benchmark_main meshfit_options)
 target_include_directories(meshfit_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests/fit)
