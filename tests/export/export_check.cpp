@@ -38,6 +38,43 @@ TestNetwork disjoint_union(const TestNetwork& a, const TestNetwork& b, const Vec
   return u;
 }
 
+TestNetwork without_patches(const TestNetwork& net, const std::vector<std::size_t>& removed) {
+  auto gone = [&](std::size_t p) { return std::find(removed.begin(), removed.end(), p) != removed.end(); };
+  std::vector<std::int32_t> new_vertex(net.mesh.n_vertices(), -1);
+  std::vector<Vec3> pos;
+  std::vector<std::array<std::int32_t, 3>> tris;
+  std::vector<std::size_t> new_patch(net.input.n_patches(), 0);
+  for (std::size_t p = 0, k = 0; p < new_patch.size(); ++p)
+    if (!gone(p)) new_patch[p] = k++;
+  std::vector<PatchId> face_patch;
+  auto vertex = [&](Vertex v) {
+    std::int32_t& n = new_vertex[v.index()];
+    if (n < 0) {
+      n = static_cast<std::int32_t>(pos.size());
+      pos.push_back(net.mesh.position(v));
+    }
+    return n;
+  };
+  for (std::size_t f = 0; f < net.mesh.n_faces(); ++f) {
+    const std::size_t p = net.input.face_patch[f].index();
+    if (gone(p)) continue;
+    const auto vs = net.mesh.vertices(Face(static_cast<std::int32_t>(f)));
+    tris.push_back({vertex(vs[0]), vertex(vs[1]), vertex(vs[2])});
+    face_patch.emplace_back(static_cast<std::int32_t>(new_patch[p]));
+  }
+  std::vector<std::array<std::vector<Vertex>, 4>> chains;
+  for (std::size_t p = 0; p < net.input.n_patches(); ++p) {
+    if (gone(p)) continue;
+    std::array<std::vector<Vertex>, 4> sides;
+    for (int k = 0; k < 4; ++k)
+      for (const Vertex v : side_vertices(net.input, p, k)) sides[static_cast<std::size_t>(k)].emplace_back(vertex(v));
+    chains.push_back(std::move(sides));
+  }
+  TestNetwork out{SurfaceMesh::from_triangles(std::move(pos), std::move(tris)), {}};
+  out.input = fit_input_from_side_chains(std::move(face_patch), chains);
+  return out;
+}
+
 namespace {
 
 double diagonal(const SurfaceMesh& mesh) {

@@ -22,6 +22,10 @@ FittedNetwork fit_test_network(TestNetwork net, const FitOptions& options = {.co
 // after a's), b moved by `offset`.
 TestNetwork disjoint_union(const TestNetwork& a, const TestNetwork& b, const Vec3& offset);
 
+// `net` without the patches in `removed` (their faces dropped, vertices renumbered): e.g. the cubed
+// sphere without two opposite faces, a tube with two boundary loops.
+TestNetwork without_patches(const TestNetwork& net, const std::vector<std::size_t>& removed);
+
 // Writes the network's B-rep as STEP and IGES under `dir`, reads both back with OpenCASCADE and
 // checks (gtest EXPECTs) that:
 // - STEP: valid (BRepCheck); one face per patch; each closed mesh component a closed shell and a

@@ -7,6 +7,7 @@
 #include "meshfit/core/error.h"
 #include "meshfit/export/build_brep.h"
 #include "meshfit/export/read_cad.h"
+#include "meshfit/mesh/topology.h"
 #include "support/test_support.h"
 
 namespace meshfit {
@@ -26,6 +27,13 @@ TEST(WriteCad, closed_network_reads_back_as_one_solid) {
 TEST(WriteCad, open_network_reads_back_with_its_boundary_loop) {
   const TempDir dir;
   const auto f = fit_test_network(grid_network(12, 8, 3, 2, [](double x, double y) { return 0.3 * x * y + 0.1 * y * y; }));
+  test::check_cad_export(f.mesh, f.input, f.network, dir.path());
+}
+
+TEST(WriteCad, tube_reads_back_with_two_boundary_loops) {
+  const TempDir dir;
+  const auto f = fit_test_network(test::without_patches(cube_network(4, true), {4, 5}));
+  ASSERT_EQ(boundary_loops(f.mesh).size(), 2u);
   test::check_cad_export(f.mesh, f.input, f.network, dir.path());
 }
 
