@@ -4,6 +4,7 @@ add_executable(meshfit_benchmarks
   read_mesh_benchmark.cpp
   tiles_benchmark.cpp
   layout_benchmark.cpp
+  edit_benchmark.cpp
   benchmark_meshes.cpp
   spline_benchmark.cpp
   fit_benchmark.cpp)

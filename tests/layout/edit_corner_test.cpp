@@ -68,11 +68,11 @@ TEST(MoveCorner, even_valence_corner_on_a_flat_grid) {
   PatchLayout l = test::four_quads(8);
   const PatchLayout before = l;
   const CornerId mid(8);
-  ASSERT_EQ(l.corner(mid).vertex, grid_vertex(8, 4, 4));
+  ASSERT_EQ(test::corner_vertex(l, mid), grid_vertex(8, 4, 4));
   move_corner(l, mid, Vec3(0.63, 0.37, 0));
   // Then it sits at the nearest grid vertex, its four curves are straight (the paper's plane is the
   // grid's own there, so the normal sections are taken), the rest is untouched, the layout is valid.
-  EXPECT_EQ(l.corner(mid).vertex, grid_vertex(8, 5, 3));
+  EXPECT_EQ(test::corner_vertex(l, mid), grid_vertex(8, 5, 3));
   for (CurveId k : curves_at(l, mid)) expect_straight(l, k);
   expect_others_unchanged(before, l, mid, false);
   test::expect_valid_cover(l);
@@ -83,7 +83,7 @@ TEST(MoveCorner, boundary_corner_slides_along_the_boundary) {
   const PatchLayout before = l;
   const CornerId s(1);  // at (1/2, 0)
   move_corner(l, s, Vec3(0.76, 0.01, 0));
-  EXPECT_EQ(l.corner(s).vertex, grid_vertex(8, 6, 0));
+  EXPECT_EQ(test::corner_vertex(l, s), grid_vertex(8, 6, 0));
   for (CurveId k : curves_at(l, s)) {
     const Curve& c = l.curve(k);
     if (c.on_mesh_boundary()) {
@@ -102,14 +102,14 @@ TEST(MoveCorner, even_valence_on_a_sphere_keeps_opposite_curves_in_one_plane) {
   const CornerId top(4);  // +z
   const Vec3 to = m.position(test::nearest_vertex(m, Vec3(0.25, 0.15, 1).normalized()));
   move_corner(l, top, to);
-  const Vec3 a = m.position(l.corner(top).vertex);
+  const Vec3 a = m.position(test::corner_vertex(l, top));
   EXPECT_EQ(a, to);
-  EXPECT_NE(l.corner(top).vertex, test::octahedron(3).corner(top).vertex);
+  EXPECT_NE(test::corner_vertex(l, top), test::corner_vertex(test::octahedron(3), top));
   // Opposite curves: the ones to +x and -x, and to +y and -y.
   const std::vector<CurveId> at = curves_at(l, top);
   ASSERT_EQ(at.size(), 4u);
   for (int axis = 0; axis < 2; ++axis) {
-    const Vec3 b = m.position(l.corner(CornerId(2 * axis)).vertex), c = m.position(l.corner(CornerId(2 * axis + 1)).vertex);
+    const Vec3 b = m.position(test::corner_vertex(l, CornerId(2 * axis))), c = m.position(test::corner_vertex(l, CornerId(2 * axis + 1)));
     const Vec3 n = (b - a).cross(c - a).normalized();
     int in_plane = 0;
     for (CurveId k : at) {
@@ -129,13 +129,13 @@ TEST(MoveCorner, odd_valence_on_a_sphere_follows_the_plane_through_the_projected
   const CornerId c(0);
   const Vec3 to = m.position(test::nearest_vertex(m, Vec3(1, 0.7, 1.1).normalized()));
   move_corner(l, c, to);
-  const Vec3 a = m.position(l.corner(c).vertex);
+  const Vec3 a = m.position(test::corner_vertex(l, c));
   EXPECT_EQ(a, to);
   const std::vector<CurveId> at = curves_at(l, c);
   ASSERT_EQ(at.size(), 3u);
   for (CurveId k : at) {
     // The plane through A, B and the point of the mesh closest to the midpoint of A and B.
-    const Vec3 b = m.position(l.corner(far_end(l.curve(k), c)).vertex), mid = 0.5 * (a + b);
+    const Vec3 b = m.position(test::corner_vertex(l, far_end(l.curve(k), c))), mid = 0.5 * (a + b);
     Vec3 projected = m.position(Vertex(0));
     for (std::size_t f = 0; f < m.n_faces(); ++f) {
       const auto v = m.vertices(Face(f));
@@ -160,7 +160,7 @@ TEST(MoveCorner, odd_valence_on_a_flat_grid) {
   PatchLayout l = b.finish();
   test::expect_valid_cover(l);
   move_corner(l, m, Vec3(0.374, 0.626, 0));
-  EXPECT_EQ(l.corner(m).vertex, grid_vertex(8, 3, 5));
+  EXPECT_EQ(test::corner_vertex(l, m), grid_vertex(8, 3, 5));
   for (CurveId k : curves_at(l, m)) expect_straight(l, k);
   test::expect_valid_cover(l);
 }
@@ -169,7 +169,7 @@ TEST(MoveCorner, refusals_leave_the_layout_as_it_was) {
   PatchLayout l = test::four_quads(8);
   test::expect_refused(l, [](PatchLayout& x) { move_corner(x, CornerId(8), Vec3(1, 0.5, 0)); }, "onto the mesh boundary");
   PatchLayout o = test::octahedron(3);
-  const Vec3 plus_x = o.base().position(o.corner(CornerId(0)).vertex);
+  const Vec3 plus_x = o.base().position(test::corner_vertex(o, CornerId(0)));
   test::expect_refused(o, [&](PatchLayout& x) { move_corner(x, CornerId(4), plus_x); }, "is where corner 0 is");
 }
 

@@ -47,7 +47,7 @@ TEST(RerouteCurve, on_a_sphere_the_plane_through_the_ends_and_the_point) {
   const PatchLayout before = l;
   const CurveId k = interior_curve(l);
   const Curve& c = l.curve(k);
-  const Vec3 a = m.position(l.corner(c.start).vertex), b = m.position(l.corner(c.end).vertex);
+  const Vec3 a = m.position(test::corner_vertex(l, c.start)), b = m.position(test::corner_vertex(l, c.end));
   // A point off the great circle, on the side of the curve's left patch.
   const Vec3 p = m.position(test::nearest_vertex(m, ((a + b).normalized() + 0.25 * a.cross(b).normalized()).normalized()));
   reroute_curve(l, k, p);

@@ -55,7 +55,7 @@ TEST(EditScript, round_trip_on_a_segmented_mesh) {
   const auto mesh = test::make_mesh(shapes::icosphere(3));
   const PatchLayout segmented = segment_layout(mesh).rough.layout;
   // Move corner 0 to a neighbouring vertex, and add a user corner.
-  const Vertex v = segmented.corner(CornerId(0)).vertex;
+  const Vertex v = test::corner_vertex(segmented, CornerId(0));
   const Vertex w = mesh->to_vertex(mesh->vertex_halfedge(v));
   const Vec3 to = mesh->position(w), at = mesh->centroid(Face(100));
   PatchLayout by_library = segmented;

@@ -6,10 +6,14 @@
 #include <gtest/gtest.h>
 
 #include "layout_test_util.h"
+#include "meshfit/layout/detail/edit_routing.h"
 #include "meshfit/layout/edit_transaction.h"
 #include "meshfit/layout/patch_layout.h"
 
 namespace meshfit::test {
+
+//! The corner's vertex (through the edit code's one accessor of corners).
+inline Vertex corner_vertex(const PatchLayout& l, CornerId c) { return detail::corner_point(l, c).vertex; }
 
 inline double mesh_area(const SurfaceMesh& m) {
   double a = 0;

@@ -83,9 +83,9 @@ SurfacePoint slide_along_boundary(PatchLayout& l, CornerId c, const CornerStar& 
   Curve &out = l.curves[leaving.index()], &in = l.curves[arriving.index()];
   if (!out.on_mesh_boundary() || !in.on_mesh_boundary() || out.start != c || in.end != c)
     throw TopologyError("corner " + str(c) + " is on the mesh boundary but not between two boundary curves");
-  std::vector<SurfacePoint> chain = in.path;
-  detail::append_path(chain, out.path);
   const SurfaceMesh& mesh = l.base();
+  std::vector<SurfacePoint> chain = in.path;
+  detail::append_path(mesh, chain, out.path);
   std::size_t best = 0;
   for (std::size_t i = 1; i + 1 < chain.size(); ++i)
     if (chain[i].is_vertex() && (best == 0 || (chain[i].position(mesh) - target).squaredNorm() <
@@ -123,7 +123,7 @@ void move_corner(PatchLayout& layout, CornerId c, const Vec3& to) {
     const std::vector<char> allowed = detail::base_faces_of(l, cut, star.patches);
     const SurfacePoint a = star.on_boundary ? slide_along_boundary(l, c, star, target.closest) : move_inside(l, c, target, allowed);
     for (std::size_t other = 0; other < l.corners.size(); ++other)
-      if (l.corners[other].alive && CornerId(other) != c && detail::same_point(corner_point(l, CornerId(other)), a))
+      if (l.corners[other].alive && CornerId(other) != c && detail::same_point(mesh, corner_point(l, CornerId(other)), a))
         throw TopologyError("the new position " + detail::point_text(mesh, a) + " is where corner " + str(other) + " is");
     detail::set_corner_point(l, c, a);
     const Vec3 pa = a.position(mesh);

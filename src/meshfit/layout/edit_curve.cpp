@@ -53,7 +53,7 @@ void reroute_curve(PatchLayout& layout, CurveId k, const Vec3& through) {
     Curve& c = l.curves[k.index()];
     refuse_on_boundary(c, k);
     const SurfacePoint a = corner_point(l, c.start), b = corner_point(l, c.end), p = SurfacePoint::at_vertex(target.vertex);
-    if (detail::same_point(a, p) || detail::same_point(b, p))
+    if (detail::same_point(mesh, a, p) || detail::same_point(mesh, b, p))
       throw TopologyError("the point " + point_text(mesh, p) + " (vertex " + std::to_string(target.vertex.value()) +
                           ") is an end of curve " + str(k));
     const std::vector<char> allowed = faces_beside(l, c);
@@ -66,9 +66,9 @@ void reroute_curve(PatchLayout& layout, CurveId k, const Vec3& through) {
                                      allowed, "curve " + str(k) + ", " + which);
     };
     std::vector<SurfacePoint> path = half(a, p, "its start and the point");
-    if (std::any_of(path.begin(), path.end(), [&](const SurfacePoint& q) { return detail::same_point(q, b); }))
+    if (std::any_of(path.begin(), path.end(), [&](const SurfacePoint& q) { return detail::same_point(mesh, q, b); }))
       throw TopologyError("curve " + str(k) + ": the plane reaches the curve's end before the point " + point_text(mesh, p));
-    detail::append_path(path, half(p, b, "the point and its end"));
+    detail::append_path(mesh, path, half(p, b, "the point and its end"));
     c.path = std::move(path);
   });
 }
@@ -101,8 +101,8 @@ void replace_segment(PatchLayout& layout, CurveId k, const Vec3& from, const Vec
     refuse_on_boundary(c, k);
     const std::vector<char> allowed = faces_beside(l, c);
     std::vector<SurfacePoint> stops = {c.path[first]};
-    detail::append_path(stops, through);
-    detail::append_path(stops, {c.path[last]});
+    detail::append_path(mesh, stops, through);
+    detail::append_path(mesh, stops, {c.path[last]});
     std::vector<SurfacePoint> path(c.path.begin(), c.path.begin() + static_cast<std::ptrdiff_t>(first));
     for (std::size_t i = 0; i + 1 < stops.size(); ++i) {
       const SurfacePoint &a = stops[i], &b = stops[i + 1];
@@ -113,10 +113,10 @@ void replace_segment(PatchLayout& layout, CurveId k, const Vec3& from, const Vec
                           "the plane through the segment's ends and its old middle " + detail::format_position(middle)});
       }
       planes.push_back({detail::normal_section(mesh, a, b), "the normal section through the piece's ends"});
-      detail::append_path(path, detail::route_on_planes(mesh, a, b, planes, allowed,
+      detail::append_path(mesh, path, detail::route_on_planes(mesh, a, b, planes, allowed,
                                                         "curve " + str(k) + ", new segment piece " + str(i)));
     }
-    detail::append_path(path, std::vector<SurfacePoint>(c.path.begin() + static_cast<std::ptrdiff_t>(last), c.path.end()));
+    detail::append_path(mesh, path, std::vector<SurfacePoint>(c.path.begin() + static_cast<std::ptrdiff_t>(last), c.path.end()));
     c.path = std::move(path);
   });
 }

@@ -88,14 +88,15 @@ std::vector<SurfacePoint> route_on_planes(const SurfaceMesh& mesh, const Surface
                       " inside the patches it may use (" + (failures.empty() ? "no plane" : failures) + ")");
 }
 
-void append_path(std::vector<SurfacePoint>& path, const std::vector<SurfacePoint>& more) {
+void append_path(const SurfaceMesh& mesh, std::vector<SurfacePoint>& path, const std::vector<SurfacePoint>& more) {
   for (const SurfacePoint& p : more)
-    if (path.empty() || !same_point(path.back(), p)) path.push_back(p);
+    if (path.empty() || !same_point(mesh, path.back(), p)) path.push_back(p);
 }
 
-bool same_point(const SurfacePoint& a, const SurfacePoint& b) {
+bool same_point(const SurfaceMesh& mesh, const SurfacePoint& a, const SurfacePoint& b) {
   if (a.is_vertex() || b.is_vertex()) return a.is_vertex() && b.is_vertex() && a.vertex == b.vertex;
-  return a.halfedge == b.halfedge && a.t == b.t;
+  if (a.halfedge == b.halfedge) return a.t == b.t;
+  return mesh.edge(a.halfedge) == mesh.edge(b.halfedge) && a.t == 1 - b.t;
 }
 
 std::string point_text(const SurfaceMesh& mesh, const SurfacePoint& p) { return format_position(p.position(mesh)); }

@@ -58,11 +58,11 @@ std::vector<SurfacePoint> route_on_planes(const SurfaceMesh& mesh, const Surface
                                           const std::string& what);
 
 //! Appends `more` to `path`, without repeating the point where they join.
-void append_path(std::vector<SurfacePoint>& path, const std::vector<SurfacePoint>& more);
+void append_path(const SurfaceMesh& mesh, std::vector<SurfacePoint>& path, const std::vector<SurfacePoint>& more);
 
-//! Whether two surface points are the same point (same vertex, or same halfedge and parameter;
-//! points as a walk or snap_path leaves them, not the two halfedges of one edge).
-bool same_point(const SurfacePoint& a, const SurfacePoint& b);
+//! Whether two surface points are the same point: the same vertex, or the same edge point given on
+//! either halfedge of its edge (compared exactly).
+bool same_point(const SurfaceMesh& mesh, const SurfacePoint& a, const SurfacePoint& b);
 
 //! "(x, y, z)" of a surface point.
 std::string point_text(const SurfaceMesh& mesh, const SurfacePoint& p);
