@@ -63,7 +63,6 @@ void expect_refused(PatchLayout& layout, Edit&& edit, const std::string& part) {
     ADD_FAILURE() << "the edit was not refused";
   } catch (const EditRefused& e) {
     EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-    if (getenv("SHOW")) std::cerr << e.what() << "\n";
   }
   expect_same_layout(layout, before);
 }
