@@ -5,6 +5,7 @@ add_executable(meshfit_benchmarks
   tiles_benchmark.cpp
   layout_benchmark.cpp
   quadrangulate_benchmark.cpp
+  edit_benchmark.cpp
   benchmark_meshes.cpp
   spline_benchmark.cpp
   fit_benchmark.cpp

@@ -6,10 +6,14 @@
 #include <gtest/gtest.h>
 
 #include "layout_test_util.h"
+#include "meshfit/layout/detail/edit_routing.h"
 #include "meshfit/layout/edit_transaction.h"
 #include "meshfit/layout/patch_layout.h"
 
 namespace meshfit::test {
+
+//! The corner's vertex (through the edit code's one accessor of corners).
+inline Vertex corner_vertex(const PatchLayout& l, CornerId c) { return detail::corner_point(l, c).vertex; }
 
 inline double mesh_area(const SurfaceMesh& m) {
   double a = 0;
@@ -59,7 +63,6 @@ void expect_refused(PatchLayout& layout, Edit&& edit, const std::string& part) {
     ADD_FAILURE() << "the edit was not refused";
   } catch (const EditRefused& e) {
     EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-    if (getenv("SHOW")) std::cerr << e.what() << "\n";
   }
   expect_same_layout(layout, before);
 }
