@@ -38,7 +38,7 @@ const Fixture& fixture(int level) {
     f.curve = CurveId(k);
     f.middle = c.path[c.path.size() / 2].position(mesh);
     f.corner = c.start;
-    f.next_to_corner = mesh.position(mesh.to_vertex(mesh.vertex_halfedge(f.layout.corner(c.start).vertex)));
+    f.next_to_corner = mesh.position(mesh.to_vertex(mesh.vertex_halfedge(f.layout.corner(c.start).point.vertex)));
   }
   return cache.emplace(level, std::move(f)).first->second;
 }

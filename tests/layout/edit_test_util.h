@@ -15,28 +15,6 @@ namespace meshfit::test {
 //! The corner's vertex (through the edit code's one accessor of corners).
 inline Vertex corner_vertex(const PatchLayout& l, CornerId c) { return detail::corner_point(l, c).vertex; }
 
-inline double mesh_area(const SurfaceMesh& m) {
-  double a = 0;
-  for (std::size_t f = 0; f < m.n_faces(); ++f) a += m.face_area(Face(f));
-  return a;
-}
-
-//! The layout is valid, every live patch has area, and the patches' areas (from the cut mesh) sum to the mesh's.
-inline void expect_valid_cover(const PatchLayout& layout) {
-  const auto violations = validate_layout(layout);
-  ASSERT_TRUE(violations.empty()) << list_violations(violations);
-  const CutLayout cut = layout.cut();
-  std::vector<double> area(layout.patches.size(), 0.0);
-  for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f) area[cut.face_patch[f].index()] += cut.mesh.face_area(Face(f));
-  double total = 0;
-  for (std::size_t p = 0; p < area.size(); ++p) {
-    if (!layout.patches[p].alive) continue;
-    EXPECT_GT(area[p], 0.0) << "patch " << p;
-    total += area[p];
-  }
-  EXPECT_NEAR(total, mesh_area(layout.base()), 1e-9 * mesh_area(layout.base()));
-}
-
 //! The distance from p to the nearest point of the curve's path.
 inline double distance_to_path(const PatchLayout& layout, CurveId k, const Vec3& p) {
   double best = std::numeric_limits<double>::infinity();

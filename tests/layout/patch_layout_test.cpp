@@ -29,12 +29,6 @@ std::vector<double> patch_areas(const PatchLayout& layout, const CutLayout& cut)
   return area;
 }
 
-double mesh_area(const SurfaceMesh& m) {
-  double s = 0;
-  for (std::size_t f = 0; f < m.n_faces(); ++f) s += m.face_area(Face(f));
-  return s;
-}
-
 // Every face has one live patch, and the faces beside each curve are in its left and right patches.
 void expect_consistent_cut(const PatchLayout& layout, const CutLayout& cut) {
   ASSERT_EQ(cut.face_patch.size(), cut.mesh.n_faces());
@@ -166,7 +160,7 @@ TEST(PatchLayoutCut, octahedral_layout_covers_the_sphere) {
   const auto area = patch_areas(l, cut);
   double total = 0;
   for (double a : area) total += a;
-  EXPECT_NEAR(total, mesh_area(l.base()), 1e-12 * total);
+  EXPECT_NEAR(total, test::mesh_area(l.base()), 1e-12 * total);
   for (double a : area) EXPECT_NEAR(a, total / 8, 0.1 * total / 8);
   // The patch graph has the sphere's Euler characteristic.
   const auto chi = static_cast<long>(l.n_alive_corners()) - static_cast<long>(l.n_alive_curves()) + static_cast<long>(l.n_alive_patches());

@@ -123,7 +123,7 @@ void move_corner(PatchLayout& layout, CornerId c, const Vec3& to) {
     const std::vector<char> allowed = detail::base_faces_of(l, cut, star.patches);
     const SurfacePoint a = star.on_boundary ? slide_along_boundary(l, c, star, target.closest) : move_inside(l, c, target, allowed);
     for (std::size_t other = 0; other < l.corners.size(); ++other)
-      if (l.corners[other].alive && CornerId(other) != c && detail::same_point(mesh, corner_point(l, CornerId(other)), a))
+      if (l.corners[other].alive && CornerId(other) != c && same_point(mesh, corner_point(l, CornerId(other)), a))
         throw TopologyError("the new position " + detail::point_text(mesh, a) + " is where corner " + str(other) + " is");
     detail::set_corner_point(l, c, a);
     const Vec3 pa = a.position(mesh);

@@ -53,7 +53,7 @@ void reroute_curve(PatchLayout& layout, CurveId k, const Vec3& through) {
     Curve& c = l.curves[k.index()];
     refuse_on_boundary(c, k);
     const SurfacePoint a = corner_point(l, c.start), b = corner_point(l, c.end), p = SurfacePoint::at_vertex(target.vertex);
-    if (detail::same_point(mesh, a, p) || detail::same_point(mesh, b, p))
+    if (same_point(mesh, a, p) || same_point(mesh, b, p))
       throw TopologyError("the point " + point_text(mesh, p) + " (vertex " + std::to_string(target.vertex.value()) +
                           ") is an end of curve " + str(k));
     const std::vector<char> allowed = faces_beside(l, c);
@@ -66,7 +66,7 @@ void reroute_curve(PatchLayout& layout, CurveId k, const Vec3& through) {
                                      allowed, "curve " + str(k) + ", " + which);
     };
     std::vector<SurfacePoint> path = half(a, p, "its start and the point");
-    if (std::any_of(path.begin(), path.end(), [&](const SurfacePoint& q) { return detail::same_point(mesh, q, b); }))
+    if (std::any_of(path.begin(), path.end(), [&](const SurfacePoint& q) { return same_point(mesh, q, b); }))
       throw TopologyError("curve " + str(k) + ": the plane reaches the curve's end before the point " + point_text(mesh, p));
     detail::append_path(mesh, path, half(p, b, "the point and its end"));
     c.path = std::move(path);

@@ -93,12 +93,6 @@ void append_path(const SurfaceMesh& mesh, std::vector<SurfacePoint>& path, const
     if (path.empty() || !same_point(mesh, path.back(), p)) path.push_back(p);
 }
 
-bool same_point(const SurfaceMesh& mesh, const SurfacePoint& a, const SurfacePoint& b) {
-  if (a.is_vertex() || b.is_vertex()) return a.is_vertex() && b.is_vertex() && a.vertex == b.vertex;
-  if (a.halfedge == b.halfedge) return a.t == b.t;
-  return mesh.edge(a.halfedge) == mesh.edge(b.halfedge) && a.t == 1 - b.t;
-}
-
 std::string point_text(const SurfaceMesh& mesh, const SurfacePoint& p) { return format_position(p.position(mesh)); }
 
 }  // namespace meshfit::detail

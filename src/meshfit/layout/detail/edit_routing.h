@@ -60,10 +60,6 @@ std::vector<SurfacePoint> route_on_planes(const SurfaceMesh& mesh, const Surface
 //! Appends `more` to `path`, without repeating the point where they join.
 void append_path(const SurfaceMesh& mesh, std::vector<SurfacePoint>& path, const std::vector<SurfacePoint>& more);
 
-//! Whether two surface points are the same point: the same vertex, or the same edge point given on
-//! either halfedge of its edge (compared exactly).
-bool same_point(const SurfaceMesh& mesh, const SurfacePoint& a, const SurfacePoint& b);
-
 //! "(x, y, z)" of a surface point.
 std::string point_text(const SurfaceMesh& mesh, const SurfacePoint& p);
 
