@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 
+#include <Eigen/Dense>
 #include <tbb/parallel_for.h>
 
 #include "meshfit/core/assert.h"
@@ -196,12 +197,42 @@ PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double sm
               gram[2][ik] * gram[0][jl] + 2 * gram[1][ik] * gram[1][jl] + gram[0][ik] * gram[2][jl];
         }
 
+  // Static condensation: each patch's interior unknowns (numbered last, (n-2)^2 per patch in local
+  // order) couple only to that patch, so they are eliminated per patch with a dense Cholesky
+  // factorization and only the boundary unknowns (corners and curves) form the sparse system.
+  const int m_interior = (n - 2) * (n - 2);
+  n_boundary_ = map_.n_unknowns - n_patches * static_cast<std::size_t>(std::max(m_interior, 0));
+  condensed_ = n > 2 && m_interior <= max_condensed_interior;
+  for (std::size_t q = 0; q < n_patches && condensed_; ++q)
+    for (int i = 1; i + 1 < n; ++i)
+      for (int j = 1; j + 1 < n; ++j)
+        if (static_cast<std::size_t>(map_.patch[q][static_cast<std::size_t>(i * n + j)]) !=
+            n_boundary_ + q * static_cast<std::size_t>(m_interior) + static_cast<std::size_t>((i - 1) * (n - 2) + (j - 1)))
+          condensed_ = false;
+  for (std::size_t q = 0; q < n_patches && condensed_; ++q) {  // one unknown per local boundary control point
+    std::vector<std::int32_t> ids;
+    for (int a = 0; a < n * n; ++a)
+      if (a / n == 0 || a / n == n - 1 || a % n == 0 || a % n == n - 1) ids.push_back(map_.patch[q][static_cast<std::size_t>(a)]);
+    std::sort(ids.begin(), ids.end());
+    condensed_ = std::adjacent_find(ids.begin(), ids.end()) == ids.end();
+  }
+  if (condensed_) {
+    for (int a = 0; a < n * n; ++a)
+      (a / n == 0 || a / n == n - 1 || a % n == 0 || a % n == n - 1 ? boundary_local_ : interior_local_).push_back(a);
+  }
+
   // Sparsity pattern (lower triangle) and the slots of every local band entry.
   std::vector<Eigen::Triplet<double, std::int32_t>> triplets;
   auto add_pair = [&](std::int32_t r, std::int32_t c) {
     if (r >= c) triplets.emplace_back(r, c, 0.0);
   };
-  for (std::size_t q = 0; q < n_patches; ++q)
+  if (condensed_) {
+    for (std::size_t q = 0; q < n_patches; ++q)
+      for (const int a : boundary_local_)
+        for (const int b2 : boundary_local_)
+          add_pair(map_.patch[q][static_cast<std::size_t>(a)], map_.patch[q][static_cast<std::size_t>(b2)]);
+  }
+  for (std::size_t q = 0; q < n_patches && !condensed_; ++q)
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j)
         for (int di = -p; di <= p; ++di)
@@ -217,7 +248,7 @@ PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double sm
         if (k < 0 || k >= n) continue;
         add_pair(map_.curve[c][static_cast<std::size_t>(i)], map_.curve[c][static_cast<std::size_t>(k)]);
       }
-  const auto size = static_cast<Eigen::Index>(map_.n_unknowns);
+  const auto size = static_cast<Eigen::Index>(condensed_ ? n_boundary_ : map_.n_unknowns);
   matrix_.resize(size, size);
   matrix_.setFromTriplets(triplets.begin(), triplets.end());
   matrix_.makeCompressed();
@@ -235,9 +266,20 @@ PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double sm
   // points are one unknown (a patch with a curve on two of its sides), the entry lands on the
   // diagonal twice.
   const int half = half_band();
+  if (condensed_) {
+    const std::size_t nbl = boundary_local_.size();
+    patch_slots_.resize(n_patches);
+    for (std::size_t q = 0; q < n_patches; ++q) {
+      auto& slots = patch_slots_[q];  // lower triangle of the local boundary block: (a, b), b <= a, at a * nbl + b
+      slots.assign(nbl * nbl, -1);
+      for (std::size_t a = 0; a < nbl; ++a)
+        for (std::size_t b2 = 0; b2 <= a; ++b2)
+          slots[a * nbl + b2] = slot(map_.patch[q][static_cast<std::size_t>(boundary_local_[a])], map_.patch[q][static_cast<std::size_t>(boundary_local_[b2])]);
+    }
+  }
   patch_slots_.resize(n_patches);
   patch_twice_.resize(n_patches);
-  for (std::size_t q = 0; q < n_patches; ++q) {
+  for (std::size_t q = 0; q < n_patches && !condensed_; ++q) {
     auto& slots = patch_slots_[q];
     slots.assign(static_cast<std::size_t>(n * n * half), -1);
     for (int i = 0; i < n; ++i)
@@ -326,6 +368,7 @@ std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
       }
     }
   });
+  if (condensed_) return solve_condensed(t0);
   // Sum into the global system in a fixed order.
   double* values = matrix_.valuePtr();
   std::fill(values, values + matrix_.nonZeros(), 0.0);
@@ -366,6 +409,98 @@ std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
   if (!x.allFinite()) throw SolverError("fit: the least-squares solution is not finite");
   std::vector<Vec3> result(map_.n_unknowns);
   for (std::size_t k = 0; k < result.size(); ++k) result[k] = x.row(static_cast<Eigen::Index>(k)).transpose();
+  return result;
+}
+
+std::vector<Vec3> PatchFitter::solve_condensed(std::chrono::steady_clock::time_point t0) {
+  const int n = map_.n, p = map_.degree, b = band_, p1 = p + 1, half = half_band();
+  const std::size_t n_patches = map_.patch.size(), n_curves = map_.curve.size();
+  const auto nn = static_cast<Eigen::Index>(n * n);
+  const auto nbl = static_cast<Eigen::Index>(boundary_local_.size()), ni = static_cast<Eigen::Index>(interior_local_.size());
+  // Per patch: the dense local system from the half band, its interior eliminated.
+  condensed_x_.resize(n_patches);
+  condensed_y_.resize(n_patches);
+  std::vector<Eigen::MatrixXd> schur(n_patches);
+  std::vector<Eigen::MatrixX3d> reduced_rhs(n_patches);
+  std::vector<char> failed(n_patches, 0);
+  tbb::parallel_for(std::size_t{0}, n_patches, [&](std::size_t q) {
+    Eigen::MatrixXd d = Eigen::MatrixXd::Zero(nn, nn);
+    const auto& a = patch_a_[q];
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int di = 0; di <= p; ++di)
+          for (int dj = di == 0 ? 0 : -p; dj <= p; ++dj) {
+            const int k = i + di, l = j + dj;
+            if (k >= n || l < 0 || l >= n) continue;
+            const double v = a[static_cast<std::size_t>((i * n + j) * half + di * b + (dj + p))];
+            d(i * n + j, k * n + l) = v;
+            d(k * n + l, i * n + j) = v;
+          }
+    Eigen::MatrixX3d r(nn, 3);
+    for (Eigen::Index k = 0; k < nn; ++k) r.row(k) = patch_r_[q][static_cast<std::size_t>(k)].transpose();
+    const Eigen::MatrixXd d_ii = d(interior_local_, interior_local_), d_ib = d(interior_local_, boundary_local_);
+    const Eigen::LLT<Eigen::MatrixXd> llt(d_ii);
+    if (llt.info() != Eigen::Success) {
+      failed[q] = 1;
+      return;
+    }
+    condensed_x_[q] = llt.solve(d_ib);
+    condensed_y_[q] = llt.solve(r(interior_local_, Eigen::all));
+    schur[q] = d(boundary_local_, boundary_local_) - d_ib.transpose() * condensed_x_[q];
+    reduced_rhs[q] = r(boundary_local_, Eigen::all) - d_ib.transpose() * condensed_y_[q];
+  });
+  auto not_definite = [&] {
+    std::ostringstream m;
+    m << "fit: the normal matrix (" << map_.n_unknowns << " unknowns, " << map_.n << "x" << map_.n
+      << " control points per patch) is not positive definite: too few points for the control points; "
+         "use fewer control points or a positive smoothing";
+    return SolverError(m.str());
+  };
+  if (std::find(failed.begin(), failed.end(), 1) != failed.end()) throw not_definite();
+  // The boundary system, summed in a fixed order.
+  double* values = matrix_.valuePtr();
+  std::fill(values, values + matrix_.nonZeros(), 0.0);
+  Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(static_cast<Eigen::Index>(n_boundary_), 3);
+  for (std::size_t q = 0; q < n_patches; ++q) {
+    const auto& slots = patch_slots_[q];
+    for (Eigen::Index a = 0; a < nbl; ++a) {
+      for (Eigen::Index c = 0; c <= a; ++c) values[slots[static_cast<std::size_t>(a * nbl + c)]] += schur[q](a, c);
+      rhs.row(map_.patch[q][static_cast<std::size_t>(boundary_local_[static_cast<std::size_t>(a)])]) += reduced_rhs[q].row(a);
+    }
+  }
+  for (std::size_t c = 0; c < n_curves; ++c) {
+    if (map_.curve[c].empty()) continue;
+    const auto& slots = curve_slots_[c];
+    for (std::size_t e = 0; e < static_cast<std::size_t>(n * p1); ++e)
+      if (slots[e] >= 0) values[slots[e]] += curve_a_[c][e];
+    for (const std::int32_t e : curve_twice_[c]) values[slots[static_cast<std::size_t>(e)]] += curve_a_[c][static_cast<std::size_t>(e)];
+    for (std::size_t k = 0; k < curve_r_[c].size(); ++k) rhs.row(map_.curve[c][k]) += curve_r_[c][k].transpose();
+  }
+  assembly_seconds_ = seconds_since(t0);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  if (!analyzed_) {
+    llt_.analyzePattern(matrix_);
+    analyzed_ = true;
+  }
+  llt_.factorize(matrix_);
+  if (llt_.info() != Eigen::Success) throw not_definite();
+  const Eigen::MatrixX3d xb = llt_.solve(rhs);
+  if (!xb.allFinite()) throw SolverError("fit: the least-squares solution is not finite");
+  std::vector<Vec3> result(map_.n_unknowns);
+  for (std::size_t k = 0; k < n_boundary_; ++k) result[k] = xb.row(static_cast<Eigen::Index>(k)).transpose();
+  // Interiors: x_I = y - X x_B, per patch.
+  tbb::parallel_for(std::size_t{0}, n_patches, [&](std::size_t q) {
+    Eigen::MatrixX3d local_b(nbl, 3);
+    for (Eigen::Index a = 0; a < nbl; ++a)
+      local_b.row(a) = xb.row(map_.patch[q][static_cast<std::size_t>(boundary_local_[static_cast<std::size_t>(a)])]);
+    const Eigen::MatrixX3d xi = condensed_y_[q] - condensed_x_[q] * local_b;
+    for (Eigen::Index k = 0; k < ni; ++k)
+      result[static_cast<std::size_t>(map_.patch[q][static_cast<std::size_t>(interior_local_[static_cast<std::size_t>(k)])])] = xi.row(k).transpose();
+  });
+  solve_seconds_ = seconds_since(t1);
+  for (const Vec3& x : result)
+    if (!x.allFinite()) throw SolverError("fit: the least-squares solution is not finite");
   return result;
 }
 

@@ -5,9 +5,11 @@
 //! all patches around them, curve-interior control points by the curve's two patches, the rest
 //! owned by one patch. One sparse SPD normal matrix, one factorization, three right-hand sides.
 
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
+#include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
@@ -69,6 +71,9 @@ struct FitPoints {
 //!
 //! The normal matrix depends on the parameters: each `solve` re-assembles and refactorizes it
 //! numerically, reusing the fill-reducing ordering and symbolic factorization of the first call.
+//! Each patch's interior unknowns couple only to that patch: where a patch has at most 484 of them
+//! (n <= 24) they are eliminated per patch (static condensation, dense Cholesky, in parallel) and
+//! only the corners' and curves' unknowns form the sparse system.
 //! Assembly runs per patch and per curve in parallel (TBB), a patch with many points over fixed
 //! chunks of them, into private buffers summed in a fixed order, so results do not depend on the
 //! thread count. Only the upper half of each symmetric local band is accumulated.
@@ -97,8 +102,20 @@ class PatchFitter {
   //! when k == i), at (k - i) * band + (l - j + degree).
   int half_band() const { return (map_.degree + 1) * band_; }
 
+  //! Patches with at most this many interior control points are condensed (see the constructor).
+  static constexpr int max_condensed_interior = 484;
+  //! The condensed solve: patch interiors eliminated per patch, the boundary unknowns solved sparse.
+  std::vector<Vec3> solve_condensed(std::chrono::steady_clock::time_point t0);
+
   ControlPointMap map_;
   int band_;  //!< 2 * degree + 1
+  //! Condensation: matrix_ then holds only the first n_boundary_ unknowns (corners and curves), and
+  //! patch_slots_[q] the slots of the lower triangle of the patch's boundary block.
+  bool condensed_ = false;
+  std::size_t n_boundary_ = 0;
+  std::vector<int> boundary_local_, interior_local_;  //!< local indices i * n + j, ascending
+  std::vector<Eigen::MatrixXd> condensed_x_;   //!< per patch: D_II^-1 D_IB
+  std::vector<Eigen::MatrixX3d> condensed_y_;  //!< per patch: D_II^-1 r_I
   UniformBasis basis_;
   std::vector<double> lambda_;
   std::vector<double> fairness_;  //!< n^2 by half_band() local thin-plate band, the same for every patch
