@@ -381,7 +381,28 @@ std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
     for (const std::int32_t e : patch_twice_[q]) values[slots[static_cast<std::size_t>(e)]] += a[static_cast<std::size_t>(e)];
     for (std::size_t k = 0; k < patch_r_[q].size(); ++k) rhs.row(map_.patch[q][k]) += patch_r_[q][k].transpose();
   }
-  for (std::size_t c = 0; c < n_curves; ++c) {
+  add_curves(values, rhs);
+  assembly_seconds_ = seconds_since(t0);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  const Eigen::MatrixX3d x = factorize_and_solve(rhs);
+  solve_seconds_ = seconds_since(t1);
+  std::vector<Vec3> result(map_.n_unknowns);
+  for (std::size_t k = 0; k < result.size(); ++k) result[k] = x.row(static_cast<Eigen::Index>(k)).transpose();
+  return result;
+}
+
+SolverError PatchFitter::not_positive_definite() const {
+  std::ostringstream m;
+  m << "fit: the normal matrix (" << map_.n_unknowns << " unknowns, " << map_.n << "x" << map_.n
+    << " control points per patch) is not positive definite: too few points for the control points; "
+       "use fewer control points or a positive smoothing";
+  return SolverError(m.str());
+}
+
+void PatchFitter::add_curves(double* values, Eigen::MatrixX3d& rhs) const {
+  const std::size_t curve_band = static_cast<std::size_t>(map_.n * (map_.degree + 1));
+  for (std::size_t c = 0; c < map_.curve.size(); ++c) {
     if (map_.curve[c].empty()) continue;
     const auto& slots = curve_slots_[c];
     for (std::size_t e = 0; e < curve_band; ++e)
@@ -389,32 +410,23 @@ std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
     for (const std::int32_t e : curve_twice_[c]) values[slots[static_cast<std::size_t>(e)]] += curve_a_[c][static_cast<std::size_t>(e)];
     for (std::size_t k = 0; k < curve_r_[c].size(); ++k) rhs.row(map_.curve[c][k]) += curve_r_[c][k].transpose();
   }
-  assembly_seconds_ = seconds_since(t0);
+}
 
-  const auto t1 = std::chrono::steady_clock::now();
+Eigen::MatrixX3d PatchFitter::factorize_and_solve(const Eigen::MatrixX3d& rhs) {
   if (!analyzed_) {
     llt_.analyzePattern(matrix_);
     analyzed_ = true;
   }
   llt_.factorize(matrix_);
-  if (llt_.info() != Eigen::Success) {
-    std::ostringstream m;
-    m << "fit: the normal matrix (" << map_.n_unknowns << " unknowns, " << map_.n << "x" << map_.n
-      << " control points per patch) is not positive definite: too few points for the control points; "
-         "use fewer control points or a positive smoothing";
-    throw SolverError(m.str());
-  }
-  const Eigen::MatrixX3d x = llt_.solve(rhs);
-  solve_seconds_ = seconds_since(t1);
+  if (llt_.info() != Eigen::Success) throw not_positive_definite();
+  Eigen::MatrixX3d x = llt_.solve(rhs);
   if (!x.allFinite()) throw SolverError("fit: the least-squares solution is not finite");
-  std::vector<Vec3> result(map_.n_unknowns);
-  for (std::size_t k = 0; k < result.size(); ++k) result[k] = x.row(static_cast<Eigen::Index>(k)).transpose();
-  return result;
+  return x;
 }
 
 std::vector<Vec3> PatchFitter::solve_condensed(std::chrono::steady_clock::time_point t0) {
-  const int n = map_.n, p = map_.degree, b = band_, p1 = p + 1, half = half_band();
-  const std::size_t n_patches = map_.patch.size(), n_curves = map_.curve.size();
+  const int n = map_.n, p = map_.degree, b = band_, half = half_band();
+  const std::size_t n_patches = map_.patch.size();
   const auto nn = static_cast<Eigen::Index>(n * n);
   const auto nbl = static_cast<Eigen::Index>(boundary_local_.size()), ni = static_cast<Eigen::Index>(interior_local_.size());
   // Per patch: the dense local system from the half band, its interior eliminated.
@@ -449,14 +461,7 @@ std::vector<Vec3> PatchFitter::solve_condensed(std::chrono::steady_clock::time_p
     schur[q] = d(boundary_local_, boundary_local_) - d_ib.transpose() * condensed_x_[q];
     reduced_rhs[q] = r(boundary_local_, Eigen::all) - d_ib.transpose() * condensed_y_[q];
   });
-  auto not_definite = [&] {
-    std::ostringstream m;
-    m << "fit: the normal matrix (" << map_.n_unknowns << " unknowns, " << map_.n << "x" << map_.n
-      << " control points per patch) is not positive definite: too few points for the control points; "
-         "use fewer control points or a positive smoothing";
-    return SolverError(m.str());
-  };
-  if (std::find(failed.begin(), failed.end(), 1) != failed.end()) throw not_definite();
+  if (std::find(failed.begin(), failed.end(), 1) != failed.end()) throw not_positive_definite();
   // The boundary system, summed in a fixed order.
   double* values = matrix_.valuePtr();
   std::fill(values, values + matrix_.nonZeros(), 0.0);
@@ -468,25 +473,11 @@ std::vector<Vec3> PatchFitter::solve_condensed(std::chrono::steady_clock::time_p
       rhs.row(map_.patch[q][static_cast<std::size_t>(boundary_local_[static_cast<std::size_t>(a)])]) += reduced_rhs[q].row(a);
     }
   }
-  for (std::size_t c = 0; c < n_curves; ++c) {
-    if (map_.curve[c].empty()) continue;
-    const auto& slots = curve_slots_[c];
-    for (std::size_t e = 0; e < static_cast<std::size_t>(n * p1); ++e)
-      if (slots[e] >= 0) values[slots[e]] += curve_a_[c][e];
-    for (const std::int32_t e : curve_twice_[c]) values[slots[static_cast<std::size_t>(e)]] += curve_a_[c][static_cast<std::size_t>(e)];
-    for (std::size_t k = 0; k < curve_r_[c].size(); ++k) rhs.row(map_.curve[c][k]) += curve_r_[c][k].transpose();
-  }
+  add_curves(values, rhs);
   assembly_seconds_ = seconds_since(t0);
 
   const auto t1 = std::chrono::steady_clock::now();
-  if (!analyzed_) {
-    llt_.analyzePattern(matrix_);
-    analyzed_ = true;
-  }
-  llt_.factorize(matrix_);
-  if (llt_.info() != Eigen::Success) throw not_definite();
-  const Eigen::MatrixX3d xb = llt_.solve(rhs);
-  if (!xb.allFinite()) throw SolverError("fit: the least-squares solution is not finite");
+  const Eigen::MatrixX3d xb = factorize_and_solve(rhs);
   std::vector<Vec3> result(map_.n_unknowns);
   for (std::size_t k = 0; k < n_boundary_; ++k) result[k] = xb.row(static_cast<Eigen::Index>(k)).transpose();
   // Interiors: x_I = y - X x_B, per patch.

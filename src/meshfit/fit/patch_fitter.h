@@ -13,6 +13,7 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
+#include "meshfit/core/error.h"
 #include "meshfit/core/types.h"
 #include "meshfit/fit/fit_input.h"
 #include "meshfit/spline/uniform_basis.h"
@@ -106,6 +107,12 @@ class PatchFitter {
   static constexpr int max_condensed_interior = 484;
   //! The condensed solve: patch interiors eliminated per patch, the boundary unknowns solved sparse.
   std::vector<Vec3> solve_condensed(std::chrono::steady_clock::time_point t0);
+  //! Adds the curves' local systems to the matrix values and the right-hand sides.
+  void add_curves(double* values, Eigen::MatrixX3d& rhs) const;
+  //! Factorizes matrix_ (symbolic analysis once) and solves.
+  //! \throw SolverError when not positive definite or the solution is not finite.
+  Eigen::MatrixX3d factorize_and_solve(const Eigen::MatrixX3d& rhs);
+  SolverError not_positive_definite() const;
 
   ControlPointMap map_;
   int band_;  //!< 2 * degree + 1
