@@ -34,11 +34,11 @@ const Fixture& fixture(int level) {
   f.layout = segment_layout(std::shared_ptr<const SurfaceMesh>(std::shared_ptr<const SurfaceMesh>(), &mesh)).rough.layout;
   for (std::size_t k = 0; k < f.layout.curves.size() && !f.curve.valid(); ++k) {
     const Curve& c = f.layout.curves[k];
-    if (!c.alive || c.on_mesh_boundary() || c.path.size() < 5) continue;
+    if (!c.alive || c.on_mesh_boundary() || c.path.size() < 5 || !c.path.front().is_vertex()) continue;
     f.curve = CurveId(k);
     f.middle = c.path[c.path.size() / 2].position(mesh);
     f.corner = c.start;
-    f.next_to_corner = mesh.position(mesh.to_vertex(mesh.vertex_halfedge(f.layout.corner(c.start).vertex)));
+    f.next_to_corner = mesh.position(mesh.to_vertex(mesh.vertex_halfedge(c.path.front().vertex)));  // the start corner's
   }
   return cache.emplace(level, std::move(f)).first->second;
 }
