@@ -8,6 +8,7 @@ meshfit_module(mesh
     read_stl.cpp
     write_mesh.cpp
     surface_mesh.cpp
+    detail/connectivity.cpp
     build_mesh.cpp
     triangulate_polygon.cpp
     topology.cpp

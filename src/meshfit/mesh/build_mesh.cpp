@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <sstream>
 
 #include "meshfit/core/error.h"
 #include "meshfit/mesh/detail/connectivity.h"
-#include "meshfit/core/union_find.h"
 #include "meshfit/mesh/triangulate_polygon.h"
 
 namespace meshfit {
@@ -103,36 +103,61 @@ class Reporter {
 
 std::string plural(std::size_t n, const char* one, const char* many) { return n == 1 ? one : many; }
 
-// Exact duplicates of positions become one vertex: returns the representative of each vertex.
+// Exact duplicates of positions become one vertex: the representative of each vertex is the first
+// vertex (smallest index) at the same position (== on every coordinate, so -0 and 0 are one).
+// Open addressing on the coordinates' bits.
 std::vector<std::int64_t> merge_coincident(const std::vector<Vec3>& p, std::size_t& merged) {
-  std::vector<std::int64_t> order(p.size());
-  std::iota(order.begin(), order.end(), 0);
-  auto less = [&](std::int64_t a, std::int64_t b) {
-    const Vec3& x = p[static_cast<std::size_t>(a)];
-    const Vec3& y = p[static_cast<std::size_t>(b)];
-    if (x.x() != y.x()) return x.x() < y.x();
-    if (x.y() != y.y()) return x.y() < y.y();
-    if (x.z() != y.z()) return x.z() < y.z();
-    return a < b;
+  auto bits = [](double d) {
+    if (d == 0.0) d = 0.0;
+    std::uint64_t u;
+    std::memcpy(&u, &d, sizeof u);
+    return u;
   };
-  std::sort(order.begin(), order.end(), less);
+  auto mix = [](std::uint64_t x) {  // splitmix64's finalizer
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+  };
+  std::size_t size = 16;
+  while (size < 2 * p.size()) size *= 2;
+  std::vector<std::int64_t> table(size, -1);
   std::vector<std::int64_t> rep(p.size());
   merged = 0;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    const auto v = static_cast<std::size_t>(order[i]);
-    if (i > 0 && p[static_cast<std::size_t>(order[i - 1])] == p[v]) {
-      rep[v] = rep[static_cast<std::size_t>(order[i - 1])];
-      ++merged;
-    } else {
-      rep[v] = order[i];
+  for (std::size_t v = 0; v < p.size(); ++v) {
+    const Vec3& x = p[v];
+    std::size_t slot = mix(bits(x.x()) ^ mix(bits(x.y()) ^ mix(bits(x.z())))) & (size - 1);
+    while (true) {
+      const std::int64_t w = table[slot];
+      if (w < 0) {
+        table[slot] = static_cast<std::int64_t>(v);
+        rep[v] = static_cast<std::int64_t>(v);
+        break;
+      }
+      if (p[static_cast<std::size_t>(w)] == x) {
+        rep[v] = w;
+        ++merged;
+        break;
+      }
+      slot = (slot + 1) & (size - 1);
     }
   }
   return rep;
 }
 
-std::int32_t hv(const std::vector<Tri>& t, std::int32_t h) { return t[static_cast<std::size_t>(h / 3)][static_cast<std::size_t>(h % 3)]; }
-std::int32_t hnext(std::int32_t h) { return h % 3 == 2 ? h - 2 : h + 1; }
-std::int32_t hprev(std::int32_t h) { return h % 3 == 0 ? h + 2 : h - 1; }
+// Triangles that must be reversed (swap of corners 1 and 2) and the opposite halfedges along:
+// halfedge i of a reversed triangle is its old halfedge 2 - i.
+void reverse_triangles(std::vector<Tri>& tris, std::vector<std::int32_t>& opp, const std::vector<char>& reverse) {
+  auto moved = [&](std::int32_t h) { return reverse[static_cast<std::size_t>(h / 3)] ? h - h % 3 + 2 - h % 3 : h; };
+  std::vector<std::int32_t> old = opp;
+  for (std::size_t f = 0; f < tris.size(); ++f) {
+    if (reverse[f]) std::swap(tris[f][1], tris[f][2]);
+    for (std::int32_t i = 0; i < 3; ++i) {
+      const auto h = static_cast<std::int32_t>(3 * f) + i;
+      const auto o = old[static_cast<std::size_t>(h)];
+      opp[static_cast<std::size_t>(moved(h))] = o < 0 ? -1 : moved(o);
+    }
+  }
+}
 
 }  // namespace
 
@@ -151,7 +176,15 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
   }
 
   // 1. Indices in range and finite coordinates: nothing else can be checked without them.
-  {
+  //    First the whole index array and every position at once; face by face only when that fails.
+  const bool soup_clean = [&] {
+    const auto [lo, hi] = std::minmax_element(soup.face_indices.begin(), soup.face_indices.end());
+    if (soup.face_indices.empty() || *lo < 0 || *hi >= n_soup_vertices) return false;
+    for (std::size_t f = 0; f < n_soup_faces; ++f)
+      if (soup.face_offsets[f + 1] - soup.face_offsets[f] < 3) return false;
+    return std::all_of(soup.positions.begin(), soup.positions.end(), [](const Vec3& x) { return x.allFinite(); });
+  }();
+  if (!soup_clean) {
     Tally out_of_range, non_finite, too_few;
     for (std::size_t f = 0; f < n_soup_faces; ++f) {
       const auto face = soup.face(f);
@@ -179,8 +212,7 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
   }
 
   // 2. Coincident vertices (STL): one vertex per position.
-  std::vector<std::int64_t> rep(soup.n_vertices());
-  std::iota(rep.begin(), rep.end(), 0);
+  std::vector<std::int64_t> rep;  // empty: every vertex is its own representative
   const bool merge = options.merge_coincident_vertices.value_or(soup.merge_coincident_vertices);
   if (merge) {
     std::size_t merged = 0;
@@ -191,21 +223,45 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
                plural(merged, "vertex coincides", "vertices coincide") + std::string(" with an earlier one"),
                "merged", true);
   }
+  auto rep_of = [&](std::int64_t v) { return rep.empty() ? v : rep[static_cast<std::size_t>(v)]; };
 
   // 3. Faces to triangles: remove repeated vertices, triangulate polygons, drop zero-area triangles.
   std::vector<Tri> tris;
   std::vector<std::size_t> tri_origin;
-  tris.reserve(n_soup_faces + n_soup_faces / 4);
+  // One triangle per corner beyond the second of each face; exact for a triangle soup.
+  const std::size_t n_corners = soup.face_indices.size();
+  tris.reserve(n_corners > 2 * n_soup_faces ? n_corners - 2 * n_soup_faces : 0);
   tri_origin.reserve(tris.capacity());
   {
     Tally repeated_fixed, repeated_dropped, polygons, zero_area;
+    auto keep = [&](const Tri& t, std::size_t f) {
+      const Vec3& a = soup.positions[static_cast<std::size_t>(t[0])];
+      const Vec3& b = soup.positions[static_cast<std::size_t>(t[1])];
+      const Vec3& c = soup.positions[static_cast<std::size_t>(t[2])];
+      const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+      const double cross = (b - a).cross(c - a).norm();
+      if (!(cross > 1e-12 * longest2)) {
+        zero_area.add(f);
+        return;
+      }
+      tris.push_back(t);
+      tri_origin.push_back(f);
+    };
     std::vector<std::int64_t> poly, cleaned, sorted;
     std::vector<Tri> poly_tris;
     for (std::size_t f = 0; f < n_soup_faces; ++f) {
       const auto face = soup.face(f);
       if (face.size() < 3) continue;
+      if (face.size() == 3) {
+        // The common case: a triangle with three different corners.
+        const std::int64_t a = rep_of(face[0]), b = rep_of(face[1]), c = rep_of(face[2]);
+        if (a != b && b != c && c != a) {
+          keep({static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), static_cast<std::int32_t>(c)}, f);
+          continue;
+        }
+      }
       poly.clear();
-      for (auto v : face) poly.push_back(rep[static_cast<std::size_t>(v)]);
+      for (auto v : face) poly.push_back(rep_of(v));
       // Consecutive repeats (cyclically) are removed; any repeat left makes the face unusable.
       cleaned.clear();
       for (std::size_t i = 0; i < poly.size(); ++i)
@@ -234,19 +290,7 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
         polygons.add(f);
         triangulate_polygon(soup.positions, cleaned, poly_tris);
       }
-      for (const Tri& t : poly_tris) {
-        const Vec3& a = soup.positions[static_cast<std::size_t>(t[0])];
-        const Vec3& b = soup.positions[static_cast<std::size_t>(t[1])];
-        const Vec3& c = soup.positions[static_cast<std::size_t>(t[2])];
-        const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
-        const double cross = (b - a).cross(c - a).norm();
-        if (!(cross > 1e-12 * longest2)) {
-          zero_area.add(f);
-          continue;
-        }
-        tris.push_back(t);
-        tri_origin.push_back(f);
-      }
+      for (const Tri& t : poly_tris) keep(t, f);
     }
     report.add(MeshProblem::repeated_vertex, ProblemAction::repaired, repeated_fixed,
                plural(repeated_fixed.count, "face names", "faces name") + std::string(" a vertex twice in a row"),
@@ -261,34 +305,51 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
                plural(zero_area.count, "triangle has", "triangles have") + std::string(" zero area"), "dropped");
   }
 
-  // 4. Duplicate faces (same vertex set, either orientation): keep the first.
+  // 4. Duplicate faces (same vertex set, either orientation): keep the first. Triangles are put
+  //    in buckets by their smallest vertex; in a bucket, equal (middle, largest) pairs are duplicates.
   {
-    std::vector<std::pair<Tri, std::int32_t>> keys(tris.size());
-    for (std::size_t i = 0; i < tris.size(); ++i) {
-      Tri k = tris[i];
-      std::sort(k.begin(), k.end());
-      keys[i] = {k, static_cast<std::int32_t>(i)};
-    }
-    std::sort(keys.begin(), keys.end());
-    std::vector<char> drop(tris.size(), 0);
-    Tally dup;
-    for (std::size_t i = 1; i < keys.size(); ++i)
-      if (keys[i].first == keys[i - 1].first) drop[static_cast<std::size_t>(keys[i].second)] = 1;
-    std::size_t w = 0;
-    for (std::size_t i = 0; i < tris.size(); ++i) {
-      if (drop[i]) {
-        dup.add(tri_origin[i]);
-        continue;
+    struct Key {
+      std::uint64_t rest;  // middle << 32 | largest
+      std::int32_t tri;
+      bool operator<(const Key& o) const { return rest != o.rest ? rest < o.rest : tri < o.tri; }
+    };
+    auto buckets = detail::bucket_by_key<Key>(soup.n_vertices(), tris.size(), [&](auto&& emit) {
+      for (std::size_t i = 0; i < tris.size(); ++i) {
+        Tri k = tris[i];
+        if (k[0] > k[1]) std::swap(k[0], k[1]);
+        if (k[1] > k[2]) std::swap(k[1], k[2]);
+        if (k[0] > k[1]) std::swap(k[0], k[1]);
+        emit(k[0], Key{(static_cast<std::uint64_t>(k[1]) << 32) | static_cast<std::uint32_t>(k[2]), static_cast<std::int32_t>(i)});
       }
-      tris[w] = tris[i];
-      tri_origin[w] = tri_origin[i];
-      ++w;
+    });
+    std::vector<char> drop;
+    for (std::size_t v = 0; v < soup.n_vertices(); ++v) {
+      const std::span<Key> s = buckets.bucket(v);
+      if (s.size() < 2) continue;
+      std::sort(s.begin(), s.end());
+      for (std::size_t i = 1; i < s.size(); ++i)
+        if (s[i].rest == s[i - 1].rest) {
+          if (drop.empty()) drop.assign(tris.size(), 0);
+          drop[static_cast<std::size_t>(s[i].tri)] = 1;
+        }
     }
-    tris.resize(w);
-    tri_origin.resize(w);
-    std::sort(dup.first.begin(), dup.first.end());
-    report.add(MeshProblem::duplicate_face, ProblemAction::repaired, dup,
-               plural(dup.count, "face repeats", "faces repeat") + std::string(" the vertices of an earlier face"), "dropped");
+    if (!drop.empty()) {
+      Tally dup;
+      std::size_t w = 0;
+      for (std::size_t i = 0; i < tris.size(); ++i) {
+        if (drop[i]) {
+          dup.add(tri_origin[i]);
+          continue;
+        }
+        tris[w] = tris[i];
+        tri_origin[w] = tri_origin[i];
+        ++w;
+      }
+      tris.resize(w);
+      tri_origin.resize(w);
+      report.add(MeshProblem::duplicate_face, ProblemAction::repaired, dup,
+                 plural(dup.count, "face repeats", "faces repeat") + std::string(" the vertices of an earlier face"), "dropped");
+    }
   }
 
   if (tris.empty()) {
@@ -302,84 +363,76 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
   }
 
   // 5. Isolated vertices: compact the vertex list to the used ones.
-  std::vector<std::int32_t> new_index(soup.n_vertices(), -1);
   std::vector<std::size_t> vertex_origin;
   {
     std::vector<char> used(soup.n_vertices(), 0);
     for (const Tri& t : tris)
       for (auto v : t) used[static_cast<std::size_t>(v)] = 1;
-    Tally isolated;
-    for (std::size_t v = 0; v < soup.n_vertices(); ++v) {
-      if (used[v]) {
-        new_index[v] = static_cast<std::int32_t>(vertex_origin.size());
-        vertex_origin.push_back(v);
-      } else if (rep[v] == static_cast<std::int64_t>(v)) {
-        isolated.add(v);
+    if (std::find(used.begin(), used.end(), 0) == used.end()) {
+      vertex_origin.resize(soup.n_vertices());
+      std::iota(vertex_origin.begin(), vertex_origin.end(), std::size_t{0});
+    } else {
+      std::vector<std::int32_t> new_index(soup.n_vertices(), -1);
+      Tally isolated;
+      for (std::size_t v = 0; v < soup.n_vertices(); ++v) {
+        if (used[v]) {
+          new_index[v] = static_cast<std::int32_t>(vertex_origin.size());
+          vertex_origin.push_back(v);
+        } else if (rep_of(static_cast<std::int64_t>(v)) == static_cast<std::int64_t>(v)) {
+          isolated.add(v);
+        }
       }
+      for (Tri& t : tris)
+        for (auto& v : t) v = new_index[static_cast<std::size_t>(v)];
+      report.add(MeshProblem::isolated_vertex, ProblemAction::repaired, isolated,
+                 plural(isolated.count, "vertex is", "vertices are") + std::string(" used by no face"), "dropped", true);
     }
-    for (Tri& t : tris)
-      for (auto& v : t) v = new_index[static_cast<std::size_t>(v)];
-    report.add(MeshProblem::isolated_vertex, ProblemAction::repaired, isolated,
-               plural(isolated.count, "vertex is", "vertices are") + std::string(" used by no face"), "dropped", true);
   }
   const std::size_t nv = vertex_origin.size();
 
-  // 6. Edges with 3+ faces, and orientation by a walk over manifold edges.
+  // 6. Edges with 3+ faces, and orientation by a walk over manifold edges. The walk's components
+  //    are the mesh's connected components once every vertex is one fan (step 7).
+  std::vector<std::int32_t> opp;  // opposite halfedges; stays valid through the vertex splits
+  std::vector<std::int32_t> face_component(tris.size());
+  std::size_t n_components = 0;
   {
-    const auto out = detail::outgoing_halfedges(nv, tris);
-    const std::size_t nh = 3 * tris.size();
-    std::vector<std::int32_t> partner(nh, -1);  // the other halfedge of a 2-face edge
+    detail::EdgeMatch match = detail::match_edges(nv, tris);
     Tally non_manifold;
-    std::vector<char> nm_face(tris.size(), 0);
-    std::vector<std::int32_t> on_edge;
-    for (std::size_t hs = 0; hs < nh; ++hs) {
-      const auto h = static_cast<std::int32_t>(hs);
-      const auto a = hv(tris, h), b = hv(tris, hnext(h));
-      on_edge.clear();
-      for (auto k = out.offsets[static_cast<std::size_t>(a)]; k < out.offsets[static_cast<std::size_t>(a) + 1]; ++k) {
-        const auto g = out.halfedges[static_cast<std::size_t>(k)];
-        if (hv(tris, hnext(g)) == b) on_edge.push_back(g);
-      }
-      for (auto k = out.offsets[static_cast<std::size_t>(b)]; k < out.offsets[static_cast<std::size_t>(b) + 1]; ++k) {
-        const auto g = out.halfedges[static_cast<std::size_t>(k)];
-        if (hv(tris, hnext(g)) == a) on_edge.push_back(g);
-      }
-      if (on_edge.size() == 2) {
-        partner[hs] = on_edge[0] == h ? on_edge[1] : on_edge[0];
-      } else if (on_edge.size() > 2 && !nm_face[hs / 3]) {
-        nm_face[hs / 3] = 1;
-      }
+    if (!match.crowded.empty()) {
+      std::vector<char> nm_face(tris.size(), 0);
+      for (const auto& edge : match.crowded)
+        for (auto h : edge) nm_face[static_cast<std::size_t>(h / 3)] = 1;
+      for (std::size_t f = 0; f < tris.size(); ++f)
+        if (nm_face[f]) non_manifold.add(tri_origin[f]);
     }
-    std::vector<std::size_t> nm_sorted;
-    for (std::size_t f = 0; f < tris.size(); ++f)
-      if (nm_face[f]) nm_sorted.push_back(tri_origin[f]);
-    std::sort(nm_sorted.begin(), nm_sorted.end());
-    for (auto f : nm_sorted) non_manifold.add(f);
     report.add(MeshProblem::non_manifold_edge, ProblemAction::refused, non_manifold,
                plural(non_manifold.count, "face has", "faces have") + std::string(" an edge shared by 3 or more faces (non-manifold edge)"),
                "");
+    const std::vector<std::int32_t>& partner = match.partner;
 
     // Walk: flip[f] says whether f must be reversed relative to the first face of its component.
     std::vector<std::int8_t> flip(tris.size(), -1);
-    std::vector<std::int32_t> stack;
+    std::vector<std::int32_t> stack, component;
     std::vector<char> conflict(tris.size(), 0);
     std::size_t flipped_total = 0;
     for (std::size_t seed = 0; seed < tris.size(); ++seed) {
       if (flip[seed] >= 0) continue;
-      std::vector<std::int32_t> component;
+      const auto c = static_cast<std::int32_t>(n_components++);
+      component.clear();
       flip[seed] = 0;
       stack.push_back(static_cast<std::int32_t>(seed));
       while (!stack.empty()) {
         const auto f = stack.back();
         stack.pop_back();
         component.push_back(f);
+        face_component[static_cast<std::size_t>(f)] = c;
         for (int i = 0; i < 3; ++i) {
           const auto h = 3 * f + i;
           const auto g = partner[static_cast<std::size_t>(h)];
           if (g < 0) continue;
           const auto f2 = g / 3;
           // Same direction along the edge means one of the two faces has to be reversed.
-          const bool same_direction = hv(tris, h) == hv(tris, g);
+          const bool same_direction = detail::tail_vertex(tris, h) == detail::tail_vertex(tris, g);
           const std::int8_t want = static_cast<std::int8_t>(flip[static_cast<std::size_t>(f)] ^ (same_direction ? 1 : 0));
           if (flip[static_cast<std::size_t>(f2)] < 0) {
             flip[static_cast<std::size_t>(f2)] = want;
@@ -401,6 +454,7 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
     Tally conflicts;
     for (std::size_t f = 0; f < tris.size(); ++f)
       if (conflict[f]) conflicts.add(tri_origin[f]);
+    opp = std::move(match.partner);
     if (conflicts.count > 0) {
       report.add(MeshProblem::non_orientable, ProblemAction::refused, conflicts,
                  plural(conflicts.count, "face", "faces") +
@@ -408,12 +462,15 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
                  "");
     } else if (flipped_total > 0) {
       Tally t;
+      std::vector<char> reverse(tris.size(), 0);
       for (std::size_t f = 0; f < tris.size(); ++f)
-        if (flip[f]) t.add(tri_origin[f]);
+        if (flip[f]) {
+          t.add(tri_origin[f]);
+          reverse[f] = 1;
+        }
       report.add(MeshProblem::inconsistent_orientation, ProblemAction::repaired, t,
                  plural(t.count, "face was", "faces were") + std::string(" oriented against their neighbours"), "reversed");
-      for (std::size_t f = 0; f < tris.size(); ++f)
-        if (flip[f]) std::swap(tris[f][1], tris[f][2]);
+      reverse_triangles(tris, opp, reverse);
     }
     if (report.refused()) {
       result.problems = report.take();
@@ -421,56 +478,43 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
     }
   }
 
-  // 7. Pinched vertices: the faces around a vertex must form one fan. `opp` (opposite halfedges)
-  //    stays valid through the vertex splits and is used again for closed components below.
-  std::vector<std::int32_t> opp(3 * tris.size(), -1);
+  // 7. Pinched vertices: the faces around a vertex must form one fan.
+  std::vector<detail::VertexStart> starts = detail::vertex_starts(nv, tris, opp);
   {
-    const auto out = detail::outgoing_halfedges(nv, tris);
-    const std::size_t nh = 3 * tris.size();
-    for (std::size_t hs = 0; hs < nh; ++hs) {
-      const auto h = static_cast<std::int32_t>(hs);
-      const auto a = hv(tris, h), b = hv(tris, hnext(h));
-      for (auto k = out.offsets[static_cast<std::size_t>(b)]; k < out.offsets[static_cast<std::size_t>(b) + 1]; ++k) {
-        const auto g = out.halfedges[static_cast<std::size_t>(k)];
-        if (hv(tris, hnext(g)) == a) {
-          opp[hs] = g;
-          break;
-        }
-      }
-    }
-    std::vector<char> visited(nh, 0);
+    const std::vector<std::int32_t> bad = detail::bad_vertices(starts, opp);
     Tally pinched;
-    std::vector<std::pair<std::int32_t, std::size_t>> splits;  // (halfedge, new vertex slot)
-    for (std::size_t v = 0; v < nv; ++v) {
-      const auto begin = static_cast<std::size_t>(out.offsets[v]), end = static_cast<std::size_t>(out.offsets[v + 1]);
-      int fans = 0;
-      // Fans that start at a boundary halfedge first, then closed ones.
-      for (int pass = 0; pass < 2; ++pass)
-        for (std::size_t k = begin; k < end; ++k) {
-          const auto start = out.halfedges[k];
-          if (visited[static_cast<std::size_t>(start)] || (pass == 0 && opp[static_cast<std::size_t>(start)] >= 0)) continue;
-          ++fans;
-          auto h = start;
-          while (h >= 0 && !visited[static_cast<std::size_t>(h)]) {
-            visited[static_cast<std::size_t>(h)] = 1;
-            if (fans > 1) splits.emplace_back(h, static_cast<std::size_t>(fans - 2));
-            h = opp[static_cast<std::size_t>(hprev(h))];
+    for (auto v : bad) pinched.add(vertex_origin[static_cast<std::size_t>(v)]);
+    if (!bad.empty() && options.split_non_manifold_vertices) {
+      // Every fan after the first gets a copy of the vertex: fans that start at a boundary
+      // halfedge first, then closed ones.
+      const auto out = detail::outgoing_halfedges(nv, tris);
+      std::vector<char> visited(opp.size(), 0);
+      std::vector<std::pair<std::int32_t, std::size_t>> splits;  // (halfedge, new vertex slot)
+      for (auto vi : bad) {
+        const auto v = static_cast<std::size_t>(vi);
+        const auto begin = static_cast<std::size_t>(out.offsets[v]), end = static_cast<std::size_t>(out.offsets[v + 1]);
+        int fans = 0;
+        splits.clear();
+        for (int pass = 0; pass < 2; ++pass)
+          for (std::size_t k = begin; k < end; ++k) {
+            const auto start = out.halfedges[k];
+            if (visited[static_cast<std::size_t>(start)] || (pass == 0 && opp[static_cast<std::size_t>(start)] >= 0)) continue;
+            ++fans;
+            auto h = start;
+            while (h >= 0 && !visited[static_cast<std::size_t>(h)]) {
+              visited[static_cast<std::size_t>(h)] = 1;
+              if (fans > 1) splits.emplace_back(h, static_cast<std::size_t>(fans - 2));
+              h = opp[static_cast<std::size_t>(detail::prev_halfedge(h))];
+            }
           }
+        std::vector<std::int32_t> copies(static_cast<std::size_t>(fans - 1));
+        for (auto& c : copies) {
+          c = static_cast<std::int32_t>(vertex_origin.size());
+          vertex_origin.push_back(vertex_origin[v]);
         }
-      if (fans > 1) {
-        pinched.add(vertex_origin[v]);
-        if (options.split_non_manifold_vertices) {
-          // Every fan after the first gets a copy of the vertex.
-          std::vector<std::int32_t> copies(static_cast<std::size_t>(fans - 1));
-          for (auto& c : copies) {
-            c = static_cast<std::int32_t>(vertex_origin.size());
-            vertex_origin.push_back(vertex_origin[v]);
-          }
-          for (const auto& [h, slot] : splits)
-            tris[static_cast<std::size_t>(h / 3)][static_cast<std::size_t>(h % 3)] = copies[slot];
-        }
+        for (const auto& [h, slot] : splits) tris[static_cast<std::size_t>(h / 3)][static_cast<std::size_t>(h % 3)] = copies[slot];
       }
-      splits.clear();
+      starts = detail::vertex_starts(vertex_origin.size(), tris, opp);
     }
     if (options.split_non_manifold_vertices)
       report.add(MeshProblem::non_manifold_vertex, ProblemAction::repaired, pinched,
@@ -488,60 +532,63 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
   }
 
   // 8. Components; closed ones are turned outward.
-  std::vector<Vec3> positions(vertex_origin.size());
-  for (std::size_t v = 0; v < vertex_origin.size(); ++v) positions[v] = soup.positions[vertex_origin[v]];
+  std::vector<Vec3> positions;
+  if (vertex_origin.size() == soup.n_vertices() && nv == soup.n_vertices()) {
+    positions = soup.positions;  // vertex_origin is the identity
+  } else {
+    positions.resize(vertex_origin.size());
+    for (std::size_t v = 0; v < vertex_origin.size(); ++v) positions[v] = soup.positions[vertex_origin[v]];
+  }
   {
-    UnionFind uf(vertex_origin.size());
-    for (const Tri& t : tris) {
-      uf.unite(t[0], t[1]);
-      uf.unite(t[1], t[2]);
-    }
-    std::vector<std::int32_t> component_of_root(vertex_origin.size(), -1);
-    std::vector<std::int32_t> face_component(tris.size());
-    std::size_t n_components = 0;
-    for (std::size_t f = 0; f < tris.size(); ++f) {
-      auto& c = component_of_root[static_cast<std::size_t>(uf.find(tris[f][0]))];
-      if (c < 0) c = static_cast<std::int32_t>(n_components++);
-      face_component[f] = c;
-    }
     if (n_components > 1) {
       Tally t;
       t.count = n_components;
       report.add(MeshProblem::several_components, ProblemAction::noted, t, "connected components", "each is handled on its own");
     }
     if (options.orient_closed_outward) {
-      // A component is closed when every halfedge has an opposite: count boundary halfedges per component.
+      // A component is closed when every halfedge has an opposite.
       std::vector<char> open(n_components, 0);
-      for (std::size_t hs = 0; hs < 3 * tris.size(); ++hs)
+      for (std::size_t hs = 0; hs < opp.size(); ++hs)
         if (opp[hs] < 0) open[static_cast<std::size_t>(face_component[hs / 3])] = 1;
-      std::vector<double> volume(n_components, 0.0);
-      std::vector<Vec3> origin(n_components, Vec3::Zero());
-      for (std::size_t f = 0; f < tris.size(); ++f) origin[static_cast<std::size_t>(face_component[f])] = positions[static_cast<std::size_t>(tris[f][0])];
-      for (std::size_t f = 0; f < tris.size(); ++f) {
-        const Vec3& o = origin[static_cast<std::size_t>(face_component[f])];
-        const Vec3 a = positions[static_cast<std::size_t>(tris[f][0])] - o;
-        const Vec3 b = positions[static_cast<std::size_t>(tris[f][1])] - o;
-        const Vec3 c = positions[static_cast<std::size_t>(tris[f][2])] - o;
-        volume[static_cast<std::size_t>(face_component[f])] += a.dot(b.cross(c));
-      }
-      Tally inward;
-      std::vector<char> turn(n_components, 0);
-      for (std::size_t c = 0; c < n_components; ++c) turn[c] = !open[c] && volume[c] < 0;
-      for (std::size_t f = 0; f < tris.size(); ++f)
-        if (turn[static_cast<std::size_t>(face_component[f])]) {
-          if (inward.first.size() < max_examples && (inward.first.empty() || face_component[f] != face_component[f - 1]))
-            inward.first.push_back(tri_origin[f]);
-          std::swap(tris[f][1], tris[f][2]);
+      if (std::find(open.begin(), open.end(), 0) != open.end()) {
+        std::vector<double> volume(n_components, 0.0);
+        std::vector<Vec3> origin(n_components, Vec3::Zero());
+        for (std::size_t f = 0; f < tris.size(); ++f) origin[static_cast<std::size_t>(face_component[f])] = positions[static_cast<std::size_t>(tris[f][0])];
+        for (std::size_t f = 0; f < tris.size(); ++f) {
+          const auto c = static_cast<std::size_t>(face_component[f]);
+          if (open[c]) continue;
+          const Vec3& o = origin[c];
+          const Vec3 a = positions[static_cast<std::size_t>(tris[f][0])] - o;
+          const Vec3 b = positions[static_cast<std::size_t>(tris[f][1])] - o;
+          const Vec3 d = positions[static_cast<std::size_t>(tris[f][2])] - o;
+          volume[c] += a.dot(b.cross(d));
         }
-      inward.count = static_cast<std::size_t>(std::count(turn.begin(), turn.end(), 1));
-      report.add(MeshProblem::inward_orientation, ProblemAction::repaired, inward,
-                 plural(inward.count, "closed component has", "closed components have") +
-                     std::string(" normals pointing inward (first face of each listed)"),
-                 "all its faces were reversed");
+        Tally inward;
+        std::vector<char> turn(n_components, 0);
+        for (std::size_t c = 0; c < n_components; ++c) turn[c] = !open[c] && volume[c] < 0;
+        inward.count = static_cast<std::size_t>(std::count(turn.begin(), turn.end(), 1));
+        if (inward.count > 0) {
+          std::vector<char> reverse(tris.size(), 0);
+          for (std::size_t f = 0; f < tris.size(); ++f)
+            if (turn[static_cast<std::size_t>(face_component[f])]) {
+              if (inward.first.size() < max_examples && (inward.first.empty() || face_component[f] != face_component[f - 1]))
+                inward.first.push_back(tri_origin[f]);
+              reverse[f] = 1;
+            }
+          reverse_triangles(tris, opp, reverse);
+          starts = detail::vertex_starts(vertex_origin.size(), tris, opp);
+        }
+        report.add(MeshProblem::inward_orientation, ProblemAction::repaired, inward,
+                   plural(inward.count, "closed component has", "closed components have") +
+                       std::string(" normals pointing inward (first face of each listed)"),
+                   "all its faces were reversed");
+      }
     }
   }
 
-  result.mesh = SurfaceMesh::from_triangles(std::move(positions), std::move(tris));
+  std::vector<std::int32_t> vertex_halfedge(starts.size());
+  for (std::size_t v = 0; v < starts.size(); ++v) vertex_halfedge[v] = starts[v].start;
+  result.mesh = detail::assemble_surface_mesh(std::move(positions), std::move(tris), std::move(opp), std::move(vertex_halfedge));
   result.face_origin = std::move(tri_origin);
   result.vertex_origin = std::move(vertex_origin);
   result.problems = report.take();

@@ -1,5 +1,6 @@
 #include "meshfit/mesh/surface_mesh.h"
 
+#include <algorithm>
 #include <string>
 
 #include "meshfit/core/error.h"
@@ -8,78 +9,24 @@
 
 namespace meshfit {
 
-namespace detail {
-
-OutgoingHalfedges outgoing_halfedges(std::size_t n_vertices, std::span<const std::array<std::int32_t, 3>> triangles) {
-  OutgoingHalfedges out;
-  out.offsets.assign(n_vertices + 1, 0);
-  for (const auto& t : triangles)
-    for (int i = 0; i < 3; ++i) ++out.offsets[static_cast<std::size_t>(t[i]) + 1];
-  for (std::size_t v = 0; v < n_vertices; ++v) out.offsets[v + 1] += out.offsets[v];
-  out.halfedges.resize(3 * triangles.size());
-  std::vector<std::int32_t> fill(out.offsets.begin(), out.offsets.end() - 1);
-  for (std::size_t f = 0; f < triangles.size(); ++f)
-    for (int i = 0; i < 3; ++i)
-      out.halfedges[static_cast<std::size_t>(fill[static_cast<std::size_t>(triangles[f][i])]++)] =
-          static_cast<std::int32_t>(3 * f + static_cast<std::size_t>(i));
-  return out;
-}
-
-}  // namespace detail
-
 namespace {
-
-std::int32_t tri_vertex(std::span<const std::array<std::int32_t, 3>> t, std::int32_t h) {
-  return t[static_cast<std::size_t>(h / 3)][static_cast<std::size_t>(h % 3)];
-}
-std::int32_t tri_next(std::int32_t h) { return h % 3 == 2 ? h - 2 : h + 1; }
-std::int32_t tri_prev(std::int32_t h) { return h % 3 == 0 ? h + 2 : h - 1; }
 
 std::string vertex_text(std::int32_t v) { return "vertex " + std::to_string(v); }
 
 }  // namespace
 
-SurfaceMesh SurfaceMesh::from_triangles(std::vector<Vec3> positions, std::vector<std::array<std::int32_t, 3>> triangles) {
+namespace detail {
+
+SurfaceMesh assemble_surface_mesh(std::vector<Vec3> positions, std::vector<std::array<std::int32_t, 3>> triangles,
+                                  std::vector<std::int32_t> opposite, std::vector<std::int32_t> vertex_halfedge) {
   SurfaceMesh m;
-  const auto nv = static_cast<std::int64_t>(positions.size());
-  for (std::size_t f = 0; f < triangles.size(); ++f)
-    for (int i = 0; i < 3; ++i) {
-      const auto v = triangles[f][i];
-      if (v < 0 || v >= nv)
-        throw TopologyError("triangle " + std::to_string(f) + " names vertex " + std::to_string(v) + " of " +
-                            std::to_string(nv));
-      if (triangles[f][i] == triangles[f][(i + 1) % 3])
-        throw TopologyError("triangle " + std::to_string(f) + " repeats " + vertex_text(v));
-    }
   m.positions_ = std::move(positions);
   m.triangles_ = std::move(triangles);
-  const auto& t = m.triangles_;
-  const std::size_t nh = 3 * t.size();
-  const auto out = detail::outgoing_halfedges(m.positions_.size(), t);
-
-  // Opposites: the unique halfedge b->a for every a->b.
-  m.opposite_.assign(nh, -1);
-  for (std::size_t hs = 0; hs < nh; ++hs) {
-    const auto h = static_cast<std::int32_t>(hs);
-    const auto a = tri_vertex(t, h);
-    const auto b = tri_vertex(t, tri_next(h));
-    for (auto k = out.offsets[static_cast<std::size_t>(a)]; k < out.offsets[static_cast<std::size_t>(a) + 1]; ++k) {
-      const auto g = out.halfedges[static_cast<std::size_t>(k)];
-      if (g != h && tri_vertex(t, tri_next(g)) == b)
-        throw TopologyError("edge " + vertex_text(a) + " - " + vertex_text(b) + " is used twice in the same direction (triangles " +
-                            std::to_string(h / 3) + " and " + std::to_string(g / 3) + ")");
-    }
-    for (auto k = out.offsets[static_cast<std::size_t>(b)]; k < out.offsets[static_cast<std::size_t>(b) + 1]; ++k) {
-      const auto g = out.halfedges[static_cast<std::size_t>(k)];
-      if (tri_vertex(t, tri_next(g)) == a) {
-        m.opposite_[hs] = g;
-        break;
-      }
-    }
-  }
-
-  // Edges.
-  m.halfedge_edge_.assign(nh, -1);
+  m.opposite_ = std::move(opposite);
+  m.vertex_halfedge_ = std::move(vertex_halfedge);
+  // Edges, numbered by their smaller halfedge.
+  const std::size_t nh = m.opposite_.size();
+  m.halfedge_edge_.resize(nh);
   m.edge_halfedge_.clear();
   m.edge_halfedge_.reserve(nh / 2 + 16);
   for (std::size_t hs = 0; hs < nh; ++hs) {
@@ -91,32 +38,65 @@ SurfaceMesh SurfaceMesh::from_triangles(std::vector<Vec3> positions, std::vector
       if (o >= 0) m.halfedge_edge_[static_cast<std::size_t>(o)] = e;
     }
   }
+  return m;
+}
 
-  // Vertex halfedges, with the check that the faces around each vertex are one fan.
-  m.vertex_halfedge_.assign(m.positions_.size(), -1);
-  for (std::size_t v = 0; v < m.positions_.size(); ++v) {
-    const auto begin = out.offsets[v], end = out.offsets[v + 1];
-    if (begin == end) throw TopologyError(vertex_text(static_cast<std::int32_t>(v)) + " is used by no triangle");
-    std::int32_t start = out.halfedges[static_cast<std::size_t>(begin)];
-    int n_boundary = 0;
-    for (auto k = begin; k < end; ++k) {
-      const auto h = out.halfedges[static_cast<std::size_t>(k)];
-      if (m.opposite_[static_cast<std::size_t>(h)] < 0) {
-        start = h;
-        ++n_boundary;
+}  // namespace detail
+
+SurfaceMesh SurfaceMesh::from_triangles(std::vector<Vec3> positions, std::vector<std::array<std::int32_t, 3>> triangles) {
+  const auto nv = static_cast<std::int64_t>(positions.size());
+  for (std::size_t f = 0; f < triangles.size(); ++f)
+    for (int i = 0; i < 3; ++i) {
+      const auto v = triangles[f][i];
+      if (v < 0 || v >= nv)
+        throw TopologyError("triangle " + std::to_string(f) + " names vertex " + std::to_string(v) + " of " +
+                            std::to_string(nv));
+      if (triangles[f][i] == triangles[f][(i + 1) % 3])
+        throw TopologyError("triangle " + std::to_string(f) + " repeats " + vertex_text(v));
+    }
+
+  // Opposites: the unique halfedge b->a for every a->b. The first halfedge (ascending) that
+  // shares its edge with another one in the same direction is reported.
+  detail::EdgeMatch match = detail::match_edges(positions.size(), triangles);
+  std::int32_t first = -1, second = -1;
+  auto same_direction = [&](std::int32_t h, std::int32_t g) {
+    return detail::tail_vertex(triangles, h) == detail::tail_vertex(triangles, g);
+  };
+  auto candidate = [&](std::int32_t h, std::int32_t g) {
+    if (first < 0 || h < first) first = h, second = g;
+  };
+  for (std::size_t hs = 0; hs < match.partner.size(); ++hs) {
+    const auto h = static_cast<std::int32_t>(hs), g = match.partner[hs];
+    if (g >= 0 && same_direction(h, g)) {
+      candidate(h, g);
+      break;
+    }
+  }
+  for (const auto& edge : match.crowded)
+    for (const auto h : edge) {
+      const auto g = std::find_if(edge.begin(), edge.end(), [&](std::int32_t k) { return k != h && same_direction(h, k); });
+      if (g != edge.end()) {
+        candidate(h, *g);
+        break;
       }
     }
-    m.vertex_halfedge_[v] = start;
-    std::int32_t count = 0;
-    std::int32_t h = start;
-    do {
-      ++count;
-      h = m.opposite_[static_cast<std::size_t>(tri_prev(h))];
-    } while (h >= 0 && h != start && count <= end - begin);
-    if (n_boundary > 1 || count != end - begin)
-      throw TopologyError(vertex_text(static_cast<std::int32_t>(v)) + " is non-manifold: its triangles form several fans");
+  if (first >= 0)
+    throw TopologyError("edge " + vertex_text(detail::tail_vertex(triangles, first)) + " - " +
+                        vertex_text(detail::head_vertex(triangles, first)) + " is used twice in the same direction (triangles " +
+                        std::to_string(first / 3) + " and " + std::to_string(second / 3) + ")");
+
+  // Vertex halfedges, with the check that the faces around each vertex are one fan.
+  const std::vector<detail::VertexStart> starts = detail::vertex_starts(positions.size(), triangles, match.partner);
+  const std::vector<std::int32_t> bad = detail::bad_vertices(starts, match.partner);
+  if (!bad.empty()) {
+    const std::int32_t v = bad.front();
+    if (starts[static_cast<std::size_t>(v)].degree == 0) throw TopologyError(vertex_text(v) + " is used by no triangle");
+    throw TopologyError(vertex_text(v) + " is non-manifold: its triangles form several fans");
   }
-  return m;
+  std::vector<std::int32_t> vertex_halfedge(starts.size());
+  for (std::size_t v = 0; v < starts.size(); ++v) vertex_halfedge[v] = starts[v].start;
+  return detail::assemble_surface_mesh(std::move(positions), std::move(triangles), std::move(match.partner),
+                                       std::move(vertex_halfedge));
 }
 
 std::size_t SurfaceMesh::valence(Vertex v) const {

@@ -15,6 +15,14 @@
 namespace meshfit {
 
 struct PolygonSoup;
+class SurfaceMesh;
+
+namespace detail {
+//! Internal (mesh builder, from_triangles): the mesh from connectivity that is already matched and
+//! checked: `opposite` per halfedge, `vertex_halfedge` per vertex as detail::vertex_starts picks it.
+SurfaceMesh assemble_surface_mesh(std::vector<Vec3> positions, std::vector<std::array<std::int32_t, 3>> triangles,
+                                  std::vector<std::int32_t> opposite, std::vector<std::int32_t> vertex_halfedge);
+}  // namespace detail
 
 class SurfaceMesh {
  public:
@@ -89,6 +97,8 @@ class SurfaceMesh {
   }
 
  private:
+  friend SurfaceMesh detail::assemble_surface_mesh(std::vector<Vec3>, std::vector<std::array<std::int32_t, 3>>,
+                                                   std::vector<std::int32_t>, std::vector<std::int32_t>);
   std::vector<Vec3> positions_;
   std::vector<std::array<std::int32_t, 3>> triangles_;
   std::vector<std::int32_t> opposite_;         // per halfedge, -1 on the boundary
