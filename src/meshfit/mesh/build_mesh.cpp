@@ -159,9 +159,9 @@ void reverse_triangles(std::vector<Tri>& tris, std::vector<std::int32_t>& opp, c
   }
 }
 
-}  // namespace
-
-BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
+// The builder; with `take_positions` (the soup's own positions) it moves them into the mesh
+// instead of copying when every vertex is kept as it is.
+BuildResult build(const PolygonSoup& soup, const BuildOptions& options, std::vector<Vec3>* take_positions) {
   BuildResult result;
   Reporter report(soup);
   const std::size_t n_soup_faces = soup.n_faces();
@@ -305,34 +305,29 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
                plural(zero_area.count, "triangle has", "triangles have") + std::string(" zero area"), "dropped");
   }
 
-  // 4. Duplicate faces (same vertex set, either orientation): keep the first. Triangles are put
-  //    in buckets by their smallest vertex; in a bucket, equal (middle, largest) pairs are duplicates.
+  // 4. Edges matched once (a counting sort by vertex), then duplicate faces (same vertex set,
+  //    either orientation): keep the first. Two triangles that share two edges are duplicates; so
+  //    are two on an edge with 3+ halfedges whose third vertices agree. Dropping faces means
+  //    matching again (rare).
+  detail::EdgeMatch match = detail::match_edges(soup.n_vertices(), tris);
   {
-    struct Key {
-      std::uint64_t rest;  // middle << 32 | largest
-      std::int32_t tri;
-      bool operator<(const Key& o) const { return rest != o.rest ? rest < o.rest : tri < o.tri; }
-    };
-    auto buckets = detail::bucket_by_key<Key>(soup.n_vertices(), tris.size(), [&](auto&& emit) {
-      for (std::size_t i = 0; i < tris.size(); ++i) {
-        Tri k = tris[i];
-        if (k[0] > k[1]) std::swap(k[0], k[1]);
-        if (k[1] > k[2]) std::swap(k[1], k[2]);
-        if (k[0] > k[1]) std::swap(k[0], k[1]);
-        emit(k[0], Key{(static_cast<std::uint64_t>(k[1]) << 32) | static_cast<std::uint32_t>(k[2]), static_cast<std::int32_t>(i)});
-      }
-    });
     std::vector<char> drop;
-    for (std::size_t v = 0; v < soup.n_vertices(); ++v) {
-      const std::span<Key> s = buckets.bucket(v);
-      if (s.size() < 2) continue;
-      std::sort(s.begin(), s.end());
-      for (std::size_t i = 1; i < s.size(); ++i)
-        if (s[i].rest == s[i - 1].rest) {
-          if (drop.empty()) drop.assign(tris.size(), 0);
-          drop[static_cast<std::size_t>(s[i].tri)] = 1;
-        }
+    auto mark = [&](std::int32_t f, std::int32_t g) {
+      if (drop.empty()) drop.assign(tris.size(), 0);
+      drop[static_cast<std::size_t>(std::max(f, g))] = 1;
+    };
+    const auto n_tris = static_cast<std::int32_t>(tris.size());
+    for (std::int32_t f = 0; f < n_tris; ++f) {
+      const std::int32_t* p = &match.partner[static_cast<std::size_t>(3 * f)];
+      const std::int32_t g0 = p[0] < 0 ? -1 : p[0] / 3, g1 = p[1] < 0 ? -2 : p[1] / 3, g2 = p[2] < 0 ? -3 : p[2] / 3;
+      if (g0 == g1 || g0 == g2) mark(f, g0);
+      else if (g1 == g2) mark(f, g1);
     }
+    auto third = [&](std::int32_t h) { return detail::tail_vertex(tris, detail::prev_halfedge(h)); };
+    for (const auto& edge : match.crowded)
+      for (std::size_t i = 0; i < edge.size(); ++i)
+        for (std::size_t j = i + 1; j < edge.size(); ++j)
+          if (third(edge[i]) == third(edge[j])) mark(edge[i] / 3, edge[j] / 3);
     if (!drop.empty()) {
       Tally dup;
       std::size_t w = 0;
@@ -349,9 +344,9 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
       tri_origin.resize(w);
       report.add(MeshProblem::duplicate_face, ProblemAction::repaired, dup,
                  plural(dup.count, "face repeats", "faces repeat") + std::string(" the vertices of an earlier face"), "dropped");
+      match = detail::match_edges(soup.n_vertices(), tris);
     }
   }
-
   if (tris.empty()) {
     Tally t{1, {}};
     report.add(MeshProblem::empty_mesh, ProblemAction::refused, t, "", "");
@@ -396,7 +391,6 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
   std::vector<std::int32_t> face_component(tris.size());
   std::size_t n_components = 0;
   {
-    detail::EdgeMatch match = detail::match_edges(nv, tris);
     Tally non_manifold;
     if (!match.crowded.empty()) {
       std::vector<char> nm_face(tris.size(), 0);
@@ -411,48 +405,73 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
     const std::vector<std::int32_t>& partner = match.partner;
 
     // Walk: flip[f] says whether f must be reversed relative to the first face of its component.
-    std::vector<std::int8_t> flip(tris.size(), -1);
-    std::vector<std::int32_t> stack, component;
-    std::vector<char> conflict(tris.size(), 0);
+    // With every edge's halfedges running opposite ways it only labels the components.
+    std::vector<std::int32_t> stack;
+    std::vector<char> conflict;
+    std::vector<std::int8_t> flip;
     std::size_t flipped_total = 0;
-    for (std::size_t seed = 0; seed < tris.size(); ++seed) {
-      if (flip[seed] >= 0) continue;
-      const auto c = static_cast<std::int32_t>(n_components++);
-      component.clear();
-      flip[seed] = 0;
-      stack.push_back(static_cast<std::int32_t>(seed));
-      while (!stack.empty()) {
-        const auto f = stack.back();
-        stack.pop_back();
-        component.push_back(f);
-        face_component[static_cast<std::size_t>(f)] = c;
-        for (int i = 0; i < 3; ++i) {
-          const auto h = 3 * f + i;
-          const auto g = partner[static_cast<std::size_t>(h)];
-          if (g < 0) continue;
-          const auto f2 = g / 3;
-          // Same direction along the edge means one of the two faces has to be reversed.
-          const bool same_direction = detail::tail_vertex(tris, h) == detail::tail_vertex(tris, g);
-          const std::int8_t want = static_cast<std::int8_t>(flip[static_cast<std::size_t>(f)] ^ (same_direction ? 1 : 0));
-          if (flip[static_cast<std::size_t>(f2)] < 0) {
-            flip[static_cast<std::size_t>(f2)] = want;
-            stack.push_back(f2);
-          } else if (flip[static_cast<std::size_t>(f2)] != want) {
-            conflict[static_cast<std::size_t>(std::max(f, f2))] = 1;
+    if (match.same_direction == 0) {
+      std::fill(face_component.begin(), face_component.end(), -1);
+      for (std::size_t seed = 0; seed < tris.size(); ++seed) {
+        if (face_component[seed] >= 0) continue;
+        const auto c = static_cast<std::int32_t>(n_components++);
+        face_component[seed] = c;
+        stack.push_back(static_cast<std::int32_t>(seed));
+        while (!stack.empty()) {
+          const auto f = stack.back();
+          stack.pop_back();
+          for (int i = 0; i < 3; ++i) {
+            const auto g = partner[static_cast<std::size_t>(3 * f + i)];
+            if (g >= 0 && face_component[static_cast<std::size_t>(g / 3)] < 0) {
+              face_component[static_cast<std::size_t>(g / 3)] = c;
+              stack.push_back(g / 3);
+            }
           }
         }
       }
-      // Keep the orientation most faces of the component already have.
-      std::size_t n_flip = 0;
-      for (auto f : component) n_flip += static_cast<std::size_t>(flip[static_cast<std::size_t>(f)]);
-      if (2 * n_flip > component.size()) {
-        for (auto f : component) flip[static_cast<std::size_t>(f)] ^= 1;
-        n_flip = component.size() - n_flip;
+    } else {
+      flip.assign(tris.size(), -1);
+      conflict.assign(tris.size(), 0);
+      std::vector<std::int32_t> component;
+      for (std::size_t seed = 0; seed < tris.size(); ++seed) {
+        if (flip[seed] >= 0) continue;
+        const auto c = static_cast<std::int32_t>(n_components++);
+        component.clear();
+        flip[seed] = 0;
+        stack.push_back(static_cast<std::int32_t>(seed));
+        while (!stack.empty()) {
+          const auto f = stack.back();
+          stack.pop_back();
+          component.push_back(f);
+          face_component[static_cast<std::size_t>(f)] = c;
+          for (int i = 0; i < 3; ++i) {
+            const auto h = 3 * f + i;
+            const auto g = partner[static_cast<std::size_t>(h)];
+            if (g < 0) continue;
+            const auto f2 = g / 3;
+            // Same direction along the edge means one of the two faces has to be reversed.
+            const bool same_direction = detail::tail_vertex(tris, h) == detail::tail_vertex(tris, g);
+            const std::int8_t want = static_cast<std::int8_t>(flip[static_cast<std::size_t>(f)] ^ (same_direction ? 1 : 0));
+            if (flip[static_cast<std::size_t>(f2)] < 0) {
+              flip[static_cast<std::size_t>(f2)] = want;
+              stack.push_back(f2);
+            } else if (flip[static_cast<std::size_t>(f2)] != want) {
+              conflict[static_cast<std::size_t>(std::max(f, f2))] = 1;
+            }
+          }
+        }
+        // Keep the orientation most faces of the component already have.
+        std::size_t n_flip = 0;
+        for (auto f : component) n_flip += static_cast<std::size_t>(flip[static_cast<std::size_t>(f)]);
+        if (2 * n_flip > component.size()) {
+          for (auto f : component) flip[static_cast<std::size_t>(f)] ^= 1;
+          n_flip = component.size() - n_flip;
+        }
+        flipped_total += n_flip;
       }
-      flipped_total += n_flip;
     }
     Tally conflicts;
-    for (std::size_t f = 0; f < tris.size(); ++f)
+    for (std::size_t f = 0; f < conflict.size(); ++f)
       if (conflict[f]) conflicts.add(tri_origin[f]);
     opp = std::move(match.partner);
     if (conflicts.count > 0) {
@@ -534,7 +553,9 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
   // 8. Components; closed ones are turned outward.
   std::vector<Vec3> positions;
   if (vertex_origin.size() == soup.n_vertices() && nv == soup.n_vertices()) {
-    positions = soup.positions;  // vertex_origin is the identity
+    // vertex_origin is the identity
+    if (take_positions) positions = std::move(*take_positions);
+    else positions = soup.positions;
   } else {
     positions.resize(vertex_origin.size());
     for (std::size_t v = 0; v < vertex_origin.size(); ++v) positions[v] = soup.positions[vertex_origin[v]];
@@ -595,8 +616,20 @@ BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) {
   return result;
 }
 
+}  // namespace
+
+BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options) { return build(soup, options, nullptr); }
+
+BuildResult build_mesh(PolygonSoup&& soup, const BuildOptions& options) { return build(soup, options, &soup.positions); }
+
 BuildResult build_mesh_or_throw(const PolygonSoup& soup, const BuildOptions& options) {
   BuildResult r = build_mesh(soup, options);
+  throw_if_unusable(r);
+  return r;
+}
+
+BuildResult build_mesh_or_throw(PolygonSoup&& soup, const BuildOptions& options) {
+  BuildResult r = build_mesh(std::move(soup), options);
   throw_if_unusable(r);
   return r;
 }

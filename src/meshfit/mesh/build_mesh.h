@@ -66,10 +66,14 @@ struct BuildResult {
 
 //! Checks and repairs; never throws on bad geometry or topology (see BuildResult::problems).
 BuildResult build_mesh(const PolygonSoup& soup, const BuildOptions& options = {});
+//! As above; the soup's positions may be moved into the mesh (no copy), leaving `soup.positions` empty.
+BuildResult build_mesh(PolygonSoup&& soup, const BuildOptions& options = {});
 
 //! build_mesh, and throw when the result is not usable.
 //! \throw InvalidInputError or TopologyError with every refused problem in the message.
 BuildResult build_mesh_or_throw(const PolygonSoup& soup, const BuildOptions& options = {});
+//! As above, moving the soup's positions into the mesh when it can.
+BuildResult build_mesh_or_throw(PolygonSoup&& soup, const BuildOptions& options = {});
 
 //! Throws as build_mesh_or_throw when `result` has a refused problem; does nothing otherwise.
 void throw_if_unusable(const BuildResult& result);

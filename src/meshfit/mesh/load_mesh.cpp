@@ -24,7 +24,7 @@ LoadedMesh load_mesh(const std::string& input, const LoadOptions& options) {
   r.soup_vertices = soup.n_vertices();
   r.soup_faces = soup.n_faces();
   t0 = std::chrono::steady_clock::now();
-  r.build = build_mesh(soup, options.build);
+  r.build = build_mesh(std::move(soup), options.build);  // the positions move into the mesh
   r.build_seconds = seconds_since(t0);
   return r;
 }

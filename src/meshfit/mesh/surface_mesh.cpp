@@ -65,7 +65,7 @@ SurfaceMesh SurfaceMesh::from_triangles(std::vector<Vec3> positions, std::vector
   auto candidate = [&](std::int32_t h, std::int32_t g) {
     if (first < 0 || h < first) first = h, second = g;
   };
-  for (std::size_t hs = 0; hs < match.partner.size(); ++hs) {
+  for (std::size_t hs = 0; match.same_direction > 0 && hs < match.partner.size(); ++hs) {
     const auto h = static_cast<std::int32_t>(hs), g = match.partner[hs];
     if (g >= 0 && same_direction(h, g)) {
       candidate(h, g);

@@ -50,6 +50,7 @@ EdgeMatch match_edges(std::size_t n_vertices, std::span<const Triangle> triangle
         const auto g = halfedge_of(s[i]), h = halfedge_of(s[i + 1]);
         m.partner[static_cast<std::size_t>(g)] = h;
         m.partner[static_cast<std::size_t>(h)] = g;
+        if ((s[i] & 1) == (s[i + 1] & 1)) ++m.same_direction;
       } else if (j - i > 2) {
         std::vector<std::int32_t>& edge = m.crowded.emplace_back();
         for (std::size_t k = i; k < j; ++k) edge.push_back(halfedge_of(s[k]));

@@ -55,6 +55,8 @@ struct EdgeMatch {
   std::vector<std::int32_t> partner;
   //! Edges with 3 or more halfedges, each list ascending; edges ordered by (smaller, larger) vertex.
   std::vector<std::vector<std::int32_t>> crowded;
+  //! Number of edges whose two halfedges run the same way (their triangles disagree on orientation).
+  std::size_t same_direction = 0;
 };
 
 //! \pre every index in 0..n_vertices-1, no triangle repeats a vertex.
