@@ -3,9 +3,25 @@ add_executable(meshfit_benchmarks
   build_mesh_benchmark.cpp
   read_mesh_benchmark.cpp
   tiles_benchmark.cpp
+  segmentation_benchmark.cpp
   layout_benchmark.cpp
   benchmark_meshes.cpp
   spline_benchmark.cpp
   fit_benchmark.cpp)
 target_link_libraries(meshfit_benchmarks PRIVATE meshfit benchmark::benchmark_main meshfit_options)
 target_compile_definitions(meshfit_benchmarks PRIVATE MESHFIT_CORPUS_DIR="${MESHFIT_CORPUS_DIR}")
+
+# Writes Loop-subdivided meshes for scripts/scaling-report.
+add_executable(meshfit_subdivide subdivide_mesh.cpp)
+target_link_libraries(meshfit_subdivide PRIVATE meshfit meshfit_options)
+
+# CI smoke run: one iteration of each small benchmark (meshes made in code, no corpus), so the
+# benchmarks keep building and running; times are not checked. Google Benchmark 1.7 takes
+# --benchmark_min_time in seconds: 0 stops after the first iteration.
+if(MESHFIT_BUILD_TESTS)
+  add_test(NAME benchmarks_smoke
+           COMMAND meshfit_benchmarks
+                   "--benchmark_filter=BM_BuildMesh_Grid/100$|_Icosphere/4$|BM_GrowTiles_Torus/32$|BM_Basis|BM_Surface|BM_fit_.*/50$"
+                   --benchmark_min_time=0)
+  set_tests_properties(benchmarks_smoke PROPERTIES LABELS "benchmark" TIMEOUT 120)
+endif()

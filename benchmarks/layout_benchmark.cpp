@@ -44,6 +44,6 @@ void BM_SegmentLayout_SubdividedBunny(benchmark::State& state) {
   }
   run(state, *mesh);
 }
-BENCHMARK(BM_SegmentLayout_SubdividedBunny)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SegmentLayout_SubdividedBunny)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -52,7 +52,7 @@ void BM_GrowTiles_Torus(benchmark::State& state) {
 }
 BENCHMARK(BM_GrowTiles_Torus)->Arg(32)->Arg(100)->Arg(320)->Arg(580)->Unit(benchmark::kMillisecond);
 
-//! bunny00 (75k faces) Loop-subdivided twice: 1.2M faces.
+//! bunny00 (75k faces) Loop-subdivided 0 to 3 times: 75k to 4.8M faces.
 void BM_GrowTiles_SubdividedBunny(benchmark::State& state) {
   const SurfaceMesh* mesh = bench::subdivided_bunny(static_cast<int>(state.range(0)));
   if (!mesh) {
@@ -61,6 +61,6 @@ void BM_GrowTiles_SubdividedBunny(benchmark::State& state) {
   }
   run(state, *mesh);
 }
-BENCHMARK(BM_GrowTiles_SubdividedBunny)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GrowTiles_SubdividedBunny)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "cli_common.h"
 
+#include <sys/resource.h>
+
 #include "meshfit/core/atomic_file.h"
 
 namespace meshfit::cli {
@@ -22,6 +24,12 @@ nlohmann::json problems_json(const BuildResult& build) {
     a.push_back({{"kind", problem_name(p.kind)}, {"action", action}, {"count", p.count}, {"first", p.first_faces}, {"message", p.message}});
   }
   return a;
+}
+
+std::size_t peak_rss_bytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return static_cast<std::size_t>(usage.ru_maxrss) * 1024;  // Linux reports kilobytes
 }
 
 void write_json_file(const std::string& path, const nlohmann::json& j) { write_file_atomically(path, j.dump(2) + "\n"); }

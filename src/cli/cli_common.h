@@ -28,6 +28,9 @@ struct InputOptions {
 //! The problems of a build as JSON (kind, action, count, first, message).
 nlohmann::json problems_json(const BuildResult& build);
 
+//! Peak resident memory of this process so far (getrusage's ru_maxrss), in bytes.
+std::size_t peak_rss_bytes();
+
 //! Writes JSON (pretty, trailing newline) to a file atomically.
 void write_json_file(const std::string& path, const nlohmann::json& j);
 

@@ -27,6 +27,7 @@ int run_info(const InfoArgs& args) {
   j["usable"] = build.usable();
   j["problems"] = problems_json(build);
   j["seconds"] = {{"read", loaded.read_seconds}, {"build", loaded.build_seconds}};
+  j["peak_rss_bytes"] = peak_rss_bytes();
   if (build.usable()) {
     const MeshInfo info = compute_mesh_info(build.mesh);
     j["vertices"] = info.vertices;

@@ -260,6 +260,7 @@ int run_segment(const SegmentArgs& args) {
     j["violations"] = violations;
     j["problems"] = problems_json(loaded.build);
     j["seconds"] = seconds;
+    j["peak_rss_bytes"] = peak_rss_bytes();
     write_json_file(args.report, j);
   }
   if (refined)

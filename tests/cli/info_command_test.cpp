@@ -21,6 +21,7 @@ TEST(InfoCommand, json_has_every_field) {
   for (const char* key : {"vertices", "faces", "edges", "boundary_loops", "components", "bounding_box", "mean_edge_length", "problems"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["boundary_loops"], 2);
+  EXPECT_GT(j["peak_rss_bytes"].get<std::size_t>(), std::size_t{1} << 20);  // bytes, not getrusage's kilobytes
   EXPECT_EQ(j["components"][0]["genus"], 0);
   EXPECT_EQ(j["components"][0]["euler_characteristic"], 0);
   const auto& bb = j["bounding_box"];

@@ -20,6 +20,8 @@ TEST(SegmentCommand, writes_tiles_and_a_report) {
   const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
   for (const char* key : {"tiles", "corners", "corners_by_reason", "valid", "rounds", "seconds"}) EXPECT_TRUE(j.contains(key)) << key;
   for (const char* key : {"read", "tiles"}) EXPECT_TRUE(j["seconds"].contains(key)) << key;
+  // Peak memory in bytes (getrusage gives kilobytes): any process that built a mesh holds more than 1 MiB.
+  EXPECT_GT(j["peak_rss_bytes"].get<std::size_t>(), std::size_t{1} << 20);
   EXPECT_TRUE(j["valid"].get<bool>());
   std::size_t sum = 0;
   for (const auto& [k, v] : j["corners_by_reason"].items()) sum += v.get<std::size_t>();
