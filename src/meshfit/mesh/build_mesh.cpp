@@ -388,7 +388,7 @@ BuildResult build(const PolygonSoup& soup, const BuildOptions& options, std::vec
   // 6. Edges with 3+ faces, and orientation by a walk over manifold edges. The walk's components
   //    are the mesh's connected components once every vertex is one fan (step 7).
   std::vector<std::int32_t> opp;  // opposite halfedges; stays valid through the vertex splits
-  std::vector<std::int32_t> face_component(tris.size());
+  std::vector<std::int32_t> face_component(tris.size(), -1);
   std::size_t n_components = 0;
   {
     Tally non_manifold;
@@ -411,7 +411,6 @@ BuildResult build(const PolygonSoup& soup, const BuildOptions& options, std::vec
     std::vector<std::int8_t> flip;
     std::size_t flipped_total = 0;
     if (match.same_direction == 0) {
-      std::fill(face_component.begin(), face_component.end(), -1);
       for (std::size_t seed = 0; seed < tris.size(); ++seed) {
         if (face_component[seed] >= 0) continue;
         const auto c = static_cast<std::int32_t>(n_components++);
