@@ -135,6 +135,34 @@ TEST(BuildMesh, duplicate_faces_are_dropped_in_either_orientation) {
   EXPECT_EQ(r.mesh.n_faces(), 2u);
 }
 
+TEST(BuildMesh, duplicate_inside_a_closed_surface_is_dropped) {
+  // Given a closed icosphere with face 7 repeated (reversed) at the end: each of its edges then has
+  // 3 faces, yet the copy is a duplicate to drop, not a non-manifold edge to refuse.
+  PolygonSoup s = shapes::icosphere(2);
+  const auto f7 = s.face(7);
+  const std::vector<std::int64_t> copy{f7[0], f7[2], f7[1]};
+  s.add_face(copy);
+  const BuildResult r = build_mesh(s);
+  ASSERT_TRUE(r.usable()) << r.refusal();
+  const ProblemReport* p = find(r, MeshProblem::duplicate_face);
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(p->first_faces, (std::vector<std::size_t>{s.n_faces() - 1}));
+  EXPECT_EQ(find(r, MeshProblem::non_manifold_edge), nullptr);
+  EXPECT_EQ(r.mesh.n_faces(), s.n_faces() - 1);
+  EXPECT_EQ(compute_mesh_info(r.mesh).boundary_loops, 0u);
+}
+
+TEST(BuildMesh, moved_soup_gives_the_same_mesh) {
+  PolygonSoup s = shapes::torus(9, 5);
+  const BuildResult copied = build_mesh(s);
+  const BuildResult moved = build_mesh(PolygonSoup(s));
+  ASSERT_TRUE(moved.usable());
+  ASSERT_EQ(moved.mesh.n_faces(), copied.mesh.n_faces());
+  EXPECT_TRUE(std::equal(moved.mesh.positions().begin(), moved.mesh.positions().end(), s.positions.begin(), s.positions.end()));
+  for (std::size_t h = 0; h < moved.mesh.n_halfedges(); ++h)
+    EXPECT_EQ(moved.mesh.opposite(Halfedge(h)), copied.mesh.opposite(Halfedge(h)));
+}
+
 TEST(BuildMesh, non_manifold_edge_is_refused) {
   // Three triangles on the edge 0-1.
   std::vector<Vec3> pos = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 1, 0), Vec3(0.5, -1, 0), Vec3(0.5, 0, 1)};
