@@ -48,12 +48,6 @@ SegmentLayoutOptions SegmentationArgs::options() const {
   return o;
 }
 
-std::size_t peak_rss_bytes() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<std::size_t>(usage.ru_maxrss) * 1024;  // kilobytes on Linux
-}
-
 nlohmann::json problems_json(const BuildResult& build) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& p : build.problems) {
@@ -61,6 +55,12 @@ nlohmann::json problems_json(const BuildResult& build) {
     a.push_back({{"kind", problem_name(p.kind)}, {"action", action}, {"count", p.count}, {"first", p.first_faces}, {"message", p.message}});
   }
   return a;
+}
+
+std::size_t peak_rss_bytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return static_cast<std::size_t>(usage.ru_maxrss) * 1024;  // Linux reports kilobytes
 }
 
 void write_json_file(const std::string& path, const nlohmann::json& j) { write_file_atomically(path, j.dump(2) + "\n"); }
