@@ -1,3 +1,3 @@
 meshfit_module(core
-  SOURCES error.cpp atomic_file.cpp
+  SOURCES error.cpp atomic_file.cpp palette.cpp
   DEPS Eigen3::Eigen)
