@@ -34,6 +34,7 @@ if(MESHFIT_SANITIZE)
 endif()
 
 add_subdirectory(src/meshfit)
+add_subdirectory(src/viewer)
 add_subdirectory(src/cli)
 
 if(MESHFIT_BUILD_TESTS)

@@ -33,5 +33,6 @@ void write_json_file(const std::string& path, const nlohmann::json& j);
 
 Command add_info_command(CLI::App& parent);
 Command add_segment_command(CLI::App& parent);
+Command add_view_command(CLI::App& parent);
 
 }  // namespace meshfit::cli

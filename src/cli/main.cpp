@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   std::vector<cli::Command> commands;
   commands.push_back(cli::add_info_command(app));
   commands.push_back(cli::add_segment_command(app));
+  commands.push_back(cli::add_view_command(app));
 
   try {
     app.parse(argc, argv);

@@ -12,14 +12,14 @@
 
 namespace meshfit {
 
-namespace {
-
 std::string point_text(const Vec3& p) {
   std::ostringstream s;
   s.precision(10);
   s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
   return s.str();
 }
+
+namespace {
 
 std::vector<CornerPoint> parse_json(std::string_view text, const std::string& source) {
   nlohmann::json j;
@@ -236,15 +236,21 @@ std::vector<CornerPoint> read_corner_points(const std::filesystem::path& path) {
   return parse_corner_points(s.str(), path.string());
 }
 
-std::vector<SnappedCorner> snap_corners(const SurfaceMesh& mesh, const std::vector<CornerPoint>& points, const SnapOptions& options) {
-  if (points.empty()) return {};
-  if (mesh.empty()) throw InvalidInputError("cannot snap corner points to an empty mesh");
+double snap_tolerance(const SurfaceMesh& mesh, const SnapOptions& options) {
+  if (options.tolerance) return *options.tolerance;
+  if (mesh.empty()) return 0;
   Vec3 lo = mesh.position(Vertex(0)), hi = lo;
   for (const Vec3& p : mesh.positions()) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  const double tolerance = options.tolerance.value_or(options.relative_tolerance * (hi - lo).norm());
+  return options.relative_tolerance * (hi - lo).norm();
+}
+
+std::vector<SnappedCorner> snap_corners(const SurfaceMesh& mesh, const std::vector<CornerPoint>& points, const SnapOptions& options) {
+  if (points.empty()) return {};
+  if (mesh.empty()) throw InvalidInputError("cannot snap corner points to an empty mesh");
+  const double tolerance = snap_tolerance(mesh, options);
   const FaceGrid grid(mesh);
   std::vector<SnappedCorner> result;
   result.reserve(points.size());

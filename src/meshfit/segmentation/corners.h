@@ -35,6 +35,10 @@ struct SnapOptions {
   double relative_tolerance = 1e-3;
 };
 
+//! The largest allowed distance of a corner point from `mesh`: `options.tolerance`, or
+//! `relative_tolerance` times the bounding-box diagonal.
+double snap_tolerance(const SurfaceMesh& mesh, const SnapOptions& options = {});
+
 //! Where a corner point landed.
 struct SnappedCorner {
   Face face;        //!< the face holding the closest point (ties: smallest index)
@@ -46,6 +50,9 @@ struct SnappedCorner {
 //! so many points on a big mesh stay fast).
 //! \throw InvalidInputError for the first point farther than the tolerance, naming it (where, coordinates) and its distance.
 std::vector<SnappedCorner> snap_corners(const SurfaceMesh& mesh, const std::vector<CornerPoint>& points, const SnapOptions& options = {});
+
+//! "(x, y, z)" with 10 significant digits, for messages.
+std::string point_text(const Vec3& p);
 
 //! The closest point to p on triangle (a, b, c).
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);

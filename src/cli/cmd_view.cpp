@@ -1,0 +1,126 @@
+// meshfit view INPUT [--layout FILE] [--corners FILE] [--seed N] [--port P] [--open-timeout S]
+// The browser editor: a local server on 127.0.0.1 with the page and its JSON API (src/viewer).
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <ctime>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "cli_common.h"
+#include "meshfit/layout/layout_json.h"
+#include "meshfit/segmentation/corners.h"
+#include "viewer/view_server.h"
+
+namespace meshfit::cli {
+namespace {
+
+struct ViewArgs {
+  InputOptions input;
+  std::string layout;
+  std::string corners;
+  std::optional<double> corner_tolerance;
+  std::uint64_t seed = TileOptions{}.seed;
+  int port = 8000;
+  std::optional<double> open_timeout;
+};
+
+//! Blocks SIGINT and SIGTERM in this thread and every thread it starts afterwards, so that only
+//! the watcher sees them (with sigtimedwait) and can stop the server from an ordinary thread.
+sigset_t block_stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  return set;
+}
+
+int run_view(const ViewArgs& args) {
+  const sigset_t stop_signals = block_stop_signals();
+
+  LoadedMesh loaded = load_mesh_or_throw(args.input.input, args.input.load_options());
+  const auto mesh = std::make_shared<const SurfaceMesh>(std::move(loaded.build.mesh));
+  SegmentLayoutOptions options;
+  options.tiles.tiles.seed = args.seed;
+  options.tiles.snap.tolerance = args.corner_tolerance;
+  std::optional<view::ViewSession> session;
+  if (!args.layout.empty()) {
+    session.emplace(view::ViewSession::from_layout(mesh, load_layout(args.layout, mesh), options));
+  } else {
+    std::vector<CornerPoint> corners;
+    if (!args.corners.empty()) corners = read_corner_points(args.corners);
+    session.emplace(mesh, std::move(corners), options);
+  }
+  view::ApiOptions api_options;
+  api_options.title = loaded.source;
+  view::ViewApi api(std::move(*session), view::WebAssets::load(view::default_web_dir()), api_options);
+  view::ViewServer server(api);
+  server.bind(args.port);
+
+  std::atomic<bool> finished{false};
+  std::atomic<int> stopped_by{0};  // the signal, or -1 for the open timeout
+  std::thread watcher([&] {
+    const auto start = std::chrono::steady_clock::now();
+    const timespec tick{0, 100'000'000};
+    while (!finished) {
+      if (!stopped_by) {
+        const int s = sigtimedwait(&stop_signals, nullptr, &tick);
+        if (s > 0) stopped_by = s;
+        if (args.open_timeout && !server.page_opened() &&
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > *args.open_timeout)
+          stopped_by = -1;
+      } else {
+        // Until run() has returned: a stop before the server listens would be lost.
+        server.stop();
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    }
+  });
+
+  std::cout << "meshfit view: " << loaded.source << " (" << mesh->n_faces() << " faces)\n";
+  std::cout << "serving " << server.url() << " (Ctrl-C to stop)" << std::endl;
+  server.run();
+  finished = true;
+  watcher.join();
+  if (stopped_by == -1)
+    std::cerr << "meshfit view: no page was opened within " << *args.open_timeout << " s; stopped\n";
+  else
+    std::cout << "meshfit view: stopped\n";
+  return 0;
+}
+
+}  // namespace
+
+Command add_view_command(CLI::App& parent) {
+  auto args = std::make_shared<ViewArgs>();
+  CLI::App* app = parent.add_subcommand("view", "The browser editor: segment, edit corners, undo/redo, download layout and edit script");
+  app->footer(
+      "Serves a page and its JSON API on 127.0.0.1 only and prints the address to open. Every change made on the page is an\n"
+      "edit-script operation; the page downloads the layout (meshfit-layout/1) and the edit script (meshfit-edits/1).\n"
+      "Ctrl-C (SIGINT) or SIGTERM stops the server (exit 0).");
+  args->input.add_to(*app);
+  app->add_option("--layout", args->layout, "start from this layout (meshfit-layout/1) of INPUT instead of segmenting")->check(CLI::ExistingFile);
+  app->add_option("--corners", args->corners,
+                  "user corner points to segment with: lines of 'x y z' (# comments) or JSON {\"corners\": [[x,y,z],...]}")
+      ->excludes("--layout");
+  app->add_option("--corner-tolerance", args->corner_tolerance,
+                  "largest distance of a corner point from the mesh (default 1e-3 x bounding-box diagonal)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--seed", args->seed, "seed for the face picked in components without corners")->capture_default_str();
+  app->add_option("--port", args->port, "port on 127.0.0.1; 0 picks a free one (the address printed says which)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  app->add_option("--open-timeout", args->open_timeout,
+                  "stop (exit 0) when no browser has opened the page within this many seconds; keeps a forgotten server from running on")
+      ->check(CLI::PositiveNumber);
+  return {app, [args] { return run_view(*args); }};
+}
+
+}  // namespace meshfit::cli

@@ -1,0 +1,15 @@
+# The `meshfit view` server: session, JSON API, page assets and the HTTP layer (cpp-httplib).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+
+add_library(meshfit_viewer STATIC
+  base64.cpp
+  view_session.cpp
+  view_ops.cpp
+  view_json.cpp
+  view_api.cpp
+  web_assets.cpp
+  view_server.cpp)
+target_include_directories(meshfit_viewer PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(meshfit_viewer PUBLIC meshfit nlohmann_json::nlohmann_json PRIVATE PkgConfig::HTTPLIB meshfit_options)
+target_compile_definitions(meshfit_viewer PRIVATE MESHFIT_WEB_DIR="${PROJECT_SOURCE_DIR}/web")

@@ -1,0 +1,186 @@
+#include "viewer/view_api.h"
+
+#include <algorithm>
+#include <charconv>
+#include <functional>
+
+#include "meshfit/layout/edit_transaction.h"
+#include "meshfit/layout/layout_json.h"
+#include "viewer/view_json.h"
+#include "viewer/view_ops.h"
+
+namespace meshfit::view {
+namespace {
+
+constexpr const char* json_type = "application/json; charset=utf-8";
+
+ApiResponse json_response(const nlohmann::json& j, int status = 200) { return {status, json_type, j.dump(), {}}; }
+
+ApiResponse download(std::string body, const std::string& file_name) {
+  return {200, json_type, std::move(body), {{"Content-Disposition", "attachment; filename=\"" + file_name + "\""}}};
+}
+
+//! "/api/patches/12" -> 12; anything else after the prefix (sign, letters, nothing) -> -1.
+long parse_id(std::string_view text) {
+  long id = -1;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
+  if (ec != std::errc() || end != text.data() + text.size() || text.empty() || text.front() == '-') return -1;
+  return id;
+}
+
+bool is_json_content(const std::string& content_type) {
+  const std::string_view t = std::string_view(content_type).substr(0, content_type.find(';'));
+  return t == "application/json";
+}
+
+}  // namespace
+
+ApiResponse error_response(int status, const std::string& message) {
+  return json_response({{"error", message}, {"status", status}}, status);
+}
+
+ViewApi::ViewApi(ViewSession session, WebAssets assets, ApiOptions options)
+    : session_(std::move(session)), assets_(std::move(assets)), options_(std::move(options)) {}
+
+void ViewApi::set_allowed_hosts(std::vector<std::string> hosts) {
+  std::lock_guard lock(mutex_);
+  options_.allowed_hosts = std::move(hosts);
+}
+
+ApiResponse ViewApi::handle(const ApiRequest& request) {
+  std::lock_guard lock(mutex_);
+  ApiResponse response;
+  if (!options_.allowed_hosts.empty() && !request.host.empty() &&
+      std::find(options_.allowed_hosts.begin(), options_.allowed_hosts.end(), request.host) == options_.allowed_hosts.end())
+    response = error_response(403, "host \"" + request.host + "\" is not this server");
+  else if (request.body.size() > options_.max_body)
+    response = error_response(413, "request body of " + std::to_string(request.body.size()) + " bytes is larger than the limit of " +
+                                       std::to_string(options_.max_body));
+  else
+    response = route(request);
+  response.headers.emplace_back("Cache-Control", "no-store");
+  response.headers.emplace_back("X-Content-Type-Options", "nosniff");
+  return response;
+}
+
+nlohmann::json ViewApi::summary() const {
+  const ViewState& state = session_.current();
+  std::size_t triangles = 0, quads = 0;
+  for (const Patch& p : state.layout.patches)
+    if (p.alive) (p.is_triangle() ? triangles : quads) += 1;
+  nlohmann::json operations = nlohmann::json::array();
+  for (const auto& [name, op] : view_operations()) operations.push_back(name);
+  return {{"title", options_.title},
+          {"revision", session_.revision()},
+          {"mesh",
+           {{"hash", state.mesh_hash},
+            {"vertices", state.mesh->n_vertices()},
+            {"faces", state.mesh->n_faces()},
+            {"refined", state.mesh != session_.input_ptr()},
+            {"refined_because", state.refined_because}}},
+          {"history",
+           {{"position", session_.history_position()},
+            {"size", session_.history_size()},
+            {"can_undo", session_.can_undo()},
+            {"can_redo", session_.can_redo()}}},
+          {"ops", state.ops.size()},
+          {"operations", operations},
+          {"user_corners", state.user_corners.size()},
+          {"tiles", state.tiles ? nlohmann::json(state.tiles->n_tiles()) : nlohmann::json(nullptr)},
+          {"layout",
+           {{"corners", state.layout.n_alive_corners()},
+            {"curves", state.layout.n_alive_curves()},
+            {"patches", {{"triangles", triangles}, {"quads", quads}}}}}};
+}
+
+ApiResponse ViewApi::route(const ApiRequest& request) {
+  using Handler = std::function<ApiResponse()>;
+  const std::string& path = request.path;
+  const ViewState& state = session_.current();
+
+  // The page.
+  if (const WebAsset* asset = assets_.find(path)) {
+    if (request.method != "GET") return error_response(405, request.method + " " + path + ": only GET");
+    return {200, asset->content_type, asset->body, {}};
+  }
+
+  // One patch by id.
+  constexpr std::string_view patches_prefix = "/api/patches/";
+  if (path.starts_with(patches_prefix)) {
+    if (request.method != "GET") return error_response(405, request.method + " " + path + ": only GET");
+    const long id = parse_id(std::string_view(path).substr(patches_prefix.size()));
+    if (id < 0) return error_response(404, "no patch \"" + path.substr(patches_prefix.size()) + "\": ids are numbers");
+    if (static_cast<std::size_t>(id) >= state.layout.patches.size() || !state.layout.patches[static_cast<std::size_t>(id)].alive)
+      return error_response(404, "no patch " + std::to_string(id) + " in the layout (" + std::to_string(state.layout.n_alive_patches()) +
+                                     " live patches, ids below " + std::to_string(state.layout.patches.size()) + ")");
+    return json_response(patch_json(state, PatchId(static_cast<std::size_t>(id))));
+  }
+
+  // The state.
+  const std::vector<std::pair<std::string, Handler>> gets{
+      {"/api/session", [&] { return json_response(summary()); }},
+      {"/api/mesh", [&] { return json_response(mesh_json(*state.mesh, state.mesh_hash)); }},
+      {"/api/tiles",
+       [&] {
+         if (!state.tiles)
+           return error_response(404, "no tiles: the layout was loaded from a file; tiles exist once an edit segments again");
+         return json_response(tiles_json(state));
+       }},
+      {"/api/layout", [&] { return json_response(layout_view_json(state)); }},
+      {"/api/layout.json", [&] { return download(layout_to_text(state.layout), "layout.json"); }},
+      {"/api/edits.json", [&] { return download(session_.edit_script().dump(2) + "\n", "edits.json"); }},
+  };
+
+  // Changes: the body is JSON; refusals leave the session as it was.
+  const auto change = [&](const std::function<void(const nlohmann::json&)>& act) -> ApiResponse {
+    if (!is_json_content(request.content_type))
+      return error_response(415, "POST " + path + " needs Content-Type: application/json (got \"" + request.content_type + "\")");
+    nlohmann::json body;
+    if (!request.body.empty()) {
+      try {
+        body = nlohmann::json::parse(request.body);
+      } catch (const nlohmann::json::parse_error& e) {
+        return error_response(400, std::string("malformed JSON: ") + e.what());
+      }
+    }
+    try {
+      act(body);
+    } catch (const MalformedOp& e) {
+      return error_response(400, e.what());
+    } catch (const InvalidInputError& e) {
+      return error_response(422, e.what());
+    } catch (const TopologyError& e) {
+      return error_response(422, e.what());
+    } catch (const IoError& e) {
+      return error_response(422, e.what());
+    }
+    return json_response(summary());
+  };
+  const std::vector<std::pair<std::string, Handler>> posts{
+      {"/api/edit", [&] { return change([&](const nlohmann::json& op) { session_.apply(op); }); }},
+      {"/api/undo",
+       [&] {
+         if (!session_.can_undo()) return error_response(409, "undo: nothing to undo");
+         return change([&](const nlohmann::json&) { session_.undo(); });
+       }},
+      {"/api/redo",
+       [&] {
+         if (!session_.can_redo()) return error_response(409, "redo: nothing to redo");
+         return change([&](const nlohmann::json&) { session_.redo(); });
+       }},
+  };
+
+  const auto find = [&](const std::vector<std::pair<std::string, Handler>>& table) -> const Handler* {
+    for (const auto& [route_path, handler] : table)
+      if (route_path == path) return &handler;
+    return nullptr;
+  };
+  const Handler* get = find(gets);
+  const Handler* post = find(posts);
+  if (request.method == "GET" && get) return (*get)();
+  if (request.method == "POST" && post) return (*post)();
+  if (get || post) return error_response(405, request.method + " " + path + ": only " + (get ? "GET" : "POST"));
+  return error_response(404, "no route " + request.method + " " + path);
+}
+
+}  // namespace meshfit::view

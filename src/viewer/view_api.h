@@ -1,0 +1,84 @@
+#pragma once
+//! \file
+//! The viewer's HTTP API without sockets: a request (method, path, body) in, a response out.
+//! ViewServer feeds it from cpp-httplib; tests call `handle` directly.
+//!
+//! Routes (JSON unless said otherwise; errors are `{"error": message, "status": code}`):
+//! | route | what |
+//! |---|---|
+//! | GET /, /main.js, ... | the page (WebAssets: a fixed list) |
+//! | GET /api/session | revision, mesh hash and size, history, counts, known operations |
+//! | GET /api/mesh | the layout's mesh: positions (base64 float32, 3 per vertex), triangles (base64 uint32, 3 per face) |
+//! | GET /api/tiles | per face of that mesh its tile (base64 int32) and a colour per tile; 404 without tiles |
+//! | GET /api/layout | corners, user corners, curves (polylines, base64 float32), patches (kind, sides, area, colour), the cut mesh and its face_patch |
+//! | GET /api/patches/ID | one patch's information; 404 for an unknown or removed id |
+//! | POST /api/edit | body: one edit-script operation; 200 with the session summary, 400 malformed, 422 refused (state unchanged) |
+//! | POST /api/undo, /api/redo | 200 with the session summary; 409 when there is nothing to undo / redo |
+//! | GET /api/layout.json | download: the layout (meshfit-layout/1) |
+//! | GET /api/edits.json | download: the edit script of the session so far (meshfit-edits/1) |
+//!
+//! Anything else is 404 (405 for a known route with another method). Bodies larger than
+//! `max_body` get 413; POST bodies must be `application/json` (415 otherwise: a page of another
+//! site cannot send that without the browser asking first, which this server never allows);
+//! a Host header other than the allowed ones gets 403 (DNS rebinding).
+
+#include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "viewer/view_session.h"
+#include "viewer/web_assets.h"
+
+namespace meshfit::view {
+
+struct ApiRequest {
+  std::string method;  //!< "GET", "POST", ...
+  std::string path;    //!< without the query
+  std::string body;
+  std::string content_type;
+  std::string host;    //!< the Host header; empty: not checked
+};
+
+struct ApiResponse {
+  int status = 200;
+  std::string content_type;
+  std::string body;
+  std::vector<std::pair<std::string, std::string>> headers;
+  //! The body parsed as JSON (for tests and callers that want the value).
+  nlohmann::json json() const { return nlohmann::json::parse(body); }
+};
+
+struct ApiOptions {
+  std::size_t max_body = 1 << 20;        //!< larger request bodies get 413
+  std::vector<std::string> allowed_hosts;  //!< Host headers accepted; empty: any
+  std::string title = "mesh";            //!< the input's name, shown by the page
+};
+
+class ViewApi {
+ public:
+  ViewApi(ViewSession session, WebAssets assets, ApiOptions options = {});
+
+  //! Answers one request. Safe to call from several threads (one request at a time is served).
+  ApiResponse handle(const ApiRequest& request);
+
+  //! Sets the Host headers accepted (the server knows its port only once bound).
+  void set_allowed_hosts(std::vector<std::string> hosts);
+  const ApiOptions& options() const { return options_; }
+
+ private:
+  ApiResponse route(const ApiRequest& request);
+  nlohmann::json summary() const;
+
+  std::mutex mutex_;
+  ViewSession session_;
+  WebAssets assets_;
+  ApiOptions options_;
+};
+
+//! The JSON error body and status.
+ApiResponse error_response(int status, const std::string& message);
+
+}  // namespace meshfit::view

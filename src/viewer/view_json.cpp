@@ -1,0 +1,174 @@
+#include "viewer/view_json.h"
+
+#include <limits>
+
+#include "meshfit/core/palette.h"
+#include "viewer/base64.h"
+
+namespace meshfit::view {
+namespace {
+
+nlohmann::json point_json(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
+
+nlohmann::json id_json(std::int32_t id) { return id >= 0 ? nlohmann::json(id) : nlohmann::json(nullptr); }
+
+std::string positions_b64(std::span<const Vec3> positions) {
+  std::vector<double> xyz;
+  xyz.reserve(3 * positions.size());
+  for (const Vec3& p : positions) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+  return base64_float32(xyz);
+}
+
+std::string triangles_b64(const SurfaceMesh& mesh) {
+  std::vector<std::uint32_t> idx;
+  idx.reserve(3 * mesh.n_faces());
+  for (const auto& t : mesh.triangles())
+    for (const std::int32_t v : t) idx.push_back(static_cast<std::uint32_t>(v));
+  return base64_uint32(idx);
+}
+
+nlohmann::json color_json(const Rgb8& c) { return {c[0], c[1], c[2]}; }
+
+//! Per patch id: number of cut faces and their area.
+struct PatchMeasures {
+  std::vector<std::size_t> faces;
+  std::vector<double> area;
+};
+
+PatchMeasures measure_patches(const ViewState& state) {
+  PatchMeasures m{std::vector<std::size_t>(state.layout.patches.size()), std::vector<double>(state.layout.patches.size())};
+  for (std::size_t f = 0; f < state.cut.mesh.n_faces(); ++f) {
+    const PatchId p = state.cut.face_patch[f];
+    if (!p.valid()) continue;
+    ++m.faces[p.index()];
+    m.area[p.index()] += state.cut.mesh.face_area(Face(f));
+  }
+  return m;
+}
+
+nlohmann::json patch_json(const ViewState& state, PatchId p, const PatchMeasures& m) {
+  const PatchLayout& layout = state.layout;
+  const Patch& patch = layout.patch(p);
+  nlohmann::json sides = nlohmann::json::array(), corners = nlohmann::json::array(), neighbours = nlohmann::json::array();
+  for (const PatchSide& s : patch.sides) {
+    sides.push_back({{"curve", s.curve.value()}, {"forward", s.forward}});
+    corners.push_back(layout.side_start(s).value());
+    const Curve& k = layout.curve(s.curve);
+    const PatchId other = k.left == p ? k.right : k.left;
+    neighbours.push_back(id_json(other.value()));
+  }
+  return {{"id", p.value()},
+          {"kind", patch.is_triangle() ? "triangle" : patch.is_quad() ? "quad" : "other"},
+          {"sides", sides},
+          {"corners", corners},
+          {"neighbours", neighbours},
+          {"faces", m.faces[p.index()]},
+          {"area", m.area[p.index()]},
+          {"color", color_json(patch_color(p.index(), patch.is_triangle()))}};
+}
+
+}  // namespace
+
+nlohmann::json mesh_json(const SurfaceMesh& mesh, const std::string& hash) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Vec3& p : mesh.positions()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  if (mesh.n_vertices() == 0) lo = hi = Vec3::Zero();
+  return {{"hash", hash},
+          {"vertices", mesh.n_vertices()},
+          {"faces", mesh.n_faces()},
+          {"positions", positions_b64(mesh.positions())},
+          {"triangles", triangles_b64(mesh)},
+          {"bbox", {{"min", point_json(lo)}, {"max", point_json(hi)}, {"diagonal", (hi - lo).norm()}}}};
+}
+
+nlohmann::json tiles_json(const ViewState& state) {
+  const TilePartition& tiles = *state.tiles;
+  std::vector<std::int32_t> face_tile;
+  face_tile.reserve(tiles.tile_of_face.size());
+  for (const TileId t : tiles.tile_of_face) face_tile.push_back(t.value());
+  nlohmann::json colors = nlohmann::json::array(), sites = nlohmann::json::array();
+  for (std::size_t t = 0; t < tiles.n_tiles(); ++t) {
+    colors.push_back(color_json(tile_color(t)));
+    const CornerId c = t < state.corner_of_tile.size() ? state.corner_of_tile[t] : CornerId();
+    sites.push_back({{"tile", t},
+                     {"face", tiles.corners[t].face.value()},
+                     {"reason", corner_reason_name(tiles.corners[t].reason)},
+                     {"corner", id_json(c.value())}});
+  }
+  return {{"hash", state.mesh_hash}, {"tiles", tiles.n_tiles()}, {"face_tile", base64_int32(face_tile)}, {"colors", colors}, {"sites", sites}};
+}
+
+nlohmann::json layout_view_json(const ViewState& state) {
+  const PatchLayout& layout = state.layout;
+  const SurfaceMesh& mesh = *state.mesh;
+
+  // Which layout corners stand for user corners: the corners of the tiles whose site is a user corner.
+  std::vector<bool> user(layout.corners.size(), false);
+  nlohmann::json user_corners = nlohmann::json::array();
+  std::vector<CornerId> user_corner_ids;
+  if (state.tiles) {
+    for (std::size_t t = 0; t < state.tiles->n_tiles() && t < state.corner_of_tile.size(); ++t)
+      if (state.tiles->corners[t].reason == CornerReason::user) {
+        user_corner_ids.push_back(state.corner_of_tile[t]);
+        if (state.corner_of_tile[t].valid()) user[state.corner_of_tile[t].index()] = true;
+      }
+  }
+  for (std::size_t i = 0; i < state.user_corners.size(); ++i) {
+    // User sites are the first tiles, in the order of the corners given.
+    const CornerId c = i < user_corner_ids.size() ? user_corner_ids[i] : CornerId();
+    user_corners.push_back({{"index", i}, {"at", point_json(state.user_corners[i])}, {"corner", id_json(c.value())}});
+  }
+
+  nlohmann::json corners = nlohmann::json::array();
+  for (std::size_t c = 0; c < layout.corners.size(); ++c) {
+    if (!layout.corners[c].alive) continue;
+    const Vertex v = layout.corners[c].vertex;
+    corners.push_back({{"id", c}, {"vertex", v.value()}, {"position", point_json(mesh.position(v))}, {"user", bool(user[c])}});
+  }
+
+  nlohmann::json curves = nlohmann::json::array();
+  for (std::size_t k = 0; k < layout.curves.size(); ++k) {
+    const Curve& curve = layout.curves[k];
+    if (!curve.alive) continue;
+    std::vector<Vec3> points;
+    double length = 0;
+    for (const Vertex v : state.cut.curve_vertices[k]) {
+      const Vec3& p = state.cut.mesh.position(v);
+      if (!points.empty()) length += (p - points.back()).norm();
+      points.push_back(p);
+    }
+    curves.push_back({{"id", k},
+                      {"start", curve.start.value()},
+                      {"end", curve.end.value()},
+                      {"left", id_json(curve.left.value())},
+                      {"right", id_json(curve.right.value())},
+                      {"boundary", curve.on_mesh_boundary()},
+                      {"length", length},
+                      {"points", positions_b64(points)}});
+  }
+
+  const PatchMeasures measures = measure_patches(state);
+  nlohmann::json patches = nlohmann::json::array();
+  for (std::size_t p = 0; p < layout.patches.size(); ++p)
+    if (layout.patches[p].alive) patches.push_back(patch_json(state, PatchId(p), measures));
+
+  std::vector<std::int32_t> face_patch;
+  face_patch.reserve(state.cut.face_patch.size());
+  for (const PatchId p : state.cut.face_patch) face_patch.push_back(p.value());
+  const SurfaceMesh& cut = state.cut.mesh;
+  return {{"hash", state.mesh_hash},
+          {"corners", corners},
+          {"user_corners", user_corners},
+          {"curves", curves},
+          {"patches", patches},
+          {"cut",
+           {{"vertices", cut.n_vertices()},
+            {"faces", cut.n_faces()},
+            {"positions", positions_b64(cut.positions())},
+            {"triangles", triangles_b64(cut)},
+            {"face_patch", base64_int32(face_patch)}}}};
+}
+
+nlohmann::json patch_json(const ViewState& state, PatchId p) { return patch_json(state, p, measure_patches(state)); }
+
+}  // namespace meshfit::view

@@ -1,0 +1,63 @@
+#include "viewer/web_assets.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "meshfit/core/error.h"
+
+namespace meshfit::view {
+namespace {
+
+struct AssetFile {
+  const char* route;
+  const char* file;  // relative to the web folder
+  const char* content_type;
+};
+
+constexpr const char* html = "text/html; charset=utf-8";
+constexpr const char* javascript = "text/javascript; charset=utf-8";
+constexpr const char* css = "text/css; charset=utf-8";
+
+// The whole page. three.js comes from npm (web/package.json, locked by web/package-lock.json).
+constexpr AssetFile asset_files[] = {
+    {"/", "index.html", html},
+    {"/style.css", "src/style.css", css},
+    {"/main.js", "src/main.js", javascript},
+    {"/api.js", "src/api.js", javascript},
+    {"/scene.js", "src/scene.js", javascript},
+    {"/tools.js", "src/tools.js", javascript},
+    {"/panel.js", "src/panel.js", javascript},
+    {"/vendor/three.module.js", "node_modules/three/build/three.module.js", javascript},
+    {"/vendor/OrbitControls.js", "node_modules/three/examples/jsm/controls/OrbitControls.js", javascript},
+};
+
+}  // namespace
+
+WebAssets WebAssets::load(const std::filesystem::path& web_dir) {
+  std::vector<WebAsset> assets;
+  for (const AssetFile& a : asset_files) {
+    const std::filesystem::path path = web_dir / a.file;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      const bool from_npm = std::string_view(a.file).starts_with("node_modules/");
+      throw IoError("viewer page file " + path.string() + " cannot be read" +
+                    (from_npm ? " (the npm packages of the page are missing: run scripts/setup, which runs `npm ci` in " +
+                                    web_dir.string() + ")"
+                              : ""));
+    }
+    std::ostringstream s;
+    s << in.rdbuf();
+    assets.push_back({a.route, a.content_type, s.str()});
+  }
+  return WebAssets(std::move(assets));
+}
+
+const WebAsset* WebAssets::find(std::string_view route) const {
+  for (const WebAsset& a : assets_)
+    if (a.route == route) return &a;
+  return nullptr;
+}
+
+std::filesystem::path default_web_dir() { return MESHFIT_WEB_DIR; }
+
+}  // namespace meshfit::view

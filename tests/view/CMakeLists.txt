@@ -1,0 +1,14 @@
+meshfit_test(view_session_test SOURCES view_session_test.cpp DEPS meshfit_viewer)
+
+# The page in a real browser (Debian's chromium, playwright-core from web/node_modules; both put
+# there by scripts/setup). Missing pieces fail the test with what to run, they never skip it.
+find_program(MESHFIT_NODE node)
+if(MESHFIT_NODE)
+  add_test(NAME view_browser_test
+           COMMAND ${MESHFIT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/view_browser_test.mjs
+                   --meshfit $<TARGET_FILE:meshfit_cli> --web ${PROJECT_SOURCE_DIR}/web
+                   --mesh ${MESHFIT_CORPUS_DIR}/fandisk.off --screenshot ${CMAKE_CURRENT_BINARY_DIR}/view_browser_test.png)
+else()
+  add_test(NAME view_browser_test COMMAND sh -c "echo 'view_browser_test: node not found: run scripts/setup (installs nodejs and npm)' >&2; exit 1")
+endif()
+set_tests_properties(view_browser_test PROPERTIES LABELS "browser;corpus" TIMEOUT 120)

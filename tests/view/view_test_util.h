@@ -1,0 +1,31 @@
+#pragma once
+// Sessions on meshes made in code, for the viewer tests.
+
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "meshfit/mesh/build_mesh.h"
+#include "meshfit/mesh/shapes.h"
+#include "viewer/view_api.h"
+#include "viewer/view_session.h"
+
+namespace meshfit::test {
+
+inline std::shared_ptr<const SurfaceMesh> shape_mesh(const PolygonSoup& soup) {
+  return std::make_shared<const SurfaceMesh>(build_mesh_or_throw(soup).mesh);
+}
+
+//! A session on the sphere, no user corners.
+inline view::ViewSession sphere_session() { return view::ViewSession(shape_mesh(shapes::icosphere(3)), {}); }
+
+//! {"op": name, "at": p}
+inline nlohmann::json point_op(const char* name, const Vec3& p) { return {{"op", name}, {"at", {p.x(), p.y(), p.z()}}}; }
+
+//! A page of two files, enough to test serving them.
+inline view::WebAssets small_page() {
+  return view::WebAssets({{"/", "text/html; charset=utf-8", "<!doctype html><title>t</title>"},
+                          {"/main.js", "text/javascript; charset=utf-8", "export {};"}});
+}
+
+}  // namespace meshfit::test
