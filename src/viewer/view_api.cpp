@@ -133,8 +133,6 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
 
   // Changes: the body is JSON; refusals leave the session as it was.
   const auto change = [&](const std::function<void(const nlohmann::json&)>& act) -> ApiResponse {
-    if (!is_json_content(request.content_type))
-      return error_response(415, "POST " + path + " needs Content-Type: application/json (got \"" + request.content_type + "\")");
     nlohmann::json body;
     if (!request.body.empty()) {
       try {
@@ -178,7 +176,11 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
   const Handler* get = find(gets);
   const Handler* post = find(posts);
   if (request.method == "GET" && get) return (*get)();
-  if (request.method == "POST" && post) return (*post)();
+  if (request.method == "POST" && post) {
+    if (!is_json_content(request.content_type))
+      return error_response(415, "POST " + path + " needs Content-Type: application/json (got \"" + request.content_type + "\")");
+    return (*post)();
+  }
   if (get || post) return error_response(405, request.method + " " + path + ": only " + (get ? "GET" : "POST"));
   return error_response(404, "no route " + request.method + " " + path);
 }

@@ -1,4 +1,5 @@
 meshfit_test(view_session_test SOURCES view_session_test.cpp DEPS meshfit_viewer)
+meshfit_test(view_api_test SOURCES view_api_test.cpp DEPS meshfit_viewer)
 
 # The page in a real browser (Debian's chromium, playwright-core from web/node_modules; both put
 # there by scripts/setup). Missing pieces fail the test with what to run, they never skip it.
