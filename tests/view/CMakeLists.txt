@@ -1,5 +1,7 @@
 meshfit_test(view_session_test SOURCES view_session_test.cpp DEPS meshfit_viewer)
 meshfit_test(view_api_test SOURCES view_api_test.cpp DEPS meshfit_viewer)
+meshfit_test(view_server_test SOURCES view_server_test.cpp DEPS meshfit_viewer PkgConfig::HTTPLIB)
+meshfit_test(view_command_test SOURCES view_command_test.cpp DEPS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 
 # The page in a real browser (Debian's chromium, playwright-core from web/node_modules; both put
 # there by scripts/setup). Missing pieces fail the test with what to run, they never skip it.
