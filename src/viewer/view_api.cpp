@@ -83,7 +83,7 @@ nlohmann::json ViewApi::summary() const {
             {"size", session_.history_size()},
             {"can_undo", session_.can_undo()},
             {"can_redo", session_.can_redo()}}},
-          {"ops", state.ops.size()},
+          {"edits", state.ops.size()},
           {"operations", operations},
           {"user_corners", state.user_corners.size()},
           {"tiles", state.tiles ? nlohmann::json(state.tiles->n_tiles()) : nlohmann::json(nullptr)},

@@ -100,7 +100,7 @@ void ViewSession::redo() {
 }
 
 nlohmann::json ViewSession::edit_script() const {
-  return {{"format", edits_format}, {"ops", current().ops}};
+  return {{"format", edits_format}, {"edits", current().ops}};
 }
 
 }  // namespace meshfit::view

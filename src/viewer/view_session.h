@@ -86,7 +86,8 @@ class ViewSession {
   //! Counts every change of the current state (edits, undo, redo), so a client can tell when to reload.
   std::uint64_t revision() const { return revision_; }
 
-  //! The operations that lead to the current state as an edit script (`meshfit-edits/1`).
+  //! The operations that lead to the current state as an edit script:
+  //! `{"format": "meshfit-edits/1", "edits": [op, ...]}` (docs/edit-scripts.md).
   nlohmann::json edit_script() const;
 
   //! The segmentation of the input with these user corners (points anywhere within the snapping

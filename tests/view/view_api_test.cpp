@@ -65,7 +65,7 @@ TEST_F(ViewApiTest, session_summarizes_the_state) {
   EXPECT_EQ(s["mesh"]["faces"], mesh_->n_faces());
   EXPECT_EQ(s["mesh"]["refined"], false);
   EXPECT_EQ(s["history"]["can_undo"], false);
-  EXPECT_EQ(s["ops"], 0);
+  EXPECT_EQ(s["edits"], 0);
   EXPECT_EQ(s["operations"], nlohmann::json({"add_corner", "remove_corner"}));
   EXPECT_GT(s["layout"]["patches"]["triangles"].get<int>() + s["layout"]["patches"]["quads"].get<int>(), 0);
 }
@@ -146,7 +146,7 @@ TEST_F(ViewApiTest, an_edit_changes_the_layout_and_returns_the_summary) {
   const ApiResponse r = edit(test::point_op("add_corner", at));
   ASSERT_EQ(r.status, 200) << r.body;
   const nlohmann::json s = r.json();
-  EXPECT_EQ(s["ops"], 1);
+  EXPECT_EQ(s["edits"], 1);
   EXPECT_EQ(s["user_corners"], 1);
   EXPECT_EQ(s["revision"], 1);
   EXPECT_EQ(s["history"]["can_undo"], true);
@@ -225,9 +225,9 @@ TEST_F(ViewApiTest, edit_script_download_lists_the_ops_so_far) {
   ASSERT_EQ(edit(op).status, 200);
   const nlohmann::json script = get("/api/edits.json").json();
   EXPECT_EQ(script["format"], "meshfit-edits/1");
-  EXPECT_EQ(script["ops"], nlohmann::json::array({op}));
+  EXPECT_EQ(script["edits"], nlohmann::json::array({op}));
   ASSERT_EQ(post("/api/undo", "").status, 200);
-  EXPECT_TRUE(get("/api/edits.json").json()["ops"].empty());
+  EXPECT_TRUE(get("/api/edits.json").json()["edits"].empty());
 }
 
 TEST_F(ViewApiTest, only_its_own_routes_are_served) {
@@ -261,7 +261,7 @@ TEST_F(ViewApiLimitTest, bodies_over_the_limit_are_413_and_change_nothing) {
   nlohmann::json op = test::point_op("add_corner", above(0));
   op["padding"] = std::string(300, 'x');
   expect_error(edit(op), 413, "larger than the limit of 200");
-  EXPECT_EQ(session()["ops"], 0);
+  EXPECT_EQ(session()["edits"], 0);
   op.erase("padding");
   EXPECT_EQ(edit(op).status, 200);
 }

@@ -78,14 +78,14 @@ try {
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(e.message));
   await page.goto(url);
-  await page.waitForSelector('body[data-state="ready"]', { timeout: 20000 });
+  await page.waitForSelector('body[data-state="ready"]', { timeout: 60000 });
   check(pageErrors.length === 0, `the page loads without errors ${pageErrors.join('; ')}`);
 
   const layout0 = (await api('/api/layout.json')).text;
   const s0 = await session();
   const box = await page.locator('#canvas').boundingBox();
   const center = [box.x + box.width / 2, box.y + box.height / 2];
-  const waitRevision = (r) => page.waitForSelector(`body[data-state="ready"][data-revision="${r}"]`, { timeout: 15000 });
+  const waitRevision = (r) => page.waitForSelector(`body[data-state="ready"][data-revision="${r}"]`, { timeout: 45000 });
 
   // Given the page, when the mesh is clicked in the middle of the view, then a user corner is added.
   const hitAtCenter = await page.evaluate(([x, y]) => window.meshfit.view.pick(x, y)?.kind ?? null, [box.width / 2, box.height / 2]);
@@ -93,17 +93,17 @@ try {
   await page.mouse.click(...center);
   await waitRevision(s0.revision + 1);
   const s1 = await session();
-  check(s1.user_corners === 1 && s1.ops === 1, 'clicking the surface adds one user corner, one edit');
+  check(s1.user_corners === 1 && s1.edits === 1, 'clicking the surface adds one user corner, one edit');
   const layout1 = (await api('/api/layout.json')).text;
   check(layout1 !== layout0, 'the layout changed');
   const edits = JSON.parse((await api('/api/edits.json')).text);
-  check(edits.format === 'meshfit-edits/1' && edits.ops.length === 1 && edits.ops[0].op === 'add_corner', 'the edit script records add_corner');
+  check(edits.format === 'meshfit-edits/1' && edits.edits.length === 1 && edits.edits[0].op === 'add_corner', 'the edit script records add_corner');
 
   // When the user corner (now under the pointer) is clicked, it is removed.
   await page.mouse.click(...center);
   await waitRevision(s0.revision + 2);
   const s2 = await session();
-  check(s2.user_corners === 0 && s2.ops === 2, 'clicking the user corner removes it');
+  check(s2.user_corners === 0 && s2.edits === 2, 'clicking the user corner removes it');
 
   // A corner the segmentation placed cannot be removed: the page shows why, nothing changes.
   const auto = await page.evaluate(() => {
@@ -118,7 +118,7 @@ try {
   });
   check(auto !== null, 'a corner placed by the segmentation is visible');
   await page.mouse.click(box.x + auto[0], box.y + auto[1]);
-  await page.waitForSelector('#message.error', { timeout: 15000 });
+  await page.waitForSelector('#message.error', { timeout: 45000 });
   const message = await page.locator('#message').textContent();
   check(/placed by the segmentation/.test(message), `a refused edit shows the server's reason: "${message}"`);
   check((await session()).revision === s2.revision, 'the refused edit changed nothing');

@@ -44,7 +44,7 @@ TEST_F(ViewServerTest, serves_the_page_and_the_api_on_loopback) {
   const auto session = c.Get("/api/session");
   ASSERT_TRUE(session);
   EXPECT_EQ(session->status, 200);
-  EXPECT_EQ(json(session)["ops"], 0);
+  EXPECT_EQ(json(session)["edits"], 0);
   EXPECT_EQ(session->get_header_value("Cache-Control"), "no-store");
 }
 
@@ -53,7 +53,7 @@ TEST_F(ViewServerTest, edits_and_refusals_over_http) {
   const auto ok = c.Post("/api/edit", test::point_op("add_corner", Vec3(0, 0, 1.0004)).dump(), "application/json");
   ASSERT_TRUE(ok);
   EXPECT_EQ(ok->status, 200) << ok->body;
-  EXPECT_EQ(json(ok)["ops"], 1);
+  EXPECT_EQ(json(ok)["edits"], 1);
   const auto bad = c.Post("/api/edit", "{oops", "application/json");
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
@@ -64,7 +64,7 @@ TEST_F(ViewServerTest, edits_and_refusals_over_http) {
   const auto undo = c.Post("/api/undo", "", "application/json");
   ASSERT_TRUE(undo);
   EXPECT_EQ(undo->status, 200);
-  EXPECT_EQ(json(undo)["ops"], 0);
+  EXPECT_EQ(json(undo)["edits"], 0);
 }
 
 TEST_F(ViewServerTest, unknown_paths_are_404_and_never_reach_the_file_system) {
@@ -83,7 +83,7 @@ TEST_F(ViewServerTest, bodies_over_one_megabyte_are_413) {
   ASSERT_TRUE(r) << httplib::to_string(r.error());
   EXPECT_EQ(r->status, 413);
   EXPECT_EQ(json(r)["status"], 413);
-  EXPECT_EQ(json(c.Get("/api/session"))["ops"], 0);
+  EXPECT_EQ(json(c.Get("/api/session"))["edits"], 0);
 }
 
 TEST_F(ViewServerTest, requests_naming_another_host_are_403) {

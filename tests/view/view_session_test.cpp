@@ -147,11 +147,11 @@ TEST(ViewSession, the_edit_script_replayed_on_a_new_session_gives_the_same_layou
   s.undo();  // the script holds the ops up to the current state only
   const nlohmann::json script = s.edit_script();
   EXPECT_EQ(script["format"], view::edits_format);
-  ASSERT_EQ(script["ops"].size(), 2u);
-  EXPECT_EQ(script["ops"][1]["op"], "add_corner");
+  ASSERT_EQ(script["edits"].size(), 2u);
+  EXPECT_EQ(script["edits"][1]["op"], "add_corner");
 
   ViewSession replay(s.input_ptr(), {});
-  for (const auto& op : script["ops"]) replay.apply(op);
+  for (const auto& op : script["edits"]) replay.apply(op);
   EXPECT_EQ(layout_to_text(replay.current().layout), layout_to_text(s.current().layout));
 }
 

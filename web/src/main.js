@@ -43,6 +43,7 @@ const ctx = {
   edit: (op) => change('/api/edit', op),
   change: (path) => change(path),
   download: api.download,
+  layout: () => view.layout,
 };
 panel = new Panel(ctx);
 // For the console and the end-to-end test.

@@ -34,7 +34,7 @@ export class Panel {
     $('counts').textContent =
       `${s.mesh.faces} faces${s.mesh.refined ? ' (refined by the segmentation)' : ''} · ${s.tiles ?? 'no'} tiles · ` +
       `${p.quads} quads, ${p.triangles} triangles · ${s.layout.curves} curves · ${s.layout.corners} corners ` +
-      `(${s.user_corners} user) · ${s.ops} edits`;
+      `(${s.user_corners} user) · ${s.edits} edits`;
     document.body.dataset.revision = String(s.revision);
   }
 

@@ -8,17 +8,22 @@
 //   { kind: 'corner', id, position, user }          a layout corner
 //   { kind: 'user_corner', index, at }              a user corner point
 // Tools that need several picks (merge: two patches; split: two boundary points) keep their own
-// selection between calls and return the operation on the last pick; ctx.select(hits) shows it.
+// selection between calls and return the operation on the last pick. ctx.layout() is the layout
+// shown (/api/layout).
 
 export const tools = [
   {
     id: 'corners',
     label: 'Corners',
     help: 'Click the surface to add a user corner; click a red user corner to remove it. The segmentation runs again after each.',
-    onPick(hit) {
+    onPick(hit, ctx) {
       if (hit.kind === 'user_corner') return { op: 'remove_corner', at: hit.at };
-      // The server says why a corner of its own cannot be removed.
-      if (hit.kind === 'corner') return { op: 'remove_corner', at: hit.position };
+      if (hit.kind === 'corner') {
+        // The layout corner of a user corner stands for it; for a corner of its own the server
+        // says why it cannot be removed.
+        const user = hit.user && ctx.layout().user_corners.find((u) => u.corner === hit.id);
+        return { op: 'remove_corner', at: user ? user.at : hit.position };
+      }
       if (hit.kind === 'surface') return { op: 'add_corner', at: hit.point };
       return null;
     },
