@@ -15,7 +15,10 @@ struct AssetFile {
 };
 
 constexpr const char* html = "text/html; charset=utf-8";
-constexpr const char* javascript = "text/javascript; charset=utf-8";
+// Not text/javascript: cpp-httplib compresses text/* bodies on the fly when the browser accepts
+// brotli, at brotli's slowest quality (seconds for three.js on every load); this JavaScript MIME
+// type (HTML's list) it sends as is.
+constexpr const char* javascript = "application/javascript; charset=utf-8";
 constexpr const char* css = "text/css; charset=utf-8";
 
 // The whole page. three.js comes from npm (web/package.json, locked by web/package-lock.json).

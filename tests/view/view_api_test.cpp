@@ -235,7 +235,7 @@ TEST_F(ViewApiTest, only_its_own_routes_are_served) {
   EXPECT_EQ(page.status, 200);
   EXPECT_EQ(page.content_type, "text/html; charset=utf-8");
   EXPECT_EQ(page.body, "<!doctype html><title>t</title>");
-  EXPECT_EQ(get("/main.js").content_type, "text/javascript; charset=utf-8");
+  EXPECT_EQ(get("/main.js").content_type, "application/javascript; charset=utf-8");
   for (const char* path : {"/index.html", "/../etc/passwd", "/main.js/..", "//main.js", "/api", "/api/sessions", "/etc/passwd", "/%2e%2e/x"})
     expect_error(get(path), 404, "no route");
   expect_error(get("/api/edit"), 405, "only POST");

@@ -9,6 +9,7 @@
 import { spawn } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
+import { resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 
 const { values: args } = parseArgs({
@@ -36,7 +37,7 @@ if (!existsSync(args.chromium)) fail(`no chromium at ${args.chromium}: run scrip
 if (!existsSync(args.mesh)) fail(`no mesh ${args.mesh}: run scripts/setup (it fetches the dev corpus)`);
 let chromium;
 try {
-  ({ chromium } = createRequire(`${args.web}/package.json`)('playwright-core'));
+  ({ chromium } = createRequire(resolve(args.web, 'package.json'))('playwright-core'));
 } catch (e) {
   fail(`playwright-core is not installed in ${args.web}/node_modules: run scripts/setup (it runs npm ci there): ${e.message}`);
 }

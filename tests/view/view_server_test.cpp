@@ -86,6 +86,23 @@ TEST_F(ViewServerTest, bodies_over_one_megabyte_are_413) {
   EXPECT_EQ(json(c.Get("/api/session"))["edits"], 0);
 }
 
+TEST(ViewServer, the_page_s_scripts_are_sent_uncompressed) {
+  // Compressing a megabyte of three.js on every request would take seconds.
+  const view::WebAssets assets = view::WebAssets::load(view::default_web_dir());
+  view::ViewApi api(test::sphere_session(), assets);
+  view::ViewServer server(api);
+  const int port = server.bind(0);
+  std::thread thread([&] { server.run(); });
+  httplib::Client c("127.0.0.1", port);
+  const auto r = c.Get("/vendor/three.module.js", {{"Accept-Encoding", "gzip, deflate, br"}});
+  server.stop();
+  thread.join();
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Encoding"), "");
+  EXPECT_EQ(r->body, assets.find("/vendor/three.module.js")->body);
+}
+
 TEST_F(ViewServerTest, requests_naming_another_host_are_403) {
   auto c = client();
   const auto r = c.Get("/api/session", {{"Host", "attacker.example"}});

@@ -25,7 +25,7 @@ inline nlohmann::json point_op(const char* name, const Vec3& p) { return {{"op",
 //! A page of two files, enough to test serving them.
 inline view::WebAssets small_page() {
   return view::WebAssets({{"/", "text/html; charset=utf-8", "<!doctype html><title>t</title>"},
-                          {"/main.js", "text/javascript; charset=utf-8", "export {};"}});
+                          {"/main.js", "application/javascript; charset=utf-8", "export {};"}});
 }
 
 }  // namespace meshfit::test
