@@ -55,5 +55,6 @@ Command add_info_command(CLI::App& parent);
 Command add_segment_command(CLI::App& parent);
 Command add_edit_command(CLI::App& parent);
 Command add_fit_command(CLI::App& parent);
+Command add_view_command(CLI::App& parent);
 
 }  // namespace meshfit::cli
