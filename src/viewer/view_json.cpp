@@ -122,8 +122,9 @@ nlohmann::json layout_view_json(const ViewState& state) {
   nlohmann::json corners = nlohmann::json::array();
   for (std::size_t c = 0; c < layout.corners.size(); ++c) {
     if (!layout.corners[c].alive) continue;
-    const Vertex v = layout.corners[c].vertex;
-    corners.push_back({{"id", c}, {"vertex", v.value()}, {"position", point_json(mesh.position(v))}, {"user", bool(user[c])}});
+    const SurfacePoint& p = layout.corners[c].point;
+    corners.push_back({{"id", c}, {"vertex", p.is_vertex() ? nlohmann::json(p.vertex.value()) : nlohmann::json(nullptr)},
+                       {"position", point_json(p.position(mesh))}, {"user", bool(user[c])}});
   }
 
   nlohmann::json curves = nlohmann::json::array();

@@ -42,7 +42,7 @@ ViewState remove_corner(const ViewSession& session, const ViewState& state, cons
     CornerId which;
     for (std::size_t c = 0; c < state.layout.corners.size(); ++c) {
       if (!state.layout.corners[c].alive) continue;
-      const double d = (state.mesh->position(state.layout.corners[c].vertex) - at).norm();
+      const double d = (state.layout.corners[c].point.position(*state.mesh) - at).norm();
       if (d < nearest) nearest = d, which = CornerId(c);
     }
     if (which.valid() && nearest <= tolerance)

@@ -9,3 +9,4 @@ meshfit_test(deviation_test SOURCES deviation_test.cpp DEPS meshfit_export_check
 meshfit_test(network_obj_test SOURCES network_obj_test.cpp DEPS meshfit_export_check)
 meshfit_test(network_json_test SOURCES network_json_test.cpp DEPS meshfit_export_check nlohmann_json::nlohmann_json)
 meshfit_test(export_network_test SOURCES export_network_test.cpp DEPS meshfit_export_check)
+meshfit_test(export_corpus_test SOURCES export_corpus_test.cpp DEPS meshfit_export_check LABELS corpus)

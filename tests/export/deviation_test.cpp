@@ -23,7 +23,7 @@ TEST(Deviation, is_the_distance_to_the_own_patches_and_matches_the_fit_report) {
   double max = 0;
   for (std::size_t v = 0; v < d.size(); ++v) {
     double expected = 1e300;
-    for (const std::size_t p : patches[v]) expected = std::min(expected, closest_point(fit.network.patches[p], net.mesh.positions()[v]).distance);
+    for (const std::size_t p : patches[v]) expected = std::min(expected, closest_point(fit.network.patches[p], net.mesh.positions()[v], deviation_projection()).distance);
     EXPECT_EQ(d[v], expected) << "vertex " << v;
     max = std::max(max, d[v]);
   }

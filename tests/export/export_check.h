@@ -33,7 +33,10 @@ TestNetwork without_patches(const TestNetwork& net, const std::vector<std::size_
 //   mesh boundary loop; per mesh vertex, its distance to the read-back faces of its patches equals
 //   vertex_deviation within 1e-9 of the mesh's bounding-box diagonal;
 // - IGES: valid, one face per patch.
+// `allowed_disagreement` is the fraction of vertices whose distances may disagree (0: none): on
+// coarse fits of real meshes a patch folds over itself and either projector can stop at a local
+// minimum for a few vertices.
 void check_cad_export(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
-                      const std::filesystem::path& dir);
+                      const std::filesystem::path& dir, double allowed_disagreement = 0.0);
 
 }  // namespace meshfit::test

@@ -19,12 +19,17 @@ namespace meshfit {
 //! \pre input.face_patch.size() == mesh.n_faces()
 std::vector<std::vector<std::size_t>> vertex_patches(const SurfaceMesh& mesh, const FitInput& input);
 
+//! The projection vertex_deviation uses by default: a denser start search than the fit's (12
+//! samples per knot span, 6 candidates), since a deviation is measured once per vertex and must
+//! not stop at a local minimum of a strongly curved patch.
+inline ClosestPointOptions deviation_projection() { return {.samples_per_span = 12, .candidates = 6}; }
+
 //! Per mesh vertex, min over vertex_patches of the distance to that patch's surface (closest point,
 //! SurfaceProjector). Parallel over vertices (TBB); the result does not depend on the thread count.
 //! \throw InvalidInputError when `network` does not have one surface per patch of `input` or
 //!        input.face_patch does not match the mesh.
 std::vector<double> vertex_deviation(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
-                                     const ClosestPointOptions& options = {});
+                                     const ClosestPointOptions& options = deviation_projection());
 
 //! The colour scale of write_deviation_ply, for a distance d >= 0 and scale s > 0: t = d / s runs
 //! through blue (0, 0, 255) at t = 0, cyan (0, 255, 255) at 1/4, green (0, 255, 0) at 1/2, yellow

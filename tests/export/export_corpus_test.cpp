@@ -1,0 +1,44 @@
+// Every dev-corpus mesh through the automatic pipeline (segment, quadrangulate, fit) and the
+// export, read back with OpenCASCADE (check_cad_export).
+
+#include <gtest/gtest.h>
+
+#include "export_check.h"
+#include "support/test_support.h"
+#include "meshfit/fit/fit_input.h"
+#include "meshfit/fit/fit_patches.h"
+#include "meshfit/layout/quadrangulate.h"
+#include "meshfit/layout/segment_layout.h"
+#include "meshfit/mesh/load_mesh.h"
+
+namespace meshfit {
+namespace {
+
+class ExportCorpus : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ExportCorpus, fitted_network_reads_back_valid_with_the_reported_deviation) {
+  const LoadedMesh loaded = load_mesh_or_throw(test::corpus_mesh(GetParam()).string());
+  const auto mesh = std::make_shared<const SurfaceMesh>(loaded.build.mesh);
+  SegmentedLayout segmented = segment_layout(mesh);
+  PatchLayout& layout = segmented.rough.layout;
+  quadrangulate(layout);
+  const CutLayout cut = layout.cut();
+  const FitInput input = fit_input_from_layout(layout, cut);
+  const FitResult fitted = fit_patches(cut.mesh, input, {.control_points = 6});
+  EXPECT_EQ(fitted.report.c0_gap, 0.0);
+  test::TempDir dir;
+  // Distances agree within 1e-9 of the diagonal for all but 2% of the vertices (see check_cad_export;
+  // blade, the worst, has 1.5%: folded patches of a coarse fit where one projector stops at a local minimum).
+  test::check_cad_export(cut.mesh, input, fitted.network, dir.path(), 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(DevCorpus, ExportCorpus, ::testing::ValuesIn(test::dev_corpus()),
+                         [](const auto& param_info) {
+                           std::string n = param_info.param.substr(0, param_info.param.find('.'));
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace meshfit
