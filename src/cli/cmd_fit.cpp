@@ -50,6 +50,8 @@ struct FitArgs {
   std::string units = "mm";
   std::string product;
   int obj_resolution = ExportOptions{}.obj_resolution;
+  int subdivide = 0;
+  int max_subdivisions = 2;
   std::string report;
   bool quiet = false;
 };
@@ -153,14 +155,8 @@ int run_fit(const FitArgs& args) {
   const QuadrangulateReport quads = quadrangulate(layout);
   seconds["quadrangulate"] = seconds_since(t0);
 
-  // 5. Cut and fit (paper 3).
-  progress.stage("cut");
-  t0 = std::chrono::steady_clock::now();
-  const CutLayout cut = layout.cut();
-  const FitInput fit_input = fit_input_from_layout(layout, cut);
-  seconds["cut"] = seconds_since(t0);
-
-  progress.stage("fit");
+  // 5. Cut and fit (paper 3). With a tolerance, the layout is first subdivided (every quad into
+  // four) up to --max-subdivisions times with n fixed, then n is raised.
   FitOptions fit_options;
   if (args.control_points) fit_options.control_points = *args.control_points;
   fit_options.tolerance = args.tolerance;
@@ -168,9 +164,52 @@ int run_fit(const FitArgs& args) {
   fit_options.max_control_points = args.max_control_points;
   fit_options.parametrization = args.parametrization;
   fit_options.smoothing = args.smoothing;
-  t0 = std::chrono::steady_clock::now();
-  const FitResult fitted = fit_patches(cut.mesh, fit_input, fit_options);
-  seconds["fit"] = seconds_since(t0);
+  FitOptions fixed_n = fit_options;
+  fixed_n.tolerance.reset();
+  const double absolute_tolerance = !args.tolerance ? 0.0 : args.absolute ? *args.tolerance : *args.tolerance * info.diagonal;
+  int subdivisions = 0;
+  double cut_seconds = 0, fit_seconds = 0, subdivide_seconds = 0;
+  auto subdivide = [&] {
+    progress.stage("subdivide");
+    const auto t = std::chrono::steady_clock::now();
+    subdivide_layout(layout);
+    ++subdivisions;
+    subdivide_seconds += seconds_since(t);
+  };
+  for (int i = 0; i < args.subdivide; ++i) subdivide();
+  std::optional<CutLayout> cut_layout;
+  std::optional<FitInput> input_of_fit;
+  std::optional<FitResult> result;
+  std::string subdivision_stopped;  // why automatic subdivision gave up, if it did
+  for (;;) {
+    progress.stage("cut");
+    auto t = std::chrono::steady_clock::now();
+    cut_layout = layout.cut();
+    input_of_fit = fit_input_from_layout(layout, *cut_layout);
+    cut_seconds += seconds_since(t);
+    progress.stage("fit");
+    t = std::chrono::steady_clock::now();
+    const bool may_subdivide = args.tolerance && subdivisions < args.max_subdivisions && subdivision_stopped.empty();
+    result = fit_patches(cut_layout->mesh, *input_of_fit, may_subdivide ? fixed_n : fit_options);
+    fit_seconds += seconds_since(t);
+    if (!may_subdivide) break;
+    if (result->report.max_distance <= absolute_tolerance) {
+      result->report.tolerance = absolute_tolerance;
+      result->report.tolerance_met = true;
+      break;
+    }
+    try {
+      subdivide();  // the layout is unchanged when it is refused
+    } catch (const EditRefused& e) {
+      subdivision_stopped = e.what();  // too coarse somewhere: raise n instead
+    }
+  }
+  seconds["cut"] = cut_seconds;
+  seconds["fit"] = fit_seconds;
+  seconds["subdivide"] = subdivide_seconds;
+  const CutLayout& cut = *cut_layout;
+  const FitInput& fit_input = *input_of_fit;
+  const FitResult& fitted = *result;
   const FitReport& fr = fitted.report;
 
   // 6. Deviation of the input's vertices (the cut mesh keeps them first, with their indices).
@@ -214,6 +253,8 @@ int run_fit(const FitArgs& args) {
     j["corners_before_quadrangulation"] = corners;
     j["patches"] = fit_input.n_patches();
     j["quadrangulation"] = quadrangulate_json(quads);
+    j["subdivisions"] = subdivisions;
+    if (!subdivision_stopped.empty()) j["subdivision_stopped"] = subdivision_stopped;
     j["control_points"] = fr.control_points;
     j["degree"] = fr.degree;
     j["parametrization"] = parametrization_name(fr.parametrization);
@@ -243,8 +284,9 @@ int run_fit(const FitArgs& args) {
 
   if (!args.quiet) {
     std::cout << "mesh: " << input->n_faces() << " faces, " << info.components.size() << " components, diagonal " << diagonal << "\n";
-    std::cout << "patches: " << fit_input.n_patches() << " quads (" << quads.triangles_before << " triangles merged or split), "
-              << layout.n_alive_corners() << " corners\n";
+    std::cout << "patches: " << fit_input.n_patches() << " quads (" << quads.triangles_before << " triangles merged or split";
+    if (subdivisions) std::cout << ", subdivided " << subdivisions << " times";
+    std::cout << "), " << layout.n_alive_corners() << " corners\n";
     std::cout << "fit: " << fr.control_points << "x" << fr.control_points << " control points per patch, "
               << parametrization_name(fr.parametrization) << " parameters, " << fr.corrections << " corrections\n";
     std::cout << "deviation: max " << dev.max << " (" << relative(dev.max) << " of the diagonal), rms " << dev.rms << " ("
@@ -259,6 +301,8 @@ int run_fit(const FitArgs& args) {
     if (!args.deviation.empty()) std::cout << "written: " << args.deviation << "\n";
     std::cout << "time: " << seconds["total"].get<double>() << " s\n";
   }
+  if (!subdivision_stopped.empty() && !args.quiet)
+    std::cerr << "meshfit: note: the layout could not be subdivided further (" << subdivision_stopped << "); raised n instead\n";
   if (!fr.tolerance_met)
     std::cerr << "meshfit: warning: the tolerance " << *fr.tolerance << " was not met with up to " << args.max_control_points
               << " control points per side (max deviation " << fr.max_distance << "); raise --max-control-points or segment finer\n";
@@ -274,16 +318,21 @@ Command add_fit_command(CLI::App& parent) {
   args->segmentation.add_to(*app);
   app->add_option("--layout", args->layout, "use this patch layout (meshfit-layout/1, from `meshfit segment -o` or `meshfit edit`) instead of segmenting");
   app->add_option("--edits", args->edits, "edit script (meshfit-edits/1) applied to the layout before fitting");
-  auto* n = app->add_option("--control-points", args->control_points, "control points per patch side (the same for every patch)")
+  app->add_option("--control-points", args->control_points, "control points per patch side (the same for every patch; with --tolerance, the first tried)")
                 ->check(CLI::Range(4, 200));
   auto* t = app->add_option("--tolerance", args->tolerance,
                             "largest allowed vertex deviation, relative to the bounding-box diagonal unless --absolute; "
                             "raises the control points until it is met")
                 ->check(CLI::PositiveNumber);
-  n->excludes(t);
   app->add_flag("--absolute", args->absolute, "--tolerance is a distance, not a fraction of the diagonal")->needs(t);
   app->add_option("--max-control-points", args->max_control_points, "highest control-point count tried for --tolerance")
       ->check(CLI::Range(4, 200))->capture_default_str();
+  app->add_option("--subdivide", args->subdivide, "split every patch into four quads this many times before fitting")
+      ->check(CLI::Range(0, 6))->capture_default_str();
+  app->add_option("--max-subdivisions", args->max_subdivisions,
+                  "with --tolerance: subdivide the layout (every quad into four) at most this many times, with n fixed,"
+                  " before raising n")
+      ->check(CLI::Range(0, 6))->capture_default_str();
   const std::map<std::string, Parametrization> methods{
       {"coons", Parametrization::coons}, {"harmonic", Parametrization::harmonic}, {"auto", Parametrization::automatic}};
   app->add_option("--parametrization", args->parametrization,

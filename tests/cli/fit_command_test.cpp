@@ -130,6 +130,24 @@ TEST(FitCommand, edits_are_applied_before_fitting) {
   EXPECT_EQ(edited.report["patches"], plain.report["patches"]);
 }
 
+TEST(FitCommand, subdividing_the_layout_makes_four_quads_of_each_and_fits_closer) {
+  test::TempDir dir;
+  const Fitted plain = fit("shape:torus", dir, {"--control-points", "5"});
+  ASSERT_EQ(plain.run.exit_code, 0) << plain.run.err;
+  const Fitted finer = fit("shape:torus", dir, {"--control-points", "5", "--subdivide", "1", "-o", (dir / "t.step").string()});
+  ASSERT_EQ(finer.run.exit_code, 0) << finer.run.err;
+  EXPECT_EQ(finer.report["patches"].get<std::size_t>(), 4 * plain.report["patches"].get<std::size_t>());
+  EXPECT_EQ(finer.report["subdivisions"].get<int>(), 1);
+  EXPECT_LT(finer.report["deviation"]["max"].get<double>(), plain.report["deviation"]["max"].get<double>());
+  EXPECT_EQ(finer.report["shape"]["solids"].get<int>(), 1);
+  // With a tolerance the layout is subdivided before n is raised.
+  const Fitted tol = fit("shape:torus", dir, {"--tolerance", "2e-3", "--control-points", "5"});
+  ASSERT_EQ(tol.run.exit_code, 0) << tol.run.err;
+  EXPECT_TRUE(tol.report["tolerance_met"].get<bool>());
+  EXPECT_LE(tol.report["fit_points"]["max"].get<double>(), 2e-3 * tol.report["diagonal"].get<double>());
+  EXPECT_GE(tol.report["subdivisions"].get<int>(), 1);
+}
+
 TEST(FitCommand, deviation_ply_has_a_distance_per_input_vertex) {
   test::TempDir dir;
   const Fitted f = fit("shape:icosphere", dir, {"--deviation", (dir / "d.ply").string()});
@@ -149,7 +167,7 @@ TEST(FitCommand, bad_outputs_are_refused_and_nothing_is_left) {
   EXPECT_NE(unwritable.run.err.find("missing"), std::string::npos) << unwritable.run.err;
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     EXPECT_EQ(e.path().filename(), "report.json") << "left behind: " << e.path();
-  const test::CliResult usage = test::run_cli({"fit", "shape:icosphere", "--control-points", "8", "--tolerance", "0.01"});
+  const test::CliResult usage = test::run_cli({"fit", "shape:icosphere", "--absolute"});
   EXPECT_EQ(usage.exit_code, 2);
 }
 

@@ -58,6 +58,22 @@ TEST(Quadrangulate, without_merging_every_triangle_is_split) {
   EXPECT_EQ(r.quads_after, 24u);
 }
 
+TEST(Quadrangulate, subdivision_makes_four_quads_of_each_quad) {
+  PatchLayout l = test::four_quads(16);
+  const QuadrangulateReport r = subdivide_layout(l);
+  EXPECT_EQ(r.quads_split_four, 4u);
+  EXPECT_EQ(r.quads_after, 16u);
+  EXPECT_EQ(l.n_alive_patches(), 16u);
+  test::expect_valid_cover(l);
+  // Again, on the octahedron's quadrangulation: 4 quads -> 16 -> 64.
+  PatchLayout o = test::octahedron(4);
+  expect_quadrangulated(o);
+  const std::size_t quads = o.n_alive_patches();
+  subdivide_layout(o);
+  EXPECT_EQ(o.n_alive_patches(), 4 * quads);
+  test::expect_valid_cover(o);
+}
+
 TEST(Quadrangulate, a_mesh_too_coarse_for_a_centre_is_refused_unchanged) {
   // The unit square as two faces, the layout its two triangles: no vertex inside either for a centre.
   test::LayoutBuilder b(test::make_mesh(shapes::plane_grid(1, 1)));

@@ -262,7 +262,9 @@ void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options,
       detail::merge_triangles_unchecked(l, a, b);
       ++report.pairs_merged;
     }
-  const std::vector<char> split = curves_to_split(l);
+  std::vector<char> split = curves_to_split(l);
+  if (options.split_all)
+    for (std::size_t k = 0; k < l.curves.size(); ++k) split[k] = l.curves[k].alive ? 1 : 0;
   // The patches to split, as they are now, and their sides' split state.
   std::vector<PatchId> todo;
   for (std::size_t p = 0; p < l.patches.size(); ++p) {
@@ -405,6 +407,12 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
   report.after = quad_quality(layout);
   report.quads_after = report.after.quads;
   return report;
+}
+
+QuadrangulateReport subdivide_layout(PatchLayout& layout, QuadrangulateOptions options) {
+  options.merge = false;
+  options.split_all = true;
+  return quadrangulate(layout, options);
 }
 
 }  // namespace meshfit

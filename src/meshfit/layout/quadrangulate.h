@@ -20,6 +20,9 @@ namespace meshfit {
 struct QuadrangulateOptions {
   //! Pair adjacent triangles first (off: every triangle is split into three quads).
   bool merge = true;
+  //! Split every curve at its middle, not only those of left-over triangles and their strips:
+  //! every quad becomes four quads and every triangle three (see subdivide_layout).
+  bool split_all = false;
   //! Smooth the curves that cross a quad by plane intersection (§2.3) when the plane curve stays
   //! inside the quad and is at most max_length_ratio times the straight route.
   bool smooth = true;
@@ -59,6 +62,12 @@ struct QuadrangulateReport {
 //!        for a centre corner, a side that crosses a single mesh face (no point to split it at), or
 //!        an invalid result (a bug); `layout` is unchanged. The message names the patch or curve.
 QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOptions& options = {});
+
+//! One level of subdivision of the patch layout, for finer fits: every curve is split at its
+//! arc-length middle, every quad becomes four quads around a new centre corner and every triangle
+//! three (quadrangulate with `merge = false, split_all = true`). Patch count x4 for quads.
+//! \throw EditRefused as quadrangulate (a patch too coarse for a centre corner); `layout` is unchanged.
+QuadrangulateReport subdivide_layout(PatchLayout& layout, QuadrangulateOptions options = {});
 
 //! The quad-shape statistics of a layout.
 QuadQuality quad_quality(const PatchLayout& layout);
