@@ -164,6 +164,7 @@ int run_fit(const FitArgs& args) {
   fit_options.max_control_points = args.max_control_points;
   fit_options.parametrization = args.parametrization;
   fit_options.smoothing = args.smoothing;
+  fit_options.progress = [&progress](double f) { progress.fraction(f); };
   FitOptions fixed_n = fit_options;
   fixed_n.tolerance.reset();
   const double absolute_tolerance = !args.tolerance ? 0.0 : args.absolute ? *args.tolerance : *args.tolerance * info.diagonal;

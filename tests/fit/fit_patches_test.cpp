@@ -150,6 +150,27 @@ TEST(FitPatches, folded_initial_parameters_are_reported) {
   EXPECT_EQ(h.report.flipped_faces, 0u);
 }
 
+TEST(FitPatches, progress_is_reported_in_order_and_changes_nothing) {
+  const auto net = test::cube_network(8, true);
+  FitOptions options{.control_points = 6};
+  const FitResult plain = fit_patches(net.mesh, net.input, options);
+  std::vector<double> seen;
+  options.progress = [&seen](double f) { seen.push_back(f); };
+  const FitResult watched = fit_patches(net.mesh, net.input, options);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.front(), 0.0);
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_GE(seen[i], 0.0);
+    EXPECT_LE(seen[i], 1.0);
+    if (i > 0) {
+      EXPECT_GT(seen[i], seen[i - 1]);
+    }
+  }
+  // The first solve, then each correction tried (the last one tried may have been rejected).
+  EXPECT_GE(seen.size(), static_cast<std::size_t>(plain.report.corrections) + 1);
+  EXPECT_TRUE(plain.network.unknowns == watched.network.unknowns);
+}
+
 TEST(FitPatches, same_result_for_any_thread_count) {
   const auto net = test::cube_network(16, true);
   const FitOptions options{.control_points = 8, .parametrization = Parametrization::coons};

@@ -235,12 +235,14 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
       report.seconds.projection += seconds_since(t_proj);
       return std::pair{std::move(net), std::move(pr)};
     };
+    if (options.progress) options.progress(0.0);
     auto [net, pr] = fit_once(pts);
     std::vector<double> history{pr.rms};
     int corrections = 0;
     for (int k = 1; k <= options.max_corrections; ++k) {
       FitPoints next_pts = pts;
       auto [next_net, next_pr] = fit_once(next_pts);
+      if (options.progress) options.progress(static_cast<double>(k) / options.max_corrections);
       if (!(next_pr.rms <= pr.rms)) break;  // no better: keep the previous fit
       const bool small_gain = pr.rms - next_pr.rms < options.min_improvement * pr.rms;
       net = std::move(next_net);

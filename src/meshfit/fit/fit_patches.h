@@ -4,6 +4,7 @@
 //! (paper §3): initial parameters, global least squares with shared boundary unknowns (exact C0),
 //! thin-plate fairness, parameter correction, and resolution by control point count or tolerance.
 
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -38,6 +39,10 @@ struct FitOptions {
   double min_points_per_control_point = 2.0;
   //! Projection (parameter correction and error measurement).
   ClosestPointOptions projection{};
+  //! When set, called from the calling thread with the fraction in [0, 1] of the parameter
+  //! corrections allowed at the current n that are done (for progress displays); it does not
+  //! change the result.
+  std::function<void(double)> progress{};
 };
 
 //! The fitted network: one surface per patch on [0,1]^2 (fit_input.h's domain convention) and the
