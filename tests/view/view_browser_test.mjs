@@ -89,7 +89,13 @@ try {
   const waitRevision = (r) => page.waitForSelector(`body[data-state="ready"][data-revision="${r}"]`, { timeout: 45000 });
 
   // Given the page, when the mesh is clicked in the middle of the view, then a user corner is added.
-  const hitAtCenter = await page.evaluate(([x, y]) => window.meshfit.view.pick(x, y)?.kind ?? null, [box.width / 2, box.height / 2]);
+  // The first frames may still be settling the camera after "ready": poll the pick for a while.
+  const pickCenter = () => page.evaluate(([x, y]) => window.meshfit.view.pick(x, y)?.kind ?? null, [box.width / 2, box.height / 2]);
+  let hitAtCenter = await pickCenter();
+  for (let i = 0; i < 100 && hitAtCenter !== 'surface'; ++i) {
+    await page.waitForTimeout(100);
+    hitAtCenter = await pickCenter();
+  }
   check(hitAtCenter === 'surface', `the middle of the view shows the surface (got ${hitAtCenter})`);
   await page.mouse.click(...center);
   await waitRevision(s0.revision + 1);
