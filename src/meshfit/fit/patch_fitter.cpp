@@ -17,6 +17,25 @@
 #include "meshfit/spline/knot_vector.h"
 
 namespace meshfit {
+namespace {
+
+// Calls f(a, c, e) once for every pair of a patch's control points a = i*n + j, c = k*n + l whose
+// supports overlap, with c at or after a in the half band (k = i..i+p, and l >= j when k == i),
+// and e the pair's index in the patch's half-band storage ((p + 1) * (2p + 1) entries per row).
+template <class F>
+void for_each_half_band_pair(int n, int p, F&& f) {
+  const int b = 2 * p + 1, half = (p + 1) * b;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int di = 0; di <= p; ++di)
+        for (int dj = di == 0 ? 0 : -p; dj <= p; ++dj) {
+          const int k = i + di, l = j + dj;
+          if (k >= n || l < 0 || l >= n) continue;
+          f(i * n + j, k * n + l, static_cast<std::size_t>((i * n + j) * half + di * b + (dj + p)));
+        }
+}
+
+}  // namespace
 
 int side_control_point(int side, int k, int n) {
   switch (side) {
@@ -157,7 +176,7 @@ std::array<std::vector<double>, 3> basis_gram_matrices(int degree, int n) {
 
 PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing)
     : map_(std::move(map)), band_(2 * map_.degree + 1), basis_(map_.degree, map_.n, 0) {
-  const int n = map_.n, p = map_.degree, b = band_;
+  const int n = map_.n, p = map_.degree;
   const std::size_t n_patches = map_.patch.size(), n_curves = map_.curve.size();
   // Fairness weights: smoothing times the patch's points (inside and on its sides) per unit domain area.
   lambda_.assign(n_patches, 0.0);
@@ -186,16 +205,11 @@ PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double sm
   const auto gram = basis_gram_matrices(p, n);
   // Half band as the data term (see solve).
   fairness_.assign(static_cast<std::size_t>(n * n * half_band()), 0.0);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int di = 0; di <= p; ++di)
-        for (int dj = di == 0 ? 0 : -p; dj <= p; ++dj) {
-          const int k = i + di, l = j + dj;
-          if (k >= n || l < 0 || l >= n) continue;
-          const auto ik = static_cast<std::size_t>(i * n + k), jl = static_cast<std::size_t>(j * n + l);
-          fairness_[static_cast<std::size_t>((i * n + j) * half_band() + di * b + (dj + p))] =
-              gram[2][ik] * gram[0][jl] + 2 * gram[1][ik] * gram[1][jl] + gram[0][ik] * gram[2][jl];
-        }
+  for_each_half_band_pair(n, p, [&](int a, int c, std::size_t e) {
+    // a = (i, j), c = (k, l): G_ik and G_jl.
+    const auto ik = static_cast<std::size_t>((a / n) * n + c / n), jl = static_cast<std::size_t>((a % n) * n + c % n);
+    fairness_[e] = gram[2][ik] * gram[0][jl] + 2 * gram[1][ik] * gram[1][jl] + gram[0][ik] * gram[2][jl];
+  });
 
   // Static condensation: each patch's interior unknowns (numbered last, (n-2)^2 per patch in local
   // order) couple only to that patch, so they are eliminated per patch with a dense Cholesky
@@ -282,17 +296,11 @@ PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double sm
   for (std::size_t q = 0; q < n_patches && !condensed_; ++q) {
     auto& slots = patch_slots_[q];
     slots.assign(static_cast<std::size_t>(n * n * half), -1);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j)
-        for (int di = 0; di <= p; ++di)
-          for (int dj = di == 0 ? 0 : -p; dj <= p; ++dj) {
-            const int k = i + di, l = j + dj;
-            if (k >= n || l < 0 || l >= n) continue;
-            const std::int32_t g = map_.patch[q][static_cast<std::size_t>(i * n + j)], other = map_.patch[q][static_cast<std::size_t>(k * n + l)];
-            const auto e = static_cast<std::size_t>((i * n + j) * half + di * b + (dj + p));
-            slots[e] = slot(g, other);
-            if (g == other && (di != 0 || dj != 0)) patch_twice_[q].push_back(static_cast<std::int32_t>(e));
-          }
+    for_each_half_band_pair(n, p, [&](int a, int c, std::size_t e) {
+      const std::int32_t g = map_.patch[q][static_cast<std::size_t>(a)], other = map_.patch[q][static_cast<std::size_t>(c)];
+      slots[e] = slot(g, other);
+      if (g == other && a != c) patch_twice_[q].push_back(static_cast<std::int32_t>(e));
+    });
   }
   curve_slots_.resize(n_curves);
   curve_twice_.resize(n_curves);
@@ -425,7 +433,7 @@ Eigen::MatrixX3d PatchFitter::factorize_and_solve(const Eigen::MatrixX3d& rhs) {
 }
 
 std::vector<Vec3> PatchFitter::solve_condensed(std::chrono::steady_clock::time_point t0) {
-  const int n = map_.n, p = map_.degree, b = band_, half = half_band();
+  const int n = map_.n, p = map_.degree;
   const std::size_t n_patches = map_.patch.size();
   const auto nn = static_cast<Eigen::Index>(n * n);
   const auto nbl = static_cast<Eigen::Index>(boundary_local_.size()), ni = static_cast<Eigen::Index>(interior_local_.size());
@@ -438,16 +446,7 @@ std::vector<Vec3> PatchFitter::solve_condensed(std::chrono::steady_clock::time_p
   tbb::parallel_for(std::size_t{0}, n_patches, [&](std::size_t q) {
     Eigen::MatrixXd d = Eigen::MatrixXd::Zero(nn, nn);
     const auto& a = patch_a_[q];
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j)
-        for (int di = 0; di <= p; ++di)
-          for (int dj = di == 0 ? 0 : -p; dj <= p; ++dj) {
-            const int k = i + di, l = j + dj;
-            if (k >= n || l < 0 || l >= n) continue;
-            const double v = a[static_cast<std::size_t>((i * n + j) * half + di * b + (dj + p))];
-            d(i * n + j, k * n + l) = v;
-            d(k * n + l, i * n + j) = v;
-          }
+    for_each_half_band_pair(n, p, [&](int x, int y, std::size_t e) { d(x, y) = d(y, x) = a[e]; });
     Eigen::MatrixX3d r(nn, 3);
     for (Eigen::Index k = 0; k < nn; ++k) r.row(k) = patch_r_[q][static_cast<std::size_t>(k)].transpose();
     const Eigen::MatrixXd d_ii = d(interior_local_, interior_local_), d_ib = d(interior_local_, boundary_local_);
