@@ -26,8 +26,8 @@ std::vector<std::vector<std::size_t>> vertex_patches(const SurfaceMesh& mesh, co
   return result;
 }
 
-std::vector<double> vertex_deviation(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
-                                     const ClosestPointOptions& options) {
+std::vector<VertexClosestPoint> vertex_closest_points(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
+                                                      const ClosestPointOptions& options) {
   if (input.face_patch.size() != mesh.n_faces() || network.patches.size() != input.n_patches()) {
     std::ostringstream m;
     m << "deviation: " << network.patches.size() << " surfaces for " << input.n_patches() << " patches, "
@@ -44,12 +44,25 @@ std::vector<double> vertex_deviation(const SurfaceMesh& mesh, const FitInput& in
   std::vector<SurfaceProjector> projectors;
   projectors.reserve(network.patches.size());
   for (const BSplineSurface& s : network.patches) projectors.emplace_back(s, options);
-  std::vector<double> distances(mesh.n_vertices(), 0.0);
+  std::vector<VertexClosestPoint> result(mesh.n_vertices());
   tbb::parallel_for(std::size_t{0}, mesh.n_vertices(), [&](std::size_t v) {
-    double d = std::numeric_limits<double>::infinity();
-    for (const std::size_t p : patches_of[v]) d = std::min(d, projectors[p].closest_point(mesh.positions()[v]).distance);
-    distances[v] = patches_of[v].empty() ? 0.0 : d;
+    VertexClosestPoint& best = result[v];
+    best.closest.point = mesh.positions()[v];
+    best.closest.distance = std::numeric_limits<double>::infinity();
+    for (const std::size_t p : patches_of[v]) {
+      const SurfaceClosestPoint c = projectors[p].closest_point(mesh.positions()[v]);
+      if (c.distance < best.closest.distance) best = {p, c};
+    }
+    if (patches_of[v].empty()) best.closest.distance = 0.0;
   });
+  return result;
+}
+
+std::vector<double> vertex_deviation(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
+                                     const ClosestPointOptions& options) {
+  const std::vector<VertexClosestPoint> closest = vertex_closest_points(mesh, input, network, options);
+  std::vector<double> distances(closest.size());
+  for (std::size_t v = 0; v < closest.size(); ++v) distances[v] = closest[v].closest.distance;
   return distances;
 }
 

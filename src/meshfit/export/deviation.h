@@ -24,6 +24,21 @@ std::vector<std::vector<std::size_t>> vertex_patches(const SurfaceMesh& mesh, co
 //! not stop at a local minimum of a strongly curved patch.
 inline ClosestPointOptions deviation_projection() { return {.samples_per_span = 12, .candidates = 6}; }
 
+//! A mesh vertex's nearest point on the fitted surfaces: the patch (of vertex_patches) and its
+//! closest point there.
+struct VertexClosestPoint {
+  std::size_t patch = 0;
+  SurfaceClosestPoint closest;
+};
+
+//! Per mesh vertex, its closest point on the surfaces of the patches it belongs to (the nearest
+//! over vertex_patches; the first of equally near ones). An isolated vertex (no patch) gets patch 0
+//! and itself as the point, distance 0. Parallel over vertices (TBB); the result does not depend on
+//! the thread count.
+//! \throw as vertex_deviation.
+std::vector<VertexClosestPoint> vertex_closest_points(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
+                                                      const ClosestPointOptions& options = deviation_projection());
+
 //! Per mesh vertex, min over vertex_patches of the distance to that patch's surface (closest point,
 //! SurfaceProjector). Parallel over vertices (TBB); the result does not depend on the thread count.
 //! \throw InvalidInputError when `network` does not have one surface per patch of `input` or

@@ -21,13 +21,17 @@ namespace meshfit {
 //! `tiles.corners` are replaced by the user corners).
 //! \throw InvalidInputError when `at` is off the mesh, or on the same face as another user corner.
 //! \throw EditRefused when the segmentation fails (its reason is given); the layout is unchanged then.
-void add_user_corner(PatchLayout& layout, const Vec3& at, const SegmentLayoutOptions& options = {});
+//! When `segmentation` is given, it receives the rest of the new segmentation (its tiles, why the mesh
+//! was refined; its `rough.layout` is moved into `layout`), for callers that show the tiles.
+void add_user_corner(PatchLayout& layout, const Vec3& at, const SegmentLayoutOptions& options = {},
+                     SegmentedLayout* segmentation = nullptr);
 
 //! Removes the user corner nearest to `at` and segments again (as add_user_corner).
 //! \throw InvalidInputError when there is no user corner within 1% of the mesh's bounding-box
 //!        diagonal of `at` (the nearest and its distance are given).
 //! \throw EditRefused when the segmentation fails; the layout is unchanged then.
-void remove_user_corner(PatchLayout& layout, const Vec3& at, const SegmentLayoutOptions& options = {});
+void remove_user_corner(PatchLayout& layout, const Vec3& at, const SegmentLayoutOptions& options = {},
+                        SegmentedLayout* segmentation = nullptr);
 
 //! Replaces the layout by the automatic segmentation of its mesh with its user corners.
 //! \throw InvalidInputError for user corners off the mesh or two on one face.
