@@ -6,6 +6,7 @@ add_library(meshfit_viewer STATIC
   base64.cpp
   view_session.cpp
   view_ops.cpp
+  view_fit.cpp
   view_json.cpp
   view_api.cpp
   web_assets.cpp

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <functional>
 
 #include "meshfit/layout/edit_transaction.h"
 #include "meshfit/layout/layout_json.h"
+#include "viewer/view_fit.h"
 #include "viewer/view_json.h"
 #include "viewer/view_ops.h"
 
@@ -85,13 +87,16 @@ nlohmann::json ViewApi::summary() const {
             {"can_redo", session_.can_redo()}}},
           {"edits", state.ops.size()},
           {"operations", operations},
-          {"user_corners", state.user_corners.size()},
+          {"user_corners", state.layout.user_corners.size()},
+          {"fit", fit_ ? nlohmann::json({{"stale", fit_stale()}, {"patches", fit_->input.n_patches()}}) : nlohmann::json(nullptr)},
           {"tiles", state.tiles ? nlohmann::json(state.tiles->n_tiles()) : nlohmann::json(nullptr)},
           {"layout",
            {{"corners", state.layout.n_alive_corners()},
             {"curves", state.layout.n_alive_curves()},
             {"patches", {{"triangles", triangles}, {"quads", quads}}}}}};
 }
+
+bool ViewApi::fit_stale() const { return fit_ && fit_->state != session_.current_ptr(); }
 
 ApiResponse ViewApi::route(const ApiRequest& request) {
   using Handler = std::function<ApiResponse()>;
@@ -116,6 +121,21 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
     return json_response(patch_json(state, PatchId(static_cast<std::size_t>(id))));
   }
 
+  // The fit.
+  const auto no_fit = [] { return error_response(404, "no fit yet: POST /api/fit fits the layout"); };
+  const auto cad_download = [&](const std::string& extension, const std::string& type) -> ApiResponse {
+    if (!fit_) return no_fit();
+    if (fit_stale()) return error_response(409, "the layout changed since the last fit: fit again before downloading " + extension);
+    try {
+      std::string bytes = fit_cad_bytes(*fit_, extension, std::filesystem::path(options_.title).stem().string());
+      return {200, type, std::move(bytes), {{"Content-Disposition", "attachment; filename=\"fit." + extension + "\""}}};
+    } catch (const TopologyError& e) {
+      return error_response(422, e.what());
+    } catch (const IoError& e) {
+      return error_response(500, e.what());
+    }
+  };
+
   // The state.
   const std::vector<std::pair<std::string, Handler>> gets{
       {"/api/session", [&] { return json_response(summary()); }},
@@ -129,10 +149,14 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
       {"/api/layout", [&] { return json_response(layout_view_json(state)); }},
       {"/api/layout.json", [&] { return download(layout_to_text(state.layout), "layout.json"); }},
       {"/api/edits.json", [&] { return download(session_.edit_script().dump(2) + "\n", "edits.json"); }},
+      {"/api/fit", [&] { return fit_ ? json_response(fit_summary_json(*fit_, fit_stale())) : no_fit(); }},
+      {"/api/fit/surface", [&] { return fit_ ? json_response(fit_surface_json(*fit_)) : no_fit(); }},
+      {"/api/fit.step", [&] { return cad_download("step", "model/step"); }},
+      {"/api/fit.iges", [&] { return cad_download("iges", "model/iges"); }},
   };
 
   // Changes: the body is JSON; refusals leave the session as it was.
-  const auto change = [&](const std::function<void(const nlohmann::json&)>& act) -> ApiResponse {
+  const auto guarded = [&](const std::function<ApiResponse(const nlohmann::json&)>& act) -> ApiResponse {
     nlohmann::json body;
     if (!request.body.empty()) {
       try {
@@ -142,17 +166,24 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
       }
     }
     try {
-      act(body);
+      return act(body);
     } catch (const MalformedOp& e) {
       return error_response(400, e.what());
     } catch (const InvalidInputError& e) {
       return error_response(422, e.what());
     } catch (const TopologyError& e) {
       return error_response(422, e.what());
+    } catch (const SolverError& e) {
+      return error_response(422, e.what());
     } catch (const IoError& e) {
       return error_response(422, e.what());
     }
-    return json_response(summary());
+  };
+  const auto change = [&](const std::function<void(const nlohmann::json&)>& act) {
+    return guarded([&](const nlohmann::json& body) {
+      act(body);
+      return json_response(summary());
+    });
   };
   const std::vector<std::pair<std::string, Handler>> posts{
       {"/api/edit", [&] { return change([&](const nlohmann::json& op) { session_.apply(op); }); }},
@@ -165,6 +196,14 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
        [&] {
          if (!session_.can_redo()) return error_response(409, "redo: nothing to redo");
          return change([&](const nlohmann::json&) { session_.redo(); });
+       }},
+      {"/api/fit",
+       [&] {
+         return guarded([&](const nlohmann::json& body) {
+           auto fit = fit_view(session_.current_ptr(), fit_options_from_json(body), fit_.get());
+           fit_ = std::move(fit);
+           return json_response(fit_summary_json(*fit_, false));
+         });
        }},
   };
 
@@ -181,7 +220,8 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
       return error_response(415, "POST " + path + " needs Content-Type: application/json (got \"" + request.content_type + "\")");
     return (*post)();
   }
-  if (get || post) return error_response(405, request.method + " " + path + ": only " + (get ? "GET" : "POST"));
+  if (get || post)
+    return error_response(405, request.method + " " + path + ": only " + (get && post ? "GET and POST" : get ? "GET" : "POST"));
   return error_response(404, "no route " + request.method + " " + path);
 }
 

@@ -16,6 +16,10 @@
 //! | POST /api/undo, /api/redo | 200 with the session summary; 409 when there is nothing to undo / redo |
 //! | GET /api/layout.json | download: the layout (meshfit-layout/1) |
 //! | GET /api/edits.json | download: the edit script of the session so far (meshfit-edits/1) |
+//! | POST /api/fit | body: fit options (view_fit.h); fits the current layout: 200 with the fit summary and per-patch statistics, 400 bad options, 422 refused |
+//! | GET /api/fit | the last fit's summary (stale when the layout changed since); 404 before the first fit |
+//! | GET /api/fit/surface | the fitted surfaces at the mesh's vertices with their deviation (fit_surface_json); 404 before a fit |
+//! | GET /api/fit.step, /api/fit.iges | download: the last fit as STEP / IGES; 404 before a fit, 409 when it is stale |
 //!
 //! Anything else is 404 (405 for a known route with another method). Bodies larger than
 //! `max_body` get 413; POST bodies must be `application/json` (415 otherwise: a page of another
@@ -29,6 +33,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "viewer/view_fit.h"
 #include "viewer/view_session.h"
 #include "viewer/web_assets.h"
 
@@ -71,9 +76,12 @@ class ViewApi {
  private:
   ApiResponse route(const ApiRequest& request);
   nlohmann::json summary() const;
+  //! The last fit is of a state other than the current one.
+  bool fit_stale() const;
 
   std::mutex mutex_;
   ViewSession session_;
+  std::shared_ptr<const ViewFit> fit_;  //!< the last fit, or null
   WebAssets assets_;
   ApiOptions options_;
 };

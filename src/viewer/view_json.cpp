@@ -6,11 +6,6 @@
 #include "viewer/base64.h"
 
 namespace meshfit::view {
-namespace {
-
-nlohmann::json point_json(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
-
-nlohmann::json id_json(std::int32_t id) { return id >= 0 ? nlohmann::json(id) : nlohmann::json(nullptr); }
 
 std::string positions_b64(std::span<const Vec3> positions) {
   std::vector<double> xyz;
@@ -26,6 +21,12 @@ std::string triangles_b64(const SurfaceMesh& mesh) {
     for (const std::int32_t v : t) idx.push_back(static_cast<std::uint32_t>(v));
   return base64_uint32(idx);
 }
+
+namespace {
+
+nlohmann::json point_json(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
+
+nlohmann::json id_json(std::int32_t id) { return id >= 0 ? nlohmann::json(id) : nlohmann::json(nullptr); }
 
 nlohmann::json color_json(const Rgb8& c) { return {c[0], c[1], c[2]}; }
 
@@ -113,10 +114,10 @@ nlohmann::json layout_view_json(const ViewState& state) {
         if (state.corner_of_tile[t].valid()) user[state.corner_of_tile[t].index()] = true;
       }
   }
-  for (std::size_t i = 0; i < state.user_corners.size(); ++i) {
+  for (std::size_t i = 0; i < state.layout.user_corners.size(); ++i) {
     // User sites are the first tiles, in the order of the corners given.
     const CornerId c = i < user_corner_ids.size() ? user_corner_ids[i] : CornerId();
-    user_corners.push_back({{"index", i}, {"at", point_json(state.user_corners[i])}, {"corner", id_json(c.value())}});
+    user_corners.push_back({{"index", i}, {"at", point_json(state.layout.user_corners[i])}, {"corner", id_json(c.value())}});
   }
 
   nlohmann::json corners = nlohmann::json::array();

@@ -3,11 +3,19 @@
 //! What the viewer's routes send: the session's state as JSON for the page. Arrays of numbers
 //! that can be large are base64 typed arrays (see base64.h); ids are the library's.
 
+#include <span>
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "viewer/view_session.h"
 
 namespace meshfit::view {
+
+//! The points as base64 float32, 3 per point.
+std::string positions_b64(std::span<const Vec3> positions);
+//! The mesh's triangles as base64 uint32, 3 vertex indices per face.
+std::string triangles_b64(const SurfaceMesh& mesh);
 
 //! {"hash", "vertices", "faces", "positions": b64 float32 (3 per vertex), "triangles": b64 uint32
 //!  (3 per face), "bbox": {"min", "max", "diagonal"}}

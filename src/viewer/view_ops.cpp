@@ -1,70 +1,100 @@
 #include "viewer/view_ops.h"
 
+#include <algorithm>
 #include <limits>
-#include <sstream>
 
+#include "meshfit/layout/edit_script.h"
+#include "meshfit/layout/edit_user_corners.h"
 #include "meshfit/mesh/mesh_hash.h"
 #include "meshfit/segmentation/corners.h"
 
 namespace meshfit::view {
 namespace {
 
-std::string number_text(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
+//! The op as the library's edit: parsed as a one-edit script, so the page's operations are exactly
+//! the script format's (the same keys, the same checks).
+//! \throw MalformedOp with the format's reason.
+LayoutEdit parse_op(const nlohmann::json& op) {
+  try {
+    return parse_edit_script({{"format", edits_format}, {"edits", nlohmann::json::array({op})}}, "edit").edits.front();
+  } catch (const InvalidInputError& e) {
+    throw MalformedOp(e.what());
+  }
+}
+
+//! `state` with its layout changed by `edit` (the library's own operation on a copy), keeping the
+//! tiles. Used for the edits that do not segment again.
+ViewState layout_edit(const ViewSession& session, const ViewState& state, const nlohmann::json& op) {
+  const LayoutEdit edit = parse_op(op);
+  PatchLayout layout = state.layout;
+  apply_layout_edit(layout, edit, {.segment = session.options()});
+  return with_layout(state, std::move(layout));
+}
+
+//! The state of a new segmentation made by add_user_corner / remove_user_corner.
+ViewState segmented_state(const ViewState& state, PatchLayout layout, SegmentedLayout segmented) {
+  ViewState next;
+  next.mesh = layout.base_ptr();
+  next.tiles = std::move(segmented.tiled.tiles);
+  next.corner_of_tile = std::move(segmented.rough.corner_of_tile);
+  next.refined_because = state.refined_because;
+  next.refined_because.insert(next.refined_because.end(), segmented.tiled.refined_because.begin(), segmented.tiled.refined_because.end());
+  next.refined_because.insert(next.refined_because.end(), segmented.refined_because.begin(), segmented.refined_because.end());
+  next.cut = layout.cut();
+  validate_layout_or_throw(layout, &next.cut);
+  next.layout = std::move(layout);
+  next.mesh_hash = next.mesh == state.mesh ? state.mesh_hash : mesh_hash(*next.mesh);
+  return next;
 }
 
 ViewState add_corner(const ViewSession& session, const ViewState& state, const nlohmann::json& op) {
-  const Vec3 at = op_point(op, "at");
-  // Snapped on the input mesh: the refined mesh has the same surface, and the point is stored as
-  // it will be given to `segment`, which snaps it again.
-  const std::vector<SnappedCorner> snapped =
-      snap_corners(session.input(), {CornerPoint{at, "add_corner"}}, session.options().tiles.snap);
-  std::vector<Vec3> corners = state.user_corners;
-  corners.push_back(snapped.front().closest);
-  return session.segment(std::move(corners));
+  const auto edit = std::get<AddCornerEdit>(parse_op(op));
+  PatchLayout layout = state.layout;
+  SegmentedLayout segmented;
+  add_user_corner(layout, edit.at, session.options(), &segmented);
+  return segmented_state(state, std::move(layout), std::move(segmented));
 }
 
 ViewState remove_corner(const ViewSession& session, const ViewState& state, const nlohmann::json& op) {
-  const Vec3 at = op_point(op, "at");
-  const double tolerance = snap_tolerance(session.input(), session.options().tiles.snap);
-  std::size_t best = state.user_corners.size();
-  double best_distance = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < state.user_corners.size(); ++i) {
-    const double d = (state.user_corners[i] - at).norm();
-    if (d < best_distance) best = i, best_distance = d;
-  }
-  if (best == state.user_corners.size() || best_distance > tolerance) {
-    std::string message = "remove_corner: no user corner within " + number_text(tolerance) + " of " + point_text(at);
+  const auto edit = std::get<RemoveCornerEdit>(parse_op(op));
+  PatchLayout layout = state.layout;
+  SegmentedLayout segmented;
+  try {
+    remove_user_corner(layout, edit.at, session.options(), &segmented);
+  } catch (const EditRefused&) {
+    throw;
+  } catch (const InvalidInputError& e) {
+    // A corner the segmentation placed, nearer than any user corner: say that it would come back.
+    const std::vector<Vec3>& user = state.layout.user_corners;
+    double nearest_user = std::numeric_limits<double>::infinity();
+    for (const Vec3& p : user) nearest_user = std::min(nearest_user, (p - edit.at).norm());
     double nearest = std::numeric_limits<double>::infinity();
     CornerId which;
     for (std::size_t c = 0; c < state.layout.corners.size(); ++c) {
       if (!state.layout.corners[c].alive) continue;
-      const double d = (state.layout.corners[c].point.position(*state.mesh) - at).norm();
+      const double d = (state.layout.corners[c].point.position(*state.mesh) - edit.at).norm();
       if (d < nearest) nearest = d, which = CornerId(c);
     }
-    if (which.valid() && nearest <= tolerance)
-      message += ": corner " + std::to_string(which.value()) +
-                 " was placed by the segmentation, not by the user, and would come back; move it instead";
-    throw InvalidInputError(message);
+    if (which.valid() && nearest < nearest_user && nearest <= snap_tolerance(*state.mesh, session.options().tiles.snap))
+      throw InvalidInputError(std::string(e.what()) + "; corner " + std::to_string(which.value()) +
+                              " was placed by the segmentation, not by the user, and would come back: move it instead");
+    throw;
   }
-  std::vector<Vec3> corners = state.user_corners;
-  corners.erase(corners.begin() + static_cast<std::ptrdiff_t>(best));
-  return session.segment(std::move(corners));
+  return segmented_state(state, std::move(layout), std::move(segmented));
 }
 
 }  // namespace
 
 const std::map<std::string, ViewOp>& view_operations() {
-  static const std::map<std::string, ViewOp> ops{{"add_corner", add_corner}, {"remove_corner", remove_corner}};
+  static const std::map<std::string, ViewOp> ops{
+      {"add_corner", add_corner},      {"remove_corner", remove_corner},     {"merge", layout_edit},
+      {"split", layout_edit},          {"move_corner", layout_edit},         {"reroute_curve", layout_edit},
+      {"replace_segment", layout_edit}, {"quadrangulate", layout_edit}};
   return ops;
 }
 
 ViewState with_layout(const ViewState& state, PatchLayout layout) {
   ViewState next;
-  next.user_corners = state.user_corners;
   next.mesh = layout.base_ptr();
   if (next.mesh == state.mesh) {
     next.tiles = state.tiles;

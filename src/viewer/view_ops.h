@@ -3,15 +3,16 @@
 //! The edit-script operations a `meshfit view` session applies, by name. Each takes the current
 //! state and the operation's JSON and returns the new state, or throws without touching anything.
 //!
-//! - `{"op": "add_corner", "at": [x, y, z]}`: a user corner at the point of the surface closest
-//!   to `at` (paper §2.1), then the automatic segmentation (§2.2–2.3) runs again.
-//! - `{"op": "remove_corner", "at": [x, y, z]}`: removes the user corner closest to `at` (within
-//!   the snapping tolerance), then segments again. Corners the segmentation placed itself cannot be
-//!   removed (they come back); the refusal says which corner was meant.
-//!
-//! Adding an operation: write `ViewState op(const ViewSession&, const ViewState&, const json&)`
-//! and list it in `view_operations()`. Layout edits (merge, split, move_corner, ...) copy the
-//! state, apply the library's edit to the copy's layout and re-cut (see `with_layout`).
+//! Every operation is one of the edit-script format's (docs/edit-scripts.md), parsed by the
+//! library's parse_edit_script and applied by the library's own edit on a copy of the layout, so a
+//! session's ops replayed by `meshfit fit --edits` give the same layout:
+//! - add_corner / remove_corner: add_user_corner / remove_user_corner (paper §2.1), which segment
+//!   again (§2.2–2.3); the state keeps the new tiles. Removing a corner the segmentation placed is
+//!   refused with the reason that it would come back.
+//! - merge, split, move_corner, reroute_curve, replace_segment, quadrangulate: apply_layout_edit
+//!   (merge_triangles, split_patch, move_corner, reroute_curve, ...); the tiles are kept.
+//! A refusal (EditRefused, InvalidInputError) leaves the state as it was; an op the format cannot
+//! read is MalformedOp.
 
 #include <map>
 #include <string>
@@ -24,7 +25,7 @@ namespace meshfit::view {
 const std::map<std::string, ViewOp>& view_operations();
 
 //! `state` with `layout` in place of its layout (cut again, checked). The tiles are kept only when
-//! the layout's mesh is the state's mesh.
+//! the layout's mesh is the state's mesh. The ops are not copied (the session appends them).
 //! \throw TopologyError when the layout cannot be cut or is invalid.
 ViewState with_layout(const ViewState& state, PatchLayout layout);
 

@@ -54,7 +54,6 @@ ViewState ViewSession::segment(std::vector<Vec3> user_corners) const {
   SegmentedLayout segmented = segment_layout(input_, options);
 
   ViewState state;
-  state.user_corners = std::move(user_corners);
   state.mesh = segmented.tiled.mesh;
   state.tiles = std::move(segmented.tiled.tiles);
   state.corner_of_tile = std::move(segmented.rough.corner_of_tile);

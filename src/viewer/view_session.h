@@ -29,9 +29,8 @@ class MalformedOp : public InvalidInputError {
 };
 
 //! One state of the session. Immutable once made; the history shares them.
+//! The user corner points are the layout's (PatchLayout::user_corners).
 struct ViewState {
-  //! User corner points, each the closest point on the surface to where the user put it.
-  std::vector<Vec3> user_corners;
   //! The mesh the layout is on: the input, or a refined copy of it (same surface) when the
   //! segmentation had to refine.
   std::shared_ptr<const SurfaceMesh> mesh;
@@ -67,6 +66,8 @@ class ViewSession {
   const std::shared_ptr<const SurfaceMesh>& input_ptr() const { return input_; }
   const SegmentLayoutOptions& options() const { return options_; }
   const ViewState& current() const { return *history_[position_]; }
+  //! The current state, shared (it stays valid, and the same object, while it is in the history).
+  const std::shared_ptr<const ViewState>& current_ptr() const { return history_[position_]; }
 
   //! Applies one edit-script operation (`{"op": NAME, ...}`) and makes the result the current
   //! state; the states that were undone are dropped.
@@ -90,12 +91,12 @@ class ViewSession {
   //! `{"format": "meshfit-edits/1", "edits": [op, ...]}` (docs/edit-scripts.md).
   nlohmann::json edit_script() const;
 
+ private:
   //! The segmentation of the input with these user corners (points anywhere within the snapping
   //! tolerance of the surface), as a state with no ops.
   //! \throw as segment_layout.
   ViewState segment(std::vector<Vec3> user_corners) const;
 
- private:
   struct Empty {};  //!< a session with no state yet (the public constructors make the first one)
   ViewSession(Empty, std::shared_ptr<const SurfaceMesh> input, SegmentLayoutOptions options);
 

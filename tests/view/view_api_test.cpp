@@ -21,14 +21,7 @@ namespace {
 using view::ApiRequest;
 using view::ApiResponse;
 
-template <class T>
-std::vector<T> decode(const nlohmann::json& b64) {
-  const std::vector<std::uint8_t> bytes = view::base64_decode(b64.get<std::string>());
-  EXPECT_EQ(bytes.size() % sizeof(T), 0u);
-  std::vector<T> out(bytes.size() / sizeof(T));
-  std::memcpy(out.data(), bytes.data(), bytes.size());
-  return out;
-}
+using test::decode;
 
 class ViewApiTest : public ::testing::Test {
  protected:
@@ -66,7 +59,7 @@ TEST_F(ViewApiTest, session_summarizes_the_state) {
   EXPECT_EQ(s["mesh"]["refined"], false);
   EXPECT_EQ(s["history"]["can_undo"], false);
   EXPECT_EQ(s["edits"], 0);
-  EXPECT_EQ(s["operations"], nlohmann::json({"add_corner", "remove_corner"}));
+  EXPECT_EQ(s["operations"], nlohmann::json({"add_corner", "merge", "move_corner", "quadrangulate", "remove_corner", "replace_segment", "reroute_curve", "split"}));
   EXPECT_GT(s["layout"]["patches"]["triangles"].get<int>() + s["layout"]["patches"]["quads"].get<int>(), 0);
 }
 
@@ -169,7 +162,7 @@ TEST_F(ViewApiTest, malformed_requests_are_400_and_change_nothing) {
   expect_error(post("/api/edit", "[1, 2]"), 400, "JSON object");
   expect_error(post("/api/edit", "{}"), 400, "\"op\"");
   expect_error(post("/api/edit", "{\"op\": 3}"), 400, "\"op\"");
-  expect_error(post("/api/edit", "{\"op\": \"add_corner\", \"at\": [1, 2]}"), 400, "\"at\" must be a point");
+  expect_error(post("/api/edit", "{\"op\": \"add_corner\", \"at\": [1, 2]}"), 400, "\"at\" must be a position [x, y, z]");
   expect_error(post("/api/edit", ""), 400, "JSON object");
   EXPECT_EQ(session(), before);
 }
@@ -180,7 +173,7 @@ TEST_F(ViewApiTest, refused_edits_are_422_with_the_reason_and_change_nothing) {
   const std::string layout = get("/api/layout.json").body;
   expect_error(edit({{"op", "frobnicate"}}), 422, "unknown operation \"frobnicate\"");
   expect_error(edit(test::point_op("add_corner", Vec3(5, 5, 5))), 422, "farther than the tolerance");
-  expect_error(edit(test::point_op("remove_corner", above(40))), 422, "no user corner within");
+  expect_error(edit(test::point_op("remove_corner", above(40))), 422, "no user corner near");
   // Two user corners on one face.
   expect_error(edit(test::point_op("add_corner", above(0))), 422, "both on");
   EXPECT_EQ(session(), before);

@@ -49,10 +49,10 @@ TEST(ViewSession, add_corner_puts_a_user_corner_on_the_surface_and_segments_agai
   const Vec3 at = above_vertex(s, 0);
   s.apply(test::point_op("add_corner", at));
   const view::ViewState& st = s.current();
-  ASSERT_EQ(st.user_corners.size(), 1u);
+  ASSERT_EQ(st.layout.user_corners.size(), 1u);
   // The stored point is on the surface, next to where it was put.
-  EXPECT_LT((st.user_corners[0] - at).norm(), 1e-3);
-  EXPECT_LT((st.user_corners[0] - s.input().position(Vertex(0))).norm(), (at - s.input().position(Vertex(0))).norm() + 1e-12);
+  EXPECT_LT((st.layout.user_corners[0] - at).norm(), 1e-3);
+  EXPECT_LT((st.layout.user_corners[0] - s.input().position(Vertex(0))).norm(), (at - s.input().position(Vertex(0))).norm() + 1e-12);
   // It is a tile site: the first tile's, marked as the user's.
   ASSERT_TRUE(st.tiles);
   EXPECT_EQ(st.tiles->corners[0].reason, CornerReason::user);
@@ -66,10 +66,10 @@ TEST(ViewSession, remove_corner_removes_the_nearest_user_corner) {
   ViewSession s = test::sphere_session();
   s.apply(test::point_op("add_corner", above_vertex(s, 0)));
   s.apply(test::point_op("add_corner", above_vertex(s, 5)));
-  const Vec3 second = s.current().user_corners[1];
-  s.apply(test::point_op("remove_corner", s.current().user_corners[0]));
-  ASSERT_EQ(s.current().user_corners.size(), 1u);
-  EXPECT_EQ(s.current().user_corners[0], second);
+  const Vec3 second = s.current().layout.user_corners[1];
+  s.apply(test::point_op("remove_corner", s.current().layout.user_corners[0]));
+  ASSERT_EQ(s.current().layout.user_corners.size(), 1u);
+  EXPECT_EQ(s.current().layout.user_corners[0], second);
 }
 
 TEST(ViewSession, refused_edits_change_nothing_and_say_why) {
@@ -92,12 +92,12 @@ TEST(ViewSession, refused_edits_change_nothing_and_say_why) {
   };
   refused(test::point_op("add_corner", Vec3(10, 10, 10)), "farther than the tolerance", false);
   refused(test::point_op("remove_corner", above_vertex(s, 30)), "no user corner", false);
-  refused({{"op", "frobnicate"}}, "unknown operation \"frobnicate\" (known: add_corner, remove_corner)", false);
+  refused({{"op", "frobnicate"}}, "unknown operation \"frobnicate\" (known: add_corner, merge, move_corner, quadrangulate, remove_corner, replace_segment, reroute_curve, split)", false);
   refused(nlohmann::json::array({1, 2}), "JSON object", true);
   refused({{"at", {0, 0, 1}}}, "\"op\"", true);
   refused({{"op", "add_corner"}}, "missing \"at\"", true);
-  refused({{"op", "add_corner"}, {"at", {0, 1}}}, "\"at\" must be a point", true);
-  refused({{"op", "add_corner"}, {"at", {0, "x", 1}}}, "of numbers", true);
+  refused({{"op", "add_corner"}, {"at", {0, 1}}}, "\"at\" must be a position [x, y, z]", true);
+  refused({{"op", "add_corner"}, {"at", {0, "x", 1}}}, "\"at\"[1] must be a number", true);
 }
 
 TEST(ViewSession, removing_a_corner_the_segmentation_placed_names_it) {
@@ -136,7 +136,7 @@ TEST(ViewSession, undo_and_redo_walk_the_history_and_a_new_edit_drops_the_undone
   EXPECT_FALSE(s.can_redo());
   EXPECT_EQ(s.history_size(), 3u);
   EXPECT_THROW(s.redo(), InvalidInputError);
-  EXPECT_EQ(s.current().user_corners.size(), 2u);
+  EXPECT_EQ(s.current().layout.user_corners.size(), 2u);
 }
 
 TEST(ViewSession, the_edit_script_replayed_on_a_new_session_gives_the_same_layout) {
@@ -181,8 +181,8 @@ TEST(ViewSession, a_session_from_a_layout_has_tiles_once_an_edit_segments) {
 TEST(ViewSession, initial_corners_are_user_corners_on_the_surface) {
   const auto mesh = test::shape_mesh(shapes::icosphere(3));
   const ViewSession s(mesh, {CornerPoint{Vec3(0, 0, 1.0004), "test corner"}});
-  ASSERT_EQ(s.current().user_corners.size(), 1u);
-  EXPECT_NEAR(s.current().user_corners[0].z(), 1.0, 2e-2);
+  ASSERT_EQ(s.current().layout.user_corners.size(), 1u);
+  EXPECT_NEAR(s.current().layout.user_corners[0].z(), 1.0, 2e-2);
   EXPECT_EQ(s.current().tiles->corners[0].reason, CornerReason::user);
   EXPECT_TRUE(s.current().ops.empty());
 }

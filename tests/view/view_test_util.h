@@ -1,13 +1,18 @@
 #pragma once
 // Sessions on meshes made in code, for the viewer tests.
 
+#include <cstring>
 #include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/shapes.h"
 #include "viewer/view_api.h"
+#include "viewer/base64.h"
 #include "viewer/view_session.h"
 
 namespace meshfit::test {
@@ -21,6 +26,16 @@ inline view::ViewSession sphere_session() { return view::ViewSession(shape_mesh(
 
 //! {"op": name, "at": p}
 inline nlohmann::json point_op(const char* name, const Vec3& p) { return {{"op", name}, {"at", {p.x(), p.y(), p.z()}}}; }
+
+//! A base64 typed array of the API (float32, uint32, int32) as values.
+template <class T>
+std::vector<T> decode(const nlohmann::json& b64) {
+  const std::vector<std::uint8_t> bytes = view::base64_decode(b64.get<std::string>());
+  EXPECT_EQ(bytes.size() % sizeof(T), 0u);
+  std::vector<T> out(bytes.size() / sizeof(T));
+  std::memcpy(out.data(), bytes.data(), bytes.size());
+  return out;
+}
 
 //! A page of two files, enough to test serving them.
 inline view::WebAssets small_page() {

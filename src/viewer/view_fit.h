@@ -1,0 +1,85 @@
+#pragma once
+//! \file
+//! Fitting a `meshfit view` session's layout (paper §3) as `meshfit fit` does: a copy of the layout
+//! made all quads (quadrangulate), cut, fitted with fit_patches, and each vertex of the cut mesh
+//! projected onto the fitted surfaces (vertex_closest_points) for the deviation picture.
+//!
+//! What is refitted: the fit is global (the least squares shares every boundary control point
+//! between neighbouring patches, so one patch's change moves its neighbours' boundaries), and the
+//! library has no fit with some boundary control points held fixed. A fit is therefore reused
+//! whole when the quad layout and the options are those of the previous fit (e.g. after an undo
+//! back to the fitted state or a re-fit without changes), else every patch is refitted.
+//!
+//! The fit is not an edit-script operation: it changes nothing in the session.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "meshfit/export/deviation.h"
+#include "meshfit/fit/fit_patches.h"
+#include "viewer/view_session.h"
+
+namespace meshfit::view {
+
+//! What the page can choose (FitOptions otherwise at their defaults).
+struct ViewFitOptions {
+  int control_points = FitOptions{}.control_points;
+  //! Largest vertex deviation relative to the bounding-box diagonal; raises n up to max_control_points.
+  std::optional<double> tolerance;
+  int max_control_points = FitOptions{}.max_control_points;
+  Parametrization parametrization = FitOptions{}.parametrization;
+  double smoothing = FitOptions{}.smoothing;
+  bool operator==(const ViewFitOptions&) const = default;
+};
+
+//! Reads {"control_points": 4..200, "tolerance": null | > 0, "max_control_points": 4..200,
+//! "parametrization": "harmonic" | "coons" | "auto", "smoothing": >= 0}; every key optional, no others.
+//! \throw MalformedOp for another key, a wrong type or a value out of range (naming the key).
+ViewFitOptions fit_options_from_json(const nlohmann::json& j);
+
+struct ViewFit {
+  std::shared_ptr<const ViewState> state;  //!< the state that was fitted
+  ViewFitOptions options;
+  PatchLayout quads;  //!< state->layout made all quads
+  std::string quads_text;  //!< layout_to_text(quads): what a later fit compares to reuse this one
+  CutLayout cut;
+  FitInput input;
+  std::vector<PatchId> patch_origin;  //!< per fitted patch, its id in `quads`
+  FitResult result;
+  //! Per vertex of cut.mesh, its closest point on the fitted surfaces.
+  std::vector<VertexClosestPoint> closest;
+  //! Max and RMS deviation over the vertices of the state's mesh (cut.mesh has them first).
+  double max_deviation = 0, rms_deviation = 0, diagonal = 0;
+  std::size_t refitted = 0;  //!< patches fitted by the call that made this (0: reused whole)
+  double seconds = 0;        //!< wall time of that call
+};
+
+//! Fits `state` (see the file comment); reuses `previous` when its quad layout and options match.
+//! \throw EditRefused when the layout cannot be made all quads; InvalidInputError for bad options;
+//!        SolverError, TopologyError from fit_patches.
+std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, const ViewFitOptions& options,
+                                        const ViewFit* previous = nullptr);
+
+//! {"stale": bool, "control_points", "degree", "parametrization", "tolerance", "tolerance_met",
+//!  "patches", "refitted", "seconds", "diagonal", "deviation": {"vertices", "max", "rms", "max_relative",
+//!  "rms_relative"}, "c0_gap", "options": {...}, "per_patch": [{"id", "origin", "points", "max", "rms",
+//!  "flipped_faces"}]}; `stale` when the session's state is no longer the fitted one.
+nlohmann::json fit_summary_json(const ViewFit& fit, bool stale);
+
+//! The fitted surfaces sampled at the mesh: {"vertices", "faces", "positions": b64 float32 (each cut
+//! mesh vertex's closest point on the surfaces), "triangles": b64 uint32 (the cut mesh's),
+//! "deviation": b64 float32 (per vertex, its distance), "face_patch": b64 int32 (fitted patch per face),
+//! "scale": the largest deviation (or the tolerance when one was asked for)}.
+nlohmann::json fit_surface_json(const ViewFit& fit);
+
+//! The fit as a STEP or IGES file (`extension` "step" or "iges"), written by export_network into a
+//! fresh private temporary folder that is removed again, and returned as bytes.
+//! \throw TopologyError when the B-rep fails its check; IoError when the file cannot be written.
+std::string fit_cad_bytes(const ViewFit& fit, const std::string& extension, const std::string& product_name);
+
+}  // namespace meshfit::view

@@ -1,0 +1,196 @@
+// The viewer's fit routes: POST /api/fit with options, the summary and per-patch statistics, the
+// surfaces with their per-vertex deviation, reuse of an unchanged fit, staleness after an edit,
+// the STEP and IGES downloads read back by OpenCASCADE, and bad requests.
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "meshfit/export/brep_shape.h"
+#include "meshfit/export/read_cad.h"
+#include "support/test_support.h"
+#include "view_test_util.h"
+
+namespace meshfit {
+namespace {
+
+using view::ApiResponse;
+
+using test::decode;
+
+class ViewFitTest : public ::testing::Test {
+ protected:
+  explicit ViewFitTest(view::ApiOptions options = {})
+      : mesh_(test::shape_mesh(shapes::icosphere(3))), api_(view::ViewSession(mesh_, {}), test::small_page(), options) {}
+
+  ApiResponse get(const std::string& path) { return api_.handle({"GET", path, "", "", ""}); }
+  ApiResponse post(const std::string& path, const std::string& body) { return api_.handle({"POST", path, body, "application/json", ""}); }
+  ApiResponse fit(const nlohmann::json& options) { return post("/api/fit", options.dump()); }
+
+  static void expect_error(const ApiResponse& r, int status, const std::string& words) {
+    EXPECT_EQ(r.status, status) << r.body;
+    EXPECT_NE(r.json()["error"].get<std::string>().find(words), std::string::npos) << r.body;
+  }
+
+  std::shared_ptr<const SurfaceMesh> mesh_;
+  view::ViewApi api_;
+};
+
+TEST_F(ViewFitTest, before_a_fit_there_is_nothing_to_show_or_download) {
+  expect_error(get("/api/fit"), 404, "no fit yet");
+  expect_error(get("/api/fit/surface"), 404, "no fit yet");
+  expect_error(get("/api/fit.step"), 404, "no fit yet");
+  expect_error(get("/api/fit.iges"), 404, "no fit yet");
+  EXPECT_TRUE(get("/api/session").json()["fit"].is_null());
+}
+
+TEST_F(ViewFitTest, a_fit_reports_every_patch_and_its_deviation) {
+  // Given the sphere's layout (with triangles), when it is fitted with 6 control points,
+  const ApiResponse r = fit({{"control_points", 6}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json f = r.json();
+  // then every quad patch of the fitted layout has statistics, all of them were fitted, the
+  // network is C0 and the statistics agree with the overall deviation.
+  EXPECT_EQ(f["control_points"], 6);
+  EXPECT_FALSE(f["stale"].get<bool>());
+  const std::size_t patches = f["patches"].get<std::size_t>();
+  ASSERT_GE(patches, 3u);
+  EXPECT_EQ(f["refitted"].get<std::size_t>(), patches);
+  ASSERT_EQ(f["per_patch"].size(), patches);
+  EXPECT_EQ(f["c0_gap"].get<double>(), 0.0);
+  for (const auto& p : f["per_patch"]) {
+    EXPECT_GT(p["points"].get<std::size_t>(), 0u);
+    EXPECT_GE(p["max"].get<double>(), p["rms"].get<double>());
+    EXPECT_GE(p["rms"].get<double>(), 0.0);
+  }
+  const double max = f["deviation"]["max"].get<double>();
+  EXPECT_GT(max, 0.0);
+  EXPECT_LT(max, 0.05);  // a unit sphere with 6 x 6 control points per quad
+  EXPECT_EQ(f["deviation"]["vertices"], mesh_->n_vertices());
+  EXPECT_EQ(get("/api/fit").json(), f);
+  EXPECT_EQ(get("/api/session").json()["fit"]["stale"], false);
+
+  // The surfaces at the mesh's vertices: each vertex's point on the surfaces is its deviation away.
+  const nlohmann::json s = get("/api/fit/surface").json();
+  const std::vector<float> positions = decode<float>(s["positions"]);
+  const std::vector<float> deviation = decode<float>(s["deviation"]);
+  const std::vector<std::uint32_t> triangles = decode<std::uint32_t>(s["triangles"]);
+  const std::vector<std::int32_t> face_patch = decode<std::int32_t>(s["face_patch"]);
+  ASSERT_EQ(positions.size(), 3 * deviation.size());
+  ASSERT_GE(deviation.size(), mesh_->n_vertices());
+  EXPECT_EQ(triangles.size(), 3 * face_patch.size());
+  for (const std::uint32_t v : triangles) EXPECT_LT(v, deviation.size());
+  for (const std::int32_t p : face_patch) EXPECT_TRUE(p >= 0 && static_cast<std::size_t>(p) < patches);
+  // The mesh's own vertices come first (the cut mesh adds vertices where curves cross faces).
+  double largest_of_mesh = 0, largest = 0;
+  for (std::size_t v = 0; v < mesh_->n_vertices(); ++v) {
+    const Vec3 on(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+    EXPECT_NEAR((on - mesh_->position(Vertex(v))).norm(), deviation[v], 1e-5) << v;
+    largest_of_mesh = std::max(largest_of_mesh, static_cast<double>(deviation[v]));
+  }
+  for (const float d : deviation) largest = std::max(largest, static_cast<double>(d));
+  EXPECT_NEAR(largest_of_mesh, max, 1e-6);
+  EXPECT_NEAR(s["scale"].get<double>(), largest, 1e-6);  // the colour scale: the largest deviation shown
+}
+
+TEST_F(ViewFitTest, an_unchanged_layout_reuses_the_fit_and_an_edit_makes_it_stale) {
+  const nlohmann::json first = fit({{"control_points", 5}}).json();
+  // Fitting again with the same options reuses it whole, with the same numbers.
+  const nlohmann::json again = fit({{"control_points", 5}}).json();
+  EXPECT_EQ(again["refitted"], 0);
+  EXPECT_EQ(again["per_patch"], first["per_patch"]);
+  EXPECT_EQ(again["deviation"], first["deviation"]);
+  // Other options: fitted again.
+  const nlohmann::json six = fit({{"control_points", 6}}).json();
+  EXPECT_EQ(six["refitted"], six["patches"]);
+  EXPECT_LT(six["deviation"]["rms"].get<double>(), first["deviation"]["rms"].get<double>());
+
+  // An edit: the fit is stale, and its files are not offered.
+  ASSERT_EQ(post("/api/edit", test::point_op("add_corner", 1.0005 * mesh_->position(Vertex(3))).dump()).status, 200);
+  EXPECT_TRUE(get("/api/fit").json()["stale"].get<bool>());
+  EXPECT_TRUE(get("/api/session").json()["fit"]["stale"].get<bool>());
+  expect_error(get("/api/fit.step"), 409, "fit again");
+  // Undo: the fitted state is current again.
+  ASSERT_EQ(post("/api/undo", "").status, 200);
+  EXPECT_FALSE(get("/api/fit").json()["stale"].get<bool>());
+  EXPECT_EQ(get("/api/fit.step").status, 200);
+}
+
+TEST_F(ViewFitTest, step_and_iges_downloads_read_back_as_one_face_per_patch) {
+  const nlohmann::json f = fit({{"control_points", 5}}).json();
+  const std::size_t patches = f["patches"].get<std::size_t>();
+  test::TempDir dir;
+  for (const char* ext : {"step", "iges"}) {
+    SCOPED_TRACE(ext);
+    const ApiResponse r = get(std::string("/api/fit.") + ext);
+    ASSERT_EQ(r.status, 200) << r.body;
+    bool attachment = false;
+    for (const auto& [name, value] : r.headers) attachment |= name == "Content-Disposition" && value.find(std::string("fit.") + ext) != std::string::npos;
+    EXPECT_TRUE(attachment);
+    const std::filesystem::path file = dir / (std::string("download.") + ext);
+    test::write_file(file, r.body);
+    const BrepShape shape = read_cad(file);
+    const ShapeSummary s = summarize_shape(shape);
+    EXPECT_TRUE(s.valid) << s.check_message;
+    EXPECT_EQ(s.faces, patches);
+    if (std::string(ext) == "step") {
+      EXPECT_EQ(r.body.rfind("ISO-10303-21", 0), 0u);
+      EXPECT_EQ(s.solids, 1u);
+      EXPECT_EQ(s.free_edges, 0u);
+      // The vertices' distances to the read-back faces are at most the fit's deviation.
+      const std::vector<Vec3> points(mesh_->positions().begin(), mesh_->positions().end());
+      double max = 0;
+      for (const double d : distances_to_faces(shape, points)) max = std::max(max, d);
+      EXPECT_LE(max, f["deviation"]["max"].get<double>() + 1e-9);
+      EXPECT_GT(max, 0.9 * f["deviation"]["max"].get<double>());
+    }
+  }
+}
+
+TEST_F(ViewFitTest, bad_fit_requests_are_refused_and_change_nothing) {
+  expect_error(post("/api/fit", "{\"control_points\": 6"), 400, "malformed JSON");
+  expect_error(post("/api/fit", "[6]"), 400, "JSON object");
+  expect_error(fit({{"control_points", 2}}), 400, "control_points");
+  expect_error(fit({{"control_points", 6.5}}), 400, "control_points");
+  expect_error(fit({{"control_points", "8"}}), 400, "control_points");
+  expect_error(fit({{"tolerance", -1}}), 400, "tolerance");
+  expect_error(fit({{"tolerance", "small"}}), 400, "tolerance");
+  expect_error(fit({{"smoothing", -1}}), 400, "smoothing");
+  expect_error(fit({{"parametrization", "spectral"}}), 400, "parametrization");
+  expect_error(fit({{"knots", 3}}), 400, "unknown option \"knots\"");
+  expect_error(api_.handle({"POST", "/api/fit", "{}", "text/plain", ""}), 415, "application/json");
+  expect_error(api_.handle({"POST", "/api/fit.step", "", "application/json", ""}), 405, "only GET");
+  expect_error(api_.handle({"PUT", "/api/fit", "{}", "application/json", ""}), 405, "");
+  expect_error(get("/api/fit"), 404, "no fit yet");
+  // An empty body is the default options.
+  EXPECT_EQ(post("/api/fit", "").status, 200);
+}
+
+TEST_F(ViewFitTest, a_tolerance_raises_the_control_points_until_it_is_met) {
+  const ApiResponse r = fit({{"control_points", 4}, {"tolerance", 2e-3}, {"max_control_points", 16}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json f = r.json();
+  EXPECT_GT(f["control_points"].get<int>(), 4);
+  EXPECT_TRUE(f["tolerance_met"].get<bool>());
+  EXPECT_NEAR(f["tolerance"].get<double>(), 2e-3 * f["diagonal"].get<double>(), 1e-12);
+  // The vertices are among the fitted points, measured with a denser start search: not farther.
+  EXPECT_LE(f["deviation"]["max_relative"].get<double>(), 2e-3 * 1.01);
+}
+
+class ViewFitLimitTest : public ViewFitTest {
+ protected:
+  ViewFitLimitTest() : ViewFitTest(limited()) {}
+  static view::ApiOptions limited() {
+    view::ApiOptions o;
+    o.max_body = 64;
+    return o;
+  }
+};
+
+TEST_F(ViewFitLimitTest, oversized_fit_bodies_are_413) {
+  expect_error(post("/api/fit", "{\"control_points\": 6, \"parametrization\": \"harmonic\", \"smoothing\": 0.00001}"), 413, "limit");
+  expect_error(get("/api/fit"), 404, "no fit yet");
+}
+
+}  // namespace
+}  // namespace meshfit

@@ -1,0 +1,227 @@
+// The layout edits of the viewer's API (merge, split, move_corner, reroute_curve), each one
+// edit-script operation: applied by the library's own edit, refused with its reason and no change,
+// and the session's script replayed by the library (as `meshfit fit --edits` does) gives the same
+// layout.
+
+#include <gtest/gtest.h>
+
+#include "meshfit/layout/edit_script.h"
+#include "meshfit/layout/layout_json.h"
+#include "meshfit/layout/segment_layout.h"
+#include "view_test_util.h"
+
+namespace meshfit {
+namespace {
+
+using view::ApiResponse;
+
+std::vector<Vec3> curve_points(const nlohmann::json& curve) {
+  const std::vector<float> xyz = test::decode<float>(curve["points"]);
+  std::vector<Vec3> points;
+  for (std::size_t i = 0; i + 2 < xyz.size(); i += 3) points.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+  return points;
+}
+
+Vec3 point(const nlohmann::json& p) { return {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()}; }
+nlohmann::json json_point(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
+
+class ViewOpsTest : public ::testing::Test {
+ protected:
+  ViewOpsTest() : mesh_(test::shape_mesh(shapes::icosphere(3))), api_(view::ViewSession(mesh_, {}), test::small_page()) {}
+
+  ApiResponse get(const std::string& path) { return api_.handle({"GET", path, "", "", ""}); }
+  ApiResponse edit(const nlohmann::json& op) { return api_.handle({"POST", "/api/edit", op.dump(), "application/json", ""}); }
+  ApiResponse edit_text(const std::string& body) { return api_.handle({"POST", "/api/edit", body, "application/json", ""}); }
+  nlohmann::json layout() { return get("/api/layout").json(); }
+  nlohmann::json session() { return get("/api/session").json(); }
+
+  const nlohmann::json& patch(const nlohmann::json& l, long id) {
+    for (const auto& p : l["patches"])
+      if (p["id"] == id) return p;
+    throw std::runtime_error("no patch " + std::to_string(id));
+  }
+  const nlohmann::json& curve(const nlohmann::json& l, long id) {
+    for (const auto& c : l["curves"])
+      if (c["id"] == id) return c;
+    throw std::runtime_error("no curve " + std::to_string(id));
+  }
+  const nlohmann::json& corner(const nlohmann::json& l, long id) {
+    for (const auto& c : l["corners"])
+      if (c["id"] == id) return c;
+    throw std::runtime_error("no corner " + std::to_string(id));
+  }
+  // Two neighbouring triangle patches.
+  std::pair<long, long> triangle_pair(const nlohmann::json& l) {
+    for (const auto& p : l["patches"]) {
+      if (p["kind"] != "triangle") continue;
+      for (const auto& n : p["neighbours"])
+        if (!n.is_null() && patch(l, n.get<long>())["kind"] == "triangle") return {p["id"].get<long>(), n.get<long>()};
+    }
+    return {-1, -1};
+  }
+
+  // The error has the status and these words; nothing changed.
+  void expect_refused(const nlohmann::json& op, int status, const std::string& words) {
+    SCOPED_TRACE(op.dump());
+    const nlohmann::json before = session();
+    const std::string text = get("/api/layout.json").body;
+    const ApiResponse r = edit(op);
+    EXPECT_EQ(r.status, status) << r.body;
+    EXPECT_NE(r.json()["error"].get<std::string>().find(words), std::string::npos) << r.body;
+    EXPECT_EQ(session(), before);
+    EXPECT_EQ(get("/api/layout.json").body, text);
+  }
+
+  // The session's edit script replayed by the library on a fresh segmentation of the input.
+  std::string replayed_layout() {
+    PatchLayout replay = segment_layout(mesh_).rough.layout;
+    apply_edit_script(replay, parse_edit_script_text(get("/api/edits.json").body, "edits.json"));
+    return layout_to_text(replay);
+  }
+
+  std::shared_ptr<const SurfaceMesh> mesh_;
+  view::ViewApi api_;
+};
+
+TEST_F(ViewOpsTest, merge_makes_two_neighbouring_triangles_one_quad) {
+  // Given two neighbouring triangle patches,
+  const nlohmann::json l = layout();
+  const auto [a, b] = triangle_pair(l);
+  ASSERT_GE(a, 0) << "the sphere's layout has no two neighbouring triangles";
+  const nlohmann::json before = session();
+  // when they are merged,
+  const ApiResponse r = edit({{"op", "merge"}, {"patches", {a, b}}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  // then there is one quad more, two triangles fewer, patch a is a quad and b is gone.
+  const nlohmann::json s = r.json();
+  EXPECT_EQ(s["layout"]["patches"]["triangles"], before["layout"]["patches"]["triangles"].get<int>() - 2);
+  EXPECT_EQ(s["layout"]["patches"]["quads"], before["layout"]["patches"]["quads"].get<int>() + 1);
+  EXPECT_EQ(get("/api/patches/" + std::to_string(a)).json()["kind"], "quad");
+  EXPECT_EQ(get("/api/patches/" + std::to_string(b)).status, 404);
+  const nlohmann::json script = get("/api/edits.json").json();
+  ASSERT_EQ(script["edits"].size(), 1u);
+  EXPECT_EQ(script["edits"][0]["op"], "merge");
+  EXPECT_EQ(replayed_layout(), get("/api/layout.json").body);
+}
+
+TEST_F(ViewOpsTest, refused_and_malformed_merges_change_nothing) {
+  const nlohmann::json l = layout();
+  const auto [a, b] = triangle_pair(l);
+  ASSERT_GE(a, 0);
+  expect_refused({{"op", "merge"}, {"patches", {a, a}}}, 422, "merge");
+  expect_refused({{"op", "merge"}, {"patches", {a, 100000}}}, 422, "100000");
+  ASSERT_EQ(edit({{"op", "merge"}, {"patches", {a, b}}}).status, 200);
+  // a is a quad now: only triangles merge.
+  for (const auto& n : patch(layout(), a)["neighbours"])
+    if (!n.is_null()) expect_refused({{"op", "merge"}, {"patches", {a, n}}}, 422, "triangle");
+  expect_refused({{"op", "merge"}, {"patches", "1, 2"}}, 400, "patches");
+  expect_refused({{"op", "merge"}, {"patches", {1}}}, 400, "patches");
+  expect_refused({{"op", "merge"}, {"patches", {a, b}}, {"extra", 1}}, 400, "unknown key \"extra\"");
+}
+
+TEST_F(ViewOpsTest, split_cuts_a_patch_between_two_boundary_points) {
+  // Given a triangle patch, the middle of its first side and the corner opposite,
+  const nlohmann::json l = layout();
+  const nlohmann::json* triangle = nullptr;
+  for (const auto& p : l["patches"])
+    if (p["kind"] == "triangle") triangle = &p;
+  ASSERT_NE(triangle, nullptr);
+  const long id = (*triangle)["id"].get<long>();
+  const std::vector<Vec3> side = curve_points(curve(l, (*triangle)["sides"][0]["curve"].get<long>()));
+  const Vec3 from = side[side.size() / 2];
+  const Vec3 to = point(corner(l, (*triangle)["corners"][2].get<long>())["position"]);
+  const std::size_t patches_before = l["patches"].size();
+  // when the patch is split between them,
+  const ApiResponse r = edit({{"op", "split"}, {"patch", id}, {"from", json_point(from)}, {"to", json_point(to)}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  // then there is one patch more, the layout is the library's (replayed), and a split between two
+  // points of one side is refused.
+  EXPECT_EQ(layout()["patches"].size(), patches_before + 1);
+  EXPECT_EQ(replayed_layout(), get("/api/layout.json").body);
+  // Its longest side, between two of that side's points.
+  const nlohmann::json l1 = layout();
+  std::vector<Vec3> side1;
+  for (const auto& sd : patch(l1, id)["sides"]) {
+    std::vector<Vec3> path = curve_points(curve(l1, sd["curve"].get<long>()));
+    if (path.size() > side1.size()) side1 = std::move(path);
+  }
+  ASSERT_GE(side1.size(), 4u);
+  expect_refused({{"op", "split"}, {"patch", id}, {"from", json_point(side1[1])}, {"to", json_point(side1[side1.size() - 2])}}, 422,
+                 "split");
+  expect_refused({{"op", "split"}, {"patch", 100000}, {"from", json_point(from)}, {"to", json_point(to)}}, 422, "100000");
+  expect_refused({{"op", "split"}, {"patch", id}, {"from", json_point(from)}}, 400, "\"to\"");
+}
+
+TEST_F(ViewOpsTest, move_corner_puts_the_corner_on_another_vertex) {
+  // Given an interior corner and a point a few edges along one of its curves,
+  const nlohmann::json l = layout();
+  const nlohmann::json& k = l["curves"][0];
+  const std::vector<Vec3> path = curve_points(k);
+  ASSERT_GE(path.size(), 6u);
+  const long c = k["start"].get<long>();
+  const long vertex_before = corner(l, c)["vertex"].get<long>();
+  const Vec3 to = path[path.size() / 3];
+  // when the corner is moved there,
+  const ApiResponse r = edit({{"op", "move_corner"}, {"corner", c}, {"to", json_point(to)}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  // then it sits on the mesh vertex nearest to that point, and replaying the script agrees.
+  const nlohmann::json after = layout();
+  const nlohmann::json& moved = corner(after, c);
+  EXPECT_NE(moved["vertex"].get<long>(), vertex_before);
+  EXPECT_LT((point(moved["position"]) - to).norm(), 0.2);
+  EXPECT_EQ(replayed_layout(), get("/api/layout.json").body);
+  expect_refused({{"op", "move_corner"}, {"corner", 100000}, {"to", json_point(to)}}, 422, "100000");
+  expect_refused({{"op", "move_corner"}, {"corner", c}, {"to", {5, 5, 5}}}, 422, "move_corner");
+  expect_refused({{"op", "move_corner"}, {"corner", "c"}, {"to", json_point(to)}}, 400, "corner");
+}
+
+TEST_F(ViewOpsTest, reroute_curve_passes_the_curve_through_the_point) {
+  // Given a curve and a point off it, a little into its left patch,
+  const nlohmann::json l = layout();
+  const nlohmann::json& k = l["curves"][0];
+  const std::vector<Vec3> path = curve_points(k);
+  Vec3 centre = Vec3::Zero();
+  const nlohmann::json& left = patch(l, k["left"].get<long>());
+  for (const auto& c : left["corners"]) centre += point(corner(l, c.get<long>())["position"]);
+  centre /= static_cast<double>(left["corners"].size());
+  const Vec3 middle = path[path.size() / 2];
+  const Vec3 through = (middle + 0.25 * (centre - middle)).normalized();
+  double before = 1e300;
+  for (const Vec3& p : path) before = std::min(before, (p - through).norm());
+  // when the curve is re-routed through it,
+  const ApiResponse r = edit({{"op", "reroute_curve"}, {"curve", k["id"]}, {"through", json_point(through)}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  // then the curve passes (within an edge) through it, and replaying the script agrees.
+  double after = 1e300;
+  const nlohmann::json rerouted = layout();
+  for (const Vec3& p : curve_points(curve(rerouted, k["id"].get<long>()))) after = std::min(after, (p - through).norm());
+  EXPECT_LT(after, before);
+  EXPECT_LT(after, 0.1);
+  EXPECT_EQ(replayed_layout(), get("/api/layout.json").body);
+  expect_refused({{"op", "reroute_curve"}, {"curve", 100000}, {"through", json_point(through)}}, 422, "100000");
+  expect_refused({{"op", "reroute_curve"}, {"curve", k["id"]}}, 400, "\"through\"");
+}
+
+TEST_F(ViewOpsTest, a_session_of_every_kind_of_edit_replays_to_the_same_layout) {
+  // add a corner, merge, move a corner, undo one, quadrangulate: the script holds what is current.
+  const Vec3 at = 1.0005 * mesh_->position(Vertex(17));
+  ASSERT_EQ(edit(test::point_op("add_corner", at)).status, 200);
+  const auto [a, b] = triangle_pair(layout());
+  ASSERT_GE(a, 0);
+  ASSERT_EQ(edit({{"op", "merge"}, {"patches", {a, b}}}).status, 200);
+  const nlohmann::json merged = layout();
+  const nlohmann::json& k = merged["curves"][1];
+  const std::vector<Vec3> path = curve_points(k);
+  ApiResponse moved = edit({{"op", "move_corner"}, {"corner", k["end"]}, {"to", json_point(path[2 * path.size() / 3])}});
+  ASSERT_EQ(moved.status, 200) << moved.body;
+  ASSERT_EQ(api_.handle({"POST", "/api/undo", "", "application/json", ""}).status, 200);
+  ASSERT_EQ(edit({{"op", "quadrangulate"}}).status, 200);
+  EXPECT_EQ(session()["layout"]["patches"]["triangles"], 0);
+  const nlohmann::json script = get("/api/edits.json").json();
+  ASSERT_EQ(script["edits"].size(), 3u);
+  EXPECT_EQ(script["edits"][2]["op"], "quadrangulate");
+  EXPECT_EQ(replayed_layout(), get("/api/layout.json").body);
+}
+
+}  // namespace
+}  // namespace meshfit
