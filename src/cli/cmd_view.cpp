@@ -100,10 +100,11 @@ int run_view(const ViewArgs& args) {
 
 Command add_view_command(CLI::App& parent) {
   auto args = std::make_shared<ViewArgs>();
-  CLI::App* app = parent.add_subcommand("view", "The browser editor: segment, edit corners, undo/redo, download layout and edit script");
+  CLI::App* app = parent.add_subcommand("view", "The browser editor: segment, edit the layout (corners, merge, split, move, reroute), fit, undo/redo, download STEP/IGES/layout/edit script");
   app->footer(
       "Serves a page and its JSON API on 127.0.0.1 only and prints the address to open. Every change made on the page is an\n"
-      "edit-script operation; the page downloads the layout (meshfit-layout/1) and the edit script (meshfit-edits/1).\n"
+      "edit-script operation; the page downloads the layout (meshfit-layout/1), the edit script (meshfit-edits/1, replayed by\n"
+      "`meshfit fit --edits`) and the fitted surfaces as STEP or IGES.\n"
       "Ctrl-C (SIGINT) or SIGTERM stops the server (exit 0).");
   args->input.add_to(*app);
   app->add_option("--layout", args->layout, "start from this layout (meshfit-layout/1) of INPUT instead of segmenting")->check(CLI::ExistingFile);

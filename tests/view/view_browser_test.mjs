@@ -1,24 +1,28 @@
 // End-to-end test of `meshfit view` in a real browser: Debian's chromium, driven by playwright-core.
-// Starts the server on a free port, opens the page, adds a user corner by clicking the mesh, checks
-// through the API that the layout changed, removes the corner by clicking it, tries to remove a
-// corner the segmentation placed (refused: the page shows the server's reason), undoes, downloads
-// the layout, takes a screenshot and checks it is not blank, and stops the server with SIGTERM.
+// Starts the server on a free port, opens the page, adds a user corner by clicking the mesh (the
+// segmentation runs again), checks through the API that the layout changed, removes the corner by
+// clicking it, tries to remove a corner the segmentation placed (refused: the page shows the
+// server's reason), undoes, downloads the layout; merges two triangle patches by clicking them,
+// drags a corner, fits, shows the fitted surfaces and their statistics on hover, downloads the
+// STEP file and checks it with the export tests' read-back (view_cad_check), takes a screenshot
+// and checks it is not blank, and stops the server with SIGTERM. Every wait polls a condition.
 //
-// node view_browser_test.mjs --meshfit EXE --web WEB_DIR --mesh MESH --screenshot OUT.png [--chromium PATH]
+// node view_browser_test.mjs --meshfit EXE --cad-check EXE --web WEB_DIR --mesh MESH --screenshot OUT.png [--chromium PATH]
 
-import { spawn } from 'node:child_process';
-import { existsSync, readFileSync } from 'node:fs';
+import { spawn, spawnSync } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
-import { resolve } from 'node:path';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 
 const { values: args } = parseArgs({
   options: {
-    meshfit: { type: 'string' }, web: { type: 'string' }, mesh: { type: 'string' },
+    meshfit: { type: 'string' }, 'cad-check': { type: 'string' }, web: { type: 'string' }, mesh: { type: 'string' },
     screenshot: { type: 'string' }, chromium: { type: 'string', default: '/usr/bin/chromium' },
   },
 });
-for (const key of ['meshfit', 'web', 'mesh', 'screenshot']) if (!args[key]) fail(`missing --${key}`);
+for (const key of ['meshfit', 'cad-check', 'web', 'mesh', 'screenshot']) if (!args[key]) fail(`missing --${key}`);
 
 let passed = 0;
 function fail(message) {
@@ -61,6 +65,7 @@ function startServer() {
 }
 
 const server = startServer();
+const work = mkdtempSync(join(tmpdir(), 'meshfit-view-test-'));
 let browser;
 try {
   const url = await server.url;
@@ -143,6 +148,135 @@ try {
   const downloaded = JSON.parse(readFileSync(await download.path(), 'utf8'));
   check(downloaded.format === 'meshfit-layout/1' && downloaded.patches.length > 0, 'the layout downloads as meshfit-layout/1');
 
+  // Changes finish (applied or refused) one by one; the page counts them.
+  const changes = async () => Number(await page.evaluate(() => document.body.dataset.changes));
+  const waitChanges = (n) => page.waitForSelector(`body[data-state="ready"][data-changes="${n}"]`, { timeout: 60000 });
+  const layout = async () => JSON.parse((await api('/api/layout')).text);
+  const lastMessage = () => page.locator('#message').textContent();
+
+  // Where on the canvas a pick finds this patch's surface (the centroid of one of its faces), or null.
+  const patchOnScreen = (id) => page.evaluate((id) => {
+    const v = window.meshfit.view;
+    const pos = v.objects.patches.geometry.attributes.position.array;
+    const rect = v.canvas.getBoundingClientRect();
+    for (let f = 0; f < v.facePatch.length; f += 7) {
+      if (v.facePatch[f] !== id) continue;
+      const c = [0, 1, 2].map((k) => (pos[9 * f + k] + pos[9 * f + 3 + k] + pos[9 * f + 6 + k]) / 3);
+      const [x, y] = v.screenPosition(c);
+      if (x < 5 || y < 5 || x > rect.width - 5 || y > rect.height - 5) continue;
+      const hit = v.pick(x, y);
+      if (hit?.kind === 'surface' && hit.patch?.id === id) return [x, y];
+    }
+    return null;
+  }, id);
+
+  // Merge: with the merge tool, click two neighbouring triangle patches. The library may refuse a
+  // pair (a quad that would be invalid): then the page says why, and the next pair is tried.
+  await page.click('#tool-merge');
+  const l0 = await layout();
+  const byId = new Map(l0.patches.map((p) => [p.id, p]));
+  const pairs = [];
+  for (const p of l0.patches)
+    for (const n of p.neighbours)
+      if (n !== null && p.id < n && p.kind === 'triangle' && byId.get(n).kind === 'triangle') pairs.push([p.id, n]);
+  check(pairs.length > 0, `the segmentation has neighbouring triangle patches (${pairs.length} pairs)`);
+  let merged = null;
+  const refusedMerges = [];
+  for (const [a, b] of pairs) {
+    const pa = await patchOnScreen(a), pb = await patchOnScreen(b);
+    if (!pa || !pb) continue;
+    const before = await session();
+    const n = await changes();
+    await page.mouse.click(box.x + pa[0], box.y + pa[1]);
+    await page.mouse.click(box.x + pb[0], box.y + pb[1]);
+    await waitChanges(n + 1);
+    const after = await session();
+    if (after.revision === before.revision + 1) {
+      merged = { a, b, before, after };
+      break;
+    }
+    refusedMerges.push(await lastMessage());
+    if (refusedMerges.length >= 6) break;
+  }
+  check(merged !== null, `clicking two neighbouring triangles merges them (refused before: ${refusedMerges.join(' | ')})`);
+  check(merged.after.layout.patches.quads === merged.before.layout.patches.quads + 1 &&
+        merged.after.layout.patches.triangles === merged.before.layout.patches.triangles - 2, 'one quad more, two triangles fewer');
+  check((await api(`/api/patches/${merged.b}`)).status === 404 && JSON.parse((await api(`/api/patches/${merged.a}`)).text).kind === 'quad',
+    `patch ${merged.a} is the quad, patch ${merged.b} is gone`);
+
+  // Drag a corner: press on a corner placed by the segmentation, move over the surface, release.
+  // A move the library refuses (a curve it cannot route) shows why; another corner or direction is tried.
+  await page.click('#tool-move');
+  const candidates = await page.evaluate(() => {
+    const v = window.meshfit.view;
+    const rect = v.canvas.getBoundingClientRect();
+    const out = [];
+    for (const c of v.layout.corners) {
+      const [x, y] = v.screenPosition(c.position);
+      const hit = v.pick(x, y);
+      if (hit?.kind !== 'corner' || hit.id !== c.id) continue;
+      for (const [dx, dy] of [[18, 0], [0, 18], [-18, 0], [0, -18]]) {
+        const t = v.pick(x + dx, y + dy, true);
+        if (t?.kind === 'surface' && x + dx > 0 && y + dy > 0 && x + dx < rect.width && y + dy < rect.height) out.push({ id: c.id, vertex: c.vertex, from: [x, y], to: [x + dx, y + dy] });
+      }
+    }
+    return out;
+  });
+  check(candidates.length > 0, `corners to drag are visible (${candidates.length} tries possible)`);
+  let dragged = null;
+  const refusedMoves = [];
+  for (const c of candidates.slice(0, 12)) {
+    const before = await session();
+    const n = await changes();
+    await page.mouse.move(box.x + c.from[0], box.y + c.from[1]);
+    await page.mouse.down();
+    await page.mouse.move(box.x + c.to[0], box.y + c.to[1], { steps: 6 });
+    await page.mouse.up();
+    await waitChanges(n + 1);
+    if ((await session()).revision === before.revision + 1) {
+      dragged = c;
+      break;
+    }
+    refusedMoves.push(await lastMessage());
+  }
+  check(dragged !== null, `dragging a corner moves it (refused before: ${refusedMoves.join(' | ')})`);
+  const movedCorner = (await layout()).corners.find((c) => c.id === dragged.id);
+  check(movedCorner && movedCorner.vertex !== dragged.vertex, `corner ${dragged.id} is on another vertex (${dragged.vertex} -> ${movedCorner?.vertex})`);
+  const script = JSON.parse((await api('/api/edits.json')).text);
+  const ops = script.edits.map((e) => e.op);
+  check(ops.includes('merge') && ops[ops.length - 1] === 'move_corner', `the edit script records the merge and the move (${ops.join(', ')})`);
+
+  // Fit with 6 control points; the surfaces can be shown by deviation; a patch's statistics on hover.
+  await page.fill('#fit-control-points', '6');
+  let n = await changes();
+  await page.click('#fit-run');
+  await waitChanges(n + 1);
+  check((await page.evaluate(() => document.body.dataset.fit)) === 'fresh', `the fit is done: "${await lastMessage()}"`);
+  const fitText = (await api('/api/fit')).text;
+  const fit = JSON.parse(fitText);
+  check(fit.control_points === 6 && fit.per_patch.length === fit.patches && fit.c0_gap === 0,
+    `the fit has statistics for each of its ${fit.patches} patches, max deviation ${fit.deviation.max.toPrecision(3)}`);
+  check(await page.isEnabled('#show-fit'), 'the fitted surfaces can be shown');
+  await page.check('#show-fit');
+  check(await page.isVisible('#fit-legend'), 'with the deviation legend');
+  let hover = '';
+  for (let i = 0; i < 50 && !/fitted patch \d+/.test(hover); ++i) {
+    await page.mouse.move(center[0] + (i % 7) * 9 - 27, center[1] + Math.floor(i / 7) * 9 - 27);
+    await page.waitForTimeout(50);
+    hover = await page.locator('#hover').textContent();
+  }
+  check(/fitted patch \d+/.test(hover) && /max deviation/.test(hover), `hovering the fitted surfaces shows the patch's statistics: "${hover.replace(/\n/g, ' / ')}"`);
+
+  // The STEP download, read back as the export tests do.
+  check(await page.isEnabled('#command-download-step'), 'the STEP download is offered');
+  const [stepDownload] = await Promise.all([page.waitForEvent('download'), page.click('#command-download-step')]);
+  const stepPath = join(work, 'fit.step');
+  await stepDownload.saveAs(stepPath);
+  writeFileSync(join(work, 'fit.json'), fitText);
+  const checked = spawnSync(args['cad-check'], [stepPath, args.mesh, join(work, 'fit.json')], { encoding: 'utf8' });
+  process.stdout.write(checked.stdout);
+  check(checked.status === 0, `the downloaded STEP file reads back valid, one face per patch, within the fit's deviation ${checked.stderr}`);
+
   // The picture is not blank: many different pixels.
   await page.locator('#canvas').screenshot({ path: args.screenshot });
   const png = readFileSync(args.screenshot).toString('base64');
@@ -169,6 +303,7 @@ try {
 } finally {
   await browser?.close();
   server.child.kill('SIGTERM');
+  rmSync(work, { recursive: true, force: true });
 }
 const { code, signal } = await server.exited;
 check(code === 0, `SIGTERM stops the server with exit 0 (got ${code ?? signal})`);

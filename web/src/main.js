@@ -1,5 +1,5 @@
 // The page of `meshfit view`: loads the session's state from the server and turns clicks into
-// edit-script operations (see tools.js).
+// edit-script operations (see tools.js); fits the layout and shows the surfaces by deviation.
 import * as api from './api.js';
 import { View } from './scene.js';
 import { Panel } from './panel.js';
@@ -12,8 +12,21 @@ function busy(on) {
   document.body.dataset.state = on ? 'busy' : 'ready';
 }
 
+// The fit's summary and its surfaces; `surface` reloads those too (after a fit).
+async function refreshFit(session, surface) {
+  if (session.fit === null) {
+    view.setFit(null);
+    panel.showFit(null);
+    return;
+  }
+  const summary = await api.get('/api/fit');
+  if (surface || !view.fit) view.setFit(await api.get('/api/fit/surface'), summary);
+  else view.fit.summary = summary;
+  panel.showFit(summary);
+}
+
 // Reloads what changed: the mesh only when its hash did (a segmentation may refine it).
-async function refresh() {
+async function refresh(fitted = false) {
   const session = await api.get('/api/session');
   if (session.mesh.hash !== meshHash) {
     view.setMesh(await api.get('/api/mesh'), meshHash === null);
@@ -21,20 +34,23 @@ async function refresh() {
   }
   view.setTiles(session.tiles === null ? null : await api.get('/api/tiles'));
   view.setLayout(await api.get('/api/layout'));
+  await refreshFit(session, fitted);
   panel.showSession(session);
   return session;
 }
 
-// Posts a change (an edit, undo, redo); a refusal shows the server's reason and changes nothing.
-async function change(path, body) {
+// Posts a change (an edit, undo, redo, fit); a refusal shows the server's reason and changes nothing.
+async function change(path, body, done) {
   busy(true);
   try {
-    await api.post(path, body);
-    await refresh();
-    panel.message(body ? `${body.op}: done` : `${path.split('/').pop()}: done`);
+    const answer = await api.post(path, body);
+    await refresh(path === '/api/fit');
+    panel.message(done ? done(answer) : body?.op ? `${body.op}: done` : `${path.split('/').pop()}: done`);
   } catch (e) {
     panel.message(e.message, true);
   } finally {
+    // Counts finished changes, applied or refused (for the end-to-end test to wait on).
+    document.body.dataset.changes = String(Number(document.body.dataset.changes ?? 0) + 1);
     busy(false);
   }
 }
@@ -42,8 +58,11 @@ async function change(path, body) {
 const ctx = {
   edit: (op) => change('/api/edit', op),
   change: (path) => change(path),
+  fit: (options) => change('/api/fit', options, (f) => `fit: ${f.patches} patches, ${f.control_points}×${f.control_points} control points, ${f.refitted ? `${f.refitted} refitted` : 'unchanged, reused'} in ${f.seconds.toFixed(2)} s`),
   download: api.download,
   layout: () => view.layout,
+  select: (selection) => view.select(selection),
+  note: (text) => panel.message(text),
 };
 panel = new Panel(ctx);
 // For the console and the end-to-end test.
@@ -52,12 +71,37 @@ window.meshfit = { view, refresh };
 document.querySelectorAll('input[name="coloring"]').forEach((r) => r.addEventListener('change', () => view.setColoring(r.value)));
 document.getElementById('show-curves').addEventListener('change', (e) => view.setShown('curves', e.target.checked));
 document.getElementById('show-corners').addEventListener('change', (e) => view.setShown('corners', e.target.checked));
+document.getElementById('show-fit').addEventListener('change', (e) => {
+  view.setShown('fit', e.target.checked);
+  document.getElementById('fit-legend').hidden = !e.target.checked;
+});
 
-// A click is a press and release without dragging (dragging turns the view).
+// A click is a press and release without dragging (dragging turns the view). With a tool that
+// drags (move corner), a press on a corner drags it instead: the view stays, the release point on
+// the surface is where it goes.
 const canvas = document.getElementById('canvas');
 let down = null;
-canvas.addEventListener('pointerdown', (e) => { down = e.button === 0 ? [e.clientX, e.clientY] : null; });
+let dragging = null;
+canvas.addEventListener('pointerdown', (e) => {
+  down = e.button === 0 ? [e.clientX, e.clientY] : null;
+  if (!down || !panel.tool.onDrag || document.body.dataset.state !== 'ready') return;
+  const hit = view.pick(e.offsetX, e.offsetY);
+  if (hit?.kind === 'corner') {
+    dragging = hit;
+    view.controls.enabled = false;
+    canvas.setPointerCapture(e.pointerId);
+  }
+});
 canvas.addEventListener('pointerup', (e) => {
+  if (dragging) {
+    const from = dragging;
+    dragging = null;
+    view.controls.enabled = true;
+    const moved = down && Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4;
+    const op = moved ? panel.tool.onDrag(from, view.pick(e.offsetX, e.offsetY, true), ctx) : panel.tool.onPick(from, ctx);
+    if (op) ctx.edit(op);
+    return;
+  }
   if (!down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4 || document.body.dataset.state !== 'ready') return;
   const hit = view.pick(e.offsetX, e.offsetY);
   const op = hit && panel.tool.onPick(hit, ctx);
@@ -68,7 +112,9 @@ canvas.addEventListener('pointermove', (e) => {
   if (hoverFrame) return;
   hoverFrame = requestAnimationFrame(() => {
     hoverFrame = null;
-    panel.hover(view.pick(e.offsetX, e.offsetY));
+    const hit = view.pick(e.offsetX, e.offsetY, dragging !== null);
+    if (dragging) view.select({ points: hit ? [dragging.position, hit.point] : [dragging.position] });
+    panel.hover(hit);
   });
 });
 

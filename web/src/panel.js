@@ -10,6 +10,43 @@ export class Panel {
     this.toolButtons = tools.map((t) => this.button($('tools'), t.label, `tool-${t.id}`, () => this.setTool(t)));
     this.commandButtons = commands.map((c) => ({ command: c, button: this.button($('commands'), c.label, `command-${c.id}`, () => c.run(ctx)) }));
     this.setTool(this.tool);
+    $('fit-run').addEventListener('click', () => this.runFit());
+  }
+
+  // The fit panel's options as the body of POST /api/fit.
+  fitOptions() {
+    const options = {
+      control_points: Number($('fit-control-points').value),
+      parametrization: $('fit-parametrization').value,
+    };
+    const t = $('fit-tolerance').value.trim();
+    options.tolerance = t === '' ? null : Number(t);
+    return options;
+  }
+
+  runFit() {
+    const o = this.fitOptions();
+    if (!Number.isInteger(o.control_points)) return this.message('fit: the control points must be a whole number', true);
+    if (o.tolerance !== null && !(o.tolerance > 0)) return this.message('fit: the tolerance must be empty or a positive number', true);
+    this.ctx.fit(o);
+  }
+
+  // The last fit's summary (/api/fit), or null.
+  showFit(f) {
+    const show = $('show-fit');
+    document.body.dataset.fit = f === null ? 'none' : f.stale ? 'stale' : 'fresh';
+    show.disabled = f === null;
+    if (f === null) {
+      $('fit-summary').textContent = '';
+      return;
+    }
+    const d = f.deviation;
+    $('fit-summary').textContent =
+      `${f.patches} quad patches, ${f.control_points}×${f.control_points} control points (${f.parametrization})\n` +
+      `deviation max ${d.max.toPrecision(3)} (${(100 * d.max_relative).toPrecision(3)}% of the diagonal), rms ${d.rms.toPrecision(3)}\n` +
+      (f.tolerance !== null ? `tolerance ${f.tolerance.toPrecision(3)} ${f.tolerance_met ? 'met' : 'NOT met'}\n` : '') +
+      (f.stale ? 'the layout changed since this fit: fit again' : `${f.refitted ? `${f.refitted} patches fitted` : 'reused'} in ${f.seconds.toFixed(2)} s`);
+    $('fit-legend-max').textContent = (f.tolerance ?? d.max).toPrecision(3);
   }
 
   button(parent, label, id, onClick) {
@@ -22,6 +59,7 @@ export class Panel {
   }
 
   setTool(tool) {
+    this.tool?.reset?.(this.ctx);
     this.tool = tool;
     tools.forEach((t, i) => this.toolButtons[i].classList.toggle('active', t === tool));
     $('tool-help').textContent = tool.help;
@@ -49,6 +87,14 @@ export class Panel {
     if (!hit) return void (h.textContent = '');
     if (hit.kind === 'user_corner') return void (h.textContent = `user corner ${hit.index}` + (hit.corner != null ? ` (layout corner ${hit.corner})` : ''));
     if (hit.kind === 'corner') return void (h.textContent = `corner ${hit.id} at vertex ${hit.vertex}${hit.user ? ' (user)' : ' (placed by the segmentation)'}`);
+    if (hit.kind === 'fit') {
+      const s = hit.patch;
+      if (!s) return void (h.textContent = '');
+      return void (h.textContent =
+        `fitted patch ${s.id} (quad patch ${s.origin} of the fitted layout)\n${s.points} points\n` +
+        `max deviation ${s.max.toPrecision(3)}, rms ${s.rms.toPrecision(3)}\nhere: ${hit.deviation.toPrecision(3)}` +
+        (s.flipped_faces ? `\n${s.flipped_faces} folded faces in its parametrization` : ''));
+    }
     const p = hit.patch;
     if (!p) return void (h.textContent = '');
     h.textContent =

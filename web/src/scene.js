@@ -29,6 +29,19 @@ function faceColoredGeometry(positions, triangles, faceColor) {
 }
 
 const rgb = (c) => [c[0] / 255, c[1] / 255, c[2] / 255];
+const selectionColor = new THREE.Color(0xffb000);
+
+// The deviation colour scale of `meshfit fit --deviation` (deviation_color in
+// src/meshfit/export/deviation.h): blue at 0, cyan, green, yellow, red at the scale; magenta above.
+const rampStops = [[0, 0, 1], [0, 1, 1], [0, 1, 0], [1, 1, 0], [1, 0, 0]];
+export function deviationColor(distance, scale) {
+  const t = distance / scale;
+  if (!(t <= 1)) return [1, 0, 1];
+  const x = Math.max(t, 0) * 4;
+  const i = Math.min(Math.floor(x), 3);
+  const w = x - i;
+  return [0, 1, 2].map((k) => (1 - w) * rampStops[i][k] + w * rampStops[i + 1][k]);
+}
 
 function surfaceMaterial() {
   // Offset so that curves drawn on the surface are not hidden by it.
@@ -54,8 +67,9 @@ export class View {
     this.controls.addEventListener('change', () => this.render());
     this.raycaster = new THREE.Raycaster();
     this.coloring = 'patches';
-    this.show = { curves: true, corners: true };
-    this.objects = {};   // base (plain), tiles, patches, curves, corners, userCorners
+    this.show = { curves: true, corners: true, fit: false };
+    this.objects = {};   // base (plain), tiles, patches, fit, curves, corners, userCorners, selection*
+    this.fit = null;
     this.layout = null;
     new ResizeObserver(() => this.resize()).observe(canvas.parentElement);
     this.resize();
@@ -131,6 +145,8 @@ export class View {
     const segments = [];
     for (const curve of layout.curves) {
       const p = float32(curve.points);
+      curve.positions = [];
+      for (let i = 0; i + 2 < p.length; i += 3) curve.positions.push([p[i], p[i + 1], p[i + 2]]);
       for (let i = 0; i + 5 < p.length; i += 3) segments.push(p[i], p[i + 1], p[i + 2], p[i + 3], p[i + 4], p[i + 5]);
     }
     const lines = new THREE.BufferGeometry();
@@ -140,6 +156,64 @@ export class View {
     const r = 0.008 * this.diagonal;
     this.replace('corners', this.dots(layout.corners.map((c) => c.position), r, (i) => (layout.corners[i].user ? userCornerColor : autoCornerColor)));
     this.replace('userCorners', this.dots(layout.user_corners.map((c) => c.at), 1.35 * r, () => userCornerColor));
+    this.select(null);
+    this.render();
+  }
+
+  // The fitted surfaces (/api/fit/surface) coloured by deviation, with `summary` (/api/fit) for
+  // the per-patch statistics; null removes them.
+  setFit(surface, summary) {
+    if (!surface) {
+      this.fit = null;
+      return this.replace('fit', null);
+    }
+    const positions = float32(surface.positions);
+    const deviation = float32(surface.deviation);
+    const scale = surface.scale > 0 ? surface.scale : 1;
+    const colors = new Float32Array(positions.length);
+    for (let v = 0; v < deviation.length; ++v) colors.set(deviationColor(deviation[v], scale), 3 * v);
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+    g.setAttribute('color', new THREE.BufferAttribute(colors, 3));
+    g.setIndex(new THREE.BufferAttribute(uint32(surface.triangles), 1));
+    g.computeVertexNormals();
+    g.computeBoundingSphere();
+    const material = new THREE.MeshLambertMaterial({
+      vertexColors: true, side: THREE.DoubleSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
+    });
+    this.fit = { facePatch: int32(surface.face_patch), deviation, scale, summary };
+    this.replace('fit', new THREE.Mesh(g, material));
+  }
+
+  // What a tool has picked so far, drawn over the layout: { patches: [ids], points: [[x,y,z]], curves: [ids] } or null.
+  select(selection) {
+    const sel = selection ?? {};
+    let patchMesh = null;
+    if (sel.patches?.length && this.layout) {
+      const cut = this.layout.cut;
+      const positions = float32(cut.positions);
+      const triangles = uint32(cut.triangles);
+      const keep = [];
+      for (let f = 0; f < this.facePatch.length; ++f) if (sel.patches.includes(this.facePatch[f])) keep.push(triangles[3 * f], triangles[3 * f + 1], triangles[3 * f + 2]);
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+      g.setIndex(keep);
+      patchMesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: selectionColor, transparent: true, opacity: 0.45, side: THREE.DoubleSide, depthWrite: false }));
+    }
+    this.replace('selectionPatches', patchMesh);
+    this.replace('selectionPoints', sel.points?.length ? this.dots(sel.points, 0.011 * this.diagonal, () => selectionColor) : null);
+    let curveLines = null;
+    if (sel.curves?.length && this.layout) {
+      const segments = [];
+      for (const c of this.layout.curves) {
+        if (!sel.curves.includes(c.id)) continue;
+        for (let i = 0; i + 1 < c.positions.length; ++i) segments.push(...c.positions[i], ...c.positions[i + 1]);
+      }
+      const lines = new THREE.BufferGeometry();
+      lines.setAttribute('position', new THREE.Float32BufferAttribute(segments, 3));
+      curveLines = new THREE.LineSegments(lines, new THREE.LineBasicMaterial({ color: selectionColor, depthTest: false }));
+    }
+    this.replace('selectionCurves', curveLines);
     this.render();
   }
 
@@ -166,8 +240,9 @@ export class View {
 
   updateVisibility() {
     const o = this.objects;
-    const surface = this.coloring === 'tiles' && o.tiles ? 'tiles' : this.coloring === 'patches' && o.patches ? 'patches' : 'base';
-    for (const name of ['base', 'tiles', 'patches']) if (o[name]) o[name].visible = name === surface;
+    const surface = this.show.fit && o.fit ? 'fit'
+      : this.coloring === 'tiles' && o.tiles ? 'tiles' : this.coloring === 'patches' && o.patches ? 'patches' : 'base';
+    for (const name of ['base', 'tiles', 'patches', 'fit']) if (o[name]) o[name].visible = name === surface;
     if (o.curves) o.curves.visible = this.show.curves;
     for (const name of ['corners', 'userCorners']) if (o[name]) o[name].visible = this.show.corners;
     this.visibleSurface = o[surface];
@@ -181,17 +256,24 @@ export class View {
     return [((v.x + 1) / 2) * rect.width, ((1 - v.y) / 2) * rect.height];
   }
 
-  // What is under the canvas point (x, y) in CSS pixels: corners first, then the surface.
-  pick(x, y) {
+  // What is under the canvas point (x, y) in CSS pixels: corners first (unless `surfaceOnly`),
+  // then the surface. On the fitted surfaces: { kind: 'fit', point, patch: the fit's per-patch
+  // statistics, deviation } (tools take no picks there).
+  pick(x, y, surfaceOnly = false) {
     const rect = this.canvas.getBoundingClientRect();
     this.raycaster.setFromCamera(new THREE.Vector2((x / rect.width) * 2 - 1, -(y / rect.height) * 2 + 1), this.camera);
     const o = this.objects;
-    const targets = [o.userCorners, o.corners, this.visibleSurface].filter((t) => t && t.visible);
+    const targets = [...(surfaceOnly ? [] : [o.userCorners, o.corners]), this.visibleSurface].filter((t) => t && t.visible);
     const hit = this.raycaster.intersectObjects(targets, false)[0];
     if (!hit) return null;
     if (hit.object === o.userCorners) return { kind: 'user_corner', ...this.layout.user_corners[hit.instanceId] };
     if (hit.object === o.corners) return { kind: 'corner', ...this.layout.corners[hit.instanceId] };
     const point = hit.point.toArray();
+    if (hit.object === o.fit) {
+      const stats = this.fit.summary?.per_patch[this.fit.facePatch[hit.faceIndex]] ?? null;
+      const near = hit.face ? Math.max(this.fit.deviation[hit.face.a], this.fit.deviation[hit.face.b], this.fit.deviation[hit.face.c]) : null;
+      return { kind: 'fit', point, patch: stats, deviation: near };
+    }
     const patch = hit.object === o.patches ? this.patchById.get(this.facePatch[hit.faceIndex]) : null;
     return { kind: 'surface', point, patch };
   }
