@@ -242,13 +242,61 @@ try {
   check(dragged !== null, `dragging a corner moves it (refused before: ${refusedMoves.join(' | ')})`);
   const movedCorner = (await layout()).corners.find((c) => c.id === dragged.id);
   check(movedCorner && movedCorner.vertex !== dragged.vertex, `corner ${dragged.id} is on another vertex (${dragged.vertex} -> ${movedCorner?.vertex})`);
+  let n;
   const script = JSON.parse((await api('/api/edits.json')).text);
   const ops = script.edits.map((e) => e.op);
   check(ops.includes('merge') && ops[ops.length - 1] === 'move_corner', `the edit script records the merge and the move (${ops.join(', ')})`);
 
+  // Split and reroute through the page: the two picks of each tool make an operation the server
+  // reads (applied, or refused by the library with its reason, never malformed); undone if applied.
+  const status = () => page.evaluate(() => document.body.dataset.status);
+  for (const [tool, what] of [['split', 'split a patch between two boundary points'], ['reroute', 're-route a curve through a point']]) {
+    await page.click(`#tool-${tool}`);
+    const l = await layout();
+    let spots = null;
+    for (const p of l.patches) {
+      const at = await page.evaluate((id) => {
+        // Two faces of the patch far apart on the screen.
+        const v = window.meshfit.view;
+        const pos = v.objects.patches.geometry.attributes.position.array;
+        const found = [];
+        for (let f = 0; f < v.facePatch.length; f += 5) {
+          if (v.facePatch[f] !== id) continue;
+          const c = [0, 1, 2].map((k) => (pos[9 * f + k] + pos[9 * f + 3 + k] + pos[9 * f + 6 + k]) / 3);
+          const [x, y] = v.screenPosition(c);
+          const hit = v.pick(x, y);
+          if (hit?.kind === 'surface' && hit.patch?.id === id) found.push([x, y]);
+        }
+        if (found.length < 2) return null;
+        let best = [found[0], found[1]], far = 0;
+        for (const a of found) for (const b of found) {
+          const d = Math.hypot(a[0] - b[0], a[1] - b[1]);
+          if (d > far) far = d, best = [a, b];
+        }
+        return far > 40 ? best : null;
+      }, p.id);
+      if (at) { spots = at; break; }
+    }
+    check(spots !== null, `a patch is big enough on the screen to ${what}`);
+    const before = await session();
+    n = await changes();
+    await page.mouse.click(box.x + spots[0][0], box.y + spots[0][1]);
+    await page.mouse.click(box.x + spots[1][0], box.y + spots[1][1]);
+    await waitChanges(n + 1);
+    const st = await status();
+    check(st === '200' || st === '422', `the page's ${tool} is an operation the server reads (HTTP ${st}: "${await lastMessage()}")`);
+    const after = await session();
+    check(after.revision === before.revision + (st === '200' ? 1 : 0), `${tool}: applied or refused, nothing in between`);
+    if (st === '200') {
+      n = await changes();
+      await page.click('#command-undo');
+      await waitChanges(n + 1);
+    }
+  }
+
   // Fit with 6 control points; the surfaces can be shown by deviation; a patch's statistics on hover.
   await page.fill('#fit-control-points', '6');
-  let n = await changes();
+  n = await changes();
   await page.click('#fit-run');
   await waitChanges(n + 1);
   check((await page.evaluate(() => document.body.dataset.fit)) === 'fresh', `the fit is done: "${await lastMessage()}"`);

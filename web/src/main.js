@@ -46,10 +46,13 @@ async function change(path, body, done) {
     const answer = await api.post(path, body);
     await refresh(path === '/api/fit');
     panel.message(done ? done(answer) : body?.op ? `${body.op}: done` : `${path.split('/').pop()}: done`);
+    document.body.dataset.status = '200';
   } catch (e) {
     panel.message(e.message, true);
+    document.body.dataset.status = String(e.status ?? 'failed');
   } finally {
-    // Counts finished changes, applied or refused (for the end-to-end test to wait on).
+    // Counts finished changes, applied or refused, and keeps the last one's HTTP status (for the
+    // end-to-end test to wait on).
     document.body.dataset.changes = String(Number(document.body.dataset.changes ?? 0) + 1);
     busy(false);
   }
