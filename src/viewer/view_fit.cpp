@@ -29,6 +29,13 @@ double number_option(const nlohmann::json& value, const char* key, const char* w
   return value.get<double>();
 }
 
+double seconds_since(std::chrono::steady_clock::time_point& t) {
+  const auto now = std::chrono::steady_clock::now();
+  const double s = std::chrono::duration<double>(now - t).count();
+  t = now;
+  return s;
+}
+
 }  // namespace
 
 ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
@@ -63,6 +70,7 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
 
 std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, const ViewFitOptions& options, const ViewFit* previous) {
   const auto t0 = std::chrono::steady_clock::now();
+  auto t = t0;
   auto fit = std::make_shared<ViewFit>();
   fit->state = std::move(state);
   fit->options = options;
@@ -71,11 +79,13 @@ std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, 
   fit->quads = fit->state->layout;
   quadrangulate(fit->quads);
   fit->quads_text = layout_to_text(fit->quads);
+  fit->step_seconds.quadrangulate = seconds_since(t);
   if (previous && previous->options == options && previous->quads.base_ptr() == fit->quads.base_ptr() &&
       previous->quads_text == fit->quads_text) {
     auto reused = std::make_shared<ViewFit>(*previous);
     reused->state = fit->state;
     reused->refitted = 0;
+    reused->step_seconds = {};
     reused->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return reused;
   }
@@ -83,6 +93,7 @@ std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, 
   // 2. Cut and fit (paper §3), as `meshfit fit` does.
   fit->cut = fit->quads.cut();
   fit->input = fit_input_from_layout(fit->quads, fit->cut, &fit->patch_origin);
+  fit->step_seconds.cut = seconds_since(t);
   FitOptions fit_options;
   fit_options.control_points = options.control_points;
   fit_options.tolerance = options.tolerance;
@@ -91,9 +102,11 @@ std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, 
   fit_options.smoothing = options.smoothing;
   fit->result = fit_patches(fit->cut.mesh, fit->input, fit_options);
   fit->refitted = fit->input.n_patches();
+  fit->step_seconds.fit = seconds_since(t);
 
   // 3. Where each vertex lands on the surfaces; the deviation of the state's mesh vertices.
   fit->closest = vertex_closest_points(fit->cut.mesh, fit->input, fit->result.network);
+  fit->step_seconds.deviation = seconds_since(t);
   const std::size_t n = std::min(fit->state->mesh->n_vertices(), fit->closest.size());
   double sum = 0;
   for (std::size_t v = 0; v < n; ++v) {
@@ -130,6 +143,11 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
           {"patches", fit.input.n_patches()},
           {"refitted", fit.refitted},
           {"seconds", fit.seconds},
+          {"step_seconds",
+           {{"quadrangulate", fit.step_seconds.quadrangulate},
+            {"cut", fit.step_seconds.cut},
+            {"fit", fit.step_seconds.fit},
+            {"deviation", fit.step_seconds.deviation}}},
           {"diagonal", fit.diagonal},
           {"deviation",
            {{"vertices", std::min(fit.state->mesh->n_vertices(), fit.closest.size())},

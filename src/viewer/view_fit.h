@@ -57,6 +57,11 @@ struct ViewFit {
   double max_deviation = 0, rms_deviation = 0, diagonal = 0;
   std::size_t refitted = 0;  //!< patches fitted by the call that made this (0: reused whole)
   double seconds = 0;        //!< wall time of that call
+  //! Its steps' wall times (0 for a reused fit): quadrangulate (with the comparison text), cut
+  //! (and the fit input), fit_patches, vertex_closest_points.
+  struct StepSeconds {
+    double quadrangulate = 0, cut = 0, fit = 0, deviation = 0;
+  } step_seconds;
 };
 
 //! Fits `state` (see the file comment); reuses `previous` when its quad layout and options match.
@@ -66,7 +71,7 @@ std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, 
                                         const ViewFit* previous = nullptr);
 
 //! {"stale": bool, "control_points", "degree", "parametrization", "tolerance", "tolerance_met",
-//!  "patches", "refitted", "seconds", "diagonal", "deviation": {"vertices", "max", "rms", "max_relative",
+//!  "patches", "refitted", "seconds", "step_seconds": {"quadrangulate", "cut", "fit", "deviation"}, "diagonal", "deviation": {"vertices", "max", "rms", "max_relative",
 //!  "rms_relative"}, "c0_gap", "options": {...}, "per_patch": [{"id", "origin", "points", "max", "rms",
 //!  "flipped_faces"}]}; `stale` when the session's state is no longer the fitted one.
 nlohmann::json fit_summary_json(const ViewFit& fit, bool stale);
