@@ -8,6 +8,7 @@
 #include "meshfit/layout/edit_script.h"
 #include "meshfit/layout/layout_json.h"
 #include "meshfit/layout/segment_layout.h"
+#include "support/test_support.h"
 #include "view_test_util.h"
 
 namespace meshfit {
@@ -221,6 +222,32 @@ TEST_F(ViewOpsTest, a_session_of_every_kind_of_edit_replays_to_the_same_layout) 
   ASSERT_EQ(script["edits"].size(), 3u);
   EXPECT_EQ(script["edits"][2]["op"], "quadrangulate");
   EXPECT_EQ(replayed_layout(), get("/api/layout.json").body);
+}
+
+// The command line replays a session's download too: `meshfit segment INPUT --edits edits.json
+// -o layout.json` writes the session's layout (meshfit fit --edits applies the same script).
+TEST(ViewOps, the_downloaded_script_replayed_by_the_command_gives_the_session_s_layout) {
+  const auto mesh = test::shape_mesh(shapes::by_name("icosphere"));  // what `shape:icosphere` loads
+  view::ViewApi api(view::ViewSession(mesh, {}), test::small_page());
+  const auto post = [&](const nlohmann::json& op) { return api.handle({"POST", "/api/edit", op.dump(), "application/json", ""}); };
+  const nlohmann::json l = api.handle({"GET", "/api/layout", "", "", ""}).json();
+  long a = -1, b = -1;
+  for (const auto& p : l["patches"])
+    for (const auto& n : p["neighbours"])
+      if (a < 0 && p["kind"] == "triangle" && !n.is_null())
+        for (const auto& q : l["patches"])
+          if (q["id"] == n && q["kind"] == "triangle") a = p["id"].get<long>(), b = n.get<long>();
+  ASSERT_GE(a, 0);
+  ASSERT_EQ(post({{"op", "merge"}, {"patches", {a, b}}}).status, 200);
+  const Vec3 at = 1.0005 * mesh->position(Vertex(5));
+  ASSERT_EQ(post(test::point_op("add_corner", at)).status, 200);
+
+  test::TempDir dir;
+  test::write_file(dir / "edits.json", api.handle({"GET", "/api/edits.json", "", "", ""}).body);
+  const test::CliResult r =
+      test::run_cli({"segment", "shape:icosphere", "--edits", (dir / "edits.json").string(), "-o", (dir / "layout.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(test::read_file(dir / "layout.json"), api.handle({"GET", "/api/layout.json", "", "", ""}).body);
 }
 
 }  // namespace

@@ -101,12 +101,15 @@ canvas.addEventListener('pointerup', (e) => {
     dragging = null;
     view.controls.enabled = true;
     const moved = down && Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4;
-    const op = moved ? panel.tool.onDrag(from, view.pick(e.offsetX, e.offsetY, true), ctx) : panel.tool.onPick(from, ctx);
+    const drop = moved ? view.pick(e.offsetX, e.offsetY, true) : null;
+    if (drop?.kind === 'fit') return panel.message('the fitted surfaces are shown: untick "fitted surfaces" to edit the layout');
+    const op = moved ? panel.tool.onDrag(from, drop, ctx) : panel.tool.onPick(from, ctx);
     if (op) ctx.edit(op);
     return;
   }
   if (!down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4 || document.body.dataset.state !== 'ready') return;
   const hit = view.pick(e.offsetX, e.offsetY);
+  if (hit?.kind === 'fit') return panel.message('the fitted surfaces are shown: untick "fitted surfaces" to edit the layout');
   const op = hit && panel.tool.onPick(hit, ctx);
   if (op) ctx.edit(op);
 });
