@@ -77,6 +77,18 @@ void BM_fit_parameter_correction(benchmark::State& state) {
 }
 BENCHMARK(BM_fit_parameter_correction)->Arg(50)->Arg(100)->Arg(141)->Arg(200)->Unit(benchmark::kMillisecond);
 
+// Initial parameters alone: one patch of (m+1)^2 vertices; range(1) is the parametrization
+// (0 coons, 1 harmonic).
+void BM_parametrize(benchmark::State& state) {
+  const OnePatch p = noisy_wave(static_cast<int>(state.range(0)));
+  const ParametrizeOptions options{.method = static_cast<Parametrization>(state.range(1))};
+  PatchParametrization last;
+  for (auto _ : state) last = parametrize_patch(p.mesh, p.input, 0, options);
+  state.counters["vertices"] = static_cast<double>(last.disk.vertices.size());
+  state.counters["flipped"] = static_cast<double>(last.flipped_faces);
+}
+BENCHMARK(BM_parametrize)->ArgsProduct({{141}, {0, 1}})->ArgNames({"m", "param"})->Unit(benchmark::kMillisecond);
+
 // The benchmark: the whole fit with exactly 5 parameter corrections (min_improvement 0), on
 // a grid of (m+1)^2 vertices whose four boundary corners are its only patch's corners; range(1)
 // is the parametrization (0 coons, 1 harmonic, 2 auto).

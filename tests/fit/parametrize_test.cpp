@@ -85,5 +85,35 @@ TEST(Parametrize, harmonic_stays_one_to_one_where_coons_folds) {
   EXPECT_EQ(count_flipped_faces(net.mesh, harmonic.disk, harmonic.uv), 0u);
 }
 
+TEST(Parametrize, a_boundary_face_on_one_side_is_degenerate_not_folded) {
+  // Given a disk whose boundary runs 0, 1, 2 along one side of the square (face 0-1-2 is a segment
+  // in (u,v) by construction) with interior vertex 3
+  const SurfaceMesh mesh = SurfaceMesh::from_triangles({Vec3(0, 0, 0), Vec3(0.5, 0.1, 0), Vec3(1, 0, 0), Vec3(0.5, 0.5, 0)},
+                                                       {{0, 1, 2}, {0, 2, 3}});
+  PatchDisk disk;
+  disk.faces = {Face(0), Face(1)};
+  disk.vertices = {Vertex(0), Vertex(1), Vertex(2), Vertex(3)};
+  disk.n_boundary = 3;
+  std::vector<Vec2> uv{Vec2(0, 0), Vec2(0.5, 0), Vec2(1, 0), Vec2(0.5, 0.5)};
+  // Then the segment is not a fold
+  EXPECT_EQ(count_flipped_faces(mesh, disk, uv), 0u);
+  // But the same boundary face reversed is, and so is a zero-area face with an interior vertex
+  uv[1] = Vec2(0.5, 0.1);
+  EXPECT_EQ(count_flipped_faces(mesh, disk, uv), 1u);
+  uv[1] = Vec2(0.5, 0);
+  uv[3] = Vec2(0.7, 0);
+  EXPECT_EQ(count_flipped_faces(mesh, disk, uv), 1u);
+}
+
+TEST(Parametrize, harmonic_of_a_large_patch_is_solved_accurately) {
+  // Given a flat 120 x 120 grid as one patch: 14,161 interior unknowns, solved by the
+  // multigrid-preconditioned iteration rather than directly
+  const auto net = test::grid_network(120, 120, 1, 1);
+  const auto pp = parametrize_patch(net.mesh, net.input, 0, {.method = Parametrization::harmonic});
+  // Then the parameters are the grid to within the solve's tolerance, with no fold
+  EXPECT_EQ(pp.flipped_faces, 0u);
+  expect_grid_parameters(pp, net.mesh, 0, 0, 1, 1e-6);
+}
+
 }  // namespace
 }  // namespace meshfit

@@ -1,6 +1,7 @@
 meshfit_module(fit
   SOURCES
     fit_input.cpp
+    multilevel_solver.cpp
     parametrize.cpp
     patch_fitter.cpp
     fit_patches.cpp

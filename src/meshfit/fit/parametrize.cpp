@@ -5,11 +5,11 @@
 #include <limits>
 #include <sstream>
 
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 #include <tbb/parallel_for.h>
 
 #include "meshfit/core/error.h"
+#include "meshfit/fit/multilevel_solver.h"
 #include "meshfit/fit/vertex_index.h"
 
 namespace meshfit {
@@ -100,7 +100,11 @@ std::size_t count_flipped_faces(const SurfaceMesh& mesh, const PatchDisk& disk, 
     const Vec2& b = uv[static_cast<std::size_t>(index[vs[1]])];
     const Vec2& c = uv[static_cast<std::size_t>(index[vs[2]])];
     const double area2 = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-    if (!(area2 > 0)) ++flipped;
+    // A face whose three vertices are all on the boundary may lie on one side of the square, so its
+    // triangle is a segment by construction: not a fold unless it is reversed.
+    const auto nb = static_cast<std::int32_t>(disk.n_boundary);
+    const bool on_boundary = index[vs[0]] < nb && index[vs[1]] < nb && index[vs[2]] < nb;
+    if (on_boundary ? area2 < 0 : !(area2 > 0)) ++flipped;
   }
   return flipped;
 }
@@ -252,34 +256,38 @@ void parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std:
       }
     }
   }
-  Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+  MultilevelSolver::Matrix a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
   a.setFromTriplets(triplets.begin(), triplets.end());
-  // Preconditioned Richardson iteration with the Cholesky factorization of the symmetric part
-  // (mean-value weights are nearly symmetric on fair meshes: each step gains about the asymmetry's
-  // size) to a relative residual of 1e-11, plenty for initial parameters; SparseLU when that does
-  // not converge.
+  auto store = [&](const Eigen::MatrixX2d& x) {
+    for (std::size_t i = 0; i < m; ++i)
+      uv[nb + i] = Vec2(std::clamp(x(static_cast<Eigen::Index>(i), 0), 0.0, 1.0), std::clamp(x(static_cast<Eigen::Index>(i), 1), 0.0, 1.0));
+  };
   Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
-  const double b_norm = rhs.norm();
-  bool solved = b_norm == 0;
-  if (!solved) {
-    const Eigen::SparseMatrix<double> sym = 0.5 * (a + Eigen::SparseMatrix<double>(a.transpose()));
-    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(sym);
-    for (int it = 0; it < 40 && ldlt.info() == Eigen::Success && !solved; ++it) {
-      const Eigen::MatrixX2d r = rhs - a * x;
-      if (r.norm() <= 1e-11 * b_norm) solved = true;
-      else x += ldlt.solve(r);
-      if (!x.allFinite()) break;
+  if (rhs.norm() == 0) {
+    store(x);
+    return;
+  }
+  // Multigrid-preconditioned BiCGSTAB (linear in the patch size) to a relative residual of 1e-8,
+  // plenty for initial parameters that parameter correction refines; on to 1e-12 from there if
+  // that leaves a face flipped (the tolerance, not the map, would be at fault).
+  {
+    const MultilevelSolver solver{a};
+    if (solver.solve(rhs, x, 1e-8)) {
+      store(x);
+      if (count_flipped_faces(mesh, disk, uv) == 0) return;
+      if (solver.solve(rhs, x, 1e-12)) {
+        store(x);
+        return;
+      }
     }
   }
-  if (!solved) {
-    Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-    lu.compute(a);
-    if (lu.info() != Eigen::Success) throw SolverError("mean-value parametrization: the system could not be factorized");
-    x = lu.solve(rhs);
-    if (lu.info() != Eigen::Success || !x.allFinite()) throw SolverError("mean-value parametrization: solve failed");
-  }
-  for (std::size_t i = 0; i < m; ++i) uv[nb + i] = Vec2(std::clamp(x(static_cast<Eigen::Index>(i), 0), 0.0, 1.0),
-                                                      std::clamp(x(static_cast<Eigen::Index>(i), 1), 0.0, 1.0));
+  // Fallback when the iteration does not converge: a direct sparse LU.
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  lu.compute(Eigen::SparseMatrix<double>(a));
+  if (lu.info() != Eigen::Success) throw SolverError("mean-value parametrization: the system could not be factorized");
+  x = lu.solve(rhs);
+  if (lu.info() != Eigen::Success || !x.allFinite()) throw SolverError("mean-value parametrization: solve failed");
+  store(x);
 }
 
 }  // namespace

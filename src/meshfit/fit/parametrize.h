@@ -88,7 +88,9 @@ PatchParametrization parametrize_patch(const SurfaceMesh& mesh, const FitInput& 
 PatchParametrization parametrize_patch(const SurfaceMesh& mesh, const FitInput& input, std::size_t p, PatchDisk disk,
                                        const ParametrizeOptions& options = {});
 
-//! Number of faces of the disk whose (u,v) triangle has non-positive signed area.
+//! Number of folded faces of the disk: (u,v) triangle of non-positive signed area, except that a
+//! face with all three vertices on the boundary (three consecutive vertices of one side lie on one
+//! edge of the square, a segment by construction) counts only when its area is negative.
 //! \pre uv.size() == disk.vertices.size()
 std::size_t count_flipped_faces(const SurfaceMesh& mesh, const PatchDisk& disk, const std::vector<Vec2>& uv);
 

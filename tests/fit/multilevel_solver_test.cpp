@@ -1,0 +1,109 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <Eigen/SparseLU>
+
+#include "meshfit/fit/multilevel_solver.h"
+
+namespace meshfit {
+namespace {
+
+using Matrix = MultilevelSolver::Matrix;
+
+//! A mesh-like M-matrix on a k x k grid with diagonals (a triangulated grid's graph): random
+//! positive, non-symmetric edge weights, each row's diagonal the sum of its weights, plus the
+//! weights to a fixed boundary ring (which makes it non-singular).
+Matrix grid_laplacian(int k, unsigned seed, double asymmetry) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> weight(0.2, 1.0), skew(1.0 - asymmetry, 1.0 + asymmetry);
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [k](int x, int y) { return y * k + x; };
+  std::vector<double> diagonal(static_cast<std::size_t>(k * k), 0.0);
+  for (int y = -1; y <= k; ++y)
+    for (int x = -1; x <= k; ++x)
+      for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}, std::pair{1, 1}}) {
+        const int x2 = x + dx, y2 = y + dy;
+        const bool in1 = x >= 0 && x < k && y >= 0 && y < k, in2 = x2 >= 0 && x2 < k && y2 >= 0 && y2 < k;
+        if (!in1 && !in2) continue;
+        const double w = weight(rng);
+        if (in1) {
+          const double w1 = w * skew(rng);
+          diagonal[static_cast<std::size_t>(id(x, y))] += w1;
+          if (in2) t.emplace_back(id(x, y), id(x2, y2), -w1);
+        }
+        if (in2) {
+          const double w2 = w * skew(rng);
+          diagonal[static_cast<std::size_t>(id(x2, y2))] += w2;
+          if (in1) t.emplace_back(id(x2, y2), id(x, y), -w2);
+        }
+      }
+  for (int i = 0; i < k * k; ++i) t.emplace_back(i, i, diagonal[static_cast<std::size_t>(i)]);
+  Matrix a(k * k, k * k);
+  a.setFromTriplets(t.begin(), t.end());
+  return a;
+}
+
+Eigen::MatrixX2d direct_solve(const Matrix& a, const Eigen::MatrixX2d& b) {
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(Eigen::SparseMatrix<double>{a});
+  return lu.solve(b);
+}
+
+TEST(MultilevelSolver, solves_a_large_non_symmetric_mesh_laplacian_to_the_tolerance) {
+  // Given a 120 x 120 grid Laplacian with 30% asymmetric weights and two random right-hand sides
+  const Matrix a = grid_laplacian(120, 1, 0.3);
+  Eigen::MatrixX2d b = Eigen::MatrixX2d::Random(a.rows(), 2);
+  const MultilevelSolver solver(a);
+  // When it is solved to 1e-10 from zero
+  Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(a.rows(), 2);
+  ASSERT_TRUE(solver.solve(b, x, 1e-10));
+  // Then the hierarchy has several levels, the residual meets the tolerance, the solution is the
+  // direct one, and the multigrid kept the iteration count small (plain BiCGSTAB needs hundreds)
+  EXPECT_GE(solver.levels(), 3);
+  for (int c = 0; c < 2; ++c) EXPECT_LE((b.col(c) - a * x.col(c)).norm(), 1e-10 * b.col(c).norm());
+  EXPECT_LT((x - direct_solve(a, b)).norm(), 1e-7 * x.norm());
+  EXPECT_LE(solver.last_iterations(), 30);
+}
+
+TEST(MultilevelSolver, continues_from_a_loose_solution_to_a_tight_one) {
+  const Matrix a = grid_laplacian(60, 2, 0.1);
+  const Eigen::MatrixX2d b = Eigen::MatrixX2d::Random(a.rows(), 2);
+  const MultilevelSolver solver(a);
+  Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(a.rows(), 2);
+  ASSERT_TRUE(solver.solve(b, x, 1e-4));
+  const double loose = (b - a * x).norm();
+  ASSERT_TRUE(solver.solve(b, x, 1e-12));
+  EXPECT_LT((b - a * x).norm(), 1e-6 * loose);
+}
+
+TEST(MultilevelSolver, small_systems_are_solved_directly) {
+  const Matrix a = grid_laplacian(10, 3, 0.2);
+  const MultilevelSolver solver(a);
+  EXPECT_EQ(solver.levels(), 1);
+  const Eigen::MatrixX2d b = Eigen::MatrixX2d::Random(a.rows(), 2);
+  Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(a.rows(), 2);
+  ASSERT_TRUE(solver.solve(b, x, 1e-12));
+  EXPECT_LT((x - direct_solve(a, b)).norm(), 1e-10 * x.norm());
+}
+
+TEST(MultilevelSolver, a_zero_diagonal_is_reported_not_divided_by) {
+  Matrix a = grid_laplacian(30, 4, 0.0);
+  a.coeffRef(5, 5) = 0.0;
+  const MultilevelSolver solver(a);
+  const Eigen::MatrixX2d b = Eigen::MatrixX2d::Ones(a.rows(), 2);
+  Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(a.rows(), 2);
+  EXPECT_FALSE(solver.solve(b, x, 1e-10));
+  EXPECT_TRUE(x.isZero());
+}
+
+TEST(MultilevelSolver, is_deterministic) {
+  const Matrix a = grid_laplacian(80, 5, 0.3);
+  const Eigen::MatrixX2d b = Eigen::MatrixX2d::Random(a.rows(), 2);
+  Eigen::MatrixX2d x1 = Eigen::MatrixX2d::Zero(a.rows(), 2), x2 = x1;
+  ASSERT_TRUE(MultilevelSolver(a).solve(b, x1, 1e-9));
+  ASSERT_TRUE(MultilevelSolver(a).solve(b, x2, 1e-9));
+  EXPECT_EQ(x1, x2);
+}
+
+}  // namespace
+}  // namespace meshfit
