@@ -37,8 +37,10 @@ struct FitOptions {
   //! interior edges' midpoints, as extra points (paper §3.1); a curve with fewer than this many per
   //! control point of its side gets its edges' midpoints.
   double min_points_per_control_point = 2.0;
-  //! Projection (parameter correction and error measurement).
-  ClosestPointOptions projection{};
+  //! Projection (parameter correction and error measurement). Newton stops when a step moves the
+  //! parameter by less than 1e-9 of the domain: the distance is then exact to second order (its
+  //! error ~1e-18 of the patch size), and the last one or two iterations of 1e-13 are saved.
+  ClosestPointOptions projection{.parameter_tolerance = 1e-9};
   //! When set, called from the calling thread with the fraction in [0, 1] of the parameter
   //! corrections allowed at the current n that are done (for progress displays); it does not
   //! change the result.
