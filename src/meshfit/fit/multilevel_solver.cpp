@@ -77,21 +77,35 @@ struct MultilevelSolver::Hierarchy {
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> coarsest;
   bool ok = true;
 
-  //! z = V-cycle approximation of A_l^{-1} r.
-  void cycle(std::size_t l, const Block& r, Block& z) const {
+  //! Per-level buffers of a V-cycle, allocated once per solve: fresh large buffers each cycle
+  //! would cost a page fault per 4 KiB every time (glibc maps them anew), more than the arithmetic.
+  struct Workspace {
+    std::vector<Block> residual, coarse_rhs, coarse_z;
+    explicit Workspace(const std::vector<Level>& levels) {
+      for (std::size_t l = 0; l + 1 < levels.size(); ++l) {
+        residual.emplace_back(levels[l].a.rows(), 2);
+        coarse_rhs.emplace_back(levels[l].n_coarse, 2);
+        coarse_z.emplace_back(levels[l].n_coarse, 2);
+      }
+    }
+  };
+
+  //! z = V-cycle approximation of A_l^{-1} r. \pre z has r's size.
+  void cycle(std::size_t l, const Block& r, Block& z, Workspace& ws) const {
     const Level& lv = levels[l];
     if (l + 1 == levels.size()) {
       const Eigen::MatrixX2d zc = coarsest.solve(Eigen::MatrixX2d(r));
       z = zc;
       return;
     }
-    z.setZero(r.rows(), 2);
+    z.setZero();
     gauss_seidel(lv, r, z, true);
-    const Block res = r - lv.a * z;
-    const Block rc = lv.restrict * res;
-    Block zc;
-    cycle(l + 1, rc, zc);
-    z += lv.prolong * zc;
+    Block& res = ws.residual[l];
+    res = r;
+    res.noalias() -= lv.a * z;
+    ws.coarse_rhs[l].noalias() = lv.restrict * res;
+    cycle(l + 1, ws.coarse_rhs[l], ws.coarse_z[l], ws);
+    z.noalias() += lv.prolong * ws.coarse_z[l];
     gauss_seidel(lv, r, z, false);
   }
 };
@@ -152,12 +166,13 @@ bool MultilevelSolver::solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, dou
   using Row = Eigen::Array<double, 1, 2>;
   auto dot = [](const Block& p, const Block& q) -> Row { return p.cwiseProduct(q).colwise().sum().array(); };
   auto norm = [](const Block& p) -> Row { return p.colwise().norm().array(); };
+  Hierarchy::Workspace ws(h_->levels);
   Block xb = x;
   const Row goal = tolerance * norm(b);
   Block r = b - a * xb;
   Eigen::Array<bool, 1, 2> active = norm(r) > goal;
   const Block r0 = r;
-  Block p = Block::Zero(r.rows(), 2), v = p, y, z, s, t;
+  Block p = Block::Zero(r.rows(), 2), v = p, y = p, z = p, s = p, t = p;
   Row rho = Row::Ones(), alpha = Row::Ones(), omega = Row::Ones();
   int it = 0;
   for (; it < options_.max_iterations && active.any(); ++it) {
@@ -170,8 +185,8 @@ bool MultilevelSolver::solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, dou
     if (!active.any()) break;
     rho = rho_next;
     p = r + (p - v * omega.matrix().asDiagonal()) * beta.matrix().asDiagonal();
-    h_->cycle(0, p, y);
-    v = a * y;
+    h_->cycle(0, p, y, ws);
+    v.noalias() = a * y;
     const Row r0v = dot(r0, v);
     for (int c = 0; c < 2; ++c) {
       if (active[c] && r0v[c] == 0) active[c] = false;
@@ -186,8 +201,8 @@ bool MultilevelSolver::solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, dou
       r = s;
       break;
     }
-    h_->cycle(0, s, z);
-    t = a * z;
+    h_->cycle(0, s, z, ws);
+    t.noalias() = a * z;
     const Row tt = t.colwise().squaredNorm().array(), ts = dot(t, s);
     for (int c = 0; c < 2; ++c) omega[c] = active[c] && tt[c] > 0 ? ts[c] / tt[c] : 0.0;
     xb += z * omega.matrix().asDiagonal();

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include <Eigen/SparseLU>
 #include <tbb/parallel_for.h>
@@ -229,10 +232,18 @@ void parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std:
   const std::size_t m = disk.vertices.size() - nb;
   if (m == 0) return;
   const detail::VertexIndex index(mesh.n_vertices(), disk.vertices);
-  std::vector<Eigen::Triplet<double>> triplets;
   Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
   // Row of interior vertex i: sum_j w_ij (x_i - x_j) = 0, w_ij = (tan(a/2) + tan(b/2)) / |x_i - x_j|,
   // a, b the angles at i next to edge ij; each face adds its angle's half-tangent to both edges at i.
+  // Rows are gathered in place (each face gives each of its interior corners two neighbour slots,
+  // so twice its face count bounds a row), then sorted and written as the compressed matrix.
+  std::vector<std::int32_t> start(m + 1, 0);
+  for (const Face f : disk.faces)
+    for (const Vertex v : mesh.vertices(f))
+      if (const auto i = static_cast<std::size_t>(index[v]); i >= nb) start[i - nb + 1] += 2;
+  for (std::size_t r = 0; r < m; ++r) start[r + 1] += start[r];
+  std::vector<std::int32_t> used(m, 0), column(static_cast<std::size_t>(start[m]));
+  std::vector<double> weight(static_cast<std::size_t>(start[m]), 0.0), diagonal(m, 0.0);
   for (const Face f : disk.faces) {
     const auto vs = mesh.vertices(f);
     for (int c = 0; c < 3; ++c) {
@@ -245,19 +256,42 @@ void parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std:
       const double la = a.norm(), lb = b.norm();
       const double denom = la * lb + a.dot(b);
       const double half_tan = denom > 0 ? a.cross(b).norm() / denom : 1e12;
-      const auto row = static_cast<Eigen::Index>(i - nb);
+      const std::size_t row = i - nb;
       for (const auto& [other, len] : {std::pair{j, la}, std::pair{k, lb}}) {
         const double w = half_tan / std::max(len, std::numeric_limits<double>::min());
-        triplets.emplace_back(row, row, w);
-        if (other < nb)
-          rhs.row(row) += w * uv[other].transpose();
-        else
-          triplets.emplace_back(row, static_cast<Eigen::Index>(other - nb), -w);
+        diagonal[row] += w;
+        const auto col = static_cast<std::int32_t>(other);
+        std::int32_t e = start[row];
+        const std::int32_t e_end = start[row] + used[row];
+        while (e < e_end && column[static_cast<std::size_t>(e)] != col) ++e;
+        if (e == e_end) column[static_cast<std::size_t>(e)] = col, ++used[row];
+        weight[static_cast<std::size_t>(e)] += w;
       }
     }
   }
   MultilevelSolver::Matrix a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-  a.setFromTriplets(triplets.begin(), triplets.end());
+  {
+    std::vector<std::pair<std::int32_t, double>> entries;
+    std::vector<std::int32_t> outer(m + 1, 0);
+    std::vector<std::int32_t> inner;
+    std::vector<double> values;
+    inner.reserve(static_cast<std::size_t>(start[m]) / 2 + m);
+    values.reserve(inner.capacity());
+    for (std::size_t row = 0; row < m; ++row) {
+      entries.assign(1, {static_cast<std::int32_t>(row), diagonal[row]});
+      for (std::int32_t e = start[row]; e < start[row] + used[row]; ++e) {
+        const auto other = static_cast<std::size_t>(column[static_cast<std::size_t>(e)]);
+        const double w = weight[static_cast<std::size_t>(e)];
+        if (other < nb) rhs.row(static_cast<Eigen::Index>(row)) += w * uv[other].transpose();
+        else entries.emplace_back(static_cast<std::int32_t>(other - nb), -w);
+      }
+      std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      for (const auto& [col, value] : entries) inner.push_back(col), values.push_back(value);
+      outer[row + 1] = static_cast<std::int32_t>(inner.size());
+    }
+    a = Eigen::Map<const MultilevelSolver::Matrix>(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m),
+                                                  static_cast<Eigen::Index>(inner.size()), outer.data(), inner.data(), values.data());
+  }
   auto store = [&](const Eigen::MatrixX2d& x) {
     for (std::size_t i = 0; i < m; ++i)
       uv[nb + i] = Vec2(std::clamp(x(static_cast<Eigen::Index>(i), 0), 0.0, 1.0), std::clamp(x(static_cast<Eigen::Index>(i), 1), 0.0, 1.0));
