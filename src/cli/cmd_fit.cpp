@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -56,9 +57,23 @@ struct FitArgs {
   bool quiet = false;
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+// Wall time and process CPU time (all threads: std::clock) of the report's stages. On a shared
+// machine the wall times grow with the load, the CPU times much less.
+struct Stopwatch {
+  std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
+  std::clock_t cpu = std::clock();
+  double wall_seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count(); }
+  double cpu_seconds() const { return static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC; }
+};
+
+struct StageTimes {
+  nlohmann::json wall = nlohmann::json::object(), cpu = nlohmann::json::object();
+  //! Adds the time since `since` to the stage (stages met twice, such as cut and fit, add up).
+  void add(const std::string& stage, const Stopwatch& since) {
+    wall[stage] = wall.value(stage, 0.0) + since.wall_seconds();
+    cpu[stage] = cpu.value(stage, 0.0) + since.cpu_seconds();
+  }
+};
 
 nlohmann::json quality_json(const QuadQuality& q) {
   return {{"quads", q.quads}, {"angle_min", q.angle_min}, {"angle_max", q.angle_max}, {"angle_median", q.angle_median},
@@ -94,11 +109,11 @@ Stats stats(const std::vector<double>& d, std::size_t n) {
 }
 
 int run_fit(const FitArgs& args) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch start;
   std::optional<tbb::global_control> threads;
   if (args.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(args.threads));
   Progress progress(args.quiet);
-  nlohmann::json seconds = nlohmann::json::object();
+  StageTimes seconds;
 
   // 0. Everything that can be checked before the work: output extensions, the unit, the scripts.
   std::vector<std::filesystem::path> outputs(args.outputs.begin(), args.outputs.end());
@@ -112,10 +127,14 @@ int run_fit(const FitArgs& args) {
   // 1. Read and check the mesh.
   progress.stage("read");
   const LoadedMesh loaded = load_mesh_or_throw(args.input.input, args.input.load_options());
-  seconds["read"] = loaded.read_seconds;
-  seconds["build"] = loaded.build_seconds;
+  seconds.wall["read"] = loaded.read_seconds;
+  seconds.wall["build"] = loaded.build_seconds;
+  seconds.cpu["read"] = loaded.read_cpu_seconds;
+  seconds.cpu["build"] = loaded.build_cpu_seconds;
   const std::shared_ptr<const SurfaceMesh> input(std::shared_ptr<const SurfaceMesh>(), &loaded.build.mesh);
+  Stopwatch t0;
   const MeshInfo info = compute_mesh_info(*input);
+  seconds.add("info", t0);
   if (!args.product.empty()) export_options.cad.product_name = args.product;
   else export_options.cad.product_name = std::filesystem::path(loaded.source).stem().string();
 
@@ -125,35 +144,38 @@ int run_fit(const FitArgs& args) {
   std::size_t tiles = 0, refinements = 0;
   if (args.layout.empty()) {
     progress.stage("segment");
+    t0 = {};
     SegmentedLayout segmented = segment_layout(input, segment_options);
-    seconds["tiles"] = segmented.tiles_seconds;
-    seconds["layout"] = segmented.layout_seconds;
+    seconds.wall["tiles"] = segmented.tiles_seconds;  // the CPU time is the sum, "segment"
+    seconds.wall["layout"] = segmented.layout_seconds;
+    seconds.cpu["segment"] = t0.cpu_seconds();
     tiles = segmented.tiled.tiles.n_tiles();
     refinements = segmented.tiled.refined_because.size() + segmented.refined_because.size();
     layout = std::move(segmented.rough.layout);
   } else {
     progress.stage("layout");
-    auto t0 = std::chrono::steady_clock::now();
+    t0 = {};
     layout = load_layout(args.layout, input);
-    seconds["layout"] = seconds_since(t0);
+    seconds.add("layout", t0);
   }
   const std::size_t corners = layout.n_alive_corners();
 
   // 3. The user's edits (paper 2.4), replayed in order; all or nothing.
   if (script) {
     progress.stage("edits");
-    auto t0 = std::chrono::steady_clock::now();
+    t0 = {};
     EditScriptOptions edit_options;
     edit_options.segment = segment_options;
     apply_edit_script(layout, *script, edit_options);
-    seconds["edits"] = seconds_since(t0);
+    seconds.add("edits", t0);
   }
 
-  // 4. Quads only.
+  // 4. Quads only. The cut mesh made to validate the result is the one the fit needs.
   progress.stage("quadrangulate");
-  auto t0 = std::chrono::steady_clock::now();
-  const QuadrangulateReport quads = quadrangulate(layout);
-  seconds["quadrangulate"] = seconds_since(t0);
+  t0 = {};
+  std::optional<CutLayout> cut_layout;
+  const QuadrangulateReport quads = quadrangulate(layout, {}, &cut_layout);
+  seconds.add("quadrangulate", t0);
 
   // 5. Cut and fit (paper 3). With a tolerance, the layout is first subdivided (every quad into
   // four) up to --max-subdivisions times with n fixed, then n is raised.
@@ -169,30 +191,29 @@ int run_fit(const FitArgs& args) {
   fixed_n.tolerance.reset();
   const double absolute_tolerance = !args.tolerance ? 0.0 : args.absolute ? *args.tolerance : *args.tolerance * info.diagonal;
   int subdivisions = 0;
-  double cut_seconds = 0, fit_seconds = 0, subdivide_seconds = 0;
+  seconds.wall["subdivide"] = seconds.cpu["subdivide"] = 0.0;
   auto subdivide = [&] {
     progress.stage("subdivide");
-    const auto t = std::chrono::steady_clock::now();
-    subdivide_layout(layout);
+    const Stopwatch t;
+    subdivide_layout(layout, {}, &cut_layout);  // the new layout's cut; both unchanged when refused
     ++subdivisions;
-    subdivide_seconds += seconds_since(t);
+    seconds.add("subdivide", t);
   };
   for (int i = 0; i < args.subdivide; ++i) subdivide();
-  std::optional<CutLayout> cut_layout;
   std::optional<FitInput> input_of_fit;
   std::optional<FitResult> result;
   std::string subdivision_stopped;  // why automatic subdivision gave up, if it did
   for (;;) {
     progress.stage("cut");
-    auto t = std::chrono::steady_clock::now();
-    cut_layout = layout.cut();
+    Stopwatch t;
+    if (!cut_layout) cut_layout = layout.cut();
     input_of_fit = fit_input_from_layout(layout, *cut_layout);
-    cut_seconds += seconds_since(t);
+    seconds.add("cut", t);
     progress.stage("fit");
-    t = std::chrono::steady_clock::now();
+    t = {};
     const bool may_subdivide = args.tolerance && subdivisions < args.max_subdivisions && subdivision_stopped.empty();
     result = fit_patches(cut_layout->mesh, *input_of_fit, may_subdivide ? fixed_n : fit_options);
-    fit_seconds += seconds_since(t);
+    seconds.add("fit", t);
     if (!may_subdivide) break;
     if (result->report.max_distance <= absolute_tolerance) {
       result->report.tolerance = absolute_tolerance;
@@ -205,9 +226,6 @@ int run_fit(const FitArgs& args) {
       subdivision_stopped = e.what();  // too coarse somewhere: raise n instead
     }
   }
-  seconds["cut"] = cut_seconds;
-  seconds["fit"] = fit_seconds;
-  seconds["subdivide"] = subdivide_seconds;
   const CutLayout& cut = *cut_layout;
   const FitInput& fit_input = *input_of_fit;
   const FitResult& fitted = *result;
@@ -215,24 +233,24 @@ int run_fit(const FitArgs& args) {
 
   // 6. Deviation of the input's vertices (the cut mesh keeps them first, with their indices).
   progress.stage("deviation");
-  t0 = std::chrono::steady_clock::now();
+  t0 = {};
   const std::vector<double> distances = vertex_deviation(cut.mesh, fit_input, fitted.network);
   const std::size_t n_input = input->n_vertices();
   const Stats dev = stats(distances, n_input);
-  seconds["deviation"] = seconds_since(t0);
+  seconds.add("deviation", t0);
 
   // 7. Outputs: the shape is built and checked once, each file is written whole or not at all.
   progress.stage("export");
-  t0 = std::chrono::steady_clock::now();
+  t0 = {};
   std::optional<ShapeSummary> shape;
   if (!outputs.empty()) shape = export_network(outputs, fitted.network, fit_input.patch_sides, export_options);
   if (!args.deviation.empty()) {
     const double scale = args.deviation_scale ? *args.deviation_scale : fr.tolerance ? *fr.tolerance : std::max(dev.max, 1e-300);
     write_deviation_ply(args.deviation, *input, std::vector<double>(distances.begin(), distances.begin() + n_input), scale);
   }
-  seconds["export"] = seconds_since(t0);
+  seconds.add("export", t0);
   progress.done();
-  seconds["total"] = seconds_since(start);
+  seconds.add("total", start);
 
   const double diagonal = info.diagonal;
   auto relative = [&](double d) { return diagonal > 0 ? d / diagonal : 0.0; };
@@ -278,7 +296,10 @@ int run_fit(const FitArgs& args) {
     j["outputs"] = args.outputs;
     if (!args.deviation.empty()) j["deviation_ply"] = args.deviation;
     j["problems"] = problems_json(loaded.build);
-    j["seconds"] = seconds;
+    j["seconds"] = seconds.wall;
+    j["fit_seconds"] = {{"parametrization", fr.seconds.parametrization}, {"assembly", fr.seconds.assembly},
+                        {"solve", fr.seconds.solve}, {"projection", fr.seconds.projection}, {"total", fr.seconds.total}};
+    j["cpu_seconds"] = seconds.cpu;
     j["peak_rss_bytes"] = peak_rss_bytes();
     write_json_file(args.report, j);
   }
@@ -300,7 +321,7 @@ int run_fit(const FitArgs& args) {
                 << shape->solids << " solids, " << shape->free_edges << " free edges\n";
     for (const auto& o : args.outputs) std::cout << "written: " << o << "\n";
     if (!args.deviation.empty()) std::cout << "written: " << args.deviation << "\n";
-    std::cout << "time: " << seconds["total"].get<double>() << " s\n";
+    std::cout << "time: " << seconds.wall["total"].get<double>() << " s\n";
   }
   if (!subdivision_stopped.empty() && !args.quiet)
     std::cerr << "meshfit: note: the layout could not be subdivided further (" << subdivision_stopped << "); raised n instead\n";

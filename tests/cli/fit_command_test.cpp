@@ -104,6 +104,24 @@ TEST(FitCommand, results_do_not_depend_on_the_thread_count) {
   EXPECT_EQ(test::read_file(dir / "one.json"), test::read_file(dir / "two.json"));
 }
 
+TEST(FitCommand, report_times_every_stage_in_wall_and_cpu_seconds) {
+  test::TempDir dir;
+  const Fitted f = fit("shape:torus", dir, {"-o", (dir / "t.step").string()});
+  ASSERT_EQ(f.run.exit_code, 0) << f.run.err;
+  for (const char* stage : {"read", "build", "info", "quadrangulate", "cut", "fit", "deviation", "export", "total"}) {
+    for (const char* clock : {"seconds", "cpu_seconds"}) {
+      ASSERT_TRUE(f.report[clock].contains(stage)) << clock << " " << stage;
+      EXPECT_GE(f.report[clock][stage].get<double>(), 0.0) << clock << " " << stage;
+      EXPECT_LE(f.report[clock][stage].get<double>(), f.report[clock]["total"].get<double>()) << clock << " " << stage;
+    }
+  }
+  EXPECT_TRUE(f.report["seconds"].contains("tiles") && f.report["seconds"].contains("layout"));
+  EXPECT_TRUE(f.report["cpu_seconds"].contains("segment"));
+  EXPECT_GT(f.report["cpu_seconds"]["total"].get<double>(), 0.0);
+  for (const char* part : {"parametrization", "assembly", "solve", "projection", "total"})
+    EXPECT_GE(f.report["fit_seconds"][part].get<double>(), 0.0) << part;
+}
+
 TEST(FitCommand, a_saved_layout_fits_like_the_segmentation_it_came_from) {
   test::TempDir dir;
   ASSERT_EQ(test::run_cli({"segment", "shape:genus2", "-o", (dir / "layout.json").string()}).exit_code, 0);

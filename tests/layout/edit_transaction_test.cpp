@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include "layout_test_util.h"
 
 namespace meshfit {
@@ -46,6 +48,21 @@ TEST(EditTransaction, topology_errors_of_the_edit_become_refusals) {
     throw TopologyError("no room");
   }), EditRefused);
   test::expect_same_layout(layout, before);
+}
+
+TEST(EditTransaction, hands_back_the_cut_it_validated_and_keeps_the_old_one_when_refused) {
+  PatchLayout layout = test::four_quads();
+  std::optional<CutLayout> cut;
+  // Dropping a side leaves a patch whose sides do not meet: refused, the cut untouched.
+  EXPECT_THROW(apply_edit(layout, "drop side", [](PatchLayout& l) { l.patches[0].sides.pop_back(); }, &cut), EditRefused);
+  EXPECT_FALSE(cut.has_value());
+  apply_edit(layout, "nothing", [](PatchLayout&) {}, &cut);
+  ASSERT_TRUE(cut.has_value());
+  test::expect_same_cut(*cut, layout.cut());
+  const CutLayout kept = *cut;
+  EXPECT_THROW(apply_edit(layout, "drop side", [](PatchLayout& l) { l.patches[0].sides.pop_back(); }, &cut), EditRefused);
+  ASSERT_TRUE(cut.has_value());
+  test::expect_same_cut(*cut, kept);
 }
 
 TEST(EditTransaction, unknown_and_removed_ids_are_invalid_input) {

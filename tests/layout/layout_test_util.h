@@ -1,6 +1,7 @@
 #pragma once
 // Layouts built by hand on meshes made in code, for the layout tests.
 
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <memory>
@@ -302,6 +303,19 @@ inline void expect_same_layout(const PatchLayout& a, const PatchLayout& b) {
       EXPECT_EQ(a.patches[i].sides, b.patches[i].sides) << "patch " << i;
     }
   }
+}
+
+//! The same cut mesh (positions bitwise, triangles, opposites), face origins and patches, and chains.
+inline void expect_same_cut(const CutLayout& a, const CutLayout& b) {
+  const SurfaceMesh &m = a.mesh, &n = b.mesh;
+  ASSERT_EQ(m.n_vertices(), n.n_vertices());
+  ASSERT_EQ(m.n_faces(), n.n_faces());
+  EXPECT_TRUE(std::equal(m.positions().begin(), m.positions().end(), n.positions().begin()));
+  EXPECT_TRUE(std::equal(m.triangles().begin(), m.triangles().end(), n.triangles().begin()));
+  for (std::size_t h = 0; h < m.n_halfedges(); ++h) ASSERT_EQ(m.opposite(Halfedge(h)), n.opposite(Halfedge(h))) << "halfedge " << h;
+  EXPECT_EQ(a.face_origin, b.face_origin);
+  EXPECT_EQ(a.face_patch, b.face_patch);
+  EXPECT_EQ(a.curve_vertices, b.curve_vertices);
 }
 
 }  // namespace meshfit::test

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 
 #include "layout/layout_test_util.h"
 #include "layout/quad_check.h"
@@ -56,6 +57,18 @@ TEST(Quadrangulate, without_merging_every_triangle_is_split) {
   const QuadrangulateReport r = expect_quadrangulated(l, o);
   EXPECT_EQ(r.triangles_split, 8u);
   EXPECT_EQ(r.quads_after, 24u);
+}
+
+TEST(Quadrangulate, hands_back_the_cut_of_its_result) {
+  for (PatchLayout l : {test::triangle_beside_quad(8), test::octahedron(3), test::four_quads()}) {
+    std::optional<CutLayout> cut;
+    quadrangulate(l, {}, &cut);
+    ASSERT_TRUE(cut.has_value());
+    test::expect_same_cut(*cut, l.cut());
+    subdivide_layout(l, {}, &cut);
+    ASSERT_TRUE(cut.has_value());
+    test::expect_same_cut(*cut, l.cut());
+  }
 }
 
 TEST(Quadrangulate, subdivision_makes_four_quads_of_each_quad) {

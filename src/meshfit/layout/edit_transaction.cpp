@@ -3,9 +3,18 @@
 namespace meshfit {
 namespace detail {
 
-void check_edited_layout(PatchLayout& edited, std::string_view operation) {
+void check_edited_layout(PatchLayout& edited, std::string_view operation, std::optional<CutLayout>* cut) {
   edited.update_wings();
-  const std::vector<LayoutViolation> violations = validate_layout(edited);
+  if (cut) {
+    // cut() fails on the layouts that the validator reports (it stops at the first problem):
+    // those are validated without it, so the messages are the same either way.
+    try {
+      cut->emplace(edited.cut());
+    } catch (const TopologyError&) {
+      cut->reset();
+    }
+  }
+  const std::vector<LayoutViolation> violations = validate_layout(edited, cut && *cut ? &**cut : nullptr);
   if (violations.empty()) return;
   std::string message = std::string(operation) + " refused, it would break the layout:";
   for (const LayoutViolation& v : violations) message += "\n  " + v.message;

@@ -4,6 +4,7 @@
 //! the copy's winged-edge pointers are recomputed and `validate_layout` is run on it, and only a
 //! valid result replaces the layout. A refused edit leaves the layout exactly as it was.
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -22,16 +23,20 @@ class EditRefused : public TopologyError {
 
 namespace detail {
 //! Validates `edited` (after `update_wings`) and throws EditRefused listing every violation.
-void check_edited_layout(PatchLayout& edited, std::string_view operation);
+//! With `cut`, validation checks `edited.cut()` (the same cut the validator would make, plus the
+//! faces' patches) and stores it in `*cut`, so a caller that needs the cut mesh next need not cut
+//! again; `*cut` is empty when `edited.cut()` throws although validation passed.
+void check_edited_layout(PatchLayout& edited, std::string_view operation, std::optional<CutLayout>* cut = nullptr);
 }  // namespace detail
 
 //! Applies `edit` (a callable taking `PatchLayout&`) to a copy of `layout` and commits the copy
-//! when it is valid.
+//! when it is valid. With `cut`, `*cut` receives the committed layout's `cut()`, made while
+//! validating (see detail::check_edited_layout), and is left as it was when the edit is refused.
 //! \throw EditRefused (prefixed with `operation`) when the edit throws TopologyError or the result
 //!        is invalid; InvalidInputError from the edit (unknown ids, bad arguments) passes through.
 //!        In every case `layout` is unchanged.
 template <class Edit>
-void apply_edit(PatchLayout& layout, std::string_view operation, Edit&& edit) {
+void apply_edit(PatchLayout& layout, std::string_view operation, Edit&& edit, std::optional<CutLayout>* cut = nullptr) {
   PatchLayout copy = layout;
   try {
     std::forward<Edit>(edit)(copy);
@@ -40,8 +45,10 @@ void apply_edit(PatchLayout& layout, std::string_view operation, Edit&& edit) {
   } catch (const TopologyError& e) {
     throw EditRefused(std::string(operation) + ": " + e.what());
   }
-  detail::check_edited_layout(copy, operation);
+  std::optional<CutLayout> validated;
+  detail::check_edited_layout(copy, operation, cut ? &validated : nullptr);
   layout = std::move(copy);
+  if (cut) *cut = std::move(validated);
 }
 
 //! The live patch / curve / corner with this id.

@@ -394,7 +394,7 @@ QuadQuality quad_quality(const PatchLayout& layout) {
   return q;
 }
 
-QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOptions& options) {
+QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOptions& options, std::optional<CutLayout>* cut) {
   QuadrangulateReport report;
   for (const Patch& p : layout.patches)
     if (p.alive) (p.is_triangle() ? report.triangles_before : report.quads_before)++;
@@ -403,16 +403,16 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
     report.pairs_merged = report.triangles_split = report.quads_split_two = report.quads_split_four = report.smoothed = 0;
     report.embedded_patches = 0;
     quadrangulate_in_place(l, options, report);
-  });
+  }, cut);
   report.after = quad_quality(layout);
   report.quads_after = report.after.quads;
   return report;
 }
 
-QuadrangulateReport subdivide_layout(PatchLayout& layout, QuadrangulateOptions options) {
+QuadrangulateReport subdivide_layout(PatchLayout& layout, QuadrangulateOptions options, std::optional<CutLayout>* cut) {
   options.merge = false;
   options.split_all = true;
-  return quadrangulate(layout, options);
+  return quadrangulate(layout, options, cut);
 }
 
 }  // namespace meshfit

@@ -9,6 +9,7 @@
 //! several components).
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,13 +62,16 @@ struct QuadrangulateReport {
 //! \throw EditRefused when the layout cannot be quadrangulated: a patch with no mesh vertex inside
 //!        for a centre corner, a side that crosses a single mesh face (no point to split it at), or
 //!        an invalid result (a bug); `layout` is unchanged. The message names the patch or curve.
-QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOptions& options = {});
+//! With `cut`, `*cut` receives the result's `layout.cut()`, made once while validating the result
+//! (see apply_edit), so the caller need not cut again; it is left as it was when refused.
+QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOptions& options = {},
+                                  std::optional<CutLayout>* cut = nullptr);
 
 //! One level of subdivision of the patch layout, for finer fits: every curve is split at its
 //! arc-length middle, every quad becomes four quads around a new centre corner and every triangle
 //! three (quadrangulate with `merge = false, split_all = true`). Patch count x4 for quads.
 //! \throw EditRefused as quadrangulate (a patch too coarse for a centre corner); `layout` is unchanged.
-QuadrangulateReport subdivide_layout(PatchLayout& layout, QuadrangulateOptions options = {});
+QuadrangulateReport subdivide_layout(PatchLayout& layout, QuadrangulateOptions options = {}, std::optional<CutLayout>* cut = nullptr);
 
 //! The quad-shape statistics of a layout.
 QuadQuality quad_quality(const PatchLayout& layout);

@@ -20,7 +20,8 @@ struct LoadedMesh {
   std::size_t soup_vertices = 0;  //!< as the file said
   std::size_t soup_faces = 0;
   BuildResult build;              //!< mesh, problems, origins
-  double read_seconds = 0, build_seconds = 0;
+  double read_seconds = 0, build_seconds = 0;          //!< wall time
+  double read_cpu_seconds = 0, build_cpu_seconds = 0;  //!< process CPU time (std::clock)
 };
 
 //! Reads `input` (a mesh file, or "shape:NAME" for a built-in shape) and builds the mesh.
