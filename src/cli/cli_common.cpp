@@ -5,6 +5,7 @@
 #include <map>
 
 #include "meshfit/core/atomic_file.h"
+#include "meshfit/core/error.h"
 #include "meshfit/segmentation/corners.h"
 
 namespace meshfit::cli {
@@ -34,12 +35,34 @@ void SegmentationArgs::add_to(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag("--no-smooth", no_smooth, "keep every curve's shortest path (no plane smoothing, Fig. 2)");
+  app.add_option("--patch-size", patch_size,
+                 "largest tile radius (distance over the surface from a tile's site), as a fraction of the bounding-box diagonal: "
+                 "more corners are added by farthest-point sampling until no face is farther; 0: only the corners the topology needs")
+      ->capture_default_str();
+  app.add_option("--min-patch-faces", min_patch_faces,
+                 "--patch-size adds no corner once there is a tile per this many faces (finer tiles than the mesh's data "
+                 "fit worse); 0: no limit")
+      ->capture_default_str();
+  app.add_option("--crease-angle", crease_angle,
+                 "put corners where creases (edges whose faces' normals differ by more than this many degrees) meet or end, "
+                 "and along them every 2 x --patch-size; 0: off")
+      ->capture_default_str();
 }
 
 SegmentLayoutOptions SegmentationArgs::options() const {
+  // Out-of-range values are bad input (exit 3), said before any work.
+  if (!(patch_size >= 0 && patch_size <= 10))
+    throw InvalidInputError("--patch-size " + std::to_string(patch_size) + ": expected a fraction of the diagonal in [0, 10] (0: off)");
+  if (!(min_patch_faces >= 0 && min_patch_faces <= 1e9))
+    throw InvalidInputError("--min-patch-faces " + std::to_string(min_patch_faces) + ": expected a number of faces >= 0 (0: no limit)");
+  if (!(crease_angle == 0 || (crease_angle > 0 && crease_angle < 180)))
+    throw InvalidInputError("--crease-angle " + std::to_string(crease_angle) + ": expected degrees in (0, 180), or 0 for off");
   SegmentLayoutOptions o;
   o.tiles.tiles.seed = seed;
   o.tiles.tiles.disk_test = disk_test;
+  o.tiles.tiles.max_tile_radius = patch_size;
+  o.tiles.tiles.crease_angle = crease_angle;
+  o.tiles.tiles.min_tile_faces = min_patch_faces;
   o.tiles.max_refinements = max_refinements;
   o.tiles.snap.tolerance = corner_tolerance;
   if (!corners.empty()) o.tiles.corners = read_corner_points(corners);  // IoError (exit 3) for a missing file

@@ -29,7 +29,7 @@ struct InputOptions {
 };
 
 //! The automatic segmentation's options (paper 2.1-2.3), shared by `segment` and `fit`: user
-//! corners, seed, disk test, refinement bound, smoothing.
+//! corners, seed, disk test, refinement bound, smoothing, patch size, crease corners.
 struct SegmentationArgs {
   std::string corners;
   std::optional<double> corner_tolerance;
@@ -37,6 +37,15 @@ struct SegmentationArgs {
   DiskTest disk_test = DiskTest::exact;
   int max_refinements = SegmentTilesOptions{}.max_refinements;
   bool no_smooth = false;
+  //! TileOptions::max_tile_radius; the CLI default is chosen on the dev corpus (README).
+  double patch_size = default_patch_size;
+  //! TileOptions::crease_angle (degrees, 0: no crease corners).
+  double crease_angle = default_crease_angle;
+  //! TileOptions::min_tile_faces.
+  double min_patch_faces = default_min_patch_faces;
+  static constexpr double default_patch_size = 0.1;
+  static constexpr double default_min_patch_faces = 200;
+  static constexpr double default_crease_angle = 45;
   void add_to(CLI::App& app);
   //! The options, with the corner file read (IoError / InvalidInputError naming it).
   SegmentLayoutOptions options() const;

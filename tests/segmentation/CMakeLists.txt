@@ -1,6 +1,7 @@
 meshfit_test(dual_graph_test SOURCES dual_graph_test.cpp)
 meshfit_test(corners_test SOURCES corners_test.cpp)
 meshfit_test(grow_tiles_test SOURCES grow_tiles_test.cpp)
+meshfit_test(tile_size_test SOURCES tile_size_test.cpp)
 meshfit_test(segment_tiles_test SOURCES segment_tiles_test.cpp)
 meshfit_test(validate_tiles_test SOURCES validate_tiles_test.cpp)
 meshfit_test(tiles_corpus_test SOURCES tiles_corpus_test.cpp LABELS corpus)

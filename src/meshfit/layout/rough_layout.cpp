@@ -9,6 +9,7 @@
 #include <map>
 #include <queue>
 #include <string>
+#include <tuple>
 
 #include "meshfit/core/error.h"
 #include "meshfit/layout/detail/disk_embedding.h"
@@ -268,6 +269,13 @@ class Builder {
           chosen_for[vs] = t;
         }
       }
+    }
+    // A corner placed for a vertex (on a crease) sits on it when its tile owns it.
+    for (std::size_t t = 0; t < n_tiles; ++t) {
+      const Vertex v = tiles_.corners[t].vertex;
+      if (!v.valid() || v.index() >= m_.n_vertices() || owner_[v.index()] != static_cast<int>(t)) continue;
+      if (boundary_tile[t] && !m_.is_boundary(v)) continue;
+      best[t] = v;
     }
     // Every tile without a place for its corner is reported at once, so one refinement fixes them all.
     std::vector<Face> stuck;
@@ -617,6 +625,19 @@ class Builder {
   // point, walked inside the two patches it separates, unless the plane curve leaves them, is
   // degenerate or meets another curve. Since every other curve stays where it is or moves only
   // inside its own two patches, the layout stays valid.
+  // Whether no point of the path (snapped, as the cut will use it) comes twice: snapping can move
+  // two edge points apart along the walk onto one vertex.
+  bool visits_each_point_once(const std::vector<SurfacePoint>& path) const {
+    std::vector<std::tuple<std::int32_t, std::int32_t, double>> keys;
+    keys.reserve(path.size());
+    for (const SurfacePoint& p : path) {
+      const SurfacePoint c = canonical_point(m_, p);
+      keys.emplace_back(c.vertex.value(), c.halfedge.value(), c.t);
+    }
+    std::sort(keys.begin(), keys.end());
+    return std::adjacent_find(keys.begin(), keys.end()) == keys.end();
+  }
+
   void smooth_curves(RoughLayout& r) {
     const CutLayout cut = r.layout.cut();
     std::vector<std::vector<PatchId>> face_patches(m_.n_faces());
@@ -653,7 +674,8 @@ class Builder {
         std::string why = candidate.failure;
         // Judged as the cut will make it (edge points next to a vertex move onto it).
         if (candidate.ok()) candidate.points = snap_path(m_, candidate.points, CutOptions{}.snap_fraction);
-        if (candidate.ok() && occupancy.conflicts(k, candidate.points)) why = "the plane curve meets another curve";
+        if (candidate.ok() && !visits_each_point_once(candidate.points)) why = "the plane curve passes a point twice";
+        if (why.empty() && candidate.ok() && occupancy.conflicts(k, candidate.points)) why = "the plane curve meets another curve";
         if (why.empty() && length(candidate.points) > options_.max_length_ratio * rough_length)
           why = "the plane curve is more than " + std::to_string(options_.max_length_ratio) + " times as long as the shortest path";
         if (why.empty()) {

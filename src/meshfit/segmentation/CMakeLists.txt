@@ -2,6 +2,7 @@ meshfit_module(segmentation
   SOURCES
     dual_graph.cpp
     corners.cpp
+    creases.cpp
     grow_tiles.cpp
     segment_tiles.cpp
     validate_tiles.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <iterator>
 #include <limits>
 #include <random>
@@ -11,6 +12,7 @@
 #include "meshfit/core/assert.h"
 #include "meshfit/core/error.h"
 #include "meshfit/mesh/topology.h"
+#include "meshfit/segmentation/creases.h"
 #include "meshfit/segmentation/dual_graph.h"
 
 namespace meshfit {
@@ -26,6 +28,8 @@ const char* corner_reason_name(CornerReason reason) {
     case CornerReason::closed_chain: return "closed_chain";
     case CornerReason::more_than_four: return "more_than_four";
     case CornerReason::few_tile_vertices: return "few_tile_vertices";
+    case CornerReason::crease: return "crease";
+    case CornerReason::size: return "size";
   }
   return "unknown";
 }
@@ -135,6 +139,8 @@ class TileGrower {
   std::string vertex_where(Vertex v) const {
     return "vertex " + std::to_string(v.value()) + " at " + vec_text(mesh_.position(v));
   }
+  void add_size_corners(double radius);
+  double bounding_diagonal() const;
   [[noreturn]] void fail(GrowthBound bound, const std::string& text, const std::vector<Candidate>& found) const;
 
   const SurfaceMesh& mesh_;
@@ -181,7 +187,7 @@ void TileGrower::add_corners(const std::vector<Candidate>& found, int round) {
   faces.reserve(found.size());
   for (const auto& c : found) {
     const auto id = static_cast<std::int32_t>(corners_.size());
-    corners_.push_back({Face(c.face), c.reason, round});
+    corners_.push_back({Face(c.face), c.reason, round, Vertex(c.reason == CornerReason::crease ? c.vertex : -1)});
     tile_of_site_[static_cast<std::size_t>(c.face)] = id;
     loop_face_.push_back(-1);
     needs_replay_.push_back(0);
@@ -542,6 +548,43 @@ void TileGrower::fail(GrowthBound bound, const std::string& text, const std::vec
   throw TileGrowthError(s.str(), bound, std::move(failures));
 }
 
+double TileGrower::bounding_diagonal() const {
+  Vec3 lo = mesh_.position(Vertex(0)), hi = lo;
+  for (const Vec3& p : mesh_.positions()) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return (hi - lo).norm();
+}
+
+// Farthest-point sampling: a lazy max-heap of (distance, face). Distances only fall as sites are
+// added, so an entry whose distance is still current belongs to the farthest face.
+void TileGrower::add_size_corners(double radius) {
+  std::vector<std::pair<double, std::int32_t>> heap;
+  heap.reserve(nf_);
+  for (std::size_t f = 0; f < nf_; ++f)
+    if (dist(static_cast<std::int32_t>(f)) > radius) heap.push_back({dist(static_cast<std::int32_t>(f)), static_cast<std::int32_t>(f)});
+  std::make_heap(heap.begin(), heap.end());
+  std::size_t limit = max_corners_ / 2;
+  if (options_.min_tile_faces > 0)
+    limit = std::min(limit, static_cast<std::size_t>(static_cast<double>(nf_) / options_.min_tile_faces));
+  std::vector<Candidate> one(1);
+  while (!heap.empty() && corners_.size() < limit) {
+    std::pop_heap(heap.begin(), heap.end());
+    const auto [d, f] = heap.back();
+    heap.pop_back();
+    if (dist(f) != d) {
+      if (dist(f) > radius) {
+        heap.push_back({dist(f), f});
+        std::push_heap(heap.begin(), heap.end());
+      }
+      continue;
+    }
+    one[0] = {CornerReason::size, f, -1, ""};
+    add_corners(one, 0);
+  }
+}
+
 TilePartition TileGrower::run() {
   // Initial sites: the user's faces, then one seeded pick in every component without one.
   std::vector<Candidate> initial;
@@ -555,9 +598,24 @@ TilePartition TileGrower::run() {
         throw InvalidInputError("corners " + std::to_string(j) + " and " + std::to_string(i) + " are both on " + face_where(f.value()));
     initial.push_back({CornerReason::user, f.value(), -1, ""});
   }
+  const double diagonal = bounding_diagonal();
+  if (options_.crease_angle != 0) {
+    // Corners where creases meet or end and along them (after the user's, whose faces they keep off).
+    const double spacing = options_.crease_spacing > 0     ? options_.crease_spacing * diagonal
+                           : options_.max_tile_radius > 0 ? 2 * options_.max_tile_radius * diagonal
+                                                          : std::numeric_limits<double>::max();
+    const double separation = spacing < std::numeric_limits<double>::max() ? spacing / 4 : 0.05 * diagonal;
+    std::size_t kept = 0;
+    for (const CreaseCorner& c : crease_corners(mesh_, find_creases(mesh_, options_.crease_angle), spacing, separation))
+      if (kept < max_corners_ / 2 &&
+          std::find(options_.corner_faces.begin(), options_.corner_faces.end(), c.face) == options_.corner_faces.end()) {
+        initial.push_back({CornerReason::crease, c.face.value(), -1, "", c.vertex.value()});
+        ++kept;
+      }
+  }
   const FaceComponents comps = face_components(mesh_);
   std::vector<std::uint8_t> has_corner(comps.count, 0);
-  for (const Face f : options_.corner_faces) has_corner[static_cast<std::size_t>(comps.component[f.index()])] = 1;
+  for (const Candidate& c : initial) has_corner[static_cast<std::size_t>(comps.component[static_cast<std::size_t>(c.face)])] = 1;
   std::vector<std::size_t> offset(comps.count + 1, 0);
   for (std::size_t f = 0; f < nf_; ++f) ++offset[static_cast<std::size_t>(comps.component[f]) + 1];
   for (std::size_t c = 0; c < comps.count; ++c) offset[c + 1] += offset[c];
@@ -574,6 +632,7 @@ TilePartition TileGrower::run() {
   }
   if (initial.size() > max_corners_) fail(GrowthBound::corners, "more than " + std::to_string(max_corners_) + " corners", initial);
   add_corners(initial, 0);
+  if (options_.max_tile_radius > 0) add_size_corners(options_.max_tile_radius * diagonal);
 
   std::vector<Candidate> found;
   for (int round = 1;; ++round) {
@@ -629,6 +688,12 @@ TilePartition TileGrower::run() {
 
 TilePartition grow_tiles(const SurfaceMesh& mesh, const TileOptions& options) {
   if (mesh.empty()) throw InvalidInputError("cannot grow tiles on an empty mesh");
+  if (!(options.max_tile_radius >= 0) || !std::isfinite(options.max_tile_radius))
+    throw InvalidInputError("the largest tile radius must be a non-negative fraction of the diagonal, not " + std::to_string(options.max_tile_radius));
+  if (!(options.min_tile_faces >= 0) || !std::isfinite(options.min_tile_faces))
+    throw InvalidInputError("the smallest number of faces per tile must be non-negative, not " + std::to_string(options.min_tile_faces));
+  if (!(options.crease_spacing >= 0) || !std::isfinite(options.crease_spacing))
+    throw InvalidInputError("the crease corner spacing must be a non-negative fraction of the diagonal, not " + std::to_string(options.crease_spacing));
   TileGrower grower(mesh, options);
   return grower.run();
 }

@@ -39,6 +39,23 @@ struct TileOptions {
   int max_rounds = 500;
   //! ... or when the number of corners would exceed this (0: max(64, #F / 8)).
   std::size_t max_corners = 0;
+  //! Crease corners (creases.h), after the user's: 0 for none, else the angle in degrees between
+  //! two faces' normals above which their edge is a crease. Crease corners on a user corner's face
+  //! are dropped; a component with crease corners gets no seed.
+  double crease_angle = 0;
+  //! Largest spacing of the crease corners along a crease, as a fraction of the bounding-box
+  //! diagonal; 0: twice max_tile_radius (and when that is 0 too, only where creases meet or end).
+  //! Crease corners keep a quarter of the spacing apart, and crease lines shorter than half the
+  //! spacing are ignored (crease_corners' min_separation); with no spacing, 0.05 of the diagonal.
+  double crease_spacing = 0;
+  //! Tile size bound, by farthest-point sampling after the user, crease and seed corners: while a
+  //! face is farther than this from every site (dual-graph distance, as a fraction of the
+  //! bounding-box diagonal), the farthest face becomes a site (CornerReason::size). At most half of
+  //! max_corners are used so. 0: no bound (only the corners the topology needs).
+  double max_tile_radius = 0;
+  //! ... and no size corner is added once there are #F / min_tile_faces tiles: finer tiles than the
+  //! data supports (fewer mesh vertices per patch than control points) fit worse, not better. 0: no limit.
+  double min_tile_faces = 0;
 };
 
 //! Which bound stopped tile growth.

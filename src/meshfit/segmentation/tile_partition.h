@@ -25,8 +25,10 @@ enum class CornerReason {
   closed_chain,       //!< two tiles shared a boundary chain that is a closed loop (no end to put a tile vertex on)
   more_than_four,     //!< more than four tiles met at this mesh vertex: site on a face around it
   few_tile_vertices,  //!< a tile had fewer than three tile vertices on its boundary: site on its farthest boundary face
+  crease,             //!< on a crease: where creases meet or end, or sampled along one (TileOptions::crease_angle)
+  size,               //!< the face farthest from every site, while tiles were larger than TileOptions::max_tile_radius
 };
-inline constexpr int n_corner_reasons = 9;
+inline constexpr int n_corner_reasons = 11;
 
 //! Stable lowercase name ("non_disk") used in JSON and messages.
 const char* corner_reason_name(CornerReason reason);
@@ -35,7 +37,10 @@ const char* corner_reason_name(CornerReason reason);
 struct Corner {
   Face face;            //!< the site; the paper's corner point is this face's centroid
   CornerReason reason;  //!< why it was added
-  int round = 0;        //!< growth round in which it was added (0: user and seed corners)
+  int round = 0;        //!< growth round in which it was added (0: user, crease, seed and size corners)
+  //! The mesh vertex the layout's corner should sit on (a crease corner's vertex, on `face`), when
+  //! the tile owns it; invalid: the tile's vertex nearest the site's centroid.
+  Vertex vertex;
 };
 
 //! The partition of every face of a mesh into tiles.
