@@ -11,6 +11,7 @@ meshfit_module(layout
     merge_patches.cpp
     split_patch.cpp
     quadrangulate.cpp
+    refine_layout.cpp
     edit_routing.cpp
     edit_corner.cpp
     edit_curve.cpp

@@ -9,6 +9,7 @@
 
 #include "meshfit/layout/detail/patch_surgery.h"
 #include "meshfit/layout/merge_patches.h"
+#include "meshfit/layout/refine_layout.h"
 #include "meshfit/segmentation/cut_mesh.h"
 
 namespace meshfit {
@@ -412,7 +413,25 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
 QuadrangulateReport subdivide_layout(PatchLayout& layout, QuadrangulateOptions options) {
   options.merge = false;
   options.split_all = true;
-  return quadrangulate(layout, options);
+  // Room for the middles of the curves that cross a single face: a finer mesh around them; and
+  // when a patch has no vertex inside for its centre, a finer mesh along every curve (twice at most).
+  std::vector<CurveId> around = curves_crossing_single_face(layout);
+  PatchLayout finer;
+  for (int pass = 0;; ++pass) {
+    if (!around.empty()) finer = refine_layout_mesh(pass == 0 ? layout : finer, around);
+    PatchLayout& target = around.empty() ? layout : finer;
+    try {
+      const QuadrangulateReport report = quadrangulate(target, options);  // refused: `target` is unchanged
+      if (!around.empty()) layout = std::move(finer);
+      return report;
+    } catch (const EditRefused&) {
+      if (pass == 2) throw;
+      if (around.empty()) finer = layout;
+      around.clear();
+      for (std::size_t k = 0; k < finer.curves.size(); ++k)
+        if (finer.curves[k].alive) around.push_back(CurveId(k));
+    }
+  }
 }
 
 }  // namespace meshfit

@@ -65,7 +65,11 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
 
 //! One level of subdivision of the patch layout, for finer fits: every curve is split at its
 //! arc-length middle, every quad becomes four quads around a new centre corner and every triangle
-//! three (quadrangulate with `merge = false, split_all = true`). Patch count x4 for quads.
+//! three (quadrangulate with `merge = false, split_all = true`). Patch count x4 for quads. When a
+//! curve crosses a single mesh face (no point inside for its middle), the layout first moves to a
+//! finer mesh around such curves (refine_layout_mesh), and when a patch is too coarse for its centre
+//! corner, along every curve (up to two passes): `layout.base_ptr()` is then a new mesh with
+//! the old one's vertices first and the same point set.
 //! \throw EditRefused as quadrangulate (a patch too coarse for a centre corner); `layout` is unchanged.
 QuadrangulateReport subdivide_layout(PatchLayout& layout, QuadrangulateOptions options = {});
 
