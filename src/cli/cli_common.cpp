@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <map>
+#include <sstream>
 
 #include "meshfit/core/atomic_file.h"
 #include "meshfit/core/error.h"
@@ -21,6 +22,16 @@ LoadOptions InputOptions::load_options() const {
   return o;
 }
 
+namespace {
+
+std::string number_text(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+}  // namespace
+
 void SegmentationArgs::add_to(CLI::App& app) {
   app.add_option("--corners", corners, "corner points: lines of 'x y z' (# comments) or JSON {\"corners\": [[x,y,z],...]}");
   app.add_option("--corner-tolerance", corner_tolerance,
@@ -37,31 +48,32 @@ void SegmentationArgs::add_to(CLI::App& app) {
   app.add_flag("--no-smooth", no_smooth, "keep every curve's shortest path (no plane smoothing, Fig. 2)");
   app.add_option("--patch-size", patch_size,
                  "largest tile radius (distance over the surface from a tile's site), as a fraction of the bounding-box diagonal: "
-                 "more corners are added by farthest-point sampling until no face is farther; 0: only the corners the topology needs")
-      ->capture_default_str();
+                 "more corners are added by farthest-point sampling until no face is farther; 0: only the corners the topology needs "
+                 "(default " + number_text(default_patch_size) + ", or 0 with --corners)");
   app.add_option("--min-patch-faces", min_patch_faces,
                  "--patch-size adds no corner once there is a tile per this many faces (finer tiles than the mesh's data "
                  "fit worse); 0: no limit")
       ->capture_default_str();
   app.add_option("--crease-angle", crease_angle,
                  "put corners where creases (edges whose faces' normals differ by more than this many degrees) meet or end, "
-                 "and along them every 2 x --patch-size; 0: off")
-      ->capture_default_str();
+                 "and along them every 2 x --patch-size; 0: off (default " + number_text(default_crease_angle) + ", or 0 with --corners)");
 }
 
 SegmentLayoutOptions SegmentationArgs::options() const {
   // Out-of-range values are bad input (exit 3), said before any work.
-  if (!(patch_size >= 0 && patch_size <= 10))
-    throw InvalidInputError("--patch-size " + std::to_string(patch_size) + ": expected a fraction of the diagonal in [0, 10] (0: off)");
+  const double size = patch_size.value_or(corners.empty() ? default_patch_size : 0.0);
+  const double angle = crease_angle.value_or(corners.empty() ? default_crease_angle : 0.0);
+  if (!(size >= 0 && size <= 10))
+    throw InvalidInputError("--patch-size " + number_text(size) + ": expected a fraction of the diagonal in [0, 10] (0: off)");
   if (!(min_patch_faces >= 0 && min_patch_faces <= 1e9))
-    throw InvalidInputError("--min-patch-faces " + std::to_string(min_patch_faces) + ": expected a number of faces >= 0 (0: no limit)");
-  if (!(crease_angle == 0 || (crease_angle > 0 && crease_angle < 180)))
-    throw InvalidInputError("--crease-angle " + std::to_string(crease_angle) + ": expected degrees in (0, 180), or 0 for off");
+    throw InvalidInputError("--min-patch-faces " + number_text(min_patch_faces) + ": expected a number of faces >= 0 (0: no limit)");
+  if (!(angle == 0 || (angle > 0 && angle < 180)))
+    throw InvalidInputError("--crease-angle " + number_text(angle) + ": expected degrees in (0, 180), or 0 for off");
   SegmentLayoutOptions o;
   o.tiles.tiles.seed = seed;
   o.tiles.tiles.disk_test = disk_test;
-  o.tiles.tiles.max_tile_radius = patch_size;
-  o.tiles.tiles.crease_angle = crease_angle;
+  o.tiles.tiles.max_tile_radius = size;
+  o.tiles.tiles.crease_angle = angle;
   o.tiles.tiles.min_tile_faces = min_patch_faces;
   o.tiles.max_refinements = max_refinements;
   o.tiles.snap.tolerance = corner_tolerance;

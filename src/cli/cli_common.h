@@ -37,10 +37,11 @@ struct SegmentationArgs {
   DiskTest disk_test = DiskTest::exact;
   int max_refinements = SegmentTilesOptions{}.max_refinements;
   bool no_smooth = false;
-  //! TileOptions::max_tile_radius; the CLI default is chosen on the dev corpus (README).
-  double patch_size = default_patch_size;
-  //! TileOptions::crease_angle (degrees, 0: no crease corners).
-  double crease_angle = default_crease_angle;
+  //! TileOptions::max_tile_radius and crease_angle. Unset: the defaults below (chosen on the dev
+  //! corpus, see the README) when there are no user corners, 0 (off) with them, so that a layout
+  //! the user laid out with corners stays theirs.
+  std::optional<double> patch_size;
+  std::optional<double> crease_angle;
   //! TileOptions::min_tile_faces.
   double min_patch_faces = default_min_patch_faces;
   static constexpr double default_patch_size = 0.1;

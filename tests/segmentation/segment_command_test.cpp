@@ -1,6 +1,8 @@
 // `meshfit segment`: exit codes, the tiles PLY, the report.
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -54,6 +56,65 @@ TEST(SegmentCommand, a_corner_off_the_mesh_exits_3_naming_it) {
   EXPECT_NE(r.err.find("corner 1"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("(5, 5, 5)"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "t.ply"));
+}
+
+//! The report of `meshfit segment shape:NAME --tiles ... --report ...` with the extra options.
+nlohmann::json segment_report(const test::TempDir& dir, const std::string& shape, std::vector<std::string> extra) {
+  std::vector<std::string> args = {"segment", shape, "--tiles", (dir / "t.ply").string(), "--report", (dir / "r.json").string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const auto r = test::run_cli(args);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return r.exit_code == 0 ? nlohmann::json::parse(test::read_file(dir / "r.json")) : nlohmann::json::object();
+}
+
+TEST(SegmentCommand, patch_size_adds_size_corners_and_smaller_sizes_add_more) {
+  test::TempDir dir;
+  // Given the default (a patch size, no user corners), --patch-size 0 and a smaller size
+  const auto by_default = segment_report(dir, "shape:torus", {});
+  const auto off = segment_report(dir, "shape:torus", {"--patch-size", "0"});
+  const auto fine = segment_report(dir, "shape:torus", {"--patch-size", "0.05", "--min-patch-faces", "0"});
+  ASSERT_TRUE(by_default.contains("tiles") && off.contains("tiles") && fine.contains("tiles"));
+  // Then only the runs with a size have size corners, and the smaller size has more tiles.
+  EXPECT_GT(by_default["corners_by_reason"]["size"].get<std::size_t>(), 0u);
+  EXPECT_EQ(off["corners_by_reason"]["size"].get<std::size_t>(), 0u);
+  EXPECT_LT(off["tiles"].get<std::size_t>(), by_default["tiles"].get<std::size_t>());
+  EXPECT_LT(by_default["tiles"].get<std::size_t>(), fine["tiles"].get<std::size_t>());
+  for (const auto* j : {&by_default, &off, &fine}) EXPECT_TRUE((*j)["valid"].get<bool>());
+  // The same options give the same tiles.
+  const auto again = segment_report(dir, "shape:torus", {"--patch-size", "0.05", "--min-patch-faces", "0"});
+  EXPECT_EQ(again["tiles"], fine["tiles"]);
+  EXPECT_EQ(again["corners_by_reason"], fine["corners_by_reason"]);
+}
+
+TEST(SegmentCommand, user_corners_turn_the_automatic_sizes_off_unless_asked_for) {
+  test::TempDir dir;
+  test::write_file(dir / "c.txt", "0 0 1\n0 0 -1\n");
+  const std::string corners = (dir / "c.txt").string();
+  const auto theirs = segment_report(dir, "shape:icosphere", {"--corners", corners});
+  EXPECT_EQ(theirs["corners_by_reason"]["size"].get<std::size_t>(), 0u);
+  const auto asked = segment_report(dir, "shape:icosphere", {"--corners", corners, "--patch-size", "0.1", "--min-patch-faces", "0"});
+  EXPECT_GT(asked["corners_by_reason"]["size"].get<std::size_t>(), 0u);
+  EXPECT_EQ(asked["corners_by_reason"]["user"].get<std::size_t>(), 2u);
+}
+
+TEST(SegmentCommand, bad_sizes_and_angles_exit_3_and_non_numbers_are_usage_errors) {
+  test::TempDir dir;
+  const std::vector<std::vector<std::string>> bad = {
+      {"--patch-size", "-0.1"}, {"--patch-size", "11"}, {"--crease-angle", "180"}, {"--crease-angle", "-5"}, {"--min-patch-faces", "-1"}};
+  for (const auto& extra : bad) {
+    std::vector<std::string> args = {"segment", "shape:icosphere", "--tiles", (dir / "t.ply").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = test::run_cli(args);
+    EXPECT_EQ(r.exit_code, 3) << extra[0] << " " << extra[1];
+    EXPECT_NE(r.err.find(extra[0]), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "t.ply"));
+    // fit refuses them the same way, writing nothing.
+    std::vector<std::string> fit = {"fit", "shape:icosphere", "-o", (dir / "f.step").string()};
+    fit.insert(fit.end(), extra.begin(), extra.end());
+    EXPECT_EQ(test::run_cli(fit).exit_code, 3) << extra[0] << " " << extra[1];
+    EXPECT_FALSE(std::filesystem::exists(dir / "f.step"));
+  }
+  EXPECT_EQ(test::run_cli({"segment", "shape:icosphere", "--patch-size", "big"}).exit_code, 2);
 }
 
 TEST(SegmentCommand, usage_and_input_errors) {
