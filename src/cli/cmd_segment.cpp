@@ -1,6 +1,6 @@
 // meshfit segment INPUT [--corners FILE] [--seed N] [--disk-test exact|paper] [--max-refinements N]
 //                 [-o LAYOUT.json] [--tiles OUT.ply] [--colored OUT.ply] [--curves OUT.obj] [--no-smooth] [--quads]
-//                 [--report FILE]
+//                 [--patch-size S] [--min-patch-faces F] [--crease-angle A] [--report FILE]
 
 #include <array>
 #include <chrono>
