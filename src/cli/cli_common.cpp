@@ -83,6 +83,20 @@ SegmentLayoutOptions SegmentationArgs::options() const {
   return o;
 }
 
+std::vector<SegmentLayoutOptions> SegmentationArgs::fallbacks(const SegmentLayoutOptions& first) const {
+  std::vector<SegmentLayoutOptions> result;
+  SegmentLayoutOptions o = first;
+  if (!crease_angle && o.tiles.tiles.crease_angle > 0) {
+    o.tiles.tiles.crease_angle = 0;
+    result.push_back(o);
+  }
+  if (!patch_size && o.tiles.tiles.max_tile_radius > 0) {
+    o.tiles.tiles.max_tile_radius = 0;
+    result.push_back(o);
+  }
+  return result;
+}
+
 nlohmann::json problems_json(const BuildResult& build) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& p : build.problems) {

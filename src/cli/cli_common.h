@@ -50,6 +50,10 @@ struct SegmentationArgs {
   void add_to(CLI::App& app);
   //! The options, with the corner file read (IoError / InvalidInputError naming it).
   SegmentLayoutOptions options() const;
+  //! What to try, in order, when the automatic layout from `options()` cannot be built or
+  //! quadrangulated: without the crease corners, then without the size corners too (the paper's
+  //! segmentation) — each only where the default was used, not an explicit value. May be empty.
+  std::vector<SegmentLayoutOptions> fallbacks(const SegmentLayoutOptions& first) const;
 };
 
 //! The problems of a build as JSON (kind, action, count, first, message).

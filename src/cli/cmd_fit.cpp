@@ -123,14 +123,36 @@ int run_fit(const FitArgs& args) {
   SegmentLayoutOptions segment_options = args.segmentation.options();
   PatchLayout layout;
   std::size_t tiles = 0, refinements = 0;
+  std::optional<QuadrangulateReport> quadrangulated;
+  std::vector<std::string> fallbacks;  // why the default crease or size corners were given up, if they were
   if (args.layout.empty()) {
-    progress.stage("segment");
-    SegmentedLayout segmented = segment_layout(input, segment_options);
-    seconds["tiles"] = segmented.tiles_seconds;
-    seconds["layout"] = segmented.layout_seconds;
-    tiles = segmented.tiled.tiles.n_tiles();
-    refinements = segmented.tiled.refined_because.size() + segmented.refined_because.size();
-    layout = std::move(segmented.rough.layout);
+    // Without an edit script (whose ids belong to one layout), a layout that cannot be built or
+    // made all-quad with the default crease / size corners is tried again without them.
+    std::vector<SegmentLayoutOptions> attempts = {segment_options};
+    if (!script)
+      for (SegmentLayoutOptions& o : args.segmentation.fallbacks(segment_options)) attempts.push_back(std::move(o));
+    for (std::size_t i = 0; i < attempts.size(); ++i) {
+      try {
+        progress.stage("segment");
+        SegmentedLayout segmented = segment_layout(input, attempts[i]);
+        seconds["tiles"] = segmented.tiles_seconds;
+        seconds["layout"] = segmented.layout_seconds;
+        tiles = segmented.tiled.tiles.n_tiles();
+        refinements = segmented.tiled.refined_because.size() + segmented.refined_because.size();
+        layout = std::move(segmented.rough.layout);
+        if (attempts.size() > 1) {
+          progress.stage("quadrangulate");
+          const auto t = std::chrono::steady_clock::now();
+          quadrangulated = quadrangulate(layout);
+          seconds["quadrangulate"] = seconds_since(t);
+        }
+        segment_options = attempts[i];
+        break;
+      } catch (const TopologyError& e) {
+        if (i + 1 == attempts.size()) throw;
+        fallbacks.push_back(e.what());
+      }
+    }
   } else {
     progress.stage("layout");
     auto t0 = std::chrono::steady_clock::now();
@@ -150,10 +172,13 @@ int run_fit(const FitArgs& args) {
   }
 
   // 4. Quads only.
-  progress.stage("quadrangulate");
   auto t0 = std::chrono::steady_clock::now();
-  const QuadrangulateReport quads = quadrangulate(layout);
-  seconds["quadrangulate"] = seconds_since(t0);
+  if (!quadrangulated) {
+    progress.stage("quadrangulate");
+    quadrangulated = quadrangulate(layout);
+    seconds["quadrangulate"] = seconds_since(t0);
+  }
+  const QuadrangulateReport& quads = *quadrangulated;
 
   // 5. Cut and fit (paper 3). With a tolerance, the layout is first subdivided (every quad into
   // four) up to --max-subdivisions times with n fixed, then n is raised.
@@ -254,6 +279,7 @@ int run_fit(const FitArgs& args) {
     j["corners_before_quadrangulation"] = corners;
     j["patches"] = fit_input.n_patches();
     j["quadrangulation"] = quadrangulate_json(quads);
+    j["segmentation_fallbacks"] = fallbacks;
     j["subdivisions"] = subdivisions;
     if (!subdivision_stopped.empty()) j["subdivision_stopped"] = subdivision_stopped;
     j["control_points"] = fr.control_points;
@@ -302,6 +328,9 @@ int run_fit(const FitArgs& args) {
     if (!args.deviation.empty()) std::cout << "written: " << args.deviation << "\n";
     std::cout << "time: " << seconds["total"].get<double>() << " s\n";
   }
+  if (!fallbacks.empty() && !args.quiet)
+    std::cerr << "meshfit: note: segmented again with --crease-angle " << segment_options.tiles.tiles.crease_angle << " --patch-size "
+              << segment_options.tiles.tiles.max_tile_radius << " (" << fallbacks.back() << ")\n";
   if (!subdivision_stopped.empty() && !args.quiet)
     std::cerr << "meshfit: note: the layout could not be subdivided further (" << subdivision_stopped << "); raised n instead\n";
   if (!fr.tolerance_met)

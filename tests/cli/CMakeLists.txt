@@ -1,2 +1,3 @@
 meshfit_test(info_command_test SOURCES info_command_test.cpp)
 meshfit_test(fit_command_test SOURCES fit_command_test.cpp)
+meshfit_test(fit_defaults_corpus_test SOURCES fit_defaults_corpus_test.cpp LABELS corpus)

@@ -1,0 +1,50 @@
+// `meshfit fit` with default options on corpus meshes: the default segmentation (size and crease
+// corners, docs/defaults.md) and its fallbacks.
+
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.h"
+
+namespace meshfit {
+namespace {
+
+test::CliResult fit(const std::string& mesh, const test::TempDir& dir, std::vector<std::string> extra = {}) {
+  std::vector<std::string> args = {"fit", test::corpus_mesh(mesh).string(), "-o", (dir / "out.step").string(), "--report",
+                                   (dir / "r.json").string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return test::run_cli(args);
+}
+
+TEST(FitDefaults, fandisk_is_fitted_within_half_a_percent_with_no_options) {
+  // Before the size and crease corners: 2 patches, 5% of the diagonal off.
+  test::TempDir dir;
+  const auto r = fit("fandisk.off", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
+  EXPECT_LT(j["deviation"]["max"].get<double>() / j["diagonal"].get<double>(), 5e-3);
+  EXPECT_TRUE(j["segmentation_fallbacks"].empty());
+}
+
+TEST(FitDefaults, default_crease_corners_that_crowd_a_mesh_are_given_up_but_explicit_ones_are_not) {
+  // joint.off (not in the dev set, same package): its crease corners leave two tiles without a
+  // vertex for their corner even after refinement.
+  test::TempDir dir;
+  const auto by_default = fit("joint.off", dir);
+  ASSERT_EQ(by_default.exit_code, 0) << by_default.err;
+  const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
+  ASSERT_EQ(j["segmentation_fallbacks"].size(), 1u);
+  EXPECT_NE(by_default.err.find("segmented again with --crease-angle 0"), std::string::npos) << by_default.err;
+  // Asked for explicitly (with the size, or the default size is given up instead), they are not
+  // given up: the error is the user's to see.
+  test::TempDir other;
+  const auto explicit_angle = fit("joint.off", other, {"--crease-angle", "45", "--patch-size", "0.1"});
+  EXPECT_EQ(explicit_angle.exit_code, 3);
+  EXPECT_FALSE(std::filesystem::exists(other / "out.step"));
+}
+
+}  // namespace
+}  // namespace meshfit
