@@ -29,7 +29,7 @@ struct InputOptions {
 };
 
 //! The automatic segmentation's options (paper 2.1-2.3), shared by `segment` and `fit`: user
-//! corners, seed, disk test, refinement bound, smoothing.
+//! corners, seed, disk test, refinement bound, smoothing, patch size, crease corners.
 struct SegmentationArgs {
   std::string corners;
   std::optional<double> corner_tolerance;
@@ -37,9 +37,23 @@ struct SegmentationArgs {
   DiskTest disk_test = DiskTest::exact;
   int max_refinements = SegmentTilesOptions{}.max_refinements;
   bool no_smooth = false;
+  //! TileOptions::max_tile_radius and crease_angle. Unset: the defaults below (chosen on the dev
+  //! corpus, see the README) when there are no user corners, 0 (off) with them, so that a layout
+  //! the user laid out with corners stays theirs.
+  std::optional<double> patch_size;
+  std::optional<double> crease_angle;
+  //! TileOptions::min_tile_faces.
+  double min_patch_faces = default_min_patch_faces;
+  static constexpr double default_patch_size = 0.1;
+  static constexpr double default_min_patch_faces = 200;
+  static constexpr double default_crease_angle = 45;
   void add_to(CLI::App& app);
   //! The options, with the corner file read (IoError / InvalidInputError naming it).
   SegmentLayoutOptions options() const;
+  //! What to try, in order, when the automatic layout from `options()` cannot be built or
+  //! quadrangulated: without the crease corners, then without the size corners too (the paper's
+  //! segmentation) — each only where the default was used, not an explicit value. May be empty.
+  std::vector<SegmentLayoutOptions> fallbacks(const SegmentLayoutOptions& first) const;
 };
 
 //! The problems of a build as JSON (kind, action, count, first, message).

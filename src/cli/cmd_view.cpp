@@ -1,4 +1,4 @@
-// meshfit view INPUT [--layout FILE] [--corners FILE] [--seed N] [--port P] [--open-timeout S]
+// meshfit view INPUT [--layout FILE] [--corners FILE] [segmentation options as for fit] [--port P] [--open-timeout S]
 // The browser editor: a local server on 127.0.0.1 with the page and its JSON API (src/viewer).
 
 #include <pthread.h>
@@ -24,9 +24,7 @@ namespace {
 struct ViewArgs {
   InputOptions input;
   std::string layout;
-  std::string corners;
-  std::optional<double> corner_tolerance;
-  std::uint64_t seed = TileOptions{}.seed;
+  SegmentationArgs segmentation;  //!< the same segmentation options and defaults as segment and fit
   int port = 8000;
   std::optional<double> open_timeout;
 };
@@ -47,17 +45,17 @@ int run_view(const ViewArgs& args) {
 
   LoadedMesh loaded = load_mesh_or_throw(args.input.input, args.input.load_options());
   const auto mesh = std::make_shared<const SurfaceMesh>(std::move(loaded.build.mesh));
-  SegmentLayoutOptions options;
-  options.tiles.tiles.seed = args.seed;
-  options.tiles.snap.tolerance = args.corner_tolerance;
+  if (!args.layout.empty() && !args.segmentation.corners.empty())
+    throw InvalidInputError("--corners and --layout: give one (a layout has its corners already)");
+  // The options `meshfit fit` uses by default, so that the session's edit script replays there.
+  SegmentLayoutOptions options = args.segmentation.options();
+  std::vector<CornerPoint> corners = std::move(options.tiles.corners);
+  options.tiles.corners.clear();
   std::optional<view::ViewSession> session;
-  if (!args.layout.empty()) {
+  if (!args.layout.empty())
     session.emplace(view::ViewSession::from_layout(mesh, load_layout(args.layout, mesh), options));
-  } else {
-    std::vector<CornerPoint> corners;
-    if (!args.corners.empty()) corners = read_corner_points(args.corners);
+  else
     session.emplace(mesh, std::move(corners), options);
-  }
   view::ApiOptions api_options;
   api_options.title = loaded.source;
   view::ViewApi api(std::move(*session), view::WebAssets::load(view::default_web_dir()), api_options);
@@ -108,13 +106,7 @@ Command add_view_command(CLI::App& parent) {
       "Ctrl-C (SIGINT) or SIGTERM stops the server (exit 0).");
   args->input.add_to(*app);
   app->add_option("--layout", args->layout, "start from this layout (meshfit-layout/1) of INPUT instead of segmenting")->check(CLI::ExistingFile);
-  app->add_option("--corners", args->corners,
-                  "user corner points to segment with: lines of 'x y z' (# comments) or JSON {\"corners\": [[x,y,z],...]}")
-      ->excludes("--layout");
-  app->add_option("--corner-tolerance", args->corner_tolerance,
-                  "largest distance of a corner point from the mesh (default 1e-3 x bounding-box diagonal)")
-      ->check(CLI::PositiveNumber);
-  app->add_option("--seed", args->seed, "seed for the face picked in components without corners")->capture_default_str();
+  args->segmentation.add_to(*app);
   app->add_option("--port", args->port, "port on 127.0.0.1; 0 picks a free one (the address printed says which)")
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();

@@ -22,7 +22,7 @@ TilePartition by_centroid(const SurfaceMesh& mesh, const std::function<int(const
   for (std::size_t f = 0; f < mesh.n_faces(); ++f) {
     const int t = tile_of(mesh.centroid(Face(f)));
     p.tile_of_face.push_back(TileId(t));
-    if (static_cast<std::size_t>(t) >= p.corners.size()) p.corners.resize(static_cast<std::size_t>(t) + 1, {Face(), CornerReason::seed, 0});
+    if (static_cast<std::size_t>(t) >= p.corners.size()) p.corners.resize(static_cast<std::size_t>(t) + 1, {Face(), CornerReason::seed, 0, Vertex()});
     if (!p.corners[static_cast<std::size_t>(t)].face.valid()) p.corners[static_cast<std::size_t>(t)].face = Face(f);
   }
   return p;
@@ -139,7 +139,7 @@ TEST(ValidateTiles, wrong_sizes_and_ids) {
   TilePartition p;
   EXPECT_TRUE(has(validate_tiles(mesh, p), "face_count"));
   p.tile_of_face.assign(mesh.n_faces(), TileId(1));
-  p.corners = {{Face(0), CornerReason::seed, 0}};
+  p.corners = {{Face(0), CornerReason::seed, 0, Vertex()}};
   EXPECT_TRUE(has(validate_tiles(mesh, p), "tile_id"));
 }
 

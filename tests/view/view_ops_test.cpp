@@ -245,7 +245,8 @@ TEST(ViewOps, the_downloaded_script_replayed_by_the_command_gives_the_session_s_
   test::TempDir dir;
   test::write_file(dir / "edits.json", api.handle({"GET", "/api/edits.json", "", "", ""}).body);
   const test::CliResult r =
-      test::run_cli({"segment", "shape:icosphere", "--edits", (dir / "edits.json").string(), "-o", (dir / "layout.json").string()});
+      test::run_cli({"segment", "shape:icosphere", "--edits", (dir / "edits.json").string(), "-o", (dir / "layout.json").string(),
+                     "--patch-size", "0", "--crease-angle", "0"});  // the session's options: the library's defaults
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(test::read_file(dir / "layout.json"), api.handle({"GET", "/api/layout.json", "", "", ""}).body);
 }
