@@ -259,7 +259,8 @@ int run_fit(const FitArgs& args) {
   // 6. Deviation of the input's vertices (the cut mesh keeps them first, with their indices).
   progress.stage("deviation");
   t0 = {};
-  const std::vector<double> distances = vertex_deviation(cut.mesh, fit_input, fitted.network);
+  const std::vector<double> distances =
+      vertex_deviation(cut.mesh, fit_input, fitted.network, deviation_projection(), [&progress](double f) { progress.fraction(f); });
   const std::size_t n_input = input->n_vertices();
   const Stats dev = stats(distances, n_input);
   seconds.add("deviation", t0);

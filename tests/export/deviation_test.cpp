@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
+#include <mutex>
+
 #include "export_check.h"
 #include "meshfit/core/error.h"
 #include "meshfit/mesh/read_mesh.h"
@@ -53,6 +56,20 @@ TEST(Deviation, does_not_depend_on_the_thread_count) {
   }
   many = vertex_deviation(f.mesh, f.input, f.network);
   EXPECT_EQ(one, many);
+}
+
+TEST(Deviation, reports_progress_without_changing_the_result) {
+  const auto f = fit_test_network(cube_network(8, true));
+  std::mutex m;
+  std::vector<double> seen;
+  const auto with = vertex_deviation(f.mesh, f.input, f.network, deviation_projection(), [&](double x) {
+    const std::lock_guard<std::mutex> lock(m);
+    seen.push_back(x);
+  });
+  EXPECT_EQ(with, vertex_deviation(f.mesh, f.input, f.network));
+  ASSERT_GE(seen.size(), 50u);  // about every 1 % of the vertices
+  EXPECT_EQ(*std::max_element(seen.begin(), seen.end()), 1.0);
+  for (const double x : seen) EXPECT_TRUE(x > 0.0 && x <= 1.0) << x;
 }
 
 TEST(Deviation, colour_scale) {

@@ -1,6 +1,7 @@
 #include "meshfit/export/deviation.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -27,7 +28,7 @@ std::vector<std::vector<std::size_t>> vertex_patches(const SurfaceMesh& mesh, co
 }
 
 std::vector<VertexClosestPoint> vertex_closest_points(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
-                                                      const ClosestPointOptions& options) {
+                                                      const ClosestPointOptions& options, const std::function<void(double)>& progress) {
   if (input.face_patch.size() != mesh.n_faces() || network.patches.size() != input.n_patches()) {
     std::ostringstream m;
     m << "deviation: " << network.patches.size() << " surfaces for " << input.n_patches() << " patches, "
@@ -45,6 +46,8 @@ std::vector<VertexClosestPoint> vertex_closest_points(const SurfaceMesh& mesh, c
   projectors.reserve(network.patches.size());
   for (const BSplineSurface& s : network.patches) projectors.emplace_back(s, options);
   std::vector<VertexClosestPoint> result(mesh.n_vertices());
+  std::atomic<std::size_t> done{0};
+  const std::size_t n = mesh.n_vertices(), step = std::max<std::size_t>(1, n / 100);
   tbb::parallel_for(std::size_t{0}, mesh.n_vertices(), [&](std::size_t v) {
     VertexClosestPoint& best = result[v];
     best.closest.point = mesh.positions()[v];
@@ -54,13 +57,16 @@ std::vector<VertexClosestPoint> vertex_closest_points(const SurfaceMesh& mesh, c
       if (c.distance < best.closest.distance) best = {p, c};
     }
     if (patches_of[v].empty()) best.closest.distance = 0.0;
+    if (progress)
+      if (const std::size_t k = done.fetch_add(1, std::memory_order_relaxed) + 1; k % step == 0 || k == n)
+        progress(static_cast<double>(k) / static_cast<double>(n));
   });
   return result;
 }
 
 std::vector<double> vertex_deviation(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
-                                     const ClosestPointOptions& options) {
-  const std::vector<VertexClosestPoint> closest = vertex_closest_points(mesh, input, network, options);
+                                     const ClosestPointOptions& options, const std::function<void(double)>& progress) {
+  const std::vector<VertexClosestPoint> closest = vertex_closest_points(mesh, input, network, options, progress);
   std::vector<double> distances(closest.size());
   for (std::size_t v = 0; v < closest.size(); ++v) distances[v] = closest[v].closest.distance;
   return distances;

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "meshfit/fit/fit_input.h"
@@ -34,17 +35,21 @@ struct VertexClosestPoint {
 //! Per mesh vertex, its closest point on the surfaces of the patches it belongs to (the nearest
 //! over vertex_patches; the first of equally near ones). An isolated vertex (no patch) gets patch 0
 //! and itself as the point, distance 0. Parallel over vertices (TBB); the result does not depend on
-//! the thread count.
+//! the thread count. `progress`, when set, is called with the fraction of the vertices done (about
+//! every 1 %, from any of the working threads, so it must be thread-safe); it does not change the
+//! result.
 //! \throw as vertex_deviation.
 std::vector<VertexClosestPoint> vertex_closest_points(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
-                                                      const ClosestPointOptions& options = deviation_projection());
+                                                      const ClosestPointOptions& options = deviation_projection(),
+                                                      const std::function<void(double)>& progress = {});
 
 //! Per mesh vertex, min over vertex_patches of the distance to that patch's surface (closest point,
 //! SurfaceProjector). Parallel over vertices (TBB); the result does not depend on the thread count.
 //! \throw InvalidInputError when `network` does not have one surface per patch of `input` or
 //!        input.face_patch does not match the mesh.
 std::vector<double> vertex_deviation(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
-                                     const ClosestPointOptions& options = deviation_projection());
+                                     const ClosestPointOptions& options = deviation_projection(),
+                                     const std::function<void(double)>& progress = {});
 
 //! The colour scale of write_deviation_ply, for a distance d >= 0 and scale s > 0: t = d / s runs
 //! through blue (0, 0, 255) at t = 0, cyan (0, 255, 255) at 1/4, green (0, 255, 0) at 1/2, yellow
