@@ -32,8 +32,9 @@ std::string number_text(double x) {
 
 }  // namespace
 
-void SegmentationArgs::add_to(CLI::App& app) {
-  app.add_option("--corners", corners, "corner points: lines of 'x y z' (# comments) or JSON {\"corners\": [[x,y,z],...]}");
+void SegmentationArgs::add_to(CLI::App& app, bool with_corners) {
+  if (with_corners)
+    app.add_option("--corners", corners, "corner points: lines of 'x y z' (# comments) or JSON {\"corners\": [[x,y,z],...]}");
   app.add_option("--corner-tolerance", corner_tolerance,
                  "largest distance of a corner point from the mesh (default 1e-3 x bounding-box diagonal)")
       ->check(CLI::PositiveNumber);

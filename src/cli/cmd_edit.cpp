@@ -23,8 +23,9 @@ struct EditArgs {
   std::string output;
   std::string mesh_out;
   std::string report;
-  std::uint64_t seed = TileOptions{}.seed;
-  bool no_smooth = false;
+  //! For add_corner / remove_corner, which segment again: the options and defaults of segment and
+  //! fit (so a script gives the same layout here as with `meshfit fit --layout L --edits E`).
+  SegmentationArgs segmentation;
 };
 
 nlohmann::json layout_summary(const PatchLayout& l) {
@@ -49,8 +50,7 @@ int run_edit(const EditArgs& args) {
   const nlohmann::json before = layout_summary(layout);
 
   EditScriptOptions options;
-  options.segment.tiles.tiles.seed = args.seed;
-  options.segment.layout.smooth = !args.no_smooth;
+  options.segment = args.segmentation.options();
   nlohmann::json report;
   report["layout"] = args.layout;
   report["mesh"] = loaded.source;
@@ -108,7 +108,7 @@ Command add_edit_command(CLI::App& parent) {
       "The edits are applied in order, all or nothing: at the first edit that cannot be applied (an unknown id, a curve\n"
       "that cannot be routed, a result that is not a valid layout) the command stops with the edit's index (from 0) and the\n"
       "reason, exit code 3, and writes nothing but --report. The script format is described in docs/edit-scripts.md.\n"
-      "add_corner and remove_corner segment the mesh again (with --seed and --no-smooth as for 'meshfit segment'); where\n"
+      "add_corner and remove_corner segment the mesh again (with the segmentation options of 'meshfit segment'); where\n"
       "that refines the mesh, the new layout belongs to the refined mesh: write it with --mesh-out to load the layout again.");
   app->add_option("LAYOUT", args->layout, "the layout (meshfit-layout/1 JSON) to edit")->required();
   app->add_option("--mesh", args->mesh, "the mesh the layout belongs to (the layout records its hash)")->required();
@@ -116,8 +116,7 @@ Command add_edit_command(CLI::App& parent) {
   app->add_option("--ops", args->ops, "the edit script (meshfit-edits/1 JSON)")->required();
   app->add_option("-o,--output", args->output, "output JSON: the edited layout")->required();
   app->add_option("--mesh-out", args->mesh_out, "output mesh: the mesh the edited layout belongs to (refined if segmenting again refined it)");
-  app->add_option("--seed", args->seed, "seed for segmenting again (add_corner, remove_corner)")->capture_default_str();
-  app->add_flag("--no-smooth", args->no_smooth, "when segmenting again, keep every curve's shortest path");
+  args->segmentation.add_to(*app, false);
   app->add_option("--report", args->report, "write a JSON report (also when an edit fails: which one and why)");
   return {app, [args] { return run_edit(*args); }};
 }

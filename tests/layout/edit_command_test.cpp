@@ -120,5 +120,21 @@ TEST_F(EditCommand, segment_with_edits_equals_segment_then_edit) {
   EXPECT_FALSE(std::filesystem::exists(dir_ / "x.json"));
 }
 
+TEST_F(EditCommand, segmenting_again_uses_the_options_of_segment_and_fit) {
+  // Given an add_corner script (it segments again, with the size corners segment uses by default)
+  const Vec3 at = mesh_->position(Vertex(3));
+  test::write_file(dir_ / "add.json", R"({"format": "meshfit-edits/1", "edits": [{"op": "add_corner", "at": [)" + std::to_string(at.x()) +
+                                          ", " + std::to_string(at.y()) + ", " + std::to_string(at.z()) + "]}]}");
+  // When it is applied by segment --edits and by edit on segment's layout
+  const auto a = test::run_cli({"segment", "shape:icosphere", "--edits", (dir_ / "add.json").string(), "-o", (dir_ / "a.json").string()});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const auto b = test::run_cli({"edit", (dir_ / "layout.json").string(), "--mesh", "shape:icosphere", "--ops", (dir_ / "add.json").string(),
+                                "-o", (dir_ / "b.json").string()});
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  // Then both give the same layout, with the user corner
+  EXPECT_EQ(test::read_file(dir_ / "a.json"), test::read_file(dir_ / "b.json"));
+  EXPECT_EQ(load_layout(dir_ / "b.json", mesh_).user_corners.size(), 1u);
+}
+
 }  // namespace
 }  // namespace meshfit
