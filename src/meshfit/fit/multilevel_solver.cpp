@@ -16,8 +16,7 @@ using Block = MultilevelSolver::Block;
 struct Level {
   Matrix a;
   Vector inv_diagonal;
-  std::vector<std::int32_t> aggregate;  //!< coarse unknown of each unknown (empty at the coarsest level)
-  std::int32_t n_coarse = 0;
+  std::int32_t n_coarse = 0;  //!< unknowns of the next level (0 at the coarsest)
   Matrix prolong, restrict;  //!< smoothed-aggregation prolongation P and restriction P^T
 };
 
@@ -121,13 +120,13 @@ MultilevelSolver::MultilevelSolver(Matrix a, const MultilevelOptions& options)
       if (l.inv_diagonal[i] == 0 || !std::isfinite(l.inv_diagonal[i])) h_->ok = false;
       l.inv_diagonal[i] = 1.0 / l.inv_diagonal[i];
     }
-    const bool last = l.a.rows() <= options_.coarsest_size;
-    if (!last) {
-      l.aggregate = aggregate(l.a, l.n_coarse);
+    std::vector<std::int32_t> agg;  // coarse unknown of each unknown; empty: the coarsest level
+    if (l.a.rows() > options_.coarsest_size) {
+      agg = aggregate(l.a, l.n_coarse);
       // A graph that does not coarsen (no edges) is solved directly.
-      if (l.n_coarse * 10 > l.a.rows() * 9) l.aggregate.clear();
+      if (l.n_coarse * 10 > l.a.rows() * 9) agg.clear(), l.n_coarse = 0;
     }
-    if (l.aggregate.empty()) {
+    if (agg.empty()) {
       h_->coarsest.compute(Eigen::SparseMatrix<double>(l.a));
       if (h_->coarsest.info() != Eigen::Success) h_->ok = false;
       h_->levels.push_back(std::move(l));
@@ -138,9 +137,9 @@ MultilevelSolver::MultilevelSolver(Matrix a, const MultilevelOptions& options)
     t.reserve(static_cast<std::size_t>(l.a.nonZeros()));
     constexpr double w = 2.0 / 3.0;
     for (Eigen::Index i = 0; i < l.a.rows(); ++i) {
-      t.emplace_back(i, l.aggregate[static_cast<std::size_t>(i)], 1.0);
+      t.emplace_back(i, agg[static_cast<std::size_t>(i)], 1.0);
       for (Matrix::InnerIterator it(l.a, i); it; ++it)
-        t.emplace_back(i, l.aggregate[static_cast<std::size_t>(it.col())], -w * l.inv_diagonal[i] * it.value());
+        t.emplace_back(i, agg[static_cast<std::size_t>(it.col())], -w * l.inv_diagonal[i] * it.value());
     }
     l.prolong.resize(l.a.rows(), l.n_coarse);
     l.prolong.setFromTriplets(t.begin(), t.end());

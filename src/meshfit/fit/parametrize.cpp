@@ -227,10 +227,12 @@ void parametrize_coons(const SurfaceMesh& mesh, const FitInput& input, std::size
   });
 }
 
-void parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std::vector<Vec2>& uv) {
+//! The interior vertices' parameters in uv (the boundary's given); returns count_flipped_faces of
+//! the result.
+std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std::vector<Vec2>& uv) {
   const std::size_t nb = disk.n_boundary;
   const std::size_t m = disk.vertices.size() - nb;
-  if (m == 0) return;
+  if (m == 0) return count_flipped_faces(mesh, disk, uv);
   const detail::VertexIndex index(mesh.n_vertices(), disk.vertices);
   Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
   // Row of interior vertex i: sum_j w_ij (x_i - x_j) = 0, w_ij = (tan(a/2) + tan(b/2)) / |x_i - x_j|,
@@ -292,27 +294,22 @@ void parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std:
     a = Eigen::Map<const MultilevelSolver::Matrix>(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m),
                                                   static_cast<Eigen::Index>(inner.size()), outer.data(), inner.data(), values.data());
   }
+  // Stores x (clamped to the square) and counts the folds.
   auto store = [&](const Eigen::MatrixX2d& x) {
     for (std::size_t i = 0; i < m; ++i)
       uv[nb + i] = Vec2(std::clamp(x(static_cast<Eigen::Index>(i), 0), 0.0, 1.0), std::clamp(x(static_cast<Eigen::Index>(i), 1), 0.0, 1.0));
+    return count_flipped_faces(mesh, disk, uv);
   };
   Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
-  if (rhs.norm() == 0) {
-    store(x);
-    return;
-  }
+  if (rhs.norm() == 0) return store(x);
   // Multigrid-preconditioned BiCGSTAB (linear in the patch size) to a relative residual of 1e-8,
   // plenty for initial parameters that parameter correction refines; on to 1e-12 from there if
   // that leaves a face flipped (the tolerance, not the map, would be at fault).
   {
     const MultilevelSolver solver{a};
     if (solver.solve(rhs, x, 1e-8)) {
-      store(x);
-      if (count_flipped_faces(mesh, disk, uv) == 0) return;
-      if (solver.solve(rhs, x, 1e-12)) {
-        store(x);
-        return;
-      }
+      if (const std::size_t flipped = store(x); flipped == 0) return flipped;
+      if (solver.solve(rhs, x, 1e-12)) return store(x);
     }
   }
   // Fallback when the iteration does not converge: a direct sparse LU.
@@ -321,7 +318,7 @@ void parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& disk, std:
   if (lu.info() != Eigen::Success) throw SolverError("mean-value parametrization: the system could not be factorized");
   x = lu.solve(rhs);
   if (lu.info() != Eigen::Success || !x.allFinite()) throw SolverError("mean-value parametrization: solve failed");
-  store(x);
+  return store(x);
 }
 
 }  // namespace
@@ -359,9 +356,8 @@ PatchParametrization parametrize_patch(const SurfaceMesh& mesh, const FitInput& 
       return result;
     }
   }
-  parametrize_mean_value(mesh, d, result.uv);
+  result.flipped_faces = parametrize_mean_value(mesh, d, result.uv);
   result.method = Parametrization::harmonic;
-  result.flipped_faces = count_flipped_faces(mesh, d, result.uv);
   return result;
 }
 
