@@ -32,9 +32,10 @@ std::string number_text(double x) {
 
 }  // namespace
 
-void SegmentationArgs::add_to(CLI::App& app, bool with_corners) {
-  if (with_corners)
-    app.add_option("--corners", corners, "corner points: lines of 'x y z' (# comments) or JSON {\"corners\": [[x,y,z],...]}");
+CLI::Option* SegmentationArgs::add_to(CLI::App& app, bool with_corners) {
+  CLI::Option* corners_option =
+      with_corners ? app.add_option("--corners", corners, "corner points: lines of 'x y z' (# comments) or JSON {\"corners\": [[x,y,z],...]}")
+                   : nullptr;
   app.add_option("--corner-tolerance", corner_tolerance,
                  "largest distance of a corner point from the mesh (default 1e-3 x bounding-box diagonal)")
       ->check(CLI::PositiveNumber);
@@ -58,6 +59,7 @@ void SegmentationArgs::add_to(CLI::App& app, bool with_corners) {
   app.add_option("--crease-angle", crease_angle,
                  "put corners where creases (edges whose faces' normals differ by more than this many degrees) meet or end, "
                  "and along them every 2 x --patch-size; 0: off (default " + number_text(default_crease_angle) + ", or 0 with --corners)");
+  return corners_option;
 }
 
 SegmentLayoutOptions SegmentationArgs::options() const {

@@ -48,8 +48,8 @@ struct SegmentationArgs {
   static constexpr double default_min_patch_faces = 200;
   static constexpr double default_crease_angle = 45;
   //! Adds the options; without `--corners` when `with_corners` is false (a command that starts
-  //! from a layout, which keeps its own user corners).
-  void add_to(CLI::App& app, bool with_corners = true);
+  //! from a layout, which keeps its own user corners). Returns the `--corners` option, or null.
+  CLI::Option* add_to(CLI::App& app, bool with_corners = true);
   //! The options, with the corner file read (IoError / InvalidInputError naming it).
   SegmentLayoutOptions options() const;
   //! What to try, in order, when the automatic layout from `options()` cannot be built or

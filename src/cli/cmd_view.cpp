@@ -45,8 +45,6 @@ int run_view(const ViewArgs& args) {
 
   LoadedMesh loaded = load_mesh_or_throw(args.input.input, args.input.load_options());
   const auto mesh = std::make_shared<const SurfaceMesh>(std::move(loaded.build.mesh));
-  if (!args.layout.empty() && !args.segmentation.corners.empty())
-    throw InvalidInputError("--corners and --layout: give one (a layout has its corners already)");
   // The options `meshfit fit` uses by default, so that the session's edit script replays there.
   SegmentLayoutOptions options = args.segmentation.options();
   std::vector<CornerPoint> corners = std::move(options.tiles.corners);
@@ -106,7 +104,7 @@ Command add_view_command(CLI::App& parent) {
       "Ctrl-C (SIGINT) or SIGTERM stops the server (exit 0).");
   args->input.add_to(*app);
   app->add_option("--layout", args->layout, "start from this layout (meshfit-layout/1) of INPUT instead of segmenting")->check(CLI::ExistingFile);
-  args->segmentation.add_to(*app);
+  if (CLI::Option* corners = args->segmentation.add_to(*app)) corners->excludes("--layout");
   app->add_option("--port", args->port, "port on 127.0.0.1; 0 picks a free one (the address printed says which)")
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();

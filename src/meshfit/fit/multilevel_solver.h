@@ -5,10 +5,11 @@
 //! multigrid V-cycle (greedy vertex aggregates; prolongation P = (I - 2/3 D^-1 A) P0 with P0 the
 //! aggregates' indicator, restriction P^T, Galerkin coarse operators; one forward Gauss-Seidel
 //! sweep before and one backward after the coarse correction; a sparse LU at the coarsest level).
-//! Its cost grows about linearly with the number of unknowns, where a sparse Cholesky
-//! factorization of a 2D mesh grows like n^1.5 and its fill dominates: on a 141 x 141 grid patch
-//! it takes about 11 iterations to a residual of 1e-10 and a third of the instructions of the
-//! Cholesky-preconditioned iteration it replaced. Deterministic: no threads, fixed orders.
+//! Multigrid keeps the work per unknown about constant (not measured here beyond one size), where the fill of a sparse Cholesky
+//! factorization of a 2D mesh grows faster: on the issue benchmark's 141 x 141 grid patch it took
+//! 11 iterations to a residual of 1e-11, and the whole mean-value map (at the 1e-8 it uses) about
+//! half the instructions of the Cholesky-preconditioned iteration it replaced (300 M against 636 M).
+//! Deterministic: no threads, fixed orders.
 
 #include <Eigen/Sparse>
 #include <memory>
