@@ -86,7 +86,7 @@ double diagonal(const SurfaceMesh& mesh) {
 }  // namespace
 
 void check_cad_export(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
-                      const std::filesystem::path& dir, double allowed_disagreement) {
+                      const std::filesystem::path& dir) {
   // Expected: per mesh component closed or open; boundary loops.
   const FaceComponents components = face_components(mesh);
   const auto loops = boundary_loops(mesh);
@@ -135,15 +135,23 @@ void check_cad_export(const SurfaceMesh& mesh, const FitInput& input, const Patc
   auto patches = vertex_patches(mesh, input);
   for (auto& list : patches)
     for (std::size_t& p : list) p = face_of_patch[p];
-  const std::vector<double> fitted = vertex_deviation(mesh, input, network);
-  const std::vector<double> read_back = distances_to_faces(step_back, points, patches);
+  // Seeded where our projection found each closest point, so that OpenCASCADE's sampled global
+  // search is helped where it misses a minimum on a folded face; a nearer point anywhere on the
+  // read-back faces still shows up through that global search.
+  const std::vector<VertexClosestPoint> closest = vertex_closest_points(mesh, input, network);
+  std::vector<double> fitted(points.size());
+  std::vector<FaceSeed> seeds(points.size());
+  for (std::size_t v = 0; v < points.size(); ++v) {
+    fitted[v] = closest[v].closest.distance;
+    if (!patches[v].empty()) seeds[v] = {face_of_patch[closest[v].patch], closest[v].closest.u, closest[v].closest.v};
+  }
+  const std::vector<double> read_back = distances_to_faces(step_back, points, patches, seeds);
   const double tol = 1e-9 * diagonal(mesh);
   std::size_t bad = 0;
   for (std::size_t v = 0; v < points.size(); ++v)
-    if (!(std::abs(fitted[v] - read_back[v]) <= tol) && bad++ < 5 && allowed_disagreement == 0)
+    if (!(std::abs(fitted[v] - read_back[v]) <= tol) && bad++ < 5)
       ADD_FAILURE() << "vertex " << v << ": fitted network " << fitted[v] << ", STEP read-back " << read_back[v];
-  EXPECT_LE(static_cast<double>(bad), allowed_disagreement * static_cast<double>(points.size()))
-      << bad << " of " << points.size() << " vertices' distances disagree by more than " << tol;
+  EXPECT_EQ(bad, 0u) << bad << " of " << points.size() << " vertices' distances disagree by more than " << tol;
 
   const auto iges = dir / "check.iges";
   write_iges(iges, shape);

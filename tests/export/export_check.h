@@ -31,12 +31,11 @@ TestNetwork without_patches(const TestNetwork& net, const std::vector<std::size_
 // - STEP: valid (BRepCheck); one face per patch; each closed mesh component a closed shell and a
 //   solid, each open one an open shell; free edges only on open components, one free-edge loop per
 //   mesh boundary loop; per mesh vertex, its distance to the read-back faces of its patches equals
-//   vertex_deviation within 1e-9 of the mesh's bounding-box diagonal;
+//   vertex_closest_points' within 1e-9 of the mesh's bounding-box diagonal, every vertex: the
+//   read-back distance is OpenCASCADE's global projection (GeomAPI_ProjectPointOnSurf, the edges,
+//   the vertices) and a local search from our closest point's (u, v), the nearer of the two;
 // - IGES: valid, one face per patch.
-// `allowed_disagreement` is the fraction of vertices whose distances may disagree (0: none): on
-// coarse fits of real meshes a patch folds over itself and either projector can stop at a local
-// minimum for a few vertices.
 void check_cad_export(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
-                      const std::filesystem::path& dir, double allowed_disagreement = 0.0);
+                      const std::filesystem::path& dir);
 
 }  // namespace meshfit::test

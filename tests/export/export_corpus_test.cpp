@@ -27,9 +27,9 @@ TEST_P(ExportCorpus, fitted_network_reads_back_valid_with_the_reported_deviation
   const FitResult fitted = fit_patches(cut.mesh, input, {.control_points = 6});
   EXPECT_EQ(fitted.report.c0_gap, 0.0);
   test::TempDir dir;
-  // Distances agree within 1e-9 of the diagonal for all but 2% of the vertices (see check_cad_export;
-  // blade, the worst, has 1.5%: folded patches of a coarse fit where one projector stops at a local minimum).
-  test::check_cad_export(cut.mesh, input, fitted.network, dir.path(), 0.02);
+  // Every vertex's distance agrees within 1e-9 of the diagonal, on the folded patches of these
+  // coarse fits too (see check_cad_export).
+  test::check_cad_export(cut.mesh, input, fitted.network, dir.path());
 }
 
 INSTANTIATE_TEST_SUITE_P(DevCorpus, ExportCorpus, ::testing::ValuesIn(test::dev_corpus()),

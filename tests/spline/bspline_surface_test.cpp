@@ -326,6 +326,48 @@ TEST(BSplineSurfaceClosestPoint, residual_is_orthogonal_and_beats_dense_sampling
   EXPECT_GT(interior, 50);  // the sample really exercises interior projections
 }
 
+TEST(BSplineSurfaceClosestPoint, finds_a_fold_narrower_than_any_sample_grid) {
+  // Given a flat sheet z = 0 whose knots cluster five spans of width 1e-5 after u = 0.5, and one
+  // control point whose basis function lives on four of them raised to z = 3 (a fin 4e-5 wide and
+  // about 2 high, which a 1000 x 1000 sample grid steps over), a query just above the fin's top
+  // projects onto the fin, not onto the sheet about 2 below.
+  const std::vector<double> ku{0, 0, 0, 0, 0.25, 0.5, 0.5 + 1e-5, 0.5 + 2e-5, 0.5 + 3e-5, 0.5 + 4e-5, 0.5 + 5e-5, 0.75, 1, 1, 1, 1};
+  const std::vector<double> kv = clamped_uniform_knots(3, 6);
+  const int n_u = static_cast<int>(ku.size()) - 4, n_v = 6;
+  std::vector<Vec3> cp;
+  for (int i = 0; i < n_u; ++i)
+    for (int j = 0; j < n_v; ++j) {
+      const double x = (ku[static_cast<std::size_t>(i) + 1] + ku[static_cast<std::size_t>(i) + 2] + ku[static_cast<std::size_t>(i) + 3]) / 3;  // Greville
+      cp.emplace_back(x, j / 5.0, i == 5 ? 3.0 : 0.0);
+    }
+  const BSplineSurface s(3, 3, ku, kv, cp);
+  double grid_best = std::numeric_limits<double>::infinity();
+  const double u_top = 0.5 + 2e-5, v_top = 0.5;
+  const Vec3 top = s.evaluate(u_top, v_top);
+  ASSERT_GT(top.z(), 1.5);
+  const Vec3 query = top + Vec3(0, 0, 0.01);
+  for (int i = 0; i <= 1000; ++i)
+    for (int j = 0; j <= 1000; ++j) grid_best = std::min(grid_best, (s.evaluate(i / 1000.0, j / 1000.0) - query).norm());
+  ASSERT_GT(grid_best, 1.0);  // the grid does miss it
+  const SurfaceClosestPoint r = SurfaceProjector(s).closest_point(query);
+  EXPECT_LE(r.distance, 0.01 + 1e-12);
+  EXPECT_GT(r.u, 0.5);
+  EXPECT_LT(r.u, 0.5 + 4e-5);
+}
+
+TEST(BSplineSurfaceClosestPoint, same_answer_for_a_query_seen_from_every_thread_buffer_state) {
+  // The projector's per-thread buffers are reused: answers do not depend on the queries before.
+  const BSplineSurface s = bent_surface();
+  const SurfaceProjector projector(s);
+  const Vec3 q(0.3, 0.4, 1.1);
+  const SurfaceClosestPoint first = projector.closest_point(q);
+  for (const Vec3& other : {Vec3(5, 5, 5), Vec3(-1, 0.2, 0.3), Vec3(0.5, 0.5, 0.5)}) (void)projector.closest_point(other);
+  const SurfaceClosestPoint again = projector.closest_point(q);
+  EXPECT_EQ(first.u, again.u);
+  EXPECT_EQ(first.v, again.v);
+  EXPECT_EQ(first.distance, again.distance);
+}
+
 TEST(BSplineSurfaceClosestPoint, offset_points_project_back_to_their_foot) {
   // Given q = S(u0, v0) + delta * n(u0, v0) with |delta| below the curvature radius, the
   // closest point is (u0, v0) at distance |delta|, from the grid search and from refinement.

@@ -20,10 +20,9 @@ namespace meshfit {
 //! \pre input.face_patch.size() == mesh.n_faces()
 std::vector<std::vector<std::size_t>> vertex_patches(const SurfaceMesh& mesh, const FitInput& input);
 
-//! The projection vertex_deviation uses by default: a denser start search than the fit's (12
-//! samples per knot span, 6 candidates), since a deviation is measured once per vertex and must
-//! not stop at a local minimum of a strongly curved patch.
-inline ClosestPointOptions deviation_projection() { return {.samples_per_span = 12, .candidates = 6}; }
+//! The projection vertex_deviation uses by default: SurfaceProjector's branch and bound (the global
+//! closest point on each patch, folded ones included) with Newton's default tolerances.
+inline ClosestPointOptions deviation_projection() { return {}; }
 
 //! A mesh vertex's nearest point on the fitted surfaces: the patch (of vertex_patches) and its
 //! closest point there.

@@ -1,9 +1,12 @@
 #include "meshfit/export/read_cad.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
+#include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <tbb/parallel_for.h>
@@ -12,6 +15,9 @@
 #include <BRep_Tool.hxx>
 #include <GeomAPI_ProjectPointOnCurve.hxx>
 #include <GeomAPI_ProjectPointOnSurf.hxx>
+#include <GeomAdaptor_Surface.hxx>
+#include <Extrema_GenLocateExtPS.hxx>
+#include <Extrema_POnSurf.hxx>
 #include <Geom_Curve.hxx>
 #include <Geom_Surface.hxx>
 #include <IFSelect_ReturnStatus.hxx>
@@ -58,6 +64,8 @@ class FaceProjector {
     double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
     BRepTools::UVBounds(face, u0, u1, v0, v1);
     surface_.Init(BRep_Tool::Surface(face), u0, u1, v0, v1);
+    adaptor_.Load(BRep_Tool::Surface(face), u0, u1, v0, v1);
+    bounds_ = {u0, u1, v0, v1};
     TopTools_IndexedMapOfShape edges, vertices;
     TopExp::MapShapes(face, TopAbs_EDGE, edges);
     TopExp::MapShapes(face, TopAbs_VERTEX, vertices);
@@ -74,11 +82,22 @@ class FaceProjector {
     for (int i = 1; i <= vertices.Extent(); ++i) vertices_.push_back(vec(BRep_Tool::Pnt(TopoDS::Vertex(vertices(i)))));
   }
 
-  double distance(const Vec3& q) {
+  //! `seed`: a (u, v) to start a local search from as well.
+  double distance(const Vec3& q, const std::optional<std::array<double, 2>>& seed = std::nullopt) {
     const gp_Pnt p(q.x(), q.y(), q.z());
     double d = std::numeric_limits<double>::infinity();
     surface_.Perform(p);
     if (surface_.IsDone() && surface_.NbPoints() > 0) d = std::min(d, surface_.LowerDistance());
+    if (seed) {
+      Extrema_GenLocateExtPS local(adaptor_);
+      local.Perform(p, std::clamp((*seed)[0], bounds_[0], bounds_[1]), std::clamp((*seed)[1], bounds_[2], bounds_[3]),
+                    Standard_True);
+      if (local.IsDone()) {
+        double u = 0, v = 0;
+        local.Point().Parameter(u, v);
+        if (u >= bounds_[0] && u <= bounds_[1] && v >= bounds_[2] && v <= bounds_[3]) d = std::min(d, std::sqrt(local.SquareDistance()));
+      }
+    }
     for (const auto& c : curves_) {
       c->Perform(p);
       if (c->NbPoints() > 0) d = std::min(d, c->LowerDistance());
@@ -89,6 +108,8 @@ class FaceProjector {
 
  private:
   GeomAPI_ProjectPointOnSurf surface_;
+  GeomAdaptor_Surface adaptor_;
+  std::array<double, 4> bounds_{};
   std::vector<std::unique_ptr<GeomAPI_ProjectPointOnCurve>> curves_;
   std::vector<Vec3> vertices_;
 };
@@ -116,7 +137,8 @@ BrepShape read_cad(const std::filesystem::path& path, LengthUnit units) {
 }
 
 std::vector<double> distances_to_faces(const BrepShape& shape, const std::vector<Vec3>& points,
-                                       const std::vector<std::vector<std::size_t>>& candidate_faces) {
+                                       const std::vector<std::vector<std::size_t>>& candidate_faces,
+                                       const std::vector<FaceSeed>& seeds) {
   detail::silence_occt();
   TopTools_IndexedMapOfShape faces;
   TopExp::MapShapes(shape.impl().shape, TopAbs_FACE, faces);
@@ -126,6 +148,17 @@ std::vector<double> distances_to_faces(const BrepShape& shape, const std::vector
     m << "distances to faces: " << candidate_faces.size() << " candidate lists for " << points.size() << " points";
     throw InvalidInputError(m.str());
   }
+  if (!seeds.empty() && seeds.size() != points.size()) {
+    std::ostringstream m;
+    m << "distances to faces: " << seeds.size() << " seeds for " << points.size() << " points";
+    throw InvalidInputError(m.str());
+  }
+  for (std::size_t i = 0; i < seeds.size(); ++i)
+    if (seeds[i].face != FaceSeed::no_face && seeds[i].face >= n_faces) {
+      std::ostringstream m;
+      m << "distances to faces: point " << i << "'s seed names face " << seeds[i].face << " of " << n_faces;
+      throw InvalidInputError(m.str());
+    }
   // Per face, the points to project on it.
   std::vector<std::vector<std::size_t>> face_points(n_faces);
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -145,7 +178,11 @@ std::vector<double> distances_to_faces(const BrepShape& shape, const std::vector
   std::vector<std::vector<double>> face_distances(n_faces);
   tbb::parallel_for(std::size_t{0}, n_faces, [&](std::size_t f) {
     FaceProjector projector(TopoDS::Face(faces(static_cast<int>(f) + 1)));
-    for (const std::size_t i : face_points[f]) face_distances[f].push_back(projector.distance(points[i]));
+    for (const std::size_t i : face_points[f]) {
+      std::optional<std::array<double, 2>> seed;
+      if (!seeds.empty() && seeds[i].face == f) seed = std::array<double, 2>{seeds[i].u, seeds[i].v};
+      face_distances[f].push_back(projector.distance(points[i], seed));
+    }
   });
   std::vector<double> result(points.size(), std::numeric_limits<double>::infinity());
   for (std::size_t f = 0; f < n_faces; ++f)

@@ -27,7 +27,18 @@ BrepShape read_cad(const std::filesystem::path& path, LengthUnit units = LengthU
 //! `candidate_faces[i]` lists the faces to consider for point i; empty: all faces.
 //! \throw InvalidInputError when candidate_faces is neither empty nor one list per point, or names
 //!        a face that does not exist.
+//! `seeds[i]`, when given (one per point), is a face and a parameter (u, v) on it where point i's
+//! closest point is expected (e.g. where the fitter's projection put it): a local search from there
+//! (Extrema_GenLocateExtPS, distance criterion, within the face's bounds) is tried as well, so a
+//! minimum that the global search's sampling misses on a strongly folded face is still found. A
+//! seed with face == no_face is none.
+struct FaceSeed {
+  static constexpr std::size_t no_face = static_cast<std::size_t>(-1);
+  std::size_t face = no_face;
+  double u = 0, v = 0;
+};
 std::vector<double> distances_to_faces(const BrepShape& shape, const std::vector<Vec3>& points,
-                                       const std::vector<std::vector<std::size_t>>& candidate_faces = {});
+                                       const std::vector<std::vector<std::size_t>>& candidate_faces = {},
+                                       const std::vector<FaceSeed>& seeds = {});
 
 }  // namespace meshfit

@@ -45,9 +45,10 @@ class BSplineCurve {
 
 //! How closest-point queries search (curves and surfaces).
 struct ClosestPointOptions {
-  //! Start search: samples per knot span and direction (end points included).
+  //! Curves' start search: samples per knot span (end points included). (Surfaces' SurfaceProjector
+  //! searches by branch and bound instead.)
   int samples_per_span = 4;
-  //! The best this many local minima of the samples are refined by Newton; the nearest wins.
+  //! Curves: the best this many local minima of the samples are refined by Newton; the nearest wins.
   int candidates = 3;
   //! Newton iterations per candidate.
   int max_iterations = 50;

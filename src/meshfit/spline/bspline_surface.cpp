@@ -3,14 +3,18 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "meshfit/core/assert.h"
 #include "meshfit/core/error.h"
 #include "meshfit/spline/basis.h"
 #include "meshfit/spline/knot_vector.h"
 #include "meshfit/spline/surface_newton.h"
+#include "meshfit/spline/uniform_basis.h"
 
 namespace meshfit {
 namespace {
@@ -196,17 +200,63 @@ BSplineCurve BSplineSurface::iso_curve_v(double v) const {
 
 namespace {
 
-// Samples at per_span points per non-empty knot span, end point included.
-std::vector<double> sample_parameters(const std::vector<double>& knots, int degree, int n, int per_span) {
-  std::vector<double> t;
-  for (int i = degree; i < n; ++i) {
-    const double a = knots[static_cast<std::size_t>(i)];
-    const double b = knots[static_cast<std::size_t>(i) + 1];
-    if (!(a < b)) continue;
-    for (int k = 0; k < per_span; ++k) t.push_back(a + (b - a) * k / per_span);
+// The Bezier segments of a clamped B-spline of degree p by knot insertion (Boehm): every distinct
+// interior knot raised to multiplicity p. Segment s's control points are result[s p .. s p + p].
+std::vector<Vec3> bezier_segments(std::vector<double> knots, int p, std::vector<Vec3> points) {
+  const double first = knots[static_cast<std::size_t>(p)];
+  const double last = knots[knots.size() - 1 - static_cast<std::size_t>(p)];
+  std::size_t k = static_cast<std::size_t>(p) + 1;
+  while (k < knots.size() && knots[k] < last) {
+    const double t = knots[k];
+    if (!(t > first)) {
+      ++k;
+      continue;
+    }
+    std::size_t multiplicity = 0;
+    while (k + multiplicity < knots.size() && knots[k + multiplicity] == t) ++multiplicity;
+    for (std::size_t m = multiplicity; m < static_cast<std::size_t>(p); ++m) {
+      // Insert t once: the span is [knots[j], knots[j + 1]) with j the last index of t.
+      const std::size_t j = k + m - 1;
+      std::vector<Vec3> q(points.size() + 1);
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        if (i + static_cast<std::size_t>(p) <= j) {
+          q[i] = points[i];
+        } else if (i > j) {
+          q[i] = points[i - 1];
+        } else {
+          const double alpha = (t - knots[i]) / (knots[i + static_cast<std::size_t>(p)] - knots[i]);
+          q[i] = (1 - alpha) * points[i - 1] + alpha * points[i];
+        }
+      }
+      points = std::move(q);
+      knots.insert(knots.begin() + static_cast<std::ptrdiff_t>(j) + 1, t);
+    }
+    k += static_cast<std::size_t>(p);
   }
-  t.push_back(knots[static_cast<std::size_t>(n)]);
-  return t;
+  return points;
+}
+
+// The distinct knots of the domain, first to last.
+std::vector<double> breakpoints(const std::vector<double>& knots, int degree, int n) {
+  std::vector<double> b;
+  for (int i = degree; i <= n; ++i) {
+    const double t = knots[static_cast<std::size_t>(i)];
+    if (b.empty() || t > b.back()) b.push_back(t);
+  }
+  return b;
+}
+
+// Splits a Bezier polygon (n + 1 points at stride) at its middle into left and right (n + 1 each).
+void de_casteljau_halves(const Vec3* points, std::size_t stride, int n, Vec3* left, Vec3* right, std::size_t out_stride) {
+  std::array<Vec3, max_spline_degree + 1> w;
+  for (int i = 0; i <= n; ++i) w[static_cast<std::size_t>(i)] = points[static_cast<std::size_t>(i) * stride];
+  left[0] = w[0];
+  right[static_cast<std::size_t>(n) * out_stride] = w[static_cast<std::size_t>(n)];
+  for (int r = 1; r <= n; ++r) {
+    for (int i = 0; i <= n - r; ++i) w[static_cast<std::size_t>(i)] = 0.5 * (w[static_cast<std::size_t>(i)] + w[static_cast<std::size_t>(i) + 1]);
+    left[static_cast<std::size_t>(r) * out_stride] = w[0];
+    right[static_cast<std::size_t>(n - r) * out_stride] = w[static_cast<std::size_t>(n - r)];
+  }
 }
 
 }  // namespace
@@ -216,64 +266,256 @@ SurfaceClosestPoint refine_closest_point(const BSplineSurface& surface, const Ve
   return detail::surface_newton(surface, query, u_start, v_start, options);
 }
 
+double SurfaceProjector::Box::squared_distance(const Vec3& x) const {
+  double d2 = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double t = axis[k].dot(x);
+    const double e = std::max({lo[k] - t, t - hi[k], 0.0});
+    d2 += e * e;
+  }
+  return d2;
+}
+
+SurfaceProjector::Box SurfaceProjector::piece_box(const Vec3* points) const {
+  const auto cols = static_cast<std::size_t>(pv_ + 1);
+  const auto cp = [&](int i, int j) -> const Vec3& { return points[static_cast<std::size_t>(i) * cols + static_cast<std::size_t>(j)]; };
+  const Vec3 along_u = cp(pu_, 0) + cp(pu_, pv_) - cp(0, 0) - cp(0, pv_);
+  const Vec3 along_v = cp(0, pv_) + cp(pu_, pv_) - cp(0, 0) - cp(pu_, 0);
+  Box box;
+  box.axis = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+  if (const Vec3 normal = along_u.cross(along_v); normal.norm() > 1e-12 * along_u.norm() * along_v.norm() && normal.norm() > 0) {
+    box.axis[0] = along_u.normalized();
+    box.axis[2] = normal.normalized();
+    box.axis[1] = box.axis[2].cross(box.axis[0]);
+  }
+  box.lo.fill(std::numeric_limits<double>::infinity());
+  box.hi.fill(-std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < static_cast<std::size_t>((pu_ + 1) * (pv_ + 1)); ++i)
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double t = box.axis[k].dot(points[i]);
+      box.lo[k] = std::min(box.lo[k], t);
+      box.hi[k] = std::max(box.hi[k], t);
+    }
+  for (std::size_t k = 0; k < 3; ++k) {
+    box.lo[k] -= margin_;
+    box.hi[k] += margin_;
+  }
+  return box;
+}
+
 SurfaceProjector::SurfaceProjector(const BSplineSurface& surface, const ClosestPointOptions& options)
-    : surface_(&surface), options_(options) {
-  const int per_span = std::max(1, options.samples_per_span);
-  us_ = sample_parameters(surface.knots_u(), surface.degree_u(), surface.n_u(), per_span);
-  vs_ = sample_parameters(surface.knots_v(), surface.degree_v(), surface.n_v(), per_span);
-  samples_.reserve(us_.size() * vs_.size());
-  for (double u : us_)
-    for (double v : vs_) samples_.push_back(surface.evaluate(u, v));
+    : surface_(&surface), options_(options), pu_(surface.degree_u()), pv_(surface.degree_v()) {
+  try {
+    uniform_ = std::make_shared<const UniformSurface>(surface);
+  } catch (const InvalidInputError&) {
+    uniform_.reset();  // other knots: the general evaluation
+  }
+  breaks_u_ = breakpoints(surface.knots_u(), pu_, surface.n_u());
+  breaks_v_ = breakpoints(surface.knots_v(), pv_, surface.n_v());
+  spans_u_ = breaks_u_.size() - 1;
+  spans_v_ = breaks_v_.size() - 1;
+  double size = 0;
+  for (const Vec3& x : surface.control_points()) size = std::max(size, x.lpNorm<Eigen::Infinity>());
+  margin_ = 1e-12 * (1 + size);
+
+  // Bezier extraction: the columns along u, then the rows of the result along v.
+  const std::size_t rows = spans_u_ * static_cast<std::size_t>(pu_) + 1, cols = spans_v_ * static_cast<std::size_t>(pv_) + 1;
+  std::vector<Vec3> by_u(rows * static_cast<std::size_t>(surface.n_v()));
+  for (int j = 0; j < surface.n_v(); ++j) {
+    std::vector<Vec3> column;
+    for (int i = 0; i < surface.n_u(); ++i) column.push_back(surface.control_point(i, j));
+    const std::vector<Vec3> segments = bezier_segments(surface.knots_u(), pu_, std::move(column));
+    MESHFIT_ENSURE(segments.size() == rows, "Bezier extraction along u");
+    for (std::size_t a = 0; a < rows; ++a) by_u[a * static_cast<std::size_t>(surface.n_v()) + static_cast<std::size_t>(j)] = segments[a];
+  }
+  bezier_.resize(rows * cols);
+  for (std::size_t a = 0; a < rows; ++a) {
+    std::vector<Vec3> row(by_u.begin() + static_cast<std::ptrdiff_t>(a * static_cast<std::size_t>(surface.n_v())),
+                          by_u.begin() + static_cast<std::ptrdiff_t>((a + 1) * static_cast<std::size_t>(surface.n_v())));
+    const std::vector<Vec3> segments = bezier_segments(surface.knots_v(), pv_, std::move(row));
+    MESHFIT_ENSURE(segments.size() == cols, "Bezier extraction along v");
+    std::copy(segments.begin(), segments.end(), bezier_.begin() + static_cast<std::ptrdiff_t>(a * cols));
+  }
+  std::vector<Vec3> block(static_cast<std::size_t>((pu_ + 1) * (pv_ + 1)));
+  boxes_.reserve(spans_u_ * spans_v_);
+  for (std::size_t a = 0; a < spans_u_; ++a)
+    for (std::size_t b = 0; b < spans_v_; ++b) {
+      for (int i = 0; i <= pu_; ++i)
+        for (int j = 0; j <= pv_; ++j)
+          block[static_cast<std::size_t>(i * (pv_ + 1) + j)] =
+              bezier_[(a * static_cast<std::size_t>(pu_) + static_cast<std::size_t>(i)) * cols + b * static_cast<std::size_t>(pv_) + static_cast<std::size_t>(j)];
+      boxes_.push_back(piece_box(block.data()));
+    }
+}
+
+namespace {
+
+// A surface seen on a sub-rectangle of its domain: the Newton iteration bound to a piece.
+template <class Surface>
+struct RestrictedSurface {
+  const Surface& surface;
+  double u0, u1, v0, v1;
+  double u_min() const { return u0; }
+  double u_max() const { return u1; }
+  double v_min() const { return v0; }
+  double v_max() const { return v1; }
+  Vec3 evaluate(double u, double v) const { return surface.evaluate(u, v); }
+  SurfaceDerivatives evaluate_derivatives(double u, double v) const { return surface.evaluate_derivatives(u, v); }
+};
+
+// Whether f(s, t) = |S(s, t) - q|^2 is strictly convex on a Bezier piece with control points b
+// ((pu + 1) x (pv + 1), row-major along s), so that it has one minimum there: its half Hessian is
+// J^T J + [(S - q) . S_xy], and with the derivatives' control points (convex hulls) bounding
+//   |J w| >= sigma_min(J at the mean derivatives) - sqrt(e_s^2 + e_t^2)  for every unit w, where e_s
+//   (e_t) bounds |S_s - mean| (|S_t - mean|) on the piece, and
+//   |w^T [(S - q) . S_xy] w| <= max |S - q| * sqrt(M_ss^2 + 2 M_st^2 + M_tt^2), M the second
+//   derivatives' bounds, max |S - q| at a control point,
+// the piece is convex when the first bound squared exceeds the second (with 1% to spare).
+bool distance_convex_on_piece(const Vec3* b, int pu, int pv, const Vec3& q) {
+  const auto at = [&](int i, int j) -> const Vec3& { return b[i * (pv + 1) + j]; };
+  double residual2 = 0;
+  for (int k = 0; k < (pu + 1) * (pv + 1); ++k) residual2 = std::max(residual2, (b[k] - q).squaredNorm());
+  Vec3 mean_s = Vec3::Zero(), mean_t = Vec3::Zero();
+  for (int i = 0; i < pu; ++i)
+    for (int j = 0; j <= pv; ++j) mean_s += at(i + 1, j) - at(i, j);
+  for (int i = 0; i <= pu; ++i)
+    for (int j = 0; j < pv; ++j) mean_t += at(i, j + 1) - at(i, j);
+  mean_s *= static_cast<double>(pu) / (pu * (pv + 1));
+  mean_t *= static_cast<double>(pv) / ((pu + 1) * pv);
+  double e_s = 0, e_t = 0, m_ss = 0, m_st = 0, m_tt = 0;
+  for (int i = 0; i < pu; ++i)
+    for (int j = 0; j <= pv; ++j) e_s = std::max(e_s, (pu * (at(i + 1, j) - at(i, j)) - mean_s).squaredNorm());
+  for (int i = 0; i <= pu; ++i)
+    for (int j = 0; j < pv; ++j) e_t = std::max(e_t, (pv * (at(i, j + 1) - at(i, j)) - mean_t).squaredNorm());
+  for (int i = 0; i + 1 < pu; ++i)
+    for (int j = 0; j <= pv; ++j)
+      m_ss = std::max(m_ss, (pu * (pu - 1) * (at(i + 2, j) - 2 * at(i + 1, j) + at(i, j))).squaredNorm());
+  for (int i = 0; i <= pu; ++i)
+    for (int j = 0; j + 1 < pv; ++j)
+      m_tt = std::max(m_tt, (pv * (pv - 1) * (at(i, j + 2) - 2 * at(i, j + 1) + at(i, j))).squaredNorm());
+  for (int i = 0; i < pu; ++i)
+    for (int j = 0; j < pv; ++j)
+      m_st = std::max(m_st, (pu * pv * (at(i + 1, j + 1) - at(i + 1, j) - at(i, j + 1) + at(i, j))).squaredNorm());
+  // Smallest singular value of [mean_s mean_t]: the smaller eigenvalue of its Gram matrix.
+  const double g11 = mean_s.squaredNorm(), g12 = mean_s.dot(mean_t), g22 = mean_t.squaredNorm();
+  const double half_trace = 0.5 * (g11 + g22);
+  const double lambda_min = half_trace - std::sqrt(std::max(0.0, half_trace * half_trace - (g11 * g22 - g12 * g12)));
+  const double sigma = std::sqrt(std::max(0.0, lambda_min)) - std::sqrt(e_s + e_t);
+  if (!(sigma > 0)) return false;
+  return sigma * sigma > 1.01 * std::sqrt(residual2) * std::sqrt(m_ss + 2 * m_st + m_tt);
+}
+
+}  // namespace
+
+SurfaceClosestPoint SurfaceProjector::descend(const Vec3& query, double u, double v, const double* bounds) const {
+  SurfaceClosestPoint r;
+  if (uniform_) {
+    r = bounds ? detail::surface_newton(RestrictedSurface<UniformSurface>{*uniform_, bounds[0], bounds[1], bounds[2], bounds[3]}, query, u, v, options_)
+               : refine_closest_point(*uniform_, query, u, v, options_);
+  } else {
+    r = bounds ? detail::surface_newton(RestrictedSurface<BSplineSurface>{*surface_, bounds[0], bounds[1], bounds[2], bounds[3]}, query, u, v, options_)
+               : refine_closest_point(*surface_, query, u, v, options_);
+  }
+  r.point = surface_->evaluate(r.u, r.v);  // the exact evaluation, as the surface's other users see it
+  r.distance = (query - r.point).norm();
+  return r;
 }
 
 SurfaceClosestPoint SurfaceProjector::closest_point(const Vec3& query) const {
-  const std::size_t n_a = us_.size();
-  const std::size_t n_b = vs_.size();
-  // Squared distances to the samples, in a per-thread buffer (no allocation after the first query).
-  thread_local std::vector<double> f;
-  f.resize(samples_.size());
-  for (std::size_t k = 0; k < samples_.size(); ++k) f[k] = (samples_[k] - query).squaredNorm();
+  constexpr int max_depth = 12;             // levels of splitting below a knot span
+  constexpr std::size_t max_pieces = 4096;  // per query, beyond which pieces are not split
+  struct Piece {
+    double u0, u1, v0, v1;
+    int depth;
+    std::int32_t span;  // >= 0: a whole span (its points in bezier_); else its points at `offset` in the pool
+    std::size_t offset;
+  };
+  const auto n_points = static_cast<std::size_t>((pu_ + 1) * (pv_ + 1));
+  const std::size_t cols = spans_v_ * static_cast<std::size_t>(pv_) + 1;
+  // Per-thread buffers, reused by every query.
+  thread_local std::vector<Piece> pieces;
+  thread_local std::vector<Vec3> pool;
+  thread_local std::vector<std::pair<double, std::size_t>> heap;  // (squared box distance, piece), nearest on top
+  thread_local std::vector<Vec3> parent;
+  pieces.clear();
+  pool.clear();
+  heap.clear();
+  parent.resize(n_points);
+  const auto nearer = std::greater<>();
 
-  // The best `candidates` local minima of the sample grid (8-neighbourhood), nearest first.
-  constexpr std::size_t max_candidates = 8;
-  const std::size_t n_candidates =
-      std::clamp(static_cast<std::size_t>(std::max(1, options_.candidates)), std::size_t{1}, max_candidates);
-  std::array<std::size_t, max_candidates> best;
-  std::size_t n_best = 0;
-  for (std::size_t a = 0; a < n_a; ++a) {
-    for (std::size_t b = 0; b < n_b; ++b) {
-      const std::size_t k = a * n_b + b;
-      const double fk = f[k];
-      if (n_best == n_candidates && fk >= f[best[n_best - 1]]) continue;
-      bool minimum = true;
-      for (std::size_t a2 = a == 0 ? 0 : a - 1; minimum && a2 <= std::min(a + 1, n_a - 1); ++a2)
-        for (std::size_t b2 = b == 0 ? 0 : b - 1; b2 <= std::min(b + 1, n_b - 1); ++b2) {
-          const std::size_t k2 = a2 * n_b + b2;
-          // Ties go to the first sample so a plateau gives one candidate.
-          if (f[k2] < fk || (f[k2] == fk && k2 < k)) {
-            minimum = false;
-            break;
-          }
-        }
-      if (!minimum) continue;
-      std::size_t pos = std::min(n_best, n_candidates - 1);
-      while (pos > 0 && f[best[pos - 1]] > fk) {
-        best[pos] = best[pos - 1];
-        --pos;
-      }
-      best[pos] = k;
-      n_best = std::min(n_best + 1, n_candidates);
+  for (std::size_t a = 0; a < spans_u_; ++a)
+    for (std::size_t b = 0; b < spans_v_; ++b) {
+      const std::size_t s = a * spans_v_ + b;
+      pieces.push_back({breaks_u_[a], breaks_u_[a + 1], breaks_v_[b], breaks_v_[b + 1], 0, static_cast<std::int32_t>(s), 0});
+      heap.emplace_back(boxes_[s].squared_distance(query), pieces.size() - 1);
+    }
+  std::make_heap(heap.begin(), heap.end(), nearer);
+
+  SurfaceClosestPoint best;
+  best.distance = std::numeric_limits<double>::infinity();
+  const auto bound = [&] {
+    const double d = std::max(0.0, best.distance - margin_);
+    return d * d;
+  };
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), nearer);
+    const std::size_t index = heap.back().second;
+    if (heap.back().first >= bound()) break;  // every piece left is at least as far
+    heap.pop_back();
+    const Piece piece = pieces[index];
+    if (piece.span >= 0) {
+      const std::size_t a = static_cast<std::size_t>(piece.span) / spans_v_, b = static_cast<std::size_t>(piece.span) % spans_v_;
+      for (int i = 0; i <= pu_; ++i)
+        for (int j = 0; j <= pv_; ++j)
+          parent[static_cast<std::size_t>(i * (pv_ + 1) + j)] =
+              bezier_[(a * static_cast<std::size_t>(pu_) + static_cast<std::size_t>(i)) * cols + b * static_cast<std::size_t>(pv_) + static_cast<std::size_t>(j)];
+    } else {
+      std::copy_n(pool.begin() + static_cast<std::ptrdiff_t>(piece.offset), n_points, parent.begin());
+    }
+    const double um = 0.5 * (piece.u0 + piece.u1), vm = 0.5 * (piece.v0 + piece.v1);
+    // A piece on which the distance has one minimum is solved exactly there (Newton bound to the
+    // piece); so is one that may not be split further. Another is split, after a free descent from
+    // the first one's centre, which usually finds the answer and so the bound.
+    const bool last = piece.depth >= max_depth || pieces.size() + 4 > max_pieces;
+    if (last || distance_convex_on_piece(parent.data(), pu_, pv_, query)) {
+      const double rect[4] = {piece.u0, piece.u1, piece.v0, piece.v1};
+      const SurfaceClosestPoint r = descend(query, um, vm, rect);
+      if (r.distance < best.distance) best = r;
+      continue;
+    }
+    if (!(best.distance < std::numeric_limits<double>::infinity())) best = descend(query, um, vm, nullptr);
+
+    // Split into four at the middle: along u (each column), then each half along v (each row).
+    const std::size_t first = pool.size();
+    pool.resize(first + 6 * n_points);  // four children, then two half-splits as scratch
+    Vec3* half_left = pool.data() + first + 4 * n_points;
+    Vec3* half_right = half_left + n_points;
+    const auto stride = static_cast<std::size_t>(pv_ + 1);
+    for (int j = 0; j <= pv_; ++j)
+      de_casteljau_halves(parent.data() + j, stride, pu_, half_left + j, half_right + j, stride);
+    Vec3* children = pool.data() + first;
+    for (int h = 0; h < 2; ++h) {
+      const Vec3* half = h == 0 ? half_left : half_right;
+      Vec3* low = children + static_cast<std::size_t>(2 * h) * n_points;
+      Vec3* high = low + n_points;
+      for (int i = 0; i <= pu_; ++i)
+        de_casteljau_halves(half + static_cast<std::size_t>(i) * stride, 1, pv_, low + static_cast<std::size_t>(i) * stride,
+                            high + static_cast<std::size_t>(i) * stride, 1);
+    }
+    pool.resize(first + 4 * n_points);
+    const std::array<std::array<double, 4>, 4> rects{{{piece.u0, um, piece.v0, vm},
+                                                      {piece.u0, um, vm, piece.v1},
+                                                      {um, piece.u1, piece.v0, vm},
+                                                      {um, piece.u1, vm, piece.v1}}};
+    for (std::size_t c = 0; c < 4; ++c) {
+      const double d2 = piece_box(pool.data() + first + c * n_points).squared_distance(query);
+      if (d2 >= bound()) continue;
+      pieces.push_back({rects[c][0], rects[c][1], rects[c][2], rects[c][3], piece.depth + 1, -1, first + c * n_points});
+      heap.emplace_back(d2, pieces.size() - 1);
+      std::push_heap(heap.begin(), heap.end(), nearer);
     }
   }
-  MESHFIT_ENSURE(n_best > 0, "sample grid without a minimum");
-
-  SurfaceClosestPoint result;
-  for (std::size_t c = 0; c < n_best; ++c) {
-    const std::size_t k = best[c];
-    const SurfaceClosestPoint r = refine_closest_point(*surface_, query, us_[k / n_b], vs_[k % n_b], options_);
-    if (c == 0 || r.distance < result.distance) result = r;
-  }
-  return result;
+  return best;
 }
 
 SurfaceClosestPoint closest_point(const BSplineSurface& surface, const Vec3& query, const ClosestPointOptions& options) {

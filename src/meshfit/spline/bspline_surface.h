@@ -3,6 +3,8 @@
 //! Tensor-product clamped B-spline surfaces: evaluation of points, partial derivatives and
 //! normals, iso-curves and boundary curves, closest point.
 
+#include <array>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -104,21 +106,58 @@ struct SurfaceClosestPoint {
   double distance = 0.0;  //!< |query - S(u, v)|
 };
 
-//! Closest-point queries against one surface, with the start-search samples computed once.
-//! Each query: the best local minima of the sample grid (options.samples_per_span per knot span
-//! and direction), each refined by refine_closest_point; the nearest result wins.
+class UniformSurface;
+
+//! Closest-point queries against one surface: a branch and bound over its polynomial pieces, so
+//! the answer is the global minimum of the distance, on folded surfaces too.
+//!
+//! The surface is split once into its Bezier pieces, one per knot span (knot insertion). A piece
+//! lies in the convex hull of its control points, so the distance to a box around them (oriented
+//! along the piece's own u, v and normal directions) bounds the piece's distance from below. A
+//! query visits the pieces nearest box first, and stops at the first one whose box is no nearer
+//! than the best point found. A visited piece on which the squared distance is provably convex
+//! (a bound from its derivatives' control points: the Gauss-Newton part of the Hessian outweighs
+//! the residual times the second derivatives) has exactly one minimum there, which Newton bound to
+//! the piece finds; any other piece is split into four (de Casteljau) and its children queued,
+//! the first such piece also starting a free Newton descent from its centre for an early bound.
+//! Splitting stops 12 levels below a knot span (or at 4,096 pieces per query), where a piece is
+//! solved by bound Newton without the convexity proof. From near the surface (a mesh vertex and
+//! its fitted patch) only the pieces around the foot point are visited, and usually each is
+//! convex at once.
+//!
+//! `options.max_iterations` and `parameter_tolerance` are Newton's; `samples_per_span` and
+//! `candidates` are not used (they belong to the curve's closest_point).
 //! Holds a reference: the surface must outlive the projector and not change while it is used.
+//! Thread-safe: queries may run concurrently.
 class SurfaceProjector {
  public:
   explicit SurfaceProjector(const BSplineSurface& surface, const ClosestPointOptions& options = {});
   SurfaceClosestPoint closest_point(const Vec3& query) const;
 
  private:
+  //! An oriented box: the points x with lo[k] <= axis[k].dot(x) <= hi[k] (orthonormal axes).
+  struct Box {
+    std::array<Vec3, 3> axis;
+    std::array<double, 3> lo, hi;
+    double squared_distance(const Vec3& x) const;
+  };
+  //! The box of a piece's (p_u + 1) x (p_v + 1) control points (row-major, i along u), inflated by margin_.
+  Box piece_box(const Vec3* points) const;
+  //! Descent from (u, v) over the domain, or bound to the rectangle `bounds` (u0, u1, v0, v1) when
+  //! given: in the faster power form when the knots are uniform, the point then evaluated exactly.
+  SurfaceClosestPoint descend(const Vec3& query, double u, double v, const double* bounds) const;
+
   const BSplineSurface* surface_;
   ClosestPointOptions options_;
-  std::vector<double> us_;
-  std::vector<double> vs_;
-  std::vector<Vec3> samples_;  //!< samples_[a * vs_.size() + b] == S(us_[a], vs_[b])
+  std::shared_ptr<const UniformSurface> uniform_;  //!< when the knots are clamped uniform
+  int pu_ = 0, pv_ = 0;
+  std::size_t spans_u_ = 0, spans_v_ = 0;
+  std::vector<double> breaks_u_, breaks_v_;  //!< the spans' ends: spans_u_ + 1, spans_v_ + 1
+  //! The Bezier control points of all pieces on one grid of (spans_u_ p_u + 1) x (spans_v_ p_v + 1),
+  //! row-major along u: piece (a, b) is the block at rows a p_u .. (a + 1) p_u, columns b p_v ...
+  std::vector<Vec3> bezier_;
+  std::vector<Box> boxes_;  //!< per span piece, a * spans_v_ + b
+  double margin_ = 0;       //!< rounding margin of the boxes, from the net's size
 };
 
 //! Point of the surface nearest to `query` (a SurfaceProjector for one query: prefer the class
