@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include <tbb/global_control.h>
 
@@ -282,6 +283,119 @@ TEST(FitPatches, same_result_for_any_thread_count_with_a_patch_assembled_in_chun
     }
     EXPECT_TRUE(r.network.unknowns == reference) << threads << " threads";
     EXPECT_EQ(r.report.rms_distance, reference_rms) << threads << " threads";
+  }
+}
+
+// The curves of patch `p` with the control points `fit` gave them.
+FixedCurves curves_of_patch(const FitInput& input, const PatchNetwork& fit, std::size_t p) {
+  FixedCurves fixed;
+  fixed.control_points.resize(input.n_curves());
+  for (const PatchSide& s : input.patch_sides[p]) fixed.control_points[s.curve.index()] = fit.curve(s.curve.index()).control_points();
+  return fixed;
+}
+
+TEST(FitPatches, fixed_curves_keep_their_control_points_bitwise_and_the_rest_is_fitted) {
+  // Given a 2 x 2 grid network fitted whole,
+  const auto net = test::grid_network(24, 24, 2, 2, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+  const FitOptions options{.control_points = 6};
+  const FitResult full = fit_patches(net.mesh, net.input, options);
+  // when it is fitted again with the 4 curves of patch 0 held at the full fit's control points,
+  const FixedCurves fixed = curves_of_patch(net.input, full.network, 0);
+  const FitResult part = fit_patches(net.mesh, net.input, options, fixed);
+  // then those curves' control points are bitwise the given ones, in the network and in every patch,
+  for (std::size_t c = 0; c < net.input.n_curves(); ++c) {
+    if (fixed.control_points[c].empty()) continue;
+    EXPECT_EQ(part.network.curve(c).control_points(), fixed.control_points[c]) << "curve " << c;
+  }
+  for (std::size_t p = 0; p < net.input.n_patches(); ++p)
+    for (int k = 0; k < 4; ++k) {
+      const PatchSide& s = net.input.patch_sides[p][static_cast<std::size_t>(k)];
+      const auto& given = fixed.control_points[s.curve.index()];
+      for (int i = 0; i < 6 && !given.empty(); ++i)
+        EXPECT_EQ(side_point(part.network.patches[p], k, i), given[static_cast<std::size_t>(s.forward ? i : 5 - i)]);
+    }
+  // the other unknowns are fitted (they moved from the full fit's, by rounding and the parameter
+  // corrections' different path, but not far), the network is C0 and the error comparable.
+  double moved = 0;
+  for (std::size_t g = 0; g < part.network.unknowns.size(); ++g) moved = std::max(moved, (part.network.unknowns[g] - full.network.unknowns[g]).norm());
+  EXPECT_LT(moved, 1e-3);
+  EXPECT_EQ(part.report.c0_gap, 0.0);
+  EXPECT_LT(part.report.max_distance, 1.2 * full.report.max_distance);
+  EXPECT_LT(part.report.rms_distance, 1.2 * full.report.rms_distance);
+  EXPECT_EQ(part.report.n_points, full.report.n_points) << "points on fixed curves count in the report";
+}
+
+TEST(FitPatches, fixed_curves_of_another_size_or_with_a_tolerance_are_refused) {
+  const auto net = test::grid_network(12, 12, 2, 2, [](double x, double y) { return 0.1 * x * y; });
+  const FitResult full = fit_patches(net.mesh, net.input, {.control_points = 5});
+  FixedCurves fixed = curves_of_patch(net.input, full.network, 0);
+  EXPECT_THROW(fit_patches(net.mesh, net.input, {.control_points = 6}, fixed), InvalidInputError);
+  EXPECT_THROW(fit_patches(net.mesh, net.input, {.control_points = 5, .tolerance = 1e-3}, fixed), InvalidInputError);
+  FixedCurves shorter = fixed;
+  for (auto& c : shorter.control_points)
+    if (!c.empty()) c.pop_back();
+  EXPECT_THROW(fit_patches(net.mesh, net.input, {.control_points = 5}, shorter), InvalidInputError);
+  // Two fixed curves that disagree at their common corner.
+  FixedCurves disagree = fixed;
+  const CurveId first = net.input.patch_sides[0][0].curve;
+  const bool forward = net.input.patch_sides[0][0].forward;
+  auto& cps = disagree.control_points[first.index()];
+  (forward ? cps.back() : cps.front()).z() += 1e-9;  // side 0's end: side 1's start
+  EXPECT_THROW(fit_patches(net.mesh, net.input, {.control_points = 5}, disagree), InvalidInputError);
+  FixedCurves nan = fixed;
+  nan.control_points[first.index()][2].x() = std::nan("");
+  EXPECT_THROW(fit_patches(net.mesh, net.input, {.control_points = 5}, nan), InvalidInputError);
+  FixedCurves too_many = fixed;
+  too_many.control_points.resize(net.input.n_curves() + 1);
+  too_many.control_points.back() = fixed.control_points[first.index()];
+  EXPECT_THROW(fit_patches(net.mesh, net.input, {.control_points = 5}, too_many), InvalidInputError);
+  // The right size is accepted.
+  EXPECT_NO_THROW(fit_patches(net.mesh, net.input, {.control_points = 5}, fixed));
+}
+
+TEST(FitPatches, a_patch_with_every_curve_fixed_still_fits_its_interior) {
+  // Given one patch over a height field, its 4 curves fixed at a full fit's control points,
+  const auto net = test::grid_network(16, 16, 1, 1, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+  for (const int n : {6, 26}) {  // condensed, and the interior in the sparse system
+    SCOPED_TRACE(n);
+    const FitOptions options{.control_points = n, .smoothing = 1e-3};
+    const FitResult full = fit_patches(net.mesh, net.input, options);
+    const FitResult part = fit_patches(net.mesh, net.input, options, curves_of_patch(net.input, full.network, 0));
+    // then the interior is fitted as well as in the full fit (the heights reach 0.3).
+    EXPECT_LT(part.report.max_distance, 1.2 * full.report.max_distance);
+    EXPECT_LT(part.report.max_distance, 0.01);
+    EXPECT_EQ(part.report.c0_gap, 0.0);
+  }
+}
+
+TEST(FitPatches, per_patch_and_per_curve_reports_add_up_to_the_totals) {
+  const auto net = test::grid_network(18, 12, 3, 2, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+  const FitResult r = fit_patches(net.mesh, net.input, {.control_points = 5});
+  // Every point once: inner points of the patches, curve points, and each corner.
+  std::size_t count = 0;
+  double max = 0, sum2 = 0;
+  for (const PatchFitReport& p : r.report.patches) {
+    count += p.n_inner_points, max = std::max(max, p.inner_max_distance);
+    sum2 += p.inner_rms_distance * p.inner_rms_distance * static_cast<double>(p.n_inner_points);
+  }
+  std::map<std::int32_t, double> corners;
+  for (std::size_t c = 0; c < r.report.curves.size(); ++c) {
+    const CurveFitReport& cr = r.report.curves[c];
+    count += cr.n_points, max = std::max(max, cr.max_distance);
+    sum2 += cr.rms_distance * cr.rms_distance * static_cast<double>(cr.n_points);
+    corners[net.input.curve_vertices[c].front().value()] = cr.start_distance;
+    corners[net.input.curve_vertices[c].back().value()] = cr.end_distance;
+  }
+  for (const auto& [v, d] : corners) ++count, max = std::max(max, d), sum2 += d * d;
+  EXPECT_EQ(count, r.report.n_points);
+  EXPECT_EQ(max, r.report.max_distance);
+  EXPECT_NEAR(std::sqrt(sum2 / static_cast<double>(count)), r.report.rms_distance, 1e-12 * r.report.rms_distance);
+  // A patch's points: inside, and on its 4 sides with its 4 corners.
+  for (std::size_t p = 0; p < net.input.n_patches(); ++p) {
+    std::size_t on = r.report.patches[p].n_inner_points + 4;
+    for (const PatchSide& s : net.input.patch_sides[p]) on += r.report.curves[s.curve.index()].n_points;
+    EXPECT_EQ(r.report.patches[p].n_points, on);
+    EXPECT_GE(r.report.patches[p].max_distance, r.report.patches[p].inner_max_distance);
   }
 }
 

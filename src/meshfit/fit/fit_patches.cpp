@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <unordered_map>
 #include <unordered_set>
 
 #include <tbb/parallel_for.h>
@@ -113,20 +114,6 @@ BSplineCurve side_curve(const BSplineSurface& surface, int side, bool forward) {
   return BSplineCurve::clamped_uniform(b.degree(), std::move(reversed));
 }
 
-PatchNetwork build_network(const ControlPointMap& map, std::vector<Vec3> unknowns) {
-  PatchNetwork net;
-  net.map = map;
-  net.unknowns = std::move(unknowns);
-  const int n = map.n;
-  for (const auto& local : map.patch) {
-    std::vector<Vec3> cps;
-    cps.reserve(local.size());
-    for (const std::int32_t g : local) cps.push_back(net.unknowns[static_cast<std::size_t>(g)]);
-    net.patches.push_back(BSplineSurface::clamped_uniform(map.degree, n, n, std::move(cps)));
-  }
-  return net;
-}
-
 //! Distances of the points to the network; moves every free parameter to its closest point.
 struct Projection {
   std::vector<double> patch_distance, curve_distance;
@@ -187,10 +174,110 @@ void check_options(const FitOptions& o) {
 
 }  // namespace
 
-FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitOptions& options) {
+PatchNetwork make_patch_network(ControlPointMap map, std::vector<Vec3> unknowns) {
+  PatchNetwork net;
+  net.map = std::move(map);
+  net.unknowns = std::move(unknowns);
+  const int n = net.map.n;
+  for (const auto& local : net.map.patch) {
+    std::vector<Vec3> cps;
+    cps.reserve(local.size());
+    for (const std::int32_t g : local) cps.push_back(net.unknowns[static_cast<std::size_t>(g)]);
+    net.patches.push_back(BSplineSurface::clamped_uniform(net.map.degree, n, n, std::move(cps)));
+  }
+  return net;
+}
+
+double network_c0_gap(const PatchNetwork& network, const FitInput& input, const std::vector<std::vector<double>>& curve_t) {
+  std::vector<std::vector<SideRef>> curve_sides(input.n_curves());
+  for (std::size_t p = 0; p < input.n_patches(); ++p)
+    for (int k = 0; k < 4; ++k) {
+      const PatchSide& s = input.patch_sides[p][static_cast<std::size_t>(k)];
+      curve_sides[s.curve.index()].push_back({p, k, s.forward});
+    }
+  double gap = 0;
+  for (std::size_t c = 0; c < input.n_curves(); ++c) {
+    if (curve_sides[c].empty()) continue;
+    std::vector<double> ts = c < curve_t.size() ? curve_t[c] : std::vector<double>{};
+    for (int i = 0; i <= 32; ++i) ts.push_back(i / 32.0);
+    const BSplineCurve curve = network.curve(c);
+    for (const SideRef& s : curve_sides[c]) {
+      const BSplineCurve side = side_curve(network.patches[s.patch], s.side, s.forward);
+      for (const double t : ts) gap = std::max(gap, (side.evaluate(t) - curve.evaluate(t)).norm());
+    }
+  }
+  return gap;
+}
+
+namespace {
+
+//! The fixed unknowns of `fixed` under `map`.
+//! \throw InvalidInputError as fit_patches.
+FixedUnknowns fixed_unknowns(const FitInput& input, const ControlPointMap& map, const FixedCurves& fixed) {
+  FixedUnknowns result;
+  if (fixed.empty()) return result;
+  std::ostringstream m;
+  if (fixed.control_points.size() > input.n_curves())
+    m << "fixed curves: " << fixed.control_points.size() << " entries for " << input.n_curves() << " curve ids";
+  std::vector<std::int32_t> where(map.n_unknowns, -1);  // unknown -> index in result
+  for (std::size_t c = 0; c < fixed.control_points.size() && m.str().empty(); ++c) {
+    const auto& cps = fixed.control_points[c];
+    if (cps.empty()) continue;
+    if (map.curve[c].empty()) {
+      m << "fixed curves: curve " << c << " is not a side of any patch";
+      break;
+    }
+    if (cps.size() != static_cast<std::size_t>(map.n)) {
+      m << "fixed curves: curve " << c << " has " << cps.size() << " control points, the fit " << map.n;
+      break;
+    }
+    for (std::size_t k = 0; k < cps.size(); ++k) {
+      const std::int32_t g = map.curve[c][k];
+      if (!cps[k].allFinite()) {
+        m << "fixed curves: curve " << c << " control point " << k << " is not finite";
+        break;
+      }
+      std::int32_t& w = where[static_cast<std::size_t>(g)];
+      if (w < 0) {
+        w = static_cast<std::int32_t>(result.unknowns.size());
+        result.unknowns.push_back(g);
+        result.values.push_back(cps[k]);
+      } else if (result.values[static_cast<std::size_t>(w)] != cps[k]) {
+        m << "fixed curves: curve " << c << " gives its " << (k == 0 ? "start" : "end")
+          << " corner another control point than a fixed curve before it";
+        break;
+      }
+    }
+  }
+  if (!m.str().empty()) throw InvalidInputError(m.str());
+  return result;
+}
+
+}  // namespace
+
+void summarize_patch_reports(const FitInput& input, FitReport& report) {
+  for (std::size_t p = 0; p < input.n_patches(); ++p) {
+    PatchFitReport& pr = report.patches[p];
+    double sum2 = pr.inner_rms_distance * pr.inner_rms_distance * static_cast<double>(pr.n_inner_points);
+    pr.n_points = pr.n_inner_points;
+    pr.max_distance = pr.inner_max_distance;
+    for (const PatchSide& s : input.patch_sides[p]) {
+      const CurveFitReport& cr = report.curves[s.curve.index()];
+      const double corner = s.forward ? cr.start_distance : cr.end_distance;  // the side's first corner
+      sum2 += cr.rms_distance * cr.rms_distance * static_cast<double>(cr.n_points) + corner * corner;
+      pr.n_points += cr.n_points + 1;
+      pr.max_distance = std::max({pr.max_distance, cr.max_distance, corner});
+    }
+    pr.rms_distance = pr.n_points ? std::sqrt(sum2 / static_cast<double>(pr.n_points)) : 0.0;
+  }
+}
+
+FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitOptions& options, const FixedCurves& fixed) {
   const auto t_start = std::chrono::steady_clock::now();
   check_options(options);
   validate_fit_input(mesh, input);
+  if (options.tolerance && !fixed.empty())
+    throw InvalidInputError("fixed curves: a tolerance would raise the control points, which fixed curves cannot follow; fit them without one");
   FitReport report;
   report.degree = options.degree;
   report.parametrization = options.parametrization;
@@ -224,12 +311,14 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
   for (;;) {
     report.tried_control_points.push_back(n);
     FitPoints pts = make_fit_points(mesh, input, params, n, options.min_points_per_control_point);
-    PatchFitter fitter(number_control_points(input, n, options.degree), pts, options.smoothing);
+    ControlPointMap map = number_control_points(input, n, options.degree);
+    FixedUnknowns held = fixed_unknowns(input, map, fixed);
+    PatchFitter fitter(std::move(map), pts, options.smoothing, std::move(held));
     auto fit_once = [&](FitPoints& at) {
       std::vector<Vec3> x = fitter.solve(at);
       report.seconds.assembly += fitter.assembly_seconds();
       report.seconds.solve += fitter.solve_seconds();
-      PatchNetwork net = build_network(fitter.map(), std::move(x));
+      PatchNetwork net = make_patch_network(fitter.map(), std::move(x));
       const auto t_proj = std::chrono::steady_clock::now();
       Projection pr = project(net, at, options.projection);
       report.seconds.projection += seconds_since(t_proj);
@@ -275,7 +364,8 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
   report.max_distance = final_projection.max;
   report.rms_distance = final_projection.rms;
   report.patches.resize(input.n_patches());
-  std::vector<double> sum2(input.n_patches(), 0.0);
+  report.curves.resize(input.n_curves());
+  std::vector<double> inner2(input.n_patches(), 0.0), curve2(input.n_curves(), 0.0);
   for (std::size_t p = 0; p < input.n_patches(); ++p) {
     PatchFitReport& pr = report.patches[p];
     pr.flipped_faces = params[p].flipped_faces;
@@ -284,32 +374,38 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
     if (options.parametrization == Parametrization::automatic && params[p].method == Parametrization::harmonic) ++report.harmonic_fallbacks;
     for (std::size_t k = final_points.patch_begin[p]; k < final_points.patch_begin[p + 1]; ++k) {
       const double d = final_projection.patch_distance[k];
-      sum2[p] += d * d, pr.max_distance = std::max(pr.max_distance, d), ++pr.n_points;
+      inner2[p] += d * d, pr.inner_max_distance = std::max(pr.inner_max_distance, d), ++pr.n_inner_points;
     }
+    pr.inner_rms_distance = pr.n_inner_points ? std::sqrt(inner2[p] / static_cast<double>(pr.n_inner_points)) : 0.0;
   }
+  // Curves: their points without the corners (fixed, t 0 or 1), and each corner's distance.
+  std::unordered_map<std::int32_t, double> corner_distance;
   for (std::size_t c = 0; c < input.n_curves(); ++c)
-    for (const SideRef& s : curve_sides[c])
-      for (std::size_t k = final_points.curve_begin[c]; k < final_points.curve_begin[c + 1]; ++k) {
-        const double d = final_projection.curve_distance[k];
-        PatchFitReport& pr = report.patches[s.patch];
-        sum2[s.patch] += d * d, pr.max_distance = std::max(pr.max_distance, d), ++pr.n_points;
+    for (std::size_t k = final_points.curve_begin[c]; k < final_points.curve_begin[c + 1]; ++k) {
+      const double d = final_projection.curve_distance[k];
+      if (final_points.curve_fixed[k]) {
+        corner_distance[(final_points.curve_t[k] == 0.0 ? input.curve_vertices[c].front() : input.curve_vertices[c].back()).value()] = d;
+        continue;
       }
-  for (std::size_t p = 0; p < input.n_patches(); ++p)
-    report.patches[p].rms_distance = report.patches[p].n_points ? std::sqrt(sum2[p] / static_cast<double>(report.patches[p].n_points)) : 0.0;
+      CurveFitReport& cr = report.curves[c];
+      curve2[c] += d * d, cr.max_distance = std::max(cr.max_distance, d), ++cr.n_points;
+    }
+  for (std::size_t c = 0; c < input.n_curves(); ++c) {
+    CurveFitReport& cr = report.curves[c];
+    cr.rms_distance = cr.n_points ? std::sqrt(curve2[c] / static_cast<double>(cr.n_points)) : 0.0;
+    if (curve_sides[c].empty()) continue;
+    cr.start_distance = corner_distance.at(input.curve_vertices[c].front().value());
+    cr.end_distance = corner_distance.at(input.curve_vertices[c].back().value());
+  }
+  summarize_patch_reports(input, report);
 
   // C0 gap: each side's boundary curve of its patch, taken in the curve's own direction, against the
   // network's curve, at the curve points' parameters and uniform samples.
-  for (std::size_t c = 0; c < input.n_curves(); ++c) {
-    if (curve_sides[c].empty()) continue;
-    std::vector<double> ts(final_points.curve_t.begin() + static_cast<std::ptrdiff_t>(final_points.curve_begin[c]),
-                           final_points.curve_t.begin() + static_cast<std::ptrdiff_t>(final_points.curve_begin[c + 1]));
-    for (int i = 0; i <= 32; ++i) ts.push_back(i / 32.0);
-    const BSplineCurve curve = result.network.curve(c);
-    for (const SideRef& s : curve_sides[c]) {
-      const BSplineCurve side = side_curve(result.network.patches[s.patch], s.side, s.forward);
-      for (const double t : ts) report.c0_gap = std::max(report.c0_gap, (side.evaluate(t) - curve.evaluate(t)).norm());
-    }
-  }
+  std::vector<std::vector<double>> curve_t(input.n_curves());
+  for (std::size_t c = 0; c < input.n_curves(); ++c)
+    curve_t[c].assign(final_points.curve_t.begin() + static_cast<std::ptrdiff_t>(final_points.curve_begin[c]),
+                      final_points.curve_t.begin() + static_cast<std::ptrdiff_t>(final_points.curve_begin[c + 1]));
+  report.c0_gap = network_c0_gap(result.network, input, curve_t);
   report.seconds.total = seconds_since(t_start);
   result.report = std::move(report);
   return result;

@@ -59,10 +59,30 @@ struct PatchNetwork {
   BSplineCurve curve(std::size_t c) const;
 };
 
+//! Curves held at given control points instead of fitted (e.g. the boundary of a part of a network
+//! that is refitted while the rest stays): control_points[c], for a curve id c of the FitInput,
+//! empty (fitted) or the curve's n control points from its start corner to its end corner, n the
+//! FitOptions::control_points. Those unknowns (the curve's interior control points and both corners)
+//! are held at exactly these values, so the result's control points on the curve are bitwise them
+//! (and C0 with surfaces made from them stays exact); everything else is fitted as usual. Points on a
+//! fixed curve are measured (and reported) like the others but do not move the solution.
+struct FixedCurves {
+  std::vector<std::vector<Vec3>> control_points;
+  bool empty() const {
+    for (const auto& c : control_points)
+      if (!c.empty()) return false;
+    return true;
+  }
+};
+
 struct PatchFitReport {
-  std::size_t n_points = 0;     //!< patch points plus the points on its sides
+  //! Patch points plus the points on its 4 sides, its 4 corners included.
+  std::size_t n_points = 0;
   double max_distance = 0;      //!< point to surface (closest point), absolute
   double rms_distance = 0;
+  //! The patch points alone (inside the patch, not on a side).
+  std::size_t n_inner_points = 0;
+  double inner_max_distance = 0, inner_rms_distance = 0;
   std::size_t flipped_faces = 0;  //!< of the initial parametrization (0: one-to-one)
   //! The initial parametrization's method: coons or harmonic (FitOptions::parametrization
   //! automatic picks one per patch).
@@ -70,6 +90,14 @@ struct PatchFitReport {
   //! Faces the Coons map folded when it was tried (coons, automatic; else 0): with automatic, a
   //! positive count is why the patch got the harmonic map.
   std::size_t coons_flipped_faces = 0;
+};
+
+//! A curve's points (FitPoints: its chain's interior vertices and edge midpoints, not its corners)
+//! and its two corner points, as distances to the network's curve.
+struct CurveFitReport {
+  std::size_t n_points = 0;  //!< without the corners
+  double max_distance = 0, rms_distance = 0;
+  double start_distance = 0, end_distance = 0;  //!< of the start and end corner's vertex
 };
 
 struct FitReport {
@@ -99,6 +127,9 @@ struct FitReport {
   std::vector<double> rms_history;  //!< RMS after the first solve and after each correction (final n)
   std::vector<int> tried_control_points;
   std::vector<PatchFitReport> patches;
+  //! Per curve id of the input (all zero for an unused id). Every point is in exactly one of:
+  //! a patch's inner points, a curve's points, a corner (several curves report the same corner).
+  std::vector<CurveFitReport> curves;
   struct Seconds {
     double parametrization = 0, assembly = 0, solve = 0, projection = 0, total = 0;
   } seconds;
@@ -109,11 +140,29 @@ struct FitResult {
   FitReport report;
 };
 
-//! Fits every patch of `input` on `mesh`.
+//! Fits every patch of `input` on `mesh`, the curves in `fixed` held at their control points.
+//! A tolerance raises n, which fixed curves (of n = control_points control points) cannot follow:
+//! fixed curves need a fit without a tolerance.
 //! \throw InvalidInputError for an invalid input (validate_fit_input) or options (degree < 1,
-//!        control_points < degree + 1, negative smoothing or tolerance); TopologyError when a patch
-//!        is not enclosed by its sides; SolverError when the least squares cannot be solved.
-FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitOptions& options = {});
+//!        control_points < degree + 1, negative smoothing or tolerance), or fixed curves that are
+//!        not control_points points each, not on a used curve id, not finite, given with a
+//!        tolerance, or that disagree at a shared corner; TopologyError when a patch is not enclosed
+//!        by its sides; SolverError when the least squares cannot be solved.
+FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitOptions& options = {},
+                      const FixedCurves& fixed = {});
+
+//! The network of the unknowns: patch p's control points unknowns[map.patch[p][a]].
+//! \pre unknowns.size() == map.n_unknowns
+PatchNetwork make_patch_network(ControlPointMap map, std::vector<Vec3> unknowns);
+
+//! Sets each patch's n_points, max_distance and rms_distance of report.patches from its inner points
+//! and its 4 sides' report.curves (each side with its first corner, so the 4 corners once).
+//! \pre report.patches.size() == input.n_patches(), report.curves.size() == input.n_curves()
+void summarize_patch_reports(const FitInput& input, FitReport& report);
+
+//! FitReport::c0_gap of `network` on `input`: each side's boundary curve (in the curve's direction)
+//! against the network's curve at 33 uniform parameters and, when given, curve_t[c]'s parameters.
+double network_c0_gap(const PatchNetwork& network, const FitInput& input, const std::vector<std::vector<double>>& curve_t = {});
 
 //! Fitting points for n control points per side from the patches' parametrizations (see FitPoints
 //! and FitOptions::min_points_per_control_point). `params[p]` is patch p's.

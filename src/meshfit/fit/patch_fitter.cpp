@@ -174,8 +174,8 @@ std::array<std::vector<double>, 3> basis_gram_matrices(int degree, int n) {
   return gram;
 }
 
-PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing)
-    : map_(std::move(map)), band_(2 * map_.degree + 1), basis_(map_.degree, map_.n, 0) {
+PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing, FixedUnknowns fixed)
+    : map_(std::move(map)), band_(2 * map_.degree + 1), basis_(map_.degree, map_.n, 0), fixed_(std::move(fixed)) {
   const int n = map_.n, p = map_.degree;
   const std::size_t n_patches = map_.patch.size(), n_curves = map_.curve.size();
   // Fairness weights: smoothing times the patch's points (inside and on its sides) per unit domain area.
@@ -217,6 +217,17 @@ PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double sm
   const int m_interior = (n - 2) * (n - 2);
   n_boundary_ = map_.n_unknowns - n_patches * static_cast<std::size_t>(std::max(m_interior, 0));
   condensed_ = n > 2 && m_interior <= max_condensed_interior;
+  fixed_index_.assign(n_boundary_, -1);
+  if (fixed_.values.size() != fixed_.unknowns.size()) throw InvalidInputError("fit: fixed unknowns and their values differ in number");
+  for (std::size_t k = 0; k < fixed_.unknowns.size(); ++k) {
+    const std::int32_t g = fixed_.unknowns[k];
+    std::ostringstream m;
+    if (g < 0 || static_cast<std::size_t>(g) >= n_boundary_) m << "fit: fixed unknown " << g << " is not a corner or curve unknown (0.." << n_boundary_ << ")";
+    else if (fixed_index_[static_cast<std::size_t>(g)] >= 0) m << "fit: unknown " << g << " is fixed twice";
+    else if (!fixed_.values[k].allFinite()) m << "fit: fixed unknown " << g << " has a value that is not finite";
+    if (!m.str().empty()) throw InvalidInputError(m.str());
+    fixed_index_[static_cast<std::size_t>(g)] = static_cast<std::int32_t>(k);
+  }
   for (std::size_t q = 0; q < n_patches && condensed_; ++q)
     for (int i = 1; i + 1 < n; ++i)
       for (int j = 1; j + 1 < n; ++j)
@@ -302,6 +313,14 @@ PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double sm
       if (g == other && a != c) patch_twice_[q].push_back(static_cast<std::int32_t>(e));
     });
   }
+  // The entries in a fixed unknown's row or column (all rows of matrix_ below n_boundary_ hold it).
+  for (Eigen::Index c = 0; c < matrix_.outerSize() && !fixed_.empty(); ++c)
+    for (Eigen::Index k = matrix_.outerIndexPtr()[c]; k < matrix_.outerIndexPtr()[c + 1]; ++k) {
+      const std::int32_t r = matrix_.innerIndexPtr()[k];
+      const bool fixed_r = static_cast<std::size_t>(r) < n_boundary_ && fixed_index_[static_cast<std::size_t>(r)] >= 0;
+      const bool fixed_c = static_cast<std::size_t>(c) < n_boundary_ && fixed_index_[static_cast<std::size_t>(c)] >= 0;
+      if (fixed_r || fixed_c) fixed_entries_.push_back({static_cast<std::int32_t>(k), r, static_cast<std::int32_t>(c)});
+    }
   curve_slots_.resize(n_curves);
   curve_twice_.resize(n_curves);
   for (std::size_t c = 0; c < n_curves; ++c) {
@@ -390,6 +409,7 @@ std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
     for (std::size_t k = 0; k < patch_r_[q].size(); ++k) rhs.row(map_.patch[q][k]) += patch_r_[q][k].transpose();
   }
   add_curves(values, rhs);
+  eliminate_fixed(rhs);
   assembly_seconds_ = seconds_since(t0);
 
   const auto t1 = std::chrono::steady_clock::now();
@@ -397,6 +417,7 @@ std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
   solve_seconds_ = seconds_since(t1);
   std::vector<Vec3> result(map_.n_unknowns);
   for (std::size_t k = 0; k < result.size(); ++k) result[k] = x.row(static_cast<Eigen::Index>(k)).transpose();
+  for (std::size_t k = 0; k < fixed_.unknowns.size(); ++k) result[static_cast<std::size_t>(fixed_.unknowns[k])] = fixed_.values[k];
   return result;
 }
 
@@ -406,6 +427,27 @@ SolverError PatchFitter::not_positive_definite() const {
     << " control points per patch) is not positive definite: too few points for the control points; "
        "use fewer control points or a positive smoothing";
   return SolverError(m.str());
+}
+
+void PatchFitter::eliminate_fixed(Eigen::MatrixX3d& rhs) {
+  if (fixed_.empty()) return;
+  double* values = matrix_.valuePtr();
+  auto fixed_value = [&](std::int32_t g) -> const Vec3* {
+    if (static_cast<std::size_t>(g) >= n_boundary_ || fixed_index_[static_cast<std::size_t>(g)] < 0) return nullptr;
+    return &fixed_.values[static_cast<std::size_t>(fixed_index_[static_cast<std::size_t>(g)])];
+  };
+  // A_free,fixed x_fixed to the right-hand side (both triangles: each stored entry is also its
+  // mirror), in the fixed order of the entries; then identity rows and columns.
+  for (const FixedEntry& e : fixed_entries_) {
+    const Vec3* xr = fixed_value(e.row);
+    const Vec3* xc = fixed_value(e.col);
+    if (e.row != e.col) {
+      if (xr && !xc) rhs.row(e.col) -= values[e.slot] * xr->transpose();
+      if (xc && !xr) rhs.row(e.row) -= values[e.slot] * xc->transpose();
+    }
+    values[e.slot] = e.row == e.col ? 1.0 : 0.0;
+  }
+  for (std::size_t k = 0; k < fixed_.unknowns.size(); ++k) rhs.row(fixed_.unknowns[k]) = fixed_.values[k].transpose();
 }
 
 void PatchFitter::add_curves(double* values, Eigen::MatrixX3d& rhs) const {
@@ -473,10 +515,12 @@ std::vector<Vec3> PatchFitter::solve_condensed(std::chrono::steady_clock::time_p
     }
   }
   add_curves(values, rhs);
+  eliminate_fixed(rhs);
   assembly_seconds_ = seconds_since(t0);
 
   const auto t1 = std::chrono::steady_clock::now();
-  const Eigen::MatrixX3d xb = factorize_and_solve(rhs);
+  Eigen::MatrixX3d xb = factorize_and_solve(rhs);
+  for (std::size_t k = 0; k < fixed_.unknowns.size(); ++k) xb.row(fixed_.unknowns[k]) = fixed_.values[k].transpose();
   std::vector<Vec3> result(map_.n_unknowns);
   for (std::size_t k = 0; k < n_boundary_; ++k) result[k] = xb.row(static_cast<Eigen::Index>(k)).transpose();
   // Interiors: x_I = y - X x_B, per patch.

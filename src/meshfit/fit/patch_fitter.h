@@ -59,6 +59,14 @@ struct FitPoints {
   std::size_t size() const { return patch_positions.size() + curve_positions.size(); }
 };
 
+//! Unknowns held at given values instead of fitted: unknowns[k] (distinct ids of corner or curve
+//! unknowns, i.e. < n_corners + #curves * (n - 2)) is values[k].
+struct FixedUnknowns {
+  std::vector<std::int32_t> unknowns;
+  std::vector<Vec3> values;
+  bool empty() const { return unknowns.empty(); }
+};
+
 //! Minimizes  sum_points |S(params) - point|^2 + sum_patches lambda_p E_tp(S_p)  over the shared
 //! unknowns, E_tp = integral over [0,1]^2 of |S_uu|^2 + 2 |S_uv|^2 + |S_vv|^2 (exact, Gauss-Legendre
 //! with degree + 1 nodes per knot span) and lambda_p = smoothing * N_p * h^4, N_p the points of
@@ -75,6 +83,11 @@ struct FitPoints {
 //! Each patch's interior unknowns couple only to that patch: where a patch has at most 484 of them
 //! (n <= 24) they are eliminated per patch (static condensation, dense Cholesky, in parallel) and
 //! only the corners' and curves' unknowns form the sparse system.
+//! Fixed unknowns (FixedUnknowns) are eliminated from the sparse system: A_free,fixed x_fixed moves
+//! to the right-hand side and their rows and columns become those of the identity (the pattern,
+//! and so the symbolic factorization, stays); the solution then holds exactly the given values, and
+//! the condensed interiors are recovered from them. Fixing every boundary unknown of a patch still
+//! fits its interior.
 //! Assembly runs per patch and per curve in parallel (TBB), a patch with many points over fixed
 //! chunks of them, into private buffers summed in a fixed order, so results do not depend on the
 //! thread count. Only the upper half of each symmetric local band is accumulated.
@@ -82,9 +95,12 @@ class PatchFitter {
  public:
   //! \pre `map` and the point counts in `points` stay as given for the fitter's life (only the
   //!      parameters may change between solves).
-  PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing);
+  //! \throw InvalidInputError when a fixed unknown is out of range, repeated, not a corner or curve
+  //!        unknown, or its value is not finite.
+  PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing, FixedUnknowns fixed = {});
 
-  //! Control points of all unknowns at the points' current parameters: result.size() == n_unknowns.
+  //! Control points of all unknowns at the points' current parameters: result.size() == n_unknowns;
+  //! fixed unknowns are bitwise their given values.
   //! \throw SolverError when the normal matrix is not positive definite (too few points for the
   //!        control points and no smoothing) or the solution is not finite.
   std::vector<Vec3> solve(const FitPoints& points);
@@ -113,6 +129,8 @@ class PatchFitter {
   //! \throw SolverError when not positive definite or the solution is not finite.
   Eigen::MatrixX3d factorize_and_solve(const Eigen::MatrixX3d& rhs);
   SolverError not_positive_definite() const;
+  //! Eliminates the fixed unknowns from matrix_ (values assembled) and `rhs` (see the class comment).
+  void eliminate_fixed(Eigen::MatrixX3d& rhs);
 
   ControlPointMap map_;
   int band_;  //!< 2 * degree + 1
@@ -135,6 +153,13 @@ class PatchFitter {
   //! Assembly buffers, kept across solves.
   std::vector<std::vector<double>> patch_a_, curve_a_;
   std::vector<std::vector<Vec3>> patch_r_, curve_r_;
+  FixedUnknowns fixed_;
+  std::vector<std::int32_t> fixed_index_;  //!< per row of matrix_: its index in fixed_, -1 when free
+  //! Entries of matrix_ in a fixed unknown's row or column: slot, row, column.
+  struct FixedEntry {
+    std::int32_t slot, row, col;
+  };
+  std::vector<FixedEntry> fixed_entries_;
   Eigen::SparseMatrix<double> matrix_;  //!< lower triangle of the normal matrix
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> llt_;
   bool analyzed_ = false;
