@@ -14,6 +14,7 @@
 #include "meshfit/layout/quadrangulate.h"
 #include "viewer/base64.h"
 #include "viewer/view_json.h"
+#include "viewer/view_refit.h"
 
 namespace meshfit::view {
 namespace {
@@ -100,13 +101,27 @@ std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, 
   fit_options.max_control_points = std::max(options.max_control_points, options.control_points);
   fit_options.parametrization = options.parametrization;
   fit_options.smoothing = options.smoothing;
-  fit->result = fit_patches(fit->cut.mesh, fit->input, fit_options);
-  fit->refitted = fit->input.n_patches();
-  fit->step_seconds.fit = seconds_since(t);
+  // Only the changed patches, when there is a fit of the same options on the same mesh to keep the
+  // others from (view_refit.h); else, or when that is not worth it, every patch.
+  std::optional<PartialRefit> partial;
+  if (previous && previous->options == options && previous->quads.base_ptr() == fit->quads.base_ptr())
+    partial = refit_changed_patches(*previous, fit->cut.mesh, fit->input, fit_options);
+  if (partial) {
+    fit->result = std::move(partial->result);
+    fit->closest = std::move(partial->closest);
+    fit->refitted = partial->refitted;
+    fit->step_seconds.fit = partial->fit_seconds;
+    fit->step_seconds.deviation = partial->deviation_seconds;
+    seconds_since(t);
+  } else {
+    fit->result = fit_patches(fit->cut.mesh, fit->input, fit_options);
+    fit->refitted = fit->input.n_patches();
+    fit->step_seconds.fit = seconds_since(t);
 
-  // 3. Where each vertex lands on the surfaces; the deviation of the state's mesh vertices.
-  fit->closest = vertex_closest_points(fit->cut.mesh, fit->input, fit->result.network);
-  fit->step_seconds.deviation = seconds_since(t);
+    // 3. Where each vertex lands on the surfaces; the deviation of the state's mesh vertices.
+    fit->closest = vertex_closest_points(fit->cut.mesh, fit->input, fit->result.network);
+    fit->step_seconds.deviation = seconds_since(t);
+  }
   const std::size_t n = std::min(fit->state->mesh->n_vertices(), fit->closest.size());
   double sum = 0;
   for (std::size_t v = 0; v < n; ++v) {

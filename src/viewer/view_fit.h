@@ -4,11 +4,17 @@
 //! made all quads (quadrangulate), cut, fitted with fit_patches, and each vertex of the cut mesh
 //! projected onto the fitted surfaces (vertex_closest_points) for the deviation picture.
 //!
-//! What is refitted: the fit is global (the least squares shares every boundary control point
-//! between neighbouring patches, so one patch's change moves its neighbours' boundaries), and the
-//! library has no fit with some boundary control points held fixed. A fit is therefore reused
-//! whole when the quad layout and the options are those of the previous fit (e.g. after an undo
-//! back to the fitted state or a re-fit without changes), else every patch is refitted.
+//! What is refitted: a fit is reused whole when the quad layout and the options are those of the
+//! previous fit (e.g. after an undo back to the fitted state or a re-fit without changes). Else,
+//! when there is a previous fit with the same options on the same mesh, only the patches that
+//! changed are refitted (view_refit.h): the curves they share with unchanged patches are held at
+//! those patches' control points (fit_patches with FixedCurves), at the previous fit's control point
+//! count n (in tolerance mode too, since fixed curves cannot follow a change of n), and only the
+//! vertices of changed patches and on their boundaries are projected again. The fit is global, so
+//! this is not the fit a full refit would give: the changed patches' boundaries with the rest stay,
+//! where a full fit would move them a little. Every patch is refitted when there is no previous fit,
+//! the options differ, more than half of the patches changed, or in tolerance mode the partial fit
+//! misses the tolerance.
 //!
 //! The fit is not an edit-script operation: it changes nothing in the session.
 
@@ -55,7 +61,7 @@ struct ViewFit {
   std::vector<VertexClosestPoint> closest;
   //! Max and RMS deviation over the vertices of the state's mesh (cut.mesh has them first).
   double max_deviation = 0, rms_deviation = 0, diagonal = 0;
-  std::size_t refitted = 0;  //!< patches fitted by the call that made this (0: reused whole)
+  std::size_t refitted = 0;  //!< patches fitted by the call that made this (0: reused whole; all: a full fit)
   double seconds = 0;        //!< wall time of that call
   //! Its steps' wall times (0 for a reused fit): quadrangulate (with the comparison text), cut
   //! (and the fit input), fit_patches, vertex_closest_points.

@@ -3,10 +3,12 @@
 // the STEP and IGES downloads read back by OpenCASCADE, and bad requests.
 
 #include <cmath>
+#include <optional>
 
 #include <gtest/gtest.h>
 
 #include "meshfit/export/brep_shape.h"
+#include "meshfit/export/deviation.h"
 #include "meshfit/export/read_cad.h"
 #include "support/test_support.h"
 #include "view_test_util.h"
@@ -175,6 +177,152 @@ TEST_F(ViewFitTest, a_tolerance_raises_the_control_points_until_it_is_met) {
   EXPECT_NEAR(f["tolerance"].get<double>(), 2e-3 * f["diagonal"].get<double>(), 1e-12);
   // The vertices are among the fitted points, measured with a denser start search: not farther.
   EXPECT_LE(f["deviation"]["max_relative"].get<double>(), 2e-3 * 1.01);
+}
+
+// The sphere in about 20 patches (tiles of at most a tenth of the diagonal, as `meshfit view` segments).
+SegmentLayoutOptions small_patches() {
+  SegmentLayoutOptions o;
+  o.tiles.tiles.max_tile_radius = 0.1;
+  o.tiles.tiles.min_tile_faces = 200;
+  return o;
+}
+
+// A corner move the library accepts: the first interior corner moved 3 steps along one of its curves.
+std::optional<nlohmann::json> corner_move(const view::ViewSession& session) {
+  const PatchLayout& layout = session.current().layout;
+  for (const Curve& c : layout.curves) {
+    if (!c.alive || c.on_mesh_boundary() || c.path.size() < 8) continue;
+    const Vec3 to = c.path[3].position(layout.base());
+    const nlohmann::json op = {{"op", "move_corner"}, {"corner", c.start.value()}, {"to", {to.x(), to.y(), to.z()}}};
+    view::ViewSession trial = session;
+    try {
+      trial.apply(op);
+    } catch (const std::exception&) {
+      continue;
+    }
+    return op;
+  }
+  return std::nullopt;
+}
+
+// The side chains of a fitted patch as positions, side 0 from corner 0.
+std::vector<Vec3> side_positions(const view::ViewFit& fit, std::size_t p) {
+  std::vector<Vec3> out;
+  for (int k = 0; k < 4; ++k)
+    for (const Vertex v : side_vertices(fit.input, p, k)) out.push_back(fit.cut.mesh.position(v));
+  return out;
+}
+
+TEST(ViewRefit, an_edit_refits_only_the_changed_patches_and_keeps_the_others_bitwise) {
+  // Given a fitted sphere with many patches,
+  const auto mesh = test::shape_mesh(shapes::icosphere(4));
+  view::ViewSession session(mesh, {}, small_patches());
+  const view::ViewFitOptions options{.control_points = 6};
+  const auto before = view::fit_view(session.current_ptr(), options);
+  // when a corner moves and the layout is fitted again,
+  const auto move = corner_move(session);
+  ASSERT_TRUE(move);
+  session.apply(*move);
+  const auto after = view::fit_view(session.current_ptr(), options, before.get());
+  const std::size_t patches = after->input.n_patches();
+  // then fewer patches than there are were refitted,
+  EXPECT_GT(after->refitted, 0u);
+  EXPECT_LT(after->refitted, patches);
+  // each patch with the sides of a patch before (and so its faces, on this mesh) has that patch's
+  // surface bitwise, and every other patch was refitted,
+  std::size_t kept = 0;
+  for (std::size_t p = 0; p < patches; ++p)
+    for (std::size_t q = 0; q < before->input.n_patches(); ++q) {
+      if (side_positions(*after, p) != side_positions(*before, q)) continue;
+      ++kept;
+      EXPECT_EQ(after->result.network.patches[p].control_points(), before->result.network.patches[q].control_points()) << "patch " << p;
+    }
+  EXPECT_EQ(kept + after->refitted, patches);
+  // the network is consistent (shared unknowns, curves) and C0,
+  const PatchNetwork& net = after->result.network;
+  for (std::size_t p = 0; p < patches; ++p)
+    for (std::size_t a = 0; a < net.patches[p].control_points().size(); ++a)
+      ASSERT_EQ(net.patches[p].control_points()[a], net.unknowns[static_cast<std::size_t>(net.map.patch[p][a])]);
+  EXPECT_EQ(after->result.report.c0_gap, 0.0);
+  EXPECT_EQ(network_c0_gap(net, after->input), 0.0);
+  // the deviation is what vertex_closest_points gives on the whole network, bitwise,
+  const std::vector<VertexClosestPoint> closest = vertex_closest_points(after->cut.mesh, after->input, net);
+  ASSERT_EQ(after->closest.size(), closest.size());
+  for (std::size_t v = 0; v < closest.size(); ++v) {
+    EXPECT_EQ(after->closest[v].closest.distance, closest[v].closest.distance) << v;
+    EXPECT_EQ(after->closest[v].closest.point, closest[v].closest.point) << v;
+  }
+  // and compared with a full fit of the same layout: the same points, an error within a factor.
+  const auto full = view::fit_view(session.current_ptr(), options);
+  EXPECT_EQ(full->refitted, patches);
+  const FitReport& r = after->result.report;
+  const FitReport& f = full->result.report;
+  EXPECT_EQ(r.n_points, f.n_points);
+  for (std::size_t p = 0; p < patches; ++p) EXPECT_EQ(r.patches[p].n_points, f.patches[p].n_points) << p;
+  EXPECT_LT(r.max_distance, 1.5 * f.max_distance);
+  EXPECT_LT(r.rms_distance, 1.2 * f.rms_distance);
+  EXPECT_LT(after->max_deviation, 1.5 * full->max_deviation);
+  EXPECT_LT(after->rms_deviation, 1.2 * full->rms_deviation);
+  EXPECT_GT(r.max_distance, 0.0);
+}
+
+TEST(ViewRefit, other_options_or_most_patches_changed_fit_every_patch) {
+  const auto mesh = test::shape_mesh(shapes::icosphere(4));
+  view::ViewSession session(mesh, {}, small_patches());
+  const auto before = view::fit_view(session.current_ptr(), {.control_points = 6});
+  const auto move = corner_move(session);
+  ASSERT_TRUE(move);
+  session.apply(*move);
+  // Other options: a full fit.
+  const auto seven = view::fit_view(session.current_ptr(), {.control_points = 7}, before.get());
+  EXPECT_EQ(seven->refitted, seven->input.n_patches());
+  // In tolerance mode a partial fit keeps the previous n and meets the tolerance, or fits all.
+  const view::ViewFitOptions tol{.control_points = 4, .tolerance = 2e-3, .max_control_points = 16};
+  const auto first = view::fit_view(before->state, tol);
+  const auto again = view::fit_view(session.current_ptr(), tol, first.get());
+  EXPECT_TRUE(again->result.report.tolerance_met);
+  EXPECT_LE(again->result.report.max_distance, *again->result.report.tolerance);
+  if (again->refitted < again->input.n_patches()) EXPECT_EQ(again->result.report.control_points, first->result.report.control_points);
+}
+
+TEST_F(ViewFitTest, after_an_edit_only_changed_patches_are_refitted_and_the_step_file_reads_back) {
+  // Given a fitted sphere with many patches (the fixture's is too coarse),
+  const auto mesh = test::shape_mesh(shapes::icosphere(4));
+  view::ViewApi api(view::ViewSession(mesh, {}, small_patches()), test::small_page());
+  auto handle = [&](const char* method, const std::string& path, const std::string& body) {
+    return api.handle({method, path, body, "application/json", ""});
+  };
+  ASSERT_EQ(handle("POST", "/api/fit", R"({"control_points": 6})").status, 200);
+  const auto move = corner_move(view::ViewSession(mesh, {}, small_patches()));
+  ASSERT_TRUE(move);
+  ASSERT_EQ(handle("POST", "/api/edit", move->dump()).status, 200);
+  // when it is fitted again,
+  const ApiResponse r = handle("POST", "/api/fit", R"({"control_points": 6})");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json f = r.json();
+  // then fewer patches than there are were refitted, the network is C0,
+  const std::size_t patches = f["patches"].get<std::size_t>();
+  EXPECT_GT(f["refitted"].get<std::size_t>(), 0u);
+  EXPECT_LT(f["refitted"].get<std::size_t>(), patches);
+  EXPECT_EQ(f["c0_gap"].get<double>(), 0.0);
+  ASSERT_EQ(f["per_patch"].size(), patches);
+  // and its STEP file reads back as a closed solid, one face per patch, the vertices within the
+  // reported deviation of its faces.
+  const ApiResponse step = handle("GET", "/api/fit.step", "");
+  ASSERT_EQ(step.status, 200) << step.body;
+  test::TempDir dir;
+  test::write_file(dir / "refit.step", step.body);
+  const BrepShape shape = read_cad(dir / "refit.step");
+  const ShapeSummary s = summarize_shape(shape);
+  EXPECT_TRUE(s.valid) << s.check_message;
+  EXPECT_EQ(s.faces, patches);
+  EXPECT_EQ(s.solids, 1u);
+  EXPECT_EQ(s.free_edges, 0u);
+  const std::vector<Vec3> points(mesh->positions().begin(), mesh->positions().end());
+  double max = 0;
+  for (const double d : distances_to_faces(shape, points)) max = std::max(max, d);
+  EXPECT_LE(max, f["deviation"]["max"].get<double>() + 1e-9);
+  EXPECT_GT(max, 0.9 * f["deviation"]["max"].get<double>());
 }
 
 class ViewFitLimitTest : public ViewFitTest {
