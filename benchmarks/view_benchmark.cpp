@@ -1,12 +1,16 @@
 // `meshfit view` responsiveness (issue 8): one edit plus the refit, through the viewer's API layer
-// (ViewApi::handle, as the server calls it), on a ~100k-face mesh. The target is "well under a
-// second" for the edit and the refit of the affected patches; the fit is global (see
-// src/viewer/view_fit.h), so the refit here is of every patch.
+// (ViewApi::handle, as the server calls it), on ~100k-face meshes. The target is "well under a
+// second" for the edit and the refit of the affected patches.
 //
-// Each iteration moves a corner to a neighbouring vertex (POST /api/edit) and fits (POST /api/fit,
-// 8 control points, the default options), then undoes the edit and fits the original layout
-// again outside the timing (so the timed fit is never a reuse). The edit alone is timed too, and
-// the last fit's steps are counters (seconds): quadrangulate, cut, fit (fit_patches), deviation.
+// BM_ViewEditAndRefit: each iteration moves a corner a few vertices along one of its curves (POST
+// /api/edit) and fits (POST /api/fit, 8 control points, the default options): the partial refit of
+// src/viewer/view_refit.h, which fits only the patches the move changed, their curves shared with
+// the others fixed, and projects only their vertices again. Outside the timing it then undoes the
+// edit and fits the original layout again (so the timed fit is never a reuse).
+// BM_ViewEditAndFullRefit: the same, but the fit outside the timing is of other options (7 control
+// points), so the timed fit refits every patch (what the viewer did before the partial refit).
+// The edit alone is timed too. Counters: faces, patches, refitted patches, and the last fit's steps
+// (seconds): quadrangulate, cut, fit (the changed patches' fit and the assembly), deviation.
 
 #include <benchmark/benchmark.h>
 
@@ -35,8 +39,12 @@ view::ApiResponse post(view::ViewApi& api, const std::string& path, const std::s
   return r;
 }
 
-// An icosphere of level 6 (81,920 faces) or the Loop-subdivided bunny00 (75k faces x 4^k); the
-// automatic segmentation, a first fit, and a corner move that the library accepts.
+// An icosphere of level 6 (81,920 faces), the dev corpus' bunny00 (75,408 faces) or bear
+// Loop-subdivided once (110,592 faces); segmented as `meshfit view` does by default (tiles of at
+// most 0.1 of the diagonal and 200 faces, corners on creases of 45 degrees), made all quads in the
+// session ({"op": "quadrangulate"}: on a layout with triangles, the fit's quadrangulation pairs
+// them by a global matching, which a corner move may change far away, so that most patches change
+// and the viewer fits them all), a first fit, and a corner move that the library accepts.
 Fixture& fixture(const std::string& which) {
   static std::map<std::string, Fixture> cache;
   if (auto it = cache.find(which); it != cache.end()) return it->second;
@@ -44,29 +52,41 @@ Fixture& fixture(const std::string& which) {
   if (which == "icosphere6") {
     f.mesh = std::make_shared<const SurfaceMesh>(build_mesh_or_throw(shapes::icosphere(6)).mesh);
   } else {
-    const SurfaceMesh* m = bench::subdivided_bunny(0);
+    const SurfaceMesh* m = which == "bear_loop1" ? bench::subdivided_corpus_mesh("bear.off", 1) : bench::subdivided_bunny(0);
     if (!m) throw std::runtime_error("no dev corpus: run scripts/setup");
     f.mesh = std::shared_ptr<const SurfaceMesh>(std::shared_ptr<const SurfaceMesh>(), m);
   }
-  f.api.emplace(view::ViewSession(f.mesh, {}), view::WebAssets());
-  post(*f.api, "/api/fit", "{}");
+  SegmentLayoutOptions segmentation;
+  segmentation.tiles.tiles.max_tile_radius = 0.1;
+  segmentation.tiles.tiles.min_tile_faces = 200;
+  segmentation.tiles.tiles.crease_angle = 45;
+  view::ViewSession session(f.mesh, {}, segmentation);
+  session.apply({{"op", "quadrangulate"}});
   // The first interior corner whose move along one of its curves the library accepts.
-  const view::ViewSession session(f.mesh, {});
   const PatchLayout& layout = session.current().layout;
   for (const Curve& c : layout.curves) {
     if (!c.alive || c.on_mesh_boundary() || c.path.size() < 8) continue;
     const Vec3 to = c.path[3].position(layout.base());  // the segmentation may have refined the mesh
     const nlohmann::json op = {{"op", "move_corner"}, {"corner", c.start.value()}, {"to", {to.x(), to.y(), to.z()}}};
-    if (f.api->handle({"POST", "/api/edit", op.dump(), "application/json", ""}).status != 200) continue;
-    post(*f.api, "/api/undo", "");
+    view::ViewSession trial = session;
+    try {
+      trial.apply(op);
+    } catch (const std::exception&) {
+      continue;
+    }
     f.move = op.dump();
     break;
   }
   if (f.move.empty()) throw std::runtime_error("no corner of the layout can be moved");
+  f.api.emplace(std::move(session), view::WebAssets());
+  post(*f.api, "/api/fit", "{}");
   return f;
 }
 
-const char* mesh_name(std::int64_t i) { return i == 0 ? "icosphere6" : "bunny00"; }
+const char* mesh_name(std::int64_t i) {
+  static const char* const names[] = {"icosphere6", "bunny00", "bear_loop1"};
+  return names[i];
+}
 
 // Faces, fitted patches, and the last fit's steps (seconds) as counters.
 void set_counters(benchmark::State& state, Fixture& f) {
@@ -76,25 +96,33 @@ void set_counters(benchmark::State& state, Fixture& f) {
   if (fit.status == 200) {
     const nlohmann::json j = fit.json();
     state.counters["patches"] = j["patches"].get<double>();
+    state.counters["refitted"] = j["refitted"].get<double>();
     for (const auto& [step, seconds] : j["step_seconds"].items()) state.counters[step + "_s"] = seconds.get<double>();
   }
   state.SetLabel(mesh_name(state.range(0)));
 }
 
-void BM_ViewEditAndRefit(benchmark::State& state) {
+// The timed edit and fit; `previous_options` the options of the fit outside the timing.
+void edit_and_fit(benchmark::State& state, const std::string& previous_options) {
   Fixture& f = fixture(mesh_name(state.range(0)));
+  post(*f.api, "/api/fit", previous_options);
   for (auto _ : state) {
     post(*f.api, "/api/edit", f.move);
     benchmark::DoNotOptimize(post(*f.api, "/api/fit", "{}").body.size());
-    // Back to the unedited layout and its fit, so that the next edit's fit is not a reuse.
+    // Back to the unedited layout and a fit of it, so that the next edit's fit is not a reuse.
     state.PauseTiming();
+    set_counters(state, f);
     post(*f.api, "/api/undo", "");
-    post(*f.api, "/api/fit", "{}");
+    post(*f.api, "/api/fit", previous_options);
     state.ResumeTiming();
   }
-  set_counters(state, f);
 }
-BENCHMARK(BM_ViewEditAndRefit)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2)->Repetitions(3);
+
+void BM_ViewEditAndRefit(benchmark::State& state) { edit_and_fit(state, "{}"); }
+BENCHMARK(BM_ViewEditAndRefit)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3)->Repetitions(3);
+
+void BM_ViewEditAndFullRefit(benchmark::State& state) { edit_and_fit(state, R"({"control_points": 7})"); }
+BENCHMARK(BM_ViewEditAndFullRefit)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2)->Repetitions(3);
 
 void BM_ViewEdit(benchmark::State& state) {
   Fixture& f = fixture(mesh_name(state.range(0)));
@@ -106,6 +134,6 @@ void BM_ViewEdit(benchmark::State& state) {
   }
   set_counters(state, f);
 }
-BENCHMARK(BM_ViewEdit)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3)->Repetitions(3);
+BENCHMARK(BM_ViewEdit)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3)->Repetitions(3);
 
 }  // namespace

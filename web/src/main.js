@@ -61,7 +61,7 @@ async function change(path, body, done) {
 const ctx = {
   edit: (op) => change('/api/edit', op),
   change: (path) => change(path),
-  fit: (options) => change('/api/fit', options, (f) => `fit: ${f.patches} patches, ${f.control_points}×${f.control_points} control points, ${f.refitted ? `${f.refitted} refitted` : 'unchanged, reused'} in ${f.seconds.toFixed(2)} s`),
+  fit: (options) => change('/api/fit', options, (f) => `fit: ${f.patches} patches, ${f.control_points}×${f.control_points} control points, ${f.refitted ? `${f.refitted} of ${f.patches} refitted` : 'unchanged, reused'} in ${f.seconds.toFixed(2)} s`),
   download: api.download,
   layout: () => view.layout,
   select: (selection) => view.select(selection),

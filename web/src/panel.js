@@ -45,7 +45,7 @@ export class Panel {
       `${f.patches} quad patches, ${f.control_points}×${f.control_points} control points (${f.parametrization})\n` +
       `deviation max ${d.max.toPrecision(3)} (${(100 * d.max_relative).toPrecision(3)}% of the diagonal), rms ${d.rms.toPrecision(3)}\n` +
       (f.tolerance !== null ? `tolerance ${f.tolerance.toPrecision(3)} ${f.tolerance_met ? 'met' : 'NOT met'}\n` : '') +
-      (f.stale ? 'the layout changed since this fit: fit again' : `${f.refitted ? `${f.refitted} patches fitted` : 'reused'} in ${f.seconds.toFixed(2)} s`);
+      (f.stale ? 'the layout changed since this fit: fit again' : `${f.refitted ? (f.refitted < f.patches ? `${f.refitted} of ${f.patches} patches refitted (the others kept)` : `${f.refitted} patches fitted`) : 'reused'} in ${f.seconds.toFixed(2)} s`);
     $('fit-legend-max').textContent = (f.tolerance ?? d.max).toPrecision(3);
   }
 
