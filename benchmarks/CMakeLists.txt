@@ -15,7 +15,7 @@ add_executable(meshfit_benchmarks
   # The fit tests' hand-built patch networks (grids of patches) for the fit and export benchmarks.
   ${PROJECT_SOURCE_DIR}/tests/fit/fit_test_meshes.cpp)
 target_link_libraries(meshfit_benchmarks PRIVATE meshfit meshfit_viewer benchmark::benchmark_main meshfit_options)
-target_include_directories(meshfit_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests/fit)
+target_include_directories(meshfit_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests/fit ${PROJECT_SOURCE_DIR}/tests/view)
 target_compile_definitions(meshfit_benchmarks PRIVATE MESHFIT_CORPUS_DIR="${MESHFIT_CORPUS_DIR}")
 
 # Writes Loop-subdivided meshes for scripts/scaling-report.

@@ -19,6 +19,7 @@
 #include <optional>
 
 #include "benchmark_meshes.h"
+#include "corner_move.h"
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/shapes.h"
 #include "viewer/view_api.h"
@@ -63,20 +64,7 @@ Fixture& fixture(const std::string& which) {
   view::ViewSession session(f.mesh, {}, segmentation);
   session.apply({{"op", "quadrangulate"}});
   // The first interior corner whose move along one of its curves the library accepts.
-  const PatchLayout& layout = session.current().layout;
-  for (const Curve& c : layout.curves) {
-    if (!c.alive || c.on_mesh_boundary() || c.path.size() < 8) continue;
-    const Vec3 to = c.path[3].position(layout.base());  // the segmentation may have refined the mesh
-    const nlohmann::json op = {{"op", "move_corner"}, {"corner", c.start.value()}, {"to", {to.x(), to.y(), to.z()}}};
-    view::ViewSession trial = session;
-    try {
-      trial.apply(op);
-    } catch (const std::exception&) {
-      continue;
-    }
-    f.move = op.dump();
-    break;
-  }
+  if (const auto op = test::corner_move(session)) f.move = op->dump();
   if (f.move.empty()) throw std::runtime_error("no corner of the layout can be moved");
   f.api.emplace(std::move(session), view::WebAssets());
   post(*f.api, "/api/fit", "{}");

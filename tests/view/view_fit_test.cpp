@@ -1,6 +1,7 @@
 // The viewer's fit routes: POST /api/fit with options, the summary and per-patch statistics, the
 // surfaces with their per-vertex deviation, reuse of an unchanged fit, staleness after an edit,
-// the STEP and IGES downloads read back by OpenCASCADE, and bad requests.
+// the STEP and IGES downloads read back by OpenCASCADE, bad requests, and the partial refit after
+// an edit (only the changed patches fitted, the others kept bitwise).
 
 #include <cmath>
 #include <optional>
@@ -11,6 +12,7 @@
 #include "meshfit/export/deviation.h"
 #include "meshfit/export/read_cad.h"
 #include "support/test_support.h"
+#include "corner_move.h"
 #include "view_test_util.h"
 
 namespace meshfit {
@@ -19,6 +21,26 @@ namespace {
 using view::ApiResponse;
 
 using test::decode;
+
+// A downloaded STEP or IGES file (by `file`'s extension) of the fit `fit` (its GET /api/fit) of
+// `mesh`, read back: valid, one face per patch; a STEP file a solid without free edges whose faces
+// are within the fit's deviation of the vertices (and not much nearer: they are the surfaces).
+void expect_reads_back(const std::filesystem::path& file, const std::string& bytes, const SurfaceMesh& mesh, const nlohmann::json& fit) {
+  test::write_file(file, bytes);
+  const BrepShape shape = read_cad(file);
+  const ShapeSummary s = summarize_shape(shape);
+  EXPECT_TRUE(s.valid) << s.check_message;
+  EXPECT_EQ(s.faces, fit["patches"].get<std::size_t>());
+  if (file.extension() != ".step") return;
+  EXPECT_EQ(bytes.rfind("ISO-10303-21", 0), 0u);
+  EXPECT_EQ(s.solids, 1u);
+  EXPECT_EQ(s.free_edges, 0u);
+  const std::vector<Vec3> points(mesh.positions().begin(), mesh.positions().end());
+  double max = 0;
+  for (const double d : distances_to_faces(shape, points)) max = std::max(max, d);
+  EXPECT_LE(max, fit["deviation"]["max"].get<double>() + 1e-9);
+  EXPECT_GT(max, 0.9 * fit["deviation"]["max"].get<double>());
+}
 
 class ViewFitTest : public ::testing::Test {
  protected:
@@ -120,7 +142,6 @@ TEST_F(ViewFitTest, an_unchanged_layout_reuses_the_fit_and_an_edit_makes_it_stal
 
 TEST_F(ViewFitTest, step_and_iges_downloads_read_back_as_one_face_per_patch) {
   const nlohmann::json f = fit({{"control_points", 5}}).json();
-  const std::size_t patches = f["patches"].get<std::size_t>();
   test::TempDir dir;
   for (const char* ext : {"step", "iges"}) {
     SCOPED_TRACE(ext);
@@ -129,23 +150,7 @@ TEST_F(ViewFitTest, step_and_iges_downloads_read_back_as_one_face_per_patch) {
     bool attachment = false;
     for (const auto& [name, value] : r.headers) attachment |= name == "Content-Disposition" && value.find(std::string("fit.") + ext) != std::string::npos;
     EXPECT_TRUE(attachment);
-    const std::filesystem::path file = dir / (std::string("download.") + ext);
-    test::write_file(file, r.body);
-    const BrepShape shape = read_cad(file);
-    const ShapeSummary s = summarize_shape(shape);
-    EXPECT_TRUE(s.valid) << s.check_message;
-    EXPECT_EQ(s.faces, patches);
-    if (std::string(ext) == "step") {
-      EXPECT_EQ(r.body.rfind("ISO-10303-21", 0), 0u);
-      EXPECT_EQ(s.solids, 1u);
-      EXPECT_EQ(s.free_edges, 0u);
-      // The vertices' distances to the read-back faces are at most the fit's deviation.
-      const std::vector<Vec3> points(mesh_->positions().begin(), mesh_->positions().end());
-      double max = 0;
-      for (const double d : distances_to_faces(shape, points)) max = std::max(max, d);
-      EXPECT_LE(max, f["deviation"]["max"].get<double>() + 1e-9);
-      EXPECT_GT(max, 0.9 * f["deviation"]["max"].get<double>());
-    }
+    expect_reads_back(dir / (std::string("download.") + ext), r.body, *mesh_, f);
   }
 }
 
@@ -187,24 +192,6 @@ SegmentLayoutOptions small_patches() {
   return o;
 }
 
-// A corner move the library accepts: the first interior corner moved 3 steps along one of its curves.
-std::optional<nlohmann::json> corner_move(const view::ViewSession& session) {
-  const PatchLayout& layout = session.current().layout;
-  for (const Curve& c : layout.curves) {
-    if (!c.alive || c.on_mesh_boundary() || c.path.size() < 8) continue;
-    const Vec3 to = c.path[3].position(layout.base());
-    const nlohmann::json op = {{"op", "move_corner"}, {"corner", c.start.value()}, {"to", {to.x(), to.y(), to.z()}}};
-    view::ViewSession trial = session;
-    try {
-      trial.apply(op);
-    } catch (const std::exception&) {
-      continue;
-    }
-    return op;
-  }
-  return std::nullopt;
-}
-
 // The side chains of a fitted patch as positions, side 0 from corner 0.
 std::vector<Vec3> side_positions(const view::ViewFit& fit, std::size_t p) {
   std::vector<Vec3> out;
@@ -220,7 +207,7 @@ TEST(ViewRefit, an_edit_refits_only_the_changed_patches_and_keeps_the_others_bit
   const view::ViewFitOptions options{.control_points = 6};
   const auto before = view::fit_view(session.current_ptr(), options);
   // when a corner moves and the layout is fitted again,
-  const auto move = corner_move(session);
+  const auto move = test::corner_move(session);
   ASSERT_TRUE(move);
   session.apply(*move);
   const auto after = view::fit_view(session.current_ptr(), options, before.get());
@@ -270,7 +257,7 @@ TEST(ViewRefit, other_options_or_most_patches_changed_fit_every_patch) {
   const auto mesh = test::shape_mesh(shapes::icosphere(4));
   view::ViewSession session(mesh, {}, small_patches());
   const auto before = view::fit_view(session.current_ptr(), {.control_points = 6});
-  const auto move = corner_move(session);
+  const auto move = test::corner_move(session);
   ASSERT_TRUE(move);
   session.apply(*move);
   // Other options: a full fit.
@@ -293,7 +280,7 @@ TEST_F(ViewFitTest, after_an_edit_only_changed_patches_are_refitted_and_the_step
     return api.handle({method, path, body, "application/json", ""});
   };
   ASSERT_EQ(handle("POST", "/api/fit", R"({"control_points": 6})").status, 200);
-  const auto move = corner_move(view::ViewSession(mesh, {}, small_patches()));
+  const auto move = test::corner_move(view::ViewSession(mesh, {}, small_patches()));
   ASSERT_TRUE(move);
   ASSERT_EQ(handle("POST", "/api/edit", move->dump()).status, 200);
   // when it is fitted again,
@@ -311,18 +298,7 @@ TEST_F(ViewFitTest, after_an_edit_only_changed_patches_are_refitted_and_the_step
   const ApiResponse step = handle("GET", "/api/fit.step", "");
   ASSERT_EQ(step.status, 200) << step.body;
   test::TempDir dir;
-  test::write_file(dir / "refit.step", step.body);
-  const BrepShape shape = read_cad(dir / "refit.step");
-  const ShapeSummary s = summarize_shape(shape);
-  EXPECT_TRUE(s.valid) << s.check_message;
-  EXPECT_EQ(s.faces, patches);
-  EXPECT_EQ(s.solids, 1u);
-  EXPECT_EQ(s.free_edges, 0u);
-  const std::vector<Vec3> points(mesh->positions().begin(), mesh->positions().end());
-  double max = 0;
-  for (const double d : distances_to_faces(shape, points)) max = std::max(max, d);
-  EXPECT_LE(max, f["deviation"]["max"].get<double>() + 1e-9);
-  EXPECT_GT(max, 0.9 * f["deviation"]["max"].get<double>());
+  expect_reads_back(dir / "refit.step", step.body, *mesh, f);
 }
 
 class ViewFitLimitTest : public ViewFitTest {
