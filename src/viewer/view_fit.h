@@ -36,7 +36,7 @@ namespace meshfit::view {
 struct ViewFitOptions {
   int control_points = FitOptions{}.control_points;
   //! Largest vertex deviation relative to the bounding-box diagonal; raises n up to max_control_points.
-  std::optional<double> tolerance;
+  std::optional<double> tolerance{};
   int max_control_points = FitOptions{}.max_control_points;
   Parametrization parametrization = FitOptions{}.parametrization;
   double smoothing = FitOptions{}.smoothing;

@@ -269,7 +269,9 @@ TEST(ViewRefit, other_options_or_most_patches_changed_fit_every_patch) {
   const auto again = view::fit_view(session.current_ptr(), tol, first.get());
   EXPECT_TRUE(again->result.report.tolerance_met);
   EXPECT_LE(again->result.report.max_distance, *again->result.report.tolerance);
-  if (again->refitted < again->input.n_patches()) EXPECT_EQ(again->result.report.control_points, first->result.report.control_points);
+  if (again->refitted < again->input.n_patches()) {
+    EXPECT_EQ(again->result.report.control_points, first->result.report.control_points);
+  }
 }
 
 TEST_F(ViewFitTest, after_an_edit_only_changed_patches_are_refitted_and_the_step_file_reads_back) {
