@@ -64,7 +64,8 @@ struct ViewFit {
   std::size_t refitted = 0;  //!< patches fitted by the call that made this (0: reused whole; all: a full fit)
   double seconds = 0;        //!< wall time of that call
   //! Its steps' wall times (0 for a reused fit): quadrangulate (with the comparison text), cut
-  //! (and the fit input), fit_patches, vertex_closest_points.
+  //! (and the fit input), fit (fit_patches; for a partial refit also finding the changed patches
+  //! and assembling the network), deviation (vertex_closest_points, or the changed patches' vertices).
   struct StepSeconds {
     double quadrangulate = 0, cut = 0, fit = 0, deviation = 0;
   } step_seconds;

@@ -187,7 +187,7 @@ SubProblem sub_problem(const SurfaceMesh& mesh, const FitInput& input, const std
     }
     sub.input.patch_sides.push_back(sides);
   }
-  sub.mesh = SurfaceMesh::from_triangles(std::move(positions), std::move(triangles));
+  sub.mesh = SurfaceMesh::from_triangles(std::move(positions), std::move(triangles));  // manifold: see grow_past_pinched_vertices
   // Fixed: a sub curve that is also a side of an unchanged patch, at that patch's boundary control
   // points (side k of the old patch is side k of the new one), in the curve's direction.
   sub.fixed.control_points.resize(sub.input.n_curves());

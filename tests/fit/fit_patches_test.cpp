@@ -325,6 +325,22 @@ TEST(FitPatches, fixed_curves_keep_their_control_points_bitwise_and_the_rest_is_
   EXPECT_EQ(part.report.n_points, full.report.n_points) << "points on fixed curves count in the report";
 }
 
+TEST(FitPatches, same_result_with_fixed_curves_for_any_thread_count) {
+  const auto net = test::cube_network(12, true);
+  const FitOptions options{.control_points = 7};
+  const FixedCurves fixed = curves_of_patch(net.input, fit_patches(net.mesh, net.input, options).network, 2);
+  std::vector<Vec3> reference;
+  for (const int threads : {1, 2, 4}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    const FitResult r = fit_patches(net.mesh, net.input, options, fixed);
+    if (reference.empty()) {
+      reference = r.network.unknowns;
+      continue;
+    }
+    EXPECT_EQ(r.network.unknowns, reference) << threads << " threads";
+  }
+}
+
 TEST(FitPatches, fixed_curves_of_another_size_or_with_a_tolerance_are_refused) {
   const auto net = test::grid_network(12, 12, 2, 2, [](double x, double y) { return 0.1 * x * y; });
   const FitResult full = fit_patches(net.mesh, net.input, {.control_points = 5});
