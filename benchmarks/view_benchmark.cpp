@@ -45,15 +45,20 @@ view::ApiResponse post(view::ViewApi& api, const std::string& path, const std::s
 // most 0.1 of the diagonal and 200 faces, corners on creases of 45 degrees), made all quads in the
 // session ({"op": "quadrangulate"}: on a layout with triangles, the fit's quadrangulation pairs
 // them by a global matching, which a corner move may change far away, so that most patches change
-// and the viewer fits them all), a first fit, and a corner move that the library accepts.
+// and the viewer would fit them all, were the fit not to prefer the previous fit's pairs), a first
+// fit, and a corner move that the library accepts. "+triangles": the session's layout keeps its
+// triangles (the viewer's state after segmenting), so each fit quadrangulates them, preferring the
+// previous fit's pairs.
 Fixture& fixture(const std::string& which) {
   static std::map<std::string, Fixture> cache;
   if (auto it = cache.find(which); it != cache.end()) return it->second;
   Fixture& f = cache[which];  // built in place: the API (its mutex) does not move
-  if (which == "icosphere6") {
+  const bool keep_triangles = which.ends_with("+triangles");
+  const std::string base = keep_triangles ? which.substr(0, which.size() - std::string("+triangles").size()) : which;
+  if (base == "icosphere6") {
     f.mesh = std::make_shared<const SurfaceMesh>(build_mesh_or_throw(shapes::icosphere(6)).mesh);
   } else {
-    const SurfaceMesh* m = which == "bear_loop1" ? bench::subdivided_corpus_mesh("bear.off", 1) : bench::subdivided_bunny(0);
+    const SurfaceMesh* m = base == "bear_loop1" ? bench::subdivided_corpus_mesh("bear.off", 1) : bench::subdivided_bunny(0);
     if (!m) throw std::runtime_error("no dev corpus: run scripts/setup");
     f.mesh = std::shared_ptr<const SurfaceMesh>(std::shared_ptr<const SurfaceMesh>(), m);
   }
@@ -62,7 +67,7 @@ Fixture& fixture(const std::string& which) {
   segmentation.tiles.tiles.min_tile_faces = 200;
   segmentation.tiles.tiles.crease_angle = 45;
   view::ViewSession session(f.mesh, {}, segmentation);
-  session.apply({{"op", "quadrangulate"}});
+  if (!keep_triangles) session.apply({{"op", "quadrangulate"}});
   // The first interior corner whose move along one of its curves the library accepts.
   if (const auto op = test::corner_move(session)) f.move = op->dump();
   if (f.move.empty()) throw std::runtime_error("no corner of the layout can be moved");
@@ -72,7 +77,7 @@ Fixture& fixture(const std::string& which) {
 }
 
 const char* mesh_name(std::int64_t i) {
-  static const char* const names[] = {"icosphere6", "bunny00", "bear_loop1"};
+  static const char* const names[] = {"icosphere6", "bunny00", "bear_loop1", "bear_loop1+triangles"};
   return names[i];
 }
 
@@ -107,7 +112,7 @@ void edit_and_fit(benchmark::State& state, const std::string& previous_options) 
 }
 
 void BM_ViewEditAndRefit(benchmark::State& state) { edit_and_fit(state, "{}"); }
-BENCHMARK(BM_ViewEditAndRefit)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3)->Repetitions(3);
+BENCHMARK(BM_ViewEditAndRefit)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3)->Repetitions(3);
 
 void BM_ViewEditAndFullRefit(benchmark::State& state) { edit_and_fit(state, R"({"control_points": 7})"); }
 BENCHMARK(BM_ViewEditAndFullRefit)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2)->Repetitions(3);

@@ -76,9 +76,26 @@ std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, 
   fit->state = std::move(state);
   fit->options = options;
 
-  // 1. All quads, on a copy: the session's layout keeps its triangles.
+  // 1. All quads, on a copy: the session's layout keeps its triangles. Triangles are paired as in
+  // the previous fit where its pairs are still there (same curve between them, bitwise).
   fit->quads = fit->state->layout;
-  quadrangulate(fit->quads);
+  const auto path_positions = [](const PatchLayout& l, CurveId k) {
+    std::vector<Vec3> points;
+    for (const SurfacePoint& sp : l.curve(k).path) points.push_back(sp.position(l.base()));
+    return points;
+  };
+  QuadrangulateOptions quad_options;
+  if (previous && !previous->merged_paths.empty() && previous->quads.base_ptr() == fit->quads.base_ptr())
+    quad_options.prefer_merge_across = [&](const PatchLayout& l, CurveId k) {
+      std::vector<Vec3> points = path_positions(l, k);
+      for (int direction = 0; direction < 2; ++direction) {
+        if (std::find(previous->merged_paths.begin(), previous->merged_paths.end(), points) != previous->merged_paths.end()) return true;
+        std::reverse(points.begin(), points.end());
+      }
+      return false;
+    };
+  const QuadrangulateReport quadrangulated = quadrangulate(fit->quads, quad_options);
+  for (const CurveId k : quadrangulated.merged_across) fit->merged_paths.push_back(path_positions(fit->state->layout, k));
   fit->quads_text = layout_to_text(fit->quads);
   fit->step_seconds.quadrangulate = seconds_since(t);
   if (previous && previous->options == options && previous->quads.base_ptr() == fit->quads.base_ptr() &&

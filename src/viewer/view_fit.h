@@ -14,7 +14,9 @@
 //! this is not the fit a full refit would give: the changed patches' boundaries with the rest stay,
 //! where a full fit would move them a little. Every patch is refitted when there is no previous fit,
 //! the options differ, more than half of the patches changed, or in tolerance mode the partial fit
-//! misses the tolerance.
+//! misses the tolerance. The copy's triangles are paired as in the previous fit where the curve
+//! between a pair is still there (ViewFit::merged_paths), so that an edit does not re-pair
+//! triangles far from it and so change patches there.
 //!
 //! The fit is not an edit-script operation: it changes nothing in the session.
 
@@ -52,6 +54,10 @@ struct ViewFit {
   std::shared_ptr<const ViewState> state;  //!< the state that was fitted
   ViewFitOptions options;
   PatchLayout quads;  //!< state->layout made all quads
+  //! The curves of state->layout that quadrangulate merged two triangles across, as their points'
+  //! positions: the next fit prefers the same pairs (QuadrangulateOptions::prefer_merge_across), so
+  //! an edit does not re-pair triangles far from it and the partial refit stays partial.
+  std::vector<std::vector<Vec3>> merged_paths;
   std::string quads_text;  //!< layout_to_text(quads): what a later fit compares to reuse this one
   CutLayout cut;
   FitInput input;

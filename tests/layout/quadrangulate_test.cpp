@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <optional>
@@ -40,6 +41,30 @@ TEST(Quadrangulate, adjacent_triangles_are_paired) {
     EXPECT_EQ(r.pairs_merged, triangles / 2);
     EXPECT_EQ(r.triangles_split, 0u);
   }
+}
+
+TEST(Quadrangulate, preferred_curves_are_merged_across_first) {
+  // Given the octahedron's 8 triangles and the 4 curves its default pairing merges across,
+  const PatchLayout start = test::octahedron(3);
+  PatchLayout by_shape = start;
+  const QuadrangulateReport first = expect_quadrangulated(by_shape);
+  ASSERT_EQ(first.merged_across.size(), 4u);
+  const auto contains = [](const std::vector<CurveId>& v, CurveId k) { return std::find(v.begin(), v.end(), k) != v.end(); };
+  // preferring those curves gives the same pairs,
+  PatchLayout again = start;
+  QuadrangulateOptions o;
+  o.prefer_merge_across = [&](const PatchLayout&, CurveId k) { return contains(first.merged_across, k); };
+  EXPECT_EQ(expect_quadrangulated(again, o).merged_across, first.merged_across);
+  // and preferring a curve the default does not merge across merges across it.
+  std::optional<CurveId> other;
+  for (std::size_t k = 0; k < start.curves.size() && !other; ++k)
+    if (start.curves[k].alive && !contains(first.merged_across, CurveId(k))) other = CurveId(k);
+  ASSERT_TRUE(other);
+  PatchLayout moved = start;
+  o.prefer_merge_across = [&](const PatchLayout&, CurveId k) { return k == *other; };
+  const QuadrangulateReport r = expect_quadrangulated(moved, o);
+  EXPECT_TRUE(contains(r.merged_across, *other));
+  EXPECT_EQ(r.pairs_merged, r.merged_across.size());
 }
 
 TEST(Quadrangulate, a_left_over_triangle_is_split_and_its_strip_carried_through_the_quad) {

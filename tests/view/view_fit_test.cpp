@@ -253,6 +253,44 @@ TEST(ViewRefit, an_edit_refits_only_the_changed_patches_and_keeps_the_others_bit
   EXPECT_GT(r.max_distance, 0.0);
 }
 
+TEST(ViewRefit, triangles_are_paired_as_in_the_previous_fit) {
+  // Given a session layout with triangles (the fit quadrangulates a copy) and a fit of it,
+  const auto mesh = test::shape_mesh(shapes::icosphere(4));
+  view::ViewSession session(mesh, {}, small_patches());
+  std::size_t triangles = 0;
+  for (const Patch& p : session.current().layout.patches) triangles += p.alive && p.is_triangle();
+  ASSERT_GT(triangles, 2u);
+  const view::ViewFitOptions options{.control_points = 6};
+  const auto before = view::fit_view(session.current_ptr(), options);
+  ASSERT_FALSE(before->merged_paths.empty());
+  // when a corner moves and the layout is fitted again with the first fit as the previous one,
+  const auto move = test::corner_move(session);
+  ASSERT_TRUE(move);
+  session.apply(*move);
+  const auto after = view::fit_view(session.current_ptr(), options, before.get());
+  // then every pair of the first fit whose curve is still there is paired again,
+  std::size_t kept = 0;
+  for (const auto& path : before->merged_paths) {
+    bool there = false;
+    for (const Curve& c : session.current().layout.curves) {
+      if (!c.alive || c.path.size() != path.size()) continue;
+      std::vector<Vec3> points;
+      for (const SurfacePoint& sp : c.path) points.push_back(sp.position(session.current().layout.base()));
+      if (points == path || std::equal(points.rbegin(), points.rend(), path.begin())) there = true;
+    }
+    if (!there) continue;
+    const bool paired = std::find(after->merged_paths.begin(), after->merged_paths.end(), path) != after->merged_paths.end() ||
+                        std::find_if(after->merged_paths.begin(), after->merged_paths.end(), [&](const std::vector<Vec3>& q) {
+                          return q.size() == path.size() && std::equal(q.rbegin(), q.rend(), path.begin());
+                        }) != after->merged_paths.end();
+    EXPECT_TRUE(paired);
+    ++kept;
+  }
+  EXPECT_GT(kept, 0u);
+  // and only patches near the edit are refitted.
+  EXPECT_LT(after->refitted, after->input.n_patches());
+}
+
 TEST(ViewRefit, other_options_or_most_patches_changed_fit_every_patch) {
   const auto mesh = test::shape_mesh(shapes::icosphere(4));
   view::ViewSession session(mesh, {}, small_patches());

@@ -75,6 +75,7 @@ double median(std::vector<double> v) {
 // --- (a) pairing triangles
 
 struct Candidate {
+  bool preferred;  // across a curve QuadrangulateOptions::prefer_merge_across accepts: matched first
   double score;
   PatchId a, b;
 };
@@ -103,8 +104,9 @@ double merge_score(const PatchLayout& l, PatchId a, PatchId b, CurveId k) {
   return score + (lo > 0 ? std::log(hi / lo) : 10.0);
 }
 
-// A maximal matching of adjacent triangles, best-shaped pairs first, enlarged by augmenting paths.
-std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l) {
+// A maximal matching of adjacent triangles, preferred then best-shaped pairs first, enlarged by
+// augmenting paths.
+std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l, const QuadrangulateOptions& options) {
   std::vector<Candidate> candidates;
   std::vector<std::vector<std::int32_t>> adjacent(l.patches.size());
   for (std::size_t ps = 0; ps < l.patches.size(); ++ps) {
@@ -115,12 +117,15 @@ std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l) {
       const PatchId other = s.forward ? c.right : c.left;
       if (!other.valid() || other.index() <= ps || !l.patch(other).alive || !l.patch(other).is_triangle()) continue;
       if (detail::shared_curves(l, PatchId(ps), other).size() != 1) continue;
-      candidates.push_back({merge_score(l, PatchId(ps), other, s.curve), PatchId(ps), other});
+      const bool preferred = options.prefer_merge_across && options.prefer_merge_across(l, s.curve);
+      candidates.push_back({preferred, merge_score(l, PatchId(ps), other, s.curve), PatchId(ps), other});
       adjacent[ps].push_back(other.value());
       adjacent[other.index()].push_back(static_cast<std::int32_t>(ps));
     }
   }
-  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) { return x.score < y.score; });
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+    return x.preferred != y.preferred ? x.preferred : x.score < y.score;
+  });
   std::vector<std::int32_t> mate(l.patches.size(), -1);
   for (const Candidate& c : candidates)
     if (mate[c.a.index()] < 0 && mate[c.b.index()] < 0) {
@@ -259,7 +264,8 @@ std::string patch_name(PatchId p) { return "patch " + std::to_string(p.value());
 
 void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options, QuadrangulateReport& report) {
   if (options.merge)
-    for (const auto& [a, b] : match_triangles(l)) {
+    for (const auto& [a, b] : match_triangles(l, options)) {
+      report.merged_across.push_back(detail::shared_curves(l, a, b).front());
       detail::merge_triangles_unchecked(l, a, b);
       ++report.pairs_merged;
     }
@@ -402,6 +408,7 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
   report.before = quad_quality(layout);
   apply_edit(layout, "quadrangulate", [&](PatchLayout& l) {
     report.pairs_merged = report.triangles_split = report.quads_split_two = report.quads_split_four = report.smoothed = 0;
+    report.merged_across.clear();
     report.embedded_patches = 0;
     quadrangulate_in_place(l, options, report);
   }, cut);

@@ -9,6 +9,7 @@
 //! several components).
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +22,11 @@ namespace meshfit {
 struct QuadrangulateOptions {
   //! Pair adjacent triangles first (off: every triangle is split into three quads).
   bool merge = true;
+  //! When set, the pairs of triangles across a curve it accepts are matched first (before the
+  //! shape score orders the rest): e.g. to repeat an earlier quadrangulation's pairing
+  //! (QuadrangulateReport::merged_across) after a local edit, so that patches far from the edit
+  //! stay as they were. It is asked about every curve between two triangles, once.
+  std::function<bool(const PatchLayout&, CurveId)> prefer_merge_across{};
   //! Split every curve at its middle, not only those of left-over triangles and their strips:
   //! every quad becomes four quads and every triangle three (see subdivide_layout).
   bool split_all = false;
@@ -48,6 +54,9 @@ struct QuadQuality {
 struct QuadrangulateReport {
   std::size_t triangles_before = 0, quads_before = 0;
   std::size_t pairs_merged = 0;       //!< triangle pairs merged into a quad
+  //! Per merged pair, the curve between the two triangles (an id of the input layout; it is gone
+  //! from the result).
+  std::vector<CurveId> merged_across;
   std::size_t triangles_split = 0;    //!< left-over triangles split into three quads
   std::size_t quads_split_two = 0;    //!< quads crossed by one strip (into two)
   std::size_t quads_split_four = 0;   //!< quads crossed by two strips (into four)
