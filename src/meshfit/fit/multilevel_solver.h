@@ -9,7 +9,10 @@
 //! factorization of a 2D mesh grows faster: on the issue benchmark's 141 x 141 grid patch it took
 //! 11 iterations to a residual of 1e-11, and the whole mean-value map (at the 1e-8 it uses) about
 //! half the instructions of the Cholesky-preconditioned iteration it replaced (300 M against 636 M).
-//! Deterministic: no threads, fixed orders.
+//! Deterministic: no threads, fixed orders. The set-up writes P and the coarse operators straight
+//! into compressed storage (no triplet lists or general sparse products); the iteration's vectors
+//! live in per-thread scratch memory kept between solves (up to 16 MiB), since fresh pages are
+//! what a solve of this size mostly pays for on a VM.
 
 #include <Eigen/Sparse>
 #include <memory>
@@ -29,7 +32,9 @@ class MultilevelSolver {
 
   //! Builds the hierarchy. \pre a is square with a non-zero diagonal (rows with zero diagonal make
   //! the solve fail, reported by `solve`'s return value).
-  explicit MultilevelSolver(Matrix a, const MultilevelOptions& options = {});
+  explicit MultilevelSolver(const Matrix& a, const MultilevelOptions& options = {});
+  //! The same, taking a's storage (a is left empty).
+  explicit MultilevelSolver(Matrix&& a, const MultilevelOptions& options = {});
   ~MultilevelSolver();
   MultilevelSolver(MultilevelSolver&&) noexcept;
   MultilevelSolver& operator=(MultilevelSolver&&) noexcept;
@@ -40,6 +45,7 @@ class MultilevelSolver {
   bool solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, double tolerance) const;
 
   int levels() const;
+  const Matrix& matrix() const;  //!< A, as given
   int last_iterations() const { return iterations_; }  //!< BiCGSTAB iterations of the last solve
 
  private:

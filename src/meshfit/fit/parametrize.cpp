@@ -237,63 +237,58 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
   // Row of interior vertex i: sum_j w_ij (x_i - x_j) = 0, w_ij = (tan(a/2) + tan(b/2)) / |x_i - x_j|,
   // a, b the angles at i next to edge ij; each face adds its angle's half-tangent to both edges at i.
-  // Rows are gathered in place (each face gives each of its interior corners two neighbour slots,
-  // so twice its face count bounds a row), then sorted and written as the compressed matrix.
-  std::vector<std::int32_t> start(m + 1, 0);
-  for (const Face f : disk.faces)
-    for (const Vertex v : mesh.vertices(f))
-      if (const auto i = static_cast<std::size_t>(index[v]); i >= nb) start[i - nb + 1] += 2;
-  for (std::size_t r = 0; r < m; ++r) start[r + 1] += start[r];
-  std::vector<std::int32_t> used(m, 0), column(static_cast<std::size_t>(start[m]));
-  std::vector<double> weight(static_cast<std::size_t>(start[m]), 0.0), diagonal(m, 0.0);
-  for (const Face f : disk.faces) {
-    const auto vs = mesh.vertices(f);
-    for (int c = 0; c < 3; ++c) {
-      const std::size_t i = static_cast<std::size_t>(index[vs[static_cast<std::size_t>(c)]]);
-      if (i < nb) continue;
-      const std::size_t j = static_cast<std::size_t>(index[vs[static_cast<std::size_t>((c + 1) % 3)]]);
-      const std::size_t k = static_cast<std::size_t>(index[vs[static_cast<std::size_t>((c + 2) % 3)]]);
-      const Vec3 a = mesh.position(disk.vertices[j]) - mesh.position(disk.vertices[i]);
-      const Vec3 b = mesh.position(disk.vertices[k]) - mesh.position(disk.vertices[i]);
-      const double la = a.norm(), lb = b.norm();
-      const double denom = la * lb + a.dot(b);
-      const double half_tan = denom > 0 ? a.cross(b).norm() / denom : 1e12;
-      const std::size_t row = i - nb;
-      for (const auto& [other, len] : {std::pair{j, la}, std::pair{k, lb}}) {
-        const double w = half_tan / std::max(len, std::numeric_limits<double>::min());
-        diagonal[row] += w;
-        const auto col = static_cast<std::int32_t>(other);
-        std::int32_t e = start[row];
-        const std::int32_t e_end = start[row] + used[row];
-        while (e < e_end && column[static_cast<std::size_t>(e)] != col) ++e;
-        if (e == e_end) column[static_cast<std::size_t>(e)] = col, ++used[row];
-        weight[static_cast<std::size_t>(e)] += w;
-      }
-    }
-  }
+  // Each row is gathered from the vertex's fan (an interior vertex's faces are all the patch's),
+  // its faces taken in ascending order, and written straight into the compressed matrix: a
+  // closed fan has as many neighbours as faces, so 3 per face plus the diagonal bound the entries.
   MultilevelSolver::Matrix a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-  {
-    std::vector<std::pair<std::int32_t, double>> entries;
-    std::vector<std::int32_t> outer(m + 1, 0);
-    std::vector<std::int32_t> inner;
-    std::vector<double> values;
-    inner.reserve(static_cast<std::size_t>(start[m]) / 2 + m);
-    values.reserve(inner.capacity());
-    for (std::size_t row = 0; row < m; ++row) {
-      entries.assign(1, {static_cast<std::int32_t>(row), diagonal[row]});
-      for (std::int32_t e = start[row]; e < start[row] + used[row]; ++e) {
-        const auto other = static_cast<std::size_t>(column[static_cast<std::size_t>(e)]);
-        const double w = weight[static_cast<std::size_t>(e)];
-        if (other < nb) rhs.row(static_cast<Eigen::Index>(row)) += w * uv[other].transpose();
-        else entries.emplace_back(static_cast<std::int32_t>(other - nb), -w);
+  a.resizeNonZeros(static_cast<Eigen::Index>(m + 3 * disk.faces.size()));
+  int* outer = a.outerIndexPtr();
+  int* inner = a.innerIndexPtr();
+  double* values = a.valuePtr();
+  outer[0] = 0;
+  struct FanFace {
+    std::int32_t face;
+    std::size_t j, k;  //!< the face's next two vertices after i, counter-clockwise
+  };
+  std::vector<FanFace> fan;
+  std::vector<std::pair<std::size_t, double>> neighbours;   // by first appearance
+  std::vector<std::pair<std::int32_t, double>> entries;     // the row, by column
+  int nnz = 0;
+  for (std::size_t row = 0; row < m; ++row) {
+    const std::size_t i = nb + row;
+    const Vertex vi = disk.vertices[i];
+    fan.clear();
+    mesh.for_each_outgoing(vi, [&](Halfedge h) {
+      fan.push_back({mesh.face(h).value(), static_cast<std::size_t>(index[mesh.to_vertex(h)]),
+                     static_cast<std::size_t>(index[mesh.to_vertex(mesh.next(h))])});
+    });
+    std::sort(fan.begin(), fan.end(), [](const FanFace& x, const FanFace& y) { return x.face < y.face; });
+    double diagonal = 0;
+    neighbours.clear();
+    for (const FanFace& ff : fan) {
+      const Vec3 ea = mesh.position(disk.vertices[ff.j]) - mesh.position(vi);
+      const Vec3 eb = mesh.position(disk.vertices[ff.k]) - mesh.position(vi);
+      const double la = ea.norm(), lb = eb.norm();
+      const double denom = la * lb + ea.dot(eb);
+      const double half_tan = denom > 0 ? ea.cross(eb).norm() / denom : 1e12;
+      for (const auto& [other, len] : {std::pair{ff.j, la}, std::pair{ff.k, lb}}) {
+        const double w = half_tan / std::max(len, std::numeric_limits<double>::min());
+        diagonal += w;
+        auto it = std::find_if(neighbours.begin(), neighbours.end(), [o = other](const auto& x) { return x.first == o; });
+        if (it == neighbours.end()) neighbours.emplace_back(other, w);
+        else it->second += w;
       }
-      std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-      for (const auto& [col, value] : entries) inner.push_back(col), values.push_back(value);
-      outer[row + 1] = static_cast<std::int32_t>(inner.size());
     }
-    a = Eigen::Map<const MultilevelSolver::Matrix>(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m),
-                                                  static_cast<Eigen::Index>(inner.size()), outer.data(), inner.data(), values.data());
+    entries.assign(1, {static_cast<std::int32_t>(row), diagonal});
+    for (const auto& [other, w] : neighbours) {
+      if (other < nb) rhs.row(static_cast<Eigen::Index>(row)) += w * uv[other].transpose();
+      else entries.emplace_back(static_cast<std::int32_t>(other - nb), -w);
+    }
+    std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (const auto& [col, value] : entries) inner[nnz] = col, values[nnz] = value, ++nnz;
+    outer[row + 1] = nnz;
   }
+  a.resizeNonZeros(nnz);
   // Stores x (clamped to the square) and counts the folds.
   auto store = [&](const Eigen::MatrixX2d& x) {
     for (std::size_t i = 0; i < m; ++i)
@@ -305,16 +300,14 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   // Multigrid-preconditioned BiCGSTAB (linear in the patch size) to a relative residual of 1e-8,
   // plenty for initial parameters that parameter correction refines; on to 1e-12 from there if
   // that leaves a face flipped (the tolerance, not the map, would be at fault).
-  {
-    const MultilevelSolver solver{a};
-    if (solver.solve(rhs, x, 1e-8)) {
-      if (const std::size_t flipped = store(x); flipped == 0) return flipped;
-      if (solver.solve(rhs, x, 1e-12)) return store(x);
-    }
+  const MultilevelSolver solver{std::move(a)};
+  if (solver.solve(rhs, x, 1e-8)) {
+    if (const std::size_t flipped = store(x); flipped == 0) return flipped;
+    if (solver.solve(rhs, x, 1e-12)) return store(x);
   }
   // Fallback when the iteration does not converge: a direct sparse LU.
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-  lu.compute(Eigen::SparseMatrix<double>(a));
+  lu.compute(Eigen::SparseMatrix<double>(solver.matrix()));
   if (lu.info() != Eigen::Success) throw SolverError("mean-value parametrization: the system could not be factorized");
   x = lu.solve(rhs);
   if (lu.info() != Eigen::Success || !x.allFinite()) throw SolverError("mean-value parametrization: solve failed");
