@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <Eigen/SparseLU>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "meshfit/core/error.h"
@@ -118,10 +119,30 @@ namespace {
 struct Polyline {
   std::vector<double> s;
   std::vector<Vec3> p;
+  //! bucket[b] = upper_bound(s, b / B) for B = bucket.size() uniform buckets of [0,1]: a start
+  //! near the segment holding x, instead of a binary search on every evaluation.
+  std::vector<std::size_t> bucket;
+
+  //! Fills `bucket` (after s).
+  void index() {
+    const std::size_t n_buckets = 2 * s.size();
+    bucket.resize(n_buckets);
+    for (std::size_t b = 0; b < n_buckets; ++b)
+      bucket[b] = static_cast<std::size_t>(std::upper_bound(s.begin(), s.end(), static_cast<double>(b) / static_cast<double>(n_buckets)) - s.begin());
+  }
+  //! upper_bound(s, x): the bucket's start, moved to it (either way, whatever the rounding of b / B).
+  std::size_t upper(double x) const {
+    const auto n_buckets = static_cast<double>(bucket.size());
+    const double at = std::clamp(x * n_buckets, 0.0, n_buckets - 1);
+    std::size_t i = bucket[static_cast<std::size_t>(at >= 0 ? at : 0.0)];  // NaN: bucket 0
+    while (i > 0 && s[i - 1] > x) --i;
+    while (i < s.size() && s[i] <= x) ++i;
+    return i;
+  }
   //! Point and derivative at parameter x in [0,1] (derivative of the segment holding x).
   void evaluate(double x, Vec3& point, Vec3& derivative) const {
     const std::size_t n = s.size();
-    std::size_t i = static_cast<std::size_t>(std::upper_bound(s.begin(), s.end(), x) - s.begin());
+    std::size_t i = upper(x);
     i = std::clamp<std::size_t>(i, 1, n - 1);
     // Skip zero-length segments so the derivative stays finite.
     while (i + 1 < n && s[i] <= s[i - 1]) ++i;
@@ -172,6 +193,7 @@ void parametrize_coons(const SurfaceMesh& mesh, const FitInput& input, std::size
       line.s.push_back(ps.forward ? t[c] : 1.0 - t[c]);
       line.p.push_back(mesh.position(chain[c]));
     }
+    line.index();
   }
   coons.c00 = mesh.position(disk.vertices[disk.corners[0]]);
   coons.c10 = mesh.position(disk.vertices[disk.corners[1]]);
@@ -185,45 +207,65 @@ void parametrize_coons(const SurfaceMesh& mesh, const FitInput& input, std::size
       Vec3 su, sv;
       coons.evaluate(static_cast<double>(a) / g, static_cast<double>(b) / g, samples[static_cast<std::size_t>(a * (g + 1) + b)], su, sv);
     }
+  // The samples by coordinate, so that the distances to all of them are one vectorized loop.
+  const std::size_t n_samples = samples.size();
+  std::vector<double> sample_x(n_samples), sample_y(n_samples), sample_z(n_samples);
+  for (std::size_t k = 0; k < n_samples; ++k) sample_x[k] = samples[k].x(), sample_y[k] = samples[k].y(), sample_z[k] = samples[k].z();
   const std::size_t first = disk.n_boundary;
-  tbb::parallel_for(first, disk.vertices.size(), [&](std::size_t i) {
-    const Vec3& q = mesh.position(disk.vertices[i]);
-    // Start: the nearest sample.
-    std::size_t best = 0;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < samples.size(); ++k) {
-      const double d = (samples[k] - q).squaredNorm();
-      if (d < best_d) best_d = d, best = k;
-    }
-    double u = static_cast<double>(best / static_cast<std::size_t>(g + 1)) / g;
-    double v = static_cast<double>(best % static_cast<std::size_t>(g + 1)) / g;
-    // Gauss-Newton on |C(u,v) - q|^2, clamped to the square, step halved until the distance drops.
-    Vec3 s, su, sv;
-    coons.evaluate(u, v, s, su, sv);
-    double d = (s - q).squaredNorm();
-    for (int it = 0; it < options.coons_iterations; ++it) {
-      const Vec3 r = q - s;
-      Eigen::Matrix2d jtj;
-      jtj << su.dot(su), su.dot(sv), su.dot(sv), sv.dot(sv);
-      const Vec2 jtr(su.dot(r), sv.dot(r));
-      Vec2 step = jtj.ldlt().solve(jtr);
-      if (!step.allFinite()) break;
-      bool accepted = false;
-      for (int h = 0; h < 30 && !accepted; ++h, step *= 0.5) {
-        const double un = std::clamp(u + step.x(), 0.0, 1.0), vn = std::clamp(v + step.y(), 0.0, 1.0);
-        Vec3 sn, sun, svn;
-        coons.evaluate(un, vn, sn, sun, svn);
-        const double dn = (sn - q).squaredNorm();
-        if (dn < d) {
-          accepted = true;
-          const double moved = std::abs(un - u) + std::abs(vn - v);
-          u = un, v = vn, s = sn, su = sun, sv = svn, d = dn;
-          if (moved < 1e-13) it = options.coons_iterations;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(first, disk.vertices.size()), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<double> distance(n_samples);
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      const Vec3& q = mesh.position(disk.vertices[i]);
+      // Start: the nearest sample (the first of equals).
+      {
+        const double qx = q.x(), qy = q.y(), qz = q.z();
+        for (std::size_t k = 0; k < n_samples; ++k) {
+          const double dx = sample_x[k] - qx, dy = sample_y[k] - qy, dz = sample_z[k] - qz;
+          distance[k] = dx * dx + dy * dy + dz * dz;
         }
       }
-      if (!accepted) break;
+      std::size_t best = 0;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < n_samples; ++k)
+        if (distance[k] < best_d) best_d = distance[k], best = k;
+      double u = static_cast<double>(best / static_cast<std::size_t>(g + 1)) / g;
+      double v = static_cast<double>(best % static_cast<std::size_t>(g + 1)) / g;
+      // Gauss-Newton on |C(u,v) - q|^2, clamped to the square, step halved until the distance drops.
+      Vec3 s, su, sv;
+      coons.evaluate(u, v, s, su, sv);
+      double d = (s - q).squaredNorm();
+      for (int it = 0; it < options.coons_iterations; ++it) {
+        const Vec3 r = q - s;
+        Eigen::Matrix2d jtj;
+        jtj << su.dot(su), su.dot(sv), su.dot(sv), sv.dot(sv);
+        const Vec2 jtr(su.dot(r), sv.dot(r));
+        Vec2 step = jtj.ldlt().solve(jtr);
+        if (!step.allFinite()) break;
+        bool accepted = false;
+        bool converged = false;
+        for (int h = 0; h < 30 && !accepted; ++h, step *= 0.5) {
+          const double un = std::clamp(u + step.x(), 0.0, 1.0), vn = std::clamp(v + step.y(), 0.0, 1.0);
+          // A move this small would end the iteration when accepted: stop without trying it (at the
+          // minimum no step decreases the distance, and trying all 30 halvings there was most of
+          // the map's cost).
+          if (std::abs(un - u) + std::abs(vn - v) < 1e-13) {
+            converged = true;
+            break;
+          }
+          Vec3 sn, sun, svn;
+          coons.evaluate(un, vn, sn, sun, svn);
+          const double dn = (sn - q).squaredNorm();
+          if (dn < d) {
+            accepted = true;
+            const double moved = std::abs(un - u) + std::abs(vn - v);
+            u = un, v = vn, s = sn, su = sun, sv = svn, d = dn;
+            if (moved < 1e-13) it = options.coons_iterations;
+          }
+        }
+        if (!accepted || converged) break;
+      }
+      uv[i] = Vec2(u, v);
     }
-    uv[i] = Vec2(u, v);
   });
 }
 
