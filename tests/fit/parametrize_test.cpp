@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "fit_test_meshes.h"
+#include "meshfit/core/error.h"
 #include "meshfit/fit/parametrize.h"
 
 namespace meshfit {
@@ -103,6 +104,30 @@ TEST(Parametrize, a_boundary_face_on_one_side_is_degenerate_not_folded) {
   uv[1] = Vec2(0.5, 0);
   uv[3] = Vec2(0.7, 0);
   EXPECT_EQ(count_flipped_faces(mesh, disk, uv), 1u);
+}
+
+TEST(Parametrize, patch_disk_lists_each_interior_vertex_once_and_refuses_one_touching_another_patch) {
+  // Given an 8 x 8 grid as one patch
+  auto net = test::grid_network(8, 8, 1, 1);
+  const PatchDisk disk = patch_disk(net.mesh, net.input, 0);
+  // Then its 7 x 7 interior vertices follow the 32 boundary ones, each once, ascending
+  ASSERT_EQ(disk.n_boundary, 32u);
+  ASSERT_EQ(disk.vertices.size(), 32u + 49u);
+  for (std::size_t i = disk.n_boundary + 1; i < disk.vertices.size(); ++i) EXPECT_LT(disk.vertices[i - 1], disk.vertices[i]);
+  // When a face at an interior vertex belongs to another patch: the vertex's first face (from its
+  // first outgoing halfedge) or another of its faces
+  const Vertex v = disk.vertices[disk.n_boundary + 24];
+  const Face home = net.mesh.face(net.mesh.vertex_halfedge(v));
+  Face other = home;
+  net.mesh.for_each_outgoing(v, [&](Halfedge h) {
+    if (net.mesh.face(h) != home) other = net.mesh.face(h);
+  });
+  for (const Face f : {home, other}) {
+    FitInput input = net.input;
+    input.face_patch[f.index()] = PatchId(1);
+    // Then the disk is refused
+    EXPECT_THROW(patch_disk(net.mesh, input, 0), TopologyError);
+  }
 }
 
 TEST(Parametrize, harmonic_of_a_large_patch_is_solved_accurately) {

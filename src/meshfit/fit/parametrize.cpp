@@ -72,10 +72,15 @@ PatchDisk patch_disk(const SurfaceMesh& mesh, const FitInput& input, std::size_t
   disk.n_boundary = disk.vertices.size();
   std::vector<Vertex> interior;
   {
+    // Each vertex once, from the face of its first outgoing halfedge, unless that face is another
+    // patch's (then from every face: the vertex is not enclosed, which the check below reports).
     const detail::VertexIndex boundary(mesh.n_vertices(), disk.vertices);
     for (const Face f : disk.faces)
-      for (const Vertex v : mesh.vertices(f))
-        if (!boundary.contains(v)) interior.push_back(v);
+      for (const Vertex v : mesh.vertices(f)) {
+        if (boundary.contains(v)) continue;
+        const Face home = mesh.face(mesh.vertex_halfedge(v));
+        if (home == f || input.face_patch[home.index()].index() != p) interior.push_back(v);
+      }
   }
   std::sort(interior.begin(), interior.end());
   interior.erase(std::unique(interior.begin(), interior.end()), interior.end());
