@@ -129,20 +129,28 @@ void accumulate_patch_points(const UniformBasis& basis, const FitPoints& points,
   for (std::size_t k = begin; k < end; ++k) {
     const Vec2& uv = points.patch_uv[k];
     const int iu = basis.evaluate(uv.x(), 0, nu), iv = basis.evaluate(uv.y(), 0, nv);
+    // Copies that no pointer reaches (nu and nv went to evaluate by reference), so that the band's
+    // stores need not reload them: the loops unroll and vectorize; the same products and order.
+    const std::array<double, max_spline_degree + 1> cu = nu, cv = nv;
     const Vec3& x = points.patch_positions[k];
+#pragma GCC unroll 4
     for (int i = 0; i < p1; ++i)
+#pragma GCC unroll 4
       for (int j = 0; j < p1; ++j) {
-        const double w = nu[static_cast<std::size_t>(i)] * nv[static_cast<std::size_t>(j)];
+        const double w = cu[static_cast<std::size_t>(i)] * cv[static_cast<std::size_t>(j)];
         const std::ptrdiff_t row = (iu + i) * n + (iv + j);
         r[row] += w * x;
         double* band_row = a + row * half;
         // (k2, l2) after (i, j) in local order: the rest of row i, then the full rows below.
-        const double wi = w * nu[static_cast<std::size_t>(i)];
-        for (int l2 = j; l2 < p1; ++l2) band_row[p + l2 - j] += wi * nv[static_cast<std::size_t>(l2)];
+        const double wi = w * cu[static_cast<std::size_t>(i)];
+#pragma GCC unroll 4
+        for (int l2 = j; l2 < p1; ++l2) band_row[p + l2 - j] += wi * cv[static_cast<std::size_t>(l2)];
+#pragma GCC unroll 4
         for (int k2 = i + 1; k2 < p1; ++k2) {
-          const double wk = w * nu[static_cast<std::size_t>(k2)];
+          const double wk = w * cu[static_cast<std::size_t>(k2)];
           double* cell = band_row + (k2 - i) * b + (p - j);
-          for (int l2 = 0; l2 < p1; ++l2) cell[l2] += wk * nv[static_cast<std::size_t>(l2)];
+#pragma GCC unroll 4
+          for (int l2 = 0; l2 < p1; ++l2) cell[l2] += wk * cv[static_cast<std::size_t>(l2)];
         }
       }
   }
