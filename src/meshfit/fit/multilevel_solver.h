@@ -2,13 +2,15 @@
 
 //! Iterative solver for the graph-Laplacian systems of mesh parametrization (M-matrices with a
 //! mesh's sparsity, not necessarily symmetric): BiCGSTAB preconditioned by a smoothed-aggregation
-//! multigrid V-cycle (greedy vertex aggregates; prolongation P = (I - 2/3 D^-1 A) P0 with P0 the
+//! multigrid W-cycle (greedy vertex aggregates; prolongation P = (I - 2/3 D^-1 A) P0 with P0 the
 //! aggregates' indicator, restriction P^T, Galerkin coarse operators; one forward Gauss-Seidel
-//! sweep before and one backward after the coarse correction; a sparse LU at the coarsest level).
-//! Multigrid keeps the work per unknown about constant (not measured here beyond one size), where the fill of a sparse Cholesky
-//! factorization of a 2D mesh grows faster: on the issue benchmark's 141 x 141 grid patch it took
-//! 11 iterations to a residual of 1e-11, and the whole mean-value map (at the 1e-8 it uses) about
-//! half the instructions of the Cholesky-preconditioned iteration it replaced (300 M against 636 M).
+//! sweep before and one backward after the coarse correction, which visits the next level twice
+//! unless that is the coarsest; a sparse LU at the coarsest level).
+//! Multigrid keeps the work per unknown about constant (not measured here beyond one size), where
+//! the fill of a sparse Cholesky factorization of a 2D mesh grows faster: on the issue benchmark's
+//! 141 x 141 grid patch it takes 6 iterations to a residual of 1e-8 (8 with a V-cycle), and the
+//! whole mean-value map with its patch disk 241 M instructions (636 M with the Cholesky-preconditioned
+//! iteration it replaced, 303 M with the first multigrid version; docs/performance.md).
 //! Deterministic: no threads, fixed orders. The set-up writes P and the coarse operators straight
 //! into compressed storage (no triplet lists or general sparse products); the iteration's vectors
 //! live in per-thread scratch memory kept between solves (up to 16 MiB), since fresh pages are

@@ -251,8 +251,8 @@ void parametrize_coons(const SurfaceMesh& mesh, const FitInput& input, std::size
         for (int h = 0; h < 30 && !accepted; ++h, step *= 0.5) {
           const double un = std::clamp(u + step.x(), 0.0, 1.0), vn = std::clamp(v + step.y(), 0.0, 1.0);
           // A move this small would end the iteration when accepted: stop without trying it (at the
-          // minimum no step decreases the distance, and trying all 30 halvings there was most of
-          // the map's cost).
+          // minimum no step decreases the distance, and trying all 30 halvings there was a fifth
+          // of the map's instructions on the issue benchmark's patch).
           if (std::abs(un - u) + std::abs(vn - v) < 1e-13) {
             converged = true;
             break;
