@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <Eigen/SparseLU>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "meshfit/core/error.h"
@@ -71,10 +72,15 @@ PatchDisk patch_disk(const SurfaceMesh& mesh, const FitInput& input, std::size_t
   disk.n_boundary = disk.vertices.size();
   std::vector<Vertex> interior;
   {
+    // Each vertex once, from the face of its first outgoing halfedge, unless that face is another
+    // patch's (then from every face: the vertex is not enclosed, which the check below reports).
     const detail::VertexIndex boundary(mesh.n_vertices(), disk.vertices);
     for (const Face f : disk.faces)
-      for (const Vertex v : mesh.vertices(f))
-        if (!boundary.contains(v)) interior.push_back(v);
+      for (const Vertex v : mesh.vertices(f)) {
+        if (boundary.contains(v)) continue;
+        const Face home = mesh.face(mesh.vertex_halfedge(v));
+        if (home == f || input.face_patch[home.index()].index() != p) interior.push_back(v);
+      }
   }
   std::sort(interior.begin(), interior.end());
   interior.erase(std::unique(interior.begin(), interior.end()), interior.end());
@@ -118,10 +124,30 @@ namespace {
 struct Polyline {
   std::vector<double> s;
   std::vector<Vec3> p;
+  //! bucket[b] = upper_bound(s, b / B) for B = bucket.size() uniform buckets of [0,1]: a start
+  //! near the segment holding x, instead of a binary search on every evaluation.
+  std::vector<std::size_t> bucket;
+
+  //! Fills `bucket` (after s).
+  void index() {
+    const std::size_t n_buckets = 2 * s.size();
+    bucket.resize(n_buckets);
+    for (std::size_t b = 0; b < n_buckets; ++b)
+      bucket[b] = static_cast<std::size_t>(std::upper_bound(s.begin(), s.end(), static_cast<double>(b) / static_cast<double>(n_buckets)) - s.begin());
+  }
+  //! upper_bound(s, x): the bucket's start, moved to it (either way, whatever the rounding of b / B).
+  std::size_t upper(double x) const {
+    const auto n_buckets = static_cast<double>(bucket.size());
+    const double at = std::clamp(x * n_buckets, 0.0, n_buckets - 1);
+    std::size_t i = bucket[static_cast<std::size_t>(at >= 0 ? at : 0.0)];  // NaN: bucket 0
+    while (i > 0 && s[i - 1] > x) --i;
+    while (i < s.size() && s[i] <= x) ++i;
+    return i;
+  }
   //! Point and derivative at parameter x in [0,1] (derivative of the segment holding x).
   void evaluate(double x, Vec3& point, Vec3& derivative) const {
     const std::size_t n = s.size();
-    std::size_t i = static_cast<std::size_t>(std::upper_bound(s.begin(), s.end(), x) - s.begin());
+    std::size_t i = upper(x);
     i = std::clamp<std::size_t>(i, 1, n - 1);
     // Skip zero-length segments so the derivative stays finite.
     while (i + 1 < n && s[i] <= s[i - 1]) ++i;
@@ -172,6 +198,7 @@ void parametrize_coons(const SurfaceMesh& mesh, const FitInput& input, std::size
       line.s.push_back(ps.forward ? t[c] : 1.0 - t[c]);
       line.p.push_back(mesh.position(chain[c]));
     }
+    line.index();
   }
   coons.c00 = mesh.position(disk.vertices[disk.corners[0]]);
   coons.c10 = mesh.position(disk.vertices[disk.corners[1]]);
@@ -185,45 +212,65 @@ void parametrize_coons(const SurfaceMesh& mesh, const FitInput& input, std::size
       Vec3 su, sv;
       coons.evaluate(static_cast<double>(a) / g, static_cast<double>(b) / g, samples[static_cast<std::size_t>(a * (g + 1) + b)], su, sv);
     }
+  // The samples by coordinate, so that the distances to all of them are one vectorized loop.
+  const std::size_t n_samples = samples.size();
+  std::vector<double> sample_x(n_samples), sample_y(n_samples), sample_z(n_samples);
+  for (std::size_t k = 0; k < n_samples; ++k) sample_x[k] = samples[k].x(), sample_y[k] = samples[k].y(), sample_z[k] = samples[k].z();
   const std::size_t first = disk.n_boundary;
-  tbb::parallel_for(first, disk.vertices.size(), [&](std::size_t i) {
-    const Vec3& q = mesh.position(disk.vertices[i]);
-    // Start: the nearest sample.
-    std::size_t best = 0;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < samples.size(); ++k) {
-      const double d = (samples[k] - q).squaredNorm();
-      if (d < best_d) best_d = d, best = k;
-    }
-    double u = static_cast<double>(best / static_cast<std::size_t>(g + 1)) / g;
-    double v = static_cast<double>(best % static_cast<std::size_t>(g + 1)) / g;
-    // Gauss-Newton on |C(u,v) - q|^2, clamped to the square, step halved until the distance drops.
-    Vec3 s, su, sv;
-    coons.evaluate(u, v, s, su, sv);
-    double d = (s - q).squaredNorm();
-    for (int it = 0; it < options.coons_iterations; ++it) {
-      const Vec3 r = q - s;
-      Eigen::Matrix2d jtj;
-      jtj << su.dot(su), su.dot(sv), su.dot(sv), sv.dot(sv);
-      const Vec2 jtr(su.dot(r), sv.dot(r));
-      Vec2 step = jtj.ldlt().solve(jtr);
-      if (!step.allFinite()) break;
-      bool accepted = false;
-      for (int h = 0; h < 30 && !accepted; ++h, step *= 0.5) {
-        const double un = std::clamp(u + step.x(), 0.0, 1.0), vn = std::clamp(v + step.y(), 0.0, 1.0);
-        Vec3 sn, sun, svn;
-        coons.evaluate(un, vn, sn, sun, svn);
-        const double dn = (sn - q).squaredNorm();
-        if (dn < d) {
-          accepted = true;
-          const double moved = std::abs(un - u) + std::abs(vn - v);
-          u = un, v = vn, s = sn, su = sun, sv = svn, d = dn;
-          if (moved < 1e-13) it = options.coons_iterations;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(first, disk.vertices.size()), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<double> distance(n_samples);
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      const Vec3& q = mesh.position(disk.vertices[i]);
+      // Start: the nearest sample (the first of equals).
+      {
+        const double qx = q.x(), qy = q.y(), qz = q.z();
+        for (std::size_t k = 0; k < n_samples; ++k) {
+          const double dx = sample_x[k] - qx, dy = sample_y[k] - qy, dz = sample_z[k] - qz;
+          distance[k] = dx * dx + dy * dy + dz * dz;
         }
       }
-      if (!accepted) break;
+      std::size_t best = 0;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < n_samples; ++k)
+        if (distance[k] < best_d) best_d = distance[k], best = k;
+      double u = static_cast<double>(best / static_cast<std::size_t>(g + 1)) / g;
+      double v = static_cast<double>(best % static_cast<std::size_t>(g + 1)) / g;
+      // Gauss-Newton on |C(u,v) - q|^2, clamped to the square, step halved until the distance drops.
+      Vec3 s, su, sv;
+      coons.evaluate(u, v, s, su, sv);
+      double d = (s - q).squaredNorm();
+      for (int it = 0; it < options.coons_iterations; ++it) {
+        const Vec3 r = q - s;
+        Eigen::Matrix2d jtj;
+        jtj << su.dot(su), su.dot(sv), su.dot(sv), sv.dot(sv);
+        const Vec2 jtr(su.dot(r), sv.dot(r));
+        Vec2 step = jtj.ldlt().solve(jtr);
+        if (!step.allFinite()) break;
+        bool accepted = false;
+        bool converged = false;
+        for (int h = 0; h < 30 && !accepted; ++h, step *= 0.5) {
+          const double un = std::clamp(u + step.x(), 0.0, 1.0), vn = std::clamp(v + step.y(), 0.0, 1.0);
+          // A move this small would end the iteration when accepted: stop without trying it (at the
+          // minimum no step decreases the distance, and trying all 30 halvings there was a fifth
+          // of the map's instructions on the issue benchmark's patch).
+          if (std::abs(un - u) + std::abs(vn - v) < 1e-13) {
+            converged = true;
+            break;
+          }
+          Vec3 sn, sun, svn;
+          coons.evaluate(un, vn, sn, sun, svn);
+          const double dn = (sn - q).squaredNorm();
+          if (dn < d) {
+            accepted = true;
+            const double moved = std::abs(un - u) + std::abs(vn - v);
+            u = un, v = vn, s = sn, su = sun, sv = svn, d = dn;
+            if (moved < 1e-13) it = options.coons_iterations;
+          }
+        }
+        if (!accepted || converged) break;
+      }
+      uv[i] = Vec2(u, v);
     }
-    uv[i] = Vec2(u, v);
   });
 }
 
@@ -237,63 +284,58 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
   // Row of interior vertex i: sum_j w_ij (x_i - x_j) = 0, w_ij = (tan(a/2) + tan(b/2)) / |x_i - x_j|,
   // a, b the angles at i next to edge ij; each face adds its angle's half-tangent to both edges at i.
-  // Rows are gathered in place (each face gives each of its interior corners two neighbour slots,
-  // so twice its face count bounds a row), then sorted and written as the compressed matrix.
-  std::vector<std::int32_t> start(m + 1, 0);
-  for (const Face f : disk.faces)
-    for (const Vertex v : mesh.vertices(f))
-      if (const auto i = static_cast<std::size_t>(index[v]); i >= nb) start[i - nb + 1] += 2;
-  for (std::size_t r = 0; r < m; ++r) start[r + 1] += start[r];
-  std::vector<std::int32_t> used(m, 0), column(static_cast<std::size_t>(start[m]));
-  std::vector<double> weight(static_cast<std::size_t>(start[m]), 0.0), diagonal(m, 0.0);
-  for (const Face f : disk.faces) {
-    const auto vs = mesh.vertices(f);
-    for (int c = 0; c < 3; ++c) {
-      const std::size_t i = static_cast<std::size_t>(index[vs[static_cast<std::size_t>(c)]]);
-      if (i < nb) continue;
-      const std::size_t j = static_cast<std::size_t>(index[vs[static_cast<std::size_t>((c + 1) % 3)]]);
-      const std::size_t k = static_cast<std::size_t>(index[vs[static_cast<std::size_t>((c + 2) % 3)]]);
-      const Vec3 a = mesh.position(disk.vertices[j]) - mesh.position(disk.vertices[i]);
-      const Vec3 b = mesh.position(disk.vertices[k]) - mesh.position(disk.vertices[i]);
-      const double la = a.norm(), lb = b.norm();
-      const double denom = la * lb + a.dot(b);
-      const double half_tan = denom > 0 ? a.cross(b).norm() / denom : 1e12;
-      const std::size_t row = i - nb;
-      for (const auto& [other, len] : {std::pair{j, la}, std::pair{k, lb}}) {
-        const double w = half_tan / std::max(len, std::numeric_limits<double>::min());
-        diagonal[row] += w;
-        const auto col = static_cast<std::int32_t>(other);
-        std::int32_t e = start[row];
-        const std::int32_t e_end = start[row] + used[row];
-        while (e < e_end && column[static_cast<std::size_t>(e)] != col) ++e;
-        if (e == e_end) column[static_cast<std::size_t>(e)] = col, ++used[row];
-        weight[static_cast<std::size_t>(e)] += w;
-      }
-    }
-  }
+  // Each row is gathered from the vertex's fan (an interior vertex's faces are all the patch's),
+  // its faces taken in ascending order, and written straight into the compressed matrix: a
+  // closed fan has as many neighbours as faces, so 3 per face plus the diagonal bound the entries.
   MultilevelSolver::Matrix a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-  {
-    std::vector<std::pair<std::int32_t, double>> entries;
-    std::vector<std::int32_t> outer(m + 1, 0);
-    std::vector<std::int32_t> inner;
-    std::vector<double> values;
-    inner.reserve(static_cast<std::size_t>(start[m]) / 2 + m);
-    values.reserve(inner.capacity());
-    for (std::size_t row = 0; row < m; ++row) {
-      entries.assign(1, {static_cast<std::int32_t>(row), diagonal[row]});
-      for (std::int32_t e = start[row]; e < start[row] + used[row]; ++e) {
-        const auto other = static_cast<std::size_t>(column[static_cast<std::size_t>(e)]);
-        const double w = weight[static_cast<std::size_t>(e)];
-        if (other < nb) rhs.row(static_cast<Eigen::Index>(row)) += w * uv[other].transpose();
-        else entries.emplace_back(static_cast<std::int32_t>(other - nb), -w);
+  a.resizeNonZeros(static_cast<Eigen::Index>(m + 3 * disk.faces.size()));
+  int* outer = a.outerIndexPtr();
+  int* inner = a.innerIndexPtr();
+  double* values = a.valuePtr();
+  outer[0] = 0;
+  struct FanFace {
+    std::int32_t face;
+    std::size_t j, k;  //!< the face's next two vertices after i, counter-clockwise
+  };
+  std::vector<FanFace> fan;
+  std::vector<std::pair<std::size_t, double>> neighbours;   // by first appearance
+  std::vector<std::pair<std::int32_t, double>> entries;     // the row, by column
+  int nnz = 0;
+  for (std::size_t row = 0; row < m; ++row) {
+    const std::size_t i = nb + row;
+    const Vertex vi = disk.vertices[i];
+    fan.clear();
+    mesh.for_each_outgoing(vi, [&](Halfedge h) {
+      fan.push_back({mesh.face(h).value(), static_cast<std::size_t>(index[mesh.to_vertex(h)]),
+                     static_cast<std::size_t>(index[mesh.to_vertex(mesh.next(h))])});
+    });
+    std::sort(fan.begin(), fan.end(), [](const FanFace& x, const FanFace& y) { return x.face < y.face; });
+    double diagonal = 0;
+    neighbours.clear();
+    for (const FanFace& ff : fan) {
+      const Vec3 ea = mesh.position(disk.vertices[ff.j]) - mesh.position(vi);
+      const Vec3 eb = mesh.position(disk.vertices[ff.k]) - mesh.position(vi);
+      const double la = ea.norm(), lb = eb.norm();
+      const double denom = la * lb + ea.dot(eb);
+      const double half_tan = denom > 0 ? ea.cross(eb).norm() / denom : 1e12;
+      for (const auto& [other, len] : {std::pair{ff.j, la}, std::pair{ff.k, lb}}) {
+        const double w = half_tan / std::max(len, std::numeric_limits<double>::min());
+        diagonal += w;
+        auto it = std::find_if(neighbours.begin(), neighbours.end(), [o = other](const auto& x) { return x.first == o; });
+        if (it == neighbours.end()) neighbours.emplace_back(other, w);
+        else it->second += w;
       }
-      std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-      for (const auto& [col, value] : entries) inner.push_back(col), values.push_back(value);
-      outer[row + 1] = static_cast<std::int32_t>(inner.size());
     }
-    a = Eigen::Map<const MultilevelSolver::Matrix>(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m),
-                                                  static_cast<Eigen::Index>(inner.size()), outer.data(), inner.data(), values.data());
+    entries.assign(1, {static_cast<std::int32_t>(row), diagonal});
+    for (const auto& [other, w] : neighbours) {
+      if (other < nb) rhs.row(static_cast<Eigen::Index>(row)) += w * uv[other].transpose();
+      else entries.emplace_back(static_cast<std::int32_t>(other - nb), -w);
+    }
+    std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (const auto& [col, value] : entries) inner[nnz] = col, values[nnz] = value, ++nnz;
+    outer[row + 1] = nnz;
   }
+  a.resizeNonZeros(nnz);
   // Stores x (clamped to the square) and counts the folds.
   auto store = [&](const Eigen::MatrixX2d& x) {
     for (std::size_t i = 0; i < m; ++i)
@@ -305,16 +347,14 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   // Multigrid-preconditioned BiCGSTAB (linear in the patch size) to a relative residual of 1e-8,
   // plenty for initial parameters that parameter correction refines; on to 1e-12 from there if
   // that leaves a face flipped (the tolerance, not the map, would be at fault).
-  {
-    const MultilevelSolver solver{a};
-    if (solver.solve(rhs, x, 1e-8)) {
-      if (const std::size_t flipped = store(x); flipped == 0) return flipped;
-      if (solver.solve(rhs, x, 1e-12)) return store(x);
-    }
+  const MultilevelSolver solver{std::move(a)};
+  if (solver.solve(rhs, x, 1e-8)) {
+    if (const std::size_t flipped = store(x); flipped == 0) return flipped;
+    if (solver.solve(rhs, x, 1e-12)) return store(x);
   }
   // Fallback when the iteration does not converge: a direct sparse LU.
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-  lu.compute(Eigen::SparseMatrix<double>(a));
+  lu.compute(Eigen::SparseMatrix<double>(solver.matrix()));
   if (lu.info() != Eigen::Success) throw SolverError("mean-value parametrization: the system could not be factorized");
   x = lu.solve(rhs);
   if (lu.info() != Eigen::Success || !x.allFinite()) throw SolverError("mean-value parametrization: solve failed");
