@@ -89,6 +89,32 @@ TEST(SegmentLayout, meshes_that_fit_are_not_refined) {
   expect_valid(mesh, s);
 }
 
+TEST(SegmentLayout, progress_is_monotone_ends_at_one_and_does_not_change_the_layout) {
+  // Size and crease corners (every growth phase), on a mesh that fits and on coarse handles that
+  // need refinement passes (the fraction goes on from where a failed pass stopped).
+  SegmentLayoutOptions options;
+  options.tiles.tiles.max_tile_radius = 0.1;
+  options.tiles.tiles.crease_angle = 45;
+  for (const PolygonSoup& soup : {shapes::icosphere(4), shapes::torus(40, 3), shapes::holed_plate(2, 1)}) {
+    SCOPED_TRACE(soup.source);
+    const auto mesh = std::make_shared<const SurfaceMesh>(build_mesh_or_throw(soup).mesh);
+    // Given the same options without and with a callback
+    const SegmentedLayout plain = segment_layout(mesh, options);
+    std::vector<double> fractions;
+    SegmentLayoutOptions reporting = options;
+    reporting.progress = [&fractions](double f) { fractions.push_back(f); };
+    // When both are segmented
+    const SegmentedLayout reported = segment_layout(mesh, reporting);
+    // Then the results are the same and the fractions are a progress
+    test::expect_progress(fractions);
+    EXPECT_EQ(reported.tiled.mesh->n_faces(), plain.tiled.mesh->n_faces());
+    EXPECT_EQ(reported.tiled.tiles.tile_of_face, plain.tiled.tiles.tile_of_face);
+    EXPECT_EQ(reported.tiled.refinements, plain.tiled.refinements);
+    EXPECT_EQ(reported.layout_refinements, plain.layout_refinements);
+    EXPECT_EQ(layout_to_text(reported.rough.layout), layout_to_text(plain.rough.layout));
+  }
+}
+
 TEST(SegmentLayoutCorpus, every_dev_mesh_gets_a_valid_layout) {
   for (const std::string& name : test::dev_corpus()) {
     SCOPED_TRACE(name);

@@ -14,6 +14,7 @@
 #include "meshfit/mesh/shapes.h"
 #include "meshfit/segmentation/corners.h"
 #include "meshfit/segmentation/validate_tiles.h"
+#include "support/test_support.h"
 
 namespace meshfit {
 namespace {
@@ -132,6 +133,18 @@ TEST(SegmentTiles, corner_faces_in_the_tile_options_are_refused) {
   SegmentTilesOptions o;
   o.tiles.corner_faces = {Face(0)};
   EXPECT_THROW(segment_tiles(mesh, o), InvalidInputError);
+}
+
+TEST(SegmentTiles, progress_is_monotone_and_ends_at_one_without_size_corners_too) {
+  const auto mesh = std::make_shared<const SurfaceMesh>(build_mesh_or_throw(shapes::torus(40, 3)).mesh);
+  std::vector<double> fractions;
+  SegmentTilesOptions options;
+  options.progress = [&fractions](double f) { fractions.push_back(f); };
+  const TiledMesh tiled = segment_tiles(mesh, options);
+  EXPECT_GT(tiled.refinements, 0);  // the case of a growth started again
+  test::expect_progress(fractions);
+  options.progress = {};
+  EXPECT_EQ(segment_tiles(mesh, options).tiles.tile_of_face, tiled.tiles.tile_of_face);
 }
 
 TEST(SegmentTiles, deterministic) {

@@ -1,6 +1,7 @@
 #include "support/test_support.h"
 
 #include <array>
+#include <cctype>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -87,6 +88,53 @@ fs::path corpus_mesh(const std::string& file_name) {
 std::vector<std::string> dev_corpus() {
   return {"fandisk.off", "elephant.off", "knot1.off",   "mushroom.off", "cylinder.off",  "holes.off",
           "bunny00.off", "femur.off",    "blade.off",   "sphere966.off", "bones.off", "mesh_with_border.off"};
+}
+
+void expect_progress(const std::vector<double>& fractions) {
+  ASSERT_FALSE(fractions.empty());
+  for (std::size_t i = 0; i < fractions.size(); ++i) {
+    EXPECT_GE(fractions[i], 0.0);
+    EXPECT_LE(fractions[i], 1.0);
+    if (i > 0) {
+      EXPECT_GE(fractions[i], fractions[i - 1]) << "step " << i;
+    }
+  }
+  EXPECT_EQ(fractions.back(), 1.0);
+  EXPECT_LE(fractions.size(), 102u);
+}
+
+std::vector<int> stage_percentages(const std::string& err, const std::string& stage) {
+  std::vector<int> percentages;
+  std::size_t begin = 0;
+  while (begin < err.size()) {
+    std::size_t end = err.find_first_of("\r\n", begin);
+    if (end == std::string::npos) end = err.size();
+    std::string line = err.substr(begin, end - begin);
+    begin = end + 1;
+    if (line.rfind("\033[K", 0) == 0) line.erase(0, 3);
+    if (line.rfind(stage + " ", 0) != 0) continue;
+    const std::size_t percent = line.find('%');
+    if (percent == std::string::npos) continue;
+    std::size_t digits = percent;
+    while (digits > 0 && std::isdigit(static_cast<unsigned char>(line[digits - 1]))) --digits;
+    if (digits < percent) percentages.push_back(std::stoi(line.substr(digits, percent - digits)));
+  }
+  return percentages;
+}
+
+CliResult expect_no_progress_unless_forced(const std::vector<std::string>& args) {
+  const CliResult plain = run_cli(args);
+  EXPECT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(plain.err, "");
+  std::vector<std::string> quiet = args;
+  quiet.push_back("--quiet");
+  const CliResult silent = run_cli(quiet);
+  EXPECT_EQ(silent.exit_code, 0) << silent.err;
+  EXPECT_EQ(silent.err, "");
+  EXPECT_EQ(silent.out, "");
+  quiet.push_back("--progress");
+  EXPECT_EQ(run_cli(quiet).exit_code, 2);
+  return plain;
 }
 
 }  // namespace meshfit::test

@@ -43,4 +43,16 @@ std::filesystem::path corpus_mesh(const std::string& file_name);
 //! The dev set named in DESIGN.md.
 std::vector<std::string> dev_corpus();
 
+//! The fractions a progress callback was given (options' `progress`) are a progress: in [0, 1],
+//! never decreasing, about every 1 % (at most 101 steps and the final 1), ending at 1.
+void expect_progress(const std::vector<double>& fractions);
+
+//! Runs the command `args` (which must succeed) as it is, with stderr not a terminal: nothing on
+//! stderr; with --quiet: nothing on stdout or stderr; with --quiet --progress: a usage error
+//! (exit 2). Returns the first run.
+CliResult expect_no_progress_unless_forced(const std::vector<std::string>& args);
+
+//! The percentages the CLI's progress lines (stderr with --progress) show for `stage`, in order.
+std::vector<int> stage_percentages(const std::string& err, const std::string& stage);
+
 }  // namespace meshfit::test

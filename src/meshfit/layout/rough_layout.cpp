@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "meshfit/core/error.h"
+#include "meshfit/core/progress.h"
 #include "meshfit/layout/detail/disk_embedding.h"
 #include "meshfit/mesh/topology.h"
 #include "meshfit/segmentation/cut_mesh.h"
@@ -158,7 +159,7 @@ class Occupancy {
 class Builder {
  public:
   Builder(std::shared_ptr<const SurfaceMesh> mesh, const TilePartition& tiles, const RoughLayoutOptions& options)
-      : mesh_ptr_(std::move(mesh)), m_(*mesh_ptr_), tiles_(tiles), options_(options) {}
+      : mesh_ptr_(std::move(mesh)), m_(*mesh_ptr_), tiles_(tiles), options_(options), progress_(options.progress) {}
 
   RoughLayout run() {
     RoughLayout r{PatchLayout(mesh_ptr_), {}, {}};
@@ -166,13 +167,17 @@ class Builder {
     for (std::size_t f = 0; f < m_.n_faces(); ++f) tile_[f] = tiles_.tile_of_face[f].value();
     n_around_.resize(m_.n_vertices());
     for (std::size_t v = 0; v < m_.n_vertices(); ++v) n_around_[v] = tiles_around(Vertex(v)).size();
+    progress_.report(0.0);
     collect_chains();
     place_corners(r);
-    route_curves(r);
+    progress_.report(0.1);
+    route_curves(r, progress_.sub(0.1, 0.45));
     make_patches(r);
     r.layout.update_wings();
-    if (options_.smooth) smooth_curves(r);
+    progress_.report(0.45);
+    if (options_.smooth) smooth_curves(r, progress_.sub(0.45, 1.0));
     r.report.curves = r.layout.n_alive_curves();
+    progress_.report(1.0);
     return r;
   }
 
@@ -448,7 +453,8 @@ class Builder {
   // corner b inside tile b. A tile's radii are first searched (A*, avoiding everything placed), and
   // where that gets stuck traced straight in the tile's Tutte embedding. Chains whose radii cannot be
   // placed are left without a curve (the caller routes them as a whole).
-  void route_radii(RoughLayout& r, std::map<TilePair, std::vector<SurfacePoint>>& curves, Occupancy& occupancy) {
+  void route_radii(RoughLayout& r, std::map<TilePair, std::vector<SurfacePoint>>& curves, Occupancy& occupancy,
+                   const ProgressSpan& progress) {
     std::map<TilePair, SurfacePoint> crossing;
     std::vector<std::vector<TilePair>> chains_of_tile(tiles_.n_tiles());
     for (auto& [pair, c] : chains_) {
@@ -495,6 +501,7 @@ class Builder {
         occupancy.add(radius_id(pair, ti), path);
         radii[{pair, ti}] = std::move(path);
       }
+      progress.report(0.8 * static_cast<double>(t + 1) / static_cast<double>(tiles_.n_tiles()));
       if (ok) continue;
       for (const TilePair& pair : chains_of_tile[t]) {
         auto it = radii.find({pair, ti});
@@ -507,7 +514,9 @@ class Builder {
     r.report.embedded_tiles = to_embed.size();
     // Where that fails, straight radii in the tile's Tutte embedding, which cannot meet.
     detail::DiskEmbedding embedding(m_);
-    for (std::size_t t : to_embed) {
+    for (std::size_t i = 0; i < to_embed.size(); ++i) {
+      progress.report(0.8 + 0.2 * static_cast<double>(i) / static_cast<double>(to_embed.size()));
+      const std::size_t t = to_embed[i];
       const int ti = static_cast<int>(t);
       if (!embedding.embed(faces_of_tile[t], [&](Face f) { return tile_[f.index()] == ti; })) continue;
       const Vertex corner = corner_vertex(r, ti);
@@ -530,7 +539,7 @@ class Builder {
     }
   }
 
-  void route_curves(RoughLayout& r) {
+  void route_curves(RoughLayout& r, const ProgressSpan& progress) {
     // Tile vertices and the mesh boundary are reserved: curves inside the mesh must not touch them.
     reserved_.assign(m_.n_vertices(), 0);
     for (std::size_t vs = 0; vs < m_.n_vertices(); ++vs) {
@@ -568,7 +577,7 @@ class Builder {
     // corner to its boundary. When one cannot be placed, the curves already placed at its two
     // corners are taken out and placed again after it (rip-up and reroute), a bounded number of times.
     std::map<TilePair, std::vector<SurfacePoint>> embedded;
-    route_radii(r, embedded, occupancy);
+    route_radii(r, embedded, occupancy, progress.sub(0.0, 0.8));
     std::vector<TilePair> pairs;
     for (auto& [pair, c] : chains_)
       if (!c.curve.valid()) pairs.push_back(pair);
@@ -587,6 +596,9 @@ class Builder {
     }
     const std::size_t max_attempts = 10 * pairs.size() + 20;
     std::size_t attempts = 0;
+    // Progress: the share of the curves to route whole that have a path (rip-up takes some back).
+    const ProgressSpan whole = progress.sub(0.8, 1.0);
+    const std::size_t to_route = todo.size();
     while (!todo.empty()) {
       const std::size_t i = todo.front();
       todo.pop_front();
@@ -595,6 +607,7 @@ class Builder {
       paths[i] = route(ca, cb, c.a, c.b, &occupancy, CurveId(base_id + i));
       if (!paths[i].empty()) {
         occupancy.add(CurveId(base_id + i), paths[i]);
+        whole.report(1.0 - static_cast<double>(todo.size()) / static_cast<double>(to_route));
         continue;
       }
       std::vector<std::size_t> ripped;
@@ -638,8 +651,9 @@ class Builder {
     return std::adjacent_find(keys.begin(), keys.end()) == keys.end();
   }
 
-  void smooth_curves(RoughLayout& r) {
+  void smooth_curves(RoughLayout& r, const ProgressSpan& progress) {
     const CutLayout cut = r.layout.cut();
+    progress.report(0.6);
     std::vector<std::vector<PatchId>> face_patches(m_.n_faces());
     for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f) {
       auto& list = face_patches[cut.face_origin[f].index()];
@@ -648,6 +662,7 @@ class Builder {
     Occupancy occupancy(m_);
     for (std::size_t k = 0; k < r.layout.curves.size(); ++k) occupancy.add(CurveId(k), r.layout.curves[k].path);
     for (std::size_t ks = 0; ks < r.layout.curves.size(); ++ks) {
+      progress.report(0.6 + 0.4 * static_cast<double>(ks) / static_cast<double>(r.layout.curves.size()));
       Curve& curve = r.layout.curves[ks];
       if (!curve.alive || curve.on_mesh_boundary()) continue;
       const CurveId k(ks);
@@ -724,6 +739,7 @@ class Builder {
   const SurfaceMesh& m_;
   const TilePartition& tiles_;
   const RoughLayoutOptions& options_;
+  ProgressSpan progress_;  // see RoughLayoutOptions::progress for the shares
   std::vector<int> tile_;
   std::map<TilePair, Chain> chains_;
   std::vector<char> reserved_;

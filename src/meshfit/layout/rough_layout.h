@@ -12,6 +12,7 @@
 //! embedding (which cannot meet). Curves that still cannot be placed are routed whole, with
 //! rip-up and reroute. Smoothing keeps every curve inside the two patches it separates.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,6 +28,14 @@ struct RoughLayoutOptions {
   bool smooth = true;
   //! A plane curve longer than this many times the path it replaces is not taken.
   double max_length_ratio = 1.2;
+  //! When set, called from the calling thread with the fraction in [0, 1] of the layout built,
+  //! never decreasing, about every 1 % and last with 1 on success. Fixed shares (from their times
+  //! on a 1.2M-face mesh): 0.1 for the chains and corners; 0.35 for routing (the tiles whose radii
+  //! were searched, then the curves routed whole, as a fraction of those to route) and the
+  //! patches; 0.55 for smoothing: the cut (0.33, reported when done), then the curves smoothed.
+  //! Without smoothing, that share is reported as one jump.
+  //! It does not change the result.
+  std::function<void(double)> progress{};
 };
 
 struct RoughLayoutReport {

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "meshfit/core/assert.h"
+#include "meshfit/core/progress.h"
 #include "meshfit/mesh/refine.h"
 
 namespace meshfit {
@@ -12,19 +13,26 @@ SegmentedLayout segment_layout(std::shared_ptr<const SurfaceMesh> mesh, const Se
   SegmentedLayout result;
   std::shared_ptr<const SurfaceMesh> current = std::move(mesh);
   std::vector<Face> origin;  // per face of `current`, the input face; empty while `current` is the input
+  const ProgressSpan progress(options.progress);
+  SegmentTilesOptions tile_options = options.tiles;
+  RoughLayoutOptions layout_options = options.layout;
   for (int pass = 0;; ++pass) {
+    const ProgressSpan this_pass = progress.rest();
+    tile_options.progress = this_pass.sub(0.0, 0.55).callback();
+    layout_options.progress = this_pass.sub(0.55, 1.0).callback();
     auto t0 = std::chrono::steady_clock::now();
-    result.tiled = segment_tiles(current, options.tiles);
+    result.tiled = segment_tiles(current, tile_options);
     result.tiles_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     t0 = std::chrono::steady_clock::now();
     auto layout_time = [&] { result.layout_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     if (!origin.empty())
       for (Face& f : result.tiled.face_origin) f = origin[f.index()];
     try {
-      result.rough = build_rough_layout(result.tiled.mesh, result.tiled.tiles, options.layout);
+      result.rough = build_rough_layout(result.tiled.mesh, result.tiled.tiles, layout_options);
       for (const SnappedCorner& s : snap_corners(*result.tiled.mesh, options.tiles.corners, options.tiles.snap))
         result.rough.layout.user_corners.push_back(s.closest);
       layout_time();
+      progress.report(1.0);
       return result;
     } catch (const RoughLayoutError& e) {
       layout_time();

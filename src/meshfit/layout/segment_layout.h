@@ -5,6 +5,7 @@
 //! its neighbours), the faces around the trouble are refined by midpoint subdivision — which keeps
 //! the surface's point set exactly — and the segmentation is run again.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,6 +20,13 @@ struct SegmentLayoutOptions {
   RoughLayoutOptions layout;
   int max_layout_refinements = 3;  //!< refinement passes asked for by the layout (tiles have their own bound)
   int refine_rings = 2;            //!< vertex rings refined around each place the layout failed
+  //! When set, called from the calling thread with the fraction in [0, 1] of the segmentation
+  //! done, never decreasing during one call, about every 1 % and last with 1 on success (for
+  //! progress displays; it does not change the result). A pass gives the tiles (segment_tiles'
+  //! progress) 0.55 of what is left and the layout (build_rough_layout's) the rest; when the
+  //! layout asks for a refinement pass, the next pass runs over what is left from where the failed
+  //! one stopped. `tiles.progress` and `layout.progress` are not called: segment_layout sets them.
+  std::function<void(double)> progress{};
 };
 
 struct SegmentedLayout {

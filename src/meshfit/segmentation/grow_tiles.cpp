@@ -11,6 +11,7 @@
 
 #include "meshfit/core/assert.h"
 #include "meshfit/core/error.h"
+#include "meshfit/core/progress.h"
 #include "meshfit/mesh/topology.h"
 #include "meshfit/segmentation/creases.h"
 #include "meshfit/segmentation/dual_graph.h"
@@ -103,7 +104,8 @@ class TileGrower {
         boundary_vertex_(mesh.n_vertices(), 0),
         face_stamp_(nf_, 0),
         vertex_stamp_(mesh.n_vertices(), 0),
-        fan_count_(mesh.n_vertices(), 0) {
+        fan_count_(mesh.n_vertices(), 0),
+        progress_(options.progress) {
     for (std::size_t v = 0; v < mesh.n_vertices(); ++v) boundary_vertex_[v] = mesh.is_boundary(Vertex(v)) ? 1 : 0;
     for (std::size_t f = 0; f < nf_; ++f)
       for (const Vertex v : mesh.vertices(Face(f)))
@@ -139,7 +141,7 @@ class TileGrower {
   std::string vertex_where(Vertex v) const {
     return "vertex " + std::to_string(v.value()) + " at " + vec_text(mesh_.position(v));
   }
-  void add_size_corners(double radius);
+  void add_size_corners(double radius, const ProgressSpan& progress);
   double bounding_diagonal() const;
   [[noreturn]] void fail(GrowthBound bound, const std::string& text, const std::vector<Candidate>& found) const;
 
@@ -168,6 +170,7 @@ class TileGrower {
   std::vector<std::uint8_t> needs_replay_, needs_check_, in_check_set_;
   std::vector<std::int32_t> replay_list_, check_list_;
   std::vector<std::int32_t> changed_sources_;
+  ProgressSpan progress_;  // see TileOptions::progress for the shares
 };
 
 void TileGrower::mark_changed(std::int32_t tile) {
@@ -559,7 +562,7 @@ double TileGrower::bounding_diagonal() const {
 
 // Farthest-point sampling: a lazy max-heap of (distance, face). Distances only fall as sites are
 // added, so an entry whose distance is still current belongs to the farthest face.
-void TileGrower::add_size_corners(double radius) {
+void TileGrower::add_size_corners(double radius, const ProgressSpan& progress) {
   std::vector<std::pair<double, std::int32_t>> heap;
   heap.reserve(nf_);
   for (std::size_t f = 0; f < nf_; ++f)
@@ -569,6 +572,7 @@ void TileGrower::add_size_corners(double radius) {
   if (options_.min_tile_faces > 0)
     limit = std::min(limit, static_cast<std::size_t>(static_cast<double>(nf_) / options_.min_tile_faces));
   std::vector<Candidate> one(1);
+  double first = 0;  // the farthest distance before the first size corner
   while (!heap.empty() && corners_.size() < limit) {
     std::pop_heap(heap.begin(), heap.end());
     const auto [d, f] = heap.back();
@@ -580,12 +584,17 @@ void TileGrower::add_size_corners(double radius) {
       }
       continue;
     }
+    // d is the farthest distance from every site, and only falls (see TileOptions::progress).
+    if (first == 0) first = d;
+    progress.report(std::log(first / d) / std::log(first / radius));
     one[0] = {CornerReason::size, f, -1, ""};
     add_corners(one, 0);
   }
+  progress.report(1.0);
 }
 
 TilePartition TileGrower::run() {
+  progress_.report(0.0);
   // Initial sites: the user's faces, then one seeded pick in every component without one.
   std::vector<Candidate> initial;
   for (std::size_t i = 0; i < options_.corner_faces.size(); ++i) {
@@ -632,17 +641,24 @@ TilePartition TileGrower::run() {
   }
   if (initial.size() > max_corners_) fail(GrowthBound::corners, "more than " + std::to_string(max_corners_) + " corners", initial);
   add_corners(initial, 0);
-  if (options_.max_tile_radius > 0) add_size_corners(options_.max_tile_radius * diagonal);
+  const bool size_corners = options_.max_tile_radius > 0;
+  progress_.report(0.3);
+  if (size_corners) add_size_corners(options_.max_tile_radius * diagonal, progress_.sub(0.3, 0.85));
+  ProgressSpan rounds = progress_.sub(size_corners ? 0.85 : 0.3, 1.0);
 
   std::vector<Candidate> found;
   for (int round = 1;; ++round) {
     // Phase 1: re-grow every changed tile; the first face that fails becomes a corner.
+    const ProgressSpan this_round = rounds.sub(0.0, round == 1 ? 0.6 : 0.5);
+    rounds = rounds.sub(round == 1 ? 0.6 : 0.5, 1.0);
     found.clear();
     std::sort(replay_list_.begin(), replay_list_.end());
-    for (const std::int32_t t : replay_list_) {
+    for (std::size_t i = 0; i < replay_list_.size(); ++i) {
+      const std::int32_t t = replay_list_[i];
       needs_replay_[static_cast<std::size_t>(t)] = 0;
       Candidate c;
       if (!replay(t, c)) found.push_back(c);
+      this_round.report(static_cast<double>(i + 1) / static_cast<double>(replay_list_.size()));
     }
     replay_list_.clear();
 
@@ -655,6 +671,7 @@ TilePartition TileGrower::run() {
         for (std::size_t f = 0; f < nf_; ++f) p.tile_of_face[f] = TileId(tile_of(static_cast<std::int32_t>(f)));
         p.corners = corners_;
         p.rounds = round;
+        progress_.report(1.0);
         return p;
       }
       // One new corner per tile and round, the most important reason first.

@@ -5,6 +5,7 @@
 //! dualised into triangle and quad patches (§2.3).
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,6 +57,16 @@ struct TileOptions {
   //! ... and no size corner is added once there are #F / min_tile_faces tiles: finer tiles than the
   //! data supports (fewer mesh vertices per patch than control points) fit worse, not better. 0: no limit.
   double min_tile_faces = 0;
+  //! When set, called from the calling thread with the fraction in [0, 1] of the growth done,
+  //! never decreasing, about every 1 % and last with 1 on success. The share of each phase is
+  //! fixed (from its time on a 1.2M-face mesh): 0.3 for the dual graph and the first growth from
+  //! the initial sites; 0.55 (when max_tile_radius > 0) for the size corners, within which the fraction is
+  //! log(d0 / d) / log(d0 / radius) for d the distance of the farthest face from every site and d0
+  //! its first value: the share of the work done when each new site claims ~d^2 of area and
+  //! there are ~(d0 / d)^2 sites; the rest for the rounds, of which round 1 (every tile re-grown) takes 0.6 and
+  //! each later round half of what is left, within a round the fraction of its tiles re-grown.
+  //! It does not change the result.
+  std::function<void(double)> progress{};
 };
 
 //! Which bound stopped tile growth.

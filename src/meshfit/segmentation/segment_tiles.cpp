@@ -5,6 +5,7 @@
 
 #include "meshfit/core/assert.h"
 #include "meshfit/core/error.h"
+#include "meshfit/core/progress.h"
 #include "meshfit/mesh/refine.h"
 
 namespace meshfit {
@@ -36,12 +37,15 @@ TiledMesh segment_tiles(std::shared_ptr<const SurfaceMesh> mesh, const SegmentTi
   result.face_origin.resize(n_input_faces);
   for (std::size_t f = 0; f < n_input_faces; ++f) result.face_origin[f] = Face(f);
 
+  const ProgressSpan progress(options.progress);
   for (;;) {
     TileOptions tile_options = options.tiles;
+    tile_options.progress = progress.rest().callback();
     if (!options.corners.empty())
       for (const SnappedCorner& s : snap_corners(*result.mesh, options.corners, options.snap)) tile_options.corner_faces.push_back(s.face);
     try {
       result.tiles = grow_tiles(*result.mesh, tile_options);
+      progress.report(1.0);
       break;
     } catch (const TileGrowthError& e) {
       if (!refinement_may_help(e.bound()) || result.refinements >= options.max_refinements) {

@@ -4,6 +4,7 @@
 //! a handle only a few faces thick leaves no face to put a needed corner on — refine the mesh
 //! there (refine_faces: midpoint splits, same surface) and grow again.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,6 +27,12 @@ struct SegmentTilesOptions {
   int max_refinements = 3;
   //! A pass refines the faces within this many vertex rings of each failing place.
   int refine_rings = 3;
+  //! When set, called from the calling thread with the fraction in [0, 1] of the partition done,
+  //! never decreasing, about every 1 % and last with 1 on success: the growth's progress
+  //! (TileOptions::progress, which segment_tiles sets itself: `tiles.progress` is not called),
+  //! and after a refinement pass the next growth's progress over what is left from where the
+  //! failed one stopped. It does not change the result.
+  std::function<void(double)> progress{};
 };
 
 struct TiledMesh {
