@@ -34,6 +34,22 @@ TEST(ExportNetwork, writes_every_output_by_extension) {
   EXPECT_NE(test::read_file(dir / "a.obj").find("g patch_5"), std::string::npos);
 }
 
+TEST(ExportNetwork, progress_is_monotone_ends_at_one_and_does_not_change_the_outputs) {
+  const test::TempDir dir;
+  const auto f = fit_test_network(cube_network(4, true));
+  // Given the same export without and with a callback
+  export_network({dir / "a.json", dir / "a.obj"}, f.network, f.input.patch_sides, {.obj_resolution = 3});
+  std::vector<double> fractions;
+  const ExportOptions reporting{.obj_resolution = 3, .progress = [&fractions](double x) { fractions.push_back(x); }};
+  const ShapeSummary s = export_network({dir / "b.json", dir / "b.obj", dir / "b.step"}, f.network, f.input.patch_sides, reporting);
+  // Then the fractions are a progress and the files are the same
+  test::expect_progress(fractions);
+  EXPECT_GT(fractions.size(), 3u);  // the faces built, the check, each output
+  EXPECT_TRUE(s.valid);
+  EXPECT_EQ(test::read_file(dir / "b.json"), test::read_file(dir / "a.json"));
+  EXPECT_EQ(test::read_file(dir / "b.obj"), test::read_file(dir / "a.obj"));
+}
+
 TEST(ExportNetwork, unknown_extension_or_repeated_path_is_refused_before_anything_is_written) {
   const test::TempDir dir;
   const auto f = fit_test_network(cube_network(3, true));

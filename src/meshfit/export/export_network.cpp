@@ -5,6 +5,7 @@
 #include <set>
 
 #include "meshfit/core/error.h"
+#include "meshfit/core/progress.h"
 #include "meshfit/export/network_json.h"
 #include "meshfit/export/network_obj.h"
 
@@ -30,9 +31,14 @@ ShapeSummary export_network(const std::vector<std::filesystem::path>& outputs, c
     if (!seen.insert(std::filesystem::absolute(path).lexically_normal()).second)
       throw InvalidInputError(path.string() + ": the same output is given twice");
   }
+  const ProgressSpan progress(options.progress);
+  progress.report(0.0);
   const BrepShape shape = build_brep(network, sides);
+  progress.report(0.05);
   const ShapeSummary summary = summarize_shape(shape);
+  progress.report(0.6);
   if (!summary.valid) throw TopologyError("the B-rep of the fitted network is invalid: " + summary.check_message);
+  const ProgressSpan writing = progress.sub(0.6, 1.0);
 
   std::vector<std::filesystem::path> written;
   try {
@@ -44,6 +50,7 @@ ShapeSummary export_network(const std::vector<std::filesystem::path>& outputs, c
         case ExportFormat::json: write_network_json(outputs[i], network, sides); break;
       }
       written.push_back(outputs[i]);
+      writing.report(static_cast<double>(i + 1) / static_cast<double>(outputs.size()));
     }
   } catch (...) {
     for (const auto& path : written) {
@@ -52,6 +59,7 @@ ShapeSummary export_network(const std::vector<std::filesystem::path>& outputs, c
     }
     throw;
   }
+  progress.report(1.0);
   return summary;
 }
 

@@ -3,6 +3,7 @@
 //! Exporting a fitted patch network to files chosen by extension: the entry point for `meshfit fit -o`.
 
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "meshfit/export/brep_shape.h"
@@ -27,6 +28,11 @@ struct ExportOptions {
   CadWriteOptions cad{};
   //! OBJ: segments per patch side of the tessellation.
   int obj_resolution = 16;
+  //! When set, called from the calling thread with the fraction in [0, 1] of the export done,
+  //! never decreasing, last with 1, in steps (from their times on 342 patches): 0.05 when the
+  //! B-rep is built (milliseconds), 0.6 when it is checked (summarize_shape: most of the time),
+  //! then the outputs in equal shares, each counted when written. It does not change the result.
+  std::function<void(double)> progress{};
 };
 
 //! Builds the network's B-rep (build_brep), checks it, and writes every output in order.
