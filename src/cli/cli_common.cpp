@@ -32,6 +32,13 @@ std::string number_text(double x) {
 
 }  // namespace
 
+void ProgressArgs::add_to(CLI::App& app) {
+  CLI::Option* q = app.add_flag("-q,--quiet", quiet, "no progress and no summary");
+  app.add_flag("--progress", force,
+               "draw the stage progress on stderr even when it is not a terminal (for a log), with every whole percent")
+      ->excludes(q);
+}
+
 CLI::Option* SegmentationArgs::add_to(CLI::App& app, bool with_corners) {
   CLI::Option* corners_option =
       with_corners ? app.add_option("--corners", corners, "corner points: lines of 'x y z' (# comments) or JSON {\"corners\": [[x,y,z],...]}")

@@ -58,6 +58,13 @@ struct SegmentationArgs {
   std::vector<SegmentLayoutOptions> fallbacks(const SegmentLayoutOptions& first) const;
 };
 
+//! -q/--quiet and --progress, for the commands that draw stage progress (progress.h).
+struct ProgressArgs {
+  bool quiet = false;  //!< no progress and no summary
+  bool force = false;  //!< progress even when stderr is not a terminal
+  void add_to(CLI::App& app);
+};
+
 //! The problems of a build as JSON (kind, action, count, first, message).
 nlohmann::json problems_json(const BuildResult& build);
 

@@ -54,7 +54,7 @@ struct FitArgs {
   int subdivide = 0;
   int max_subdivisions = 2;
   std::string report;
-  bool quiet = false;
+  ProgressArgs progress;
 };
 
 // Wall time and process CPU time (all threads: std::clock) of the report's stages. On a shared
@@ -112,7 +112,8 @@ int run_fit(const FitArgs& args) {
   const Stopwatch start;
   std::optional<tbb::global_control> threads;
   if (args.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(args.threads));
-  Progress progress(args.quiet);
+  Progress progress(args.progress.quiet, args.progress.force);
+  const auto report_fraction = [&progress](double f) { progress.fraction(f); };
   StageTimes seconds;
 
   // 0. Everything that can be checked before the work: output extensions, the unit, the scripts.
@@ -155,7 +156,9 @@ int run_fit(const FitArgs& args) {
       try {
         progress.stage("segment");
         t0 = {};
+        if (progress.enabled()) attempts[i].progress = report_fraction;
         SegmentedLayout segmented = segment_layout(input, attempts[i]);
+        attempts[i].progress = {};
         seconds.wall["tiles"] = segmented.tiles_seconds;  // the CPU time is the sum, "segment"
         seconds.wall["layout"] = segmented.layout_seconds;
         seconds.cpu["segment"] = t0.cpu_seconds();
@@ -211,7 +214,7 @@ int run_fit(const FitArgs& args) {
   fit_options.max_control_points = args.max_control_points;
   fit_options.parametrization = args.parametrization;
   fit_options.smoothing = args.smoothing;
-  fit_options.progress = [&progress](double f) { progress.fraction(f); };
+  fit_options.progress = report_fraction;
   FitOptions fixed_n = fit_options;
   fixed_n.tolerance.reset();
   const double absolute_tolerance = !args.tolerance ? 0.0 : args.absolute ? *args.tolerance : *args.tolerance * info.diagonal;
@@ -260,7 +263,7 @@ int run_fit(const FitArgs& args) {
   progress.stage("deviation");
   t0 = {};
   const std::vector<double> distances =
-      vertex_deviation(cut.mesh, fit_input, fitted.network, deviation_projection(), [&progress](double f) { progress.fraction(f); });
+      vertex_deviation(cut.mesh, fit_input, fitted.network, deviation_projection(), report_fraction);
   const std::size_t n_input = input->n_vertices();
   const Stats dev = stats(distances, n_input);
   seconds.add("deviation", t0);
@@ -269,6 +272,7 @@ int run_fit(const FitArgs& args) {
   progress.stage("export");
   t0 = {};
   std::optional<ShapeSummary> shape;
+  if (progress.enabled()) export_options.progress = report_fraction;
   if (!outputs.empty()) shape = export_network(outputs, fitted.network, fit_input.patch_sides, export_options);
   if (!args.deviation.empty()) {
     const double scale = args.deviation_scale ? *args.deviation_scale : fr.tolerance ? *fr.tolerance : std::max(dev.max, 1e-300);
@@ -331,7 +335,7 @@ int run_fit(const FitArgs& args) {
     write_json_file(args.report, j);
   }
 
-  if (!args.quiet) {
+  if (!args.progress.quiet) {
     std::cout << "mesh: " << input->n_faces() << " faces, " << info.components.size() << " components, diagonal " << diagonal << "\n";
     std::cout << "patches: " << fit_input.n_patches() << " quads (" << quads.triangles_before << " triangles merged or split";
     if (subdivisions) std::cout << ", subdivided " << subdivisions << " times";
@@ -350,10 +354,10 @@ int run_fit(const FitArgs& args) {
     if (!args.deviation.empty()) std::cout << "written: " << args.deviation << "\n";
     std::cout << "time: " << seconds.wall["total"].get<double>() << " s\n";
   }
-  if (!fallbacks.empty() && !args.quiet)
+  if (!fallbacks.empty() && !args.progress.quiet)
     std::cerr << "meshfit: note: segmented again with --crease-angle " << segment_options.tiles.tiles.crease_angle << " --patch-size "
               << segment_options.tiles.tiles.max_tile_radius << " (" << fallbacks.back() << ")\n";
-  if (!subdivision_stopped.empty() && !args.quiet)
+  if (!subdivision_stopped.empty() && !args.progress.quiet)
     std::cerr << "meshfit: note: the layout could not be subdivided further (" << subdivision_stopped << "); raised n instead\n";
   if (!fr.tolerance_met)
     std::cerr << "meshfit: warning: the tolerance " << *fr.tolerance << " was not met with up to " << args.max_control_points
@@ -401,7 +405,7 @@ Command add_fit_command(CLI::App& parent) {
   app->add_option("--product", args->product, "product name in STEP/IGES (default: the input's file name)");
   app->add_option("--obj-resolution", args->obj_resolution, "OBJ output: segments per patch side")->check(CLI::Range(1, 1000))->capture_default_str();
   app->add_option("--report", args->report, "write a JSON report");
-  app->add_flag("-q,--quiet", args->quiet, "no progress and no summary");
+  args->progress.add_to(*app);
   return {app, [args] { return run_fit(*args); }};
 }
 

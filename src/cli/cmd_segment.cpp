@@ -26,6 +26,7 @@
 #include "meshfit/layout/segment_layout.h"
 #include "meshfit/segmentation/segment_tiles.h"
 #include "meshfit/segmentation/validate_tiles.h"
+#include "progress.h"
 
 namespace meshfit::cli {
 namespace {
@@ -40,6 +41,7 @@ struct SegmentArgs {
   std::string curves;
   std::string report;
   std::string edits;
+  ProgressArgs progress;
   //! The layout is built only for the outputs that need it; --tiles alone stops after the tiles.
   bool wants_layout() const { return !layout.empty() || !colored.empty() || !curves.empty() || !edits.empty(); }
 };
@@ -125,6 +127,8 @@ void write_curves(const std::string& path, const PatchLayout& layout, const CutL
 
 int run_segment(const SegmentArgs& args) {
   nlohmann::json seconds;
+  Progress progress(args.progress.quiet, args.progress.force);
+  progress.stage("read");
   const LoadedMesh loaded = load_mesh_or_throw(args.input.input, args.input.load_options());
   seconds["read"] = loaded.read_seconds;
   seconds["build"] = loaded.build_seconds;
@@ -144,12 +148,17 @@ int run_segment(const SegmentArgs& args) {
   t0 = std::chrono::steady_clock::now();
   std::optional<SegmentedLayout> segmented;
   TiledMesh tiles_only;
+  progress.stage("segment");
   if (args.wants_layout()) {
+    if (progress.enabled()) layout_options.progress = [&progress](double f) { progress.fraction(f); };
     segmented = segment_layout(input, layout_options);  // TopologyError: exit 3
+    layout_options.progress = {};                       // the edits below segment again, each on its own
     seconds["tiles"] = segmented->tiles_seconds;
     seconds["layout"] = segmented->layout_seconds;
   } else {
-    tiles_only = segment_tiles(input, options);
+    SegmentTilesOptions tile_options = options;
+    if (progress.enabled()) tile_options.progress = [&progress](double f) { progress.fraction(f); };
+    tiles_only = segment_tiles(input, tile_options);
     seconds["tiles"] = seconds_since(t0);
   }
   const TiledMesh& tiled = segmented ? segmented->tiled : tiles_only;
@@ -159,6 +168,7 @@ int run_segment(const SegmentArgs& args) {
   const SurfaceMesh& mesh = *tiled.mesh;
   const TilePartition& tiles = tiled.tiles;
 
+  progress.stage("validate");
   t0 = std::chrono::steady_clock::now();
   const TileValidation validation = validate_tiles(mesh, tiles);
   seconds["validate"] = seconds_since(t0);
@@ -166,6 +176,7 @@ int run_segment(const SegmentArgs& args) {
   // All quads when asked (EditRefused, a TopologyError, when the mesh has no room: exit 3).
   std::optional<QuadrangulateReport> quadrangulation;
   if (segmented && validation.valid() && args.quads) {
+    progress.stage("quadrangulate");
     t0 = std::chrono::steady_clock::now();
     quadrangulation = quadrangulate(segmented->rough.layout);
     seconds["quadrangulate"] = seconds_since(t0);
@@ -173,12 +184,16 @@ int run_segment(const SegmentArgs& args) {
 
   // The layout (only from valid tiles: invalid ones are reported below).
   std::optional<LayoutResult> layout;
-  if (segmented && validation.valid()) layout = check_layout(std::move(segmented->rough), seconds);
+  if (segmented && validation.valid()) {
+    progress.stage("check");
+    layout = check_layout(std::move(segmented->rough), seconds);
+  }
   const bool layout_valid = layout && layout->violations.empty();
 
   // The edit script, all or nothing (EditScriptError: exit 3, nothing written yet).
   EditScriptReport edited;
   if (layout_valid && script) {
+    progress.stage("edits");
     t0 = std::chrono::steady_clock::now();
     EditScriptOptions edit_options;
     edit_options.segment = layout_options;
@@ -194,6 +209,7 @@ int run_segment(const SegmentArgs& args) {
 
   // Outputs: the tiles always (they are valid, or the evidence of a bug); the layout files only
   // when the layout is valid.
+  progress.stage("write");
   t0 = std::chrono::steady_clock::now();
   if (!args.tiles.empty()) {
     MeshAttributes attributes;
@@ -213,6 +229,7 @@ int run_segment(const SegmentArgs& args) {
     if (!args.curves.empty()) write_curves(args.curves, pl, *layout->cut);
   }
   seconds["write"] = seconds_since(t0);
+  progress.done();
 
   std::array<std::size_t, n_corner_reasons> by_reason{};
   for (const auto& c : tiles.corners) ++by_reason[static_cast<std::size_t>(c.reason)];
@@ -274,14 +291,17 @@ int run_segment(const SegmentArgs& args) {
     j["peak_rss_bytes"] = peak_rss_bytes();
     write_json_file(args.report, j);
   }
-  if (refined)
+  const bool summary = !args.progress.quiet;
+  if (refined && summary)
     std::cout << "refined: " << refined_because.size() << " passes, " << mesh.n_faces() << " faces now (from " << input->n_faces()
               << ")\n";
-  std::cout << "tiles: " << tiles.n_tiles() << " (" << tiles.rounds << " rounds; corners:";
-  for (int r = 0; r < n_corner_reasons; ++r)
-    if (by_reason[static_cast<std::size_t>(r)]) std::cout << " " << corner_reason_name(static_cast<CornerReason>(r)) << " " << by_reason[static_cast<std::size_t>(r)];
-  std::cout << ")\n";
-  if (layout) {
+  if (summary) {
+    std::cout << "tiles: " << tiles.n_tiles() << " (" << tiles.rounds << " rounds; corners:";
+    for (int r = 0; r < n_corner_reasons; ++r)
+      if (by_reason[static_cast<std::size_t>(r)]) std::cout << " " << corner_reason_name(static_cast<CornerReason>(r)) << " " << by_reason[static_cast<std::size_t>(r)];
+    std::cout << ")\n";
+  }
+  if (layout && summary) {
     const RoughLayoutReport& r = layout->rough.report;
     std::cout << "patches: " << r.triangles + r.quads << " (" << r.triangles << " triangles, " << r.quads << " quads), curves: "
               << r.curves << " (" << r.smoothed << " smoothed, " << r.smoothing_fallbacks << " kept their shortest path)\n";
@@ -303,15 +323,15 @@ int run_segment(const SegmentArgs& args) {
     return 1;
   }
   for (const std::string* path : {&args.tiles, &args.layout, &args.colored, &args.curves})
-    if (!path->empty()) std::cout << "written: " << *path << "\n";
-  if (edited.applied > 0) std::cout << "edits: " << edited.applied << " applied from " << args.edits << "\n";
+    if (!path->empty() && summary) std::cout << "written: " << *path << "\n";
+  if (edited.applied > 0 && summary) std::cout << "edits: " << edited.applied << " applied from " << args.edits << "\n";
   if (edited.mesh_changed)
     std::cerr << "meshfit: warning: the edits segmented again on a refined mesh; the layout belongs to that mesh, which is not written\n";
   if (layout && refined) {
     if (args.tiles.empty())
       std::cerr << "meshfit: warning: the mesh was refined, so the layout belongs to the refined mesh, which was not written:"
                    " add --tiles OUT.ply to be able to load the layout again\n";
-    else
+    else if (summary)
       std::cout << "note: the mesh was refined; the layout belongs to the refined mesh in " << args.tiles << "\n";
   }
   return 0;
@@ -331,6 +351,7 @@ Command add_segment_command(CLI::App& parent) {
       "With --tiles as the only output the layout is not built.");
   args->input.add_to(*app);
   args->segmentation.add_to(*app);
+  args->progress.add_to(*app);
   app->add_option("--edits", args->edits,
                   "an edit script (meshfit-edits/1, docs/edit-scripts.md) applied to the layout before it is written;"
                   " an edit that fails stops the command (exit 3) with nothing written");

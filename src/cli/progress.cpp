@@ -8,7 +8,7 @@
 
 namespace meshfit::cli {
 
-Progress::Progress(bool quiet, bool force) : enabled_(!quiet && (force || isatty(STDERR_FILENO) == 1)) {
+Progress::Progress(bool quiet, bool force) : enabled_(!quiet && (force || isatty(STDERR_FILENO) == 1)), every_percent_(enabled_ && force) {
   if (enabled_) thread_ = std::thread([this] { ticker(); });
 }
 
@@ -31,11 +31,18 @@ void Progress::stage(const std::string& name) {
   running_ = true;
   start_ = std::chrono::steady_clock::now();
   fraction_ = -1.0;
+  drawn_percent_ = -1;
   draw(false);
 }
 
 void Progress::fraction(double f) {
-  if (enabled_) fraction_ = std::clamp(f, 0.0, 1.0);
+  if (!enabled_) return;
+  fraction_ = std::clamp(f, 0.0, 1.0);
+  if (!every_percent_) return;
+  const int percent = static_cast<int>(std::lround(100 * fraction_.load()));
+  if (drawn_percent_.exchange(percent) == percent) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (running_) draw(false);
 }
 
 void Progress::done() {

@@ -1,6 +1,7 @@
 // meshfit fit end to end: the written STEP / IGES read back with OpenCASCADE, reports, options,
 // refusals.
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -173,6 +174,25 @@ TEST(FitCommand, deviation_ply_has_a_distance_per_input_vertex) {
   const std::string ply = test::read_file(dir / "d.ply");
   EXPECT_NE(ply.find("element vertex " + std::to_string(f.report["vertices"].get<std::size_t>())), std::string::npos);
   EXPECT_NE(ply.find("property double deviation"), std::string::npos);
+}
+
+TEST(FitCommand, progress_shows_percentages_for_the_segment_and_export_stages_and_quiet_shows_nothing) {
+  test::TempDir dir;
+  const std::vector<std::string> args = {"fit", "shape:icosphere", "-o", (dir / "s.step").string(), "-o", (dir / "s.json").string()};
+  // Forced (stderr is a file here): every whole percent of the stages that report one.
+  std::vector<std::string> forced = args;
+  forced.push_back("--progress");
+  const test::CliResult shown = test::run_cli(forced);
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  for (const char* stage : {"segment", "export"}) {
+    const std::vector<int> p = test::stage_percentages(shown.err, stage);
+    ASSERT_FALSE(p.empty()) << stage << " in:\n" << shown.err;
+    EXPECT_TRUE(std::is_sorted(p.begin(), p.end())) << stage;
+    EXPECT_TRUE(std::any_of(p.begin(), p.end(), [](int x) { return x > 0 && x < 100; })) << stage << ": no percentage on the way";
+    EXPECT_EQ(p.back(), 100) << stage;
+  }
+  EXPECT_NE(shown.err.find("export           done in"), std::string::npos) << shown.err;
+  EXPECT_NE(test::expect_no_progress_unless_forced(args).out.find("patches: "), std::string::npos);
 }
 
 TEST(FitCommand, bad_outputs_are_refused_and_nothing_is_left) {

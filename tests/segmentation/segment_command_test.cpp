@@ -1,5 +1,6 @@
 // `meshfit segment`: exit codes, the tiles PLY, the report.
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -34,6 +35,31 @@ TEST(SegmentCommand, writes_tiles_and_a_report) {
   EXPECT_NE(ply.find("property int tile"), std::string::npos);
   EXPECT_NE(ply.find("property uchar red"), std::string::npos);
   EXPECT_EQ(read_mesh(dir / "t.ply").n_faces(), j["faces"].get<std::size_t>());
+}
+
+TEST(SegmentCommand, progress_shows_the_segment_stage_in_percent_and_quiet_shows_nothing) {
+  test::TempDir dir;
+  const std::vector<std::string> args = {"segment", "shape:torus", "-o", (dir / "l.json").string()};
+  // Forced (stderr is a file here): every whole percent of the segmentation.
+  std::vector<std::string> forced = args;
+  forced.push_back("--progress");
+  const test::CliResult shown = test::run_cli(forced);
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  const std::vector<int> p = test::stage_percentages(shown.err, "segment");
+  ASSERT_FALSE(p.empty()) << shown.err;
+  EXPECT_TRUE(std::is_sorted(p.begin(), p.end()));
+  EXPECT_TRUE(std::any_of(p.begin(), p.end(), [](int x) { return x > 0 && x < 100; }));
+  EXPECT_EQ(p.back(), 100);
+  for (const char* stage : {"read", "segment", "validate", "check", "write"})
+    EXPECT_NE(shown.err.find(std::string(stage) + " "), std::string::npos) << stage << " in:\n" << shown.err;
+  // Tiles only: the stage is the tiles' growth.
+  const test::CliResult tiles = test::run_cli({"segment", "shape:torus", "--tiles", (dir / "t.ply").string(), "--progress"});
+  ASSERT_EQ(tiles.exit_code, 0) << tiles.err;
+  const std::vector<int> tile_percentages = test::stage_percentages(tiles.err, "segment");
+  ASSERT_FALSE(tile_percentages.empty()) << tiles.err;
+  EXPECT_EQ(tile_percentages.back(), 100);
+  EXPECT_NE(test::expect_no_progress_unless_forced(args).out.find("patches: "), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "l.json"));
 }
 
 TEST(SegmentCommand, user_corners_from_a_file) {
