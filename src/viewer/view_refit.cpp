@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <optional>
 #include <unordered_map>
 
@@ -337,7 +336,6 @@ std::optional<PartialRefit> refit_changed_patches(const ViewFit& previous, const
     if (match[p] >= 0) new_of_old[static_cast<std::size_t>(match[p])] = static_cast<std::int32_t>(p);
   refit.closest.resize(mesh.n_vertices());
   std::vector<std::size_t> again;
-  std::vector<char> needed(n_patches, 0);
   for (std::size_t v = 0; v < mesh.n_vertices(); ++v) {
     std::int32_t ov = -1;
     if (v < n_base) ov = static_cast<std::int32_t>(v);
@@ -353,24 +351,10 @@ std::optional<PartialRefit> refit_changed_patches(const ViewFit& previous, const
       refit.closest[v].patch = static_cast<std::size_t>(new_of_old[refit.closest[v].patch]);
     } else {
       again.push_back(v);
-      for (const std::size_t p : patches_of[v]) needed[p] = 1;
     }
   }
-  std::vector<std::optional<SurfaceProjector>> projectors(n_patches);
-  const ClosestPointOptions projection = deviation_projection();
-  tbb::parallel_for(std::size_t{0}, n_patches, [&](std::size_t p) {
-    if (needed[p]) projectors[p].emplace(refit.result.network.patches[p], projection);
-  });
-  tbb::parallel_for(std::size_t{0}, again.size(), [&](std::size_t i) {
-    const std::size_t v = again[i];
-    VertexClosestPoint& best = refit.closest[v];
-    best.closest.point = mesh.positions()[v];
-    best.closest.distance = patches_of[v].empty() ? 0.0 : std::numeric_limits<double>::infinity();
-    for (const std::size_t p : patches_of[v]) {
-      const SurfaceClosestPoint c = projectors[p]->closest_point(mesh.positions()[v]);
-      if (c.distance < best.closest.distance) best = {p, c};
-    }
-  });
+  const std::vector<VertexClosestPoint> projected = closest_points_of_vertices(mesh, patches_of, refit.result.network, again);
+  for (std::size_t i = 0; i < again.size(); ++i) refit.closest[again[i]] = projected[i];
   refit.deviation_seconds = seconds_since(t_dev);
   return refit;
 }

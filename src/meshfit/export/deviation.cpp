@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <optional>
 #include <sstream>
 
 #include <tbb/parallel_for.h>
@@ -41,22 +43,33 @@ std::vector<VertexClosestPoint> vertex_closest_points(const SurfaceMesh& mesh, c
       m << "deviation: face " << f << " has no patch";
       throw InvalidInputError(m.str());
     }
-  const auto patches_of = vertex_patches(mesh, input);
-  std::vector<SurfaceProjector> projectors;
-  projectors.reserve(network.patches.size());
-  for (const BSplineSurface& s : network.patches) projectors.emplace_back(s, options);
-  std::vector<VertexClosestPoint> result(mesh.n_vertices());
+  std::vector<std::size_t> all(mesh.n_vertices());
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  return closest_points_of_vertices(mesh, vertex_patches(mesh, input), network, all, options, progress);
+}
+
+std::vector<VertexClosestPoint> closest_points_of_vertices(const SurfaceMesh& mesh, const std::vector<std::vector<std::size_t>>& patches_of,
+                                                           const PatchNetwork& network, const std::vector<std::size_t>& vertices,
+                                                           const ClosestPointOptions& options, const std::function<void(double)>& progress) {
+  std::vector<char> needed(network.patches.size(), 0);
+  for (const std::size_t v : vertices)
+    for (const std::size_t p : patches_of[v]) needed[p] = 1;
+  std::vector<std::optional<SurfaceProjector>> projectors(network.patches.size());
+  tbb::parallel_for(std::size_t{0}, projectors.size(), [&](std::size_t p) {
+    if (needed[p]) projectors[p].emplace(network.patches[p], options);
+  });
+  std::vector<VertexClosestPoint> result(vertices.size());
   std::atomic<std::size_t> done{0};
-  const std::size_t n = mesh.n_vertices(), step = std::max<std::size_t>(1, n / 100);
-  tbb::parallel_for(std::size_t{0}, mesh.n_vertices(), [&](std::size_t v) {
-    VertexClosestPoint& best = result[v];
+  const std::size_t n = vertices.size(), step = std::max<std::size_t>(1, n / 100);
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    const std::size_t v = vertices[i];
+    VertexClosestPoint& best = result[i];
     best.closest.point = mesh.positions()[v];
-    best.closest.distance = std::numeric_limits<double>::infinity();
+    best.closest.distance = patches_of[v].empty() ? 0.0 : std::numeric_limits<double>::infinity();
     for (const std::size_t p : patches_of[v]) {
-      const SurfaceClosestPoint c = projectors[p].closest_point(mesh.positions()[v]);
+      const SurfaceClosestPoint c = projectors[p]->closest_point(mesh.positions()[v]);
       if (c.distance < best.closest.distance) best = {p, c};
     }
-    if (patches_of[v].empty()) best.closest.distance = 0.0;
     if (progress)
       if (const std::size_t k = done.fetch_add(1, std::memory_order_relaxed) + 1; k % step == 0 || k == n)
         progress(static_cast<double>(k) / static_cast<double>(n));

@@ -42,6 +42,16 @@ std::vector<VertexClosestPoint> vertex_closest_points(const SurfaceMesh& mesh, c
                                                       const ClosestPointOptions& options = deviation_projection(),
                                                       const std::function<void(double)>& progress = {});
 
+//! vertex_closest_points for the listed vertices only (result[i] is vertices[i]'s), given their
+//! patches (`patches_of`, as vertex_patches makes them): only the patches those vertices touch get a
+//! projector. The same closest points, bitwise, as vertex_closest_points gives those vertices; for
+//! callers that keep the others (a partial refit). Parallel over vertices; `progress` as there.
+//! \pre every patch id in patches_of[v] for a listed v is < network.patches.size()
+std::vector<VertexClosestPoint> closest_points_of_vertices(const SurfaceMesh& mesh, const std::vector<std::vector<std::size_t>>& patches_of,
+                                                           const PatchNetwork& network, const std::vector<std::size_t>& vertices,
+                                                           const ClosestPointOptions& options = deviation_projection(),
+                                                           const std::function<void(double)>& progress = {});
+
 //! Per mesh vertex, min over vertex_patches of the distance to that patch's surface (closest point,
 //! SurfaceProjector). Parallel over vertices (TBB); the result does not depend on the thread count.
 //! \throw InvalidInputError when `network` does not have one surface per patch of `input` or
