@@ -334,12 +334,10 @@ TEST(BSplineSurfaceClosestPoint, finds_a_fold_narrower_than_any_sample_grid) {
   const std::vector<double> ku{0, 0, 0, 0, 0.25, 0.5, 0.5 + 1e-5, 0.5 + 2e-5, 0.5 + 3e-5, 0.5 + 4e-5, 0.5 + 5e-5, 0.75, 1, 1, 1, 1};
   const std::vector<double> kv = clamped_uniform_knots(3, 6);
   const int n_u = static_cast<int>(ku.size()) - 4, n_v = 6;
+  const std::vector<double> x = greville_abscissae(ku, 3);  // x(u) = u on the sheet
   std::vector<Vec3> cp;
   for (int i = 0; i < n_u; ++i)
-    for (int j = 0; j < n_v; ++j) {
-      const double x = (ku[static_cast<std::size_t>(i) + 1] + ku[static_cast<std::size_t>(i) + 2] + ku[static_cast<std::size_t>(i) + 3]) / 3;  // Greville
-      cp.emplace_back(x, j / 5.0, i == 5 ? 3.0 : 0.0);
-    }
+    for (int j = 0; j < n_v; ++j) cp.emplace_back(x[static_cast<std::size_t>(i)], j / 5.0, i == 5 ? 3.0 : 0.0);
   const BSplineSurface s(3, 3, ku, kv, cp);
   double grid_best = std::numeric_limits<double>::infinity();
   const double u_top = 0.5 + 2e-5, v_top = 0.5;

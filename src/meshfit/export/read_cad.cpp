@@ -63,8 +63,9 @@ class FaceProjector {
   explicit FaceProjector(const TopoDS_Face& face) {
     double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
     BRepTools::UVBounds(face, u0, u1, v0, v1);
-    surface_.Init(BRep_Tool::Surface(face), u0, u1, v0, v1);
-    adaptor_.Load(BRep_Tool::Surface(face), u0, u1, v0, v1);
+    const Handle(Geom_Surface) surface = BRep_Tool::Surface(face);
+    surface_.Init(surface, u0, u1, v0, v1);
+    adaptor_.Load(surface, u0, u1, v0, v1);
     bounds_ = {u0, u1, v0, v1};
     TopTools_IndexedMapOfShape edges, vertices;
     TopExp::MapShapes(face, TopAbs_EDGE, edges);

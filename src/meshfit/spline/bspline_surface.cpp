@@ -305,11 +305,8 @@ SurfaceProjector::Box SurfaceProjector::piece_box(const Vec3* points) const {
 
 SurfaceProjector::SurfaceProjector(const BSplineSurface& surface, const ClosestPointOptions& options)
     : surface_(&surface), options_(options), pu_(surface.degree_u()), pv_(surface.degree_v()) {
-  try {
-    uniform_ = std::make_shared<const UniformSurface>(surface);
-  } catch (const InvalidInputError&) {
-    uniform_.reset();  // other knots: the general evaluation
-  }
+  if (surface.knots_u() == clamped_uniform_knots(pu_, surface.n_u()) && surface.knots_v() == clamped_uniform_knots(pv_, surface.n_v()))
+    uniform_ = std::make_shared<const UniformSurface>(surface);  // else the general evaluation
   breaks_u_ = breakpoints(surface.knots_u(), pu_, surface.n_u());
   breaks_v_ = breakpoints(surface.knots_v(), pv_, surface.n_v());
   spans_u_ = breaks_u_.size() - 1;
@@ -328,23 +325,24 @@ SurfaceProjector::SurfaceProjector(const BSplineSurface& surface, const ClosestP
     MESHFIT_ENSURE(segments.size() == rows, "Bezier extraction along u");
     for (std::size_t a = 0; a < rows; ++a) by_u[a * static_cast<std::size_t>(surface.n_v()) + static_cast<std::size_t>(j)] = segments[a];
   }
-  bezier_.resize(rows * cols);
+  // Then each span's block on its own, and its box.
+  std::vector<Vec3> grid(rows * cols);
   for (std::size_t a = 0; a < rows; ++a) {
     std::vector<Vec3> row(by_u.begin() + static_cast<std::ptrdiff_t>(a * static_cast<std::size_t>(surface.n_v())),
                           by_u.begin() + static_cast<std::ptrdiff_t>((a + 1) * static_cast<std::size_t>(surface.n_v())));
     const std::vector<Vec3> segments = bezier_segments(surface.knots_v(), pv_, std::move(row));
     MESHFIT_ENSURE(segments.size() == cols, "Bezier extraction along v");
-    std::copy(segments.begin(), segments.end(), bezier_.begin() + static_cast<std::ptrdiff_t>(a * cols));
+    std::copy(segments.begin(), segments.end(), grid.begin() + static_cast<std::ptrdiff_t>(a * cols));
   }
-  std::vector<Vec3> block(static_cast<std::size_t>((pu_ + 1) * (pv_ + 1)));
+  const auto n_points = static_cast<std::size_t>((pu_ + 1) * (pv_ + 1));
+  bezier_.reserve(spans_u_ * spans_v_ * n_points);
   boxes_.reserve(spans_u_ * spans_v_);
   for (std::size_t a = 0; a < spans_u_; ++a)
     for (std::size_t b = 0; b < spans_v_; ++b) {
       for (int i = 0; i <= pu_; ++i)
         for (int j = 0; j <= pv_; ++j)
-          block[static_cast<std::size_t>(i * (pv_ + 1) + j)] =
-              bezier_[(a * static_cast<std::size_t>(pu_) + static_cast<std::size_t>(i)) * cols + b * static_cast<std::size_t>(pv_) + static_cast<std::size_t>(j)];
-      boxes_.push_back(piece_box(block.data()));
+          bezier_.push_back(grid[(a * static_cast<std::size_t>(pu_) + static_cast<std::size_t>(i)) * cols + b * static_cast<std::size_t>(pv_) + static_cast<std::size_t>(j)]);
+      boxes_.push_back(piece_box(bezier_.data() + bezier_.size() - n_points));
     }
 }
 
@@ -408,14 +406,11 @@ bool distance_convex_on_piece(const Vec3* b, int pu, int pv, const Vec3& q) {
 }  // namespace
 
 SurfaceClosestPoint SurfaceProjector::descend(const Vec3& query, double u, double v, const double* bounds) const {
-  SurfaceClosestPoint r;
-  if (uniform_) {
-    r = bounds ? detail::surface_newton(RestrictedSurface<UniformSurface>{*uniform_, bounds[0], bounds[1], bounds[2], bounds[3]}, query, u, v, options_)
-               : refine_closest_point(*uniform_, query, u, v, options_);
-  } else {
-    r = bounds ? detail::surface_newton(RestrictedSurface<BSplineSurface>{*surface_, bounds[0], bounds[1], bounds[2], bounds[3]}, query, u, v, options_)
-               : refine_closest_point(*surface_, query, u, v, options_);
-  }
+  if (!uniform_)
+    return bounds ? detail::surface_newton(RestrictedSurface<BSplineSurface>{*surface_, bounds[0], bounds[1], bounds[2], bounds[3]}, query, u, v, options_)
+                  : refine_closest_point(*surface_, query, u, v, options_);
+  SurfaceClosestPoint r = bounds ? detail::surface_newton(RestrictedSurface<UniformSurface>{*uniform_, bounds[0], bounds[1], bounds[2], bounds[3]}, query, u, v, options_)
+                                 : refine_closest_point(*uniform_, query, u, v, options_);
   r.point = surface_->evaluate(r.u, r.v);  // the exact evaluation, as the surface's other users see it
   r.distance = (query - r.point).norm();
   return r;
@@ -427,11 +422,10 @@ SurfaceClosestPoint SurfaceProjector::closest_point(const Vec3& query) const {
   struct Piece {
     double u0, u1, v0, v1;
     int depth;
-    std::int32_t span;  // >= 0: a whole span (its points in bezier_); else its points at `offset` in the pool
+    bool span;           // a whole span: its points at `offset` in bezier_, else in the pool
     std::size_t offset;
   };
   const auto n_points = static_cast<std::size_t>((pu_ + 1) * (pv_ + 1));
-  const std::size_t cols = spans_v_ * static_cast<std::size_t>(pv_) + 1;
   // Per-thread buffers, reused by every query.
   thread_local std::vector<Piece> pieces;
   thread_local std::vector<Vec3> pool;
@@ -446,7 +440,7 @@ SurfaceClosestPoint SurfaceProjector::closest_point(const Vec3& query) const {
   for (std::size_t a = 0; a < spans_u_; ++a)
     for (std::size_t b = 0; b < spans_v_; ++b) {
       const std::size_t s = a * spans_v_ + b;
-      pieces.push_back({breaks_u_[a], breaks_u_[a + 1], breaks_v_[b], breaks_v_[b + 1], 0, static_cast<std::int32_t>(s), 0});
+      pieces.push_back({breaks_u_[a], breaks_u_[a + 1], breaks_v_[b], breaks_v_[b + 1], 0, true, s * n_points});
       heap.emplace_back(boxes_[s].squared_distance(query), pieces.size() - 1);
     }
   std::make_heap(heap.begin(), heap.end(), nearer);
@@ -463,15 +457,8 @@ SurfaceClosestPoint SurfaceProjector::closest_point(const Vec3& query) const {
     if (heap.back().first >= bound()) break;  // every piece left is at least as far
     heap.pop_back();
     const Piece piece = pieces[index];
-    if (piece.span >= 0) {
-      const std::size_t a = static_cast<std::size_t>(piece.span) / spans_v_, b = static_cast<std::size_t>(piece.span) % spans_v_;
-      for (int i = 0; i <= pu_; ++i)
-        for (int j = 0; j <= pv_; ++j)
-          parent[static_cast<std::size_t>(i * (pv_ + 1) + j)] =
-              bezier_[(a * static_cast<std::size_t>(pu_) + static_cast<std::size_t>(i)) * cols + b * static_cast<std::size_t>(pv_) + static_cast<std::size_t>(j)];
-    } else {
-      std::copy_n(pool.begin() + static_cast<std::ptrdiff_t>(piece.offset), n_points, parent.begin());
-    }
+    // A copy: splitting grows the pool.
+    std::copy_n((piece.span ? bezier_.begin() : pool.begin()) + static_cast<std::ptrdiff_t>(piece.offset), n_points, parent.begin());
     const double um = 0.5 * (piece.u0 + piece.u1), vm = 0.5 * (piece.v0 + piece.v1);
     // A piece on which the distance has one minimum is solved exactly there (Newton bound to the
     // piece); so is one that may not be split further. Another is split, after a free descent from
@@ -510,7 +497,7 @@ SurfaceClosestPoint SurfaceProjector::closest_point(const Vec3& query) const {
     for (std::size_t c = 0; c < 4; ++c) {
       const double d2 = piece_box(pool.data() + first + c * n_points).squared_distance(query);
       if (d2 >= bound()) continue;
-      pieces.push_back({rects[c][0], rects[c][1], rects[c][2], rects[c][3], piece.depth + 1, -1, first + c * n_points});
+      pieces.push_back({rects[c][0], rects[c][1], rects[c][2], rects[c][3], piece.depth + 1, false, first + c * n_points});
       heap.emplace_back(d2, pieces.size() - 1);
       std::push_heap(heap.begin(), heap.end(), nearer);
     }

@@ -153,8 +153,8 @@ class SurfaceProjector {
   int pu_ = 0, pv_ = 0;
   std::size_t spans_u_ = 0, spans_v_ = 0;
   std::vector<double> breaks_u_, breaks_v_;  //!< the spans' ends: spans_u_ + 1, spans_v_ + 1
-  //! The Bezier control points of all pieces on one grid of (spans_u_ p_u + 1) x (spans_v_ p_v + 1),
-  //! row-major along u: piece (a, b) is the block at rows a p_u .. (a + 1) p_u, columns b p_v ...
+  //! The Bezier control points of the span pieces: piece (a, b)'s (p_u + 1) x (p_v + 1) points,
+  //! row-major along u, at (a * spans_v_ + b) (p_u + 1) (p_v + 1).
   std::vector<Vec3> bezier_;
   std::vector<Box> boxes_;  //!< per span piece, a * spans_v_ + b
   double margin_ = 0;       //!< rounding margin of the boxes, from the net's size
