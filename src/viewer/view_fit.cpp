@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <system_error>
+#include <tuple>
 
 #include "meshfit/core/text_file.h"
 #include "meshfit/export/export_network.h"
@@ -69,6 +70,14 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
   return o;
 }
 
+std::vector<Vec3> curve_positions(const PatchLayout& layout, CurveId curve) {
+  std::vector<Vec3> points;
+  for (const SurfacePoint& sp : layout.curve(curve).path) points.push_back(sp.position(layout.base()));
+  const auto less = [](const Vec3& a, const Vec3& b) { return std::tie(a.x(), a.y(), a.z()) < std::tie(b.x(), b.y(), b.z()); };
+  if (std::lexicographical_compare(points.rbegin(), points.rend(), points.begin(), points.end(), less)) std::reverse(points.begin(), points.end());
+  return points;
+}
+
 std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, const ViewFitOptions& options, const ViewFit* previous) {
   const auto t0 = std::chrono::steady_clock::now();
   auto t = t0;
@@ -79,23 +88,13 @@ std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, 
   // 1. All quads, on a copy: the session's layout keeps its triangles. Triangles are paired as in
   // the previous fit where its pairs are still there (same curve between them, bitwise).
   fit->quads = fit->state->layout;
-  const auto path_positions = [](const PatchLayout& l, CurveId k) {
-    std::vector<Vec3> points;
-    for (const SurfacePoint& sp : l.curve(k).path) points.push_back(sp.position(l.base()));
-    return points;
-  };
   QuadrangulateOptions quad_options;
   if (previous && !previous->merged_paths.empty() && previous->quads.base_ptr() == fit->quads.base_ptr())
     quad_options.prefer_merge_across = [&](const PatchLayout& l, CurveId k) {
-      std::vector<Vec3> points = path_positions(l, k);
-      for (int direction = 0; direction < 2; ++direction) {
-        if (std::find(previous->merged_paths.begin(), previous->merged_paths.end(), points) != previous->merged_paths.end()) return true;
-        std::reverse(points.begin(), points.end());
-      }
-      return false;
+      return std::find(previous->merged_paths.begin(), previous->merged_paths.end(), curve_positions(l, k)) != previous->merged_paths.end();
     };
   const QuadrangulateReport quadrangulated = quadrangulate(fit->quads, quad_options);
-  for (const CurveId k : quadrangulated.merged_across) fit->merged_paths.push_back(path_positions(fit->state->layout, k));
+  for (const CurveId k : quadrangulated.merged_across) fit->merged_paths.push_back(curve_positions(fit->state->layout, k));
   fit->quads_text = layout_to_text(fit->quads);
   fit->step_seconds.quadrangulate = seconds_since(t);
   if (previous && previous->options == options && previous->quads.base_ptr() == fit->quads.base_ptr() &&

@@ -54,9 +54,9 @@ struct ViewFit {
   std::shared_ptr<const ViewState> state;  //!< the state that was fitted
   ViewFitOptions options;
   PatchLayout quads;  //!< state->layout made all quads
-  //! The curves of state->layout that quadrangulate merged two triangles across, as their points'
-  //! positions: the next fit prefers the same pairs (QuadrangulateOptions::prefer_merge_across), so
-  //! an edit does not re-pair triangles far from it and the partial refit stays partial.
+  //! The curves of state->layout that quadrangulate merged two triangles across, as
+  //! curve_positions: the next fit prefers the same pairs (QuadrangulateOptions::prefer_merge_across),
+  //! so an edit does not re-pair triangles far from it and the partial refit stays partial.
   std::vector<std::vector<Vec3>> merged_paths;
   std::string quads_text;  //!< layout_to_text(quads): what a later fit compares to reuse this one
   CutLayout cut;
@@ -76,6 +76,11 @@ struct ViewFit {
     double quadrangulate = 0, cut = 0, fit = 0, deviation = 0;
   } step_seconds;
 };
+
+//! A curve's path as the positions of its points, in whichever direction is lexicographically
+//! smaller (x, then y, then z): equal for two curves exactly when their paths are the same points,
+//! in either direction.
+std::vector<Vec3> curve_positions(const PatchLayout& layout, CurveId curve);
 
 //! Fits `state` (see the file comment); reuses `previous` when its quad layout and options match.
 //! \throw EditRefused when the layout cannot be made all quads; InvalidInputError for bad options;

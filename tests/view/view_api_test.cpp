@@ -242,12 +242,7 @@ TEST_F(ViewApiTest, only_its_own_routes_are_served) {
 
 class ViewApiLimitTest : public ViewApiTest {
  protected:
-  ViewApiLimitTest() : ViewApiTest(options()) {}
-  static view::ApiOptions options() {
-    view::ApiOptions o;
-    o.max_body = 200;
-    return o;
-  }
+  ViewApiLimitTest() : ViewApiTest(test::with_max_body(200)) {}
 };
 
 TEST_F(ViewApiLimitTest, bodies_over_the_limit_are_413_and_change_nothing) {

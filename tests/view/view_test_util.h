@@ -37,6 +37,13 @@ std::vector<T> decode(const nlohmann::json& b64) {
   return out;
 }
 
+//! The API's default options but a request body limit of `max_body` bytes.
+inline view::ApiOptions with_max_body(std::size_t max_body) {
+  view::ApiOptions o;
+  o.max_body = max_body;
+  return o;
+}
+
 //! A page of two files, enough to test serving them.
 inline view::WebAssets small_page() {
   return view::WebAssets({{"/", "text/html; charset=utf-8", "<!doctype html><title>t</title>"},
