@@ -13,6 +13,7 @@
 #include "meshfit/export/read_cad.h"
 #include "support/test_support.h"
 #include "corner_move.h"
+#include "meshfit/layout/merge_patches.h"
 #include "view_test_util.h"
 
 namespace meshfit {
@@ -254,40 +255,51 @@ TEST(ViewRefit, an_edit_refits_only_the_changed_patches_and_keeps_the_others_bit
 }
 
 TEST(ViewRefit, triangles_are_paired_as_in_the_previous_fit) {
-  // Given a session layout with triangles (the fit quadrangulates a copy) and a fit of it,
+  // Given a session layout with triangles (each fit quadrangulates a copy) and a fit of it,
   const auto mesh = test::shape_mesh(shapes::icosphere(4));
   view::ViewSession session(mesh, {}, small_patches());
-  std::size_t triangles = 0;
-  for (const Patch& p : session.current().layout.patches) triangles += p.alive && p.is_triangle();
-  ASSERT_GT(triangles, 2u);
+  const PatchLayout& layout = session.current().layout;
   const view::ViewFitOptions options{.control_points = 6};
   const auto before = view::fit_view(session.current_ptr(), options);
   ASSERT_FALSE(before->merged_paths.empty());
-  // when a corner moves and the layout is fitted again with the first fit as the previous one,
+  const auto contains = [](const std::vector<std::vector<Vec3>>& paths, const std::vector<Vec3>& path) {
+    return std::find(paths.begin(), paths.end(), path) != paths.end();
+  };
+  // and a curve between two triangles that the shape-scored pairing does not merge across,
+  std::optional<CurveId> other;
+  for (std::size_t k = 0; k < layout.curves.size() && !other; ++k) {
+    const Curve& c = layout.curves[k];
+    if (!c.alive || c.on_mesh_boundary() || !layout.patch(c.left).is_triangle() || !layout.patch(c.right).is_triangle()) continue;
+    if (detail::shared_curves(layout, c.left, c.right).size() == 1 && !contains(before->merged_paths, view::curve_positions(layout, CurveId(k))))
+      other = CurveId(k);
+  }
+  ASSERT_TRUE(other);
+  // when a previous fit had paired that curve's triangles, the fit pairs them too.
+  // (The hinted previous fit's quads text is cleared so that it is not reused whole.)
+  view::ViewFit hinted = *before;
+  hinted.merged_paths = {view::curve_positions(layout, *other)};
+  hinted.quads_text.clear();
+  const auto again = view::fit_view(session.current_ptr(), options, &hinted);
+  EXPECT_TRUE(contains(again->merged_paths, view::curve_positions(layout, *other)));
+  EXPECT_NE(again->quads_text, before->quads_text);
+
+  // After a corner move fitted with the first fit as the previous one, every pair of the first
+  // fit whose curve is still there is paired again (on this mesh the shape-scored pairing would
+  // keep them too), and only patches near the edit are refitted.
   const auto move = test::corner_move(session);
   ASSERT_TRUE(move);
   session.apply(*move);
   const auto after = view::fit_view(session.current_ptr(), options, before.get());
-  // then every pair of the first fit whose curve is still there is paired again,
+  const PatchLayout& edited = session.current().layout;
   std::size_t kept = 0;
   for (const auto& path : before->merged_paths) {
     bool there = false;
-    for (const Curve& c : session.current().layout.curves) {
-      if (!c.alive || c.path.size() != path.size()) continue;
-      std::vector<Vec3> points;
-      for (const SurfacePoint& sp : c.path) points.push_back(sp.position(session.current().layout.base()));
-      if (points == path || std::equal(points.rbegin(), points.rend(), path.begin())) there = true;
-    }
+    for (std::size_t k = 0; k < edited.curves.size() && !there; ++k) there = edited.curves[k].alive && view::curve_positions(edited, CurveId(k)) == path;
     if (!there) continue;
-    const bool paired = std::find(after->merged_paths.begin(), after->merged_paths.end(), path) != after->merged_paths.end() ||
-                        std::find_if(after->merged_paths.begin(), after->merged_paths.end(), [&](const std::vector<Vec3>& q) {
-                          return q.size() == path.size() && std::equal(q.rbegin(), q.rend(), path.begin());
-                        }) != after->merged_paths.end();
-    EXPECT_TRUE(paired);
+    EXPECT_TRUE(contains(after->merged_paths, path));
     ++kept;
   }
   EXPECT_GT(kept, 0u);
-  // and only patches near the edit are refitted.
   EXPECT_LT(after->refitted, after->input.n_patches());
 }
 
@@ -343,12 +355,7 @@ TEST_F(ViewFitTest, after_an_edit_only_changed_patches_are_refitted_and_the_step
 
 class ViewFitLimitTest : public ViewFitTest {
  protected:
-  ViewFitLimitTest() : ViewFitTest(limited()) {}
-  static view::ApiOptions limited() {
-    view::ApiOptions o;
-    o.max_body = 64;
-    return o;
-  }
+  ViewFitLimitTest() : ViewFitTest(test::with_max_body(64)) {}
 };
 
 TEST_F(ViewFitLimitTest, oversized_fit_bodies_are_413) {

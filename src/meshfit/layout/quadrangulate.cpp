@@ -105,7 +105,7 @@ double merge_score(const PatchLayout& l, PatchId a, PatchId b, CurveId k) {
 }
 
 // A maximal matching of adjacent triangles, preferred then best-shaped pairs first, enlarged by
-// augmenting paths.
+// augmenting paths that leave the preferred pairs as they are.
 std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l, const QuadrangulateOptions& options) {
   std::vector<Candidate> candidates;
   std::vector<std::vector<std::int32_t>> adjacent(l.patches.size());
@@ -127,10 +127,12 @@ std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l, c
     return x.preferred != y.preferred ? x.preferred : x.score < y.score;
   });
   std::vector<std::int32_t> mate(l.patches.size(), -1);
+  std::vector<char> locked(l.patches.size(), 0);  // matched as preferred: augmenting paths leave them
   for (const Candidate& c : candidates)
     if (mate[c.a.index()] < 0 && mate[c.b.index()] < 0) {
       mate[c.a.index()] = c.b.value();
       mate[c.b.index()] = c.a.value();
+      locked[c.a.index()] = locked[c.b.index()] = c.preferred;
     }
   // Augmenting paths u - v = mate(v) - ... - free w (depth-first, each patch once per search).
   std::vector<std::int32_t> seen(l.patches.size(), -1);
@@ -148,7 +150,7 @@ std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l, c
         continue;
       }
       const std::int32_t v = adjacent[static_cast<std::size_t>(x)][next++];
-      if (seen[static_cast<std::size_t>(v)] == search) continue;
+      if (seen[static_cast<std::size_t>(v)] == search || locked[static_cast<std::size_t>(v)]) continue;
       seen[static_cast<std::size_t>(v)] = search;
       via[static_cast<std::size_t>(v)] = x;
       const std::int32_t w = mate[static_cast<std::size_t>(v)];

@@ -23,7 +23,8 @@ struct QuadrangulateOptions {
   //! Pair adjacent triangles first (off: every triangle is split into three quads).
   bool merge = true;
   //! When set, the pairs of triangles across a curve it accepts are matched first (before the
-  //! shape score orders the rest): e.g. to repeat an earlier quadrangulation's pairing
+  //! shape score orders the rest) and kept (the augmenting paths that enlarge the matching do not
+  //! re-pair them): e.g. to repeat an earlier quadrangulation's pairing
   //! (QuadrangulateReport::merged_across) after a local edit, so that patches far from the edit
   //! stay as they were. It is asked about every curve between two triangles, once.
   std::function<bool(const PatchLayout&, CurveId)> prefer_merge_across{};
