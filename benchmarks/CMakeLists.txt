@@ -12,9 +12,10 @@ add_executable(meshfit_benchmarks
   fit_benchmark.cpp
   export_benchmark.cpp
   view_benchmark.cpp
+  benchmark_main.cpp
   # The fit tests' hand-built patch networks (grids of patches) for the fit and export benchmarks.
   ${PROJECT_SOURCE_DIR}/tests/fit/fit_test_meshes.cpp)
-target_link_libraries(meshfit_benchmarks PRIVATE meshfit meshfit_viewer benchmark::benchmark_main meshfit_options)
+target_link_libraries(meshfit_benchmarks PRIVATE meshfit meshfit_viewer benchmark::benchmark meshfit_options)
 target_include_directories(meshfit_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests/fit ${PROJECT_SOURCE_DIR}/tests/view)
 target_compile_definitions(meshfit_benchmarks PRIVATE MESHFIT_CORPUS_DIR="${MESHFIT_CORPUS_DIR}")
 

@@ -1,2 +1,3 @@
 meshfit_test(atomic_file_test SOURCES atomic_file_test.cpp)
 meshfit_test(progress_test SOURCES progress_test.cpp)
+meshfit_test(allocator_test SOURCES allocator_test.cpp)

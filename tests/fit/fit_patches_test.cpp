@@ -173,20 +173,26 @@ TEST(FitPatches, progress_is_reported_in_order_and_changes_nothing) {
 }
 
 TEST(FitPatches, same_result_for_any_thread_count) {
-  const auto net = test::cube_network(16, true);
-  const FitOptions options{.control_points = 8, .parametrization = Parametrization::coons};
-  std::vector<Vec3> reference;
-  for (const int threads : {1, 2, 4}) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    const FitResult r = fit_patches(net.mesh, net.input, options);
-    if (reference.empty()) {
-      reference = r.network.unknowns;
-      continue;
+  // The cube's patches, and one patch large enough for the harmonic map's parallel matrix rows,
+  // multigrid set-up and column solves (more than one chunk of each).
+  const auto cube = test::cube_network(16, true);
+  const auto grid = test::grid_network(150, 150, 1, 1, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+  for (const auto* net : {&cube, &grid})
+    for (const Parametrization method : {Parametrization::coons, Parametrization::harmonic}) {
+      const FitOptions options{.control_points = 8, .parametrization = method, .max_corrections = 2};
+      std::vector<Vec3> reference;
+      for (const int threads : {1, 2, 4}) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+        const FitResult r = fit_patches(net->mesh, net->input, options);
+        if (reference.empty()) {
+          reference = r.network.unknowns;
+          continue;
+        }
+        ASSERT_EQ(r.network.unknowns.size(), reference.size());
+        for (std::size_t i = 0; i < reference.size(); ++i)
+          EXPECT_TRUE(r.network.unknowns[i] == reference[i]) << parametrization_name(method) << ", " << threads << " threads, unknown " << i;
+      }
     }
-    ASSERT_EQ(r.network.unknowns.size(), reference.size());
-    for (std::size_t i = 0; i < reference.size(); ++i)
-      EXPECT_TRUE(r.network.unknowns[i] == reference[i]) << threads << " threads, unknown " << i;
-  }
 }
 
 TEST(FitPatches, c0_gap_is_exactly_zero_on_open_and_closed_networks) {

@@ -1,6 +1,7 @@
 #include "meshfit/fit/multilevel_solver.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <deque>
@@ -8,6 +9,10 @@
 #include <vector>
 
 #include <Eigen/SparseLU>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
 
 namespace meshfit {
 
@@ -15,7 +20,6 @@ namespace {
 
 using Matrix = MultilevelSolver::Matrix;
 using Vector = Eigen::VectorXd;
-using Block = MultilevelSolver::Block;
 
 struct Level {
   Matrix a;
@@ -63,6 +67,37 @@ std::vector<std::int32_t> aggregate(const Matrix& a, std::int32_t& n_aggregates)
   return joined;
 }
 
+//! Rows [begin, end) of a compressed matrix built in parallel: `fill(i, inner, value)` writes row
+//! i's entries from the given pointers and returns their count, at most `slot[i + 1] - slot[i]`;
+//! then the rows are moved together in order (the result does not depend on the thread count).
+template <class Fill>
+void fill_rows_in_parallel(Matrix& m, const std::vector<int>& slot, Fill fill) {
+  const auto n = static_cast<Eigen::Index>(slot.size()) - 1;
+  m.resizeNonZeros(slot.back());
+  int* outer = m.outerIndexPtr();
+  int* inner = m.innerIndexPtr();
+  double* value = m.valuePtr();
+  std::vector<int> count(static_cast<std::size_t>(n));
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, 2048), [&](const tbb::blocked_range<Eigen::Index>& rows) {
+      for (Eigen::Index i = rows.begin(); i != rows.end(); ++i) {
+        const auto at = static_cast<std::size_t>(slot[static_cast<std::size_t>(i)]);
+        count[static_cast<std::size_t>(i)] = fill(i, inner + at, value + at);
+      }
+    });
+  });
+  int nnz = 0;
+  outer[0] = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int from = slot[static_cast<std::size_t>(i)], c = count[static_cast<std::size_t>(i)];
+    std::copy_n(inner + from, c, inner + nnz);
+    std::copy_n(value + from, c, value + nnz);
+    nnz += c;
+    outer[i + 1] = nnz;
+  }
+  m.resizeNonZeros(nnz);
+}
+
 //! P = (I - w D^-1 A) P0, w = 2/3, P0 the aggregates' indicator, written row by row: row i holds
 //! agg[i] with 1 and agg[j] with -w a_ij / a_ii for each entry of A's row, those of one aggregate
 //! summed in that order (as a triplet list would sum them).
@@ -70,34 +105,38 @@ Matrix smoothed_prolongation(const Matrix& a, const Vector& inv_diagonal, const 
                              std::int32_t n_coarse) {
   constexpr double w = 2.0 / 3.0;
   const Eigen::Index n = a.rows();
-  Matrix p = compressed(n, n_coarse, a.nonZeros() + n);
-  int* p_outer = p.outerIndexPtr();
-  int* p_inner = p.innerIndexPtr();
-  double* p_value = p.valuePtr();
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
   const double* value = a.valuePtr();
-  std::vector<std::pair<std::int32_t, double>> row;
-  int nnz = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    row.assign(1, {agg[static_cast<std::size_t>(i)], 1.0});
-    for (int e = outer[i]; e < outer[i + 1]; ++e)
-      row.emplace_back(agg[static_cast<std::size_t>(inner[e])], -w * inv_diagonal[i] * value[e]);
-    // Stable insertion sort by column (rows are short).
-    for (std::size_t k = 1; k < row.size(); ++k)
-      for (std::size_t q = k; q > 0 && row[q - 1].first > row[q].first; --q) std::swap(row[q - 1], row[q]);
-    for (std::size_t k = 0; k < row.size(); ++k) {
-      if (k > 0 && row[k].first == row[k - 1].first) {
-        p_value[nnz - 1] += row[k].second;
+  std::vector<int> slot(static_cast<std::size_t>(n) + 1);
+  for (Eigen::Index i = 0; i <= n; ++i) slot[static_cast<std::size_t>(i)] = outer[i] + static_cast<int>(i);
+  Matrix p(n, n_coarse);
+  fill_rows_in_parallel(p, slot, [&](Eigen::Index i, int* p_inner, double* p_value) {
+    // Row i as (column, value) pairs, stably insertion-sorted by column (rows are short).
+    const int length = outer[i + 1] - outer[i] + 1;
+    p_inner[0] = agg[static_cast<std::size_t>(i)];
+    p_value[0] = 1.0;
+    for (int e = outer[i], k = 1; e < outer[i + 1]; ++e, ++k) {
+      int q = k;
+      const int col = agg[static_cast<std::size_t>(inner[e])];
+      const double v = -w * inv_diagonal[i] * value[e];
+      for (; q > 0 && p_inner[q - 1] > col; --q) p_inner[q] = p_inner[q - 1], p_value[q] = p_value[q - 1];
+      p_inner[q] = col;
+      p_value[q] = v;
+    }
+    // Entries of one column summed in order.
+    int nnz = 0;
+    for (int k = 0; k < length; ++k) {
+      if (k > 0 && p_inner[k] == p_inner[nnz - 1]) {
+        p_value[nnz - 1] += p_value[k];
         continue;
       }
-      p_inner[nnz] = row[k].first;
-      p_value[nnz] = row[k].second;
+      p_inner[nnz] = p_inner[k];
+      p_value[nnz] = p_value[k];
       ++nnz;
     }
-    p_outer[i + 1] = nnz;
-  }
-  p.resizeNonZeros(nnz);
+    return nnz;
+  });
   return p;
 }
 
@@ -126,69 +165,86 @@ Matrix galerkin_product(const Matrix& a, const Matrix& p) {
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
   const double* value = a.valuePtr();
-  // Sparse accumulators: over the fine unknowns (row K of P^T A) and the coarse ones (of P^T A P).
-  std::vector<double> fine_sum(static_cast<std::size_t>(n)), coarse_sum(static_cast<std::size_t>(n_coarse));
-  std::vector<std::int32_t> fine_mark(static_cast<std::size_t>(n), -1), coarse_mark(static_cast<std::size_t>(n_coarse), -1);
-  std::vector<std::int32_t> fine_cols, coarse_cols;
-  Eigen::Index capacity = 8 * static_cast<Eigen::Index>(n_coarse) + 64;
-  Matrix c = compressed(n_coarse, n_coarse, capacity);
-  Eigen::Index nnz = 0;
-  for (std::int32_t k = 0; k < n_coarse; ++k) {
-    fine_cols.clear();
-    for (std::int32_t t = t_outer[static_cast<std::size_t>(k)]; t < t_outer[static_cast<std::size_t>(k) + 1]; ++t) {
-      const std::int32_t i = t_inner[static_cast<std::size_t>(t)];
-      const double pik = t_value[static_cast<std::size_t>(t)];
-      for (int e = outer[i]; e < outer[i + 1]; ++e) {
-        const auto j = static_cast<std::size_t>(inner[e]);
-        if (fine_mark[j] != k) fine_mark[j] = k, fine_sum[j] = 0.0, fine_cols.push_back(inner[e]);
-        fine_sum[j] += pik * value[e];
+  // The coarse rows in a fixed number of chunks, each with its own sparse accumulators over the
+  // fine unknowns (row K of P^T A) and the coarse ones (of P^T A P); a row's arithmetic is the
+  // same in any chunk, and the chunks are joined in order.
+  struct Chunk {
+    std::vector<std::int32_t> cols;
+    std::vector<double> values;
+    std::vector<int> row_end;  //!< per row of the chunk, the end of its entries in cols
+  };
+  const std::int32_t n_chunks = std::clamp<std::int32_t>(n_coarse / 512, 1, 8);
+  std::vector<Chunk> chunks(static_cast<std::size_t>(n_chunks));
+  auto rows_of = [&](std::int32_t q) { return static_cast<std::int32_t>(static_cast<std::int64_t>(n_coarse) * q / n_chunks); };
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(std::int32_t{0}, n_chunks, [&](std::int32_t q) {
+      Chunk& out = chunks[static_cast<std::size_t>(q)];
+      std::vector<double> fine_sum(static_cast<std::size_t>(n)), coarse_sum(static_cast<std::size_t>(n_coarse));
+      std::vector<std::int32_t> fine_mark(static_cast<std::size_t>(n), -1), coarse_mark(static_cast<std::size_t>(n_coarse), -1);
+      std::vector<std::int32_t> fine_cols, coarse_cols;
+      out.cols.reserve(static_cast<std::size_t>(8 * (rows_of(q + 1) - rows_of(q))));
+      out.values.reserve(out.cols.capacity());
+      for (std::int32_t k = rows_of(q); k < rows_of(q + 1); ++k) {
+        fine_cols.clear();
+        for (std::int32_t t = t_outer[static_cast<std::size_t>(k)]; t < t_outer[static_cast<std::size_t>(k) + 1]; ++t) {
+          const std::int32_t i = t_inner[static_cast<std::size_t>(t)];
+          const double pik = t_value[static_cast<std::size_t>(t)];
+          for (int e = outer[i]; e < outer[i + 1]; ++e) {
+            const auto j = static_cast<std::size_t>(inner[e]);
+            if (fine_mark[j] != k) fine_mark[j] = k, fine_sum[j] = 0.0, fine_cols.push_back(inner[e]);
+            fine_sum[j] += pik * value[e];
+          }
+        }
+        coarse_cols.clear();
+        for (const std::int32_t j : fine_cols) {
+          const double s = fine_sum[static_cast<std::size_t>(j)];
+          for (int e = p_outer[j]; e < p_outer[j + 1]; ++e) {
+            const auto l = static_cast<std::size_t>(p_inner[e]);
+            if (coarse_mark[l] != k) coarse_mark[l] = k, coarse_sum[l] = 0.0, coarse_cols.push_back(p_inner[e]);
+            coarse_sum[l] += s * p_value[e];
+          }
+        }
+        std::sort(coarse_cols.begin(), coarse_cols.end());
+        for (const std::int32_t l : coarse_cols) {
+          out.cols.push_back(l);
+          out.values.push_back(coarse_sum[static_cast<std::size_t>(l)]);
+        }
+        out.row_end.push_back(static_cast<int>(out.cols.size()));
       }
-    }
-    coarse_cols.clear();
-    for (const std::int32_t j : fine_cols) {
-      const double s = fine_sum[static_cast<std::size_t>(j)];
-      for (int e = p_outer[j]; e < p_outer[j + 1]; ++e) {
-        const auto l = static_cast<std::size_t>(p_inner[e]);
-        if (coarse_mark[l] != k) coarse_mark[l] = k, coarse_sum[l] = 0.0, coarse_cols.push_back(p_inner[e]);
-        coarse_sum[l] += s * p_value[e];
-      }
-    }
-    std::sort(coarse_cols.begin(), coarse_cols.end());
-    if (nnz + static_cast<Eigen::Index>(coarse_cols.size()) > capacity) {
-      capacity = 2 * capacity + static_cast<Eigen::Index>(coarse_cols.size());
-      c.resizeNonZeros(capacity);  // keeps the entries written so far
-    }
-    for (const std::int32_t l : coarse_cols) {
-      c.innerIndexPtr()[nnz] = l;
-      c.valuePtr()[nnz] = coarse_sum[static_cast<std::size_t>(l)];
-      ++nnz;
-    }
-    c.outerIndexPtr()[k + 1] = static_cast<int>(nnz);
+    });
+  });
+  Eigen::Index total = 0;
+  for (const Chunk& ch : chunks) total += static_cast<Eigen::Index>(ch.cols.size());
+  Matrix c = compressed(n_coarse, n_coarse, total);
+  int nnz = 0;
+  std::int32_t k = 0;
+  for (const Chunk& ch : chunks) {
+    std::copy(ch.cols.begin(), ch.cols.end(), c.innerIndexPtr() + nnz);
+    std::copy(ch.values.begin(), ch.values.end(), c.valuePtr() + nnz);
+    for (const int end : ch.row_end) c.outerIndexPtr()[++k] = nnz + end;
+    nnz += static_cast<int>(ch.cols.size());
   }
-  c.resizeNonZeros(nnz);
   return c;
 }
 
-//! A block of the solve's scratch memory as an n by 2 row-major matrix.
-using View = Eigen::Map<Block>;
+//! A vector of the solve's scratch memory.
+using View = Eigen::Map<Vector>;
 
-//! One Gauss-Seidel sweep on A z = r for both columns at once, forward or backward.
+//! One Gauss-Seidel sweep on A z = r, forward or backward.
 void gauss_seidel(const Level& l, const View& r, View& z, bool forward) {
   const Eigen::Index n = l.a.rows();
   const int* outer = l.a.outerIndexPtr();
   const int* inner = l.a.innerIndexPtr();
   const double* value = l.a.valuePtr();
+  double* zp = z.data();
   for (Eigen::Index k = 0; k < n; ++k) {
     const Eigen::Index i = forward ? k : n - 1 - k;
-    double s0 = r(i, 0), s1 = r(i, 1);
+    double s = r[i];
     for (int e = outer[i]; e < outer[i + 1]; ++e) {
       const int j = inner[e];
-      if (j == i) continue;
-      s0 -= value[e] * z(j, 0);
-      s1 -= value[e] * z(j, 1);
+      if (j != i) s -= value[e] * zp[j];
     }
-    z(i, 0) = s0 * l.inv_diagonal[i];
-    z(i, 1) = s1 * l.inv_diagonal[i];
+    zp[i] = s * l.inv_diagonal[i];
   }
 }
 
@@ -199,14 +255,11 @@ void gauss_seidel_from_zero(const Level& l, const View& r, View& z) {
   const int* outer = l.a.outerIndexPtr();
   const int* inner = l.a.innerIndexPtr();
   const double* value = l.a.valuePtr();
+  double* zp = z.data();
   for (Eigen::Index i = 0; i < n; ++i) {
-    double s0 = r(i, 0), s1 = r(i, 1);
-    for (int e = outer[i]; e < outer[i + 1] && inner[e] < i; ++e) {
-      s0 -= value[e] * z(inner[e], 0);
-      s1 -= value[e] * z(inner[e], 1);
-    }
-    z(i, 0) = s0 * l.inv_diagonal[i];
-    z(i, 1) = s1 * l.inv_diagonal[i];
+    double s = r[i];
+    for (int e = outer[i]; e < outer[i + 1] && inner[e] < i; ++e) s -= value[e] * zp[inner[e]];
+    zp[i] = s * l.inv_diagonal[i];
   }
 }
 
@@ -231,7 +284,7 @@ struct MultilevelSolver::Hierarchy {
   //! second visit's.
   std::size_t cycle_scratch() const {
     std::size_t total = 0;
-    for (std::size_t l = 0; l + 1 < levels.size(); ++l) total += 8 * static_cast<std::size_t>(levels[l].n_coarse);
+    for (std::size_t l = 0; l + 1 < levels.size(); ++l) total += 4 * static_cast<std::size_t>(levels[l].n_coarse);
     return total;
   }
 
@@ -241,13 +294,13 @@ struct MultilevelSolver::Hierarchy {
   void cycle(std::size_t l, const View& r, View& z, double* work) const {
     const Level& lv = levels[l];
     if (l + 1 == levels.size()) {
-      const Eigen::MatrixX2d zc = coarsest.solve(Eigen::MatrixX2d(r));
-      z = zc;
+      z = coarsest.solve(Vector(r));
       return;
     }
     gauss_seidel_from_zero(lv, r, z);
     // Coarse right-hand side P^T (r - A z), the residual's rows scattered through P's rows.
-    View rc(work, lv.n_coarse, 2), zc(work + 2 * static_cast<std::size_t>(lv.n_coarse), lv.n_coarse, 2);
+    const auto nc = static_cast<std::size_t>(lv.n_coarse);
+    View rc(work, lv.n_coarse), zc(work + nc, lv.n_coarse);
     rc.setZero();
     {
       const int* outer = lv.a.outerIndexPtr();
@@ -256,17 +309,19 @@ struct MultilevelSolver::Hierarchy {
       const int* p_outer = lv.prolong.outerIndexPtr();
       const int* p_inner = lv.prolong.innerIndexPtr();
       const double* p_value = lv.prolong.valuePtr();
+      const double* zp = z.data();
+      double* rcp = rc.data();
       for (Eigen::Index i = 0; i < lv.a.rows(); ++i) {
-        double s0 = 0, s1 = 0;
-        for (int e = outer[i]; e < outer[i + 1]; ++e) s0 += value[e] * z(inner[e], 0), s1 += value[e] * z(inner[e], 1);
-        const double r0 = r(i, 0) - s0, r1 = r(i, 1) - s1;
-        for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) rc(p_inner[e], 0) += p_value[e] * r0, rc(p_inner[e], 1) += p_value[e] * r1;
+        double s = 0;
+        for (int e = outer[i]; e < outer[i + 1]; ++e) s += value[e] * zp[inner[e]];
+        const double res = r[i] - s;
+        for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) rcp[p_inner[e]] += p_value[e] * res;
       }
     }
-    double* next = work + 8 * static_cast<std::size_t>(lv.n_coarse);
+    double* next = work + 4 * nc;
     cycle(l + 1, rc, zc, next);
     if (l + 2 < levels.size()) {
-      View rc2(work + 4 * static_cast<std::size_t>(lv.n_coarse), lv.n_coarse, 2), zc2(work + 6 * static_cast<std::size_t>(lv.n_coarse), lv.n_coarse, 2);
+      View rc2(work + 2 * nc, lv.n_coarse), zc2(work + 3 * nc, lv.n_coarse);
       rc2 = rc;
       rc2.noalias() -= levels[l + 1].a * zc;
       cycle(l + 1, rc2, zc2, next);
@@ -275,7 +330,62 @@ struct MultilevelSolver::Hierarchy {
     z.noalias() += lv.prolong * zc;
     gauss_seidel(lv, r, z, false);
   }
+
+  //! BiCGSTAB (right-preconditioned by the cycle) on A x = b from the given x until
+  //! |b - A x| <= goal; returns the iterations taken. \pre no solve is running on this thread.
+  int solve_column(const Vector& b, Vector& x, double goal, int max_iterations) const;
 };
+
+int MultilevelSolver::Hierarchy::solve_column(const Vector& b, Vector& x, double goal, int max_iterations) const {
+  const Matrix& a = levels.front().a;
+  const Eigen::Index n = a.rows();
+  // Scratch: x, r (s in place), r0, p, v, y (z in place), t, then the cycle's.
+  std::vector<double>& memory = scratch();
+  const std::size_t need = 7 * static_cast<std::size_t>(n) + cycle_scratch();
+  if (memory.size() < need) memory = std::vector<double>(need);
+  double* at = memory.data();
+  auto take = [&] {
+    View m(at, n);
+    at += n;
+    return m;
+  };
+  View xb = take(), r = take(), r0 = take(), p = take(), v = take(), y = take(), t = take();
+  double* work = at;
+  xb = x;
+  r = b;
+  r.noalias() -= a * xb;
+  r0 = r;
+  p.setZero();
+  v.setZero();
+  double rho = 1, alpha = 1, omega = 1;
+  int it = 0;
+  for (bool active = r.norm() > goal; it < max_iterations && active; ++it) {
+    const double rho_next = r0.dot(r);
+    if (rho_next == 0 || omega == 0) break;
+    const double beta = (rho_next / rho) * (alpha / omega);
+    rho = rho_next;
+    p = r + beta * (p - omega * v);
+    cycle(0, p, y, work);
+    v.noalias() = a * y;
+    const double r0v = r0.dot(v);
+    if (r0v == 0) break;
+    alpha = rho / r0v;
+    // s = r - alpha v, kept in r.
+    r -= alpha * v;
+    xb += alpha * y;
+    if (r.norm() <= goal) break;
+    cycle(0, r, y, work);  // z = M s, kept in y
+    t.noalias() = a * y;
+    const double tt = t.squaredNorm();
+    omega = tt > 0 ? t.dot(r) / tt : 0.0;
+    xb += omega * y;
+    r -= omega * t;
+    active = r.norm() > goal;
+  }
+  if (xb.allFinite()) x = xb;
+  if (memory.size() > kept_scratch) std::vector<double>().swap(memory);
+  return it + 1;
+}
 
 MultilevelSolver::MultilevelSolver(const Matrix& a, const MultilevelOptions& options) : MultilevelSolver(Matrix(a), options) {}
 
@@ -321,76 +431,22 @@ const MultilevelSolver::Matrix& MultilevelSolver::matrix() const { return h_->le
 bool MultilevelSolver::solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, double tolerance) const {
   iterations_ = 0;
   if (!h_->ok) return false;
-  const Matrix& a = h_->levels.front().a;
-  const Eigen::Index n = a.rows();
-  // Scratch: x, r (s in place), r0, p, v, y (z in place), t, then the V-cycle's.
-  std::vector<double>& memory = scratch();
-  const std::size_t need = 14 * static_cast<std::size_t>(n) + h_->cycle_scratch();
-  if (memory.size() < need) memory = std::vector<double>(need);
-  double* at = memory.data();
-  auto take = [&] {
-    View m(at, n, 2);
-    at += 2 * n;
-    return m;
-  };
-  View xb = take(), r = take(), r0 = take(), p = take(), v = take(), y = take(), t = take();
-  double* work = at;
-  // Right-preconditioned BiCGSTAB on both columns at once, each with its own scalars; a column
-  // that has converged (or broken down) stops moving.
-  using Row = Eigen::Array<double, 1, 2>;
-  auto dot = [](const auto& f, const auto& g) -> Row { return f.cwiseProduct(g).colwise().sum().array(); };
-  auto norm = [](const auto& f) -> Row { return f.colwise().norm().array(); };
-  xb = x;
-  const Row goal = tolerance * norm(b);
-  r = b;
-  r.noalias() -= a * xb;
-  Eigen::Array<bool, 1, 2> active = norm(r) > goal;
-  r0 = r;
-  p.setZero();
-  v.setZero();
-  Row rho = Row::Ones(), alpha = Row::Ones(), omega = Row::Ones();
-  int it = 0;
-  for (; it < options_.max_iterations && active.any(); ++it) {
-    const Row rho_next = dot(r0, r);
-    Row beta = Row::Zero();
-    for (int c = 0; c < 2; ++c) {
-      if (active[c] && (rho_next[c] == 0 || omega[c] == 0)) active[c] = false;
-      if (active[c]) beta[c] = (rho_next[c] / rho[c]) * (alpha[c] / omega[c]);
-    }
-    if (!active.any()) break;
-    rho = rho_next;
-    p = r + (p - v * omega.matrix().asDiagonal()) * beta.matrix().asDiagonal();
-    h_->cycle(0, p, y, work);
-    v.noalias() = a * y;
-    const Row r0v = dot(r0, v);
-    for (int c = 0; c < 2; ++c) {
-      if (active[c] && r0v[c] == 0) active[c] = false;
-      alpha[c] = active[c] ? rho[c] / r0v[c] : 0.0;
-    }
-    // s = r - alpha v, kept in r.
-    r -= v * alpha.matrix().asDiagonal();
-    xb += y * alpha.matrix().asDiagonal();
-    const Eigen::Array<bool, 1, 2> s_done = norm(r) <= goal;
-    for (int c = 0; c < 2; ++c)
-      if (s_done[c]) active[c] = false;
-    if (!active.any()) break;
-    h_->cycle(0, r, y, work);  // z = M s, kept in y
-    t.noalias() = a * y;
-    const Row tt = t.colwise().squaredNorm().array(), ts = dot(t, r);
-    for (int c = 0; c < 2; ++c) {
-      omega[c] = active[c] && tt[c] > 0 ? ts[c] / tt[c] : 0.0;
-      if (!active[c]) continue;  // a column whose s met the goal keeps s as its residual
-      xb.col(c) += omega[c] * y.col(c);
-      r.col(c) -= omega[c] * t.col(c);
-    }
-    active = active && (norm(r) > goal);
-  }
-  iterations_ = it + 1;
-  const bool finite = xb.allFinite();
-  if (finite) x = xb;
-  if (memory.size() > kept_scratch) std::vector<double>().swap(memory);
-  if (!finite) return false;
-  return (norm(b - a * x) <= goal * 1.0001 + 1e-300).all();
+  // The two columns are independent solves, run side by side (each the same arithmetic on any
+  // thread count). Isolated: a thread waiting for the other column runs no outside task, which
+  // could start a solve on this thread's scratch.
+  std::array<Vector, 2> column{b.col(0), b.col(1)}, solution{x.col(0), x.col(1)};
+  std::array<double, 2> goal{tolerance * column[0].norm(), tolerance * column[1].norm()};
+  std::array<int, 2> iterations{0, 0};
+  auto run = [&](std::size_t c) { iterations[c] = h_->solve_column(column[c], solution[c], goal[c], options_.max_iterations); };
+  tbb::this_task_arena::isolate([&] { tbb::parallel_invoke([&] { run(0); }, [&] { run(1); }); });
+  iterations_ = std::max(iterations[0], iterations[1]);
+  // solve_column keeps a column's last finite iterate (or its start).
+  x.col(0) = solution[0];
+  x.col(1) = solution[1];
+  const Eigen::MatrixX2d residual = b - h_->levels.front().a * x;
+  for (int c = 0; c < 2; ++c)
+    if (!(residual.col(c).norm() <= goal[static_cast<std::size_t>(c)] * 1.0001 + 1e-300)) return false;
+  return true;
 }
 
 }  // namespace meshfit

@@ -11,7 +11,9 @@
 #include <Eigen/SparseLU>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
+#include "meshfit/core/assert.h"
 #include "meshfit/core/error.h"
 #include "meshfit/fit/multilevel_solver.h"
 #include "meshfit/fit/vertex_index.h"
@@ -285,54 +287,74 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   // Row of interior vertex i: sum_j w_ij (x_i - x_j) = 0, w_ij = (tan(a/2) + tan(b/2)) / |x_i - x_j|,
   // a, b the angles at i next to edge ij; each face adds its angle's half-tangent to both edges at i.
   // Each row is gathered from the vertex's fan (an interior vertex's faces are all the patch's),
-  // its faces taken in ascending order, and written straight into the compressed matrix: a
-  // closed fan has as many neighbours as faces, so 3 per face plus the diagonal bound the entries.
+  // its faces taken in ascending order, and written straight into the compressed matrix. The rows
+  // are built in parallel, each into a slot of its vertex's valence + 1 entries (a closed fan has
+  // as many neighbours as faces), then moved together in row order.
   MultilevelSolver::Matrix a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-  a.resizeNonZeros(static_cast<Eigen::Index>(m + 3 * disk.faces.size()));
+  std::vector<int> slot(m + 1, 0), count(m, 0);
+  for (std::size_t row = 0; row < m; ++row) {
+    int valence = 0;
+    mesh.for_each_outgoing(disk.vertices[nb + row], [&](Halfedge) { ++valence; });
+    slot[row + 1] = slot[row] + valence + 1;
+  }
+  a.resizeNonZeros(slot[m]);
   int* outer = a.outerIndexPtr();
   int* inner = a.innerIndexPtr();
   double* values = a.valuePtr();
-  outer[0] = 0;
   struct FanFace {
     std::int32_t face;
     std::size_t j, k;  //!< the face's next two vertices after i, counter-clockwise
   };
-  std::vector<FanFace> fan;
-  std::vector<std::pair<std::size_t, double>> neighbours;   // by first appearance
-  std::vector<std::pair<std::int32_t, double>> entries;     // the row, by column
-  int nnz = 0;
-  for (std::size_t row = 0; row < m; ++row) {
-    const std::size_t i = nb + row;
-    const Vertex vi = disk.vertices[i];
-    fan.clear();
-    mesh.for_each_outgoing(vi, [&](Halfedge h) {
-      fan.push_back({mesh.face(h).value(), static_cast<std::size_t>(index[mesh.to_vertex(h)]),
-                     static_cast<std::size_t>(index[mesh.to_vertex(mesh.next(h))])});
-    });
-    std::sort(fan.begin(), fan.end(), [](const FanFace& x, const FanFace& y) { return x.face < y.face; });
-    double diagonal = 0;
-    neighbours.clear();
-    for (const FanFace& ff : fan) {
-      const Vec3 ea = mesh.position(disk.vertices[ff.j]) - mesh.position(vi);
-      const Vec3 eb = mesh.position(disk.vertices[ff.k]) - mesh.position(vi);
-      const double la = ea.norm(), lb = eb.norm();
-      const double denom = la * lb + ea.dot(eb);
-      const double half_tan = denom > 0 ? ea.cross(eb).norm() / denom : 1e12;
-      for (const auto& [other, len] : {std::pair{ff.j, la}, std::pair{ff.k, lb}}) {
-        const double w = half_tan / std::max(len, std::numeric_limits<double>::min());
-        diagonal += w;
-        auto it = std::find_if(neighbours.begin(), neighbours.end(), [o = other](const auto& x) { return x.first == o; });
-        if (it == neighbours.end()) neighbours.emplace_back(other, w);
-        else it->second += w;
+  // Isolated: a thread waiting here runs no other patch's task (index is this thread's).
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m, 1024), [&](const tbb::blocked_range<std::size_t>& rows) {
+      std::vector<FanFace> fan;
+      std::vector<std::pair<std::size_t, double>> neighbours;  // by first appearance
+      std::vector<std::pair<std::int32_t, double>> entries;    // the row, by column
+      for (std::size_t row = rows.begin(); row != rows.end(); ++row) {
+        const std::size_t i = nb + row;
+        const Vertex vi = disk.vertices[i];
+        fan.clear();
+        mesh.for_each_outgoing(vi, [&](Halfedge h) {
+          fan.push_back({mesh.face(h).value(), static_cast<std::size_t>(index[mesh.to_vertex(h)]),
+                         static_cast<std::size_t>(index[mesh.to_vertex(mesh.next(h))])});
+        });
+        std::sort(fan.begin(), fan.end(), [](const FanFace& x, const FanFace& y) { return x.face < y.face; });
+        double diagonal = 0;
+        neighbours.clear();
+        for (const FanFace& ff : fan) {
+          const Vec3 ea = mesh.position(disk.vertices[ff.j]) - mesh.position(vi);
+          const Vec3 eb = mesh.position(disk.vertices[ff.k]) - mesh.position(vi);
+          const double la = ea.norm(), lb = eb.norm();
+          const double denom = la * lb + ea.dot(eb);
+          const double half_tan = denom > 0 ? ea.cross(eb).norm() / denom : 1e12;
+          for (const auto& [other, len] : {std::pair{ff.j, la}, std::pair{ff.k, lb}}) {
+            const double w = half_tan / std::max(len, std::numeric_limits<double>::min());
+            diagonal += w;
+            auto it = std::find_if(neighbours.begin(), neighbours.end(), [o = other](const auto& x) { return x.first == o; });
+            if (it == neighbours.end()) neighbours.emplace_back(other, w);
+            else it->second += w;
+          }
+        }
+        entries.assign(1, {static_cast<std::int32_t>(row), diagonal});
+        for (const auto& [other, w] : neighbours) {
+          if (other < nb) rhs.row(static_cast<Eigen::Index>(row)) += w * uv[other].transpose();
+          else entries.emplace_back(static_cast<std::int32_t>(other - nb), -w);
+        }
+        std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+        MESHFIT_ENSURE(static_cast<int>(entries.size()) <= slot[row + 1] - slot[row], "mean-value row within its slot");
+        int at = slot[row];
+        for (const auto& [col, value] : entries) inner[at] = col, values[at] = value, ++at;
+        count[row] = static_cast<int>(entries.size());
       }
-    }
-    entries.assign(1, {static_cast<std::int32_t>(row), diagonal});
-    for (const auto& [other, w] : neighbours) {
-      if (other < nb) rhs.row(static_cast<Eigen::Index>(row)) += w * uv[other].transpose();
-      else entries.emplace_back(static_cast<std::int32_t>(other - nb), -w);
-    }
-    std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-    for (const auto& [col, value] : entries) inner[nnz] = col, values[nnz] = value, ++nnz;
+    });
+  });
+  int nnz = 0;
+  outer[0] = 0;
+  for (std::size_t row = 0; row < m; ++row) {
+    std::copy_n(inner + slot[row], count[row], inner + nnz);
+    std::copy_n(values + slot[row], count[row], values + nnz);
+    nnz += count[row];
     outer[row + 1] = nnz;
   }
   a.resizeNonZeros(nnz);
