@@ -14,6 +14,7 @@
 #include "meshfit/core/error.h"
 #include "meshfit/spline/basis.h"
 #include "meshfit/spline/knot_vector.h"
+#include "meshfit/spline/surface_newton.h"
 
 namespace meshfit {
 namespace {
@@ -107,6 +108,51 @@ TEST(UniformSurface, closest_point_agrees_with_the_exact_surface) {
     EXPECT_NEAR(a.v, b.v, 1e-10);
     EXPECT_NEAR(a.distance, b.distance, 1e-12);
   }
+}
+
+//! A surface that counts its evaluations, for the Newton iteration's template.
+struct CountingSurface {
+  const UniformSurface& surface;
+  mutable int points = 0, derivatives = 0;
+  double u_min() const { return surface.u_min(); }
+  double u_max() const { return surface.u_max(); }
+  double v_min() const { return surface.v_min(); }
+  double v_max() const { return surface.v_max(); }
+  Vec3 evaluate(double u, double v) const { return ++points, surface.evaluate(u, v); }
+  SurfaceDerivatives evaluate_derivatives(double u, double v) const { return ++derivatives, surface.evaluate_derivatives(u, v); }
+};
+
+TEST(UniformSurface, a_small_last_step_without_derivatives_ends_at_the_same_point) {
+  // Given starts at most 2e-6 from the closest point (a later parameter correction's), and ones
+  // 0.02 away
+  const BSplineSurface s = wavy_surface(3, 3, 8, 7);
+  const UniformSurface fast(s);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> unit(0.05, 0.95), offset(-0.02, 0.02), nudge(-2e-6, 2e-6);
+  const ClosestPointOptions full{.parameter_tolerance = 1e-9};
+  ClosestPointOptions last = full;
+  last.final_step = 1e-5;
+  CountingSurface with_last{fast}, checked{fast};
+  for (int k = 0; k < 200; ++k) {
+    const double u = unit(rng), v = unit(rng);
+    const Vec3 q = s.evaluate(u, v) + offset(rng) * s.normal(u, v);
+    const SurfaceClosestPoint exact = refine_closest_point(fast, q, u, v, {.parameter_tolerance = 1e-14});
+    for (const double d : {nudge(rng), offset(rng)}) {
+      const double u0 = exact.u + d, v0 = exact.v - d;
+      // When Newton's last step is taken with the point alone
+      const SurfaceClosestPoint a = detail::surface_newton(with_last, q, u0, v0, last);
+      const SurfaceClosestPoint b = detail::surface_newton(checked, q, u0, v0, full);
+      // Then the parameters are those of the checked iteration to its tolerance, and the distance to rounding
+      EXPECT_NEAR(a.u, exact.u, 1e-9);
+      EXPECT_NEAR(a.v, exact.v, 1e-9);
+      EXPECT_NEAR(a.distance, b.distance, 1e-14);
+      EXPECT_LE(a.distance, (s.evaluate(u0, v0) - q).norm() + 1e-15) << "never farther than the start";
+    }
+  }
+  // And the near starts took their step without derivatives: one evaluation with them per query
+  // there, against two (the start, then the step that the next one confirms)
+  EXPECT_LT(with_last.derivatives + 150, checked.derivatives);
+  EXPECT_GT(with_last.points, 150);
 }
 
 }  // namespace

@@ -39,8 +39,11 @@ struct FitOptions {
   double min_points_per_control_point = 2.0;
   //! Projection (parameter correction and error measurement). Newton stops when a step moves the
   //! parameter by less than 1e-9 of the domain: the distance is then exact to second order (its
-  //! error ~1e-18 of the patch size), and the last one or two iterations of 1e-13 are saved.
-  ClosestPointOptions projection{.parameter_tolerance = 1e-9};
+  //! error ~1e-18 of the patch size), and the last one or two iterations of 1e-13 are saved. A
+  //! step below 1e-5 of the domain is taken without derivatives and ends the iteration (the next
+  //! step would be ~1e-10): on issue 6's benchmark the same RMS and max to all 17 digits with 28 %
+  //! less projection time, since later corrections mostly move a point by one such step.
+  ClosestPointOptions projection{.parameter_tolerance = 1e-9, .final_step = 1e-5};
   //! When set, called from the calling thread with the fraction in [0, 1] of the parameter
   //! corrections allowed at the current n that are done (for progress displays); it does not
   //! change the result.

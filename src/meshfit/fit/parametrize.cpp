@@ -286,8 +286,8 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
   // Row of interior vertex i: sum_j w_ij (x_i - x_j) = 0, w_ij = (tan(a/2) + tan(b/2)) / |x_i - x_j|,
   // a, b the angles at i next to edge ij; each face adds its angle's half-tangent to both edges at i.
-  // Each row is gathered from the vertex's fan (an interior vertex's faces are all the patch's),
-  // its faces taken in ascending order, and written straight into the compressed matrix. The rows
+  // Each row is gathered from the vertex's fan (an interior vertex's faces are all the patch's, and
+  // each neighbour is one outgoing halfedge) and written straight into the compressed matrix. The rows
   // are built in parallel, each into a slot of its vertex's valence + 1 entries (a closed fan has
   // as many neighbours as faces), then moved together in row order.
   MultilevelSolver::Matrix a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
@@ -301,47 +301,49 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   int* outer = a.outerIndexPtr();
   int* inner = a.innerIndexPtr();
   double* values = a.valuePtr();
-  struct FanFace {
-    std::int32_t face;
-    std::size_t j, k;  //!< the face's next two vertices after i, counter-clockwise
-  };
   // Isolated: a thread waiting here runs no other patch's task (index is this thread's).
   tbb::this_task_arena::isolate([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m, 1024), [&](const tbb::blocked_range<std::size_t>& rows) {
-      std::vector<FanFace> fan;
-      std::vector<std::pair<std::size_t, double>> neighbours;  // by first appearance
-      std::vector<std::pair<std::int32_t, double>> entries;    // the row, by column
+      // The fan of vertex i by outgoing halfedge, in the rotation's order: neighbour t, the edge to
+      // it and its length, and the weight gathered for it; face t is (i, neighbour t, next[t]).
+      std::vector<std::size_t> neighbour, next;
+      std::vector<Vec3> edge;
+      std::vector<double> length, weight;
+      std::vector<std::pair<std::int32_t, double>> entries;  // the row, by column
       for (std::size_t row = rows.begin(); row != rows.end(); ++row) {
         const std::size_t i = nb + row;
         const Vertex vi = disk.vertices[i];
-        fan.clear();
+        const Vec3& xi = mesh.position(vi);
+        neighbour.clear(), next.clear(), edge.clear(), length.clear();
         mesh.for_each_outgoing(vi, [&](Halfedge h) {
-          fan.push_back({mesh.face(h).value(), static_cast<std::size_t>(index[mesh.to_vertex(h)]),
-                         static_cast<std::size_t>(index[mesh.to_vertex(mesh.next(h))])});
+          neighbour.push_back(static_cast<std::size_t>(index[mesh.to_vertex(h)]));
+          next.push_back(static_cast<std::size_t>(index[mesh.to_vertex(mesh.next(h))]));
+          edge.push_back(mesh.position(disk.vertices[neighbour.back()]) - xi);
+          length.push_back(edge.back().norm());
         });
-        std::sort(fan.begin(), fan.end(), [](const FanFace& x, const FanFace& y) { return x.face < y.face; });
+        const std::size_t valence = neighbour.size();
+        weight.assign(valence, 0.0);
+        for (std::size_t t = 0; t < valence; ++t) {
+          // The face's other edge at i: the next halfedge of the rotation, else found by its vertex.
+          std::size_t u = t + 1 == valence ? 0 : t + 1;
+          if (neighbour[u] != next[t]) u = static_cast<std::size_t>(std::find(neighbour.begin(), neighbour.end(), next[t]) - neighbour.begin());
+          MESHFIT_ENSURE(u < valence, "an interior vertex's fan is closed");
+          const double denom = length[t] * length[u] + edge[t].dot(edge[u]);
+          const double half_tan = denom > 0 ? edge[t].cross(edge[u]).norm() / denom : 1e12;
+          weight[t] += half_tan / std::max(length[t], std::numeric_limits<double>::min());
+          weight[u] += half_tan / std::max(length[u], std::numeric_limits<double>::min());
+        }
         double diagonal = 0;
-        neighbours.clear();
-        for (const FanFace& ff : fan) {
-          const Vec3 ea = mesh.position(disk.vertices[ff.j]) - mesh.position(vi);
-          const Vec3 eb = mesh.position(disk.vertices[ff.k]) - mesh.position(vi);
-          const double la = ea.norm(), lb = eb.norm();
-          const double denom = la * lb + ea.dot(eb);
-          const double half_tan = denom > 0 ? ea.cross(eb).norm() / denom : 1e12;
-          for (const auto& [other, len] : {std::pair{ff.j, la}, std::pair{ff.k, lb}}) {
-            const double w = half_tan / std::max(len, std::numeric_limits<double>::min());
-            diagonal += w;
-            auto it = std::find_if(neighbours.begin(), neighbours.end(), [o = other](const auto& x) { return x.first == o; });
-            if (it == neighbours.end()) neighbours.emplace_back(other, w);
-            else it->second += w;
-          }
-        }
+        for (std::size_t t = 0; t < valence; ++t) diagonal += weight[t];
         entries.assign(1, {static_cast<std::int32_t>(row), diagonal});
-        for (const auto& [other, w] : neighbours) {
-          if (other < nb) rhs.row(static_cast<Eigen::Index>(row)) += w * uv[other].transpose();
-          else entries.emplace_back(static_cast<std::int32_t>(other - nb), -w);
+        for (std::size_t t = 0; t < valence; ++t) {
+          const std::size_t other = neighbour[t];
+          if (other < nb) rhs.row(static_cast<Eigen::Index>(row)) += weight[t] * uv[other].transpose();
+          else entries.emplace_back(static_cast<std::int32_t>(other - nb), -weight[t]);
         }
-        std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+        // Insertion sort by column (rows are short; no column repeats).
+        for (std::size_t k = 1; k < entries.size(); ++k)
+          for (std::size_t q = k; q > 0 && entries[q - 1].first > entries[q].first; --q) std::swap(entries[q - 1], entries[q]);
         MESHFIT_ENSURE(static_cast<int>(entries.size()) <= slot[row + 1] - slot[row], "mean-value row within its slot");
         int at = slot[row];
         for (const auto& [col, value] : entries) inner[at] = col, values[at] = value, ++at;
@@ -366,11 +368,13 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   };
   Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
   if (rhs.norm() == 0) return store(x);
-  // Multigrid-preconditioned BiCGSTAB (linear in the patch size) to a relative residual of 1e-8,
-  // plenty for initial parameters that parameter correction refines; on to 1e-12 from there if
-  // that leaves a face flipped (the tolerance, not the map, would be at fault).
+  // Multigrid-preconditioned BiCGSTAB (linear in the patch size) to a relative residual of 1e-6,
+  // plenty for initial parameters that parameter correction refines (on issue 6's benchmark the
+  // RMS after 5 corrections is 6.63303e-5 against 6.63273e-5 at 1e-8, for 5 iterations instead
+  // of 6); on to 1e-12 from there if that leaves a face flipped (the tolerance, not the map,
+  // would be at fault).
   const MultilevelSolver solver{std::move(a)};
-  if (solver.solve(rhs, x, 1e-8)) {
+  if (solver.solve(rhs, x, 1e-6)) {
     if (const std::size_t flipped = store(x); flipped == 0) return flipped;
     if (solver.solve(rhs, x, 1e-12)) return store(x);
   }

@@ -120,6 +120,17 @@ SurfaceClosestPoint surface_newton(const Surface& surface, const Vec3& query, do
       step_u = -gu / scale;
       step_v = -gv / scale;
     }
+    if (std::abs(step_u) <= options.final_step * (hi_u - lo_u) && std::abs(step_v) <= options.final_step * (hi_v - lo_v)) {
+      // A last step: the point alone, kept if it is no farther.
+      const double un = std::clamp(s.u + step_u, lo_u, hi_u), vn = std::clamp(s.v + step_v, lo_v, hi_v);
+      if (std::abs(un - s.u) <= tol_u && std::abs(vn - s.v) <= tol_v) break;
+      const Vec3 pn = surface.evaluate(un, vn);
+      const double fn = (pn - query).squaredNorm();
+      if (fn <= s.f + rounding_noise(s.f, query, pn)) {
+        s = {un, vn, pn, fn};
+        break;
+      }
+    }
     SurfaceState next = s;
     SurfaceDerivatives d_next;
     if (line_search(surface, query, step_u, step_v, tol_u, tol_v, next, d_next, have_derivatives) ==
