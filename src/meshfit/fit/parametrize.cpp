@@ -306,32 +306,41 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m, 1024), [&](const tbb::blocked_range<std::size_t>& rows) {
       // The fan of vertex i by outgoing halfedge, in the rotation's order: neighbour t, the edge to
       // it and its length, and the weight gathered for it; face t is (i, neighbour t, next[t]).
-      std::vector<std::size_t> neighbour, next;
+      std::vector<std::size_t> neighbour, next, other_edge;
       std::vector<Vec3> edge;
-      std::vector<double> length, weight;
+      std::vector<double> inv_length, length, half_tan, weight;
       std::vector<std::pair<std::int32_t, double>> entries;  // the row, by column
       for (std::size_t row = rows.begin(); row != rows.end(); ++row) {
         const std::size_t i = nb + row;
         const Vertex vi = disk.vertices[i];
         const Vec3& xi = mesh.position(vi);
-        neighbour.clear(), next.clear(), edge.clear(), length.clear();
+        neighbour.clear(), next.clear(), edge.clear();
         mesh.for_each_outgoing(vi, [&](Halfedge h) {
           neighbour.push_back(static_cast<std::size_t>(index[mesh.to_vertex(h)]));
           next.push_back(static_cast<std::size_t>(index[mesh.to_vertex(mesh.next(h))]));
           edge.push_back(mesh.position(disk.vertices[neighbour.back()]) - xi);
-          length.push_back(edge.back().norm());
         });
+        // Independent passes (square roots and divisions overlap): edge lengths, each face's
+        // half-tangent, then the weights.
         const std::size_t valence = neighbour.size();
-        weight.assign(valence, 0.0);
+        length.resize(valence), inv_length.resize(valence), half_tan.resize(valence), other_edge.resize(valence);
+        for (std::size_t t = 0; t < valence; ++t) {
+          length[t] = edge[t].norm();
+          inv_length[t] = 1.0 / std::max(length[t], std::numeric_limits<double>::min());
+        }
         for (std::size_t t = 0; t < valence; ++t) {
           // The face's other edge at i: the next halfedge of the rotation, else found by its vertex.
           std::size_t u = t + 1 == valence ? 0 : t + 1;
           if (neighbour[u] != next[t]) u = static_cast<std::size_t>(std::find(neighbour.begin(), neighbour.end(), next[t]) - neighbour.begin());
           MESHFIT_ENSURE(u < valence, "an interior vertex's fan is closed");
+          other_edge[t] = u;
           const double denom = length[t] * length[u] + edge[t].dot(edge[u]);
-          const double half_tan = denom > 0 ? edge[t].cross(edge[u]).norm() / denom : 1e12;
-          weight[t] += half_tan / std::max(length[t], std::numeric_limits<double>::min());
-          weight[u] += half_tan / std::max(length[u], std::numeric_limits<double>::min());
+          half_tan[t] = denom > 0 ? edge[t].cross(edge[u]).norm() / denom : 1e12;
+        }
+        weight.assign(valence, 0.0);
+        for (std::size_t t = 0; t < valence; ++t) {
+          weight[t] += half_tan[t] * inv_length[t];
+          weight[other_edge[t]] += half_tan[t] * inv_length[other_edge[t]];
         }
         double diagonal = 0;
         for (std::size_t t = 0; t < valence; ++t) diagonal += weight[t];
@@ -375,7 +384,7 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   // would be at fault).
   const MultilevelSolver solver{std::move(a)};
   if (solver.solve(rhs, x, 1e-6)) {
-    if (const std::size_t flipped = store(x); flipped == 0) return flipped;
+      if (const std::size_t flipped = store(x); flipped == 0) return flipped;
     if (solver.solve(rhs, x, 1e-12)) return store(x);
   }
   // Fallback when the iteration does not converge: a direct sparse LU.
