@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/load_mesh.h"
 #include "meshfit/mesh/mesh_info.h"
@@ -113,6 +116,36 @@ TEST(SegmentLayout, progress_is_monotone_ends_at_one_and_does_not_change_the_lay
     EXPECT_EQ(reported.layout_refinements, plain.layout_refinements);
     EXPECT_EQ(layout_to_text(reported.rough.layout), layout_to_text(plain.rough.layout));
   }
+}
+
+TEST(SegmentLayout, user_corners_at_vertices_become_corners_at_those_vertices) {
+  // Given a wavy 40 x 40 grid and corner points exactly at its four corner vertices (on faces whose
+  // centroids are nearer to the vertices next to them)
+  const auto mesh = std::make_shared<const SurfaceMesh>(
+      build_mesh_or_throw(shapes::height_field(40, 40, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); })).mesh);
+  Vec3 lo = mesh->position(Vertex(0)), hi = lo;
+  for (std::size_t v = 0; v < mesh->n_vertices(); ++v) lo = lo.cwiseMin(mesh->position(Vertex(v))), hi = hi.cwiseMax(mesh->position(Vertex(v)));
+  std::vector<Vertex> wanted;
+  SegmentLayoutOptions options;
+  for (std::size_t v = 0; v < mesh->n_vertices(); ++v) {
+    const Vec3& x = mesh->position(Vertex(v));
+    if ((x.x() == lo.x() || x.x() == hi.x()) && (x.y() == lo.y() || x.y() == hi.y())) {
+      wanted.emplace_back(v);
+      options.tiles.corners.push_back({x, "corner " + std::to_string(v)});
+    }
+  }
+  ASSERT_EQ(wanted.size(), 4u);
+  // When it is segmented
+  const SegmentedLayout s = segment_layout(mesh, options);
+  // Then the layout's corners are those vertices
+  expect_valid(mesh, s);
+  std::vector<Vertex> got;
+  for (const LayoutCorner& c : s.rough.layout.corners) {
+    ASSERT_TRUE(c.point.is_vertex());
+    got.push_back(c.point.vertex);
+  }
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(got, wanted);
 }
 
 TEST(SegmentLayoutCorpus, every_dev_mesh_gets_a_valid_layout) {

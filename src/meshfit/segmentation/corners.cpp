@@ -12,6 +12,14 @@
 
 namespace meshfit {
 
+Vertex nearest_vertex_of_face(const SurfaceMesh& mesh, Face f, const Vec3& p) {
+  Vertex best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const Vertex v : mesh.vertices(f))
+    if (const double d = (mesh.position(v) - p).squaredNorm(); d < best_d) best_d = d, best = v;
+  return best;
+}
+
 std::string point_text(const Vec3& p) {
   std::ostringstream s;
   s.precision(10);

@@ -51,6 +51,10 @@ struct SnappedCorner {
 //! \throw InvalidInputError for the first point farther than the tolerance, naming it (where, coordinates) and its distance.
 std::vector<SnappedCorner> snap_corners(const SurfaceMesh& mesh, const std::vector<CornerPoint>& points, const SnapOptions& options = {});
 
+//! The vertex of face f nearest to p (ties: the first of the face's vertices): where a user corner
+//! snapped into f puts the layout's corner.
+Vertex nearest_vertex_of_face(const SurfaceMesh& mesh, Face f, const Vec3& p);
+
 //! "(x, y, z)" with 10 significant digits, for messages.
 std::string point_text(const Vec3& p);
 

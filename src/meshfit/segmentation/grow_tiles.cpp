@@ -190,7 +190,8 @@ void TileGrower::add_corners(const std::vector<Candidate>& found, int round) {
   faces.reserve(found.size());
   for (const auto& c : found) {
     const auto id = static_cast<std::int32_t>(corners_.size());
-    corners_.push_back({Face(c.face), c.reason, round, Vertex(c.reason == CornerReason::crease ? c.vertex : -1)});
+    corners_.push_back({Face(c.face), c.reason, round,
+                        Vertex(c.reason == CornerReason::crease || c.reason == CornerReason::user ? c.vertex : -1)});
     tile_of_site_[static_cast<std::size_t>(c.face)] = id;
     loop_face_.push_back(-1);
     needs_replay_.push_back(0);
@@ -605,7 +606,15 @@ TilePartition TileGrower::run() {
     for (std::size_t j = 0; j < i; ++j)
       if (options_.corner_faces[j] == f)
         throw InvalidInputError("corners " + std::to_string(j) + " and " + std::to_string(i) + " are both on " + face_where(f.value()));
-    initial.push_back({CornerReason::user, f.value(), -1, ""});
+    Vertex at;
+    if (i < options_.corner_vertices.size()) {
+      at = options_.corner_vertices[i];
+      const auto vs = mesh_.vertices(f);
+      if (at.valid() && std::find(vs.begin(), vs.end(), at) == vs.end())
+        throw InvalidInputError("corner " + std::to_string(i) + ": vertex " + std::to_string(at.value()) + " is not a vertex of its face " +
+                                std::to_string(f.value()));
+    }
+    initial.push_back({CornerReason::user, f.value(), -1, "", at.valid() ? at.value() : -1});
   }
   const double diagonal = bounding_diagonal();
   if (options_.crease_angle != 0) {

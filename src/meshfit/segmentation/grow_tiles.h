@@ -32,6 +32,10 @@ const char* disk_test_name(DiskTest test);
 struct TileOptions {
   //! User corners (paper §2.1), e.g. from snap_corners. Each becomes a tile site, in this order.
   std::vector<Face> corner_faces;
+  //! Optional, one per corner face: the vertex of that face the layout's corner should sit on
+  //! (the one nearest the user's point; TilePartition::Corner::vertex), or invalid for the tile's
+  //! vertex nearest the site's centroid. Empty: none given.
+  std::vector<Vertex> corner_vertices;
   //! Seed of the generator that picks one face in each component without a user corner.
   std::uint64_t seed = 20240601;
   DiskTest disk_test = DiskTest::exact;

@@ -28,7 +28,7 @@ bool refinement_may_help(GrowthBound bound) { return bound == GrowthBound::no_fr
 
 TiledMesh segment_tiles(std::shared_ptr<const SurfaceMesh> mesh, const SegmentTilesOptions& options) {
   MESHFIT_ENSURE(mesh != nullptr, "segment_tiles: no mesh");
-  if (!options.tiles.corner_faces.empty())
+  if (!options.tiles.corner_faces.empty() || !options.tiles.corner_vertices.empty())
     throw InvalidInputError("segment_tiles takes user corners as points (SegmentTilesOptions::corners), not as faces");
 
   TiledMesh result;
@@ -42,7 +42,10 @@ TiledMesh segment_tiles(std::shared_ptr<const SurfaceMesh> mesh, const SegmentTi
     TileOptions tile_options = options.tiles;
     tile_options.progress = progress.rest().callback();
     if (!options.corners.empty())
-      for (const SnappedCorner& s : snap_corners(*result.mesh, options.corners, options.snap)) tile_options.corner_faces.push_back(s.face);
+      for (const SnappedCorner& s : snap_corners(*result.mesh, options.corners, options.snap)) {
+        tile_options.corner_faces.push_back(s.face);
+        tile_options.corner_vertices.push_back(nearest_vertex_of_face(*result.mesh, s.face, s.closest));
+      }
     try {
       result.tiles = grow_tiles(*result.mesh, tile_options);
       progress.report(1.0);

@@ -38,8 +38,9 @@ struct Corner {
   Face face;            //!< the site; the paper's corner point is this face's centroid
   CornerReason reason;  //!< why it was added
   int round = 0;        //!< growth round in which it was added (0: user, crease, seed and size corners)
-  //! The mesh vertex the layout's corner should sit on (a crease corner's vertex, on `face`), when
-  //! the tile owns it; invalid: the tile's vertex nearest the site's centroid.
+  //! The mesh vertex the layout's corner should sit on (a crease corner's vertex, a user corner's
+  //! face's vertex nearest the user's point; on `face`), when the tile owns it; invalid: the tile's
+  //! vertex nearest the site's centroid.
   Vertex vertex;
 };
 
