@@ -45,6 +45,19 @@ TEST(BuildBrep, closed_network_is_one_valid_solid_without_free_edges) {
   EXPECT_NEAR(s.volume, mesh_volume, 0.01 * mesh_volume);
 }
 
+TEST(BuildBrep, volume_is_the_exact_integral_over_the_faces) {
+  // Given the fitted cubed sphere (curved bicubic faces) and the fitted cube (flat faces)
+  const auto sphere = fit_test_network(cube_network(6, true));
+  const BrepShape shape = build_brep(sphere.network, sphere.input.patch_sides);
+  // Then the summary's volume is BRepGProp's adaptive integration to 1e-11 within round-off, not
+  // only its fixed rule (a few 1e-6 off on such faces)
+  const double volume = summarize_shape(shape).volume;
+  EXPECT_NEAR(volume, general_solid_volume(shape, 1e-11), 1e-10 * volume);
+  EXPECT_NEAR(volume, general_solid_volume(shape), 1e-4 * volume);
+  const auto cube = fit_test_network(cube_network(4, false));
+  EXPECT_NEAR(summarize_shape(build_brep(cube.network, cube.input.patch_sides)).volume, 8.0, 1e-12);
+}
+
 TEST(BuildBrep, open_network_is_a_shell_bounded_by_the_mesh_boundary) {
   const auto fitted = fit_test_network(grid_network(12, 9, 4, 3, [](double x, double y) { return 0.2 * x * x - 0.1 * x * y; }));
   const ShapeSummary s = summarize_shape(build_brep(fitted.network, fitted.input.patch_sides));
@@ -74,8 +87,11 @@ TEST(BuildBrep, inward_normals_still_give_a_solid_that_is_not_inside_out) {
     sides = {sides[3], sides[2], sides[1], sides[0]};
     for (PatchSide& side : sides) side.forward = !side.forward;
   }
-  const ShapeSummary s = summarize_shape(build_brep(fitted.network, fitted.input.patch_sides));
+  const BrepShape shape = build_brep(fitted.network, fitted.input.patch_sides);
+  const ShapeSummary s = summarize_shape(shape);
   expect_summary(s, {.faces = 6, .shells = 1, .closed_shells = 1, .solids = 1, .free_edges = 0, .free_edge_loops = 0});
+  // The reversed faces' integrals count with their sign: the same volume as the general integration
+  EXPECT_NEAR(s.volume, general_solid_volume(shape, 1e-11), 1e-10 * s.volume);
 }
 
 TEST(BuildBrep, refuses_sides_that_do_not_match_the_network) {

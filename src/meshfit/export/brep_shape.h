@@ -15,7 +15,10 @@ struct ShapeSummary {
   std::size_t shells = 0;
   std::size_t closed_shells = 0;  //!< shells in which every edge is shared by two faces
   std::size_t solids = 0;
-  //! Sum of the solids' volumes (BRepGProp): positive unless a solid is inside out.
+  //! Sum of the solids' volumes: positive unless a solid is inside out. A solid whose faces are all
+  //! whole polynomial B-spline surfaces (as build_brep makes them) by exact Gauss quadrature of
+  //! the divergence theorem over each face's knot spans, others by BRepGProp; both agree to
+  //! round-off (general_solid_volume).
   double volume = 0;
   //! Edges on one face only (seam and degenerate edges excluded).
   std::size_t free_edges = 0;
@@ -40,6 +43,11 @@ class BrepShape {
  private:
   std::unique_ptr<Impl> impl_;
 };
+
+//! Sum of the solids' volumes by BRepGProp alone, the general integration summarize_shape falls
+//! back to: its fixed Gauss rule (relative_error 0; on fitted bicubic faces a few 1e-6 off the
+//! exact value) or its adaptive one to the given relative error (much slower).
+double general_solid_volume(const BrepShape& shape, double relative_error = 0);
 
 //! Counts the shape's faces, shells, solids and free edges and checks it with BRepCheck_Analyzer.
 ShapeSummary summarize_shape(const BrepShape& shape);
