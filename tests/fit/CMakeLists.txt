@@ -3,3 +3,4 @@ meshfit_test(patch_fitter_test SOURCES patch_fitter_test.cpp fit_test_meshes.cpp
 meshfit_test(fit_patches_test SOURCES fit_patches_test.cpp fit_test_meshes.cpp DEPS TBB::tbb)
 meshfit_test(fit_input_test SOURCES fit_input_test.cpp fit_test_meshes.cpp)
 meshfit_test(multilevel_solver_test SOURCES multilevel_solver_test.cpp)
+meshfit_test(supernodal_cholesky_test SOURCES supernodal_cholesky_test.cpp)

@@ -4,5 +4,6 @@ meshfit_module(fit
     multilevel_solver.cpp
     parametrize.cpp
     patch_fitter.cpp
+    supernodal_cholesky.cpp
     fit_patches.cpp
   DEPS meshfit_spline meshfit_layout TBB::tbb)

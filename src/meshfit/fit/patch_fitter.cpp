@@ -471,13 +471,9 @@ void PatchFitter::add_curves(double* values, Eigen::MatrixX3d& rhs) const {
 }
 
 Eigen::MatrixX3d PatchFitter::factorize_and_solve(const Eigen::MatrixX3d& rhs) {
-  if (!analyzed_) {
-    llt_.analyzePattern(matrix_);
-    analyzed_ = true;
-  }
-  llt_.factorize(matrix_);
-  if (llt_.info() != Eigen::Success) throw not_positive_definite();
-  Eigen::MatrixX3d x = llt_.solve(rhs);
+  if (!cholesky_.analyzed()) cholesky_.analyze_pattern(matrix_);
+  if (!cholesky_.factorize(matrix_)) throw not_positive_definite();
+  Eigen::MatrixX3d x = cholesky_.solve(rhs);
   if (!x.allFinite()) throw SolverError("fit: the least-squares solution is not finite");
   return x;
 }

@@ -10,12 +10,12 @@
 #include <vector>
 
 #include <Eigen/Dense>
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
 #include "meshfit/core/error.h"
 #include "meshfit/core/types.h"
 #include "meshfit/fit/fit_input.h"
+#include "meshfit/fit/supernodal_cholesky.h"
 #include "meshfit/spline/uniform_basis.h"
 
 namespace meshfit {
@@ -79,7 +79,8 @@ struct FixedUnknowns {
 //! sides (its natural boundary condition), a bias of about smoothing * h^2 * |S_uu| there.
 //!
 //! The normal matrix depends on the parameters: each `solve` re-assembles and refactorizes it
-//! numerically, reusing the fill-reducing ordering and symbolic factorization of the first call.
+//! numerically (SupernodalCholesky, AMD ordering), reusing the ordering and symbolic analysis of
+//! the first call.
 //! Each patch's interior unknowns couple only to that patch: where a patch has at most 484 of them
 //! (n <= 24) they are eliminated per patch (static condensation, dense Cholesky, in parallel) and
 //! only the corners' and curves' unknowns form the sparse system.
@@ -161,8 +162,7 @@ class PatchFitter {
   };
   std::vector<FixedEntry> fixed_entries_;
   Eigen::SparseMatrix<double> matrix_;  //!< lower triangle of the normal matrix
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> llt_;
-  bool analyzed_ = false;
+  SupernodalCholesky cholesky_;  //!< of matrix_; analyzed at the first solve
   double assembly_seconds_ = 0;
   double solve_seconds_ = 0;
 };

@@ -1,0 +1,64 @@
+#pragma once
+//! \file
+//! Sparse Cholesky factorization A = P^T L L^T P of a symmetric positive definite matrix, by
+//! supernodes: columns of L with the same structure below their diagonal block are stored as one
+//! dense column-major block and factorized with dense kernels (left-looking: each supernode
+//! gathers the updates of the supernodes below it in a fixed order, then a dense Cholesky of its
+//! diagonal block and a triangular solve of the rest). The fit's boundary systems (patch networks
+//! after static condensation) are made of dense per-patch blocks, so most of the work lands in
+//! dense products, several times faster than Eigen's SimplicialLLT (one scalar column at a time)
+//! with the same ordering (Eigen's AMD) and so the same fill.
+//! The analysis (ordering, elimination tree, supernodes, the update lists and where each matrix
+//! entry goes) is done once per pattern; `factorize` is then numeric only. Single-threaded,
+//! fixed order: the same values give bitwise the same factor.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+
+namespace meshfit {
+
+class SupernodalCholesky {
+ public:
+  using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+  //! Symbolic analysis of the lower triangle of `a` (entries above the diagonal are ignored).
+  //! \pre a is square and compressed, with every diagonal entry stored.
+  void analyze_pattern(const Matrix& a);
+  //! Numeric factorization of `a`, which has the pattern given to analyze_pattern (only the values
+  //! may differ). Returns false when `a` is not (numerically) positive definite.
+  bool factorize(const Matrix& a);
+  //! A^-1 b after a successful factorize.
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
+
+  bool analyzed() const { return analyzed_; }
+  std::size_t n() const { return perm_.size(); }
+  std::size_t factor_nonzeros() const;  //!< stored entries of L (diagonal blocks in full)
+  std::size_t supernodes() const { return first_.empty() ? 0 : first_.size() - 1; }
+
+ private:
+  //! Supernode s covers the permuted columns [first_[s], first_[s + 1]); its block has
+  //! rows_[row_begin_[s] ..] rows: its own columns, then the rows below (sorted), column-major
+  //! at value_begin_[s] with leading dimension = its row count.
+  std::vector<int> first_;
+  std::vector<int> row_begin_;
+  std::vector<int> rows_;
+  std::vector<std::size_t> value_begin_;
+  std::vector<int> snode_;  //!< permuted column -> its supernode
+  //! Supernode t receives updates from (source, q0, q1): the source's below rows [q0, q1) are
+  //! columns of t, listed for t at update_begin_[t] ... in ascending source order.
+  struct Update {
+    int source, q0, q1;
+  };
+  std::vector<int> update_begin_;
+  std::vector<Update> updates_;
+  std::vector<int> perm_;         //!< original index -> permuted
+  std::vector<std::size_t> dest_;  //!< per stored lower entry of a (in storage order): its place in values_, or npos
+  std::vector<double> values_;
+  bool analyzed_ = false;
+  bool factorized_ = false;
+};
+
+}  // namespace meshfit

@@ -1,0 +1,115 @@
+#include "meshfit/fit/supernodal_cholesky.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <Eigen/SparseCholesky>
+
+#include "meshfit/core/error.h"
+
+namespace meshfit {
+namespace {
+
+using Matrix = SupernodalCholesky::Matrix;
+
+//! The lower triangle of a random SPD matrix made like the fit's boundary systems: a sum of dense
+//! SPD blocks (one per "patch") over random overlapping index sets of a k by k grid's neighbours,
+//! plus `shift` on the diagonal.
+Matrix block_spd(int k, int block, unsigned seed, double shift) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  std::uniform_int_distribution<int> cell(0, k * k - 1);
+  const int n = k * k;
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(n, n);
+  for (int b = 0; b < n / 2; ++b) {
+    const int c = cell(rng);
+    std::vector<int> ids;
+    for (int d = 0; d < block; ++d) ids.push_back((c + d * (d % 2 ? 1 : k)) % n);
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    Eigen::MatrixXd g(static_cast<Eigen::Index>(ids.size()), 3);
+    for (Eigen::Index i = 0; i < g.size(); ++i) g.data()[i] = value(rng);
+    const Eigen::MatrixXd local = g * g.transpose();
+    for (std::size_t i = 0; i < ids.size(); ++i)
+      for (std::size_t j = 0; j < ids.size(); ++j) dense(ids[i], ids[j]) += local(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+  }
+  dense.diagonal().array() += shift;
+  const Eigen::MatrixXd lower = dense.triangularView<Eigen::Lower>();
+  Matrix a = lower.sparseView();
+  a.makeCompressed();
+  return a;
+}
+
+TEST(SupernodalCholesky, solves_as_the_simplicial_factorization_within_round_off) {
+  for (const unsigned seed : {1u, 2u, 3u}) {
+    // Given a sparse SPD matrix made of overlapping dense blocks
+    const Matrix a = block_spd(20, 7, seed, 0.5);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> value(-1.0, 1.0);
+    Eigen::MatrixXd b(a.rows(), 3);
+    for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = value(rng);
+    // When it is factorized by supernodes and by Eigen's SimplicialLLT
+    SupernodalCholesky chol;
+    chol.analyze_pattern(a);
+    ASSERT_TRUE(chol.factorize(a));
+    const Eigen::MatrixXd x = chol.solve(b);
+    const Eigen::SimplicialLLT<Matrix, Eigen::Lower, Eigen::AMDOrdering<int>> reference(a);
+    ASSERT_EQ(reference.info(), Eigen::Success);
+    const Eigen::MatrixXd expected = reference.solve(b);
+    // Then both solve it to round-off, with supernodes of more than one column
+    EXPECT_LE((x - expected).norm(), 1e-12 * expected.norm()) << "seed " << seed;
+    EXPECT_LE((a.selfadjointView<Eigen::Lower>() * x - b).norm(), 1e-12 * b.norm());
+    EXPECT_LT(chol.supernodes(), static_cast<std::size_t>(a.rows()));
+  }
+}
+
+TEST(SupernodalCholesky, refactorizes_new_values_on_the_same_pattern) {
+  Matrix a = block_spd(12, 5, 7, 0.5);
+  SupernodalCholesky chol;
+  chol.analyze_pattern(a);
+  ASSERT_TRUE(chol.factorize(a));
+  // New values, same pattern: the solve is that of the new matrix
+  for (Eigen::Index k = 0; k < a.nonZeros(); ++k) a.valuePtr()[k] *= 1.0 + 0.01 * static_cast<double>(k % 7);
+  for (Eigen::Index j = 0; j < a.cols(); ++j) a.coeffRef(j, j) += 1.0;
+  ASSERT_TRUE(chol.factorize(a));
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Ones(a.rows(), 2);
+  const Eigen::MatrixXd x = chol.solve(b);
+  EXPECT_LE((a.selfadjointView<Eigen::Lower>() * x - b).norm(), 1e-12 * b.norm());
+  // The same values give bitwise the same factor and solution
+  SupernodalCholesky again;
+  again.analyze_pattern(a);
+  ASSERT_TRUE(again.factorize(a));
+  EXPECT_EQ(again.solve(b), x);
+}
+
+TEST(SupernodalCholesky, reports_a_matrix_that_is_not_positive_definite) {
+  Matrix a = block_spd(10, 5, 4, 0.5);
+  SupernodalCholesky chol;
+  chol.analyze_pattern(a);
+  a.coeffRef(a.rows() / 2, a.rows() / 2) = -1.0;
+  EXPECT_FALSE(chol.factorize(a));
+  EXPECT_THROW(chol.solve(Eigen::MatrixXd::Ones(a.rows(), 1)), Error);
+  Matrix other = block_spd(11, 5, 4, 0.5);
+  EXPECT_THROW(chol.factorize(other), Error);
+}
+
+TEST(SupernodalCholesky, empty_and_diagonal_matrices) {
+  SupernodalCholesky chol;
+  Matrix empty(0, 0);
+  empty.makeCompressed();
+  chol.analyze_pattern(empty);
+  ASSERT_TRUE(chol.factorize(empty));
+  EXPECT_EQ(chol.solve(Eigen::MatrixXd(0, 3)).rows(), 0);
+  Matrix d(3, 3);
+  d.insert(0, 0) = 4;
+  d.insert(1, 1) = 9;
+  d.insert(2, 2) = 16;
+  d.makeCompressed();
+  chol.analyze_pattern(d);
+  ASSERT_TRUE(chol.factorize(d));
+  EXPECT_TRUE(chol.solve(Eigen::Vector3d(4, 9, 16)).isApprox(Eigen::Vector3d(1, 1, 1), 1e-15));
+}
+
+}  // namespace
+}  // namespace meshfit
