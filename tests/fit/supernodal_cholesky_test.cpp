@@ -64,6 +64,29 @@ TEST(SupernodalCholesky, solves_as_the_simplicial_factorization_within_round_off
   }
 }
 
+TEST(SupernodalCholesky, groups_of_indistinguishable_columns_stay_together) {
+  // Given a matrix whose unknowns come in groups of 3 with equal patterns (A kron a 3x3 SPD block)
+  const Matrix small = block_spd(12, 5, 5, 0.5);
+  const Eigen::Matrix3d k{{2.0, 0.5, 0.1}, {0.5, 3.0, 0.2}, {0.1, 0.2, 4.0}};
+  std::vector<Eigen::Triplet<double, int>> t;
+  for (int j = 0; j < small.outerSize(); ++j)
+    for (Matrix::InnerIterator it(small, j); it; ++it)
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          if (3 * it.row() + a >= 3 * j + b) t.emplace_back(3 * static_cast<int>(it.row()) + a, 3 * j + b, it.value() * k(a, b));
+  Matrix a(3 * small.rows(), 3 * small.cols());
+  a.setFromTriplets(t.begin(), t.end());
+  a.makeCompressed();
+  SupernodalCholesky chol;
+  chol.analyze_pattern(a);
+  ASSERT_TRUE(chol.factorize(a));
+  // Then it solves as SimplicialLLT, each group within one supernode (at most a third as many)
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Ones(a.rows(), 3);
+  const Eigen::SimplicialLLT<Matrix, Eigen::Lower, Eigen::AMDOrdering<int>> reference(a);
+  EXPECT_LE((chol.solve(b) - reference.solve(b)).norm(), 1e-12 * reference.solve(b).norm());
+  EXPECT_LE(chol.supernodes(), static_cast<std::size_t>(small.rows()));
+}
+
 TEST(SupernodalCholesky, refactorizes_new_values_on_the_same_pattern) {
   Matrix a = block_spd(12, 5, 7, 0.5);
   SupernodalCholesky chol;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <span>
 
 #include <Eigen/OrderingMethods>
 
@@ -15,19 +16,118 @@ constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
 using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 using ConstBlock = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 
+//! The full symmetric pattern of the lower triangle of `a` (values 1), rows sorted.
+SupernodalCholesky::Matrix symmetric_pattern(const SupernodalCholesky::Matrix& a) {
+  const int n = static_cast<int>(a.cols());
+  std::vector<int> count(static_cast<std::size_t>(n) + 1, 0);
+  for (int j = 0; j < n; ++j)
+    for (Eigen::Index k = a.outerIndexPtr()[j]; k < a.outerIndexPtr()[j + 1]; ++k) {
+      const int i = a.innerIndexPtr()[k];
+      if (i < j) continue;
+      ++count[static_cast<std::size_t>(j) + 1];
+      if (i != j) ++count[static_cast<std::size_t>(i) + 1];
+    }
+  for (int j = 0; j < n; ++j) count[static_cast<std::size_t>(j) + 1] += count[static_cast<std::size_t>(j)];
+  SupernodalCholesky::Matrix full(n, n);
+  full.resizeNonZeros(count.back());
+  std::copy(count.begin(), count.end(), full.outerIndexPtr());
+  // Column c gets its mirrored entries (rows < c) while the earlier columns are visited, then its
+  // own: ascending either way.
+  for (int j = 0; j < n; ++j)
+    for (Eigen::Index k = a.outerIndexPtr()[j]; k < a.outerIndexPtr()[j + 1]; ++k) {
+      const int i = a.innerIndexPtr()[k];
+      if (i < j) continue;
+      full.innerIndexPtr()[count[static_cast<std::size_t>(j)]++] = i;
+      if (i != j) full.innerIndexPtr()[count[static_cast<std::size_t>(i)]++] = j;
+    }
+  std::fill(full.valuePtr(), full.valuePtr() + full.nonZeros(), 1.0);
+  return full;
+}
+
+//! Group of each column of the symmetric pattern `full` (diagonal stored): columns with equal
+//! patterns share one, numbered in order of their first column.
+std::vector<int> indistinguishable_groups(const SupernodalCholesky::Matrix& full) {
+  const int n = static_cast<int>(full.cols());
+  auto rows = [&](int j) { return std::span<const int>(full.innerIndexPtr() + full.outerIndexPtr()[j], full.innerIndexPtr() + full.outerIndexPtr()[j + 1]); };
+  std::vector<std::pair<std::uint64_t, int>> keyed(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (const int r : rows(j)) h = (h ^ static_cast<std::uint64_t>(r)) * 1099511628211ull;
+    keyed[static_cast<std::size_t>(j)] = {h, j};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int> group(static_cast<std::size_t>(n), -1), leader(static_cast<std::size_t>(n), -1);
+  for (std::size_t b = 0; b < keyed.size();) {
+    std::size_t e = b;
+    while (e < keyed.size() && keyed[e].first == keyed[b].first) ++e;
+    // Within one hash, each column joins the first earlier one with the same rows.
+    for (std::size_t i = b; i < e; ++i) {
+      const int j = keyed[i].second;
+      leader[static_cast<std::size_t>(j)] = j;
+      for (std::size_t k = b; k < i; ++k) {
+        const int c = keyed[k].second;
+        if (leader[static_cast<std::size_t>(c)] == c && std::ranges::equal(rows(c), rows(j))) {
+          leader[static_cast<std::size_t>(j)] = c;
+          break;
+        }
+      }
+    }
+    b = e;
+  }
+  int n_groups = 0;
+  for (int j = 0; j < n; ++j) {
+    const int l = leader[static_cast<std::size_t>(j)];
+    group[static_cast<std::size_t>(j)] = l == j ? n_groups++ : group[static_cast<std::size_t>(l)];
+  }
+  return group;
+}
+
 }  // namespace
 
 void SupernodalCholesky::analyze_pattern(const Matrix& a) {
   MESHFIT_ENSURE(a.rows() == a.cols() && a.isCompressed(), "supernodal Cholesky: a square compressed matrix");
   const int n = static_cast<int>(a.rows());
-  // The ordering Eigen's SimplicialLLT uses: AMD on the full symmetric pattern.
+  // AMD (Eigen's, as SimplicialLLT's) on the quotient graph of indistinguishable columns (equal
+  // patterns with the diagonal: a curve's interior unknowns), each group's columns kept together
+  // in ascending order: much cheaper than AMD on all columns, and such groups become supernodes.
   perm_.assign(static_cast<std::size_t>(n), 0);
   if (n > 0) {
-    Matrix full;
-    full = a.selfadjointView<Eigen::Lower>();
+    const Matrix full = symmetric_pattern(a);
+    const std::vector<int> group = indistinguishable_groups(full);
+    const int n_groups = group.empty() ? 0 : *std::max_element(group.begin(), group.end()) + 1;
+    std::vector<int> representative(static_cast<std::size_t>(n_groups), -1);
+    for (int j = 0; j < n; ++j)
+      if (representative[static_cast<std::size_t>(group[static_cast<std::size_t>(j)])] < 0) representative[static_cast<std::size_t>(group[static_cast<std::size_t>(j)])] = j;
+    // The quotient graph's pattern, sorted rows.
+    std::vector<int> outer(1, 0), inner, seen(static_cast<std::size_t>(n_groups), -1);
+    for (int g = 0; g < n_groups; ++g) {
+      const std::size_t begin = inner.size();
+      for (Matrix::InnerIterator it(full, representative[static_cast<std::size_t>(g)]); it; ++it) {
+        const int h = group[static_cast<std::size_t>(it.row())];
+        if (seen[static_cast<std::size_t>(h)] != g) {
+          seen[static_cast<std::size_t>(h)] = g;
+          inner.push_back(h);
+        }
+      }
+      std::sort(inner.begin() + static_cast<std::ptrdiff_t>(begin), inner.end());
+      outer.push_back(static_cast<int>(inner.size()));
+    }
+    Matrix quotient(n_groups, n_groups);
+    quotient.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+    std::copy(outer.begin(), outer.end(), quotient.outerIndexPtr());
+    std::copy(inner.begin(), inner.end(), quotient.innerIndexPtr());
+    std::fill(quotient.valuePtr(), quotient.valuePtr() + inner.size(), 1.0);
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;  // order.indices()[new] = old
-    Eigen::AMDOrdering<int>()(full, order);
-    for (int k = 0; k < n; ++k) perm_[static_cast<std::size_t>(order.indices()[k])] = k;
+    Eigen::AMDOrdering<int>()(quotient, order);
+    std::vector<int> group_start(static_cast<std::size_t>(n_groups) + 1, 0);
+    for (int j = 0; j < n; ++j) ++group_start[static_cast<std::size_t>(group[static_cast<std::size_t>(j)]) + 1];
+    std::vector<int> at(static_cast<std::size_t>(n_groups), 0);  // first new index of each group
+    for (int k = 0, next = 0; k < n_groups; ++k) {
+      const int g = order.indices()[k];
+      at[static_cast<std::size_t>(g)] = next;
+      next += group_start[static_cast<std::size_t>(g) + 1];
+    }
+    for (int j = 0; j < n; ++j) perm_[static_cast<std::size_t>(j)] = at[static_cast<std::size_t>(group[static_cast<std::size_t>(j)])]++;
   }
   // Below-diagonal rows of each permuted column of A.
   std::vector<std::vector<int>> below(static_cast<std::size_t>(n));
@@ -51,10 +151,10 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
         s.push_back(r);
       }
     };
-    for (const int r : below[static_cast<std::size_t>(j)]) add(r);
     for (const int c : children[static_cast<std::size_t>(j)])
       for (const int r : structure[static_cast<std::size_t>(c)]) add(r);
-    std::sort(s.begin(), s.end());
+    for (const int r : below[static_cast<std::size_t>(j)]) add(r);
+    if (!std::is_sorted(s.begin(), s.end())) std::sort(s.begin(), s.end());
     if (!s.empty()) {
       parent[static_cast<std::size_t>(j)] = s.front();
       children[static_cast<std::size_t>(s.front())].push_back(j);

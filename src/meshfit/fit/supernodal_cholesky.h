@@ -6,8 +6,10 @@
 //! gathers the updates of the supernodes below it in a fixed order, then a dense Cholesky of its
 //! diagonal block and a triangular solve of the rest). The fit's boundary systems (patch networks
 //! after static condensation) are made of dense per-patch blocks, so most of the work lands in
-//! dense products, several times faster than Eigen's SimplicialLLT (one scalar column at a time)
-//! with the same ordering (Eigen's AMD) and so the same fill.
+//! dense products, several times faster than Eigen's SimplicialLLT (one scalar column at a time).
+//! The ordering is Eigen's AMD on the quotient graph of indistinguishable columns (equal patterns,
+//! such as a curve's interior unknowns), which keeps each group together and costs a fraction of
+//! AMD on all columns (on bunny00's boundary system: 1,024 groups for 4,448 columns, the same fill).
 //! The analysis (ordering, elimination tree, supernodes, the update lists and where each matrix
 //! entry goes) is done once per pattern; `factorize` is then numeric only. Single-threaded,
 //! fixed order: the same values give bitwise the same factor.
