@@ -483,7 +483,13 @@ std::vector<Vec3> PatchFitter::solve_condensed(std::chrono::steady_clock::time_p
   const std::size_t n_patches = map_.patch.size();
   const auto nn = static_cast<Eigen::Index>(n * n);
   const auto nbl = static_cast<Eigen::Index>(boundary_local_.size()), ni = static_cast<Eigen::Index>(interior_local_.size());
-  // Per patch: the dense local system from the half band, its interior eliminated.
+  // Per patch: the dense local system from the half band, interior unknowns first, its interior
+  // eliminated: D_II = L L^T, X = L^-1 D_IB, y = L^-1 r_I, Schur complement D_BB - X^T X (lower
+  // triangle), reduced right-hand side r_B - X^T y.
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(nn));
+  for (Eigen::Index k = 0; k < ni; ++k) order[static_cast<std::size_t>(interior_local_[static_cast<std::size_t>(k)])] = k;
+  for (Eigen::Index k = 0; k < nbl; ++k) order[static_cast<std::size_t>(boundary_local_[static_cast<std::size_t>(k)])] = ni + k;
+  condensed_l_.resize(n_patches);
   condensed_x_.resize(n_patches);
   condensed_y_.resize(n_patches);
   std::vector<Eigen::MatrixXd> schur(n_patches);
@@ -492,19 +498,28 @@ std::vector<Vec3> PatchFitter::solve_condensed(std::chrono::steady_clock::time_p
   tbb::parallel_for(std::size_t{0}, n_patches, [&](std::size_t q) {
     Eigen::MatrixXd d = Eigen::MatrixXd::Zero(nn, nn);
     const auto& a = patch_a_[q];
-    for_each_half_band_pair(n, p, [&](int x, int y, std::size_t e) { d(x, y) = d(y, x) = a[e]; });
+    for_each_half_band_pair(n, p, [&](int x, int y, std::size_t e) {
+      d(order[static_cast<std::size_t>(x)], order[static_cast<std::size_t>(y)]) = d(order[static_cast<std::size_t>(y)], order[static_cast<std::size_t>(x)]) = a[e];
+    });
     Eigen::MatrixX3d r(nn, 3);
-    for (Eigen::Index k = 0; k < nn; ++k) r.row(k) = patch_r_[q][static_cast<std::size_t>(k)].transpose();
-    const Eigen::MatrixXd d_ii = d(interior_local_, interior_local_), d_ib = d(interior_local_, boundary_local_);
-    const Eigen::LLT<Eigen::MatrixXd> llt(d_ii);
+    for (Eigen::Index k = 0; k < nn; ++k) r.row(order[static_cast<std::size_t>(k)]) = patch_r_[q][static_cast<std::size_t>(k)].transpose();
+    Eigen::Ref<Eigen::MatrixXd> d_ii = d.topLeftCorner(ni, ni);
+    const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(d_ii);
     if (llt.info() != Eigen::Success) {
       failed[q] = 1;
       return;
     }
-    condensed_x_[q] = llt.solve(d_ib);
-    condensed_y_[q] = llt.solve(r(interior_local_, Eigen::all));
-    schur[q] = d(boundary_local_, boundary_local_) - d_ib.transpose() * condensed_x_[q];
-    reduced_rhs[q] = r(boundary_local_, Eigen::all) - d_ib.transpose() * condensed_y_[q];
+    const auto l = d.topLeftCorner(ni, ni).triangularView<Eigen::Lower>();
+    auto x = d.topRightCorner(ni, nbl);
+    auto y = r.topRows(ni);
+    l.solveInPlace(x);
+    l.solveInPlace(y);
+    d.bottomRightCorner(nbl, nbl).selfadjointView<Eigen::Lower>().rankUpdate(x.transpose(), -1.0);
+    schur[q] = d.bottomRightCorner(nbl, nbl);
+    reduced_rhs[q] = r.bottomRows(nbl) - x.transpose() * y;
+    condensed_l_[q] = d.topLeftCorner(ni, ni);
+    condensed_x_[q] = x;
+    condensed_y_[q] = y;
   });
   if (std::find(failed.begin(), failed.end(), 1) != failed.end()) throw not_positive_definite();
   // The boundary system, summed in a fixed order.
@@ -532,7 +547,8 @@ std::vector<Vec3> PatchFitter::solve_condensed(std::chrono::steady_clock::time_p
     Eigen::MatrixX3d local_b(nbl, 3);
     for (Eigen::Index a = 0; a < nbl; ++a)
       local_b.row(a) = xb.row(map_.patch[q][static_cast<std::size_t>(boundary_local_[static_cast<std::size_t>(a)])]);
-    const Eigen::MatrixX3d xi = condensed_y_[q] - condensed_x_[q] * local_b;
+    Eigen::MatrixX3d xi = condensed_y_[q] - condensed_x_[q] * local_b;
+    condensed_l_[q].triangularView<Eigen::Lower>().transpose().solveInPlace(xi);
     for (Eigen::Index k = 0; k < ni; ++k)
       result[static_cast<std::size_t>(map_.patch[q][static_cast<std::size_t>(interior_local_[static_cast<std::size_t>(k)])])] = xi.row(k).transpose();
   });

@@ -140,8 +140,9 @@ class PatchFitter {
   bool condensed_ = false;
   std::size_t n_boundary_ = 0;
   std::vector<int> boundary_local_, interior_local_;  //!< local indices i * n + j, ascending
-  std::vector<Eigen::MatrixXd> condensed_x_;   //!< per patch: D_II^-1 D_IB
-  std::vector<Eigen::MatrixX3d> condensed_y_;  //!< per patch: D_II^-1 r_I
+  std::vector<Eigen::MatrixXd> condensed_l_;   //!< per patch: L, D_II = L L^T (lower triangle)
+  std::vector<Eigen::MatrixXd> condensed_x_;   //!< per patch: L^-1 D_IB
+  std::vector<Eigen::MatrixX3d> condensed_y_;  //!< per patch: L^-1 r_I (interiors: L^-T (y - X x_B))
   UniformBasis basis_;
   std::vector<double> lambda_;
   std::vector<double> fairness_;  //!< n^2 by half_band() local thin-plate band, the same for every patch
