@@ -14,6 +14,8 @@
 #include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
+#include "meshfit/fit/parallel_rows.h"
+
 namespace meshfit {
 
 namespace {
@@ -67,37 +69,6 @@ std::vector<std::int32_t> aggregate(const Matrix& a, std::int32_t& n_aggregates)
   return joined;
 }
 
-//! Rows [begin, end) of a compressed matrix built in parallel: `fill(i, inner, value)` writes row
-//! i's entries from the given pointers and returns their count, at most `slot[i + 1] - slot[i]`;
-//! then the rows are moved together in order (the result does not depend on the thread count).
-template <class Fill>
-void fill_rows_in_parallel(Matrix& m, const std::vector<int>& slot, Fill fill) {
-  const auto n = static_cast<Eigen::Index>(slot.size()) - 1;
-  m.resizeNonZeros(slot.back());
-  int* outer = m.outerIndexPtr();
-  int* inner = m.innerIndexPtr();
-  double* value = m.valuePtr();
-  std::vector<int> count(static_cast<std::size_t>(n));
-  tbb::this_task_arena::isolate([&] {
-    tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, 2048), [&](const tbb::blocked_range<Eigen::Index>& rows) {
-      for (Eigen::Index i = rows.begin(); i != rows.end(); ++i) {
-        const auto at = static_cast<std::size_t>(slot[static_cast<std::size_t>(i)]);
-        count[static_cast<std::size_t>(i)] = fill(i, inner + at, value + at);
-      }
-    });
-  });
-  int nnz = 0;
-  outer[0] = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const int from = slot[static_cast<std::size_t>(i)], c = count[static_cast<std::size_t>(i)];
-    std::copy_n(inner + from, c, inner + nnz);
-    std::copy_n(value + from, c, value + nnz);
-    nnz += c;
-    outer[i + 1] = nnz;
-  }
-  m.resizeNonZeros(nnz);
-}
-
 //! P = (I - w D^-1 A) P0, w = 2/3, P0 the aggregates' indicator, written row by row: row i holds
 //! agg[i] with 1 and agg[j] with -w a_ij / a_ii for each entry of A's row, those of one aggregate
 //! summed in that order (as a triplet list would sum them).
@@ -111,8 +82,9 @@ Matrix smoothed_prolongation(const Matrix& a, const Vector& inv_diagonal, const 
   std::vector<int> slot(static_cast<std::size_t>(n) + 1);
   for (Eigen::Index i = 0; i <= n; ++i) slot[static_cast<std::size_t>(i)] = outer[i] + static_cast<int>(i);
   Matrix p(n, n_coarse);
-  fill_rows_in_parallel(p, slot, [&](Eigen::Index i, int* p_inner, double* p_value) {
-    // Row i as (column, value) pairs, stably insertion-sorted by column (rows are short).
+  // Row i as (column, value) pairs, stably insertion-sorted by column (rows are short).
+  auto fill_row = [&](std::size_t row, int* p_inner, double* p_value) {
+    const auto i = static_cast<Eigen::Index>(row);
     const int length = outer[i + 1] - outer[i] + 1;
     p_inner[0] = agg[static_cast<std::size_t>(i)];
     p_value[0] = 1.0;
@@ -136,7 +108,8 @@ Matrix smoothed_prolongation(const Matrix& a, const Vector& inv_diagonal, const 
       ++nnz;
     }
     return nnz;
-  });
+  };
+  detail::fill_rows_in_parallel(p, slot, [&] { return fill_row; });
   return p;
 }
 

@@ -11,11 +11,11 @@
 #include <Eigen/SparseLU>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "meshfit/core/assert.h"
 #include "meshfit/core/error.h"
 #include "meshfit/fit/multilevel_solver.h"
+#include "meshfit/fit/parallel_rows.h"
 #include "meshfit/fit/vertex_index.h"
 
 namespace meshfit {
@@ -288,87 +288,73 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   // a, b the angles at i next to edge ij; each face adds its angle's half-tangent to both edges at i.
   // Each row is gathered from the vertex's fan (an interior vertex's faces are all the patch's, and
   // each neighbour is one outgoing halfedge) and written straight into the compressed matrix. The rows
-  // are built in parallel, each into a slot of its vertex's valence + 1 entries (a closed fan has
-  // as many neighbours as faces), then moved together in row order.
+  // are built in parallel (fill_rows_in_parallel), each into a slot of its vertex's valence + 1
+  // entries (a closed fan has as many neighbours as faces).
   MultilevelSolver::Matrix a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-  std::vector<int> slot(m + 1, 0), count(m, 0);
+  std::vector<int> slot(m + 1, 0);
   for (std::size_t row = 0; row < m; ++row) {
     int valence = 0;
     mesh.for_each_outgoing(disk.vertices[nb + row], [&](Halfedge) { ++valence; });
     slot[row + 1] = slot[row] + valence + 1;
   }
-  a.resizeNonZeros(slot[m]);
-  int* outer = a.outerIndexPtr();
-  int* inner = a.innerIndexPtr();
-  double* values = a.valuePtr();
-  // Isolated: a thread waiting here runs no other patch's task (index is this thread's).
-  tbb::this_task_arena::isolate([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m, 1024), [&](const tbb::blocked_range<std::size_t>& rows) {
-      // The fan of vertex i by outgoing halfedge, in the rotation's order: neighbour t, the edge to
-      // it and its length, and the weight gathered for it; face t is (i, neighbour t, next[t]).
-      std::vector<std::size_t> neighbour, next, other_edge;
-      std::vector<Vec3> edge;
-      std::vector<double> inv_length, length, half_tan, weight;
-      std::vector<std::pair<std::int32_t, double>> entries;  // the row, by column
-      for (std::size_t row = rows.begin(); row != rows.end(); ++row) {
-        const std::size_t i = nb + row;
-        const Vertex vi = disk.vertices[i];
-        const Vec3& xi = mesh.position(vi);
-        neighbour.clear(), next.clear(), edge.clear();
-        mesh.for_each_outgoing(vi, [&](Halfedge h) {
-          neighbour.push_back(static_cast<std::size_t>(index[mesh.to_vertex(h)]));
-          next.push_back(static_cast<std::size_t>(index[mesh.to_vertex(mesh.next(h))]));
-          edge.push_back(mesh.position(disk.vertices[neighbour.back()]) - xi);
-        });
-        // Independent passes (square roots and divisions overlap): edge lengths, each face's
-        // half-tangent, then the weights.
-        const std::size_t valence = neighbour.size();
-        length.resize(valence), inv_length.resize(valence), half_tan.resize(valence), other_edge.resize(valence);
-        for (std::size_t t = 0; t < valence; ++t) {
-          length[t] = edge[t].norm();
-          inv_length[t] = 1.0 / std::max(length[t], std::numeric_limits<double>::min());
-        }
-        for (std::size_t t = 0; t < valence; ++t) {
-          // The face's other edge at i: the next halfedge of the rotation, else found by its vertex.
-          std::size_t u = t + 1 == valence ? 0 : t + 1;
-          if (neighbour[u] != next[t]) u = static_cast<std::size_t>(std::find(neighbour.begin(), neighbour.end(), next[t]) - neighbour.begin());
-          MESHFIT_ENSURE(u < valence, "an interior vertex's fan is closed");
-          other_edge[t] = u;
-          const double denom = length[t] * length[u] + edge[t].dot(edge[u]);
-          half_tan[t] = denom > 0 ? edge[t].cross(edge[u]).norm() / denom : 1e12;
-        }
-        weight.assign(valence, 0.0);
-        for (std::size_t t = 0; t < valence; ++t) {
-          weight[t] += half_tan[t] * inv_length[t];
-          weight[other_edge[t]] += half_tan[t] * inv_length[other_edge[t]];
-        }
-        double diagonal = 0;
-        for (std::size_t t = 0; t < valence; ++t) diagonal += weight[t];
-        entries.assign(1, {static_cast<std::int32_t>(row), diagonal});
-        for (std::size_t t = 0; t < valence; ++t) {
-          const std::size_t other = neighbour[t];
-          if (other < nb) rhs.row(static_cast<Eigen::Index>(row)) += weight[t] * uv[other].transpose();
-          else entries.emplace_back(static_cast<std::int32_t>(other - nb), -weight[t]);
-        }
-        // Insertion sort by column (rows are short; no column repeats).
-        for (std::size_t k = 1; k < entries.size(); ++k)
-          for (std::size_t q = k; q > 0 && entries[q - 1].first > entries[q].first; --q) std::swap(entries[q - 1], entries[q]);
-        MESHFIT_ENSURE(static_cast<int>(entries.size()) <= slot[row + 1] - slot[row], "mean-value row within its slot");
-        int at = slot[row];
-        for (const auto& [col, value] : entries) inner[at] = col, values[at] = value, ++at;
-        count[row] = static_cast<int>(entries.size());
+  // A chunk's row builder, with its scratch: the fan of vertex i by outgoing halfedge, in the
+  // rotation's order (neighbour t, the edge to it, its length and the weight gathered for it; face t
+  // is (i, neighbour t, next[t])), and the row by column. `index` is this thread's (the fill is
+  // isolated).
+  auto make_fill = [&] {
+    return [&, neighbour = std::vector<std::size_t>(), next = std::vector<std::size_t>(), other_edge = std::vector<std::size_t>(),
+            edge = std::vector<Vec3>(), inv_length = std::vector<double>(), length = std::vector<double>(),
+            half_tan = std::vector<double>(), weight = std::vector<double>(),
+            entries = std::vector<std::pair<std::int32_t, double>>()](std::size_t row, int* inner, double* values) mutable {
+      const std::size_t i = nb + row;
+      const Vertex vi = disk.vertices[i];
+      const Vec3& xi = mesh.position(vi);
+      neighbour.clear(), next.clear(), edge.clear();
+      mesh.for_each_outgoing(vi, [&](Halfedge h) {
+        neighbour.push_back(static_cast<std::size_t>(index[mesh.to_vertex(h)]));
+        next.push_back(static_cast<std::size_t>(index[mesh.to_vertex(mesh.next(h))]));
+        edge.push_back(mesh.position(disk.vertices[neighbour.back()]) - xi);
+      });
+      // Independent passes (square roots and divisions overlap): edge lengths, each face's
+      // half-tangent, then the weights.
+      const std::size_t valence = neighbour.size();
+      length.resize(valence), inv_length.resize(valence), half_tan.resize(valence), other_edge.resize(valence);
+      for (std::size_t t = 0; t < valence; ++t) {
+        length[t] = edge[t].norm();
+        inv_length[t] = 1.0 / std::max(length[t], std::numeric_limits<double>::min());
       }
-    });
-  });
-  int nnz = 0;
-  outer[0] = 0;
-  for (std::size_t row = 0; row < m; ++row) {
-    std::copy_n(inner + slot[row], count[row], inner + nnz);
-    std::copy_n(values + slot[row], count[row], values + nnz);
-    nnz += count[row];
-    outer[row + 1] = nnz;
-  }
-  a.resizeNonZeros(nnz);
+      for (std::size_t t = 0; t < valence; ++t) {
+        // The face's other edge at i: the next halfedge of the rotation, else found by its vertex.
+        std::size_t u = t + 1 == valence ? 0 : t + 1;
+        if (neighbour[u] != next[t]) u = static_cast<std::size_t>(std::find(neighbour.begin(), neighbour.end(), next[t]) - neighbour.begin());
+        MESHFIT_ENSURE(u < valence, "an interior vertex's fan is closed");
+        other_edge[t] = u;
+        const double denom = length[t] * length[u] + edge[t].dot(edge[u]);
+        half_tan[t] = denom > 0 ? edge[t].cross(edge[u]).norm() / denom : 1e12;
+      }
+      weight.assign(valence, 0.0);
+      for (std::size_t t = 0; t < valence; ++t) {
+        weight[t] += half_tan[t] * inv_length[t];
+        weight[other_edge[t]] += half_tan[t] * inv_length[other_edge[t]];
+      }
+      double diagonal = 0;
+      for (std::size_t t = 0; t < valence; ++t) diagonal += weight[t];
+      entries.assign(1, {static_cast<std::int32_t>(row), diagonal});
+      for (std::size_t t = 0; t < valence; ++t) {
+        const std::size_t other = neighbour[t];
+        if (other < nb) rhs.row(static_cast<Eigen::Index>(row)) += weight[t] * uv[other].transpose();
+        else entries.emplace_back(static_cast<std::int32_t>(other - nb), -weight[t]);
+      }
+      // Insertion sort by column (rows are short; no column repeats).
+      for (std::size_t k = 1; k < entries.size(); ++k)
+        for (std::size_t q = k; q > 0 && entries[q - 1].first > entries[q].first; --q) std::swap(entries[q - 1], entries[q]);
+      MESHFIT_ENSURE(static_cast<int>(entries.size()) <= slot[row + 1] - slot[row], "mean-value row within its slot");
+      int at = 0;
+      for (const auto& [col, value] : entries) inner[at] = col, values[at] = value, ++at;
+      return at;
+    };
+  };
+  detail::fill_rows_in_parallel(a, slot, make_fill);
   // Stores x (clamped to the square) and counts the folds.
   auto store = [&](const Eigen::MatrixX2d& x) {
     for (std::size_t i = 0; i < m; ++i)
