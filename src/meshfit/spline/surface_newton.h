@@ -26,21 +26,28 @@ inline double rounding_noise(double f, const Vec3& q, const Vec3& p) {
   return 8.0 * eps * (f + std::sqrt(f) * std::max(q.lpNorm<Eigen::Infinity>(), p.lpNorm<Eigen::Infinity>()));
 }
 
-enum class LineSearch { accepted, converged };
+enum class LineSearch {
+  full_step,     //!< the full step decreased (or kept) the distance
+  shorter_step,  //!< a halved step did
+  too_small,     //!< the full step itself is below the tolerance
+  no_decrease,   //!< every step down to the tolerance (or 60 halvings) moved away
+};
+inline bool moved(LineSearch r) { return r == LineSearch::full_step || r == LineSearch::shorter_step; }
 
-// Moves s along (du, dv), halving until |S - q|^2 does not grow; `converged` when the step
-// falls below the tolerance first. The full step is tried with derivatives, which the next
-// Newton iteration reuses when it is accepted (`derivatives` then holds them).
+// Moves s along (du, dv), halving until |S - q|^2 does not grow. The full step is tried with
+// derivatives when `with_derivatives` (the next Newton iteration reuses them when it is accepted:
+// `derivatives` then holds them and `have_derivatives` is set), the halved ones with the point alone.
 template <class Surface>
-LineSearch line_search(const Surface& surface, const Vec3& q, double du, double dv, double tol_u,
-                       double tol_v, SurfaceState& s, SurfaceDerivatives& derivatives, bool& have_derivatives) {
+LineSearch line_search(const Surface& surface, const Vec3& q, double du, double dv, double tol_u, double tol_v,
+                       bool with_derivatives, SurfaceState& s, SurfaceDerivatives& derivatives, bool& have_derivatives) {
   double t = 1.0;
   for (int halving = 0; halving < 60; ++halving, t *= 0.5) {
     const double un = std::clamp(s.u + t * du, surface.u_min(), surface.u_max());
     const double vn = std::clamp(s.v + t * dv, surface.v_min(), surface.v_max());
-    if (std::abs(un - s.u) <= tol_u && std::abs(vn - s.v) <= tol_v) return LineSearch::converged;
+    if (std::abs(un - s.u) <= tol_u && std::abs(vn - s.v) <= tol_v) return halving == 0 ? LineSearch::too_small : LineSearch::no_decrease;
+    const bool full_derivatives = halving == 0 && with_derivatives;
     Vec3 pn;
-    if (halving == 0) {
+    if (full_derivatives) {
       derivatives = surface.evaluate_derivatives(un, vn);
       pn = derivatives.s;
     } else {
@@ -49,11 +56,11 @@ LineSearch line_search(const Surface& surface, const Vec3& q, double du, double 
     const double fn = (pn - q).squaredNorm();
     if (fn <= s.f + rounding_noise(s.f, q, pn)) {
       s = {un, vn, pn, fn};
-      have_derivatives = halving == 0;
-      return LineSearch::accepted;
+      have_derivatives = full_derivatives;
+      return halving == 0 ? LineSearch::full_step : LineSearch::shorter_step;
     }
   }
-  return LineSearch::converged;
+  return LineSearch::no_decrease;
 }
 
 //! refine_closest_point (bspline_surface.h) for any surface type with evaluate, evaluate_derivatives
@@ -120,32 +127,24 @@ SurfaceClosestPoint surface_newton(const Surface& surface, const Vec3& query, do
       step_u = -gu / scale;
       step_v = -gv / scale;
     }
-    if (std::abs(step_u) <= options.final_step * (hi_u - lo_u) && std::abs(step_v) <= options.final_step * (hi_v - lo_v)) {
-      // A last step: the point alone, kept if it is no farther.
-      const double un = std::clamp(s.u + step_u, lo_u, hi_u), vn = std::clamp(s.v + step_v, lo_v, hi_v);
-      if (std::abs(un - s.u) <= tol_u && std::abs(vn - s.v) <= tol_v) break;
-      const Vec3 pn = surface.evaluate(un, vn);
-      const double fn = (pn - query).squaredNorm();
-      if (fn <= s.f + rounding_noise(s.f, query, pn)) {
-        s = {un, vn, pn, fn};
-        break;
-      }
-    }
+    // A step this small is the last (options.final_step): tried with the point alone, and kept
+    // without a further iteration when it does not move away.
+    const bool last = std::abs(step_u) <= options.final_step * (hi_u - lo_u) && std::abs(step_v) <= options.final_step * (hi_v - lo_v);
     SurfaceState next = s;
     SurfaceDerivatives d_next;
-    if (line_search(surface, query, step_u, step_v, tol_u, tol_v, next, d_next, have_derivatives) ==
-        LineSearch::accepted) {
+    const LineSearch along_model = line_search(surface, query, step_u, step_v, tol_u, tol_v, !last, next, d_next, have_derivatives);
+    if (moved(along_model)) {
       if (have_derivatives) d = d_next;
       s = next;
+      if (last && along_model == LineSearch::full_step) break;
       continue;
     }
+    if (last && along_model == LineSearch::too_small) break;
     // No decrease along the model step: one try along the gradient before giving up.
     const double scale = a_uu + a_vv;
     if (!(scale > 0.0)) break;
     next = s;
-    if (line_search(surface, query, -gu / scale, -gv / scale, tol_u, tol_v, next, d_next, have_derivatives) !=
-        LineSearch::accepted)
-      break;
+    if (!moved(line_search(surface, query, -gu / scale, -gv / scale, tol_u, tol_v, true, next, d_next, have_derivatives))) break;
     if (have_derivatives) d = d_next;
     s = next;
   }
