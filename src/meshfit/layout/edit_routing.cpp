@@ -19,10 +19,7 @@ constexpr double max_tangency = 0.98;
 
 MeshTarget snap_to_mesh(const SurfaceMesh& mesh, const Vec3& p, const std::string& what) {
   const SnappedCorner s = snap_corners(mesh, {CornerPoint{p, what}}).front();
-  MeshTarget t{s.closest, s.face, mesh.vertex(s.face, 0)};
-  for (const Vertex v : mesh.vertices(s.face))
-    if ((mesh.position(v) - s.closest).squaredNorm() < (mesh.position(t.vertex) - s.closest).squaredNorm()) t.vertex = v;
-  return t;
+  return {s.closest, s.face, nearest_vertex_of_face(mesh, s.face, s.closest)};
 }
 
 std::vector<char> base_faces_of(const PatchLayout& layout, const CutLayout& cut, std::span<const PatchId> patches) {
