@@ -121,39 +121,94 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 //! Local normal equations (half band, see PatchFitter::half_band) of the patch points [begin, end),
 //! added to a and r; the degree fixed at compile time (Fixed > 0) or taken from the basis.
+//!
+//! A point in knot cell (iu, iv) with basis values Nu, Nv adds Nu_i Nv_j Nu_k Nv_l = U_ik V_jl to
+//! the entry of local control points (i, j) and (k, l), U and V the m = (p+1)(p+2)/2 distinct
+//! products of its u and of its v values. So the points are summed per cell as the m x m outer
+//! product U V^T (100 products for a cubic, in rows the compiler vectorizes, against 136 scattered
+//! band updates) and the right-hand side as (x Nu_i) Nv_j; each touched cell is added to the band
+//! once at the end (or when its scratch exceeds a bound, for high degrees), in first-touch order.
 template <int Fixed>
 void accumulate_patch_points(const UniformBasis& basis, const FitPoints& points, std::size_t begin, std::size_t end,
                              double* a, Vec3* r) {
-  const int p = Fixed > 0 ? Fixed : basis.degree(), p1 = p + 1, b = 2 * p + 1, half = p1 * b, n = basis.n();
-  std::array<double, max_spline_degree + 1> nu{}, nv{};
-  for (std::size_t k = begin; k < end; ++k) {
-    const Vec2& uv = points.patch_uv[k];
-    const int iu = basis.evaluate(uv.x(), 0, nu), iv = basis.evaluate(uv.y(), 0, nv);
-    // Copies that no pointer reaches (nu and nv went to evaluate by reference), so that the band's
-    // stores need not reload them: the loops unroll and vectorize; the same products and order.
-    const std::array<double, max_spline_degree + 1> cu = nu, cv = nv;
-    const Vec3& x = points.patch_positions[k];
-#pragma GCC unroll 4
-    for (int i = 0; i < p1; ++i)
-#pragma GCC unroll 4
-      for (int j = 0; j < p1; ++j) {
-        const double w = cu[static_cast<std::size_t>(i)] * cv[static_cast<std::size_t>(j)];
-        const std::ptrdiff_t row = (iu + i) * n + (iv + j);
-        r[row] += w * x;
-        double* band_row = a + row * half;
-        // (k2, l2) after (i, j) in local order: the rest of row i, then the full rows below.
-        const double wi = w * cu[static_cast<std::size_t>(i)];
-#pragma GCC unroll 4
-        for (int l2 = j; l2 < p1; ++l2) band_row[p + l2 - j] += wi * cv[static_cast<std::size_t>(l2)];
-#pragma GCC unroll 4
-        for (int k2 = i + 1; k2 < p1; ++k2) {
-          const double wk = w * cu[static_cast<std::size_t>(k2)];
-          double* cell = band_row + (k2 - i) * b + (p - j);
-#pragma GCC unroll 4
-          for (int l2 = 0; l2 < p1; ++l2) cell[l2] += wk * cv[static_cast<std::size_t>(l2)];
+  constexpr int max_p1 = max_spline_degree + 1, max_m = max_p1 * (max_p1 + 1) / 2;
+  // Compile-time sizes for a fixed degree, else run-time sizes within the largest degree's.
+  constexpr int P1 = Fixed > 0 ? Fixed + 1 : Eigen::Dynamic, M = Fixed > 0 ? (Fixed + 1) * (Fixed + 2) / 2 : Eigen::Dynamic;
+  constexpr int PP = Fixed > 0 ? (Fixed + 1) * (Fixed + 1) : Eigen::Dynamic;
+  constexpr int max_products = Fixed > 0 ? M : max_m, max_values = Fixed > 0 ? P1 : max_p1;
+  using Products = Eigen::Matrix<double, M, 1, 0, max_products, 1>;
+  using Values = Eigen::Matrix<double, P1, 1, 0, max_values, 1>;
+  const int p = Fixed > 0 ? Fixed : basis.degree(), p1 = p + 1, b = 2 * p + 1, half = p1 * b, n = basis.n(), spans = n - p;
+  const int m = p1 * (p1 + 1) / 2, pp = p1 * p1;
+  // Per cell: U V^T (m x m, column-major), then the right-hand side, pp x 3 column-major (row i p1 + j).
+  const std::size_t block = static_cast<std::size_t>(m * m + 3 * pp);
+  // tri[i * p1 + k] (i <= k): index of Nu_i Nu_k among the m products.
+  std::array<int, max_p1 * max_p1> tri{};
+  for (int i = 0, e = 0; i < p1; ++i)
+    for (int k = i; k < p1; ++k) tri[static_cast<std::size_t>(i * p1 + k)] = e++;
+  std::vector<std::int32_t> slot_of_cell(static_cast<std::size_t>(spans * spans), -1);
+  std::vector<std::int32_t> cells;  // touched, in first-touch order
+  std::vector<double> sums;
+  auto flush = [&] {
+    for (std::size_t s = 0; s < cells.size(); ++s) {
+      const int iu = cells[s] / spans, iv = cells[s] % spans;
+      const double* acc = sums.data() + s * block;
+      const double* racc = acc + m * m;
+      for (int i = 0; i < p1; ++i)
+        for (int j = 0; j < p1; ++j) {
+          const std::ptrdiff_t row = (iu + i) * n + (iv + j);
+          const int w = i * p1 + j;
+          r[row] += Vec3(racc[w], racc[pp + w], racc[2 * pp + w]);
+          double* band_row = a + row * half;
+          // (k2, l2) after (i, j) in local order: the rest of row i, then the full rows below;
+          // the product U_(i k2) V_(j l2) is acc[V index * m + U index].
+          for (int k2 = i; k2 < p1; ++k2) {
+            const double* u_col = acc + tri[static_cast<std::size_t>(i * p1 + k2)];
+            for (int l2 = k2 == i ? j : 0; l2 < p1; ++l2)
+              band_row[(k2 - i) * b + p + l2 - j] += u_col[tri[static_cast<std::size_t>(std::min(j, l2) * p1 + std::max(j, l2))] * m];
+          }
         }
+      slot_of_cell[static_cast<std::size_t>(cells[s])] = -1;
+    }
+    cells.clear();
+    sums.clear();
+  };
+  constexpr std::size_t max_scratch = std::size_t{1} << 17;  // doubles (1 MiB); a cubic's 49 cells take 7,252
+  // The basis values of a batch of points first (independent chains of Horner steps, which the
+  // processor overlaps), then their products into the cells.
+  constexpr std::size_t batch = 32;
+  std::array<std::array<double, max_p1>, batch> nu, nv;
+  std::array<std::int32_t, batch> cell;
+  Products cu(m), cv(m);
+  Values bu(p1), bv(p1);
+  for (std::size_t first = begin; first < end; first += batch) {
+    const std::size_t count = std::min(batch, end - first);
+    for (std::size_t q = 0; q < count; ++q) {
+      const Vec2& uv = points.patch_uv[first + q];
+      cell[q] = basis.evaluate<Fixed>(uv.x(), 0, nu[q]) * spans + basis.evaluate<Fixed>(uv.y(), 0, nv[q]);
+    }
+    for (std::size_t q = 0; q < count; ++q) {
+      std::int32_t& slot = slot_of_cell[static_cast<std::size_t>(cell[q])];
+      if (slot < 0) {
+        if (sums.size() + block > max_scratch && !cells.empty()) flush();
+        slot = static_cast<std::int32_t>(cells.size());
+        cells.push_back(cell[q]);
+        sums.resize(sums.size() + block, 0.0);
       }
+      double* acc = sums.data() + static_cast<std::size_t>(slot) * block;
+      for (int i = 0; i < p1; ++i) bu(i) = nu[q][static_cast<std::size_t>(i)], bv(i) = nv[q][static_cast<std::size_t>(i)];
+      for (int i = 0, e = 0; i < p1; ++i)
+        for (int k2 = i; k2 < p1; ++k2, ++e) cu(e) = bu(i) * bu(k2), cv(e) = bv(i) * bv(k2);
+      Eigen::Map<Eigen::Matrix<double, M, M>>(acc, m, m).noalias() += cu * cv.transpose();
+      // Nu_i Nv_j at i p1 + j: the columns of bv bu^T.
+      Eigen::Matrix<double, P1, P1, 0, max_values, max_values> w = bv * bu.transpose();
+      const Vec3& x = points.patch_positions[first + q];
+      Eigen::Map<Eigen::Matrix<double, PP, 3>> rhs(acc + m * m, pp, 3);
+      const auto flat = Eigen::Map<const Eigen::Matrix<double, PP, 1>>(w.data(), pp);
+      for (int c = 0; c < 3; ++c) rhs.col(c) += x[c] * flat;
+    }
   }
+  flush();
 }
 
 }  // namespace

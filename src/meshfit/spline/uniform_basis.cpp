@@ -68,17 +68,18 @@ UniformSurface::UniformSurface(const BSplineSurface& surface)
   const UniformBasis bu = surface_basis(surface.knots_u(), pu_, surface.n_u(), "u");
   const UniformBasis bv = surface_basis(surface.knots_v(), pv_, surface.n_v(), "v");
   const int su = pu_ + 1, sv = pv_ + 1;
-  coefficients_.assign(static_cast<std::size_t>(mu_ * mv_ * su * sv), Vec3::Zero());
+  coefficients_.assign(static_cast<std::size_t>(mu_ * mv_ * su * sv), Eigen::Vector4d::Zero());
   // Cell (a, b): coefficient [k][m] = sum_(j,l) cu[j][k] cv[l][m] P(a + j, b + l), cu[j][k] the
   // coefficient of s^k in N_(a + j) on span a.
   for (int a = 0; a < mu_; ++a) {
     const std::span<const double> cu = bu.power_coefficients(a);
     for (int b = 0; b < mv_; ++b) {
       const std::span<const double> cv = bv.power_coefficients(b);
-      Vec3* out = coefficients_.data() + static_cast<std::ptrdiff_t>((a * mv_ + b) * su * sv);
+      Eigen::Vector4d* out = coefficients_.data() + static_cast<std::ptrdiff_t>((a * mv_ + b) * su * sv);
       for (int j = 0; j < su; ++j)
         for (int l = 0; l < sv; ++l) {
-          const Vec3& cp = surface.control_point(a + j, b + l);
+          const Vec3& c3 = surface.control_point(a + j, b + l);
+          const Eigen::Vector4d cp(c3.x(), c3.y(), c3.z(), 0.0);
           for (int k = 0; k < su; ++k) {
             const double wu = cu[static_cast<std::size_t>(j * su + k)];
             if (wu == 0.0) continue;
@@ -91,57 +92,68 @@ UniformSurface::UniformSurface(const BSplineSurface& surface)
 
 namespace {
 
-// Horner evaluation of one cell, the degrees fixed at compile time (> 0) or given (0).
+// Horner evaluation of one cell, the degrees fixed at compile time (> 0) or given (0); in padded
+// four-double vectors (the fourth stays 0), each operation the same per coordinate as with Vec3.
+// The first steps, whose terms are still zero, are written without them (the compiler may not drop
+// a product with 0.0); the results are those of the full steps on finite values.
 template <int FixedU, int FixedV>
-Vec3 cell_point(const Vec3* c, int pu_run, int pv_run, double s, double t) {
+Vec3 cell_point(const Eigen::Vector4d* c, int pu_run, int pv_run, double s, double t) {
+  using V = Eigen::Vector4d;
   const int pu = FixedU > 0 ? FixedU : pu_run, pv = FixedV > 0 ? FixedV : pv_run, sv = pv + 1;
-  Vec3 point = Vec3::Zero();
+  V point;
+#pragma GCC unroll 16
   for (int k = pu; k >= 0; --k) {
-    const Vec3* row = c + k * sv;
-    Vec3 r = row[pv];
+    const V* row = c + k * sv;
+    V r = row[pv];
+#pragma GCC unroll 16
     for (int l = pv - 1; l >= 0; --l) r = r * t + row[l];
-    point = point * s + r;
+    point = k == pu ? r : V(point * s + r);
   }
-  return point;
+  return point.head<3>();
 }
 
 template <int FixedU, int FixedV>
-SurfaceDerivatives cell_derivatives(const Vec3* c, int pu_run, int pv_run, double s, double t, double mu, double mv) {
+SurfaceDerivatives cell_derivatives(const Eigen::Vector4d* c, int pu_run, int pv_run, double s, double t, double mu, double mv) {
+  using V = Eigen::Vector4d;
   const int pu = FixedU > 0 ? FixedU : pu_run, pv = FixedV > 0 ? FixedV : pv_run, sv = pv + 1;
   // Horner in t for each power of s (value, first and second derivative), then in s.
-  Vec3 p0 = Vec3::Zero(), p1 = Vec3::Zero(), p2 = Vec3::Zero();  // sum_k R_k s^k, its d/ds, d2/ds2
-  Vec3 q0 = Vec3::Zero(), q1 = Vec3::Zero();                     // sum_k R'_k s^k, its d/ds
-  Vec3 w0 = Vec3::Zero();                                         // sum_k R''_k s^k
+  V p0 = V::Zero(), p1 = V::Zero(), p2 = V::Zero();  // sum_k R_k s^k, its d/ds, d2/ds2
+  V q0 = V::Zero(), q1 = V::Zero();                  // sum_k R'_k s^k, its d/ds
+  V w0 = V::Zero();                                  // sum_k R''_k s^k
+#pragma GCC unroll 16
   for (int k = pu; k >= 0; --k) {
-    const Vec3* row = c + k * sv;
-    Vec3 r = row[pv], dr = Vec3::Zero(), ddr = Vec3::Zero();
+    const V* row = c + k * sv;
+    V r = row[pv], dr = V::Zero(), ddr = V::Zero();
+#pragma GCC unroll 16
     for (int l = pv - 1; l >= 0; --l) {
-      ddr = ddr * t + 2.0 * dr;
-      dr = dr * t + r;
+      const int step = pv - 1 - l;
+      if (step >= 2) ddr = ddr * t + 2.0 * dr;
+      else if (step == 1) ddr = 2.0 * dr;
+      dr = step >= 1 ? V(dr * t + r) : r;
       r = r * t + row[l];
     }
-    p2 = p2 * s + 2.0 * p1;
-    p1 = p1 * s + p0;
-    p0 = p0 * s + r;
-    q1 = q1 * s + q0;
-    q0 = q0 * s + dr;
-    w0 = w0 * s + ddr;
+    const int sk = pu - k;
+    if (sk >= 2) p2 = sk == 2 ? V(2.0 * p1) : V(p2 * s + 2.0 * p1);
+    if (sk >= 1) p1 = sk == 1 ? p0 : V(p1 * s + p0), q1 = sk == 1 ? q0 : V(q1 * s + q0);
+    p0 = sk == 0 ? r : V(p0 * s + r);
+    q0 = sk == 0 ? dr : V(q0 * s + dr);
+    w0 = sk == 0 ? ddr : V(w0 * s + ddr);
   }
-  return {p0, mu * p1, mv * q0, (mu * mu) * p2, (mu * mv) * q1, (mv * mv) * w0};
+  return {p0.head<3>(), mu * p1.head<3>(), mv * q0.head<3>(), (mu * mu) * p2.head<3>(), (mu * mv) * q1.head<3>(), (mv * mv) * w0.head<3>()};
 }
 
 }  // namespace
 
 Vec3 UniformSurface::evaluate(double u, double v) const {
   double s, t;
-  const Vec3* c = cell(u, v, s, t);
+  const Eigen::Vector4d* c = cell(u, v, s, t);
   if (pu_ == 3 && pv_ == 3) return cell_point<3, 3>(c, 3, 3, s, t);
   return cell_point<0, 0>(c, pu_, pv_, s, t);
 }
 
 SurfaceDerivatives UniformSurface::evaluate_derivatives(double u, double v) const {
   double s, t;
-  const Vec3* c = cell(u, v, s, t);
+  const Eigen::Vector4d* c = cell(u, v, s, t);
   if (pu_ == 3 && pv_ == 3) return cell_derivatives<3, 3>(c, 3, 3, s, t, mu_, mv_);
   return cell_derivatives<0, 0>(c, pu_, pv_, s, t, mu_, mv_);
 }

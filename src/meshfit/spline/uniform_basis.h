@@ -31,19 +31,22 @@ class UniformBasis {
   //! out[k * (p + 1) + j] = d^k/du^k N_{first + j}(u) for k = 0..order, j = 0..p, with u clamped to
   //! [0,1]; returns `first`, the index of the first non-zero function (find_span - p).
   //! \pre 0 <= order <= max_order(), out.size() >= (order + 1) * (p + 1)
+  //! With FixedDegree > 0 the degree is taken as that constant, so that the loops unroll.
+  //! \pre FixedDegree is 0 or degree()
+  template <int FixedDegree = 0>
   int evaluate(double u, int order, std::span<double> out) const {
     const double x = (u > 0.0 ? (u < 1.0 ? u : 1.0) : 0.0) * spans_;
     int q = static_cast<int>(x);
     if (q > spans_ - 1) q = spans_ - 1;
     const double t = x - q;
-    const int p1 = p_ + 1;
+    const int p = FixedDegree > 0 ? FixedDegree : p_, p1 = p + 1;
     for (int k = 0; k <= order; ++k) {
       const double* c = coefficients_.data() + (static_cast<std::size_t>(k) * static_cast<std::size_t>(spans_) +
                                                 static_cast<std::size_t>(q)) * static_cast<std::size_t>(p1 * p1);
       double* o = out.data() + k * p1;
       for (int j = 0; j < p1; ++j, c += p1) {
-        double v = c[p_];
-        for (int i = p_ - 1; i >= 0; --i) v = v * t + c[i];
+        double v = c[p];
+        for (int i = p - 1; i >= 0; --i) v = v * t + c[i];
         o[j] = v;
       }
     }
@@ -86,10 +89,12 @@ class UniformSurface {
 
  private:
   int pu_, pv_, mu_, mv_;
-  //! Per cell (a * mv_ + b), (pu_ + 1) by (pv_ + 1) coefficients, row k (power of s) major.
-  std::vector<Vec3> coefficients_;
+  //! Per cell (a * mv_ + b), (pu_ + 1) by (pv_ + 1) coefficients, row k (power of s) major; each
+  //! padded to four doubles with a zero, so that Horner's rule runs in two-double vector operations
+  //! (on the issue 6 benchmark a derivative evaluation took 410 instructions with Vec3).
+  std::vector<Eigen::Vector4d> coefficients_;
   //! The cell of (u, v), clamped to the domain, and the local parameters.
-  const Vec3* cell(double u, double v, double& s, double& t) const {
+  const Eigen::Vector4d* cell(double u, double v, double& s, double& t) const {
     const double x = (u > 0.0 ? (u < 1.0 ? u : 1.0) : 0.0) * mu_;
     const double y = (v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0) * mv_;
     const int a = static_cast<int>(x) < mu_ - 1 ? static_cast<int>(x) : mu_ - 1;
