@@ -26,6 +26,9 @@ using Vector = Eigen::VectorXd;
 struct Level {
   Matrix a;
   Vector inv_diagonal;
+  //! Per row, the end of its entries left of the diagonal and the start of those right of it (rows
+  //! are sorted), so that the sweeps skip the diagonal without a test per entry.
+  std::vector<int> lower_end, upper_begin;
   std::int32_t n_coarse = 0;  //!< unknowns of the next level (0 at the coarsest)
   //! Smoothed-aggregation prolongation P (the restriction P^T is applied from it, by rows).
   Matrix prolong;
@@ -209,29 +212,30 @@ void gauss_seidel(const Level& l, const View& r, View& z, bool forward) {
   const int* outer = l.a.outerIndexPtr();
   const int* inner = l.a.innerIndexPtr();
   const double* value = l.a.valuePtr();
+  const int* lower_end = l.lower_end.data();
+  const int* upper_begin = l.upper_begin.data();
   double* zp = z.data();
   for (Eigen::Index k = 0; k < n; ++k) {
     const Eigen::Index i = forward ? k : n - 1 - k;
     double s = r[i];
-    for (int e = outer[i]; e < outer[i + 1]; ++e) {
-      const int j = inner[e];
-      if (j != i) s -= value[e] * zp[j];
-    }
+    for (int e = outer[i]; e < lower_end[i]; ++e) s -= value[e] * zp[inner[e]];
+    for (int e = upper_begin[i]; e < outer[i + 1]; ++e) s -= value[e] * zp[inner[e]];
     zp[i] = s * l.inv_diagonal[i];
   }
 }
 
 //! The forward sweep from z = 0 (z need not be cleared): only the entries left of the diagonal
-//! (rows are sorted) meet non-zero values; the same result as gauss_seidel on a zero z.
+//! meet non-zero values; the same result as gauss_seidel on a zero z.
 void gauss_seidel_from_zero(const Level& l, const View& r, View& z) {
   const Eigen::Index n = l.a.rows();
   const int* outer = l.a.outerIndexPtr();
   const int* inner = l.a.innerIndexPtr();
   const double* value = l.a.valuePtr();
+  const int* lower_end = l.lower_end.data();
   double* zp = z.data();
   for (Eigen::Index i = 0; i < n; ++i) {
     double s = r[i];
-    for (int e = outer[i]; e < outer[i + 1] && inner[e] < i; ++e) s -= value[e] * zp[inner[e]];
+    for (int e = outer[i]; e < lower_end[i]; ++e) s -= value[e] * zp[inner[e]];
     zp[i] = s * l.inv_diagonal[i];
   }
 }
@@ -372,6 +376,15 @@ MultilevelSolver::MultilevelSolver(Matrix&& a_in, const MultilevelOptions& optio
     Level& l = h_->levels.emplace_back();
     l.a.swap(a);
     l.inv_diagonal = l.a.diagonal();
+    l.lower_end.resize(static_cast<std::size_t>(l.a.rows()));
+    l.upper_begin.resize(static_cast<std::size_t>(l.a.rows()));
+    for (Eigen::Index i = 0; i < l.a.rows(); ++i) {
+      const int* begin = l.a.innerIndexPtr() + l.a.outerIndexPtr()[i];
+      const int* end = l.a.innerIndexPtr() + l.a.outerIndexPtr()[i + 1];
+      const int* d = std::lower_bound(begin, end, static_cast<int>(i));
+      l.lower_end[static_cast<std::size_t>(i)] = static_cast<int>(d - l.a.innerIndexPtr());
+      l.upper_begin[static_cast<std::size_t>(i)] = static_cast<int>(d - l.a.innerIndexPtr()) + (d != end && *d == i ? 1 : 0);
+    }
     for (Eigen::Index i = 0; i < l.inv_diagonal.size(); ++i) {
       if (l.inv_diagonal[i] == 0 || !std::isfinite(l.inv_diagonal[i])) h_->ok = false;
       l.inv_diagonal[i] = 1.0 / l.inv_diagonal[i];
