@@ -275,7 +275,9 @@ struct MultilevelSolver::Hierarchy {
       return;
     }
     gauss_seidel_from_zero(lv, r, z);
-    // Coarse right-hand side P^T (r - A z), the residual's rows scattered through P's rows.
+    // Coarse right-hand side P^T (r - A z), the residual's rows scattered through P's rows. After
+    // the sweep from zero, row i's entries left of the diagonal and the diagonal cancel r_i (to
+    // rounding), so the residual is minus the entries right of it times z: half the row.
     const auto nc = static_cast<std::size_t>(lv.n_coarse);
     View rc(work, lv.n_coarse), zc(work + nc, lv.n_coarse);
     rc.setZero();
@@ -283,6 +285,7 @@ struct MultilevelSolver::Hierarchy {
       const int* outer = lv.a.outerIndexPtr();
       const int* inner = lv.a.innerIndexPtr();
       const double* value = lv.a.valuePtr();
+      const int* upper_begin = lv.upper_begin.data();
       const int* p_outer = lv.prolong.outerIndexPtr();
       const int* p_inner = lv.prolong.innerIndexPtr();
       const double* p_value = lv.prolong.valuePtr();
@@ -290,8 +293,8 @@ struct MultilevelSolver::Hierarchy {
       double* rcp = rc.data();
       for (Eigen::Index i = 0; i < lv.a.rows(); ++i) {
         double s = 0;
-        for (int e = outer[i]; e < outer[i + 1]; ++e) s += value[e] * zp[inner[e]];
-        const double res = r[i] - s;
+        for (int e = upper_begin[i]; e < outer[i + 1]; ++e) s += value[e] * zp[inner[e]];
+        const double res = -s;
         for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) rcp[p_inner[e]] += p_value[e] * res;
       }
     }
