@@ -149,7 +149,8 @@ Matrix galerkin_product(const Matrix& a, const Matrix& p) {
     std::vector<double> values;
     std::vector<int> row_end;  //!< per row of the chunk, the end of its entries in cols
   };
-  const std::int32_t n_chunks = std::clamp<std::int32_t>(n_coarse / 512, 1, 8);
+  // 64 coarse rows or more per chunk: the second level (182 rows on issue 6's patch) in two.
+  const std::int32_t n_chunks = std::clamp<std::int32_t>(n_coarse / 64, 1, 8);
   std::vector<Chunk> chunks(static_cast<std::size_t>(n_chunks));
   auto rows_of = [&](std::int32_t q) { return static_cast<std::int32_t>(static_cast<std::int64_t>(n_coarse) * q / n_chunks); };
   tbb::this_task_arena::isolate([&] {

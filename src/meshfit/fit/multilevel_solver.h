@@ -24,7 +24,10 @@ namespace meshfit {
 
 struct MultilevelOptions {
   int max_iterations = 200;      //!< BiCGSTAB iterations
-  int coarsest_size = 400;       //!< stop coarsening at or below this many unknowns
+  //! Stop coarsening at or below this many unknowns. 100: on issue 6's 141 x 141 grid patch the
+  //! levels are 19,600, 2,209, 182 and 21 unknowns; at 400 the sparse LU of the 182 took 0.6 ms,
+  //! against 0.1 ms for the fourth level and its LU, with the same 5 iterations.
+  int coarsest_size = 100;
 };
 
 class MultilevelSolver {
