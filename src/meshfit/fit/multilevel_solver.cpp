@@ -207,8 +207,11 @@ Matrix galerkin_product(const Matrix& a, const Matrix& p) {
 //! A vector of the solve's scratch memory.
 using View = Eigen::Map<Vector>;
 
-//! One Gauss-Seidel sweep on A z = r, forward or backward.
-void gauss_seidel(const Level& l, const View& r, View& z, bool forward) {
+//! One backward Gauss-Seidel sweep on A z = r. With `product`, also A z of the swept z: row i's
+//! r_i minus its terms left of the diagonal (still the old z) is kept during the sweep, and A z is
+//! that plus the same terms with the new z, so a pass over the left half of each row instead of a
+//! product with A (the BiCGSTAB iteration's products, to rounding).
+void gauss_seidel_backward(const Level& l, const View& r, View& z, double* product) {
   const Eigen::Index n = l.a.rows();
   const int* outer = l.a.outerIndexPtr();
   const int* inner = l.a.innerIndexPtr();
@@ -216,12 +219,18 @@ void gauss_seidel(const Level& l, const View& r, View& z, bool forward) {
   const int* lower_end = l.lower_end.data();
   const int* upper_begin = l.upper_begin.data();
   double* zp = z.data();
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const Eigen::Index i = forward ? k : n - 1 - k;
+  for (Eigen::Index i = n - 1; i >= 0; --i) {
     double s = r[i];
     for (int e = outer[i]; e < lower_end[i]; ++e) s -= value[e] * zp[inner[e]];
+    if (product) product[i] = s;
     for (int e = upper_begin[i]; e < outer[i + 1]; ++e) s -= value[e] * zp[inner[e]];
     zp[i] = s * l.inv_diagonal[i];
+  }
+  if (!product) return;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double s = product[i];
+    for (int e = outer[i]; e < lower_end[i]; ++e) s += value[e] * zp[inner[e]];
+    product[i] = s;
   }
 }
 
@@ -269,10 +278,12 @@ struct MultilevelSolver::Hierarchy {
   //! z = W-cycle approximation of A_l^{-1} r, using `work` (cycle_scratch() doubles from level l
   //! on): the next level is visited twice unless it is the coarsest (solved exactly), which on the
   //! issue benchmark's patch took BiCGSTAB from 8 to 6 iterations for 5 % fewer instructions.
-  void cycle(std::size_t l, const View& r, View& z, double* work) const {
+  //! With `product` (A_l's rows), also A_l z there.
+  void cycle(std::size_t l, const View& r, View& z, double* work, double* product = nullptr) const {
     const Level& lv = levels[l];
     if (l + 1 == levels.size()) {
       z = coarsest.solve(Vector(r));
+      if (product) View(product, z.size()).noalias() = lv.a * z;
       return;
     }
     gauss_seidel_from_zero(lv, r, z);
@@ -309,7 +320,7 @@ struct MultilevelSolver::Hierarchy {
       zc += zc2;
     }
     z.noalias() += lv.prolong * zc;
-    gauss_seidel(lv, r, z, false);
+    gauss_seidel_backward(lv, r, z, product);
   }
 
   //! BiCGSTAB (right-preconditioned by the cycle) on A x = b from the given x until
@@ -346,8 +357,7 @@ int MultilevelSolver::Hierarchy::solve_column(const Vector& b, Vector& x, double
     const double beta = (rho_next / rho) * (alpha / omega);
     rho = rho_next;
     p = r + beta * (p - omega * v);
-    cycle(0, p, y, work);
-    v.noalias() = a * y;
+    cycle(0, p, y, work, v.data());  // and v = A y
     const double r0v = r0.dot(v);
     if (r0v == 0) break;
     alpha = rho / r0v;
@@ -355,8 +365,7 @@ int MultilevelSolver::Hierarchy::solve_column(const Vector& b, Vector& x, double
     r -= alpha * v;
     xb += alpha * y;
     if (r.norm() <= goal) break;
-    cycle(0, r, y, work);  // z = M s, kept in y
-    t.noalias() = a * y;
+    cycle(0, r, y, work, t.data());  // z = M s, kept in y, and t = A z
     const double tt = t.squaredNorm();
     omega = tt > 0 ? t.dot(r) / tt : 0.0;
     xb += omega * y;
