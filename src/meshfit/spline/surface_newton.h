@@ -38,7 +38,7 @@ inline bool moved(LineSearch r) { return r == LineSearch::full_step || r == Line
 // derivatives when `with_derivatives` (the next Newton iteration reuses them when it is accepted:
 // `derivatives` then holds them and `have_derivatives` is set), the halved ones with the point alone.
 template <class Surface>
-LineSearch line_search(const Surface& surface, const Vec3& q, double du, double dv, double tol_u, double tol_v,
+[[gnu::always_inline]] inline LineSearch line_search(const Surface& surface, const Vec3& q, double du, double dv, double tol_u, double tol_v,
                        bool with_derivatives, SurfaceState& s, SurfaceDerivatives& derivatives, bool& have_derivatives) {
   double t = 1.0;
   for (int halving = 0; halving < 60; ++halving, t *= 0.5) {
