@@ -158,33 +158,49 @@ Matrix galerkin_product(const Matrix& a, const Matrix& p) {
       Chunk& out = chunks[static_cast<std::size_t>(q)];
       std::vector<double> fine_sum(static_cast<std::size_t>(n)), coarse_sum(static_cast<std::size_t>(n_coarse));
       std::vector<std::int32_t> fine_mark(static_cast<std::size_t>(n), -1), coarse_mark(static_cast<std::size_t>(n_coarse), -1);
-      std::vector<std::int32_t> fine_cols, coarse_cols;
+      // Column lists with room for every entry a row can reach; a column is appended
+      // unconditionally and kept by advancing the count only when new (no branch to mispredict).
+      std::vector<std::int32_t> fine_cols(static_cast<std::size_t>(n)), coarse_cols(static_cast<std::size_t>(n_coarse));
       out.cols.reserve(static_cast<std::size_t>(8 * (rows_of(q + 1) - rows_of(q))));
       out.values.reserve(out.cols.capacity());
+      double* fsum = fine_sum.data();
+      double* csum = coarse_sum.data();
+      std::int32_t* fmark = fine_mark.data();
+      std::int32_t* cmark = coarse_mark.data();
+      std::int32_t* fcols = fine_cols.data();
+      std::int32_t* ccols = coarse_cols.data();
+      std::size_t n_coarse_cols = 0;
       for (std::int32_t k = rows_of(q); k < rows_of(q + 1); ++k) {
-        fine_cols.clear();
+        std::size_t n_fine = 0;
         for (std::int32_t t = t_outer[static_cast<std::size_t>(k)]; t < t_outer[static_cast<std::size_t>(k) + 1]; ++t) {
           const std::int32_t i = t_inner[static_cast<std::size_t>(t)];
           const double pik = t_value[static_cast<std::size_t>(t)];
           for (int e = outer[i]; e < outer[i + 1]; ++e) {
             const auto j = static_cast<std::size_t>(inner[e]);
-            if (fine_mark[j] != k) fine_mark[j] = k, fine_sum[j] = 0.0, fine_cols.push_back(inner[e]);
-            fine_sum[j] += pik * value[e];
+            const bool fresh = fmark[j] != k;
+            fmark[j] = k;
+            fcols[n_fine] = inner[e];
+            n_fine += fresh;
+            fsum[j] = (fresh ? 0.0 : fsum[j]) + pik * value[e];
           }
         }
-        coarse_cols.clear();
-        for (const std::int32_t j : fine_cols) {
-          const double s = fine_sum[static_cast<std::size_t>(j)];
+        n_coarse_cols = 0;
+        for (std::size_t f = 0; f < n_fine; ++f) {
+          const std::int32_t j = fcols[f];
+          const double s = fsum[static_cast<std::size_t>(j)];
           for (int e = p_outer[j]; e < p_outer[j + 1]; ++e) {
             const auto l = static_cast<std::size_t>(p_inner[e]);
-            if (coarse_mark[l] != k) coarse_mark[l] = k, coarse_sum[l] = 0.0, coarse_cols.push_back(p_inner[e]);
-            coarse_sum[l] += s * p_value[e];
+            const bool fresh = cmark[l] != k;
+            cmark[l] = k;
+            ccols[n_coarse_cols] = p_inner[e];
+            n_coarse_cols += fresh;
+            csum[l] = (fresh ? 0.0 : csum[l]) + s * p_value[e];
           }
         }
-        std::sort(coarse_cols.begin(), coarse_cols.end());
-        for (const std::int32_t l : coarse_cols) {
-          out.cols.push_back(l);
-          out.values.push_back(coarse_sum[static_cast<std::size_t>(l)]);
+        std::sort(ccols, ccols + n_coarse_cols);
+        for (std::size_t c = 0; c < n_coarse_cols; ++c) {
+          out.cols.push_back(ccols[c]);
+          out.values.push_back(csum[static_cast<std::size_t>(ccols[c])]);
         }
         out.row_end.push_back(static_cast<int>(out.cols.size()));
       }
