@@ -11,6 +11,7 @@
 #include <Eigen/SparseLU>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "meshfit/core/assert.h"
 #include "meshfit/core/error.h"
@@ -72,32 +73,58 @@ PatchDisk patch_disk(const SurfaceMesh& mesh, const FitInput& input, std::size_t
     disk.vertices.insert(disk.vertices.end(), chain.begin(), chain.end() - 1);
   }
   disk.n_boundary = disk.vertices.size();
+  // Each vertex once, from the face of its first outgoing halfedge, unless that face is another
+  // patch's (then from every face: the vertex is not enclosed, which the check below reports). The
+  // faces in fixed chunks on all cores (isolated: no other patch's work, with its per-thread
+  // vertex index, is taken up meanwhile), joined in order; then sorted, so the result does not
+  // depend on the chunks.
+  const std::size_t n_faces = disk.faces.size();
+  const std::size_t n_chunks = std::clamp<std::size_t>(n_faces / 4096, 1, 16);
+  std::vector<std::vector<Vertex>> found(n_chunks);
   std::vector<Vertex> interior;
-  {
-    // Each vertex once, from the face of its first outgoing halfedge, unless that face is another
-    // patch's (then from every face: the vertex is not enclosed, which the check below reports).
-    const detail::VertexIndex boundary(mesh.n_vertices(), disk.vertices);
-    for (const Face f : disk.faces)
-      for (const Vertex v : mesh.vertices(f)) {
-        if (boundary.contains(v)) continue;
-        const Face home = mesh.face(mesh.vertex_halfedge(v));
-        if (home == f || input.face_patch[home.index()].index() != p) interior.push_back(v);
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(std::size_t{0}, n_chunks, [&](std::size_t c) {
+      for (std::size_t k = n_faces * c / n_chunks; k < n_faces * (c + 1) / n_chunks; ++k) {
+        const Face f = disk.faces[k];
+        for (const Vertex v : mesh.vertices(f)) {
+          const Face home = mesh.face(mesh.vertex_halfedge(v));
+          if (home == f || input.face_patch[home.index()].index() != p) found[c].push_back(v);
+        }
       }
+    });
+  });
+  {
+    std::size_t total = 0;
+    for (const auto& part : found) total += part.size();
+    interior.reserve(total);
+    const detail::VertexIndex boundary(mesh.n_vertices(), disk.vertices);
+    for (const auto& part : found)
+      for (const Vertex v : part)
+        if (!boundary.contains(v)) interior.push_back(v);
   }
   std::sort(interior.begin(), interior.end());
   interior.erase(std::unique(interior.begin(), interior.end()), interior.end());
-  for (const Vertex v : interior) {
-    bool enclosed = !mesh.is_boundary(v);
-    mesh.for_each_outgoing(v, [&](Halfedge h) {
-      if (input.face_patch[mesh.face(h).index()].index() != p) enclosed = false;
+  std::vector<char> enclosed(interior.size(), 1);
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, interior.size(), 2048), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t k = range.begin(); k < range.end(); ++k) {
+        const Vertex v = interior[k];
+        bool inside = !mesh.is_boundary(v);
+        mesh.for_each_outgoing(v, [&](Halfedge h) {
+          if (input.face_patch[mesh.face(h).index()].index() != p) inside = false;
+        });
+        enclosed[k] = inside ? 1 : 0;
+      }
     });
-    if (!enclosed) {
+  });
+  for (std::size_t k = 0; k < interior.size(); ++k) {
+    if (!enclosed[k]) {
       std::ostringstream m;
-      m << "fit input: vertex " << v.value() << " of patch " << p
+      m << "fit input: vertex " << interior[k].value() << " of patch " << p
         << " is not on the patch's sides but touches another patch or the mesh boundary";
       throw TopologyError(m.str());
     }
-    disk.vertices.push_back(v);
+    disk.vertices.push_back(interior[k]);
   }
   return disk;
 }
