@@ -55,6 +55,10 @@ FitPoints make_fit_points(const SurfaceMesh& mesh, const FitInput& input, const 
     pts.curve_begin.push_back(pts.curve_positions.size());
   }
   // Patch points: interior vertices, then centroids and interior-edge midpoints where sparse.
+  std::size_t n_interior = 0;
+  for (const PatchParametrization& pp : params) n_interior += pp.disk.vertices.size() - pp.disk.n_boundary;
+  pts.patch_positions.reserve(n_interior);
+  pts.patch_uv.reserve(n_interior);
   pts.patch_begin.push_back(0);
   for (std::size_t p = 0; p < input.n_patches(); ++p) {
     const PatchParametrization& pp = params[p];
@@ -329,14 +333,19 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
     std::vector<double> history{pr.rms};
     int corrections = 0;
     for (int k = 1; k <= options.max_corrections; ++k) {
-      FitPoints next_pts = pts;
-      auto [next_net, next_pr] = fit_once(next_pts);
+      // The parameters the refit starts from, put back if it is no better (the points stay).
+      std::vector<Vec2> kept_uv = pts.patch_uv;
+      std::vector<double> kept_t = pts.curve_t;
+      auto [next_net, next_pr] = fit_once(pts);
       if (options.progress) options.progress(static_cast<double>(k) / options.max_corrections);
-      if (!(next_pr.rms <= pr.rms)) break;  // no better: keep the previous fit
+      if (!(next_pr.rms <= pr.rms)) {  // no better: keep the previous fit
+        pts.patch_uv = std::move(kept_uv);
+        pts.curve_t = std::move(kept_t);
+        break;
+      }
       const bool small_gain = pr.rms - next_pr.rms < options.min_improvement * pr.rms;
       net = std::move(next_net);
       pr = std::move(next_pr);
-      pts = std::move(next_pts);
       history.push_back(pr.rms);
       corrections = k;
       if (small_gain) break;
