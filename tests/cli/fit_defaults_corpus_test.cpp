@@ -29,6 +29,19 @@ TEST(FitDefaults, fandisk_is_fitted_within_half_a_percent_with_no_options) {
   EXPECT_TRUE(j["segmentation_fallbacks"].empty());
 }
 
+TEST(FitDefaults, bunny00_is_fitted_with_its_hundreds_of_small_patches) {
+  // The default segmentation makes 342 patches, many with a few hundred vertices: their harmonic
+  // maps coarsen to levels of a dozen unknowns, where a Galerkin coarse row reaches every column
+  // (an off-by-one write there once corrupted the heap and aborted this run).
+  test::TempDir dir;
+  const auto r = fit("bunny00.off", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
+  EXPECT_GT(j["patches"].get<int>(), 200);
+  EXPECT_LT(j["deviation"]["max"].get<double>() / j["diagonal"].get<double>(), 2e-3);
+  EXPECT_EQ(j["flipped_faces"].get<int>(), 0);
+}
+
 TEST(FitDefaults, default_crease_corners_that_crowd_a_mesh_are_given_up_but_explicit_ones_are_not) {
   // joint.off (not in the dev set, same package): its crease corners leave two tiles without a
   // vertex for their corner even after refinement.

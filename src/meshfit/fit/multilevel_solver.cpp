@@ -158,9 +158,10 @@ Matrix galerkin_product(const Matrix& a, const Matrix& p) {
       Chunk& out = chunks[static_cast<std::size_t>(q)];
       std::vector<double> fine_sum(static_cast<std::size_t>(n)), coarse_sum(static_cast<std::size_t>(n_coarse));
       std::vector<std::int32_t> fine_mark(static_cast<std::size_t>(n), -1), coarse_mark(static_cast<std::size_t>(n_coarse), -1);
-      // Column lists with room for every entry a row can reach; a column is appended
-      // unconditionally and kept by advancing the count only when new (no branch to mispredict).
-      std::vector<std::int32_t> fine_cols(static_cast<std::size_t>(n)), coarse_cols(static_cast<std::size_t>(n_coarse));
+      // Column lists with room for every column a row can reach plus one: a column is written
+      // unconditionally and kept by advancing the count only when new (no branch to mispredict),
+      // so when a row has reached every column the next write lands one past them.
+      std::vector<std::int32_t> fine_cols(static_cast<std::size_t>(n) + 1), coarse_cols(static_cast<std::size_t>(n_coarse) + 1);
       out.cols.reserve(static_cast<std::size_t>(8 * (rows_of(q + 1) - rows_of(q))));
       out.values.reserve(out.cols.capacity());
       double* fsum = fine_sum.data();
