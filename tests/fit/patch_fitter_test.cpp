@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "fit_test_meshes.h"
@@ -50,10 +51,16 @@ TEST(PatchFitter, gram_matrices_follow_partition_of_unity) {
 
 double cubic(double x, double y) { return 0.3 + x - 0.5 * y + 0.7 * x * x * y - 0.4 * y * y * y + 0.2 * x * y; }
 
-TEST(PatchFitter, cubic_height_field_is_reproduced_with_exact_parameters) {
-  // Given a cubic height field over a 2x2 network, points with their exact parameters
-  const auto net = test::grid_network(16, 16, 2, 2, cubic);
-  const int n = 6;
+// A height field of degree d in x and in y (x^d y^d included): what a degree-d spline reproduces.
+double of_degree(int d, double x, double y) {
+  return 0.3 + x - 0.5 * y + 0.7 * std::pow(x, d) * y - 0.4 * std::pow(y, d) + 0.2 * std::pow(x * y, d);
+}
+
+// Points of a 2x2 network of the height field with their exact parameters, fitted without fairness
+// at the given degree: every patch is the height field to rounding.
+void expect_height_field_reproduced(int degree, const std::function<double(double, double)>& height) {
+  const auto net = test::grid_network(16, 16, 2, 2, height);
+  const int n = degree + 3;
   std::vector<PatchParametrization> params;
   for (std::size_t p = 0; p < 4; ++p) params.push_back(parametrize_patch(net.mesh, net.input, p));
   // No densification: chord midpoints are not on the height field.
@@ -69,22 +76,30 @@ TEST(PatchFitter, cubic_height_field_is_reproduced_with_exact_parameters) {
     for (std::size_t k = pts.curve_begin[c]; k < pts.curve_begin[c + 1]; ++k)
       pts.curve_t[k] = (pts.curve_positions[k] - a).head<2>().norm() / (b - a).head<2>().norm();
   }
-  // When fitted without fairness
-  PatchFitter fitter(number_control_points(net.input, n, 3), pts, 0.0);
+  PatchFitter fitter(number_control_points(net.input, n, degree), pts, 0.0);
   const std::vector<Vec3> x = fitter.solve(pts);
-  // Then every patch is the height field (bicubic in u, v) to rounding
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> r(0.0, 1.0);
   for (std::size_t p = 0; p < 4; ++p) {
     std::vector<Vec3> cps;
     for (const auto g : fitter.map().patch[p]) cps.push_back(x[static_cast<std::size_t>(g)]);
-    const auto s = BSplineSurface::clamped_uniform(3, n, n, cps);
+    const auto s = BSplineSurface::clamped_uniform(degree, n, n, cps);
     for (int i = 0; i < 50; ++i) {
       const double u = r(rng), v = r(rng);
       const double px = 0.5 * (u + static_cast<double>(p % 2)), py = 0.5 * (v + static_cast<double>(p / 2));
-      EXPECT_LT((s.evaluate(u, v) - Vec3(px, py, cubic(px, py))).norm(), 1e-10);
+      EXPECT_LT((s.evaluate(u, v) - Vec3(px, py, height(px, py))).norm(), 1e-10) << "degree " << degree;
     }
   }
+}
+
+TEST(PatchFitter, cubic_height_field_is_reproduced_with_exact_parameters) {
+  expect_height_field_reproduced(3, cubic);
+}
+
+TEST(PatchFitter, height_fields_of_other_degrees_are_reproduced_by_splines_of_that_degree) {
+  // Degree 3 has its own assembly kernel (the degree a compile-time constant); these take the
+  // general one.
+  for (const int d : {2, 5}) expect_height_field_reproduced(d, [d](double x, double y) { return of_degree(d, x, y); });
 }
 
 TEST(PatchFitter, too_few_points_without_smoothing_is_a_solver_error) {
