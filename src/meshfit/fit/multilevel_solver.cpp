@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -116,6 +117,33 @@ Matrix smoothed_prolongation(const Matrix& a, const Vector& inv_diagonal, const 
   return p;
 }
 
+//! One row at a time of a sparse sum over `size` columns: add(col, v) sums into a dense array and
+//! lists each column the first time the row meets it. Branch-free (no misprediction per entry):
+//! the column is written always and kept by advancing the count only when new, so the list has a
+//! spare slot for the write after a row has met every column.
+class RowAccumulator {
+ public:
+  explicit RowAccumulator(std::size_t size) : sum_(size), mark_(size, -1), cols_(size + 1) {}
+  void start(std::int32_t row) { row_ = row, count_ = 0; }
+  void add(std::int32_t col, double v) {
+    const auto j = static_cast<std::size_t>(col);
+    const bool fresh = mark_[j] != row_;
+    mark_[j] = row_;
+    cols_[count_] = col;
+    count_ += fresh;
+    sum_[j] = (fresh ? 0.0 : sum_[j]) + v;
+  }
+  //! The columns met in this row, in the order met.
+  std::span<std::int32_t> cols() { return {cols_.data(), count_}; }
+  double sum(std::int32_t col) const { return sum_[static_cast<std::size_t>(col)]; }
+
+ private:
+  std::vector<double> sum_;
+  std::vector<std::int32_t> mark_, cols_;
+  std::int32_t row_ = -1;
+  std::size_t count_ = 0;
+};
+
 //! The Galerkin coarse operator P^T A P, one coarse row at a time: row K of P^T A as a sparse row
 //! over the fine unknowns (from P^T's row K, the transpose of P by a counting sort), then times P.
 Matrix galerkin_product(const Matrix& a, const Matrix& p) {
@@ -156,52 +184,27 @@ Matrix galerkin_product(const Matrix& a, const Matrix& p) {
   tbb::this_task_arena::isolate([&] {
     tbb::parallel_for(std::int32_t{0}, n_chunks, [&](std::int32_t q) {
       Chunk& out = chunks[static_cast<std::size_t>(q)];
-      std::vector<double> fine_sum(static_cast<std::size_t>(n)), coarse_sum(static_cast<std::size_t>(n_coarse));
-      std::vector<std::int32_t> fine_mark(static_cast<std::size_t>(n), -1), coarse_mark(static_cast<std::size_t>(n_coarse), -1);
-      // Column lists with room for every column a row can reach plus one: a column is written
-      // unconditionally and kept by advancing the count only when new (no branch to mispredict),
-      // so when a row has reached every column the next write lands one past them.
-      std::vector<std::int32_t> fine_cols(static_cast<std::size_t>(n) + 1), coarse_cols(static_cast<std::size_t>(n_coarse) + 1);
+      // Row K of P^T A over the fine unknowns, then of P^T A P over the coarse ones.
+      RowAccumulator fine(static_cast<std::size_t>(n)), coarse(static_cast<std::size_t>(n_coarse));
       out.cols.reserve(static_cast<std::size_t>(8 * (rows_of(q + 1) - rows_of(q))));
       out.values.reserve(out.cols.capacity());
-      double* fsum = fine_sum.data();
-      double* csum = coarse_sum.data();
-      std::int32_t* fmark = fine_mark.data();
-      std::int32_t* cmark = coarse_mark.data();
-      std::int32_t* fcols = fine_cols.data();
-      std::int32_t* ccols = coarse_cols.data();
-      std::size_t n_coarse_cols = 0;
       for (std::int32_t k = rows_of(q); k < rows_of(q + 1); ++k) {
-        std::size_t n_fine = 0;
+        fine.start(k);
         for (std::int32_t t = t_outer[static_cast<std::size_t>(k)]; t < t_outer[static_cast<std::size_t>(k) + 1]; ++t) {
           const std::int32_t i = t_inner[static_cast<std::size_t>(t)];
           const double pik = t_value[static_cast<std::size_t>(t)];
-          for (int e = outer[i]; e < outer[i + 1]; ++e) {
-            const auto j = static_cast<std::size_t>(inner[e]);
-            const bool fresh = fmark[j] != k;
-            fmark[j] = k;
-            fcols[n_fine] = inner[e];
-            n_fine += fresh;
-            fsum[j] = (fresh ? 0.0 : fsum[j]) + pik * value[e];
-          }
+          for (int e = outer[i]; e < outer[i + 1]; ++e) fine.add(inner[e], pik * value[e]);
         }
-        n_coarse_cols = 0;
-        for (std::size_t f = 0; f < n_fine; ++f) {
-          const std::int32_t j = fcols[f];
-          const double s = fsum[static_cast<std::size_t>(j)];
-          for (int e = p_outer[j]; e < p_outer[j + 1]; ++e) {
-            const auto l = static_cast<std::size_t>(p_inner[e]);
-            const bool fresh = cmark[l] != k;
-            cmark[l] = k;
-            ccols[n_coarse_cols] = p_inner[e];
-            n_coarse_cols += fresh;
-            csum[l] = (fresh ? 0.0 : csum[l]) + s * p_value[e];
-          }
+        coarse.start(k);
+        for (const std::int32_t j : fine.cols()) {
+          const double s = fine.sum(j);
+          for (int e = p_outer[j]; e < p_outer[j + 1]; ++e) coarse.add(p_inner[e], s * p_value[e]);
         }
-        std::sort(ccols, ccols + n_coarse_cols);
-        for (std::size_t c = 0; c < n_coarse_cols; ++c) {
-          out.cols.push_back(ccols[c]);
-          out.values.push_back(csum[static_cast<std::size_t>(ccols[c])]);
+        const std::span<std::int32_t> cols = coarse.cols();
+        std::sort(cols.begin(), cols.end());
+        for (const std::int32_t l : cols) {
+          out.cols.push_back(l);
+          out.values.push_back(coarse.sum(l));
         }
         out.row_end.push_back(static_cast<int>(out.cols.size()));
       }
