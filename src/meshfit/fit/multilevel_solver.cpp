@@ -255,7 +255,7 @@ void gauss_seidel_backward(const Level& l, const View& r, View& z, double* produ
 }
 
 //! The forward sweep from z = 0 (z need not be cleared): only the entries left of the diagonal
-//! meet non-zero values; the same result as gauss_seidel on a zero z.
+//! meet non-zero values; the same result as a full forward sweep on a zero z.
 void gauss_seidel_from_zero(const Level& l, const View& r, View& z) {
   const Eigen::Index n = l.a.rows();
   const int* outer = l.a.outerIndexPtr();

@@ -11,8 +11,10 @@
 //! 141 x 141 grid patch it takes 6 iterations to a residual of 1e-8 (8 with a V-cycle), and the
 //! whole mean-value map with its patch disk 241 M instructions (636 M with the Cholesky-preconditioned
 //! iteration it replaced, 303 M with the first multigrid version; docs/performance.md).
-//! Deterministic: no threads, fixed orders. The set-up writes P and the coarse operators straight
-//! into compressed storage (no triplet lists or general sparse products); the iteration's vectors
+//! Deterministic whatever the thread count: the set-up builds rows in fixed slots and chunks joined
+//! in order, and the two columns are separate single-threaded solves run side by side. The set-up
+//! writes P and the coarse operators straight into compressed storage (no triplet lists or general
+//! sparse products); the iteration's vectors
 //! live in per-thread scratch memory kept between solves (up to 16 MiB), since fresh pages are
 //! what a solve of this size mostly pays for on a VM.
 
@@ -26,7 +28,7 @@ struct MultilevelOptions {
   int max_iterations = 200;      //!< BiCGSTAB iterations
   //! Stop coarsening at or below this many unknowns. 100: on issue 6's 141 x 141 grid patch the
   //! levels are 19,600, 2,209, 182 and 21 unknowns; at 400 the sparse LU of the 182 took 0.6 ms,
-  //! against 0.1 ms for the fourth level and its LU, with the same 5 iterations.
+  //! against 0.1 ms for the fourth level and its LU, with the same iteration count.
   int coarsest_size = 100;
 };
 

@@ -391,13 +391,13 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
   if (rhs.norm() == 0) return store(x);
   // Multigrid-preconditioned BiCGSTAB (linear in the patch size) to a relative residual of 1e-6,
-  // plenty for initial parameters that parameter correction refines (on issue 6's benchmark the
-  // RMS after 5 corrections is 6.63303e-5 against 6.63273e-5 at 1e-8, for 5 iterations instead
-  // of 6); on to 1e-12 from there if that leaves a face flipped (the tolerance, not the map,
-  // would be at fault).
+  // plenty for initial parameters that parameter correction refines (on issue 6's benchmark, when
+  // this was chosen, the RMS after 5 corrections was 6.63303e-5 against 6.63273e-5 at 1e-8, one
+  // iteration fewer); on to 1e-12 from there if that leaves a face flipped (the tolerance, not the
+  // map, would be at fault).
   const MultilevelSolver solver{std::move(a)};
   if (solver.solve(rhs, x, 1e-6)) {
-      if (const std::size_t flipped = store(x); flipped == 0) return flipped;
+    if (const std::size_t flipped = store(x); flipped == 0) return flipped;
     if (solver.solve(rhs, x, 1e-12)) return store(x);
   }
   // Fallback when the iteration does not converge: a direct sparse LU.
