@@ -80,6 +80,9 @@ SurfaceClosestPoint surface_newton(const Surface& surface, const Vec3& query, do
   s.point = d.s;
   s.f = (s.point - query).squaredNorm();
   bool have_derivatives = true;  // d holds the derivatives at s
+  // A line search's derivatives at its full step (read only when it sets have_derivatives);
+  // initialized once, so that the compiler, inlining line_search, sees no read of unset values.
+  SurfaceDerivatives d_next{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   for (int it = 0; it < options.max_iterations; ++it) {
     if (!have_derivatives) d = surface.evaluate_derivatives(s.u, s.v);
     have_derivatives = false;
@@ -131,7 +134,6 @@ SurfaceClosestPoint surface_newton(const Surface& surface, const Vec3& query, do
     // without a further iteration when it does not move away.
     const bool last = std::abs(step_u) <= options.final_step * (hi_u - lo_u) && std::abs(step_v) <= options.final_step * (hi_v - lo_v);
     SurfaceState next = s;
-    SurfaceDerivatives d_next;
     const LineSearch along_model = line_search(surface, query, step_u, step_v, tol_u, tol_v, !last, next, d_next, have_derivatives);
     if (moved(along_model)) {
       if (have_derivatives) d = d_next;

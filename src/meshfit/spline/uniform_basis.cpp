@@ -100,7 +100,7 @@ template <int FixedU, int FixedV>
 Vec3 cell_point(const Eigen::Vector4d* c, int pu_run, int pv_run, double s, double t) {
   using V = Eigen::Vector4d;
   const int pu = FixedU > 0 ? FixedU : pu_run, pv = FixedV > 0 ? FixedV : pv_run, sv = pv + 1;
-  V point;
+  V point = V::Zero();  // set from the first row (k == pu) without a product with it
 #pragma GCC unroll 16
   for (int k = pu; k >= 0; --k) {
     const V* row = c + k * sv;
