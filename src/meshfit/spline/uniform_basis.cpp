@@ -58,7 +58,7 @@ UniformBasis surface_basis(const std::vector<double>& knots, int degree, int n, 
     m << "uniform surface: the " << direction << " knot vector is not the clamped uniform one";
     throw InvalidInputError(m.str());
   }
-  return UniformBasis(degree, n, std::min(2, degree));
+  return UniformBasis(degree, n, 0);  // the power form needs only the values' coefficients
 }
 
 }  // namespace
@@ -67,24 +67,29 @@ UniformSurface::UniformSurface(const BSplineSurface& surface)
     : pu_(surface.degree_u()), pv_(surface.degree_v()), mu_(surface.n_u() - pu_), mv_(surface.n_v() - pv_) {
   const UniformBasis bu = surface_basis(surface.knots_u(), pu_, surface.n_u(), "u");
   const UniformBasis bv = surface_basis(surface.knots_v(), pv_, surface.n_v(), "v");
-  const int su = pu_ + 1, sv = pv_ + 1;
+  const int su = pu_ + 1, sv = pv_ + 1, nv = surface.n_v();
   coefficients_.assign(static_cast<std::size_t>(mu_ * mv_ * su * sv), Eigen::Vector4d::Zero());
-  // Cell (a, b): coefficient [k][m] = sum_(j,l) cu[j][k] cv[l][m] P(a + j, b + l), cu[j][k] the
-  // coefficient of s^k in N_(a + j) on span a.
+  // Cell (a, b): coefficient [k][m] = sum_l cv[l][m] sum_j cu[j][k] P(a + j, b + l), cu[j][k] the
+  // coefficient of s^k in N_(a + j) on span a. The inner sums (row a's power form along u of every
+  // control point column) are shared by the row's cells: (su + mv sv) su nv instead of
+  // mv su^2 sv^2 products a row (on an 8 x 8 cubic net, 2.8 times fewer).
+  std::vector<Eigen::Vector4d> row(static_cast<std::size_t>(su * nv));  // [k][column]
   for (int a = 0; a < mu_; ++a) {
     const std::span<const double> cu = bu.power_coefficients(a);
+    std::fill(row.begin(), row.end(), Eigen::Vector4d::Zero());
+    for (int j = 0; j < su; ++j)
+      for (int c = 0; c < nv; ++c) {
+        const Vec3& c3 = surface.control_point(a + j, c);
+        const Eigen::Vector4d cp(c3.x(), c3.y(), c3.z(), 0.0);
+        for (int k = 0; k < su; ++k) row[static_cast<std::size_t>(k * nv + c)] += cu[static_cast<std::size_t>(j * su + k)] * cp;
+      }
     for (int b = 0; b < mv_; ++b) {
       const std::span<const double> cv = bv.power_coefficients(b);
       Eigen::Vector4d* out = coefficients_.data() + static_cast<std::ptrdiff_t>((a * mv_ + b) * su * sv);
-      for (int j = 0; j < su; ++j)
+      for (int k = 0; k < su; ++k)
         for (int l = 0; l < sv; ++l) {
-          const Vec3& c3 = surface.control_point(a + j, b + l);
-          const Eigen::Vector4d cp(c3.x(), c3.y(), c3.z(), 0.0);
-          for (int k = 0; k < su; ++k) {
-            const double wu = cu[static_cast<std::size_t>(j * su + k)];
-            if (wu == 0.0) continue;
-            for (int m = 0; m < sv; ++m) out[k * sv + m] += (wu * cv[static_cast<std::size_t>(l * sv + m)]) * cp;
-          }
+          const Eigen::Vector4d& r = row[static_cast<std::size_t>(k * nv + b + l)];
+          for (int m = 0; m < sv; ++m) out[k * sv + m] += cv[static_cast<std::size_t>(l * sv + m)] * r;
         }
     }
   }
