@@ -29,6 +29,7 @@
 #include "meshfit/layout/segment_layout.h"
 #include "meshfit/mesh/mesh_hash.h"
 #include "meshfit/mesh/mesh_info.h"
+#include "meshfit/spline/knot_vector.h"
 
 namespace meshfit::cli {
 namespace {
@@ -44,6 +45,9 @@ struct FitArgs {
   Parametrization parametrization = FitOptions{}.parametrization;
   double smoothing = FitOptions{}.smoothing;
   int max_control_points = FitOptions{}.max_control_points;
+  int degree = FitOptions{}.degree;
+  int corrections = FitOptions{}.max_corrections;
+  double min_improvement = FitOptions{}.min_improvement;
   int threads = 0;
   std::vector<std::string> outputs;
   std::string deviation;
@@ -208,12 +212,16 @@ int run_fit(const FitArgs& args) {
   // 5. Cut and fit (paper 3). With a tolerance, the layout is first subdivided (every quad into
   // four) up to --max-subdivisions times with n fixed, then n is raised.
   FitOptions fit_options;
-  if (args.control_points) fit_options.control_points = *args.control_points;
+  // Without --control-points, the default n or degree + 1 when higher (the fewest a degree allows).
+  fit_options.control_points = args.control_points ? *args.control_points : std::max(fit_options.control_points, args.degree + 1);
   fit_options.tolerance = args.tolerance;
   fit_options.absolute_tolerance = args.absolute;
   fit_options.max_control_points = args.max_control_points;
   fit_options.parametrization = args.parametrization;
   fit_options.smoothing = args.smoothing;
+  fit_options.degree = args.degree;
+  fit_options.max_corrections = args.corrections;
+  fit_options.min_improvement = args.min_improvement;
   fit_options.progress = report_fraction;
   FitOptions fixed_n = fit_options;
   fixed_n.tolerance.reset();
@@ -369,7 +377,7 @@ int run_fit(const FitArgs& args) {
 
 Command add_fit_command(CLI::App& parent) {
   auto args = std::make_shared<FitArgs>();
-  CLI::App* app = parent.add_subcommand("fit", "Fit a network of cubic B-spline patches to a mesh and write it as STEP, IGES, OBJ or JSON");
+  CLI::App* app = parent.add_subcommand("fit", "Fit a network of B-spline patches (cubic unless --degree) to a mesh and write it as STEP, IGES, OBJ or JSON");
   args->input.add_to(*app);
   args->segmentation.add_to(*app);
   app->add_option("--layout", args->layout, "use this patch layout (meshfit-layout/1, from `meshfit segment -o` or `meshfit edit`) instead of segmenting");
@@ -396,6 +404,16 @@ Command add_fit_command(CLI::App& parent) {
                   " or auto (coons unless it folds)")
       ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case));
   app->add_option("--smoothing", args->smoothing, "thin-plate fairness weight (scale-free; 0: none)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app->add_option("--corrections", args->corrections,
+                  "parameter corrections at most (paper 3.2, Step 2: every point projected onto its fitted patch, then refitted;"
+                  " the best fit is kept); 0: fit once at the initial parameters")
+      ->check(CLI::Range(0, 1000))->capture_default_str();
+  app->add_option("--min-improvement", args->min_improvement,
+                  "stop correcting once a round lowers the RMS point distance by less than this fraction of it; 0: only at --corrections")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  app->add_option("--degree", args->degree,
+                  "spline degree in u and v (3: cubic, the paper's); --control-points must be at least degree + 1")
+      ->check(CLI::Range(1, max_spline_degree))->capture_default_str();
   app->add_option("--threads", args->threads, "worker threads (default: all cores); results do not depend on it")->check(CLI::NonNegativeNumber);
   app->add_option("-o,--output", args->outputs, "output file(s) by extension: .step/.stp, .iges/.igs, .obj, .json (several allowed)");
   app->add_option("--deviation", args->deviation, "output PLY: the input mesh coloured by distance to the surfaces, with the distance per vertex");

@@ -149,6 +149,59 @@ TEST(FitCommand, edits_are_applied_before_fitting) {
   EXPECT_EQ(edited.report["patches"], plain.report["patches"]);
 }
 
+TEST(FitCommand, corrections_and_min_improvement_bound_the_parameter_corrections) {
+  test::TempDir dir;
+  const Fitted none = fit("shape:torus", dir, {"--corrections", "0"});
+  ASSERT_EQ(none.run.exit_code, 0) << none.run.err;
+  EXPECT_EQ(none.report["corrections"].get<int>(), 0);
+  EXPECT_EQ(none.report["rms_history"].size(), 1u);
+  // Two rounds, however small their gains: each lowers the RMS of the fit points.
+  const Fitted two = fit("shape:torus", dir, {"--corrections", "2", "--min-improvement", "0"});
+  ASSERT_EQ(two.run.exit_code, 0) << two.run.err;
+  EXPECT_EQ(two.report["corrections"].get<int>(), 2);
+  const auto h = two.report["rms_history"].get<std::vector<double>>();
+  ASSERT_EQ(h.size(), 3u);
+  EXPECT_LT(h[1], h[0]);
+  EXPECT_LT(h[2], h[1]);
+  EXPECT_DOUBLE_EQ(h[0], none.report["rms_history"][0].get<double>());  // the same first fit
+  EXPECT_DOUBLE_EQ(two.report["fit_points"]["rms"].get<double>(), h[2]);
+  // A large minimum gain stops after the first round whose gain is below it (counted: it is kept).
+  const Fitted coarse = fit("shape:torus", dir, {"--min-improvement", "0.5"});
+  ASSERT_EQ(coarse.run.exit_code, 0) << coarse.run.err;
+  EXPECT_EQ(coarse.report["corrections"].get<int>(), 1);
+  const Fitted plain = fit("shape:torus", dir);
+  ASSERT_EQ(plain.run.exit_code, 0) << plain.run.err;
+  EXPECT_GT(plain.report["corrections"].get<int>(), 2);
+  EXPECT_LT(plain.report["fit_points"]["rms"].get<double>(), h[2]);
+  // Out of range: refused before any work.
+  EXPECT_EQ(fit("shape:torus", dir, {"--corrections", "-1"}).run.exit_code, 2);
+  EXPECT_EQ(fit("shape:torus", dir, {"--min-improvement", "2"}).run.exit_code, 2);
+}
+
+TEST(FitCommand, degree_sets_the_splines_degree_and_the_fewest_control_points_it_needs) {
+  test::TempDir dir;
+  for (const int degree : {2, 5}) {
+    const auto json = dir / (std::to_string(degree) + "-degree.json");
+    const Fitted f = fit("shape:torus", dir, {"--degree", std::to_string(degree), "-o", json.string(), "-o", (dir / "d.step").string()});
+    ASSERT_EQ(f.run.exit_code, 0) << f.run.err;
+    EXPECT_EQ(f.report["degree"].get<int>(), degree);
+    EXPECT_EQ(f.report["control_points"].get<int>(), 8);
+    EXPECT_EQ(read_json(json)["degree"].get<int>(), degree);
+    EXPECT_TRUE(f.report["shape"]["valid"].get<bool>());
+    EXPECT_EQ(f.report["shape"]["closed_shells"].get<int>(), 1);
+    EXPECT_EQ(f.report["c0_gap"].get<double>(), 0.0);
+    EXPECT_LT(f.report["deviation"]["max_relative"].get<double>(), 1e-2);
+  }
+  // Without --control-points a high degree gets degree + 1 of them; with too few, a clear refusal.
+  const Fitted high = fit("shape:torus", dir, {"--degree", "9"});
+  ASSERT_EQ(high.run.exit_code, 0) << high.run.err;
+  EXPECT_EQ(high.report["control_points"].get<int>(), 10);
+  const Fitted few = fit("shape:torus", dir, {"--degree", "4", "--control-points", "4"});
+  EXPECT_EQ(few.run.exit_code, 3);
+  EXPECT_NE(few.run.err.find("at least degree + 1 = 5"), std::string::npos) << few.run.err;
+  EXPECT_EQ(fit("shape:torus", dir, {"--degree", "0"}).run.exit_code, 2);
+}
+
 TEST(FitCommand, subdividing_the_layout_makes_four_quads_of_each_and_fits_closer) {
   test::TempDir dir;
   const Fitted plain = fit("shape:torus", dir, {"--control-points", "5"});
