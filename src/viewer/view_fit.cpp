@@ -56,13 +56,17 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
     } else if (key == "smoothing") {
       o.smoothing = number_option(value, "smoothing", "a number >= 0");
       if (o.smoothing < 0) throw MalformedOp("fit: \"smoothing\" must be a number >= 0");
+    } else if (key == "corrections") {
+      if (!value.is_number_integer() || value.get<long long>() < 0 || value.get<long long>() > 1000)
+        throw MalformedOp("fit: \"corrections\" must be a whole number from 0 to 1000");
+      o.corrections = value.get<int>();
     } else if (key == "parametrization") {
       const auto method = value.is_string() ? parse_parametrization(value.get<std::string>()) : std::nullopt;
       if (!method) throw MalformedOp("fit: \"parametrization\" must be \"harmonic\", \"coons\" or \"auto\"");
       o.parametrization = *method;
     } else {
       throw MalformedOp("fit: unknown option \"" + key +
-                        "\" (known: control_points, tolerance, max_control_points, parametrization, smoothing)");
+                        "\" (known: control_points, tolerance, max_control_points, parametrization, smoothing, corrections)");
     }
   }
   if (o.tolerance && o.max_control_points < o.control_points)
@@ -117,6 +121,7 @@ std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, 
   fit_options.max_control_points = std::max(options.max_control_points, options.control_points);
   fit_options.parametrization = options.parametrization;
   fit_options.smoothing = options.smoothing;
+  fit_options.max_corrections = options.corrections;
   // Only the changed patches, when there is a fit of the same options on the same mesh to keep the
   // others from (view_refit.h); else, or when that is not worth it, every patch.
   std::optional<PartialRefit> partial;
@@ -168,6 +173,7 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
   return {{"stale", stale},
           {"control_points", r.control_points},
           {"degree", r.degree},
+          {"corrections", r.corrections},
           {"parametrization", parametrization_name(r.parametrization)},
           {"tolerance", r.tolerance ? nlohmann::json(*r.tolerance) : nlohmann::json(nullptr)},
           {"tolerance_met", r.tolerance_met},
@@ -192,7 +198,8 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
             {"tolerance", o.tolerance ? nlohmann::json(*o.tolerance) : nlohmann::json(nullptr)},
             {"max_control_points", o.max_control_points},
             {"parametrization", parametrization_name(o.parametrization)},
-            {"smoothing", o.smoothing}}},
+            {"smoothing", o.smoothing},
+            {"corrections", o.corrections}}},
           {"per_patch", per_patch}};
 }
 

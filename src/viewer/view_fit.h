@@ -42,11 +42,14 @@ struct ViewFitOptions {
   int max_control_points = FitOptions{}.max_control_points;
   Parametrization parametrization = FitOptions{}.parametrization;
   double smoothing = FitOptions{}.smoothing;
+  //! Parameter corrections at most (paper §3.2, Step 2); 0: fit once at the initial parameters.
+  int corrections = FitOptions{}.max_corrections;
   bool operator==(const ViewFitOptions&) const = default;
 };
 
 //! Reads {"control_points": 4..200, "tolerance": null | > 0, "max_control_points": 4..200,
-//! "parametrization": "harmonic" | "coons" | "auto", "smoothing": >= 0}; every key optional, no others.
+//! "parametrization": "harmonic" | "coons" | "auto", "smoothing": >= 0, "corrections": 0..1000};
+//! every key optional, no others.
 //! \throw MalformedOp for another key, a wrong type or a value out of range (naming the key).
 ViewFitOptions fit_options_from_json(const nlohmann::json& j);
 

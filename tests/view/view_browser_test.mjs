@@ -296,12 +296,15 @@ try {
 
   // Fit with 6 control points; the surfaces can be shown by deviation; a patch's statistics on hover.
   await page.fill('#fit-control-points', '6');
+  await page.fill('#fit-corrections', '3');
   n = await changes();
   await page.click('#fit-run');
   await waitChanges(n + 1);
   check((await page.evaluate(() => document.body.dataset.fit)) === 'fresh', `the fit is done: "${await lastMessage()}"`);
   const fitText = (await api('/api/fit')).text;
   const fit = JSON.parse(fitText);
+  check(fit.options.corrections === 3 && fit.corrections >= 1 && fit.corrections <= 3,
+    `the panel's parameter corrections reach the fit: at most ${fit.options.corrections}, ${fit.corrections} done`);
   check(fit.control_points === 6 && fit.per_patch.length === fit.patches && fit.c0_gap === 0,
     `the fit has statistics for each of its ${fit.patches} patches, max deviation ${fit.deviation.max.toPrecision(3)}`);
   check(await page.isEnabled('#show-fit'), 'the fitted surfaces can be shown');

@@ -141,6 +141,24 @@ TEST_F(ViewFitTest, an_unchanged_layout_reuses_the_fit_and_an_edit_makes_it_stal
   EXPECT_EQ(get("/api/fit.step").status, 200);
 }
 
+TEST_F(ViewFitTest, the_parameter_corrections_are_an_option_of_the_fit) {
+  // None: the fit at the initial parameters.
+  const nlohmann::json none = fit({{"control_points", 5}, {"corrections", 0}}).json();
+  EXPECT_EQ(none["corrections"].get<int>(), 0);
+  EXPECT_EQ(none["options"]["corrections"].get<int>(), 0);
+  EXPECT_EQ(none["refitted"], none["patches"]);
+  // The default (20 at most) corrects, and is another option: fitted again, closer.
+  const nlohmann::json corrected = fit({{"control_points", 5}}).json();
+  EXPECT_EQ(corrected["options"]["corrections"].get<int>(), FitOptions{}.max_corrections);
+  EXPECT_GT(corrected["corrections"].get<int>(), 0);
+  EXPECT_EQ(corrected["refitted"], corrected["patches"]);
+  EXPECT_LT(corrected["deviation"]["rms"].get<double>(), none["deviation"]["rms"].get<double>());
+  // At most two.
+  const nlohmann::json two = fit({{"control_points", 5}, {"corrections", 2}}).json();
+  EXPECT_GE(two["corrections"].get<int>(), 1);
+  EXPECT_LE(two["corrections"].get<int>(), 2);
+}
+
 TEST_F(ViewFitTest, step_and_iges_downloads_read_back_as_one_face_per_patch) {
   const nlohmann::json f = fit({{"control_points", 5}}).json();
   test::TempDir dir;
@@ -165,6 +183,10 @@ TEST_F(ViewFitTest, bad_fit_requests_are_refused_and_change_nothing) {
   expect_error(fit({{"tolerance", "small"}}), 400, "tolerance");
   expect_error(fit({{"smoothing", -1}}), 400, "smoothing");
   expect_error(fit({{"parametrization", "spectral"}}), 400, "parametrization");
+  expect_error(fit({{"corrections", -1}}), 400, "corrections");
+  expect_error(fit({{"corrections", 2.5}}), 400, "corrections");
+  expect_error(fit({{"corrections", "3"}}), 400, "corrections");
+  expect_error(fit({{"corrections", 1001}}), 400, "corrections");
   expect_error(fit({{"knots", 3}}), 400, "unknown option \"knots\"");
   expect_error(api_.handle({"POST", "/api/fit", "{}", "text/plain", ""}), 415, "application/json");
   expect_error(api_.handle({"POST", "/api/fit.step", "", "application/json", ""}), 405, "only GET");

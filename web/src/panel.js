@@ -18,6 +18,8 @@ export class Panel {
     const options = {
       control_points: Number($('fit-control-points').value),
       parametrization: $('fit-parametrization').value,
+      corrections: Number($('fit-corrections').value),
+      smoothing: Number($('fit-smoothing').value.trim()),
     };
     const t = $('fit-tolerance').value.trim();
     options.tolerance = t === '' ? null : Number(t);
@@ -28,6 +30,8 @@ export class Panel {
     const o = this.fitOptions();
     if (!Number.isInteger(o.control_points)) return this.message('fit: the control points must be a whole number', true);
     if (o.tolerance !== null && !(o.tolerance > 0)) return this.message('fit: the tolerance must be empty or a positive number', true);
+    if (!Number.isInteger(o.corrections) || o.corrections < 0) return this.message('fit: the parameter corrections must be a whole number >= 0', true);
+    if ($('fit-smoothing').value.trim() === '' || !(o.smoothing >= 0)) return this.message('fit: the smoothing must be a number >= 0', true);
     this.ctx.fit(o);
   }
 
@@ -42,7 +46,7 @@ export class Panel {
     }
     const d = f.deviation;
     $('fit-summary').textContent =
-      `${f.patches} quad patches, ${f.control_points}×${f.control_points} control points (${f.parametrization})\n` +
+      `${f.patches} quad patches, ${f.control_points}×${f.control_points} control points (${f.parametrization}, ${f.corrections} parameter corrections)\n` +
       `deviation max ${d.max.toPrecision(3)} (${(100 * d.max_relative).toPrecision(3)}% of the diagonal), rms ${d.rms.toPrecision(3)}\n` +
       (f.tolerance !== null ? `tolerance ${f.tolerance.toPrecision(3)} ${f.tolerance_met ? 'met' : 'NOT met'}\n` : '') +
       (f.stale ? 'the layout changed since this fit: fit again' : `${f.refitted ? (f.refitted < f.patches ? `${f.refitted} of ${f.patches} patches refitted (the others kept)` : `${f.refitted} patches fitted`) : 'reused'} in ${f.seconds.toFixed(2)} s`);
