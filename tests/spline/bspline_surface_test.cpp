@@ -388,6 +388,86 @@ TEST(BSplineSurfaceClosestPoint, offset_points_project_back_to_their_foot) {
     }
 }
 
+TEST(BSplineSurfaceClosestPoint, points_near_a_stretched_surface_project_to_their_foot_and_beat_dense_sampling) {
+  // Given a wavy sheet whose parametrization is strongly non-uniform (the control points crowd
+  // towards u = 0 and v = 1, so that no span piece is convex for the whole-piece test) and points
+  // at small offsets along its normal (as mesh vertices lie near their fitted patch), each projects
+  // to its foot at the offset's distance, and no point of a dense sample of the surface is nearer.
+  std::vector<Vec3> cp;
+  const int n = 9;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double a = i / (n - 1.0), b = j / (n - 1.0);
+      const double x = a * a * a, y = 1 - (1 - b) * (1 - b);
+      cp.emplace_back(x, y, 0.15 * std::sin(5 * x) * std::cos(4 * y));
+    }
+  const BSplineSurface s = BSplineSurface::clamped_uniform(3, n, n, cp);
+  const int n_dense = 300;
+  std::vector<Vec3> dense;
+  for (int i = 0; i <= n_dense; ++i)
+    for (int j = 0; j <= n_dense; ++j) dense.push_back(s.evaluate(static_cast<double>(i) / n_dense, static_cast<double>(j) / n_dense));
+  const SurfaceProjector projector(s);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uv(0.02, 0.98), offset(-2e-3, 2e-3);
+  for (int q = 0; q < 300; ++q) {
+    const double u0 = uv(rng), v0 = uv(rng), delta = q % 10 == 0 ? 0.0 : offset(rng);
+    const Vec3 query = s.evaluate(u0, v0) + delta * s.normal(u0, v0);
+    const SurfaceClosestPoint r = projector.closest_point(query);
+    EXPECT_NEAR(r.distance, std::abs(delta), 1e-12) << "query " << q;
+    EXPECT_NEAR(r.u, u0, 1e-7) << "query " << q;
+    EXPECT_NEAR(r.v, v0, 1e-7) << "query " << q;
+    double brute = std::numeric_limits<double>::infinity();
+    for (const Vec3& p : dense) brute = std::min(brute, (p - query).norm());
+    EXPECT_LE(r.distance, brute + 1e-12) << "query " << q;
+  }
+}
+
+TEST(BSplineSurfaceClosestPoint, a_point_near_one_sheet_of_a_hairpin_finds_the_nearer_other_sheet) {
+  // Given a sheet folded back over itself with a gap g (a hairpin along u: the lower sheet z = 0,
+  // the turn at x = 1, the upper sheet z = g back to x = 0) and a query 0.6 g above the lower
+  // sheet, Newton from the lower sheet's piece finds it at 0.6 g, but the upper sheet is nearer
+  // (0.4 g): the answer is on the upper sheet.
+  const double g = 0.01;
+  const std::vector<Vec2> profile{{0, 0}, {0.35, 0}, {0.7, 0}, {1.0, 0}, {1.0 + g, 0.5 * g}, {1.0, g}, {0.7, g}, {0.35, g}, {0, g}};
+  std::vector<Vec3> cp;
+  for (const Vec2& xz : profile)
+    for (int j = 0; j < 5; ++j) cp.emplace_back(xz.x(), j / 4.0, xz.y());
+  const BSplineSurface s = BSplineSurface::clamped_uniform(3, static_cast<int>(profile.size()), 5, cp);
+  const SurfaceProjector projector(s);
+  for (const double x : {0.2, 0.4, 0.6}) {
+    const Vec3 query(x, 0.5, 0.6 * g);
+    const SurfaceClosestPoint r = projector.closest_point(query);
+    EXPECT_NEAR(r.distance, 0.4 * g, 1e-9) << "x = " << x;
+    EXPECT_NEAR(r.point.z(), g, 1e-9) << "x = " << x;
+    EXPECT_GT(r.u, 0.5) << "x = " << x;
+  }
+}
+
+TEST(BSplineSurfaceClosestPoint, a_wavy_piece_with_several_local_minima_gives_the_global_one) {
+  // Given one polynomial piece (degree 7 along u, one knot span) waving up and down one and a half
+  // times, queries above it often have several local minima of the distance: Newton from the
+  // piece's centre may stop at one that is not the nearest, and the projector must not take it.
+  const std::vector<double> wave{0, 0.04, -0.04, 0.04, -0.04, 0.04, -0.04, 0};
+  std::vector<Vec3> cp;
+  for (std::size_t i = 0; i < wave.size(); ++i)
+    for (int j = 0; j < 4; ++j) cp.emplace_back(static_cast<double>(i) / 7.0, j / 3.0, wave[i]);
+  const BSplineSurface s(7, 3, clamped_uniform_knots(7, 8), clamped_uniform_knots(3, 4), cp);
+  const int n_dense = 400;
+  std::vector<Vec3> dense;
+  for (int i = 0; i <= n_dense; ++i)
+    for (int j = 0; j <= 20; ++j) dense.push_back(s.evaluate(static_cast<double>(i) / n_dense, j / 20.0));
+  const SurfaceProjector projector(s);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> x(0.0, 1.0), y(0.2, 0.8), z(0.05, 1.0);
+  for (int q = 0; q < 400; ++q) {
+    const Vec3 query(x(rng), y(rng), z(rng));
+    const SurfaceClosestPoint r = projector.closest_point(query);
+    double brute = std::numeric_limits<double>::infinity();
+    for (const Vec3& p : dense) brute = std::min(brute, (p - query).norm());
+    EXPECT_LE(r.distance, brute + 1e-9) << "query " << query.transpose();
+  }
+}
+
 TEST(BSplineSurfaceClosestPoint, points_beyond_an_edge_land_on_the_edge) {
   const BSplineSurface s = sheet();
   const BSplineCurve edge_u1 = s.boundary_curve(SurfaceBoundary::u_max);

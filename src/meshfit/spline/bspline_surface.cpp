@@ -361,15 +361,24 @@ struct RestrictedSurface {
   SurfaceDerivatives evaluate_derivatives(double u, double v) const { return surface.evaluate_derivatives(u, v); }
 };
 
-// Whether f(s, t) = |S(s, t) - q|^2 is strictly convex on a Bezier piece with control points b
-// ((pu + 1) x (pv + 1), row-major along s), so that it has one minimum there: its half Hessian is
-// J^T J + [(S - q) . S_xy], and with the derivatives' control points (convex hulls) bounding
-//   |J w| >= sigma_min(J at the mean derivatives) - sqrt(e_s^2 + e_t^2)  for every unit w, where e_s
-//   (e_t) bounds |S_s - mean| (|S_t - mean|) on the piece, and
-//   |w^T [(S - q) . S_xy] w| <= max |S - q| * sqrt(M_ss^2 + 2 M_st^2 + M_tt^2), M the second
-//   derivatives' bounds, max |S - q| at a control point,
-// the piece is convex when the first bound squared exceeds the second (with 1% to spare).
-bool distance_convex_on_piece(const Vec3* b, int pu, int pv, const Vec3& q) {
+// Bounds on a Bezier piece with control points b ((pu + 1) x (pv + 1), row-major along s), for
+// f(s, t) = |S(s, t) - q|^2 in the piece's own parameters (s, t) in [0,1]^2. Its half Hessian is
+// J^T J + [(S - q) . S_xy]; the derivatives' control points (convex hulls) bound
+//   |J w| >= sigma = sigma_min(J at the mean derivatives) - sqrt(e_s^2 + e_t^2) for every unit w,
+//     where e_s (e_t) bounds |S_s - mean| (|S_t - mean|) on the piece; so also
+//     |S(x) - S(y)| >= sigma |x - y| (the mean value theorem: the segment's mean Jacobian is in
+//     the same hull),
+//   |J w| <= sigma_up = sqrt(max |S_s|^2 + max |S_t|^2), and
+//   |w^T [(S - q) . S_xy] w| <= |S - q| * hessian, hessian = sqrt(M_ss^2 + 2 M_st^2 + M_tt^2), M
+//     the second derivatives' bounds;
+// and residual = max |S - q| over the piece (at a control point).
+struct PieceBounds {
+  double sigma, sigma_up, hessian, residual;
+  //! f is strictly convex where |S - q| <= r (with 1% to spare).
+  bool convex_within(double r) const { return sigma > 0 && sigma * sigma > 1.01 * r * hessian; }
+};
+
+PieceBounds piece_bounds(const Vec3* b, int pu, int pv, const Vec3& q) {
   const auto at = [&](int i, int j) -> const Vec3& { return b[i * (pv + 1) + j]; };
   double residual2 = 0;
   for (int k = 0; k < (pu + 1) * (pv + 1); ++k) residual2 = std::max(residual2, (b[k] - q).squaredNorm());
@@ -380,11 +389,19 @@ bool distance_convex_on_piece(const Vec3* b, int pu, int pv, const Vec3& q) {
     for (int j = 0; j < pv; ++j) mean_t += at(i, j + 1) - at(i, j);
   mean_s *= static_cast<double>(pu) / (pu * (pv + 1));
   mean_t *= static_cast<double>(pv) / ((pu + 1) * pv);
-  double e_s = 0, e_t = 0, m_ss = 0, m_st = 0, m_tt = 0;
+  double e_s = 0, e_t = 0, max_s = 0, max_t = 0, m_ss = 0, m_st = 0, m_tt = 0;
   for (int i = 0; i < pu; ++i)
-    for (int j = 0; j <= pv; ++j) e_s = std::max(e_s, (pu * (at(i + 1, j) - at(i, j)) - mean_s).squaredNorm());
+    for (int j = 0; j <= pv; ++j) {
+      const Vec3 d = pu * (at(i + 1, j) - at(i, j));
+      e_s = std::max(e_s, (d - mean_s).squaredNorm());
+      max_s = std::max(max_s, d.squaredNorm());
+    }
   for (int i = 0; i <= pu; ++i)
-    for (int j = 0; j < pv; ++j) e_t = std::max(e_t, (pv * (at(i, j + 1) - at(i, j)) - mean_t).squaredNorm());
+    for (int j = 0; j < pv; ++j) {
+      const Vec3 d = pv * (at(i, j + 1) - at(i, j));
+      e_t = std::max(e_t, (d - mean_t).squaredNorm());
+      max_t = std::max(max_t, d.squaredNorm());
+    }
   for (int i = 0; i + 1 < pu; ++i)
     for (int j = 0; j <= pv; ++j)
       m_ss = std::max(m_ss, (pu * (pu - 1) * (at(i + 2, j) - 2 * at(i + 1, j) + at(i, j))).squaredNorm());
@@ -398,9 +415,8 @@ bool distance_convex_on_piece(const Vec3* b, int pu, int pv, const Vec3& q) {
   const double g11 = mean_s.squaredNorm(), g12 = mean_s.dot(mean_t), g22 = mean_t.squaredNorm();
   const double half_trace = 0.5 * (g11 + g22);
   const double lambda_min = half_trace - std::sqrt(std::max(0.0, half_trace * half_trace - (g11 * g22 - g12 * g12)));
-  const double sigma = std::sqrt(std::max(0.0, lambda_min)) - std::sqrt(e_s + e_t);
-  if (!(sigma > 0)) return false;
-  return sigma * sigma > 1.01 * std::sqrt(residual2) * std::sqrt(m_ss + 2 * m_st + m_tt);
+  return {std::sqrt(std::max(0.0, lambda_min)) - std::sqrt(e_s + e_t), std::sqrt(max_s + max_t), std::sqrt(m_ss + 2 * m_st + m_tt),
+          std::sqrt(residual2)};
 }
 
 }  // namespace
@@ -464,11 +480,27 @@ SurfaceClosestPoint SurfaceProjector::closest_point(const Vec3& query) const {
     // piece); so is one that may not be split further. Another is split, after a free descent from
     // the first one's centre, which usually finds the answer and so the bound.
     const bool last = piece.depth >= max_depth || pieces.size() + 4 > max_pieces;
-    if (last || distance_convex_on_piece(parent.data(), pu_, pv_, query)) {
-      const double rect[4] = {piece.u0, piece.u1, piece.v0, piece.v1};
+    const double rect[4] = {piece.u0, piece.u1, piece.v0, piece.v1};
+    const PieceBounds bounds = piece_bounds(parent.data(), pu_, pv_, query);
+    if (last || bounds.convex_within(bounds.residual)) {
       const SurfaceClosestPoint r = descend(query, um, vm, rect);
       if (r.distance < best.distance) best = r;
       continue;
+    }
+    // Not convex on the whole piece, but maybe where the answer can be: with x* Newton's point on
+    // the piece at distance d*, and d = min(d*, best), a point x nearer than d has
+    // sigma |x - x*| <= |S(x) - S(x*)| <= |S(x) - q| + d* < d + d*, so it lies in the disk of
+    // radius rho = (d + d*) / sigma around x*, where |S - q| <= sigma_up rho + d*. Where f is convex
+    // on that disk (a convex set holding x*, which is a minimum of f there), nothing in the piece
+    // is nearer than d: the piece is done. From near the surface (a mesh vertex and its patch),
+    // d* is the vertex's small distance, and this holds on far larger pieces than the whole-piece
+    // test (on bunny00's deviation: 3.1 of these splits a query, before).
+    if (bounds.sigma > 0) {
+      const SurfaceClosestPoint r = descend(query, um, vm, rect);
+      const double d = std::min(r.distance, best.distance);
+      const double rho = (d + r.distance) / bounds.sigma;
+      if (r.distance < best.distance) best = r;
+      if (bounds.convex_within(bounds.sigma_up * rho + r.distance)) continue;
     }
     if (!(best.distance < std::numeric_limits<double>::infinity())) best = descend(query, um, vm, nullptr);
 
