@@ -47,6 +47,21 @@ BSplineSurface sheet() {
   return BSplineSurface::clamped_uniform(3, n, n, cp);
 }
 
+// The surface sampled on a (n_u + 1) x (n_v + 1) grid of its domain [0,1]^2, and the distance from
+// a query to the nearest sample (an upper bound of its distance to the surface).
+std::vector<Vec3> dense_samples(const BSplineSurface& s, int n_u, int n_v) {
+  std::vector<Vec3> dense;
+  for (int i = 0; i <= n_u; ++i)
+    for (int j = 0; j <= n_v; ++j) dense.push_back(s.evaluate(static_cast<double>(i) / n_u, static_cast<double>(j) / n_v));
+  return dense;
+}
+
+double nearest_sample_distance(const std::vector<Vec3>& dense, const Vec3& query) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Vec3& p : dense) best = std::min(best, (p - query).norm());
+  return best;
+}
+
 void expect_bitwise_equal(const Vec3& a, const Vec3& b, const std::string& where) {
   EXPECT_TRUE(a.x() == b.x() && a.y() == b.y() && a.z() == b.z())
       << where << ": " << a.transpose() << " vs " << b.transpose() << " (difference " << (a - b).norm() << ")";
@@ -289,10 +304,7 @@ TEST(BSplineSurface, constructor_rejects_inconsistent_input) {
 
 TEST(BSplineSurfaceClosestPoint, residual_is_orthogonal_and_beats_dense_sampling) {
   const BSplineSurface s = bent_surface();
-  const int n_dense = 400;
-  std::vector<Vec3> dense;
-  for (int i = 0; i <= n_dense; ++i)
-    for (int j = 0; j <= n_dense; ++j) dense.push_back(s.evaluate(static_cast<double>(i) / n_dense, static_cast<double>(j) / n_dense));
+  const std::vector<Vec3> dense = dense_samples(s, 400, 400);
   const SurfaceProjector projector(s);
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> x(-1.6, 1.6), y(-0.5, 1.8), z(-0.5, 2.5);
@@ -300,8 +312,7 @@ TEST(BSplineSurfaceClosestPoint, residual_is_orthogonal_and_beats_dense_sampling
   for (int q = 0; q < 200; ++q) {
     const Vec3 query(x(rng), y(rng), z(rng));
     const SurfaceClosestPoint r = projector.closest_point(query);
-    double brute = std::numeric_limits<double>::infinity();
-    for (const Vec3& p : dense) brute = std::min(brute, (p - query).norm());
+    const double brute = nearest_sample_distance(dense, query);
     EXPECT_LE(r.distance, brute + 1e-12) << "query " << query.transpose();
     EXPECT_EQ(r.point, s.evaluate(r.u, r.v));
     EXPECT_NEAR(r.distance, (query - r.point).norm(), 1e-15);
@@ -402,10 +413,7 @@ TEST(BSplineSurfaceClosestPoint, points_near_a_stretched_surface_project_to_thei
       cp.emplace_back(x, y, 0.15 * std::sin(5 * x) * std::cos(4 * y));
     }
   const BSplineSurface s = BSplineSurface::clamped_uniform(3, n, n, cp);
-  const int n_dense = 300;
-  std::vector<Vec3> dense;
-  for (int i = 0; i <= n_dense; ++i)
-    for (int j = 0; j <= n_dense; ++j) dense.push_back(s.evaluate(static_cast<double>(i) / n_dense, static_cast<double>(j) / n_dense));
+  const std::vector<Vec3> dense = dense_samples(s, 300, 300);
   const SurfaceProjector projector(s);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> uv(0.02, 0.98), offset(-2e-3, 2e-3);
@@ -416,8 +424,7 @@ TEST(BSplineSurfaceClosestPoint, points_near_a_stretched_surface_project_to_thei
     EXPECT_NEAR(r.distance, std::abs(delta), 1e-12) << "query " << q;
     EXPECT_NEAR(r.u, u0, 1e-7) << "query " << q;
     EXPECT_NEAR(r.v, v0, 1e-7) << "query " << q;
-    double brute = std::numeric_limits<double>::infinity();
-    for (const Vec3& p : dense) brute = std::min(brute, (p - query).norm());
+    const double brute = nearest_sample_distance(dense, query);
     EXPECT_LE(r.distance, brute + 1e-12) << "query " << q;
   }
 }
@@ -452,18 +459,14 @@ TEST(BSplineSurfaceClosestPoint, a_wavy_piece_with_several_local_minima_gives_th
   for (std::size_t i = 0; i < wave.size(); ++i)
     for (int j = 0; j < 4; ++j) cp.emplace_back(static_cast<double>(i) / 7.0, j / 3.0, wave[i]);
   const BSplineSurface s(7, 3, clamped_uniform_knots(7, 8), clamped_uniform_knots(3, 4), cp);
-  const int n_dense = 400;
-  std::vector<Vec3> dense;
-  for (int i = 0; i <= n_dense; ++i)
-    for (int j = 0; j <= 20; ++j) dense.push_back(s.evaluate(static_cast<double>(i) / n_dense, j / 20.0));
+  const std::vector<Vec3> dense = dense_samples(s, 400, 20);
   const SurfaceProjector projector(s);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> x(0.0, 1.0), y(0.2, 0.8), z(0.05, 1.0);
   for (int q = 0; q < 400; ++q) {
     const Vec3 query(x(rng), y(rng), z(rng));
     const SurfaceClosestPoint r = projector.closest_point(query);
-    double brute = std::numeric_limits<double>::infinity();
-    for (const Vec3& p : dense) brute = std::min(brute, (p - query).norm());
+    const double brute = nearest_sample_distance(dense, query);
     EXPECT_LE(r.distance, brute + 1e-9) << "query " << query.transpose();
   }
 }
