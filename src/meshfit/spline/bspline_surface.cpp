@@ -365,7 +365,10 @@ struct RestrictedSurface {
 // f(s, t) = |S(s, t) - q|^2 in the piece's own parameters (s, t) in [0,1]^2. Its half Hessian is
 // J^T J + [(S - q) . S_xy]; the derivatives' control points (convex hulls) bound
 //   |J w| >= sigma = sigma_min(J at the mean derivatives) - sqrt(e_s^2 + e_t^2) for every unit w,
-//     where e_s (e_t) bounds |S_s - mean| (|S_t - mean|) on the piece; so also
+//     where e_s (e_t) bounds |P (S_s - mean)| (|P (S_t - mean)|) on the piece, P the projection
+//     onto the plane of the mean derivatives (|J w| >= |P J w|, and P J_mean = J_mean: the
+//     tangents' turning with the surface's bending is normal to that plane to first order and
+//     drops out; without P the bound was 20 times smaller than sigma_up on bunny00's pieces); so also
 //     |S(x) - S(y)| >= sigma |x - y| (the mean value theorem: the segment's mean Jacobian is in
 //     the same hull),
 //   |J w| <= sigma_up = sqrt(max |S_s|^2 + max |S_t|^2), and
@@ -389,17 +392,22 @@ PieceBounds piece_bounds(const Vec3* b, int pu, int pv, const Vec3& q) {
     for (int j = 0; j < pv; ++j) mean_t += at(i, j + 1) - at(i, j);
   mean_s *= static_cast<double>(pu) / (pu * (pv + 1));
   mean_t *= static_cast<double>(pv) / ((pu + 1) * pv);
+  // The unit normal of the mean derivatives' plane (zero when they are parallel: then P = I).
+  Vec3 normal = mean_s.cross(mean_t);
+  const double normal_norm = normal.norm();
+  normal = normal_norm > 0 ? Vec3(normal / normal_norm) : Vec3::Zero();
+  const auto in_plane2 = [&](const Vec3& e) { return (e - normal.dot(e) * normal).squaredNorm(); };
   double e_s = 0, e_t = 0, max_s = 0, max_t = 0, m_ss = 0, m_st = 0, m_tt = 0;
   for (int i = 0; i < pu; ++i)
     for (int j = 0; j <= pv; ++j) {
       const Vec3 d = pu * (at(i + 1, j) - at(i, j));
-      e_s = std::max(e_s, (d - mean_s).squaredNorm());
+      e_s = std::max(e_s, in_plane2(d - mean_s));
       max_s = std::max(max_s, d.squaredNorm());
     }
   for (int i = 0; i <= pu; ++i)
     for (int j = 0; j < pv; ++j) {
       const Vec3 d = pv * (at(i, j + 1) - at(i, j));
-      e_t = std::max(e_t, (d - mean_t).squaredNorm());
+      e_t = std::max(e_t, in_plane2(d - mean_t));
       max_t = std::max(max_t, d.squaredNorm());
     }
   for (int i = 0; i + 1 < pu; ++i)
