@@ -489,9 +489,15 @@ SurfaceClosestPoint SurfaceProjector::closest_point(const Vec3& query) const {
     // the first one's centre, which usually finds the answer and so the bound.
     const bool last = piece.depth >= max_depth || pieces.size() + 4 > max_pieces;
     const double rect[4] = {piece.u0, piece.u1, piece.v0, piece.v1};
+    // Newton on the piece starts from the best point so far when it lies on the piece (a child of
+    // the piece it was found on, or a neighbour sharing its side): there it has usually converged
+    // already, one step instead of four or five from the centre.
+    const bool from_best = best.u >= piece.u0 && best.u <= piece.u1 && best.v >= piece.v0 && best.v <= piece.v1 &&
+                           best.distance < std::numeric_limits<double>::infinity();
+    const double su = from_best ? best.u : um, sv = from_best ? best.v : vm;
     const PieceBounds bounds = piece_bounds(parent.data(), pu_, pv_, query);
     if (last || bounds.convex_within(bounds.residual)) {
-      const SurfaceClosestPoint r = descend(query, um, vm, rect);
+      const SurfaceClosestPoint r = descend(query, su, sv, rect);
       if (r.distance < best.distance) best = r;
       continue;
     }
@@ -504,7 +510,7 @@ SurfaceClosestPoint SurfaceProjector::closest_point(const Vec3& query) const {
     // d* is the vertex's small distance, and this holds on far larger pieces than the whole-piece
     // test (on bunny00's deviation: 3.1 of these splits a query, before).
     if (bounds.sigma > 0) {
-      const SurfaceClosestPoint r = descend(query, um, vm, rect);
+      const SurfaceClosestPoint r = descend(query, su, sv, rect);
       const double d = std::min(r.distance, best.distance);
       const double rho = (d + r.distance) / bounds.sigma;
       if (r.distance < best.distance) best = r;
