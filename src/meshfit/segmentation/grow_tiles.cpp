@@ -561,13 +561,26 @@ double TileGrower::bounding_diagonal() const {
   return (hi - lo).norm();
 }
 
-// Farthest-point sampling: a lazy max-heap of (distance, face). Distances only fall as sites are
-// added, so an entry whose distance is still current belongs to the farthest face.
+// Farthest-point sampling: the face farthest from every site, (distance, face) the largest in
+// lexicographic order, becomes the next site while it is farther than the radius. Distances only
+// fall as sites are added, so a lazy max-heap of upper bounds finds it: of blocks of consecutive
+// faces, each keyed by its largest (distance, face) when last scanned. The top block is scanned
+// again; if it still beats the next key, its largest is the farthest face, else it goes back with
+// its new key. (A heap of every face, as before, popped each of them at least once: 2.4M
+// operations on a 38 MB heap at 1.2M faces; the same faces are picked.)
 void TileGrower::add_size_corners(double radius, const ProgressSpan& progress) {
-  std::vector<std::pair<double, std::int32_t>> heap;
-  heap.reserve(nf_);
-  for (std::size_t f = 0; f < nf_; ++f)
-    if (dist(static_cast<std::int32_t>(f)) > radius) heap.push_back({dist(static_cast<std::int32_t>(f)), static_cast<std::int32_t>(f)});
+  using Key = std::pair<double, std::int32_t>;
+  constexpr std::size_t block = 1024;
+  const std::size_t n_blocks = (nf_ + block - 1) / block;
+  auto scan = [&](std::size_t b) {
+    Key best{-1.0, -1};
+    for (std::size_t f = b * block; f < std::min(nf_, (b + 1) * block); ++f) best = std::max(best, Key{dist(static_cast<std::int32_t>(f)), static_cast<std::int32_t>(f)});
+    return best;
+  };
+  std::vector<std::pair<Key, std::size_t>> heap;  // (key, block)
+  heap.reserve(n_blocks);
+  for (std::size_t b = 0; b < n_blocks; ++b)
+    if (const Key k = scan(b); k.first > radius) heap.push_back({k, b});
   std::make_heap(heap.begin(), heap.end());
   std::size_t limit = max_corners_ / 2;
   if (options_.min_tile_faces > 0)
@@ -576,20 +589,23 @@ void TileGrower::add_size_corners(double radius, const ProgressSpan& progress) {
   double first = 0;  // the farthest distance before the first size corner
   while (!heap.empty() && corners_.size() < limit) {
     std::pop_heap(heap.begin(), heap.end());
-    const auto [d, f] = heap.back();
+    const std::size_t b = heap.back().second;
     heap.pop_back();
-    if (dist(f) != d) {
-      if (dist(f) > radius) {
-        heap.push_back({dist(f), f});
-        std::push_heap(heap.begin(), heap.end());
-      }
+    const Key k = scan(b);
+    if (!(k.first > radius)) continue;  // the whole block is near enough now
+    if (!heap.empty() && k < heap.front().first) {  // another block may hold a farther face
+      heap.push_back({k, b});
+      std::push_heap(heap.begin(), heap.end());
       continue;
     }
+    const auto [d, f] = k;
     // d is the farthest distance from every site, and only falls (see TileOptions::progress).
     if (first == 0) first = d;
     progress.report(std::log(first / d) / std::log(first / radius));
     one[0] = {CornerReason::size, f, -1, ""};
     add_corners(one, 0);
+    heap.push_back({k, b});  // its key is an upper bound still
+    std::push_heap(heap.begin(), heap.end());
   }
   progress.report(1.0);
 }
