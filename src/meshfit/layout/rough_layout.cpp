@@ -356,16 +356,26 @@ class Builder {
     }
     touched_.clear();
     const Vec3 goal = point(to).position(m_);
-    using Item = std::pair<double, std::size_t>;  // (distance + remaining straight-line distance, node)
+    // (distance + remaining straight-line distance, node), and the node's distance when queued: an
+    // entry whose node has since been queued nearer is stale and skipped (expanding it again, as
+    // before, relaxed nothing: its nearer entry, with the smaller key, was expanded first).
+    struct Item {
+      double key;
+      std::size_t node;
+      double dist;
+      bool operator>(const Item& o) const { return key != o.key ? key > o.key : node > o.node; }
+    };
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
     dist_[from] = 0;
     touched_.push_back(from);
-    queue.emplace((point(from).position(m_) - goal).norm(), from);
+    queue.push({(point(from).position(m_) - goal).norm(), from, 0.0});
     std::vector<std::size_t> next;
     while (!queue.empty()) {
-      const std::size_t u = queue.top().second;
+      const Item top = queue.top();
       queue.pop();
+      const std::size_t u = top.node;
       if (u == to) break;
+      if (top.dist != dist_[u]) continue;
       const double d = dist_[u];
       // Nodes sharing a face with u: the face's vertices and edge midpoints.
       next.clear();
@@ -398,7 +408,7 @@ class Builder {
         if (!std::isfinite(dist_[w])) touched_.push_back(w);
         dist_[w] = nd;
         parent_[w] = static_cast<std::int64_t>(u);
-        queue.emplace(nd + (xw - goal).norm(), w);
+        queue.push({nd + (xw - goal).norm(), w, nd});
       }
     }
     if (!std::isfinite(dist_[to])) return {};
