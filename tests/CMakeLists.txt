@@ -1,5 +1,10 @@
 include(GoogleTest)
 
+# LeakSanitizer's options for every test and the CLI runs they start (sanitizer builds): the
+# suppressions below, and no "Suppressions used" summary, which would land in the stderr that the
+# CLI tests read.
+set(MESHFIT_LSAN_OPTIONS "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/support/lsan_suppressions.txt:print_suppressions=0")
+
 add_library(meshfit_test_support STATIC support/test_support.cpp)
 target_include_directories(meshfit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshfit_test_support PUBLIC meshfit GTest::gtest PRIVATE meshfit_options)
@@ -19,7 +24,7 @@ function(meshfit_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LABELS;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE meshfit meshfit_test_support GTest::gtest_main ${ARG_DEPS} meshfit_options)
-  set(properties ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support/lsan_suppressions.txt")
+  set(properties ENVIRONMENT "${MESHFIT_LSAN_OPTIONS}")
   if(ARG_LABELS)
     list(APPEND properties LABELS "${ARG_LABELS}")
   endif()

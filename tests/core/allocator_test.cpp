@@ -13,6 +13,9 @@ namespace {
 
 #if defined(__GLIBC__)
 TEST(Allocator, glibc_keeps_a_freed_large_block_in_the_heap) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer replaces glibc's malloc, whose settings this test checks";
+#endif
   ASSERT_TRUE(meshfit::keep_freed_memory());
   // A 4 MiB block, glibc's default would map on its own and unmap when freed, comes from the heap
   // now, and the heap keeps it once freed.

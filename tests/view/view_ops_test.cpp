@@ -112,8 +112,9 @@ TEST_F(ViewOpsTest, refused_and_malformed_merges_change_nothing) {
   expect_refused({{"op", "merge"}, {"patches", {a, a}}}, 422, "merge");
   expect_refused({{"op", "merge"}, {"patches", {a, 100000}}}, 422, "100000");
   ASSERT_EQ(edit({{"op", "merge"}, {"patches", {a, b}}}).status, 200);
-  // a is a quad now: only triangles merge.
-  for (const auto& n : patch(layout(), a)["neighbours"])
+  // a is a quad now: only triangles merge. (The layout is held: patch() returns a reference into it.)
+  const nlohmann::json merged = layout();
+  for (const auto& n : patch(merged, a)["neighbours"])
     if (!n.is_null()) expect_refused({{"op", "merge"}, {"patches", {a, n}}}, 422, "triangle");
   expect_refused({{"op", "merge"}, {"patches", "1, 2"}}, 400, "patches");
   expect_refused({{"op", "merge"}, {"patches", {1}}}, 400, "patches");
