@@ -348,7 +348,7 @@ int run_fit(const FitArgs& args) {
     std::cout << "patches: " << fit_input.n_patches() << " quads (" << quads.triangles_before << " triangles merged or split";
     if (subdivisions) std::cout << ", subdivided " << subdivisions << " times";
     std::cout << "), " << layout.n_alive_corners() << " corners\n";
-    std::cout << "fit: " << fr.control_points << "x" << fr.control_points << " control points per patch, "
+    std::cout << "fit: " << fr.control_points << "x" << fr.control_points << " control points per patch, degree " << fr.degree << ", "
               << parametrization_name(fr.parametrization) << " parameters, " << fr.corrections << " corrections\n";
     std::cout << "deviation: max " << dev.max << " (" << relative(dev.max) << " of the diagonal), rms " << dev.rms << " ("
               << relative(dev.rms) << ")\n";

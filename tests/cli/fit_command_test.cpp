@@ -196,6 +196,10 @@ TEST(FitCommand, degree_sets_the_splines_degree_and_the_fewest_control_points_it
   const Fitted high = fit("shape:torus", dir, {"--degree", "9"});
   ASSERT_EQ(high.run.exit_code, 0) << high.run.err;
   EXPECT_EQ(high.report["control_points"].get<int>(), 10);
+  // The summary says the degree.
+  const test::CliResult shown = test::run_cli({"fit", "shape:torus", "--degree", "2", "--corrections", "1"});
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  EXPECT_NE(shown.out.find("8x8 control points per patch, degree 2, "), std::string::npos) << shown.out;
   const Fitted few = fit("shape:torus", dir, {"--degree", "4", "--control-points", "4"});
   EXPECT_EQ(few.run.exit_code, 3);
   EXPECT_NE(few.run.err.find("at least degree + 1 = 5"), std::string::npos) << few.run.err;
