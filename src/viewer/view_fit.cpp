@@ -20,9 +20,9 @@
 namespace meshfit::view {
 namespace {
 
-int count_option(const nlohmann::json& value, const char* key) {
-  if (!value.is_number_integer() || value.get<long long>() < 4 || value.get<long long>() > 200)
-    throw MalformedOp(std::string("fit: \"") + key + "\" must be a whole number from 4 to 200");
+int count_option(const nlohmann::json& value, const char* key, int lo, int hi) {
+  if (!value.is_number_integer() || value.get<long long>() < lo || value.get<long long>() > hi)
+    throw MalformedOp(std::string("fit: \"") + key + "\" must be a whole number from " + std::to_string(lo) + " to " + std::to_string(hi));
   return value.get<int>();
 }
 
@@ -46,9 +46,9 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw MalformedOp("fit: the options must be a JSON object");
   for (const auto& [key, value] : j.items()) {
     if (key == "control_points") {
-      o.control_points = count_option(value, "control_points");
+      o.control_points = count_option(value, "control_points", 4, 200);
     } else if (key == "max_control_points") {
-      o.max_control_points = count_option(value, "max_control_points");
+      o.max_control_points = count_option(value, "max_control_points", 4, 200);
     } else if (key == "tolerance") {
       if (value.is_null()) continue;
       o.tolerance = number_option(value, "tolerance", "null or a positive number (a fraction of the bounding-box diagonal)");
@@ -57,9 +57,7 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
       o.smoothing = number_option(value, "smoothing", "a number >= 0");
       if (o.smoothing < 0) throw MalformedOp("fit: \"smoothing\" must be a number >= 0");
     } else if (key == "corrections") {
-      if (!value.is_number_integer() || value.get<long long>() < 0 || value.get<long long>() > 1000)
-        throw MalformedOp("fit: \"corrections\" must be a whole number from 0 to 1000");
-      o.corrections = value.get<int>();
+      o.corrections = count_option(value, "corrections", 0, 1000);
     } else if (key == "parametrization") {
       const auto method = value.is_string() ? parse_parametrization(value.get<std::string>()) : std::nullopt;
       if (!method) throw MalformedOp("fit: \"parametrization\" must be \"harmonic\", \"coons\" or \"auto\"");
