@@ -4,10 +4,14 @@
 #include <functional>
 #include <random>
 
+#include <Eigen/Dense>
+
 #include "fit_test_meshes.h"
 #include "meshfit/core/error.h"
 #include "meshfit/fit/fit_patches.h"
 #include "meshfit/fit/patch_fitter.h"
+#include "meshfit/spline/basis.h"
+#include "meshfit/spline/knot_vector.h"
 
 namespace meshfit {
 namespace {
@@ -100,6 +104,70 @@ TEST(PatchFitter, height_fields_of_other_degrees_are_reproduced_by_splines_of_th
   // Degree 3 has its own assembly kernel (the degree a compile-time constant); these take the
   // general one.
   for (const int d : {2, 5}) expect_height_field_reproduced(d, [d](double x, double y) { return of_degree(d, x, y); });
+}
+
+// The normal equations of scattered, noisy points at arbitrary parameters (on span ends and the
+// domain's edges too), against a dense least-squares solve built from the textbook basis: each
+// point one row over the control points of its patch or curve. Degree 3 is assembled from moments
+// of the centred local parameters, the other degrees from products of basis values: both must
+// give the same least-squares solution.
+TEST(PatchFitter, normal_equations_of_scattered_points_match_a_dense_least_squares_solve) {
+  for (const int degree : {3, 2, 4}) {
+    const auto net = test::grid_network(12, 12, 2, 1);
+    const int n = 7;
+    std::vector<PatchParametrization> params;
+    for (std::size_t p = 0; p < net.input.n_patches(); ++p) params.push_back(parametrize_patch(net.mesh, net.input, p));
+    FitPoints pts = make_fit_points(net.mesh, net.input, params, n, 0.0);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> unit(0.0, 1.0), noise(-0.05, 0.05);
+    const double special[] = {0.0, 1.0, 0.25, 0.5, 0.75};  // the domain's edges and knots (n - 3 = 4 spans)
+    for (std::size_t k = 0; k < pts.patch_uv.size(); ++k) {
+      const double u = k < 25 ? special[k % 5] : unit(rng), v = k < 25 ? special[k / 5] : unit(rng);
+      pts.patch_uv[k] = Vec2(u, v);
+      pts.patch_positions[k] += Vec3(noise(rng), noise(rng), noise(rng));
+    }
+    for (std::size_t k = 0; k < pts.curve_t.size(); ++k)
+      if (!pts.curve_fixed[k]) pts.curve_t[k] = unit(rng), pts.curve_positions[k] += Vec3(noise(rng), noise(rng), noise(rng));
+    const ControlPointMap map = number_control_points(net.input, n, degree);
+    PatchFitter fitter(map, pts, 0.0);
+    const std::vector<Vec3> x = fitter.solve(pts);
+
+    const std::vector<double> knots = clamped_uniform_knots(degree, n);
+    std::vector<double> bu(static_cast<std::size_t>(degree + 1)), bv(bu.size());
+    const auto rows = static_cast<Eigen::Index>(pts.size()), cols = static_cast<Eigen::Index>(map.n_unknowns);
+    Eigen::MatrixXd design = Eigen::MatrixXd::Zero(rows, cols);
+    Eigen::MatrixX3d target(rows, 3);
+    Eigen::Index row = 0;
+    for (std::size_t p = 0; p < net.input.n_patches(); ++p)
+      for (std::size_t k = pts.patch_begin[p]; k < pts.patch_begin[p + 1]; ++k, ++row) {
+        const double u = pts.patch_uv[k].x(), v = pts.patch_uv[k].y();
+        const int su = find_span(knots, degree, u), sv = find_span(knots, degree, v);
+        basis_functions(knots, degree, su, u, bu);
+        basis_functions(knots, degree, sv, v, bv);
+        for (int i = 0; i <= degree; ++i)
+          for (int j = 0; j <= degree; ++j) {
+            const int local = (su - degree + i) * n + (sv - degree + j);
+            design(row, map.patch[p][static_cast<std::size_t>(local)]) += bu[static_cast<std::size_t>(i)] * bv[static_cast<std::size_t>(j)];
+          }
+        target.row(row) = pts.patch_positions[k].transpose();
+      }
+    for (std::size_t c = 0; c < net.input.n_curves(); ++c)
+      for (std::size_t k = pts.curve_begin[c]; k < pts.curve_begin[c + 1]; ++k, ++row) {
+        const double t = pts.curve_t[k];
+        const int s = find_span(knots, degree, t);
+        basis_functions(knots, degree, s, t, bu);
+        for (int i = 0; i <= degree; ++i) design(row, map.curve[c][static_cast<std::size_t>(s - degree + i)]) += bu[static_cast<std::size_t>(i)];
+        target.row(row) = pts.curve_positions[k].transpose();
+      }
+    ASSERT_EQ(row, rows);
+    const Eigen::MatrixX3d reference = design.colPivHouseholderQr().solve(target);
+    double largest = 0;
+    for (Eigen::Index g = 0; g < cols; ++g) {
+      EXPECT_LT((x[static_cast<std::size_t>(g)] - reference.row(g).transpose()).norm(), 1e-9) << "degree " << degree << ", unknown " << g;
+      largest = std::max(largest, reference.row(g).norm());
+    }
+    EXPECT_GT(largest, 0.5);  // the reference is not trivially zero
+  }
 }
 
 TEST(PatchFitter, too_few_points_without_smoothing_is_a_solver_error) {

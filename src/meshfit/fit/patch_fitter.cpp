@@ -119,6 +119,32 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+//! Adds knot cell (iu, iv)'s sums to the half band `a` and right-hand side `r` of a patch (n x n
+//! control points, degree p): `uv` the m x m sums U V^T (column-major, m = (p+1)(p+2)/2, U the
+//! distinct products Nu_i Nu_k for i <= k in row order, V likewise in v) and `rhs` the sums of
+//! x Nu_i Nv_j, pp x 3 column-major with row i (p + 1) + j (pp = (p+1)^2).
+void add_cell_to_band(int p, int n, int iu, int iv, const double* uv, const double* rhs, double* a, Vec3* r) {
+  const int p1 = p + 1, b = 2 * p + 1, half = p1 * b, m = p1 * (p1 + 1) / 2, pp = p1 * p1;
+  // tri[i * p1 + k] (i <= k): index of Nu_i Nu_k among the m products.
+  std::array<int, (max_spline_degree + 1) * (max_spline_degree + 1)> tri{};
+  for (int i = 0, e = 0; i < p1; ++i)
+    for (int k = i; k < p1; ++k) tri[static_cast<std::size_t>(i * p1 + k)] = e++;
+  for (int i = 0; i < p1; ++i)
+    for (int j = 0; j < p1; ++j) {
+      const std::ptrdiff_t row = (iu + i) * n + (iv + j);
+      const int w = i * p1 + j;
+      r[row] += Vec3(rhs[w], rhs[pp + w], rhs[2 * pp + w]);
+      double* band_row = a + row * half;
+      // (k2, l2) after (i, j) in local order: the rest of row i, then the full rows below;
+      // the product U_(i k2) V_(j l2) is uv[V index * m + U index].
+      for (int k2 = i; k2 < p1; ++k2) {
+        const double* u_col = uv + tri[static_cast<std::size_t>(i * p1 + k2)];
+        for (int l2 = k2 == i ? j : 0; l2 < p1; ++l2)
+          band_row[(k2 - i) * b + p + l2 - j] += u_col[tri[static_cast<std::size_t>(std::min(j, l2) * p1 + std::max(j, l2))] * m];
+      }
+    }
+}
+
 //! Local normal equations (half band, see PatchFitter::half_band) of the patch points [begin, end),
 //! added to a and r; the degree fixed at compile time (Fixed > 0) or taken from the basis.
 //!
@@ -138,36 +164,17 @@ void accumulate_patch_points(const UniformBasis& basis, const FitPoints& points,
   constexpr int max_products = Fixed > 0 ? M : max_m, max_values = Fixed > 0 ? P1 : max_p1;
   using Products = Eigen::Matrix<double, M, 1, 0, max_products, 1>;
   using Values = Eigen::Matrix<double, P1, 1, 0, max_values, 1>;
-  const int p = Fixed > 0 ? Fixed : basis.degree(), p1 = p + 1, b = 2 * p + 1, half = p1 * b, n = basis.n(), spans = n - p;
+  const int p = Fixed > 0 ? Fixed : basis.degree(), p1 = p + 1, n = basis.n(), spans = n - p;
   const int m = p1 * (p1 + 1) / 2, pp = p1 * p1;
   // Per cell: U V^T (m x m, column-major), then the right-hand side, pp x 3 column-major (row i p1 + j).
   const std::size_t block = static_cast<std::size_t>(m * m + 3 * pp);
-  // tri[i * p1 + k] (i <= k): index of Nu_i Nu_k among the m products.
-  std::array<int, max_p1 * max_p1> tri{};
-  for (int i = 0, e = 0; i < p1; ++i)
-    for (int k = i; k < p1; ++k) tri[static_cast<std::size_t>(i * p1 + k)] = e++;
   std::vector<std::int32_t> slot_of_cell(static_cast<std::size_t>(spans * spans), -1);
   std::vector<std::int32_t> cells;  // touched, in first-touch order
   std::vector<double> sums;
   auto flush = [&] {
     for (std::size_t s = 0; s < cells.size(); ++s) {
-      const int iu = cells[s] / spans, iv = cells[s] % spans;
       const double* acc = sums.data() + s * block;
-      const double* racc = acc + m * m;
-      for (int i = 0; i < p1; ++i)
-        for (int j = 0; j < p1; ++j) {
-          const std::ptrdiff_t row = (iu + i) * n + (iv + j);
-          const int w = i * p1 + j;
-          r[row] += Vec3(racc[w], racc[pp + w], racc[2 * pp + w]);
-          double* band_row = a + row * half;
-          // (k2, l2) after (i, j) in local order: the rest of row i, then the full rows below;
-          // the product U_(i k2) V_(j l2) is acc[V index * m + U index].
-          for (int k2 = i; k2 < p1; ++k2) {
-            const double* u_col = acc + tri[static_cast<std::size_t>(i * p1 + k2)];
-            for (int l2 = k2 == i ? j : 0; l2 < p1; ++l2)
-              band_row[(k2 - i) * b + p + l2 - j] += u_col[tri[static_cast<std::size_t>(std::min(j, l2) * p1 + std::max(j, l2))] * m];
-          }
-        }
+      add_cell_to_band(p, n, cells[s] / spans, cells[s] % spans, acc, acc + m * m, a, r);
       slot_of_cell[static_cast<std::size_t>(cells[s])] = -1;
     }
     cells.clear();
@@ -209,6 +216,92 @@ void accumulate_patch_points(const UniformBasis& basis, const FitPoints& points,
     }
   }
   flush();
+}
+
+//! The cubic case of accumulate_patch_points by moments. On a knot span the basis functions are
+//! cubics in the centred local parameter c = t - 1/2, so the products U (Nu_i Nu_k) are sextics:
+//! U = Du m(c), m(c) = (1, c, ..., c^6), and a cell's sum of U V^T is Du (sum m(c) m(d)^T) Dv^T.
+//! Per point that is the 7 x 7 moments (49 products, against 100 for U V^T and the 2 x 4 cubics of
+//! the basis values), and x times the 4 x 4 moments of degree 3 for the right-hand side; the cell's
+//! sums are formed from them once, at the flush. Centred, |c| <= 1/2 and a product's terms sum in
+//! absolute value to at most its value's bound (1), so the moments lose no more to rounding than
+//! the products did.
+void accumulate_patch_moments(const UniformBasis& basis, const FitPoints& points, std::size_t begin, std::size_t end,
+                              double* a, Vec3* r) {
+  constexpr int p = 3, p1 = 4, m = 10, pp = 16, k2 = 7;
+  const int n = basis.n(), spans = n - p;
+  // Per span: the basis functions' coefficients in c (C, row j the function, column i of c^i) and
+  // the products' (D, row e the product Nu_i Nu_k, i <= k, in row order; column a of c^a).
+  std::vector<Eigen::Matrix4d> c_table(static_cast<std::size_t>(spans));
+  std::vector<Eigen::Matrix<double, m, k2>> d_table(static_cast<std::size_t>(spans));
+  for (int q = 0; q < spans; ++q) {
+    const std::span<const double> t_power = basis.power_coefficients(q);  // [j * p1 + i]: t^i in N_(q + j)
+    Eigen::Matrix4d& cc = c_table[static_cast<std::size_t>(q)];
+    cc.setZero();
+    // t^i = (c + 1/2)^i = sum_k binom(i, k) c^k 2^(k - i)
+    for (int j = 0; j < p1; ++j)
+      for (int i = 0; i < p1; ++i) {
+        double binom = 1.0, half_power = std::ldexp(1.0, -i);
+        for (int k = 0; k <= i; ++k) {
+          cc(j, k) += t_power[static_cast<std::size_t>(j * p1 + i)] * binom * half_power;
+          binom = binom * (i - k) / (k + 1);
+          half_power *= 2.0;
+        }
+      }
+    Eigen::Matrix<double, m, k2>& d = d_table[static_cast<std::size_t>(q)];
+    d.setZero();
+    for (int i = 0, e = 0; i < p1; ++i)
+      for (int k = i; k < p1; ++k, ++e)
+        for (int x = 0; x < p1; ++x)
+          for (int y = 0; y < p1; ++y) d(e, x + y) += cc(i, x) * cc(k, y);
+  }
+  // Per touched cell: the moments (7 x 7, column-major: (a, b) of c^a d^b at b * 7 + a), then per
+  // coordinate x the 4 x 4 of x c^a d^b.
+  constexpr std::size_t block = k2 * k2 + 3 * pp;
+  std::vector<std::int32_t> slot_of_cell(static_cast<std::size_t>(spans * spans), -1);
+  std::vector<std::int32_t> cells;  // touched, in first-touch order
+  std::vector<double> sums;
+  sums.reserve(std::min<std::size_t>(static_cast<std::size_t>(spans * spans), end - begin) * block);
+  for (std::size_t k = begin; k < end; ++k) {
+    const Vec2& uv = points.patch_uv[k];
+    double tu, tv;
+    const int qu = basis.locate(uv.x(), tu), qv = basis.locate(uv.y(), tv);
+    const auto cell = static_cast<std::size_t>(qu * spans + qv);
+    std::int32_t& slot = slot_of_cell[cell];
+    if (slot < 0) {
+      slot = static_cast<std::int32_t>(cells.size());
+      cells.push_back(static_cast<std::int32_t>(cell));
+      sums.resize(sums.size() + block, 0.0);
+    }
+    double* acc = sums.data() + static_cast<std::size_t>(slot) * block;
+    Eigen::Matrix<double, k2, 1> mu, mv;
+    mu(0) = 1.0, mv(0) = 1.0;
+    mu(1) = tu - 0.5, mv(1) = tv - 0.5;
+    for (int e = 2; e < k2; ++e) mu(e) = mu(e - 1) * mu(1), mv(e) = mv(e - 1) * mv(1);
+    Eigen::Map<Eigen::Matrix<double, k2, k2>>(acc).noalias() += mu * mv.transpose();
+    const Eigen::Matrix4d w = mu.head<p1>() * mv.head<p1>().transpose();
+    const Vec3& x = points.patch_positions[k];
+    Eigen::Map<Eigen::Matrix<double, pp, 3>> rhs(acc + k2 * k2);
+    const auto flat = Eigen::Map<const Eigen::Matrix<double, pp, 1>>(w.data());
+    for (int c = 0; c < 3; ++c) rhs.col(c) += x[c] * flat;
+  }
+  for (std::size_t s = 0; s < cells.size(); ++s) {
+    const int iu = cells[s] / spans, iv = cells[s] % spans;
+    const double* acc = sums.data() + s * block;
+    const Eigen::Matrix<double, m, k2>& du = d_table[static_cast<std::size_t>(iu)];
+    const Eigen::Matrix<double, m, k2>& dv = d_table[static_cast<std::size_t>(iv)];
+    const Eigen::Matrix<double, m, m> uv_sums = du * Eigen::Map<const Eigen::Matrix<double, k2, k2>>(acc) * dv.transpose();
+    // x Nu_i Nv_j at row i p1 + j: (Cu X Cv^T)(i, j), so the column-major (Cv X^T Cu^T).
+    Eigen::Matrix<double, pp, 3> rhs_sums;
+    const Eigen::Matrix4d& cu = c_table[static_cast<std::size_t>(iu)];
+    const Eigen::Matrix4d& cv = c_table[static_cast<std::size_t>(iv)];
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Map<const Eigen::Matrix4d> xm(acc + k2 * k2 + c * pp);
+      const Eigen::Matrix4d o = cv * xm.transpose() * cu.transpose();
+      rhs_sums.col(c) = Eigen::Map<const Eigen::Matrix<double, pp, 1>>(o.data());
+    }
+    add_cell_to_band(p, n, iu, iv, uv_sums.data(), rhs_sums.data(), a, r);
+  }
 }
 
 }  // namespace
@@ -407,7 +500,7 @@ std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
   const std::size_t patch_band = static_cast<std::size_t>(n * n * half), curve_band = static_cast<std::size_t>(n * p1);
 
   auto accumulate_patch = [&](std::size_t begin, std::size_t end, double* a, Vec3* r) {
-    if (p == 3) accumulate_patch_points<3>(basis_, points, begin, end, a, r);
+    if (p == 3) accumulate_patch_moments(basis_, points, begin, end, a, r);
     else accumulate_patch_points<0>(basis_, points, begin, end, a, r);
   };
   // Per patch, in parallel; a patch with many points is summed over fixed chunks of points (the

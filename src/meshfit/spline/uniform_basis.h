@@ -35,10 +35,8 @@ class UniformBasis {
   //! \pre FixedDegree is 0 or degree()
   template <int FixedDegree = 0>
   int evaluate(double u, int order, std::span<double> out) const {
-    const double x = (u > 0.0 ? (u < 1.0 ? u : 1.0) : 0.0) * spans_;
-    int q = static_cast<int>(x);
-    if (q > spans_ - 1) q = spans_ - 1;
-    const double t = x - q;
+    double t;
+    const int q = locate(u, t);
     const int p = FixedDegree > 0 ? FixedDegree : p_, p1 = p + 1;
     for (int k = 0; k <= order; ++k) {
       const double* c = coefficients_.data() + (static_cast<std::size_t>(k) * static_cast<std::size_t>(spans_) +
@@ -50,6 +48,15 @@ class UniformBasis {
         o[j] = v;
       }
     }
+    return q;
+  }
+
+  //! The span q of u clamped to [0,1] (the last span holds u = 1), and t, u's local parameter in it.
+  int locate(double u, double& t) const {
+    const double x = (u > 0.0 ? (u < 1.0 ? u : 1.0) : 0.0) * spans_;
+    int q = static_cast<int>(x);
+    if (q > spans_ - 1) q = spans_ - 1;
+    t = x - q;
     return q;
   }
 
