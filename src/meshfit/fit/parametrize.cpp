@@ -314,38 +314,62 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   // Row of interior vertex i: sum_j w_ij (x_i - x_j) = 0, w_ij = (tan(a/2) + tan(b/2)) / |x_i - x_j|,
   // a, b the angles at i next to edge ij; each face adds its angle's half-tangent to both edges at i.
   // Each row is gathered from the vertex's fan (an interior vertex's faces are all the patch's, and
-  // each neighbour is one outgoing halfedge) and written straight into the compressed matrix. The rows
-  // are built in parallel (fill_rows_in_parallel), each into a slot of its vertex's valence + 1
-  // entries (a closed fan has as many neighbours as faces).
+  // each neighbour is one outgoing halfedge). The rows are built in parallel (fill_rows_in_parallel),
+  // each within its vertex's valence + 1 entries (a closed fan has as many neighbours as faces); the
+  // valences are counted in parallel first.
   MultilevelSolver::Matrix a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
   std::vector<int> slot(m + 1, 0);
-  for (std::size_t row = 0; row < m; ++row) {
-    int valence = 0;
-    mesh.for_each_outgoing(disk.vertices[nb + row], [&](Halfedge) { ++valence; });
-    slot[row + 1] = slot[row] + valence + 1;
-  }
-  // A chunk's row builder, with its scratch: the fan of vertex i by outgoing halfedge, in the
-  // rotation's order (neighbour t, the edge to it, its length and the weight gathered for it; face t
-  // is (i, neighbour t, next[t])), and the row by column. `index` is this thread's (the fill is
-  // isolated).
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m, 4096), [&](const tbb::blocked_range<std::size_t>& rows) {
+      for (std::size_t row = rows.begin(); row != rows.end(); ++row) {
+        int valence = 0;
+        mesh.for_each_outgoing(disk.vertices[nb + row], [&](Halfedge) { ++valence; });
+        slot[row + 1] = valence + 1;
+      }
+    });
+  });
+  for (std::size_t row = 0; row < m; ++row) slot[row + 1] += slot[row];
+  // A chunk's row builder, with its scratch (sized to the largest fan met): the fan of vertex i by
+  // outgoing halfedge, in the rotation's order (neighbour t, the edge to it, its length and the
+  // weight gathered for it; face t is (i, neighbour t, next[t])). The row is written straight into
+  // its slot, insertion-sorted by column. `index` is this thread's (the fill is isolated).
+  struct Fan {
+    std::vector<std::size_t> neighbour, next, other_edge;
+    std::vector<Vec3> edge;
+    std::vector<double> length, inv_length, half_tan, weight;
+    void reserve(std::size_t valence) {
+      if (neighbour.size() >= valence) return;
+      neighbour.resize(valence), next.resize(valence), other_edge.resize(valence), edge.resize(valence);
+      length.resize(valence), inv_length.resize(valence), half_tan.resize(valence), weight.resize(valence);
+    }
+  };
   auto make_fill = [&] {
-    return [&, neighbour = std::vector<std::size_t>(), next = std::vector<std::size_t>(), other_edge = std::vector<std::size_t>(),
-            edge = std::vector<Vec3>(), inv_length = std::vector<double>(), length = std::vector<double>(),
-            half_tan = std::vector<double>(), weight = std::vector<double>(),
-            entries = std::vector<std::pair<std::int32_t, double>>()](std::size_t row, int* inner, double* values) mutable {
+    return [&, fan = Fan()](std::size_t row, int* inner, double* values) mutable {
       const std::size_t i = nb + row;
       const Vertex vi = disk.vertices[i];
-      const Vec3& xi = mesh.position(vi);
-      neighbour.clear(), next.clear(), edge.clear();
-      mesh.for_each_outgoing(vi, [&](Halfedge h) {
-        neighbour.push_back(static_cast<std::size_t>(index[mesh.to_vertex(h)]));
-        next.push_back(static_cast<std::size_t>(index[mesh.to_vertex(mesh.next(h))]));
-        edge.push_back(mesh.position(disk.vertices[neighbour.back()]) - xi);
-      });
+      const Vec3 xi = mesh.position(vi);
+      const auto valence = static_cast<std::size_t>(slot[row + 1] - slot[row] - 1);
+      fan.reserve(valence);
+      std::size_t* neighbour = fan.neighbour.data();
+      std::size_t* next = fan.next.data();
+      std::size_t* other_edge = fan.other_edge.data();
+      Vec3* edge = fan.edge.data();
+      double* length = fan.length.data();
+      double* inv_length = fan.inv_length.data();
+      double* half_tan = fan.half_tan.data();
+      double* weight = fan.weight.data();
+      {
+        std::size_t t = 0;
+        mesh.for_each_outgoing(vi, [&](Halfedge h) {
+          const auto j = static_cast<std::size_t>(index[mesh.to_vertex(h)]);
+          neighbour[t] = j;
+          next[t] = static_cast<std::size_t>(index[mesh.to_vertex(mesh.next(h))]);
+          edge[t] = mesh.position(disk.vertices[j]) - xi;
+          ++t;
+        });
+      }
       // Independent passes (square roots and divisions overlap): edge lengths, each face's
       // half-tangent, then the weights.
-      const std::size_t valence = neighbour.size();
-      length.resize(valence), inv_length.resize(valence), half_tan.resize(valence), other_edge.resize(valence);
       for (std::size_t t = 0; t < valence; ++t) {
         length[t] = edge[t].norm();
         inv_length[t] = 1.0 / std::max(length[t], std::numeric_limits<double>::min());
@@ -353,32 +377,35 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
       for (std::size_t t = 0; t < valence; ++t) {
         // The face's other edge at i: the next halfedge of the rotation, else found by its vertex.
         std::size_t u = t + 1 == valence ? 0 : t + 1;
-        if (neighbour[u] != next[t]) u = static_cast<std::size_t>(std::find(neighbour.begin(), neighbour.end(), next[t]) - neighbour.begin());
+        if (neighbour[u] != next[t]) u = static_cast<std::size_t>(std::find(neighbour, neighbour + valence, next[t]) - neighbour);
         MESHFIT_ENSURE(u < valence, "an interior vertex's fan is closed");
         other_edge[t] = u;
         const double denom = length[t] * length[u] + edge[t].dot(edge[u]);
         half_tan[t] = denom > 0 ? edge[t].cross(edge[u]).norm() / denom : 1e12;
       }
-      weight.assign(valence, 0.0);
+      std::fill_n(weight, valence, 0.0);
       for (std::size_t t = 0; t < valence; ++t) {
         weight[t] += half_tan[t] * inv_length[t];
         weight[other_edge[t]] += half_tan[t] * inv_length[other_edge[t]];
       }
       double diagonal = 0;
       for (std::size_t t = 0; t < valence; ++t) diagonal += weight[t];
-      entries.assign(1, {static_cast<std::int32_t>(row), diagonal});
+      // The diagonal, then each interior neighbour, inserted in column order (no column repeats);
+      // boundary neighbours go to the right-hand side.
+      inner[0] = static_cast<int>(row), values[0] = diagonal;
+      int count = 1;
       for (std::size_t t = 0; t < valence; ++t) {
         const std::size_t other = neighbour[t];
-        if (other < nb) rhs.row(static_cast<Eigen::Index>(row)) += weight[t] * uv[other].transpose();
-        else entries.emplace_back(static_cast<std::int32_t>(other - nb), -weight[t]);
+        if (other < nb) {
+          rhs.row(static_cast<Eigen::Index>(row)) += weight[t] * uv[other].transpose();
+          continue;
+        }
+        const auto col = static_cast<int>(other - nb);
+        int q = count++;
+        for (; q > 0 && inner[q - 1] > col; --q) inner[q] = inner[q - 1], values[q] = values[q - 1];
+        inner[q] = col, values[q] = -weight[t];
       }
-      // Insertion sort by column (rows are short; no column repeats).
-      for (std::size_t k = 1; k < entries.size(); ++k)
-        for (std::size_t q = k; q > 0 && entries[q - 1].first > entries[q].first; --q) std::swap(entries[q - 1], entries[q]);
-      MESHFIT_ENSURE(static_cast<int>(entries.size()) <= slot[row + 1] - slot[row], "mean-value row within its slot");
-      int at = 0;
-      for (const auto& [col, value] : entries) inner[at] = col, values[at] = value, ++at;
-      return at;
+      return count;
     };
   };
   detail::fill_rows_in_parallel(a, slot, make_fill);
