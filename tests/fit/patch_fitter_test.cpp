@@ -108,19 +108,22 @@ TEST(PatchFitter, height_fields_of_other_degrees_are_reproduced_by_splines_of_th
 
 // The normal equations of scattered, noisy points at arbitrary parameters (on span ends and the
 // domain's edges too), against a dense least-squares solve built from the textbook basis: each
-// point one row over the control points of its patch or curve. Degree 3 is assembled from moments
-// of the centred local parameters, the other degrees from products of basis values: both must
-// give the same least-squares solution.
+// point one row over the control points of its patch or curve. A cubic patch with many points per
+// knot cell is assembled from moments of the centred local parameters (the 40 x 40 grid: 1,681
+// points on 9 cells), one with few (12 x 12 on two patches of 16 cells) and the other degrees from
+// products of basis values: all must give the same least-squares solution.
 TEST(PatchFitter, normal_equations_of_scattered_points_match_a_dense_least_squares_solve) {
-  for (const int degree : {3, 2, 4}) {
-    const auto net = test::grid_network(12, 12, 2, 1);
-    const int n = 7;
+  struct Case {
+    int degree, grid, patches_u, n;
+  };
+  for (const auto [degree, grid, patches_u, n] : {Case{3, 40, 1, 6}, Case{3, 12, 2, 7}, Case{2, 12, 2, 7}, Case{4, 12, 2, 7}}) {
+    const auto net = test::grid_network(grid, grid, patches_u, 1);
     std::vector<PatchParametrization> params;
     for (std::size_t p = 0; p < net.input.n_patches(); ++p) params.push_back(parametrize_patch(net.mesh, net.input, p));
     FitPoints pts = make_fit_points(net.mesh, net.input, params, n, 0.0);
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> unit(0.0, 1.0), noise(-0.05, 0.05);
-    const double special[] = {0.0, 1.0, 0.25, 0.5, 0.75};  // the domain's edges and knots (n - 3 = 4 spans)
+    const double special[] = {0.0, 1.0, 0.25, 0.5, 0.75};  // the domain's edges, and knots of some of the cases
     for (std::size_t k = 0; k < pts.patch_uv.size(); ++k) {
       const double u = k < 25 ? special[k % 5] : unit(rng), v = k < 25 ? special[k / 5] : unit(rng);
       pts.patch_uv[k] = Vec2(u, v);

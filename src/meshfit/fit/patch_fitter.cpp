@@ -499,8 +499,16 @@ std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
   const std::size_t n_patches = map_.patch.size(), n_curves = map_.curve.size();
   const std::size_t patch_band = static_cast<std::size_t>(n * n * half), curve_band = static_cast<std::size_t>(n * p1);
 
+  // Cubic points are summed by moments when a chunk has at least 16 points per knot cell on average:
+  // each touched cell's moments cost about 1,600 multiply-adds to turn into products, which fewer
+  // points do not repay (callgrind, the assembly of `meshfit fit bunny00.off`, 342 patches of about
+  // 220 points on 25 cells: 2.13 G instructions by moments alone, 1.65 G with this rule, 1.65 G by
+  // products alone; issue 6's chunks of 2,048 points on 49 cells take the moments).
+  constexpr std::size_t moment_points_per_cell = 16;
+  const auto cells = static_cast<std::size_t>((n - p) * (n - p));
   auto accumulate_patch = [&](std::size_t begin, std::size_t end, double* a, Vec3* r) {
-    if (p == 3) accumulate_patch_moments(basis_, points, begin, end, a, r);
+    if (p == 3 && end - begin >= moment_points_per_cell * cells) accumulate_patch_moments(basis_, points, begin, end, a, r);
+    else if (p == 3) accumulate_patch_points<3>(basis_, points, begin, end, a, r);
     else accumulate_patch_points<0>(basis_, points, begin, end, a, r);
   };
   // Per patch, in parallel; a patch with many points is summed over fixed chunks of points (the
