@@ -5,6 +5,7 @@
 #include <random>
 
 #include <Eigen/SparseCholesky>
+#include <tbb/task_arena.h>
 
 #include "meshfit/core/error.h"
 
@@ -104,6 +105,33 @@ TEST(SupernodalCholesky, refactorizes_new_values_on_the_same_pattern) {
   again.analyze_pattern(a);
   ASSERT_TRUE(again.factorize(a));
   EXPECT_EQ(again.solve(b), x);
+}
+
+TEST(SupernodalCholesky, a_large_factor_is_the_same_on_one_thread_and_on_all) {
+  // Large enough for the subtrees of the elimination tree to run in parallel.
+  const Matrix a = block_spd(45, 7, 9, 0.5);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  Eigen::MatrixXd b(a.rows(), 3);
+  for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = value(rng);
+  SupernodalCholesky all, one;
+  all.analyze_pattern(a);
+  one.analyze_pattern(a);
+  ASSERT_GE(all.factor_nonzeros(), std::size_t{1} << 16);
+  ASSERT_TRUE(all.factorize(a));
+  bool ok = false;
+  tbb::task_arena(1).execute([&] { ok = one.factorize(a); });
+  ASSERT_TRUE(ok);
+  const Eigen::MatrixXd x = all.solve(b);
+  EXPECT_EQ(x, one.solve(b));  // bitwise
+  const Eigen::SimplicialLLT<Matrix, Eigen::Lower, Eigen::AMDOrdering<int>> reference(a);
+  ASSERT_EQ(reference.info(), Eigen::Success);
+  EXPECT_LE((x - reference.solve(b)).norm(), 1e-11 * x.norm());
+  // A failing pivot is reported on this path too, and the factor is not used.
+  Matrix bad = a;
+  bad.coeffRef(bad.rows() / 3, bad.rows() / 3) = -1.0;
+  EXPECT_FALSE(all.factorize(bad));
+  EXPECT_THROW(all.solve(b), Error);
 }
 
 TEST(SupernodalCholesky, reports_a_matrix_that_is_not_positive_definite) {

@@ -1,10 +1,15 @@
 #include "meshfit/fit/supernodal_cholesky.h"
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
+#include <memory>
 #include <span>
 
 #include <Eigen/OrderingMethods>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for_each.h>
+#include <tbb/task_arena.h>
 
 #include "meshfit/core/assert.h"
 
@@ -222,9 +227,48 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
     updates_.insert(updates_.end(), list.begin(), list.end());
     update_begin_.push_back(static_cast<int>(updates_.size()));
   }
+  // The elimination tree of the supernodes: a supernode's parent holds its first row below it.
+  parent_.assign(n_snodes, -1);
+  children_.assign(n_snodes, 0);
+  for (std::size_t s = 0; s < n_snodes; ++s) {
+    const int width = first_[s + 1] - first_[s];
+    if (row_begin_[s + 1] - row_begin_[s] == width) continue;
+    const int p = snode_[static_cast<std::size_t>(rows_[static_cast<std::size_t>(row_begin_[s] + width)])];
+    parent_[s] = p;
+    ++children_[static_cast<std::size_t>(p)];
+  }
   values_.clear();
   analyzed_ = true;
   factorized_ = false;
+}
+
+bool SupernodalCholesky::factor_supernode(std::size_t t, std::vector<int>& position, Eigen::MatrixXd& product) {
+  const int width = first_[t + 1] - first_[t];
+  const int height = row_begin_[t + 1] - row_begin_[t];
+  const int* t_rows = rows_.data() + row_begin_[t];
+  for (int i = 0; i < height; ++i) position[static_cast<std::size_t>(t_rows[i])] = i;
+  Block block(values_.data() + value_begin_[t], height, width, Eigen::OuterStride<>(height));
+  for (int u = update_begin_[t]; u < update_begin_[t + 1]; ++u) {
+    const Update& up = updates_[static_cast<std::size_t>(u)];
+    const auto s = static_cast<std::size_t>(up.source);
+    const int s_width = first_[s + 1] - first_[s];
+    const int s_height = row_begin_[s + 1] - row_begin_[s];
+    const int m = s_height - s_width;
+    const int* s_rows = rows_.data() + row_begin_[s] + s_width;
+    const ConstBlock b(values_.data() + value_begin_[s] + s_width, m, s_width, Eigen::OuterStride<>(s_height));
+    const int k = m - up.q0, c = up.q1 - up.q0;
+    product.noalias() = b.middleRows(up.q0, k) * b.middleRows(up.q0, c).transpose();
+    for (int j = 0; j < c; ++j) {
+      double* column = block.data() + static_cast<Eigen::Index>(s_rows[up.q0 + j] - first_[t]) * height;
+      for (int i = j; i < k; ++i) column[position[static_cast<std::size_t>(s_rows[up.q0 + i])]] -= product(i, j);
+    }
+  }
+  auto diagonal = block.topRows(width);
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>>> llt(diagonal);
+  if (llt.info() != Eigen::Success) return false;
+  if (height > width)
+    diagonal.triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(block.bottomRows(height - width));
+  return true;
 }
 
 bool SupernodalCholesky::factorize(const Matrix& a) {
@@ -234,36 +278,43 @@ bool SupernodalCholesky::factorize(const Matrix& a) {
   values_.assign(value_begin_.back(), 0.0);
   for (std::size_t k = 0; k < dest_.size(); ++k)
     if (dest_[k] != npos) values_[dest_[k]] = a.valuePtr()[k];
-  std::vector<int> position(n(), 0);
-  Eigen::MatrixXd product;
   const std::size_t n_snodes = supernodes();
-  for (std::size_t t = 0; t < n_snodes; ++t) {
-    const int width = first_[t + 1] - first_[t];
-    const int height = row_begin_[t + 1] - row_begin_[t];
-    const int* t_rows = rows_.data() + row_begin_[t];
-    for (int i = 0; i < height; ++i) position[static_cast<std::size_t>(t_rows[i])] = i;
-    Block block(values_.data() + value_begin_[t], height, width, Eigen::OuterStride<>(height));
-    for (int u = update_begin_[t]; u < update_begin_[t + 1]; ++u) {
-      const Update& up = updates_[static_cast<std::size_t>(u)];
-      const auto s = static_cast<std::size_t>(up.source);
-      const int s_width = first_[s + 1] - first_[s];
-      const int s_height = row_begin_[s + 1] - row_begin_[s];
-      const int m = s_height - s_width;
-      const int* s_rows = rows_.data() + row_begin_[s] + s_width;
-      const ConstBlock b(values_.data() + value_begin_[s] + s_width, m, s_width, Eigen::OuterStride<>(s_height));
-      const int k = m - up.q0, c = up.q1 - up.q0;
-      product.noalias() = b.middleRows(up.q0, k) * b.middleRows(up.q0, c).transpose();
-      for (int j = 0; j < c; ++j) {
-        double* column = block.data() + static_cast<Eigen::Index>(s_rows[up.q0 + j] - first_[t]) * height;
-        for (int i = j; i < k; ++i) column[position[static_cast<std::size_t>(s_rows[up.q0 + i])]] -= product(i, j);
-      }
-    }
-    auto diagonal = block.topRows(width);
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>>> llt(diagonal);
-    if (llt.info() != Eigen::Success) return false;
-    if (height > width)
-      diagonal.triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(block.bottomRows(height - width));
+  // Small factors in column order on this thread (a task per supernode would cost more than it
+  // saves: issue 6's one patch has a 36-column boundary system).
+  constexpr std::size_t parallel_from = std::size_t{1} << 16;  // factor entries
+  if (values_.size() < parallel_from) {
+    std::vector<int> position(n(), 0);
+    Eigen::MatrixXd product;
+    for (std::size_t t = 0; t < n_snodes; ++t)
+      if (!factor_supernode(t, position, product)) return false;
+    factorized_ = true;
+    return true;
   }
+  // Each supernode as soon as its children are done: the leaves first, then each parent when its
+  // last child ends (the one that ends it adds it). The supernodes below a supernode are exactly
+  // those whose updates it reads, and each writes only its own block.
+  struct Scratch {
+    std::vector<int> position;
+    Eigen::MatrixXd product;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch([&] { return Scratch{std::vector<int>(n(), 0), {}}; });
+  const auto waiting = std::make_unique<std::atomic<int>[]>(n_snodes);
+  std::vector<int> leaves;
+  for (std::size_t t = 0; t < n_snodes; ++t) {
+    waiting[t].store(children_[t], std::memory_order_relaxed);
+    if (children_[t] == 0) leaves.push_back(static_cast<int>(t));
+  }
+  std::atomic<bool> failed{false};
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for_each(leaves.begin(), leaves.end(), [&](int t, tbb::feeder<int>& feeder) {
+      Scratch& own = scratch.local();
+      if (!failed.load(std::memory_order_relaxed) && !factor_supernode(static_cast<std::size_t>(t), own.position, own.product))
+        failed.store(true, std::memory_order_relaxed);
+      const int p = parent_[static_cast<std::size_t>(t)];
+      if (p >= 0 && waiting[static_cast<std::size_t>(p)].fetch_sub(1, std::memory_order_acq_rel) == 1) feeder.add(p);
+    });
+  });
+  if (failed.load()) return false;
   factorized_ = true;
   return true;
 }

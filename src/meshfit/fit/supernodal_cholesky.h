@@ -11,8 +11,10 @@
 //! such as a curve's interior unknowns), which keeps each group together and costs a fraction of
 //! AMD on all columns (on bunny00's boundary system: 1,024 groups for 4,448 columns, the same fill).
 //! The analysis (ordering, elimination tree, supernodes, the update lists and where each matrix
-//! entry goes) is done once per pattern; `factorize` is then numeric only. Single-threaded,
-//! fixed order: the same values give bitwise the same factor.
+//! entry goes) is done once per pattern; `factorize` is then numeric only. A supernode is factored
+//! once every supernode below it in the elimination tree is: large factors run independent subtrees
+//! on all cores (TBB), each supernode's arithmetic in a fixed order, so the same values give bitwise
+//! the same factor whatever the thread count.
 
 #include <cstdint>
 #include <vector>
@@ -49,6 +51,8 @@ class SupernodalCholesky {
   std::vector<int> rows_;
   std::vector<std::size_t> value_begin_;
   std::vector<int> snode_;  //!< permuted column -> its supernode
+  std::vector<int> parent_;  //!< supernode -> its parent in the elimination tree, -1 at a root
+  std::vector<int> children_;  //!< supernode -> its number of children
   //! Supernode t receives updates from (source, q0, q1): the source's below rows [q0, q1) are
   //! columns of t, listed for t at update_begin_[t] ... in ascending source order.
   struct Update {
@@ -61,6 +65,11 @@ class SupernodalCholesky {
   std::vector<double> values_;
   bool analyzed_ = false;
   bool factorized_ = false;
+
+  //! Factors supernode t (its updates from the supernodes below it, which are done, then its dense
+  //! block); false when its diagonal block is not positive definite. `position` (n entries) and
+  //! `product` are scratch.
+  bool factor_supernode(std::size_t t, std::vector<int>& position, Eigen::MatrixXd& product);
 };
 
 }  // namespace meshfit
