@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include <Eigen/Dense>
@@ -119,31 +120,76 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-//! Adds knot cell (iu, iv)'s sums to the half band `a` and right-hand side `r` of a patch (n x n
-//! control points, degree p): `uv` the m x m sums U V^T (column-major, m = (p+1)(p+2)/2, U the
-//! distinct products Nu_i Nu_k for i <= k in row order, V likewise in v) and `rhs` the sums of
+//! Adds knot cells' sums to the half band `a` and right-hand side `r` of a patch (n x n control
+//! points, degree p). A cell's `uv` are the m x m sums U V^T (column-major, m = (p+1)(p+2)/2, U the
+//! distinct products Nu_i Nu_k for i <= k in row order, V likewise in v) and its `rhs` the sums of
 //! x Nu_i Nv_j, pp x 3 column-major with row i (p + 1) + j (pp = (p+1)^2).
-void add_cell_to_band(int p, int n, int iu, int iv, const double* uv, const double* rhs, double* a, Vec3* r) {
-  const int p1 = p + 1, b = 2 * p + 1, half = p1 * b, m = p1 * (p1 + 1) / 2, pp = p1 * p1;
-  // tri[i * p1 + k] (i <= k): index of Nu_i Nu_k among the m products.
-  std::array<int, (max_spline_degree + 1) * (max_spline_degree + 1)> tri{};
-  for (int i = 0, e = 0; i < p1; ++i)
-    for (int k = i; k < p1; ++k) tri[static_cast<std::size_t>(i * p1 + k)] = e++;
-  for (int i = 0; i < p1; ++i)
-    for (int j = 0; j < p1; ++j) {
-      const std::ptrdiff_t row = (iu + i) * n + (iv + j);
-      const int w = i * p1 + j;
-      r[row] += Vec3(rhs[w], rhs[pp + w], rhs[2 * pp + w]);
-      double* band_row = a + row * half;
-      // (k2, l2) after (i, j) in local order: the rest of row i, then the full rows below;
-      // the product U_(i k2) V_(j l2) is uv[V index * m + U index].
-      for (int k2 = i; k2 < p1; ++k2) {
-        const double* u_col = uv + tri[static_cast<std::size_t>(i * p1 + k2)];
-        for (int l2 = k2 == i ? j : 0; l2 < p1; ++l2)
-          band_row[(k2 - i) * b + p + l2 - j] += u_col[tri[static_cast<std::size_t>(std::min(j, l2) * p1 + std::max(j, l2))] * m];
+class BandScatter {
+ public:
+  BandScatter(int p, int n, double* a, Vec3* r) : p_(p), n_(n), a_(a), r_(r) {
+    for (int i = 0, e = 0; i <= p; ++i)
+      for (int k = i; k <= p; ++k) tri_[static_cast<std::size_t>(i * (p + 1) + k)] = e++;
+  }
+  void add(int iu, int iv, const double* uv, const double* rhs) const {
+    const int p = p_, p1 = p + 1, b = 2 * p + 1, half = p1 * b, m = p1 * (p1 + 1) / 2, pp = p1 * p1;
+    const int* tri = tri_.data();  // tri[i * p1 + k] (i <= k): index of Nu_i Nu_k among the m products
+    for (int i = 0; i < p1; ++i)
+      for (int j = 0; j < p1; ++j) {
+        const std::ptrdiff_t row = (iu + i) * n_ + (iv + j);
+        const int w = i * p1 + j;
+        r_[row] += Vec3(rhs[w], rhs[pp + w], rhs[2 * pp + w]);
+        double* band_row = a_ + row * half;
+        // (k2, l2) after (i, j) in local order: the rest of row i, then the full rows below;
+        // the product U_(i k2) V_(j l2) is uv[V index * m + U index].
+        for (int k2 = i; k2 < p1; ++k2) {
+          const double* u_col = uv + tri[i * p1 + k2];
+          for (int l2 = k2 == i ? j : 0; l2 < p1; ++l2) band_row[(k2 - i) * b + p + l2 - j] += u_col[tri[std::min(j, l2) * p1 + std::max(j, l2)] * m];
+        }
       }
+  }
+
+ private:
+  int p_, n_;
+  double* a_;
+  Vec3* r_;
+  std::array<int, (max_spline_degree + 1) * (max_spline_degree + 1)> tri_{};
+};
+
+//! A patch's sums per knot cell: `block` doubles for each touched cell, zeroed at its first touch,
+//! kept in first-touch order until drained.
+class CellSums {
+ public:
+  CellSums(std::size_t n_cells, std::size_t block) : block_(block), slot_of_cell_(n_cells, -1) {}
+  void reserve(std::size_t n_cells) { sums_.reserve(n_cells * block_); }
+  bool touched(std::size_t cell) const { return slot_of_cell_[cell] >= 0; }
+  bool empty() const { return cells_.empty(); }
+  std::size_t doubles() const { return sums_.size(); }
+  double* at(std::size_t cell) {
+    std::int32_t& slot = slot_of_cell_[cell];
+    if (slot < 0) {
+      slot = static_cast<std::int32_t>(cells_.size());
+      cells_.push_back(cell);
+      sums_.resize(sums_.size() + block_, 0.0);
     }
-}
+    return sums_.data() + static_cast<std::size_t>(slot) * block_;
+  }
+  //! f(cell, its sums) for every touched cell in first-touch order; then none is touched.
+  template <class F>
+  void drain(F&& f) {
+    for (std::size_t s = 0; s < cells_.size(); ++s) {
+      f(cells_[s], static_cast<const double*>(sums_.data() + s * block_));
+      slot_of_cell_[cells_[s]] = -1;
+    }
+    cells_.clear();
+    sums_.clear();
+  }
+
+ private:
+  std::size_t block_;
+  std::vector<std::int32_t> slot_of_cell_;
+  std::vector<std::size_t> cells_;
+  std::vector<double> sums_;
+};
 
 //! Local normal equations (half band, see PatchFitter::half_band) of the patch points [begin, end),
 //! added to a and r; the degree fixed at compile time (Fixed > 0) or taken from the basis.
@@ -168,17 +214,10 @@ void accumulate_patch_points(const UniformBasis& basis, const FitPoints& points,
   const int m = p1 * (p1 + 1) / 2, pp = p1 * p1;
   // Per cell: U V^T (m x m, column-major), then the right-hand side, pp x 3 column-major (row i p1 + j).
   const std::size_t block = static_cast<std::size_t>(m * m + 3 * pp);
-  std::vector<std::int32_t> slot_of_cell(static_cast<std::size_t>(spans * spans), -1);
-  std::vector<std::int32_t> cells;  // touched, in first-touch order
-  std::vector<double> sums;
-  auto flush = [&] {
-    for (std::size_t s = 0; s < cells.size(); ++s) {
-      const double* acc = sums.data() + s * block;
-      add_cell_to_band(p, n, cells[s] / spans, cells[s] % spans, acc, acc + m * m, a, r);
-      slot_of_cell[static_cast<std::size_t>(cells[s])] = -1;
-    }
-    cells.clear();
-    sums.clear();
+  CellSums sums(static_cast<std::size_t>(spans * spans), block);
+  const BandScatter band(p, n, a, r);
+  auto to_band = [&](std::size_t cell, const double* acc) {
+    band.add(static_cast<int>(cell) / spans, static_cast<int>(cell) % spans, acc, acc + m * m);
   };
   constexpr std::size_t max_scratch = std::size_t{1} << 17;  // doubles (1 MiB); a cubic's 49 cells take 7,252
   // The basis values of a batch of points first (independent chains of Horner steps, which the
@@ -195,14 +234,9 @@ void accumulate_patch_points(const UniformBasis& basis, const FitPoints& points,
       cell[q] = basis.evaluate<Fixed>(uv.x(), 0, nu[q]) * spans + basis.evaluate<Fixed>(uv.y(), 0, nv[q]);
     }
     for (std::size_t q = 0; q < count; ++q) {
-      std::int32_t& slot = slot_of_cell[static_cast<std::size_t>(cell[q])];
-      if (slot < 0) {
-        if (sums.size() + block > max_scratch && !cells.empty()) flush();
-        slot = static_cast<std::int32_t>(cells.size());
-        cells.push_back(cell[q]);
-        sums.resize(sums.size() + block, 0.0);
-      }
-      double* acc = sums.data() + static_cast<std::size_t>(slot) * block;
+      const auto at_cell = static_cast<std::size_t>(cell[q]);
+      if (!sums.touched(at_cell) && sums.doubles() + block > max_scratch && !sums.empty()) sums.drain(to_band);
+      double* acc = sums.at(at_cell);
       for (int i = 0; i < p1; ++i) bu(i) = nu[q][static_cast<std::size_t>(i)], bv(i) = nv[q][static_cast<std::size_t>(i)];
       for (int i = 0, e = 0; i < p1; ++i)
         for (int k2 = i; k2 < p1; ++k2, ++e) cu(e) = bu(i) * bu(k2), cv(e) = bv(i) * bv(k2);
@@ -215,7 +249,7 @@ void accumulate_patch_points(const UniformBasis& basis, const FitPoints& points,
       for (int c = 0; c < 3; ++c) rhs.col(c) += x[c] * flat;
     }
   }
-  flush();
+  sums.drain(to_band);
 }
 
 //! The cubic case of accumulate_patch_points by moments. On a knot span the basis functions are
@@ -223,57 +257,57 @@ void accumulate_patch_points(const UniformBasis& basis, const FitPoints& points,
 //! U = Du m(c), m(c) = (1, c, ..., c^6), and a cell's sum of U V^T is Du (sum m(c) m(d)^T) Dv^T.
 //! Per point that is the 7 x 7 moments (49 products, against 100 for U V^T and the 2 x 4 cubics of
 //! the basis values), and x times the 4 x 4 moments of degree 3 for the right-hand side; the cell's
-//! sums are formed from them once, at the flush. Centred, |c| <= 1/2 and a product's terms sum in
+//! sums are formed from them once, at the end. Centred, |c| <= 1/2 and a product's terms sum in
 //! absolute value to at most its value's bound (1), so the moments lose no more to rounding than
 //! the products did.
-void accumulate_patch_moments(const UniformBasis& basis, const FitPoints& points, std::size_t begin, std::size_t end,
-                              double* a, Vec3* r) {
-  constexpr int p = 3, p1 = 4, m = 10, pp = 16, k2 = 7;
-  const int n = basis.n(), spans = n - p;
-  // Per span: the basis functions' coefficients in c (C, row j the function, column i of c^i) and
-  // the products' (D, row e the product Nu_i Nu_k, i <= k, in row order; column a of c^a).
-  std::vector<Eigen::Matrix4d> c_table(static_cast<std::size_t>(spans));
-  std::vector<Eigen::Matrix<double, m, k2>> d_table(static_cast<std::size_t>(spans));
-  for (int q = 0; q < spans; ++q) {
-    const std::span<const double> t_power = basis.power_coefficients(q);  // [j * p1 + i]: t^i in N_(q + j)
-    Eigen::Matrix4d& cc = c_table[static_cast<std::size_t>(q)];
-    cc.setZero();
-    // t^i = (c + 1/2)^i = sum_k binom(i, k) c^k 2^(k - i)
-    for (int j = 0; j < p1; ++j)
-      for (int i = 0; i < p1; ++i) {
-        double binom = 1.0, half_power = std::ldexp(1.0, -i);
-        for (int k = 0; k <= i; ++k) {
-          cc(j, k) += t_power[static_cast<std::size_t>(j * p1 + i)] * binom * half_power;
-          binom = binom * (i - k) / (k + 1);
-          half_power *= 2.0;
+struct CubicMoments {
+  static constexpr int p1 = 4, m = 10, k2 = 7, pp = 16;
+  //! Per span: the basis functions' coefficients in c (C, row j the function, column i of c^i) and
+  //! the products' (D, row e the product Nu_i Nu_k, i <= k, in row order; column a of c^a).
+  std::vector<Eigen::Matrix4d> c;
+  std::vector<Eigen::Matrix<double, m, k2>> d;
+
+  explicit CubicMoments(const UniformBasis& basis) {
+    const int spans = basis.n() - 3;
+    c.resize(static_cast<std::size_t>(spans));
+    d.resize(static_cast<std::size_t>(spans));
+    for (int q = 0; q < spans; ++q) {
+      const std::span<const double> t_power = basis.power_coefficients(q);  // [j * p1 + i]: t^i in N_(q + j)
+      Eigen::Matrix4d& cc = c[static_cast<std::size_t>(q)];
+      cc.setZero();
+      // t^i = (c + 1/2)^i = sum_k binom(i, k) c^k 2^(k - i)
+      for (int j = 0; j < p1; ++j)
+        for (int i = 0; i < p1; ++i) {
+          double binom = 1.0, half_power = std::ldexp(1.0, -i);
+          for (int k = 0; k <= i; ++k) {
+            cc(j, k) += t_power[static_cast<std::size_t>(j * p1 + i)] * binom * half_power;
+            binom = binom * (i - k) / (k + 1);
+            half_power *= 2.0;
+          }
         }
-      }
-    Eigen::Matrix<double, m, k2>& d = d_table[static_cast<std::size_t>(q)];
-    d.setZero();
-    for (int i = 0, e = 0; i < p1; ++i)
-      for (int k = i; k < p1; ++k, ++e)
-        for (int x = 0; x < p1; ++x)
-          for (int y = 0; y < p1; ++y) d(e, x + y) += cc(i, x) * cc(k, y);
+      Eigen::Matrix<double, m, k2>& dd = d[static_cast<std::size_t>(q)];
+      dd.setZero();
+      for (int i = 0, e = 0; i < p1; ++i)
+        for (int k = i; k < p1; ++k, ++e)
+          for (int x = 0; x < p1; ++x)
+            for (int y = 0; y < p1; ++y) dd(e, x + y) += cc(i, x) * cc(k, y);
+    }
   }
+};
+
+void accumulate_patch_moments(const UniformBasis& basis, const CubicMoments& tables, const FitPoints& points, std::size_t begin,
+                              std::size_t end, double* a, Vec3* r) {
+  constexpr int p1 = CubicMoments::p1, m = CubicMoments::m, k2 = CubicMoments::k2, pp = CubicMoments::pp;
+  const int n = basis.n(), spans = n - 3;
   // Per touched cell: the moments (7 x 7, column-major: (a, b) of c^a d^b at b * 7 + a), then per
   // coordinate x the 4 x 4 of x c^a d^b.
-  constexpr std::size_t block = k2 * k2 + 3 * pp;
-  std::vector<std::int32_t> slot_of_cell(static_cast<std::size_t>(spans * spans), -1);
-  std::vector<std::int32_t> cells;  // touched, in first-touch order
-  std::vector<double> sums;
-  sums.reserve(std::min<std::size_t>(static_cast<std::size_t>(spans * spans), end - begin) * block);
+  CellSums sums(static_cast<std::size_t>(spans * spans), k2 * k2 + 3 * pp);
+  sums.reserve(std::min<std::size_t>(static_cast<std::size_t>(spans * spans), end - begin));
   for (std::size_t k = begin; k < end; ++k) {
     const Vec2& uv = points.patch_uv[k];
     double tu, tv;
     const int qu = basis.locate(uv.x(), tu), qv = basis.locate(uv.y(), tv);
-    const auto cell = static_cast<std::size_t>(qu * spans + qv);
-    std::int32_t& slot = slot_of_cell[cell];
-    if (slot < 0) {
-      slot = static_cast<std::int32_t>(cells.size());
-      cells.push_back(static_cast<std::int32_t>(cell));
-      sums.resize(sums.size() + block, 0.0);
-    }
-    double* acc = sums.data() + static_cast<std::size_t>(slot) * block;
+    double* acc = sums.at(static_cast<std::size_t>(qu * spans + qv));
     Eigen::Matrix<double, k2, 1> mu, mv;
     mu(0) = 1.0, mv(0) = 1.0;
     mu(1) = tu - 0.5, mv(1) = tv - 0.5;
@@ -285,23 +319,23 @@ void accumulate_patch_moments(const UniformBasis& basis, const FitPoints& points
     const auto flat = Eigen::Map<const Eigen::Matrix<double, pp, 1>>(w.data());
     for (int c = 0; c < 3; ++c) rhs.col(c) += x[c] * flat;
   }
-  for (std::size_t s = 0; s < cells.size(); ++s) {
-    const int iu = cells[s] / spans, iv = cells[s] % spans;
-    const double* acc = sums.data() + s * block;
-    const Eigen::Matrix<double, m, k2>& du = d_table[static_cast<std::size_t>(iu)];
-    const Eigen::Matrix<double, m, k2>& dv = d_table[static_cast<std::size_t>(iv)];
+  const BandScatter band(3, n, a, r);
+  sums.drain([&](std::size_t cell, const double* acc) {
+    const int iu = static_cast<int>(cell) / spans, iv = static_cast<int>(cell) % spans;
+    const auto& du = tables.d[static_cast<std::size_t>(iu)];
+    const auto& dv = tables.d[static_cast<std::size_t>(iv)];
     const Eigen::Matrix<double, m, m> uv_sums = du * Eigen::Map<const Eigen::Matrix<double, k2, k2>>(acc) * dv.transpose();
     // x Nu_i Nv_j at row i p1 + j: (Cu X Cv^T)(i, j), so the column-major (Cv X^T Cu^T).
     Eigen::Matrix<double, pp, 3> rhs_sums;
-    const Eigen::Matrix4d& cu = c_table[static_cast<std::size_t>(iu)];
-    const Eigen::Matrix4d& cv = c_table[static_cast<std::size_t>(iv)];
+    const Eigen::Matrix4d& cu = tables.c[static_cast<std::size_t>(iu)];
+    const Eigen::Matrix4d& cv = tables.c[static_cast<std::size_t>(iv)];
     for (int c = 0; c < 3; ++c) {
       const Eigen::Map<const Eigen::Matrix4d> xm(acc + k2 * k2 + c * pp);
       const Eigen::Matrix4d o = cv * xm.transpose() * cu.transpose();
       rhs_sums.col(c) = Eigen::Map<const Eigen::Matrix<double, pp, 1>>(o.data());
     }
-    add_cell_to_band(p, n, iu, iv, uv_sums.data(), rhs_sums.data(), a, r);
-  }
+    band.add(iu, iv, uv_sums.data(), rhs_sums.data());
+  });
 }
 
 }  // namespace
@@ -506,8 +540,9 @@ std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
   // products alone; issue 6's chunks of 2,048 points on 49 cells take the moments).
   constexpr std::size_t moment_points_per_cell = 16;
   const auto cells = static_cast<std::size_t>((n - p) * (n - p));
+  const std::optional<CubicMoments> moments = p == 3 ? std::optional<CubicMoments>(std::in_place, basis_) : std::nullopt;
   auto accumulate_patch = [&](std::size_t begin, std::size_t end, double* a, Vec3* r) {
-    if (p == 3 && end - begin >= moment_points_per_cell * cells) accumulate_patch_moments(basis_, points, begin, end, a, r);
+    if (p == 3 && end - begin >= moment_points_per_cell * cells) accumulate_patch_moments(basis_, *moments, points, begin, end, a, r);
     else if (p == 3) accumulate_patch_points<3>(basis_, points, begin, end, a, r);
     else accumulate_patch_points<0>(basis_, points, begin, end, a, r);
   };
