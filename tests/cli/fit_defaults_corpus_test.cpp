@@ -29,12 +29,28 @@ TEST(FitDefaults, fandisk_is_fitted_within_half_a_percent_with_no_options) {
   EXPECT_TRUE(j["segmentation_fallbacks"].empty());
 }
 
-TEST(FitDefaults, bunny00_is_fitted_with_its_hundreds_of_small_patches) {
-  // The default segmentation makes 342 patches, many with a few hundred vertices: their harmonic
-  // maps coarsen to levels of a dozen unknowns, where a Galerkin coarse row reaches every column
-  // (an off-by-one write there once corrupted the heap and aborted this run).
+TEST(FitDefaults, bunny00s_triangles_are_all_paired_and_its_quads_left_whole) {
+  // The default segmentation gives 164 triangles and 3 quads. A matching that stopped short of the
+  // maximum once left two triangles over, whose three-quad splits ran on through every quad (342
+  // patches, angles down to 9 degrees); the triangle graph has a perfect matching.
   test::TempDir dir;
   const auto r = fit("bunny00.off", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
+  const auto& q = j["quadrangulation"];
+  EXPECT_EQ(q["triangles_split"].get<int>(), 0);
+  EXPECT_EQ(2 * q["pairs_merged"].get<int>(), q["triangles_before"].get<int>());
+  EXPECT_EQ(j["patches"].get<int>(), q["pairs_merged"].get<int>() + q["quads_before"].get<int>());
+  EXPECT_LT(j["deviation"]["max"].get<double>() / j["diagonal"].get<double>(), 5e-3);
+  EXPECT_EQ(j["flipped_faces"].get<int>(), 0);
+}
+
+TEST(FitDefaults, bunny00_is_fitted_with_its_hundreds_of_small_patches) {
+  // Subdivided once, the default layout makes about 340 patches, many with a few hundred vertices:
+  // their harmonic maps coarsen to levels of a dozen unknowns, where a Galerkin coarse row reaches
+  // every column (an off-by-one write there once corrupted the heap and aborted this run).
+  test::TempDir dir;
+  const auto r = fit("bunny00.off", dir, {"--subdivide", "1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
   EXPECT_GT(j["patches"].get<int>(), 200);

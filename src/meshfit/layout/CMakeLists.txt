@@ -7,6 +7,7 @@ meshfit_module(layout
     segment_layout.cpp
     edit_transaction.cpp
     detail/disk_embedding.cpp
+    detail/matching.cpp
     detail/patch_surgery.cpp
     merge_patches.cpp
     split_patch.cpp

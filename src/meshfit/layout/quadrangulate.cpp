@@ -7,6 +7,7 @@
 #include <numeric>
 #include <tuple>
 
+#include "meshfit/layout/detail/matching.h"
 #include "meshfit/layout/detail/patch_surgery.h"
 #include "meshfit/layout/merge_patches.h"
 #include "meshfit/layout/refine_layout.h"
@@ -104,7 +105,7 @@ double merge_score(const PatchLayout& l, PatchId a, PatchId b, CurveId k) {
   return score + (lo > 0 ? std::log(hi / lo) : 10.0);
 }
 
-// A maximal matching of adjacent triangles, preferred then best-shaped pairs first, enlarged by
+// A maximum matching of adjacent triangles: preferred then best-shaped pairs first, enlarged by
 // augmenting paths that leave the preferred pairs as they are.
 std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l, const QuadrangulateOptions& options) {
   std::vector<Candidate> candidates;
@@ -134,42 +135,9 @@ std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l, c
       mate[c.b.index()] = c.a.value();
       locked[c.a.index()] = locked[c.b.index()] = c.preferred;
     }
-  // Augmenting paths u - v = mate(v) - ... - free w (depth-first, each patch once per search).
-  std::vector<std::int32_t> seen(l.patches.size(), -1);
-  std::vector<std::int32_t> via(l.patches.size(), -1);
-  for (std::size_t u = 0; u < l.patches.size(); ++u) {
-    if (adjacent[u].empty() || mate[u] >= 0) continue;
-    const auto search = static_cast<std::int32_t>(u);
-    std::vector<std::pair<std::int32_t, std::size_t>> stack = {{search, 0}};  // (even patch, next neighbour)
-    seen[u] = search;
-    std::int32_t found = -1;
-    while (!stack.empty() && found < 0 && stack.size() < 64) {
-      auto& [x, next] = stack.back();
-      if (next == adjacent[static_cast<std::size_t>(x)].size()) {
-        stack.pop_back();
-        continue;
-      }
-      const std::int32_t v = adjacent[static_cast<std::size_t>(x)][next++];
-      if (seen[static_cast<std::size_t>(v)] == search || locked[static_cast<std::size_t>(v)]) continue;
-      seen[static_cast<std::size_t>(v)] = search;
-      via[static_cast<std::size_t>(v)] = x;
-      const std::int32_t w = mate[static_cast<std::size_t>(v)];
-      if (w < 0) {
-        found = v;
-      } else if (seen[static_cast<std::size_t>(w)] != search) {
-        seen[static_cast<std::size_t>(w)] = search;
-        stack.emplace_back(w, 0);
-      }
-    }
-    // Flip the path: v - via(v) becomes matched, via(v)'s old mate is the next v.
-    for (std::int32_t v = found; v >= 0;) {
-      const std::int32_t x = via[static_cast<std::size_t>(v)];
-      const std::int32_t old = mate[static_cast<std::size_t>(x)];
-      mate[static_cast<std::size_t>(x)] = v;
-      mate[static_cast<std::size_t>(v)] = x;
-      v = x == search ? -1 : old;
-    }
-  }
+  // Then to a maximum matching by augmenting paths, through odd cycles of triangles too (a
+  // triangle left over costs a strip of splits through the quads beyond it).
+  detail::maximum_matching(adjacent, mate, locked);
   std::vector<std::pair<PatchId, PatchId>> pairs;
   for (std::size_t p = 0; p < mate.size(); ++p)
     if (mate[p] > static_cast<std::int32_t>(p)) pairs.emplace_back(PatchId(p), PatchId(mate[p]));

@@ -1,7 +1,7 @@
 #pragma once
 //! \file
 //! Automatic all-quad layouts (paper §2.4, for fully automatic runs): adjacent triangle patches are
-//! paired by a matching and merged into quads; each triangle left over is split into three quads
+//! paired by a maximum matching and merged into quads; each triangle left over is split into three quads
 //! (a corner at the middle of each side, a centre corner, three curves), and every split side is
 //! carried straight through the quads beyond it (a quad crossed once becomes two quads, crossed in
 //! both directions four) until the strip reaches the mesh boundary, a side split already, or another
