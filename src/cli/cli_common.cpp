@@ -11,6 +11,21 @@
 
 namespace meshfit::cli {
 
+namespace {
+nlohmann::json quality_json(const QuadQuality& q) {
+  return {{"quads", q.quads}, {"angle_min", q.angle_min}, {"angle_max", q.angle_max}, {"angle_median", q.angle_median},
+          {"side_ratio_max", q.ratio_max}, {"side_ratio_median", q.ratio_median}};
+}
+}  // namespace
+
+nlohmann::json quadrangulate_json(const QuadrangulateReport& r) {
+  return {{"triangles_before", r.triangles_before}, {"quads_before", r.quads_before}, {"pairs_merged", r.pairs_merged},
+          {"triangles_walked", r.triangles_walked}, {"quads_walked", r.quads_walked}, {"triangles_split", r.triangles_split},
+          {"quads_split_two", r.quads_split_two}, {"quads_split_four", r.quads_split_four}, {"quads_after", r.quads_after},
+          {"smoothed", r.smoothed}, {"embedded_patches", r.embedded_patches}, {"quality_before", quality_json(r.before)},
+          {"quality_after", quality_json(r.after)}};
+}
+
 void InputOptions::add_to(CLI::App& app) {
   app.add_option("INPUT", input, "mesh file (.obj .off .ply .stl) or shape:NAME for a built-in shape")->required();
   app.add_flag("--repair", repair, "split non-manifold vertices into one vertex per fan instead of refusing the mesh");

@@ -9,10 +9,14 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "meshfit/layout/quadrangulate.h"
 #include "meshfit/layout/segment_layout.h"
 #include "meshfit/mesh/load_mesh.h"
 
 namespace meshfit::cli {
+
+//! The quadrangulation's report as the `fit` and `segment` reports write it.
+nlohmann::json quadrangulate_json(const QuadrangulateReport& r);
 
 //! A subcommand: its CLI11 app and the function that runs it once parsed (returns the exit code).
 struct Command {

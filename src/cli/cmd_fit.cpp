@@ -79,17 +79,6 @@ struct StageTimes {
   }
 };
 
-nlohmann::json quality_json(const QuadQuality& q) {
-  return {{"quads", q.quads}, {"angle_min", q.angle_min}, {"angle_max", q.angle_max}, {"angle_median", q.angle_median},
-          {"side_ratio_max", q.ratio_max}, {"side_ratio_median", q.ratio_median}};
-}
-
-nlohmann::json quadrangulate_json(const QuadrangulateReport& r) {
-  return {{"triangles_before", r.triangles_before}, {"quads_before", r.quads_before}, {"pairs_merged", r.pairs_merged},
-          {"triangles_split", r.triangles_split}, {"quads_split_two", r.quads_split_two}, {"quads_split_four", r.quads_split_four},
-          {"quads_after", r.quads_after}, {"smoothed", r.smoothed}, {"quality_before", quality_json(r.before)},
-          {"quality_after", quality_json(r.after)}};
-}
 
 nlohmann::json shape_json(const ShapeSummary& s) {
   return {{"faces", s.faces},           {"shells", s.shells},

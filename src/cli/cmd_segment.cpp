@@ -84,21 +84,6 @@ std::pair<std::size_t, std::size_t> patch_counts(const PatchLayout& layout) {
   return {triangles, quads};
 }
 
-nlohmann::json quality_json(const QuadQuality& q) {
-  return {{"quads", q.quads},
-          {"angle_min", q.angle_min},
-          {"angle_max", q.angle_max},
-          {"angle_median", q.angle_median},
-          {"side_ratio_max", q.ratio_max},
-          {"side_ratio_median", q.ratio_median}};
-}
-
-nlohmann::json quadrangulate_json(const QuadrangulateReport& r) {
-  return {{"triangles_before", r.triangles_before}, {"quads_before", r.quads_before},   {"pairs_merged", r.pairs_merged},
-          {"triangles_split", r.triangles_split},   {"quads_split_two", r.quads_split_two}, {"quads_split_four", r.quads_split_four},
-          {"quads_after", r.quads_after},           {"smoothed", r.smoothed},             {"embedded_patches", r.embedded_patches},             {"quality_before", quality_json(r.before)},
-          {"quality_after", quality_json(r.after)}};
-}
 
 void write_colored(const std::string& path, const PatchLayout& layout, const CutLayout& cut, const std::string& source) {
   MeshAttributes attributes;
@@ -307,8 +292,8 @@ int run_segment(const SegmentArgs& args) {
               << r.curves << " (" << r.smoothed << " smoothed, " << r.smoothing_fallbacks << " kept their shortest path)\n";
     if (quadrangulation) {
       const QuadrangulateReport& q = *quadrangulation;
-      std::cout << "quads: " << q.quads_after << " (" << q.pairs_merged << " triangle pairs merged, " << q.triangles_split
-                << " triangles split into three; corner angles " << std::lround(q.after.angle_min) << ".." << std::lround(q.after.angle_max)
+      std::cout << "quads: " << q.quads_after << " (" << q.pairs_merged << " triangle pairs merged, " << q.triangles_walked
+                << " triangles joined through " << q.quads_walked << " quads, " << q.triangles_split << " triangles split into three; corner angles " << std::lround(q.after.angle_min) << ".." << std::lround(q.after.angle_max)
                 << " degrees, median " << std::lround(q.after.angle_median) << "; side ratio median " << q.after.ratio_median << ", max "
                 << q.after.ratio_max << "), curves: " << layout->rough.layout.n_alive_curves() << "\n";
     }

@@ -220,6 +220,32 @@ inline PatchLayout triangle_beside_quad(int n = 8) {
   return b.finish();
 }
 
+//! The unit square as a quad (the middle third: corners (1/3,0), (2/3,0), (2/3,1), (1/3,1)) between
+//! two triangles: the left one with corners (0,0), (1/3,0), (1/3,1), its third side along the top
+//! and the left boundary; the right one with corners (2/3,0), (1,0), (2/3,1), its second side up
+//! the right boundary and along the top. n a multiple of 3. Patches: 0 the quad, 1 left, 2 right.
+inline PatchLayout triangles_either_side_of_a_quad(int n = 12) {
+  LayoutBuilder b(make_mesh(shapes::plane_grid(n, n)));
+  const int t = n / 3;
+  auto c = [&](int i, int j) { return b.corner(grid_vertex(n, i, j)); };
+  const CornerId a = c(0, 0), b1 = c(t, 0), b2 = c(2 * t, 0), se = c(n, 0), t1 = c(t, n), t2 = c(2 * t, n);
+  b.patch({b1, b2, t2, t1}, grid_route(n));
+  PatchLayout& l = b.layout();
+  auto joined = [&](Vertex from, Vertex via, Vertex to) {
+    std::vector<SurfacePoint> path = grid_line(n, from, via);
+    const std::vector<SurfacePoint> rest = grid_line(n, via, to);
+    path.insert(path.end(), rest.begin() + 1, rest.end());
+    return path;
+  };
+  const CurveId left_back = l.add_curve(t1, a, joined(grid_vertex(n, t, n), grid_vertex(n, 0, n), grid_vertex(n, 0, 0)));
+  const CurveId left_bottom = l.add_curve(a, b1, grid_line(n, grid_vertex(n, 0, 0), grid_vertex(n, t, 0)));
+  l.add_patch({{left_bottom, true}, {b.curve(b1, t1), false}, {left_back, true}});
+  const CurveId right_bottom = l.add_curve(b2, se, grid_line(n, grid_vertex(n, 2 * t, 0), grid_vertex(n, n, 0)));
+  const CurveId right_up = l.add_curve(se, t2, joined(grid_vertex(n, n, 0), grid_vertex(n, n, n), grid_vertex(n, 2 * t, n)));
+  l.add_patch({{right_bottom, true}, {right_up, true}, {b.curve(b2, t2), false}});
+  return b.finish();
+}
+
 //! Total area of a mesh's faces.
 inline double mesh_area(const SurfaceMesh& m) {
   double a = 0;

@@ -22,9 +22,13 @@ inline QuadrangulateReport expect_quadrangulated(PatchLayout& layout, const Quad
   expect_valid_cover(layout);
   EXPECT_EQ(r.quads_after, layout.n_alive_patches());
   EXPECT_EQ(r.triangles_before + r.quads_before, patches_before);
-  // Each step's patch count: a merge -1, a triangle +2, a crossed quad +1, a doubly crossed one +3.
-  EXPECT_EQ(patches_before - r.pairs_merged + 2 * r.triangles_split + r.quads_split_two + 3 * r.quads_split_four, r.quads_after);
-  EXPECT_EQ(r.triangles_before, 2 * r.pairs_merged + r.triangles_split);
+  // Each step's patch count: a merge -1, a walk (two triangles and the quads between) -1, a split
+  // triangle +2, a crossed quad +1, a doubly crossed one +3.
+  EXPECT_EQ(r.triangles_walked % 2, 0u);
+  EXPECT_LE(r.triangles_walked / 2, r.quads_walked);
+  EXPECT_EQ(patches_before - r.pairs_merged - r.triangles_walked / 2 + 2 * r.triangles_split + r.quads_split_two + 3 * r.quads_split_four,
+            r.quads_after);
+  EXPECT_EQ(r.triangles_before, 2 * r.pairs_merged + r.triangles_walked + r.triangles_split);
   // The Euler characteristic is kept.
   EXPECT_EQ(static_cast<long>(layout.n_alive_corners()) - static_cast<long>(layout.n_alive_curves()) +
                 static_cast<long>(layout.n_alive_patches()),
@@ -35,7 +39,7 @@ inline QuadrangulateReport expect_quadrangulated(PatchLayout& layout, const Quad
   expect_same_layout(layout, loaded);
   PatchLayout again = layout;
   const QuadrangulateReport twice = quadrangulate(again, options);
-  EXPECT_EQ(twice.pairs_merged + twice.triangles_split + twice.quads_split_two + twice.quads_split_four, 0u);
+  EXPECT_EQ(twice.pairs_merged + twice.triangles_walked + twice.triangles_split + twice.quads_split_two + twice.quads_split_four, 0u);
   expect_same_layout(layout, again);
   if (r.quads_after > 0) {
     EXPECT_GT(r.after.angle_min, 0.0);

@@ -18,7 +18,7 @@ TEST(QuadrangulateCorpus, every_dev_mesh_gets_an_all_quad_layout) {
     PatchLayout layout = segment_layout(mesh).rough.layout;
     const QuadrangulateReport r = test::expect_quadrangulated(layout);
     std::cout << name << ": " << r.triangles_before << " triangles, " << r.quads_before << " quads -> " << r.pairs_merged
-              << " pairs, " << r.triangles_split << " split, " << r.quads_after << " quads; angles " << r.after.angle_min << ".."
+              << " pairs, " << r.triangles_walked << " walked through " << r.quads_walked << " quads, " << r.triangles_split << " split, " << r.quads_after << " quads; angles " << r.after.angle_min << ".."
               << r.after.angle_max << " (median " << r.after.angle_median << "), side ratio median " << r.after.ratio_median
               << " max " << r.after.ratio_max << "\n";
   }

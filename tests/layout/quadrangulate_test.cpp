@@ -75,6 +75,28 @@ TEST(Quadrangulate, a_left_over_triangle_is_split_and_its_strip_carried_through_
   EXPECT_EQ(r.quads_after, 5u);
 }
 
+TEST(Quadrangulate, two_left_over_triangles_are_joined_through_the_quad_between_them) {
+  // Given two triangles that share no curve, with a quad between them,
+  const PatchLayout start = test::triangles_either_side_of_a_quad(12);
+  // when quadrangulated, the quad is split by a diagonal and each half merged with a triangle:
+  PatchLayout walked = start;
+  const QuadrangulateReport r = expect_quadrangulated(walked);
+  EXPECT_EQ(r.pairs_merged, 0u);
+  EXPECT_EQ(r.triangles_walked, 2u);
+  EXPECT_EQ(r.quads_walked, 1u);
+  EXPECT_EQ(r.triangles_split, 0u);
+  EXPECT_EQ(r.quads_after, 2u);
+  // without walking, both are split into three and their strip halves the quad.
+  PatchLayout split = start;
+  QuadrangulateOptions o;
+  o.walk_triangles = false;
+  const QuadrangulateReport s = expect_quadrangulated(split, o);
+  EXPECT_EQ(s.triangles_walked, 0u);
+  EXPECT_EQ(s.triangles_split, 2u);
+  EXPECT_EQ(s.quads_split_two, 1u);
+  EXPECT_EQ(s.quads_after, 8u);
+}
+
 TEST(Quadrangulate, without_merging_every_triangle_is_split) {
   PatchLayout l = test::octahedron(3);
   QuadrangulateOptions o;

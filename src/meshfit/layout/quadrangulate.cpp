@@ -232,6 +232,138 @@ struct Star {  // a triangle, or a quad crossed twice: spokes from a centre corn
 
 std::string patch_name(PatchId p) { return "patch " + std::to_string(p.value()); }
 
+//! A new curve's route inside patch p between boundary points xa and xb (cut vertices va, vb):
+//! large patches are searched first (A* along edges, near-linear); the Tutte embedding, which cannot
+//! fail but costs a sparse solve over the patch, is the fallback and the way for small ones. The
+//! route is replaced by its plane curve (§2.3) when options.smooth and that is valid.
+struct Chord {
+  std::vector<SurfacePoint> path;  //!< empty when there is no route
+  bool disk = true;                //!< false: p was to be embedded and is not a disk
+};
+Chord route_chord(detail::PatchRouter& router, PatchId p, Vertex va, Vertex vb, const SurfacePoint& xa, const SurfacePoint& xb,
+                  const QuadrangulateOptions& options, QuadrangulateReport& report) {
+  Chord chord;
+  router.select(p);
+  if (router.n_faces(p) > options.max_embedded_faces) chord.path = router.search(va, vb, xa, xb);
+  if (chord.path.empty()) {
+    if (!router.embed(p)) {
+      chord.disk = false;
+      return chord;
+    }
+    ++report.embedded_patches;
+    chord.path = router.route(va, SurfacePoint::at_vertex(vb), xa, xb);
+    if (chord.path.empty()) return chord;
+  }
+  if (options.smooth)
+    if (std::vector<SurfacePoint> smooth = router.smoothed(va, vb, chord.path, options.max_length_ratio); !smooth.empty()) {
+      chord.path = std::move(smooth);
+      ++report.smoothed;
+    }
+  return chord;
+}
+
+// --- (a') walking left-over triangles to each other through quads
+
+//! The index in p's side list of the (only) curve p shares with q.
+std::size_t side_towards(const PatchLayout& l, PatchId p, PatchId q) {
+  const CurveId k = detail::shared_curves(l, p, q).front();
+  const auto& sides = l.patch(p).sides;
+  std::size_t i = 0;
+  while (sides[i].curve != k) ++i;
+  return i;
+}
+
+//! Joins left-over triangles in pairs through the quads between them (QuadrangulateOptions::
+//! walk_triangles). Walks are found first, by breadth-first search over patches sharing one curve,
+//! from each left-over triangle in id order through quads no earlier walk uses to the nearest
+//! other left-over triangle; all diagonals are routed in one cut, then split and merged in order.
+void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& options, QuadrangulateReport& report) {
+  const std::size_t np = l.patches.size();
+  std::vector<char> left_over(np, 0), used(np, 0);
+  std::size_t n_left = 0;
+  for (std::size_t p = 0; p < np; ++p)
+    if (l.patches[p].alive && l.patches[p].is_triangle()) left_over[p] = 1, ++n_left;
+  if (n_left < 2) return;
+  // 1. The walks: triangle, quads, triangle.
+  std::vector<std::vector<PatchId>> walks;
+  std::vector<std::int32_t> from(np, -1), seen(np, -1);
+  for (std::size_t t = 0; t < np; ++t) {
+    if (!left_over[t] || used[t]) continue;
+    const auto search = static_cast<std::int32_t>(t);
+    std::deque<PatchId> queue = {PatchId(t)};
+    seen[t] = search;
+    PatchId found;
+    while (!queue.empty() && !found.valid()) {
+      const PatchId x = queue.front();
+      queue.pop_front();
+      for (const PatchSide& s : l.patch(x).sides) {
+        const Curve& c = l.curve(s.curve);
+        const PatchId y = s.forward ? c.right : c.left;
+        if (!y.valid() || !l.patch(y).alive || seen[y.index()] == search || used[y.index()]) continue;
+        if (detail::shared_curves(l, x, y).size() != 1) continue;
+        if (left_over[y.index()]) {
+          if (x.index() == t) continue;  // adjacent: the matching would have paired them
+          from[y.index()] = x.value();
+          found = y;
+          break;
+        }
+        if (!l.patch(y).is_quad()) continue;
+        seen[y.index()] = search;
+        from[y.index()] = x.value();
+        queue.push_back(y);
+      }
+    }
+    if (!found.valid()) continue;
+    std::vector<PatchId> walk;
+    for (PatchId q = found; q.index() != t; q = PatchId(from[q.index()])) walk.push_back(q);
+    walk.push_back(PatchId(t));
+    std::reverse(walk.begin(), walk.end());
+    for (PatchId q : walk) used[q.index()] = 1;
+    walks.push_back(std::move(walk));
+  }
+  if (walks.empty()) return;
+  // 2. Each quad's diagonal: the triangle split off beside the walking one holds the entry side,
+  // the other the exit side (and one more); across the quad, the shorter diagonal.
+  struct Step {
+    PatchId quad;
+    CornerId a, b;  //!< split_patch_along(quad, a, b): the quad keeps the exit's piece
+    std::vector<SurfacePoint> path;
+  };
+  const CutLayout cut = l.cut();
+  detail::PatchRouter router(l, cut);
+  std::vector<std::pair<std::vector<PatchId>, std::vector<Step>>> planned;
+  for (const std::vector<PatchId>& walk : walks) {
+    std::vector<Step> steps;
+    for (std::size_t i = 1; i + 1 < walk.size(); ++i) {
+      const PatchId q = walk[i];
+      const auto& sides = l.patch(q).sides;
+      const std::size_t entry = side_towards(l, q, walk[i - 1]), exit = side_towards(l, q, walk[i + 1]);
+      auto corner = [&](std::size_t j) { return l.side_start(sides[(entry + j) % 4]); };
+      auto at = [&](CornerId c) { return l.corner(c).point.position(l.base()); };
+      const std::size_t turn = (exit + 4 - entry) % 4;
+      const bool through_1_3 = turn == 1 || (turn == 2 && (at(corner(1)) - at(corner(3))).norm() <= (at(corner(0)) - at(corner(2))).norm());
+      const CornerId a = through_1_3 ? corner(1) : corner(2), b = through_1_3 ? corner(3) : corner(0);
+      const SurfacePoint &xa = l.corner(a).point, &xb = l.corner(b).point;
+      Chord chord = route_chord(router, q, router.cut_vertex(xa), router.cut_vertex(xb), xa, xb, options, report);
+      if (chord.path.empty()) break;
+      steps.push_back({q, a, b, std::move(chord.path)});
+    }
+    if (steps.size() + 2 == walk.size()) planned.emplace_back(walk, std::move(steps));
+  }
+  // 3. Split and merge along each walk.
+  for (auto& [walk, steps] : planned) {
+    PatchId walking = walk.front();
+    for (Step& step : steps) {
+      const PatchId beside = detail::split_patch_along(l, step.quad, step.a, step.b, std::move(step.path)).first;
+      detail::merge_triangles_unchecked(l, walking, beside);
+      walking = step.quad;
+    }
+    detail::merge_triangles_unchecked(l, walking, walk.back());
+    report.triangles_walked += 2;
+    report.quads_walked += steps.size();
+  }
+}
+
 void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options, QuadrangulateReport& report) {
   if (options.merge)
     for (const auto& [a, b] : match_triangles(l, options)) {
@@ -239,6 +371,7 @@ void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options,
       detail::merge_triangles_unchecked(l, a, b);
       ++report.pairs_merged;
     }
+  if (options.merge && options.walk_triangles && !options.split_all) walk_left_over_triangles(l, options, report);
   std::vector<char> split = curves_to_split(l);
   if (options.split_all)
     for (std::size_t k = 0; k < l.curves.size(); ++k) split[k] = l.curves[k].alive ? 1 : 0;
@@ -286,20 +419,10 @@ void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options,
       ++report.embedded_patches;
     };
     if (ms.size() == 2) {
-      const SurfacePoint &xa = l.corner(ms[0]).point, &xb = l.corner(ms[1]).point;
-      std::vector<SurfacePoint> path;
-      if (search_first) path = router.search(vs[0], vs[1], xa, xb);
-      if (path.empty()) {
-        embed();
-        path = router.route(vs[0], SurfacePoint::at_vertex(vs[1]), xa, xb);
-      }
-      if (path.empty()) fail("no route between the middles of two opposite sides");
-      if (options.smooth)
-        if (std::vector<SurfacePoint> smooth = router.smoothed(vs[0], vs[1], path, options.max_length_ratio); !smooth.empty()) {
-          path = std::move(smooth);
-          ++report.smoothed;
-        }
-      crossings.push_back({p, ms[0], ms[1], std::move(path)});
+      Chord chord = route_chord(router, p, vs[0], vs[1], l.corner(ms[0]).point, l.corner(ms[1]).point, options, report);
+      if (!chord.disk) fail("it is not a disk with one boundary loop");
+      if (chord.path.empty()) fail("no route between the middles of two opposite sides");
+      crossings.push_back({p, ms[0], ms[1], std::move(chord.path)});
       ++report.quads_split_two;
     } else if (ms.size() == 3 || ms.size() == 4) {
       Star star{p, {}, ms, {}};
@@ -376,12 +499,24 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
   for (const Patch& p : layout.patches)
     if (p.alive) (p.is_triangle() ? report.triangles_before : report.quads_before)++;
   report.before = quad_quality(layout);
-  apply_edit(layout, "quadrangulate", [&](PatchLayout& l) {
-    report.pairs_merged = report.triangles_split = report.quads_split_two = report.quads_split_four = report.smoothed = 0;
-    report.merged_across.clear();
-    report.embedded_patches = 0;
-    quadrangulate_in_place(l, options, report);
-  }, cut);
+  auto run = [&](const QuadrangulateOptions& o) {
+    apply_edit(layout, "quadrangulate", [&](PatchLayout& l) {
+      report.pairs_merged = report.triangles_walked = report.quads_walked = report.triangles_split = report.quads_split_two =
+          report.quads_split_four = report.smoothed = 0;
+      report.merged_across.clear();
+      report.embedded_patches = 0;
+      quadrangulate_in_place(l, o, report);
+    }, cut);
+  };
+  try {
+    run(options);
+  } catch (const EditRefused&) {
+    if (!options.walk_triangles) throw;
+    // The walks may have made the layout invalid (a corner's curves crossing, ...): without them.
+    QuadrangulateOptions plain = options;
+    plain.walk_triangles = false;
+    run(plain);
+  }
   report.after = quad_quality(layout);
   report.quads_after = report.after.quads;
   return report;

@@ -1,10 +1,14 @@
 #pragma once
 //! \file
 //! Automatic all-quad layouts (paper §2.4, for fully automatic runs): adjacent triangle patches are
-//! paired by a maximum matching and merged into quads; each triangle left over is split into three quads
-//! (a corner at the middle of each side, a centre corner, three curves), and every split side is
-//! carried straight through the quads beyond it (a quad crossed once becomes two quads, crossed in
-//! both directions four) until the strip reaches the mesh boundary, a side split already, or another
+//! paired by a maximum matching and merged into quads. Two triangles left over with quads between
+//! them are joined by walking one to the other (the paper's split and merge, repeated): each quad
+//! on the way is split by a diagonal into two triangles, the one beside the walking triangle is
+//! merged with it, the other walks on, and the last merges with the second triangle; a strip of k
+//! quads becomes k + 1 quads. Each triangle still left over is split into three quads (a corner at
+//! the middle of each side, a centre corner, three curves), and every split side is carried
+//! straight through the quads beyond it (a quad crossed once becomes two quads, crossed in both
+//! directions four) until the strip reaches the mesh boundary, a side split already, or another
 //! left-over triangle. The result has quads only, on any valid layout (open or closed, any genus,
 //! several components).
 
@@ -28,6 +32,10 @@ struct QuadrangulateOptions {
   //! (QuadrangulateReport::merged_across) after a local edit, so that patches far from the edit
   //! stay as they were. It is asked about every curve between two triangles, once.
   std::function<bool(const PatchLayout&, CurveId)> prefer_merge_across{};
+  //! Join left-over triangles through the quads between them (see the file comment), pairs nearest
+  //! first (fewest quads between), each quad on one walk at most. When the result would be invalid
+  //! the layout is quadrangulated again without walking. Off: every left-over triangle is split.
+  bool walk_triangles = true;
   //! Split every curve at its middle, not only those of left-over triangles and their strips:
   //! every quad becomes four quads and every triangle three (see subdivide_layout).
   bool split_all = false;
@@ -58,6 +66,8 @@ struct QuadrangulateReport {
   //! Per merged pair, the curve between the two triangles (an id of the input layout; it is gone
   //! from the result).
   std::vector<CurveId> merged_across;
+  std::size_t triangles_walked = 0;   //!< left-over triangles joined in pairs through quads (twice the walks)
+  std::size_t quads_walked = 0;       //!< quads split on the way (each becomes half of two quads)
   std::size_t triangles_split = 0;    //!< left-over triangles split into three quads
   std::size_t quads_split_two = 0;    //!< quads crossed by one strip (into two)
   std::size_t quads_split_four = 0;   //!< quads crossed by two strips (into four)
