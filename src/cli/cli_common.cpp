@@ -70,6 +70,9 @@ CLI::Option* SegmentationArgs::add_to(CLI::App& app, bool with_corners) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag("--no-smooth", no_smooth, "keep every curve's shortest path (no plane smoothing, Fig. 2)");
+  app.add_flag("--no-walk", no_walk,
+               "quadrangulation: split each triangle left over by the pairing into three quads, with strips of splits through the "
+               "quads beyond, instead of joining two such triangles through the quads between them");
   app.add_option("--patch-size", patch_size,
                  "largest tile radius (distance over the surface from a tile's site), as a fraction of the bounding-box diagonal: "
                  "more corners are added by farthest-point sampling until no face is farther; 0: only the corners the topology needs "
@@ -105,6 +108,12 @@ SegmentLayoutOptions SegmentationArgs::options() const {
   if (!corners.empty()) o.tiles.corners = read_corner_points(corners);  // IoError (exit 3) for a missing file
   o.layout.smooth = !no_smooth;
   o.max_layout_refinements = max_refinements;
+  return o;
+}
+
+QuadrangulateOptions SegmentationArgs::quadrangulate_options() const {
+  QuadrangulateOptions o;
+  o.walk_triangles = !no_walk;
   return o;
 }
 

@@ -41,6 +41,8 @@ struct SegmentationArgs {
   DiskTest disk_test = DiskTest::exact;
   int max_refinements = SegmentTilesOptions{}.max_refinements;
   bool no_smooth = false;
+  //! Quadrangulation: split every left-over triangle (QuadrangulateOptions::walk_triangles off).
+  bool no_walk = false;
   //! TileOptions::max_tile_radius and crease_angle. Unset: the defaults below (chosen on the dev
   //! corpus, see the README) when there are no user corners, 0 (off) with them, so that a layout
   //! the user laid out with corners stays theirs.
@@ -56,6 +58,8 @@ struct SegmentationArgs {
   CLI::Option* add_to(CLI::App& app, bool with_corners = true);
   //! The options, with the corner file read (IoError / InvalidInputError naming it).
   SegmentLayoutOptions options() const;
+  //! The quadrangulation's options (the all-quad layout of the automatic segmentation).
+  QuadrangulateOptions quadrangulate_options() const;
   //! What to try, in order, when the automatic layout from `options()` cannot be built or
   //! quadrangulated: without the crease corners, then without the size corners too (the paper's
   //! segmentation) — each only where the default was used, not an explicit value. May be empty.

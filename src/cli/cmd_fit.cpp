@@ -161,7 +161,7 @@ int run_fit(const FitArgs& args) {
         if (attempts.size() > 1) {
           progress.stage("quadrangulate");
           t0 = {};
-          quadrangulated = quadrangulate(layout, {}, &cut_layout);
+          quadrangulated = quadrangulate(layout, args.segmentation.quadrangulate_options(), &cut_layout);
           seconds.add("quadrangulate", t0);
         }
         segment_options = attempts[i];
@@ -193,7 +193,7 @@ int run_fit(const FitArgs& args) {
   if (!quadrangulated) {
     progress.stage("quadrangulate");
     t0 = {};
-    quadrangulated = quadrangulate(layout, {}, &cut_layout);
+    quadrangulated = quadrangulate(layout, args.segmentation.quadrangulate_options(), &cut_layout);
     seconds.add("quadrangulate", t0);
   }
   const QuadrangulateReport& quads = *quadrangulated;

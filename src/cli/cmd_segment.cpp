@@ -163,7 +163,7 @@ int run_segment(const SegmentArgs& args) {
   if (segmented && validation.valid() && args.quads) {
     progress.stage("quadrangulate");
     t0 = std::chrono::steady_clock::now();
-    quadrangulation = quadrangulate(segmented->rough.layout);
+    quadrangulation = quadrangulate(segmented->rough.layout, args.segmentation.quadrangulate_options());
     seconds["quadrangulate"] = seconds_since(t0);
   }
 

@@ -45,6 +45,30 @@ TEST(FitDefaults, bunny00s_triangles_are_all_paired_and_its_quads_left_whole) {
   EXPECT_EQ(j["flipped_faces"].get<int>(), 0);
 }
 
+TEST(FitDefaults, elephants_left_over_triangles_are_walked_together_unless_no_walk) {
+  // The default segmentation leaves two triangles no pairing can match (quads between them).
+  test::TempDir walked, split;
+  const auto a = fit("elephant.off", walked);
+  const auto b = fit("elephant.off", split, {"--no-walk"});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(test::read_file(walked / "r.json"));
+  const auto jb = nlohmann::json::parse(test::read_file(split / "r.json"));
+  const auto &qa = ja["quadrangulation"], &qb = jb["quadrangulation"];
+  // Walked: the two joined through the quads between them, nothing split.
+  EXPECT_EQ(qa["triangles_walked"].get<int>(), 2);
+  EXPECT_GE(qa["quads_walked"].get<int>(), 1);
+  EXPECT_EQ(qa["triangles_split"].get<int>(), 0);
+  EXPECT_EQ(ja["patches"].get<int>(), qa["quads_before"].get<int>() + qa["pairs_merged"].get<int>() + 1);
+  // --no-walk: split into three each, their strips splitting quads beyond.
+  EXPECT_EQ(qb["triangles_walked"].get<int>(), 0);
+  EXPECT_EQ(qb["triangles_split"].get<int>(), 2);
+  EXPECT_GT(jb["patches"].get<int>(), ja["patches"].get<int>());
+  // Both closed solids with no free edges.
+  EXPECT_EQ(ja["shape"]["free_edges"].get<int>(), 0);
+  EXPECT_EQ(jb["shape"]["free_edges"].get<int>(), 0);
+}
+
 TEST(FitDefaults, bunny00_is_fitted_with_its_hundreds_of_small_patches) {
   // Subdivided once, the default layout makes about 340 patches, many with a few hundred vertices:
   // their harmonic maps coarsen to levels of a dozen unknowns, where a Galerkin coarse row reaches
