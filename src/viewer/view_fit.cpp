@@ -58,13 +58,16 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
       if (o.smoothing < 0) throw MalformedOp("fit: \"smoothing\" must be a number >= 0");
     } else if (key == "corrections") {
       o.corrections = count_option(value, "corrections", 0, 1000);
+    } else if (key == "walk") {
+      if (!value.is_boolean()) throw MalformedOp("fit: \"walk\" must be true or false");
+      o.walk = value.get<bool>();
     } else if (key == "parametrization") {
       const auto method = value.is_string() ? parse_parametrization(value.get<std::string>()) : std::nullopt;
       if (!method) throw MalformedOp("fit: \"parametrization\" must be \"harmonic\", \"coons\" or \"auto\"");
       o.parametrization = *method;
     } else {
       throw MalformedOp("fit: unknown option \"" + key +
-                        "\" (known: control_points, tolerance, max_control_points, parametrization, smoothing, corrections)");
+                        "\" (known: control_points, tolerance, max_control_points, parametrization, smoothing, corrections, walk)");
     }
   }
   if (o.tolerance && o.max_control_points < o.control_points)
@@ -91,6 +94,7 @@ std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, 
   // the previous fit where its pairs are still there (same curve between them, bitwise).
   fit->quads = fit->state->layout;
   QuadrangulateOptions quad_options;
+  quad_options.walk_triangles = options.walk;
   if (previous && !previous->merged_paths.empty() && previous->quads.base_ptr() == fit->quads.base_ptr())
     quad_options.prefer_merge_across = [&](const PatchLayout& l, CurveId k) {
       return std::find(previous->merged_paths.begin(), previous->merged_paths.end(), curve_positions(l, k)) != previous->merged_paths.end();
@@ -98,6 +102,9 @@ std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, 
   const QuadrangulateReport quadrangulated = quadrangulate(fit->quads, quad_options);
   for (const CurveId k : quadrangulated.merged_across) fit->merged_paths.push_back(curve_positions(fit->state->layout, k));
   fit->quads_text = layout_to_text(fit->quads);
+  fit->pairs_merged = quadrangulated.pairs_merged;
+  fit->triangles_walked = quadrangulated.triangles_walked;
+  fit->triangles_split = quadrangulated.triangles_split;
   fit->step_seconds.quadrangulate = seconds_since(t);
   if (previous && previous->options == options && previous->quads.base_ptr() == fit->quads.base_ptr() &&
       previous->quads_text == fit->quads_text) {
@@ -191,13 +198,16 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
             {"max_relative", relative(fit.max_deviation)},
             {"rms_relative", relative(fit.rms_deviation)}}},
           {"c0_gap", r.c0_gap},
+          {"quadrangulation",
+           {{"pairs_merged", fit.pairs_merged}, {"triangles_walked", fit.triangles_walked}, {"triangles_split", fit.triangles_split}}},
           {"options",
            {{"control_points", o.control_points},
             {"tolerance", o.tolerance ? nlohmann::json(*o.tolerance) : nlohmann::json(nullptr)},
             {"max_control_points", o.max_control_points},
             {"parametrization", parametrization_name(o.parametrization)},
             {"smoothing", o.smoothing},
-            {"corrections", o.corrections}}},
+            {"corrections", o.corrections},
+            {"walk", o.walk}}},
           {"per_patch", per_patch}};
 }
 

@@ -30,6 +30,7 @@
 
 #include "meshfit/export/deviation.h"
 #include "meshfit/fit/fit_patches.h"
+#include "meshfit/layout/quadrangulate.h"
 #include "viewer/view_session.h"
 
 namespace meshfit::view {
@@ -44,11 +45,15 @@ struct ViewFitOptions {
   double smoothing = FitOptions{}.smoothing;
   //! Parameter corrections at most (paper §3.2, Step 2); 0: fit once at the initial parameters.
   int corrections = FitOptions{}.max_corrections;
+  //! Quadrangulation: join left-over triangles through the quads between them
+  //! (QuadrangulateOptions::walk_triangles); off, each is split into three quads.
+  bool walk = QuadrangulateOptions{}.walk_triangles;
   bool operator==(const ViewFitOptions&) const = default;
 };
 
 //! Reads {"control_points": 4..200, "tolerance": null | > 0, "max_control_points": 4..200,
-//! "parametrization": "harmonic" | "coons" | "auto", "smoothing": >= 0, "corrections": 0..1000};
+//! "parametrization": "harmonic" | "coons" | "auto", "smoothing": >= 0, "corrections": 0..1000,
+//! "walk": true | false};
 //! every key optional, no others.
 //! \throw MalformedOp for another key, a wrong type or a value out of range (naming the key).
 ViewFitOptions fit_options_from_json(const nlohmann::json& j);
@@ -62,6 +67,8 @@ struct ViewFit {
   //! so an edit does not re-pair triangles far from it and the partial refit stays partial.
   std::vector<std::vector<Vec3>> merged_paths;
   std::string quads_text;  //!< layout_to_text(quads): what a later fit compares to reuse this one
+  //! How quadrangulate made `quads`: pairs merged, triangles walked together, triangles split.
+  std::size_t pairs_merged = 0, triangles_walked = 0, triangles_split = 0;
   CutLayout cut;
   FitInput input;
   std::vector<PatchId> patch_origin;  //!< per fitted patch, its id in `quads`

@@ -305,6 +305,8 @@ try {
   const fit = JSON.parse(fitText);
   check(fit.options.corrections === 3 && fit.corrections >= 1 && fit.corrections <= 3,
     `the panel's parameter corrections reach the fit: at most ${fit.options.corrections}, ${fit.corrections} done`);
+  check(fit.options.walk === true && (await page.textContent('#fit-summary')).includes('triangles joined through quads'),
+    `the panel's walk option reaches the fit and its summary: ${JSON.stringify(fit.quadrangulation)}`);
   check(fit.control_points === 6 && fit.per_patch.length === fit.patches && fit.c0_gap === 0,
     `the fit has statistics for each of its ${fit.patches} patches, max deviation ${fit.deviation.max.toPrecision(3)}`);
   check(await page.isEnabled('#show-fit'), 'the fitted surfaces can be shown');

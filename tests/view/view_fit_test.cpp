@@ -187,6 +187,8 @@ TEST_F(ViewFitTest, bad_fit_requests_are_refused_and_change_nothing) {
   expect_error(fit({{"corrections", 2.5}}), 400, "corrections");
   expect_error(fit({{"corrections", "3"}}), 400, "corrections");
   expect_error(fit({{"corrections", 1001}}), 400, "corrections");
+  expect_error(fit({{"walk", 1}}), 400, "walk");
+  expect_error(fit({{"walk", "no"}}), 400, "walk");
   expect_error(fit({{"knots", 3}}), 400, "unknown option \"knots\"");
   expect_error(api_.handle({"POST", "/api/fit", "{}", "text/plain", ""}), 415, "application/json");
   expect_error(api_.handle({"POST", "/api/fit.step", "", "application/json", ""}), 405, "only GET");

@@ -1,0 +1,43 @@
+// The viewer's fit on a dev-corpus mesh whose layout leaves triangles no pairing can match: the
+// "walk" option reaches the quadrangulation.
+
+#include <gtest/gtest.h>
+
+#include "meshfit/mesh/load_mesh.h"
+#include "support/test_support.h"
+#include "view_test_util.h"
+
+namespace meshfit {
+namespace {
+
+TEST(ViewFitCorpus, walking_left_over_triangles_is_an_option_of_the_fit) {
+  // Given elephant segmented with the CLI's default size and crease corners (two triangles are
+  // left over by the pairing, with quads between them),
+  const auto mesh = std::make_shared<const SurfaceMesh>(load_mesh_or_throw(test::corpus_mesh("elephant.off").string()).build.mesh);
+  SegmentLayoutOptions segment;
+  segment.tiles.tiles.max_tile_radius = 0.1;
+  segment.tiles.tiles.min_tile_faces = 200;
+  segment.tiles.tiles.crease_angle = 45;
+  view::ViewApi api(view::ViewSession(mesh, {}, segment), test::small_page());
+  auto fit = [&](const nlohmann::json& options) {
+    const view::ApiResponse r = api.handle({"POST", "/api/fit", options.dump(), "application/json", ""});
+    EXPECT_EQ(r.status, 200) << r.body;
+    return r.json();
+  };
+  // when fitted by default they are joined through the quads between them,
+  const nlohmann::json walked = fit({{"control_points", 4}, {"corrections", 0}});
+  EXPECT_TRUE(walked["options"]["walk"].get<bool>());
+  EXPECT_EQ(walked["quadrangulation"]["triangles_walked"].get<int>(), 2);
+  EXPECT_EQ(walked["quadrangulation"]["triangles_split"].get<int>(), 0);
+  // and with "walk": false each is split into three, with more patches.
+  const nlohmann::json split = fit({{"control_points", 4}, {"corrections", 0}, {"walk", false}});
+  EXPECT_FALSE(split["options"]["walk"].get<bool>());
+  EXPECT_EQ(split["quadrangulation"]["triangles_walked"].get<int>(), 0);
+  EXPECT_EQ(split["quadrangulation"]["triangles_split"].get<int>(), 2);
+  EXPECT_GT(split["patches"].get<int>(), walked["patches"].get<int>());
+  EXPECT_EQ(split["c0_gap"].get<double>(), 0.0);
+  EXPECT_EQ(walked["c0_gap"].get<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace meshfit
