@@ -20,7 +20,7 @@ nlohmann::json quality_json(const QuadQuality& q) {
 
 nlohmann::json quadrangulate_json(const QuadrangulateReport& r) {
   return {{"triangles_before", r.triangles_before}, {"quads_before", r.quads_before}, {"pairs_merged", r.pairs_merged},
-          {"triangles_walked", r.triangles_walked}, {"quads_walked", r.quads_walked}, {"triangles_split", r.triangles_split},
+          {"triangles_walked", r.triangles_walked}, {"triangles_to_boundary", r.triangles_to_boundary}, {"quads_walked", r.quads_walked}, {"triangles_split", r.triangles_split},
           {"quads_split_two", r.quads_split_two}, {"quads_split_four", r.quads_split_four}, {"quads_after", r.quads_after},
           {"smoothed", r.smoothed}, {"embedded_patches", r.embedded_patches}, {"quality_before", quality_json(r.before)},
           {"quality_after", quality_json(r.after)}};
@@ -72,7 +72,8 @@ CLI::Option* SegmentationArgs::add_to(CLI::App& app, bool with_corners) {
   app.add_flag("--no-smooth", no_smooth, "keep every curve's shortest path (no plane smoothing, Fig. 2)");
   app.add_flag("--no-walk", no_walk,
                "quadrangulation: split each triangle left over by the pairing into three quads, with strips of splits through the "
-               "quads beyond, instead of joining two such triangles through the quads between them");
+               "quads beyond, instead of joining two such triangles through the quads between them (or walking one to the mesh "
+               "boundary)");
   app.add_option("--patch-size", patch_size,
                  "largest tile radius (distance over the surface from a tile's site), as a fraction of the bounding-box diagonal: "
                  "more corners are added by farthest-point sampling until no face is farther; 0: only the corners the topology needs "

@@ -104,6 +104,7 @@ std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, 
   fit->quads_text = layout_to_text(fit->quads);
   fit->pairs_merged = quadrangulated.pairs_merged;
   fit->triangles_walked = quadrangulated.triangles_walked;
+  fit->triangles_to_boundary = quadrangulated.triangles_to_boundary;
   fit->triangles_split = quadrangulated.triangles_split;
   fit->step_seconds.quadrangulate = seconds_since(t);
   if (previous && previous->options == options && previous->quads.base_ptr() == fit->quads.base_ptr() &&
@@ -199,7 +200,9 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
             {"rms_relative", relative(fit.rms_deviation)}}},
           {"c0_gap", r.c0_gap},
           {"quadrangulation",
-           {{"pairs_merged", fit.pairs_merged}, {"triangles_walked", fit.triangles_walked}, {"triangles_split", fit.triangles_split}}},
+           {{"pairs_merged", fit.pairs_merged}, {"triangles_walked", fit.triangles_walked},
+            {"triangles_to_boundary", fit.triangles_to_boundary},
+            {"triangles_split", fit.triangles_split}}},
           {"options",
            {{"control_points", o.control_points},
             {"tolerance", o.tolerance ? nlohmann::json(*o.tolerance) : nlohmann::json(nullptr)},

@@ -246,6 +246,24 @@ inline PatchLayout triangles_either_side_of_a_quad(int n = 12) {
   return b.finish();
 }
 
+//! The unit square (corners (0,0), (1,0), (1,1/2), (1,1), (0,1): five boundary curves) with a
+//! triangle inside (corners (1/3,1/3), (2/3,1/3), (1/2,2/3)) and four quads around it: below, right
+//! (from (1,0) to (1,1/2)), above (three boundary corners and the triangle's top) and left. Every
+//! curve is straight (walked along the plane). The triangle is patch 4. n a multiple of 6.
+inline PatchLayout triangle_inside_quads(int n = 12) {
+  LayoutBuilder b(make_mesh(shapes::plane_grid(n, n)));
+  auto c = [&](int i, int j) { return b.corner(grid_vertex(n, i, j)); };
+  const int t = n / 3, h = n / 2;
+  const CornerId p0 = c(0, 0), p1 = c(n, 0), p2 = c(n, h), p3 = c(n, n), p4 = c(0, n), a = c(t, t), bb = c(2 * t, t), top = c(h, 2 * t);
+  const Route straight = plane_route([](const Vec3& x, const Vec3&) { return Vec3(x + Vec3(0, 0, 1)); });
+  b.patch({p0, p1, bb, a}, straight);
+  b.patch({p1, p2, top, bb}, straight);
+  b.patch({p2, p3, p4, top}, straight);
+  b.patch({p4, p0, a, top}, straight);
+  b.patch({a, bb, top}, straight);
+  return b.finish();
+}
+
 //! Total area of a mesh's faces.
 inline double mesh_area(const SurfaceMesh& m) {
   double a = 0;

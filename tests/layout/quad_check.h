@@ -26,9 +26,10 @@ inline QuadrangulateReport expect_quadrangulated(PatchLayout& layout, const Quad
   // triangle +2, a crossed quad +1, a doubly crossed one +3.
   EXPECT_EQ(r.triangles_walked % 2, 0u);
   EXPECT_LE(r.triangles_walked / 2, r.quads_walked);
+  // (A walk to the boundary keeps the count: the triangle becomes a quad.)
   EXPECT_EQ(patches_before - r.pairs_merged - r.triangles_walked / 2 + 2 * r.triangles_split + r.quads_split_two + 3 * r.quads_split_four,
             r.quads_after);
-  EXPECT_EQ(r.triangles_before, 2 * r.pairs_merged + r.triangles_walked + r.triangles_split);
+  EXPECT_EQ(r.triangles_before, 2 * r.pairs_merged + r.triangles_walked + r.triangles_to_boundary + r.triangles_split);
   // The Euler characteristic is kept.
   EXPECT_EQ(static_cast<long>(layout.n_alive_corners()) - static_cast<long>(layout.n_alive_curves()) +
                 static_cast<long>(layout.n_alive_patches()),
@@ -39,7 +40,7 @@ inline QuadrangulateReport expect_quadrangulated(PatchLayout& layout, const Quad
   expect_same_layout(layout, loaded);
   PatchLayout again = layout;
   const QuadrangulateReport twice = quadrangulate(again, options);
-  EXPECT_EQ(twice.pairs_merged + twice.triangles_walked + twice.triangles_split + twice.quads_split_two + twice.quads_split_four, 0u);
+  EXPECT_EQ(twice.pairs_merged + twice.triangles_walked + twice.triangles_to_boundary + twice.triangles_split + twice.quads_split_two + twice.quads_split_four, 0u);
   expect_same_layout(layout, again);
   if (r.quads_after > 0) {
     EXPECT_GT(r.after.angle_min, 0.0);

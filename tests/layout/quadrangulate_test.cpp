@@ -19,6 +19,27 @@ namespace {
 using test::expect_quadrangulated;
 using test::expect_same_layout;
 
+//! What quadrangulate did with the triangles, and the quads it made.
+struct Counts {
+  std::size_t walked = 0, to_boundary = 0, quads_walked = 0, split = 0, quads_after = 0;
+};
+void expect_counts(const QuadrangulateReport& r, const Counts& c) {
+  EXPECT_EQ(r.triangles_walked, c.walked);
+  EXPECT_EQ(r.triangles_to_boundary, c.to_boundary);
+  EXPECT_EQ(r.quads_walked, c.quads_walked);
+  EXPECT_EQ(r.triangles_split, c.split);
+  EXPECT_EQ(r.quads_after, c.quads_after);
+}
+
+//! The reports of quadrangulating copies of `start` with the walks (first) and without them.
+std::pair<QuadrangulateReport, QuadrangulateReport> with_and_without_walks(const PatchLayout& start) {
+  PatchLayout walked = start, split = start;
+  QuadrangulateOptions o;
+  o.walk_triangles = false;
+  const QuadrangulateReport with = expect_quadrangulated(walked);
+  return {with, expect_quadrangulated(split, o)};
+}
+
 }  // namespace
 
 TEST(Quadrangulate, an_all_quad_layout_is_left_as_it_is) {
@@ -67,34 +88,43 @@ TEST(Quadrangulate, preferred_curves_are_merged_across_first) {
   EXPECT_EQ(r.pairs_merged, r.merged_across.size());
 }
 
+TEST(Quadrangulate, a_left_over_triangle_on_the_boundary_gets_a_corner_there) {
+  // Given a triangle with sides on the mesh boundary beside a quad, when quadrangulated, its
+  // longest boundary side gets a corner at its middle: two quads, nothing split.
+  PatchLayout l = test::triangle_beside_quad(8);
+  expect_counts(expect_quadrangulated(l), {.to_boundary = 1, .quads_after = 2});
+}
+
+TEST(Quadrangulate, a_left_over_triangle_inside_walks_through_a_quad_to_the_boundary) {
+  // Given a triangle whose sides are all inside, with quads around it reaching the boundary, when
+  // quadrangulated, the quad beside it is split by a diagonal, one half merged with it and the
+  // other given a corner on the boundary: five quads; without walking, it is split into three and
+  // its strips cross the quads to the boundary.
+  const auto [r, s] = with_and_without_walks(test::triangle_inside_quads(12));
+  expect_counts(r, {.to_boundary = 1, .quads_walked = 1, .quads_after = 5});
+  EXPECT_EQ(s.triangles_split, 1u);
+  EXPECT_GT(s.quads_after, r.quads_after);
+}
+
 TEST(Quadrangulate, a_left_over_triangle_is_split_and_its_strip_carried_through_the_quad) {
   PatchLayout l = test::triangle_beside_quad(8);
-  const QuadrangulateReport r = expect_quadrangulated(l);
+  QuadrangulateOptions o;
+  o.walk_triangles = false;
+  const QuadrangulateReport r = expect_quadrangulated(l, o);
   EXPECT_EQ(r.triangles_split, 1u);
   EXPECT_EQ(r.quads_split_two, 1u);
   EXPECT_EQ(r.quads_after, 5u);
 }
 
 TEST(Quadrangulate, two_left_over_triangles_are_joined_through_the_quad_between_them) {
-  // Given two triangles that share no curve, with a quad between them,
-  const PatchLayout start = test::triangles_either_side_of_a_quad(12);
-  // when quadrangulated, the quad is split by a diagonal and each half merged with a triangle:
-  PatchLayout walked = start;
-  const QuadrangulateReport r = expect_quadrangulated(walked);
+  // Given two triangles that share no curve, with a quad between them, when quadrangulated, the
+  // quad is split by a diagonal and each half merged with a triangle; without walking, both are
+  // split into three and their strip halves the quad.
+  const auto [r, s] = with_and_without_walks(test::triangles_either_side_of_a_quad(12));
   EXPECT_EQ(r.pairs_merged, 0u);
-  EXPECT_EQ(r.triangles_walked, 2u);
-  EXPECT_EQ(r.quads_walked, 1u);
-  EXPECT_EQ(r.triangles_split, 0u);
-  EXPECT_EQ(r.quads_after, 2u);
-  // without walking, both are split into three and their strip halves the quad.
-  PatchLayout split = start;
-  QuadrangulateOptions o;
-  o.walk_triangles = false;
-  const QuadrangulateReport s = expect_quadrangulated(split, o);
-  EXPECT_EQ(s.triangles_walked, 0u);
-  EXPECT_EQ(s.triangles_split, 2u);
+  expect_counts(r, {.walked = 2, .quads_walked = 1, .quads_after = 2});
+  expect_counts(s, {.split = 2, .quads_after = 8});
   EXPECT_EQ(s.quads_split_two, 1u);
-  EXPECT_EQ(s.quads_after, 8u);
 }
 
 TEST(Quadrangulate, without_merging_every_triangle_is_split) {

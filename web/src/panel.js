@@ -48,7 +48,7 @@ export class Panel {
     const d = f.deviation;
     $('fit-summary').textContent =
       `${f.patches} quad patches, ${f.control_points}×${f.control_points} control points (${f.parametrization}, ${f.corrections} parameter corrections)\n` +
-      `quadrangulation: ${f.quadrangulation.pairs_merged} triangle pairs merged, ${f.quadrangulation.triangles_walked} triangles joined through quads, ${f.quadrangulation.triangles_split} split into three\n` +
+      `quadrangulation: ${f.quadrangulation.pairs_merged} triangle pairs merged, ${f.quadrangulation.triangles_walked} triangles joined through quads, ${f.quadrangulation.triangles_to_boundary} walked to the boundary, ${f.quadrangulation.triangles_split} split into three\n` +
       `deviation max ${d.max.toPrecision(3)} (${(100 * d.max_relative).toPrecision(3)}% of the diagonal), rms ${d.rms.toPrecision(3)}\n` +
       (f.tolerance !== null ? `tolerance ${f.tolerance.toPrecision(3)} ${f.tolerance_met ? 'met' : 'NOT met'}\n` : '') +
       (f.stale ? 'the layout changed since this fit: fit again' : `${f.refitted ? (f.refitted < f.patches ? `${f.refitted} of ${f.patches} patches refitted (the others kept)` : `${f.refitted} patches fitted`) : 'reused'} in ${f.seconds.toFixed(2)} s`);

@@ -5,6 +5,7 @@
 #include <deque>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <tuple>
 
 #include "meshfit/layout/detail/matching.h"
@@ -273,54 +274,80 @@ std::size_t side_towards(const PatchLayout& l, PatchId p, PatchId q) {
   return i;
 }
 
-//! Joins left-over triangles in pairs through the quads between them (QuadrangulateOptions::
-//! walk_triangles). Walks are found first, by breadth-first search over patches sharing one curve,
-//! from each left-over triangle in id order through quads no earlier walk uses to the nearest
-//! other left-over triangle; all diagonals are routed in one cut, then split and merged in order.
+//! Joins left-over triangles in pairs through the quads between them, and walks each one still
+//! alone to the mesh boundary, where the side it reaches is split at its middle (a corner there
+//! makes it a quad; no patch is across). QuadrangulateOptions::walk_triangles. The walks are found
+//! first, by breadth-first search over patches sharing one curve, from each left-over triangle in
+//! id order through quads no earlier walk uses: pairs first (to the nearest other left-over
+//! triangle), then the boundary (the nearest patch with a boundary side, its longest); all
+//! diagonals are routed in one cut, then split and merged in order.
 void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& options, QuadrangulateReport& report) {
+  const SurfaceMesh& m = l.base();
   const std::size_t np = l.patches.size();
   std::vector<char> left_over(np, 0), used(np, 0);
   std::size_t n_left = 0;
   for (std::size_t p = 0; p < np; ++p)
     if (l.patches[p].alive && l.patches[p].is_triangle()) left_over[p] = 1, ++n_left;
-  if (n_left < 2) return;
-  // 1. The walks: triangle, quads, triangle.
-  std::vector<std::vector<PatchId>> walks;
+  if (n_left == 0) return;
+  // 1. The walks.
+  struct Walk {
+    std::vector<PatchId> patches;  //!< the walking triangle, then the quads on the way
+    PatchId partner;               //!< the triangle it merges with at the end; or
+    CurveId boundary;              //!< the last patch's side on the mesh boundary, split at its middle
+  };
+  std::vector<Walk> walks;
   std::vector<std::int32_t> from(np, -1), seen(np, -1);
-  for (std::size_t t = 0; t < np; ++t) {
-    if (!left_over[t] || used[t]) continue;
-    const auto search = static_cast<std::int32_t>(t);
+  auto search = [&](std::size_t t, bool to_boundary) -> std::optional<Walk> {
+    const auto stamp = static_cast<std::int32_t>(to_boundary ? np + t : t);
+    auto path_to = [&](PatchId last) {
+      std::vector<PatchId> path;
+      for (PatchId q = last; q.index() != t; q = PatchId(from[q.index()])) path.push_back(q);
+      path.push_back(PatchId(t));
+      std::reverse(path.begin(), path.end());
+      return path;
+    };
     std::deque<PatchId> queue = {PatchId(t)};
-    seen[t] = search;
-    PatchId found;
-    while (!queue.empty() && !found.valid()) {
+    seen[t] = stamp;
+    while (!queue.empty()) {
       const PatchId x = queue.front();
       queue.pop_front();
+      if (to_boundary) {
+        CurveId longest;
+        double length = -1;
+        for (const PatchSide& s : l.patch(x).sides) {
+          const Curve& c = l.curve(s.curve);
+          if ((s.forward ? c.right : c.left).valid()) continue;
+          if (const double d = path_length(m, c.path); d > length) longest = s.curve, length = d;
+        }
+        if (longest.valid()) return Walk{path_to(x), PatchId(), longest};
+      }
       for (const PatchSide& s : l.patch(x).sides) {
         const Curve& c = l.curve(s.curve);
         const PatchId y = s.forward ? c.right : c.left;
-        if (!y.valid() || !l.patch(y).alive || seen[y.index()] == search || used[y.index()]) continue;
+        if (!y.valid() || !l.patch(y).alive || seen[y.index()] == stamp || used[y.index()]) continue;
         if (detail::shared_curves(l, x, y).size() != 1) continue;
         if (left_over[y.index()]) {
-          if (x.index() == t) continue;  // adjacent: the matching would have paired them
-          from[y.index()] = x.value();
-          found = y;
-          break;
+          // Adjacent to t: the matching would have paired them.
+          if (to_boundary || x.index() == t) continue;
+          return Walk{path_to(x), y, CurveId()};
         }
         if (!l.patch(y).is_quad()) continue;
-        seen[y.index()] = search;
+        seen[y.index()] = stamp;
         from[y.index()] = x.value();
         queue.push_back(y);
       }
     }
-    if (!found.valid()) continue;
-    std::vector<PatchId> walk;
-    for (PatchId q = found; q.index() != t; q = PatchId(from[q.index()])) walk.push_back(q);
-    walk.push_back(PatchId(t));
-    std::reverse(walk.begin(), walk.end());
-    for (PatchId q : walk) used[q.index()] = 1;
-    walks.push_back(std::move(walk));
-  }
+    return std::nullopt;
+  };
+  for (const bool to_boundary : {false, true})
+    for (std::size_t t = 0; t < np; ++t) {
+      if (!left_over[t] || used[t]) continue;
+      std::optional<Walk> walk = search(t, to_boundary);
+      if (!walk) continue;
+      for (PatchId q : walk->patches) used[q.index()] = 1;
+      if (walk->partner.valid()) used[walk->partner.index()] = 1;
+      walks.push_back(std::move(*walk));
+    }
   if (walks.empty()) return;
   // 2. Each quad's diagonal: the triangle split off beside the walking one holds the entry side,
   // the other the exit side (and one more); across the quad, the shorter diagonal.
@@ -331,15 +358,21 @@ void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& option
   };
   const CutLayout cut = l.cut();
   detail::PatchRouter router(l, cut);
-  std::vector<std::pair<std::vector<PatchId>, std::vector<Step>>> planned;
-  for (const std::vector<PatchId>& walk : walks) {
+  std::vector<std::pair<Walk, std::vector<Step>>> planned;
+  for (Walk& walk : walks) {
+    const std::vector<PatchId>& path = walk.patches;
     std::vector<Step> steps;
-    for (std::size_t i = 1; i + 1 < walk.size(); ++i) {
-      const PatchId q = walk[i];
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const PatchId q = path[i];
       const auto& sides = l.patch(q).sides;
-      const std::size_t entry = side_towards(l, q, walk[i - 1]), exit = side_towards(l, q, walk[i + 1]);
+      const std::size_t entry = side_towards(l, q, path[i - 1]);
+      std::size_t exit = 0;
+      if (i + 1 < path.size()) exit = side_towards(l, q, path[i + 1]);
+      else if (walk.partner.valid()) exit = side_towards(l, q, walk.partner);
+      else
+        while (sides[exit].curve != walk.boundary) ++exit;
       auto corner = [&](std::size_t j) { return l.side_start(sides[(entry + j) % 4]); };
-      auto at = [&](CornerId c) { return l.corner(c).point.position(l.base()); };
+      auto at = [&](CornerId c) { return l.corner(c).point.position(m); };
       const std::size_t turn = (exit + 4 - entry) % 4;
       const bool through_1_3 = turn == 1 || (turn == 2 && (at(corner(1)) - at(corner(3))).norm() <= (at(corner(0)) - at(corner(2))).norm());
       const CornerId a = through_1_3 ? corner(1) : corner(2), b = through_1_3 ? corner(3) : corner(0);
@@ -348,18 +381,24 @@ void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& option
       if (chord.path.empty()) break;
       steps.push_back({q, a, b, std::move(chord.path)});
     }
-    if (steps.size() + 2 == walk.size()) planned.emplace_back(walk, std::move(steps));
+    if (steps.size() + 1 == path.size()) planned.emplace_back(std::move(walk), std::move(steps));
   }
-  // 3. Split and merge along each walk.
+  // 3. Split and merge along each walk; at its end, the merge with the partner or the boundary
+  // side's middle corner.
   for (auto& [walk, steps] : planned) {
-    PatchId walking = walk.front();
+    PatchId walking = walk.patches.front();
     for (Step& step : steps) {
       const PatchId beside = detail::split_patch_along(l, step.quad, step.a, step.b, std::move(step.path)).first;
       detail::merge_triangles_unchecked(l, walking, beside);
       walking = step.quad;
     }
-    detail::merge_triangles_unchecked(l, walking, walk.back());
-    report.triangles_walked += 2;
+    if (walk.partner.valid()) {
+      detail::merge_triangles_unchecked(l, walking, walk.partner);
+      report.triangles_walked += 2;
+    } else {
+      detail::split_curve(l, walk.boundary, middle_point(l, walk.boundary));
+      ++report.triangles_to_boundary;
+    }
     report.quads_walked += steps.size();
   }
 }
@@ -501,8 +540,8 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
   report.before = quad_quality(layout);
   auto run = [&](const QuadrangulateOptions& o) {
     apply_edit(layout, "quadrangulate", [&](PatchLayout& l) {
-      report.pairs_merged = report.triangles_walked = report.quads_walked = report.triangles_split = report.quads_split_two =
-          report.quads_split_four = report.smoothed = 0;
+      report.pairs_merged = report.triangles_walked = report.triangles_to_boundary = report.quads_walked = report.triangles_split =
+          report.quads_split_two = report.quads_split_four = report.smoothed = 0;
       report.merged_across.clear();
       report.embedded_patches = 0;
       quadrangulate_in_place(l, o, report);

@@ -5,7 +5,9 @@
 //! them are joined by walking one to the other (the paper's split and merge, repeated): each quad
 //! on the way is split by a diagonal into two triangles, the one beside the walking triangle is
 //! merged with it, the other walks on, and the last merges with the second triangle; a strip of k
-//! quads becomes k + 1 quads. Each triangle still left over is split into three quads (a corner at
+//! quads becomes k + 1 quads. A triangle still alone walks the same way to the nearest patch side
+//! on the mesh boundary, which gets a corner at its middle (nothing lies across it). Each triangle
+//! still left over (a closed component with an odd count cannot have one) is split into three quads (a corner at
 //! the middle of each side, a centre corner, three curves), and every split side is carried
 //! straight through the quads beyond it (a quad crossed once becomes two quads, crossed in both
 //! directions four) until the strip reaches the mesh boundary, a side split already, or another
@@ -32,9 +34,10 @@ struct QuadrangulateOptions {
   //! (QuadrangulateReport::merged_across) after a local edit, so that patches far from the edit
   //! stay as they were. It is asked about every curve between two triangles, once.
   std::function<bool(const PatchLayout&, CurveId)> prefer_merge_across{};
-  //! Join left-over triangles through the quads between them (see the file comment), pairs nearest
-  //! first (fewest quads between), each quad on one walk at most. When the result would be invalid
-  //! the layout is quadrangulated again without walking. Off: every left-over triangle is split.
+  //! Join left-over triangles through the quads between them, and walk those still alone to the
+  //! mesh boundary (see the file comment): pairs first, nearest first (fewest quads between), each
+  //! quad on one walk at most. When the result would be invalid the layout is quadrangulated again
+  //! without walking. Off: every left-over triangle is split.
   bool walk_triangles = true;
   //! Split every curve at its middle, not only those of left-over triangles and their strips:
   //! every quad becomes four quads and every triangle three (see subdivide_layout).
@@ -67,6 +70,7 @@ struct QuadrangulateReport {
   //! from the result).
   std::vector<CurveId> merged_across;
   std::size_t triangles_walked = 0;   //!< left-over triangles joined in pairs through quads (twice the walks)
+  std::size_t triangles_to_boundary = 0;  //!< left-over triangles walked to the mesh boundary
   std::size_t quads_walked = 0;       //!< quads split on the way (each becomes half of two quads)
   std::size_t triangles_split = 0;    //!< left-over triangles split into three quads
   std::size_t quads_split_two = 0;    //!< quads crossed by one strip (into two)
