@@ -107,6 +107,32 @@ TEST(EditScript, stops_at_the_first_failing_edit_and_leaves_the_layout_as_before
   test::expect_same_layout(l, before);
 }
 
+TEST(EditScript, quadrangulate_walks_left_over_triangles_unless_walk_is_false) {
+  // Given two triangles with a quad between them, the script's quadrangulate does what the
+  // library's does with and without walks, and "walk": false round-trips.
+  const EditScript script = parse_edit_script_text(R"({"format": "meshfit-edits/1", "edits": [
+      {"op": "quadrangulate"}, {"op": "quadrangulate", "walk": false}]})", "E.json");
+  ASSERT_EQ(script.edits.size(), 2u);
+  EXPECT_TRUE(std::get<QuadrangulateEdit>(script.edits[0]).walk);
+  EXPECT_FALSE(std::get<QuadrangulateEdit>(script.edits[1]).walk);
+  EXPECT_EQ(edit_script_to_json(parse_edit_script(edit_script_to_json(script), "again")), edit_script_to_json(script));
+  for (const bool walk : {true, false}) {
+    SCOPED_TRACE(walk);
+    PatchLayout by_script = test::triangles_either_side_of_a_quad(12), by_library = by_script;
+    EditScript one;
+    one.source = "E.json";
+    one.edits = {script.edits[walk ? 0 : 1]};
+    apply_edit_script(by_script, one);
+    QuadrangulateOptions o;
+    o.walk_triangles = walk;
+    const QuadrangulateReport r = quadrangulate(by_library, o);
+    EXPECT_EQ(r.triangles_walked, walk ? 2u : 0u);
+    test::expect_same_layout(by_script, by_library);
+  }
+  EXPECT_THROW(parse_edit_script_text(R"({"format": "meshfit-edits/1", "edits": [{"op": "quadrangulate", "walk": 1}]})", "E.json"),
+               InvalidInputError);
+}
+
 TEST(EditScript, merge_split_and_quadrangulate_do_what_the_library_does) {
   const EditScript script = parse_edit_script_text(R"({"format": "meshfit-edits/1", "edits": [
       {"op": "merge", "patches": [0, 1]}, {"op": "split", "patch": 0, "from": [0.5, 0, 0], "to": [0.5, 0.5, 0]}, {"op": "quadrangulate"}]})",
@@ -175,7 +201,7 @@ TEST(EditScript, malformed_scripts_give_clear_errors) {
                 .find("\"via\"[0] must be a position"),
             std::string::npos);
   EXPECT_NE(parse_error(head + R"({"op": "merge", "patches": [1]}]})").find("\"patches\" must be two patch ids"), std::string::npos);
-  EXPECT_NE(parse_error(head + R"({"op": "quadrangulate", "how": 1}]})").find("quadrangulate takes none"), std::string::npos);
+  EXPECT_NE(parse_error(head + R"({"op": "quadrangulate", "how": 1}]})").find("quadrangulate takes walk"), std::string::npos);
 }
 
 TEST(EditScript, files) {

@@ -146,8 +146,13 @@ LayoutEdit read_edit(const json& e, const std::string& source, std::size_t index
     return SplitEdit{r.id<PatchId>("patch", "patch"), r.point("from"), r.point("to")};
   }
   if (op == "quadrangulate") {
-    r.only({});
-    return QuadrangulateEdit{};
+    r.only({"walk"});
+    QuadrangulateEdit q;
+    if (const auto it = e.find("walk"); it != e.end()) {
+      if (!it->is_boolean()) r.fail("\"walk\" must be true or false, found " + EditReader::kind(*it));
+      q.walk = it->get<bool>();
+    }
+    return q;
   }
   r.fail("unknown op \"" + op +
          "\" (known: move_corner, reroute_curve, replace_segment, add_corner, remove_corner, merge, split, quadrangulate)");
@@ -224,7 +229,9 @@ json edit_script_to_json(const EditScript& script) {
                           [&](const RemoveCornerEdit& x) { e["at"] = position_json(x.at); },
                           [&](const MergeEdit& x) { e["patches"] = {x.a.value(), x.b.value()}; },
                           [&](const SplitEdit& x) { e["patch"] = x.patch.value(), e["from"] = position_json(x.from), e["to"] = position_json(x.to); },
-                          [](const QuadrangulateEdit&) {}},
+                          [&](const QuadrangulateEdit& x) {
+                            if (!x.walk) e["walk"] = false;
+                          }},
                edit);
     edits.push_back(std::move(e));
   }
@@ -239,7 +246,11 @@ void apply_layout_edit(PatchLayout& layout, const LayoutEdit& edit, const EditSc
                         [&](const RemoveCornerEdit& x) { remove_user_corner(layout, x.at, options.segment); },
                         [&](const MergeEdit& x) { merge_triangles(layout, x.a, x.b); },
                         [&](const SplitEdit& x) { split_patch(layout, x.patch, x.from, x.to); },
-                        [&](const QuadrangulateEdit&) { quadrangulate(layout); }},
+                        [&](const QuadrangulateEdit& x) {
+                          QuadrangulateOptions o;
+                          o.walk_triangles = x.walk;
+                          quadrangulate(layout, o);
+                        }},
              edit);
 }
 

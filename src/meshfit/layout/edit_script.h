@@ -60,7 +60,9 @@ struct SplitEdit {
   PatchId patch;
   Vec3 from, to;
 };
-struct QuadrangulateEdit {};
+struct QuadrangulateEdit {
+  bool walk = true;  //!< QuadrangulateOptions::walk_triangles ("walk": false in the script)
+};
 
 using LayoutEdit = std::variant<MoveCornerEdit, RerouteCurveEdit, ReplaceSegmentEdit, AddCornerEdit, RemoveCornerEdit, MergeEdit,
                                 SplitEdit, QuadrangulateEdit>;
