@@ -280,8 +280,9 @@ std::size_t side_towards(const PatchLayout& l, PatchId p, PatchId q) {
 //! first, by breadth-first search over patches sharing one curve, from each left-over triangle in
 //! id order through quads no earlier walk uses: pairs first (to the nearest other left-over
 //! triangle), then the boundary (the nearest patch with a boundary side, its longest); all
-//! diagonals are routed in one cut, then split and merged in order.
-void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& options, QuadrangulateReport& report) {
+//! diagonals are routed in one cut, then split and merged in order. `changed` is set once the
+//! layout is about to be changed (before the first split).
+void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& options, QuadrangulateReport& report, bool& changed) {
   const SurfaceMesh& m = l.base();
   const std::size_t np = l.patches.size();
   std::vector<char> left_over(np, 0), used(np, 0);
@@ -385,6 +386,7 @@ void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& option
   }
   // 3. Split and merge along each walk; at its end, the merge with the partner or the boundary
   // side's middle corner.
+  changed = !planned.empty();
   for (auto& [walk, steps] : planned) {
     PatchId walking = walk.patches.front();
     for (Step& step : steps) {
@@ -403,14 +405,15 @@ void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& option
   }
 }
 
-void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options, QuadrangulateReport& report) {
+//! `walked`: set when walks changed the layout (before anything else could refuse it).
+void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options, QuadrangulateReport& report, bool& walked) {
   if (options.merge)
     for (const auto& [a, b] : match_triangles(l, options)) {
       report.merged_across.push_back(detail::shared_curves(l, a, b).front());
       detail::merge_triangles_unchecked(l, a, b);
       ++report.pairs_merged;
     }
-  if (options.merge && options.walk_triangles && !options.split_all) walk_left_over_triangles(l, options, report);
+  if (options.merge && options.walk_triangles && !options.split_all) walk_left_over_triangles(l, options, report, walked);
   std::vector<char> split = curves_to_split(l);
   if (options.split_all)
     for (std::size_t k = 0; k < l.curves.size(); ++k) split[k] = l.curves[k].alive ? 1 : 0;
@@ -538,20 +541,22 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
   for (const Patch& p : layout.patches)
     if (p.alive) (p.is_triangle() ? report.triangles_before : report.quads_before)++;
   report.before = quad_quality(layout);
+  bool walked = false;
   auto run = [&](const QuadrangulateOptions& o) {
     apply_edit(layout, "quadrangulate", [&](PatchLayout& l) {
       report.pairs_merged = report.triangles_walked = report.triangles_to_boundary = report.quads_walked = report.triangles_split =
           report.quads_split_two = report.quads_split_four = report.smoothed = 0;
       report.merged_across.clear();
       report.embedded_patches = 0;
-      quadrangulate_in_place(l, o, report);
+      quadrangulate_in_place(l, o, report, walked);
     }, cut);
   };
   try {
     run(options);
   } catch (const EditRefused&) {
-    if (!options.walk_triangles) throw;
     // The walks may have made the layout invalid (a corner's curves crossing, ...): without them.
+    // Refused with no walk done, the same run would be refused again.
+    if (!walked) throw;
     QuadrangulateOptions plain = options;
     plain.walk_triangles = false;
     run(plain);
