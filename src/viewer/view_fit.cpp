@@ -99,13 +99,9 @@ std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, 
     quad_options.prefer_merge_across = [&](const PatchLayout& l, CurveId k) {
       return std::find(previous->merged_paths.begin(), previous->merged_paths.end(), curve_positions(l, k)) != previous->merged_paths.end();
     };
-  const QuadrangulateReport quadrangulated = quadrangulate(fit->quads, quad_options);
-  for (const CurveId k : quadrangulated.merged_across) fit->merged_paths.push_back(curve_positions(fit->state->layout, k));
+  fit->quadrangulation = quadrangulate(fit->quads, quad_options);
+  for (const CurveId k : fit->quadrangulation.merged_across) fit->merged_paths.push_back(curve_positions(fit->state->layout, k));
   fit->quads_text = layout_to_text(fit->quads);
-  fit->pairs_merged = quadrangulated.pairs_merged;
-  fit->triangles_walked = quadrangulated.triangles_walked;
-  fit->triangles_to_boundary = quadrangulated.triangles_to_boundary;
-  fit->triangles_split = quadrangulated.triangles_split;
   fit->step_seconds.quadrangulate = seconds_since(t);
   if (previous && previous->options == options && previous->quads.base_ptr() == fit->quads.base_ptr() &&
       previous->quads_text == fit->quads_text) {
@@ -200,9 +196,10 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
             {"rms_relative", relative(fit.rms_deviation)}}},
           {"c0_gap", r.c0_gap},
           {"quadrangulation",
-           {{"pairs_merged", fit.pairs_merged}, {"triangles_walked", fit.triangles_walked},
-            {"triangles_to_boundary", fit.triangles_to_boundary},
-            {"triangles_split", fit.triangles_split}}},
+           {{"pairs_merged", fit.quadrangulation.pairs_merged},
+            {"triangles_walked", fit.quadrangulation.triangles_walked},
+            {"triangles_to_boundary", fit.quadrangulation.triangles_to_boundary},
+            {"triangles_split", fit.quadrangulation.triangles_split}}},
           {"options",
            {{"control_points", o.control_points},
             {"tolerance", o.tolerance ? nlohmann::json(*o.tolerance) : nlohmann::json(nullptr)},

@@ -67,9 +67,9 @@ struct ViewFit {
   //! so an edit does not re-pair triangles far from it and the partial refit stays partial.
   std::vector<std::vector<Vec3>> merged_paths;
   std::string quads_text;  //!< layout_to_text(quads): what a later fit compares to reuse this one
-  //! How quadrangulate made `quads`: pairs merged, triangles walked together or to the boundary,
-  //! triangles split.
-  std::size_t pairs_merged = 0, triangles_walked = 0, triangles_to_boundary = 0, triangles_split = 0;
+  //! How quadrangulate made `quads` (its JSON gives the pairs merged, the triangles walked together
+  //! or to the boundary and the triangles split).
+  QuadrangulateReport quadrangulation;
   CutLayout cut;
   FitInput input;
   std::vector<PatchId> patch_origin;  //!< per fitted patch, its id in `quads`
