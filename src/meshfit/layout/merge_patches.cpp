@@ -32,8 +32,7 @@ void merge_triangles_unchecked(PatchLayout& layout, PatchId a, PatchId b) {
   auto after = [&](PatchId p) {
     std::vector<PatchSide> out;
     const auto& sides = layout.patch(p).sides;
-    std::size_t i = 0;
-    while (sides[i].curve != k) ++i;
+    const std::size_t i = layout.patch(p).side_along(k);
     for (std::size_t j = 1; j < sides.size(); ++j) out.push_back(sides[(i + j) % sides.size()]);
     return out;
   };

@@ -63,6 +63,12 @@ struct Patch {
   bool alive = true;
   bool is_triangle() const { return sides.size() == 3; }
   bool is_quad() const { return sides.size() == 4; }
+  //! The index in `sides` of the side along curve k. \pre one side is.
+  std::size_t side_along(CurveId k) const {
+    std::size_t i = 0;
+    while (sides[i].curve != k) ++i;
+    return i;
+  }
 };
 
 //! The cut mesh derived from a layout.

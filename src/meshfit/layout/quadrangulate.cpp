@@ -89,8 +89,7 @@ double merge_score(const PatchLayout& l, PatchId a, PatchId b, CurveId k) {
   for (PatchId p : {a, b}) {
     const Patch& patch = l.patch(p);
     const Shape s = shape_of(l, patch);
-    std::size_t i = 0;
-    while (patch.sides[i].curve != k) ++i;
+    const std::size_t i = patch.side_along(k);
     // Corners: start of k (i), end of k (i + 1), the one opposite k (i + 2).
     angles.push_back(s.angles[(i + 2) % 3]);
     angles.push_back(s.angles[i]);
@@ -165,10 +164,7 @@ std::vector<char> curves_to_split(const PatchLayout& l) {
     const Curve& c = l.curve(k);
     for (PatchId p : {c.left, c.right}) {
       if (!p.valid() || !l.patch(p).is_quad()) continue;
-      const auto& sides = l.patch(p).sides;
-      std::size_t i = 0;
-      while (sides[i].curve != k) ++i;
-      mark(sides[(i + 2) % 4].curve);
+      mark(l.patch(p).sides[(l.patch(p).side_along(k) + 2) % 4].curve);
     }
   }
   return split;
@@ -266,13 +262,7 @@ Chord route_chord(detail::PatchRouter& router, PatchId p, Vertex va, Vertex vb, 
 // --- (a') walking left-over triangles to each other through quads
 
 //! The index in p's side list of the (only) curve p shares with q.
-std::size_t side_towards(const PatchLayout& l, PatchId p, PatchId q) {
-  const CurveId k = detail::shared_curves(l, p, q).front();
-  const auto& sides = l.patch(p).sides;
-  std::size_t i = 0;
-  while (sides[i].curve != k) ++i;
-  return i;
-}
+std::size_t side_towards(const PatchLayout& l, PatchId p, PatchId q) { return l.patch(p).side_along(detail::shared_curves(l, p, q).front()); }
 
 //! Joins left-over triangles in pairs through the quads between them, and walks each one still
 //! alone to the mesh boundary, where the side it reaches is split at its middle (a corner there
@@ -367,11 +357,9 @@ void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& option
       const PatchId q = path[i];
       const auto& sides = l.patch(q).sides;
       const std::size_t entry = side_towards(l, q, path[i - 1]);
-      std::size_t exit = 0;
-      if (i + 1 < path.size()) exit = side_towards(l, q, path[i + 1]);
-      else if (walk.partner.valid()) exit = side_towards(l, q, walk.partner);
-      else
-        while (sides[exit].curve != walk.boundary) ++exit;
+      const std::size_t exit = i + 1 < path.size()       ? side_towards(l, q, path[i + 1])
+                               : walk.partner.valid() ? side_towards(l, q, walk.partner)
+                                                      : l.patch(q).side_along(walk.boundary);
       auto corner = [&](std::size_t j) { return l.side_start(sides[(entry + j) % 4]); };
       auto at = [&](CornerId c) { return l.corner(c).point.position(m); };
       const std::size_t turn = (exit + 4 - entry) % 4;
