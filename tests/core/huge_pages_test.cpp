@@ -1,0 +1,89 @@
+// The programs' operator new (src/meshfit/core/huge_pages.cpp, linked into this test as into the CLI
+// and the benchmarks): large blocks advised as transparent huge pages, small ones left alone.
+
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <new>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+//! The VmFlags of the mapping of /proc/self/smaps that holds address `at`; empty when none does.
+std::string mapping_flags(const void* at) {
+  const auto address = reinterpret_cast<std::uintptr_t>(at);
+  std::ifstream smaps("/proc/self/smaps");
+  std::string line;
+  bool inside = false;
+  while (std::getline(smaps, line)) {
+    // A mapping's first line: "begin-end perms offset dev inode [path]", in hexadecimal.
+    const std::size_t dash = line.find('-');
+    const std::size_t space = line.find(' ');
+    if (dash != std::string::npos && space != std::string::npos && dash < space &&
+        line.find_first_not_of("0123456789abcdef") == dash) {
+      const std::uintptr_t begin = std::stoull(line.substr(0, dash), nullptr, 16);
+      const std::uintptr_t end = std::stoull(line.substr(dash + 1, space - dash - 1), nullptr, 16);
+      inside = begin <= address && address < end;
+      continue;
+    }
+    if (inside && line.rfind("VmFlags:", 0) == 0) return line.substr(8) + " ";
+  }
+  return {};
+}
+
+bool has_flag(const std::string& flags, const std::string& flag) { return flags.find(" " + flag + " ") != std::string::npos; }
+
+//! The mapping tests: skipped where huge_pages.cpp is left out or the kernel has no huge pages.
+class HugePages : public ::testing::Test {
+ protected:
+  void SetUp() override {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "AddressSanitizer keeps its own allocator (huge_pages.cpp is left out)";
+#endif
+    if (!std::filesystem::exists("/sys/kernel/mm/transparent_hugepage")) GTEST_SKIP() << "no transparent huge pages here";
+  }
+  //! The VmFlags of the mapping that holds the middle of a block of `bytes` from operator new.
+  static std::string flags_of_a_block(std::size_t bytes) {
+    std::vector<char> block(bytes);
+    return mapping_flags(block.data() + block.size() / 2);
+  }
+};
+
+TEST_F(HugePages, a_large_block_is_advised_as_huge_pages) {
+  // 64 MiB: above glibc's mmap threshold whatever the process settings, so the block is a mapping
+  // of its own, and its middle is inside whole 2 MiB pages.
+  const std::string flags = flags_of_a_block(std::size_t{64} << 20);
+  ASSERT_FALSE(flags.empty()) << "no mapping holds the block";
+  EXPECT_TRUE(has_flag(flags, "hg")) << "VmFlags:" << flags;
+}
+
+TEST_F(HugePages, a_small_block_is_not_advised) {
+  // 3 MiB: below the 4 MiB threshold, and above glibc's default mmap threshold (this test does not
+  // raise it), so a mapping of its own, which nothing else advised.
+  const std::string flags = flags_of_a_block(std::size_t{3} << 20);
+  ASSERT_FALSE(flags.empty()) << "no mapping holds the block";
+  EXPECT_FALSE(has_flag(flags, "hg")) << "VmFlags:" << flags;
+}
+
+TEST(HugePagesNew, an_impossible_size_throws_bad_alloc) {
+  EXPECT_THROW(static_cast<void>(::operator new(std::numeric_limits<std::size_t>::max() / 2)), std::bad_alloc);
+}
+
+TEST(HugePagesNew, the_new_handler_is_called_until_it_gives_up) {
+  static int calls = 0;
+  calls = 0;
+  const std::new_handler previous = std::set_new_handler([] {
+    if (++calls == 3) std::set_new_handler(nullptr);
+  });
+  EXPECT_THROW(static_cast<void>(::operator new(std::numeric_limits<std::size_t>::max() / 2)), std::bad_alloc);
+  std::set_new_handler(previous);
+  EXPECT_EQ(calls, 3);
+}
+
+}  // namespace
