@@ -48,6 +48,7 @@ struct FitArgs {
   int degree = FitOptions{}.degree;
   int corrections = FitOptions{}.max_corrections;
   double min_improvement = FitOptions{}.min_improvement;
+  double relaxation = FitOptions{}.relaxation;
   int threads = 0;
   std::vector<std::string> outputs;
   std::string deviation;
@@ -211,6 +212,7 @@ int run_fit(const FitArgs& args) {
   fit_options.degree = args.degree;
   fit_options.max_corrections = args.corrections;
   fit_options.min_improvement = args.min_improvement;
+  fit_options.relaxation = args.relaxation;
   fit_options.progress = report_fraction;
   FitOptions fixed_n = fit_options;
   fixed_n.tolerance.reset();
@@ -306,6 +308,8 @@ int run_fit(const FitArgs& args) {
     j["degree"] = fr.degree;
     j["parametrization"] = parametrization_name(fr.parametrization);
     j["corrections"] = fr.corrections;
+    j["relaxation"] = fr.relaxation;
+    j["relaxation_retries"] = fr.relaxation_retries;
     j["tried_control_points"] = fr.tried_control_points;
     j["rms_history"] = fr.rms_history;
     j["tolerance"] = fr.tolerance ? nlohmann::json(*fr.tolerance) : nlohmann::json(nullptr);
@@ -400,6 +404,10 @@ Command add_fit_command(CLI::App& parent) {
   app->add_option("--min-improvement", args->min_improvement,
                   "stop correcting once a round lowers the RMS point distance by less than this fraction of it; 0: only at --corrections")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  app->add_option("--relaxation", args->relaxation,
+                  "over-relaxed parameter correction: from the second correction on, every point's parameters move this many times"
+                  " the way its projection moved them (1: the paper's plain correction; a refit that is no better is redone plain)")
+      ->check(CLI::Range(1.0, 2.0))->capture_default_str();
   app->add_option("--degree", args->degree,
                   "spline degree in u and v (3: cubic, the paper's); --control-points must be at least degree + 1")
       ->check(CLI::Range(1, max_spline_degree))->capture_default_str();

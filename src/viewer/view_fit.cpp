@@ -58,6 +58,9 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
       if (o.smoothing < 0) throw MalformedOp("fit: \"smoothing\" must be a number >= 0");
     } else if (key == "corrections") {
       o.corrections = count_option(value, "corrections", 0, 1000);
+    } else if (key == "relaxation") {
+      o.relaxation = number_option(value, "relaxation", "a number from 1 to 2");
+      if (!(o.relaxation >= 1 && o.relaxation <= 2)) throw MalformedOp("fit: \"relaxation\" must be a number from 1 to 2");
     } else if (key == "walk") {
       if (!value.is_boolean()) throw MalformedOp("fit: \"walk\" must be true or false");
       o.walk = value.get<bool>();
@@ -67,7 +70,7 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
       o.parametrization = *method;
     } else {
       throw MalformedOp("fit: unknown option \"" + key +
-                        "\" (known: control_points, tolerance, max_control_points, parametrization, smoothing, corrections, walk)");
+                        "\" (known: control_points, tolerance, max_control_points, parametrization, smoothing, corrections, relaxation, walk)");
     }
   }
   if (o.tolerance && o.max_control_points < o.control_points)
@@ -124,6 +127,7 @@ std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, 
   fit_options.parametrization = options.parametrization;
   fit_options.smoothing = options.smoothing;
   fit_options.max_corrections = options.corrections;
+  fit_options.relaxation = options.relaxation;
   // Only the changed patches, when there is a fit of the same options on the same mesh to keep the
   // others from (view_refit.h); else, or when that is not worth it, every patch.
   std::optional<PartialRefit> partial;
@@ -176,6 +180,7 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
           {"control_points", r.control_points},
           {"degree", r.degree},
           {"corrections", r.corrections},
+          {"relaxation_retries", r.relaxation_retries},
           {"parametrization", parametrization_name(r.parametrization)},
           {"tolerance", r.tolerance ? nlohmann::json(*r.tolerance) : nlohmann::json(nullptr)},
           {"tolerance_met", r.tolerance_met},
@@ -207,6 +212,7 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
             {"parametrization", parametrization_name(o.parametrization)},
             {"smoothing", o.smoothing},
             {"corrections", o.corrections},
+            {"relaxation", o.relaxation},
             {"walk", o.walk}}},
           {"per_patch", per_patch}};
 }

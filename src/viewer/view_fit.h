@@ -45,6 +45,8 @@ struct ViewFitOptions {
   double smoothing = FitOptions{}.smoothing;
   //! Parameter corrections at most (paper §3.2, Step 2); 0: fit once at the initial parameters.
   int corrections = FitOptions{}.max_corrections;
+  //! Over-relaxation of the parameter correction, in [1, 2] (FitOptions::relaxation; 1: plain).
+  double relaxation = FitOptions{}.relaxation;
   //! Quadrangulation: join left-over triangles through the quads between them
   //! (QuadrangulateOptions::walk_triangles); off, each is split into three quads.
   bool walk = QuadrangulateOptions{}.walk_triangles;
@@ -53,7 +55,7 @@ struct ViewFitOptions {
 
 //! Reads {"control_points": 4..200, "tolerance": null | > 0, "max_control_points": 4..200,
 //! "parametrization": "harmonic" | "coons" | "auto", "smoothing": >= 0, "corrections": 0..1000,
-//! "walk": true | false};
+//! "relaxation": 1..2, "walk": true | false};
 //! every key optional, no others.
 //! \throw MalformedOp for another key, a wrong type or a value out of range (naming the key).
 ViewFitOptions fit_options_from_json(const nlohmann::json& j);

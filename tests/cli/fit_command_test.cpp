@@ -178,6 +178,28 @@ TEST(FitCommand, corrections_and_min_improvement_bound_the_parameter_corrections
   EXPECT_EQ(fit("shape:torus", dir, {"--min-improvement", "2"}).run.exit_code, 2);
 }
 
+TEST(FitCommand, relaxation_over_relaxes_the_parameter_corrections) {
+  test::TempDir dir;
+  const std::vector<std::string> six{"--corrections", "6", "--min-improvement", "0"};
+  const Fitted plain = fit("shape:torus", dir, six);
+  ASSERT_EQ(plain.run.exit_code, 0) << plain.run.err;
+  EXPECT_EQ(plain.report["relaxation"].get<double>(), 1.0);
+  std::vector<std::string> relaxed_args = six;
+  relaxed_args.insert(relaxed_args.end(), {"--relaxation", "1.8"});
+  const Fitted relaxed = fit("shape:torus", dir, relaxed_args);
+  ASSERT_EQ(relaxed.run.exit_code, 0) << relaxed.run.err;
+  EXPECT_EQ(relaxed.report["relaxation"].get<double>(), 1.8);
+  EXPECT_EQ(relaxed.report["relaxation_retries"].get<int>(), 0);
+  const auto hp = plain.report["rms_history"].get<std::vector<double>>();
+  const auto hr = relaxed.report["rms_history"].get<std::vector<double>>();
+  ASSERT_EQ(hp.size(), 7u);
+  ASSERT_EQ(hr.size(), 7u);
+  EXPECT_DOUBLE_EQ(hr[1], hp[1]);  // the first correction is a plain one
+  EXPECT_LT(hr[6], hp[6]);
+  EXPECT_EQ(fit("shape:torus", dir, {"--relaxation", "0.5"}).run.exit_code, 2);
+  EXPECT_EQ(fit("shape:torus", dir, {"--relaxation", "2.5"}).run.exit_code, 2);
+}
+
 TEST(FitCommand, degree_sets_the_splines_degree_and_the_fewest_control_points_it_needs) {
   test::TempDir dir;
   for (const int degree : {2, 5}) {

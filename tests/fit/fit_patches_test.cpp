@@ -70,6 +70,46 @@ TEST(FitPatches, parameter_correction_lowers_the_error) {
   for (std::size_t i = 1; i < h.size(); ++i) EXPECT_LE(h[i], h[i - 1]);
 }
 
+// Over-relaxed correction (FitOptions::relaxation): the same first correction, then further in the
+// same number of corrections; the history still falls at every accepted correction.
+TEST(FitPatches, relaxed_correction_gets_further_in_the_same_corrections) {
+  const auto net = test::grid_network(24, 24, 2, 2, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
+  const FitOptions plain_options{.control_points = 6, .max_corrections = 10, .min_improvement = 0.0};
+  FitOptions relaxed_options = plain_options;
+  relaxed_options.relaxation = 1.8;
+  const FitResult plain = fit_patches(net.mesh, net.input, plain_options);
+  const FitResult relaxed = fit_patches(net.mesh, net.input, relaxed_options);
+  EXPECT_EQ(plain.report.relaxation, 1.0);
+  EXPECT_EQ(relaxed.report.relaxation, 1.8);
+  ASSERT_EQ(plain.report.corrections, 10);
+  ASSERT_EQ(relaxed.report.corrections, 10);
+  EXPECT_EQ(relaxed.report.relaxation_retries, 0);
+  const auto& h = relaxed.report.rms_history;
+  ASSERT_EQ(h.size(), 11u);
+  // The first fit and the first correction are plain ones.
+  EXPECT_EQ(h[0], plain.report.rms_history[0]);
+  EXPECT_EQ(h[1], plain.report.rms_history[1]);
+  for (std::size_t i = 1; i < h.size(); ++i) EXPECT_LT(h[i], h[i - 1]);
+  // Here the plain corrections take the RMS from 6.97e-5 to 6.78e-5, the relaxed ones to 6.56e-5.
+  const double plain_gain = h[0] - plain.report.rms_distance, relaxed_gain = h[0] - relaxed.report.rms_distance;
+  EXPECT_GT(relaxed_gain, 1.5 * plain_gain) << plain.report.rms_distance << " plain, " << relaxed.report.rms_distance << " relaxed";
+}
+
+// A relaxed refit that is no better is redone from the plain projections (counted), and the
+// corrections go on plain: never fewer corrections, nor a worse fit, than stopping there.
+TEST(FitPatches, an_overshooting_relaxed_correction_is_redone_plain) {
+  const auto net = test::cube_network(6, true);
+  const FitOptions plain_options{.control_points = 6, .max_corrections = 20, .min_improvement = 0.0};
+  FitOptions relaxed_options = plain_options;
+  relaxed_options.relaxation = 2.0;
+  const FitResult relaxed = fit_patches(net.mesh, net.input, relaxed_options);
+  EXPECT_EQ(relaxed.report.relaxation_retries, 1);
+  const auto& h = relaxed.report.rms_history;
+  ASSERT_EQ(h.size(), static_cast<std::size_t>(relaxed.report.corrections) + 1);
+  for (std::size_t i = 1; i < h.size(); ++i) EXPECT_LE(h[i], h[i - 1]);
+  EXPECT_GT(relaxed.report.corrections, 2);
+}
+
 TEST(FitPatches, error_falls_with_the_control_points) {
   // A fine sphere mesh, so the discretization error stays below the spline error.
   const auto net = test::cube_network(40, true);
@@ -425,6 +465,8 @@ TEST(FitPatches, invalid_options_and_inputs_are_refused) {
   const auto net = test::grid_network(4, 4, 2, 2);
   EXPECT_THROW(fit_patches(net.mesh, net.input, {.control_points = 3}), InvalidInputError);
   EXPECT_THROW(fit_patches(net.mesh, net.input, {.smoothing = -1}), InvalidInputError);
+  EXPECT_THROW(fit_patches(net.mesh, net.input, {.relaxation = 0.9}), InvalidInputError);
+  EXPECT_THROW(fit_patches(net.mesh, net.input, {.relaxation = 2.1}), InvalidInputError);
   FitInput broken = net.input;
   std::swap(broken.patch_sides[0][0], broken.patch_sides[0][1]);
   EXPECT_THROW(fit_patches(net.mesh, broken, {}), InvalidInputError);

@@ -297,6 +297,7 @@ try {
   // Fit with 6 control points; the surfaces can be shown by deviation; a patch's statistics on hover.
   await page.fill('#fit-control-points', '6');
   await page.fill('#fit-corrections', '3');
+  await page.fill('#fit-relaxation', '1.5');
   n = await changes();
   await page.click('#fit-run');
   await waitChanges(n + 1);
@@ -305,6 +306,7 @@ try {
   const fit = JSON.parse(fitText);
   check(fit.options.corrections === 3 && fit.corrections >= 1 && fit.corrections <= 3,
     `the panel's parameter corrections reach the fit: at most ${fit.options.corrections}, ${fit.corrections} done`);
+  check(fit.options.relaxation === 1.5, `the panel's relaxation reaches the fit: ${fit.options.relaxation}`);
   check(fit.options.walk === true && (await page.textContent('#fit-summary')).includes('triangles joined through quads'),
     `the panel's walk option reaches the fit and its summary: ${JSON.stringify(fit.quadrangulation)}`);
   check(fit.control_points === 6 && fit.per_patch.length === fit.patches && fit.c0_gap === 0,

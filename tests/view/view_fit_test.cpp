@@ -159,6 +159,16 @@ TEST_F(ViewFitTest, the_parameter_corrections_are_an_option_of_the_fit) {
   EXPECT_LE(two["corrections"].get<int>(), 2);
 }
 
+TEST_F(ViewFitTest, the_relaxation_of_the_corrections_is_an_option_of_the_fit) {
+  const nlohmann::json plain = fit({{"control_points", 5}, {"corrections", 6}}).json();
+  EXPECT_EQ(plain["options"]["relaxation"].get<double>(), 1.0);
+  const nlohmann::json relaxed = fit({{"control_points", 5}, {"corrections", 6}, {"relaxation", 1.8}}).json();
+  EXPECT_EQ(relaxed["options"]["relaxation"].get<double>(), 1.8);
+  EXPECT_EQ(relaxed["relaxation_retries"].get<int>(), 0);
+  EXPECT_EQ(relaxed["refitted"], relaxed["patches"]);  // another option: every patch fitted again
+  EXPECT_LT(relaxed["deviation"]["rms"].get<double>(), plain["deviation"]["rms"].get<double>());
+}
+
 TEST_F(ViewFitTest, step_and_iges_downloads_read_back_as_one_face_per_patch) {
   const nlohmann::json f = fit({{"control_points", 5}}).json();
   test::TempDir dir;
@@ -187,6 +197,9 @@ TEST_F(ViewFitTest, bad_fit_requests_are_refused_and_change_nothing) {
   expect_error(fit({{"corrections", 2.5}}), 400, "corrections");
   expect_error(fit({{"corrections", "3"}}), 400, "corrections");
   expect_error(fit({{"corrections", 1001}}), 400, "corrections");
+  expect_error(fit({{"relaxation", 0.5}}), 400, "relaxation");
+  expect_error(fit({{"relaxation", 2.5}}), 400, "relaxation");
+  expect_error(fit({{"relaxation", "1.5"}}), 400, "relaxation");
   expect_error(fit({{"walk", 1}}), 400, "walk");
   expect_error(fit({{"walk", "no"}}), 400, "walk");
   expect_error(fit({{"knots", 3}}), 400, "unknown option \"knots\"");

@@ -19,6 +19,7 @@ export class Panel {
       control_points: Number($('fit-control-points').value),
       parametrization: $('fit-parametrization').value,
       corrections: Number($('fit-corrections').value),
+      relaxation: Number($('fit-relaxation').value.trim()),
       smoothing: Number($('fit-smoothing').value.trim()),
       walk: $('fit-walk').checked,
     };
@@ -32,6 +33,7 @@ export class Panel {
     if (!Number.isInteger(o.control_points)) return this.message('fit: the control points must be a whole number', true);
     if (o.tolerance !== null && !(o.tolerance > 0)) return this.message('fit: the tolerance must be empty or a positive number', true);
     if (!Number.isInteger(o.corrections) || o.corrections < 0) return this.message('fit: the parameter corrections must be a whole number >= 0', true);
+    if ($('fit-relaxation').value.trim() === '' || !(o.relaxation >= 1 && o.relaxation <= 2)) return this.message('fit: the relaxation must be a number from 1 to 2', true);
     if ($('fit-smoothing').value.trim() === '' || !(o.smoothing >= 0)) return this.message('fit: the smoothing must be a number >= 0', true);
     this.ctx.fit(o);
   }

@@ -6,9 +6,11 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "meshfit/core/error.h"
@@ -159,6 +161,20 @@ Projection project(const PatchNetwork& net, FitPoints& pts, const ClosestPointOp
   return pr;
 }
 
+//! The over-relaxed parameters of the next refit: each free parameter from its value before the
+//! last projection (`earlier`) moved w times the way the projection moved it, clamped to the
+//! domain. Held curve points (corners, fixed curves) do not move.
+void relax_parameters(FitPoints& pts, const std::vector<Vec2>& earlier_uv, const std::vector<double>& earlier_t, double w) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pts.patch_uv.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const Vec2 x = earlier_uv[i] + w * (pts.patch_uv[i] - earlier_uv[i]);
+      pts.patch_uv[i] = Vec2(std::clamp(x.x(), 0.0, 1.0), std::clamp(x.y(), 0.0, 1.0));
+    }
+  });
+  for (std::size_t i = 0; i < pts.curve_t.size(); ++i)
+    if (!pts.curve_fixed[i]) pts.curve_t[i] = std::clamp(earlier_t[i] + w * (pts.curve_t[i] - earlier_t[i]), 0.0, 1.0);
+}
+
 double bounding_box_diagonal(const SurfaceMesh& mesh) {
   Eigen::AlignedBox3d box;
   for (const Vec3& x : mesh.positions()) box.extend(x);
@@ -173,6 +189,7 @@ void check_options(const FitOptions& o) {
   else if (o.tolerance && o.max_control_points < o.control_points) m << "max control points must be at least control points";
   else if (!(o.smoothing >= 0) || !std::isfinite(o.smoothing)) m << "smoothing must be finite and >= 0";
   else if (o.max_corrections < 0) m << "max corrections must be >= 0";
+  else if (!(o.relaxation >= 1.0 && o.relaxation <= 2.0)) m << "relaxation must be in [1, 2]";
   if (!m.str().empty()) throw InvalidInputError("fit options: " + m.str());
 }
 
@@ -285,6 +302,7 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
   FitReport report;
   report.degree = options.degree;
   report.parametrization = options.parametrization;
+  report.relaxation = options.relaxation;
   report.diagonal = bounding_box_diagonal(mesh);
 
   // Initial parameters, per patch (independent of n).
@@ -329,20 +347,39 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
       return std::pair{std::move(net), std::move(pr)};
     };
     if (options.progress) options.progress(0.0);
+    // The parameters of the fit before the last one, as the last projection left them: the start
+    // of the step that relaxation extrapolates.
+    std::vector<Vec2> earlier_uv = pts.patch_uv;
+    std::vector<double> earlier_t = pts.curve_t;
     auto [net, pr] = fit_once(pts);
     std::vector<double> history{pr.rms};
     int corrections = 0;
+    int retries = 0;
+    bool relax = options.relaxation != 1.0;
     for (int k = 1; k <= options.max_corrections; ++k) {
-      // The parameters the refit starts from, put back if it is no better (the points stay).
+      // The projected parameters, put back if the refit is no better (the points stay).
       std::vector<Vec2> kept_uv = pts.patch_uv;
       std::vector<double> kept_t = pts.curve_t;
+      const bool relaxed = relax && k > 1;
+      if (relaxed) relax_parameters(pts, earlier_uv, earlier_t, options.relaxation);
       auto [next_net, next_pr] = fit_once(pts);
+      if (!(next_pr.rms <= pr.rms) && relaxed) {
+        // The extrapolated step overshot: this correction again from the projections, and plain
+        // corrections from here on.
+        ++retries;
+        relax = false;
+        pts.patch_uv = kept_uv;
+        pts.curve_t = kept_t;
+        std::tie(next_net, next_pr) = fit_once(pts);
+      }
       if (options.progress) options.progress(static_cast<double>(k) / options.max_corrections);
       if (!(next_pr.rms <= pr.rms)) {  // no better: keep the previous fit
         pts.patch_uv = std::move(kept_uv);
         pts.curve_t = std::move(kept_t);
         break;
       }
+      earlier_uv = std::move(kept_uv);
+      earlier_t = std::move(kept_t);
       const bool small_gain = pr.rms - next_pr.rms < options.min_improvement * pr.rms;
       net = std::move(next_net);
       pr = std::move(next_pr);
@@ -355,6 +392,7 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
     final_projection = std::move(pr);
     report.control_points = n;
     report.corrections = corrections;
+    report.relaxation_retries = retries;
     report.rms_history = std::move(history);
     if (!report.tolerance || final_projection.max <= *report.tolerance) break;
     if (n >= options.max_control_points) {

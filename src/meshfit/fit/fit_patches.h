@@ -33,6 +33,13 @@ struct FitOptions {
   int max_corrections = 20;
   //! Stop correcting when the RMS distance falls by less than this fraction.
   double min_improvement = 1e-3;
+  //! Over-relaxation of the parameter correction, in [1, 2]: from the second correction on, each
+  //! point's parameters for the refit are its previous ones moved w times the way its projection
+  //! moved them (1: the paper's plain correction, the projections themselves). The projections
+  //! creep along the surface by a few percent of the previous step at a time, so extrapolating
+  //! their path gets further in the same corrections (docs/performance.md). A relaxed refit that is
+  //! no better is redone from the plain projections, and the rest of the corrections are plain.
+  double relaxation = 1.0;
   //! A patch with fewer than this many points per control point gets its face centroids, then its
   //! interior edges' midpoints, as extra points (paper §3.1); a curve with fewer than this many per
   //! control point of its side gets its edges' midpoints.
@@ -108,6 +115,10 @@ struct FitReport {
   int degree = 3;
   Parametrization parametrization = Parametrization::harmonic;  //!< as asked (per patch: patches[p])
   int corrections = 0;     //!< parameter corrections at the final n
+  double relaxation = 1.0;  //!< FitOptions::relaxation as asked
+  //! Relaxed refits that were no better and redone from the plain projections (at most one per n;
+  //! the corrections after it are plain), at the final n.
+  int relaxation_retries = 0;
   double diagonal = 0;     //!< bounding-box diagonal of the mesh
   double max_distance = 0;  //!< over all points, absolute
   double rms_distance = 0;
