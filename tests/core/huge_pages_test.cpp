@@ -71,11 +71,22 @@ TEST_F(HugePages, a_small_block_is_not_advised) {
   EXPECT_FALSE(has_flag(flags, "hg")) << "VmFlags:" << flags;
 }
 
-TEST(HugePagesNew, an_impossible_size_throws_bad_alloc) {
+//! operator new's contract, which the replacement keeps. Not under AddressSanitizer, whose
+//! allocator stops the process on an impossible size unless told to return null.
+class HugePagesNew : public ::testing::Test {
+ protected:
+  void SetUp() override {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "AddressSanitizer aborts on an impossible allocation size";
+#endif
+  }
+};
+
+TEST_F(HugePagesNew, an_impossible_size_throws_bad_alloc) {
   EXPECT_THROW(static_cast<void>(::operator new(std::numeric_limits<std::size_t>::max() / 2)), std::bad_alloc);
 }
 
-TEST(HugePagesNew, the_new_handler_is_called_until_it_gives_up) {
+TEST_F(HugePagesNew, the_new_handler_is_called_until_it_gives_up) {
   static int calls = 0;
   calls = 0;
   const std::new_handler previous = std::set_new_handler([] {

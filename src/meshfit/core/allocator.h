@@ -17,4 +17,7 @@ namespace meshfit {
 //! glibc or refused a setting (nothing else changes then).
 bool keep_freed_memory();
 
+// The programs also replace operator new (huge_pages.cpp, the object library meshfit_huge_pages
+// linked into each executable): blocks of 4 MiB or more are advised as transparent huge pages.
+
 }  // namespace meshfit
