@@ -3,9 +3,9 @@
 // transparent huge pages (madvise MADV_HUGEPAGE on the block's whole 2 MiB pages), so that a large
 // mesh's arrays are faulted in 2 MiB at a time instead of 4 KiB. This project's VMs take about 10 us
 // for every page fault and have transparent huge pages in "madvise" mode: on a 4.8M-face scan
-// `meshfit fit` took 909k faults and 43 s without it, 40k faults and 32 s with it (docs/performance.md,
-// the same effect as glibc's own GLIBC_TUNABLES=glibc.malloc.hugetlb=1, which a program cannot set
-// for itself). A library never replaces the allocator on its own: this file is an object library
+// `meshfit fit` took 893k faults and 34-41 s without it, 88k faults and 26-28 s with it
+// (docs/performance.md; glibc's own GLIBC_TUNABLES=glibc.malloc.hugetlb=1, which a program cannot
+// set for itself, gave 40k faults and 32 s). A library never replaces the allocator on its own: this file is an object library
 // (meshfit_huge_pages) linked into executables only.
 //
 // The memory still comes from malloc and goes back with free, so memory from either side may be

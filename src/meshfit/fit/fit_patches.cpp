@@ -347,15 +347,15 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
       return std::pair{std::move(net), std::move(pr)};
     };
     if (options.progress) options.progress(0.0);
-    // The parameters of the fit before the last one, as the last projection left them: the start
-    // of the step that relaxation extrapolates.
-    std::vector<Vec2> earlier_uv = pts.patch_uv;
-    std::vector<double> earlier_t = pts.curve_t;
+    bool relax = options.relaxation != 1.0;
+    // With relaxation, the parameters of the fit before the last one, as the last projection left
+    // them: the start of the step that relaxation extrapolates (kept only while relaxing).
+    std::vector<Vec2> earlier_uv;
+    std::vector<double> earlier_t;
     auto [net, pr] = fit_once(pts);
     std::vector<double> history{pr.rms};
     int corrections = 0;
     int retries = 0;
-    bool relax = options.relaxation != 1.0;
     for (int k = 1; k <= options.max_corrections; ++k) {
       // The projected parameters, put back if the refit is no better (the points stay).
       std::vector<Vec2> kept_uv = pts.patch_uv;
@@ -378,8 +378,10 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
         pts.curve_t = std::move(kept_t);
         break;
       }
-      earlier_uv = std::move(kept_uv);
-      earlier_t = std::move(kept_t);
+      if (relax) {
+        earlier_uv = std::move(kept_uv);
+        earlier_t = std::move(kept_t);
+      }
       const bool small_gain = pr.rms - next_pr.rms < options.min_improvement * pr.rms;
       net = std::move(next_net);
       pr = std::move(next_pr);

@@ -35,10 +35,10 @@ struct FitOptions {
   double min_improvement = 1e-3;
   //! Over-relaxation of the parameter correction, in [1, 2]: from the second correction on, each
   //! point's parameters for the refit are its previous ones moved w times the way its projection
-  //! moved them (1: the paper's plain correction, the projections themselves). The projections
-  //! creep along the surface by a few percent of the previous step at a time, so extrapolating
-  //! their path gets further in the same corrections (docs/performance.md). A relaxed refit that is
-  //! no better is redone from the plain projections, and the rest of the corrections are plain.
+  //! moved them (1: the paper's plain correction, the projections themselves). Plain corrections
+  //! converge slowly (bunny00 Loop x2: the RMS still falls 1.1 % at the 20th), and extrapolating the
+  //! projections' path gets further in the same corrections (docs/performance.md). A relaxed refit
+  //! that is no better is redone from the plain projections, and the rest of the corrections are plain.
   double relaxation = 1.0;
   //! A patch with fewer than this many points per control point gets its face centroids, then its
   //! interior edges' midpoints, as extra points (paper §3.1); a curve with fewer than this many per
