@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include <Eigen/SparseLU>
@@ -76,14 +77,44 @@ TEST(MultilevelSolver, continues_from_a_loose_solution_to_a_tight_one) {
   EXPECT_LT((b - a * x).norm(), 1e-6 * loose);
 }
 
-TEST(MultilevelSolver, small_systems_are_solved_directly) {
+TEST(MultilevelSolver, a_nested_start_meets_the_tolerance_in_fewer_iterations) {
+  // Given a 140 x 140 grid Laplacian whose solutions are smooth functions of the grid position (the
+  // parametrization's case: right-hand sides A x for x linear and quadratic in the position)
+  const int k = 140;
+  const Matrix a = grid_laplacian(k, 6, 0.3);
+  Eigen::MatrixX2d smooth(a.rows(), 2);
+  for (int y = 0; y < k; ++y)
+    for (int x = 0; x < k; ++x) {
+      const double s = (x + 1.0) / (k + 1), t = (y + 1.0) / (k + 1);
+      smooth.row(y * k + x) << s + 0.3 * t, t * t - 0.5 * s * t;
+    }
+  const Eigen::MatrixX2d b = a * smooth;
+  const MultilevelSolver solver(a);
+  ASSERT_GE(solver.levels(), 3);
+  // When it is solved to 1e-5 from zero and from the nested start (whatever x holds before)
+  Eigen::MatrixX2d from_zero = Eigen::MatrixX2d::Zero(a.rows(), 2);
+  ASSERT_TRUE(solver.solve(b, from_zero, 1e-5));
+  const int zero_iterations = solver.last_iterations();
+  Eigen::MatrixX2d nested = Eigen::MatrixX2d::Constant(a.rows(), 2, std::numeric_limits<double>::quiet_NaN());
+  ASSERT_TRUE(solver.solve(b, nested, 1e-5, MultilevelSolver::Start::nested));
+  // Then both meet the tolerance, the nested start in fewer iterations
+  for (int c = 0; c < 2; ++c) EXPECT_LE((b.col(c) - a * nested.col(c)).norm(), 1e-5 * b.col(c).norm());
+  EXPECT_LT(solver.last_iterations(), zero_iterations) << "nested " << solver.last_iterations() << ", zero " << zero_iterations;
+  // And it goes on from there to a tight tolerance like any start
+  ASSERT_TRUE(solver.solve(b, nested, 1e-12));
+  EXPECT_LT((nested - smooth).norm(), 1e-8 * smooth.norm());
+}
+
+TEST(MultilevelSolver, small_systems_are_solved_directly_from_either_start) {
   const Matrix a = grid_laplacian(10, 3, 0.2);
   const MultilevelSolver solver(a);
   EXPECT_EQ(solver.levels(), 1);
   const Eigen::MatrixX2d b = Eigen::MatrixX2d::Random(a.rows(), 2);
-  Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(a.rows(), 2);
-  ASSERT_TRUE(solver.solve(b, x, 1e-12));
-  EXPECT_LT((x - direct_solve(a, b)).norm(), 1e-10 * x.norm());
+  for (const auto start : {MultilevelSolver::Start::given, MultilevelSolver::Start::nested}) {
+    Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(a.rows(), 2);
+    ASSERT_TRUE(solver.solve(b, x, 1e-12, start));
+    EXPECT_LT((x - direct_solve(a, b)).norm(), 1e-10 * x.norm());
+  }
 }
 
 TEST(MultilevelSolver, a_zero_diagonal_is_reported_not_divided_by) {

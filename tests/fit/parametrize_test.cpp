@@ -135,10 +135,10 @@ TEST(Parametrize, harmonic_of_a_large_patch_is_solved_accurately) {
   // multigrid-preconditioned iteration rather than directly
   const auto net = test::grid_network(120, 120, 1, 1);
   const auto pp = parametrize_patch(net.mesh, net.input, 0, {.method = Parametrization::harmonic});
-  // Then the parameters are the grid to within the solve's tolerance (a relative residual of 1e-6
-  // leaves errors of about 1.1e-6), with no fold
+  // Then the parameters are the grid to within the solve's tolerance (a relative residual of 1e-5
+  // from the nested start leaves smooth errors of up to 9.1e-5), with no fold
   EXPECT_EQ(pp.flipped_faces, 0u);
-  expect_grid_parameters(pp, net.mesh, 0, 0, 1, 1e-5);
+  expect_grid_parameters(pp, net.mesh, 0, 0, 1, 2e-4);
 }
 
 }  // namespace

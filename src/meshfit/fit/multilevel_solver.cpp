@@ -343,17 +343,66 @@ struct MultilevelSolver::Hierarchy {
     gauss_seidel_backward(lv, r, z, product);
   }
 
-  //! BiCGSTAB (right-preconditioned by the cycle) on A x = b from the given x until
-  //! |b - A x| <= goal; returns the iterations taken. \pre no solve is running on this thread.
-  int solve_column(const Vector& b, Vector& x, double goal, int max_iterations) const;
+  //! Doubles of nested_start's scratch: per level below the finest, its right-hand side, start,
+  //! residual and correction.
+  std::size_t nested_scratch() const {
+    std::size_t total = 0;
+    for (std::size_t l = 1; l < levels.size(); ++l) total += 4 * static_cast<std::size_t>(levels[l].a.rows());
+    return total;
+  }
+
+  //! x = the nested-iteration (full multigrid) approximation of A^-1 b: b restricted to every
+  //! level by P^T, the coarsest level solved exactly, and each finer level started from the
+  //! prolonged solution of the next and corrected by one cycle. r and z are finest-level scratch,
+  //! `work` the cycle's, `nested` nested_scratch() doubles.
+  void nested_start(const Vector& b, View& x, View& r, View& z, double* work, double* nested) const {
+    const std::size_t n_levels = levels.size();
+    std::vector<const double*> bl(n_levels);
+    std::vector<double*> xl(n_levels), rl(n_levels), zl(n_levels), wl(n_levels);
+    bl[0] = b.data(), xl[0] = x.data(), rl[0] = r.data(), zl[0] = z.data(), wl[0] = work;
+    for (std::size_t l = 1; l < n_levels; ++l) {
+      const std::size_t n = static_cast<std::size_t>(levels[l].a.rows());
+      double* restricted = nested;
+      bl[l] = restricted, xl[l] = nested + n, rl[l] = nested + 2 * n, zl[l] = nested + 3 * n;
+      nested += 4 * n;
+      wl[l] = wl[l - 1] + 4 * static_cast<std::size_t>(levels[l - 1].n_coarse);
+      // b_l = P^T b_{l-1}, scattered through P's rows.
+      const Level& fine = levels[l - 1];
+      std::fill_n(restricted, n, 0.0);
+      const int* p_outer = fine.prolong.outerIndexPtr();
+      const int* p_inner = fine.prolong.innerIndexPtr();
+      const double* p_value = fine.prolong.valuePtr();
+      for (Eigen::Index i = 0; i < fine.a.rows(); ++i)
+        for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) restricted[p_inner[e]] += p_value[e] * bl[l - 1][i];
+    }
+    auto view = [&](double* at, std::size_t l) { return View(at, levels[l].a.rows()); };
+    {
+      View xc = view(xl[n_levels - 1], n_levels - 1);
+      xc = coarsest.solve(Vector(Eigen::Map<const Vector>(bl[n_levels - 1], levels.back().a.rows())));
+    }
+    for (std::size_t l = n_levels - 1; l-- > 0;) {
+      const Level& lv = levels[l];
+      View xf = view(xl[l], l), rf = view(rl[l], l), zf = view(zl[l], l);
+      xf.noalias() = lv.prolong * view(xl[l + 1], l + 1);
+      rf = Eigen::Map<const Vector>(bl[l], lv.a.rows());
+      rf.noalias() -= lv.a * xf;
+      cycle(l, rf, zf, wl[l]);
+      xf += zf;
+    }
+  }
+
+  //! BiCGSTAB (right-preconditioned by the cycle) on A x = b from the given x (from nested_start's
+  //! when `nested`) until |b - A x| <= goal; returns the iterations taken. \pre no solve is running
+  //! on this thread.
+  int solve_column(const Vector& b, Vector& x, double goal, int max_iterations, bool nested) const;
 };
 
-int MultilevelSolver::Hierarchy::solve_column(const Vector& b, Vector& x, double goal, int max_iterations) const {
+int MultilevelSolver::Hierarchy::solve_column(const Vector& b, Vector& x, double goal, int max_iterations, bool nested) const {
   const Matrix& a = levels.front().a;
   const Eigen::Index n = a.rows();
   // Scratch: x, r (s in place), r0, p, v, y (z in place), t, then the cycle's.
   std::vector<double>& memory = scratch();
-  const std::size_t need = 7 * static_cast<std::size_t>(n) + cycle_scratch();
+  const std::size_t need = 7 * static_cast<std::size_t>(n) + cycle_scratch() + (nested ? nested_scratch() : 0);
   if (memory.size() < need) memory = std::vector<double>(need);
   double* at = memory.data();
   auto take = [&] {
@@ -363,7 +412,8 @@ int MultilevelSolver::Hierarchy::solve_column(const Vector& b, Vector& x, double
   };
   View xb = take(), r = take(), r0 = take(), p = take(), v = take(), y = take(), t = take();
   double* work = at;
-  xb = x;
+  if (nested) nested_start(b, xb, r0, y, work, work + cycle_scratch());
+  else xb = x;
   r = b;
   r.noalias() -= a * xb;
   r0 = r;
@@ -447,7 +497,8 @@ MultilevelSolver& MultilevelSolver::operator=(MultilevelSolver&&) noexcept = def
 int MultilevelSolver::levels() const { return static_cast<int>(h_->levels.size()); }
 const MultilevelSolver::Matrix& MultilevelSolver::matrix() const { return h_->levels.front().a; }
 
-bool MultilevelSolver::solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, double tolerance) const {
+bool MultilevelSolver::solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, double tolerance, Start start) const {
+  const bool nested = start == Start::nested;
   iterations_ = 0;
   if (!h_->ok) return false;
   // The two columns are independent solves, run side by side (each the same arithmetic on any
@@ -456,7 +507,7 @@ bool MultilevelSolver::solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, dou
   std::array<Vector, 2> column{b.col(0), b.col(1)}, solution{x.col(0), x.col(1)};
   std::array<double, 2> goal{tolerance * column[0].norm(), tolerance * column[1].norm()};
   std::array<int, 2> iterations{0, 0};
-  auto run = [&](std::size_t c) { iterations[c] = h_->solve_column(column[c], solution[c], goal[c], options_.max_iterations); };
+  auto run = [&](std::size_t c) { iterations[c] = h_->solve_column(column[c], solution[c], goal[c], options_.max_iterations, nested); };
   tbb::this_task_arena::isolate([&] { tbb::parallel_invoke([&] { run(0); }, [&] { run(1); }); });
   iterations_ = std::max(iterations[0], iterations[1]);
   // solve_column keeps a column's last finite iterate (or its start).

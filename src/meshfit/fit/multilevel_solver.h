@@ -46,10 +46,21 @@ class MultilevelSolver {
   MultilevelSolver(MultilevelSolver&&) noexcept;
   MultilevelSolver& operator=(MultilevelSolver&&) noexcept;
 
-  //! Solves A x = b for both columns from the given start x until |b - A x| <= tolerance |b| in
-  //! each column. Returns true when both met it (x finite); false leaves x at the last finite
-  //! iterate or unchanged.
-  bool solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, double tolerance) const;
+  //! Where an iteration starts.
+  enum class Start {
+    given,   //!< from x as passed
+    //! From the nested-iteration (full multigrid) guess, x as passed unread: b restricted to each
+    //! level, the coarsest solved exactly, each finer level started from the prolonged solution of
+    //! the one below and corrected by one cycle; about 1.6 cycles' work (a BiCGSTAB iteration is
+    //! two). On issue 6's benchmark patch a solve to 1e-5 then takes 3 iterations, against 4 from
+    //! a zero start.
+    nested,
+  };
+
+  //! Solves A x = b for both columns from `start` until |b - A x| <= tolerance |b| in each column.
+  //! Returns true when both met it (x finite); false leaves x at the last finite iterate or, with
+  //! a given start, unchanged.
+  bool solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, double tolerance, Start start = Start::given) const;
 
   int levels() const;
   const Matrix& matrix() const;  //!< A, as given

@@ -417,13 +417,20 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   };
   Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
   if (rhs.norm() == 0) return store(x);
-  // Multigrid-preconditioned BiCGSTAB (linear in the patch size) to a relative residual of 1e-6,
-  // plenty for initial parameters that parameter correction refines (on issue 6's benchmark, when
-  // this was chosen, the RMS after 5 corrections was 6.63303e-5 against 6.63273e-5 at 1e-8, one
-  // iteration fewer); on to 1e-12 from there if that leaves a face flipped (the tolerance, not the
-  // map, would be at fault).
+  // Multigrid-preconditioned BiCGSTAB (linear in the patch size) from the nested-iteration guess to
+  // a relative residual of 1e-5: initial parameters, which parameter correction refines only
+  // slowly, so that rough errors of the map show in accurate fits even after many corrections. The
+  // nested start leaves its error smooth (on a flat 120 x 120 grid up to 9e-5 of the square, where a
+  // zero start to 1e-6 leaves 6e-7), and a smooth error is only another smooth parametrization: the
+  // fits are those of the exact map. On the 6-quad sphere
+  // (FitPatches.sphere_error_converges_at_about_fourth_order, 14 x 14 control points, 40
+  // corrections) the RMS is 9.88e-7 from this map and 9.91e-7 from the exact one; from the nested
+  // start to 1e-4 it is 1.01e-6 and to 1e-3 4.90e-6. On issue 6's benchmark patch it takes 3
+  // iterations where a zero start to 1e-6 took 5, for the same RMS after 5 corrections (6.629e-5
+  // against 6.634e-5; 5.766e-7 against 5.768e-7 without the noise, 20 x 20 control points). On to
+  // 1e-12 from there if that leaves a face flipped (the tolerance, not the map, would be at fault).
   const MultilevelSolver solver{std::move(a)};
-  if (solver.solve(rhs, x, 1e-6)) {
+  if (solver.solve(rhs, x, 1e-5, MultilevelSolver::Start::nested)) {
     if (const std::size_t flipped = store(x); flipped == 0) return flipped;
     if (solver.solve(rhs, x, 1e-12)) return store(x);
   }
