@@ -122,7 +122,7 @@ struct CountingSurface {
   SurfaceDerivatives evaluate_derivatives(double u, double v) const { return ++derivatives, surface.evaluate_derivatives(u, v); }
 };
 
-TEST(UniformSurface, a_small_last_step_without_derivatives_ends_at_the_same_point) {
+TEST(UniformSurface, a_small_last_step_ends_at_the_same_point_without_an_evaluation) {
   // Given starts at most 2e-6 from the closest point (a later parameter correction's), and ones
   // 0.02 away
   const BSplineSurface s = wavy_surface(3, 3, 8, 7);
@@ -139,20 +139,25 @@ TEST(UniformSurface, a_small_last_step_without_derivatives_ends_at_the_same_poin
     const SurfaceClosestPoint exact = refine_closest_point(fast, q, u, v, {.parameter_tolerance = 1e-14});
     for (const double d : {nudge(rng), offset(rng)}) {
       const double u0 = exact.u + d, v0 = exact.v - d;
-      // When Newton's last step is taken with the point alone
+      // When Newton's last step ends at the quadratic model's point
       const SurfaceClosestPoint a = detail::surface_newton(with_last, q, u0, v0, last);
       const SurfaceClosestPoint b = detail::surface_newton(checked, q, u0, v0, full);
-      // Then the parameters are those of the checked iteration to its tolerance, and the distance to rounding
+      // Then the parameters are those of the checked iteration to its tolerance, and the point is
+      // the surface's and the distance the checked one to the model's error (|D^3 S| |step|^3 / 6,
+      // 1.6e-14 at most here, on a surface of size 1)
       EXPECT_NEAR(a.u, exact.u, 1e-9);
       EXPECT_NEAR(a.v, exact.v, 1e-9);
-      EXPECT_NEAR(a.distance, b.distance, 1e-14);
+      EXPECT_LT((a.point - s.evaluate(a.u, a.v)).norm(), 1e-13);
+      EXPECT_NEAR(a.distance, b.distance, 1e-13);
+      EXPECT_NEAR(a.distance, (a.point - q).norm(), 1e-15);
       EXPECT_LE(a.distance, (s.evaluate(u0, v0) - q).norm() + 1e-15) << "never farther than the start";
     }
   }
-  // And the near starts took their step without derivatives: one evaluation with them per query
-  // there, against two (the start, then the step that the next one confirms)
+  // And the last steps took neither derivatives nor a point: one evaluation (the start's
+  // derivatives) per near query, against two with derivatives (the start, then the step that the
+  // next one confirms)
   EXPECT_LT(with_last.derivatives + 150, checked.derivatives);
-  EXPECT_GT(with_last.points, 150);
+  EXPECT_EQ(with_last.points, 0);
 }
 
 }  // namespace

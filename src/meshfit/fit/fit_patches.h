@@ -47,9 +47,12 @@ struct FitOptions {
   //! Projection (parameter correction and error measurement). Newton stops when a step moves the
   //! parameter by less than 1e-9 of the domain: the distance is then exact to second order (its
   //! error ~1e-18 of the patch size), and the last one or two iterations of 1e-13 are saved. A
-  //! step below 1e-5 of the domain is taken without derivatives and ends the iteration (the next
-  //! step would be ~1e-10): on issue 6's benchmark the same RMS and max to all 17 digits with 28 %
-  //! less projection time, since later corrections mostly move a point by one such step.
+  //! step below 1e-5 of the domain ends the iteration (the next step would be ~1e-10), its point
+  //! the quadratic Taylor model of the derivatives in hand (ClosestPointOptions::final_step): later
+  //! corrections mostly move a point by one such step. On issue 6's benchmark, against checking
+  //! every step, 28 % less projection time with the same RMS and max to all 17 digits when the
+  //! step's point was evaluated, and 19 % less again with the model's point (RMS and max the same
+  //! to 7 digits).
   ClosestPointOptions projection{.parameter_tolerance = 1e-9, .final_step = 1e-5};
   //! When set, called from the calling thread with the fraction in [0, 1] of the parameter
   //! corrections allowed at the current n that are done (for progress displays); it does not

@@ -54,11 +54,14 @@ struct ClosestPointOptions {
   int max_iterations = 50;
   //! Stop when a Newton step moves the parameter by less than this fraction of the domain.
   double parameter_tolerance = 1e-13;
-  //! Surfaces: a Newton step that moves each parameter by at most this fraction of the domain is
-  //! taken with the point alone (no derivatives) and ends the iteration when it does not move the
-  //! point away: Newton converges quadratically, so the step after it would be of the order of this
-  //! step's square times the surface's second-to-first derivative ratio, below the tolerance for
-  //! small enough values. 0: every step is checked by the next one (the default).
+  //! Surfaces: a Newton step that moves each parameter by at most this fraction of the domain ends
+  //! the iteration: Newton converges quadratically, so the step after it would be of the order of
+  //! this step's square times the surface's second-to-first derivative ratio, below the tolerance
+  //! for small enough values. Inside the domain its point and distance are those of the quadratic
+  //! Taylor model at the step's start (no evaluation; off S(u, v) by at most |D^3 S| |step|^3 / 6);
+  //! a step clamped to the domain, or along another model than Newton's, is taken with the point
+  //! alone and kept when it does not move the point away. 0: every step is checked by the next one
+  //! (the default).
   double final_step = 0.0;
 };
 

@@ -102,8 +102,8 @@ class BSplineSurface {
 struct SurfaceClosestPoint {
   double u = 0.0;         //!< in [u_min, u_max]
   double v = 0.0;         //!< in [v_min, v_max]
-  Vec3 point;             //!< S(u, v)
-  double distance = 0.0;  //!< |query - S(u, v)|
+  Vec3 point;             //!< S(u, v) (to ClosestPointOptions::final_step's model error)
+  double distance = 0.0;  //!< |query - point|
 };
 
 class UniformSurface;

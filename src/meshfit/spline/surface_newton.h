@@ -123,16 +123,30 @@ SurfaceClosestPoint surface_newton(const Surface& surface, const Vec3& query, do
     };
     double step_u = 0.0;
     double step_v = 0.0;
-    if (!model_step(h_uu, h_uv, h_vv, step_u, step_v) && !model_step(a_uu, a_uv, a_vv, step_u, step_v)) {
+    const bool newton = model_step(h_uu, h_uv, h_vv, step_u, step_v);
+    if (!newton && !model_step(a_uu, a_uv, a_vv, step_u, step_v)) {
       // Steepest descent, scaled to parameter units by the first derivatives' size.
       const double scale = a_uu + a_vv;
       if (!(scale > 0.0)) break;
       step_u = -gu / scale;
       step_v = -gv / scale;
     }
-    // A step this small is the last (options.final_step): tried with the point alone, and kept
-    // without a further iteration when it does not move away.
+    // A step this small is the last (options.final_step). A Newton step inside the domain ends
+    // there with the point of the quadratic Taylor model at s (the derivatives in hand), no
+    // evaluation: its error is at most |D^3 S| |step|^3 / 6, with the step below final_step of the
+    // domain (1e-5 in the fit: 1e-15 times the third derivatives in domain units), and the model
+    // decreases along the step (the Hessian is positive definite). Any other last step is tried
+    // with the point alone and kept without a further iteration when it does not move away.
     const bool last = std::abs(step_u) <= options.final_step * (hi_u - lo_u) && std::abs(step_v) <= options.final_step * (hi_v - lo_v);
+    if (last && newton) {
+      const double un = s.u + step_u, vn = s.v + step_v;
+      if (un >= lo_u && un <= hi_u && vn >= lo_v && vn <= hi_v) {
+        const Vec3 pn = d.s + step_u * d.s_u + step_v * d.s_v +
+                        0.5 * ((step_u * step_u) * d.s_uu + (2.0 * step_u * step_v) * d.s_uv + (step_v * step_v) * d.s_vv);
+        s = {un, vn, pn, (pn - query).squaredNorm()};
+        break;
+      }
+    }
     SurfaceState next = s;
     const LineSearch along_model = line_search(surface, query, step_u, step_v, tol_u, tol_v, !last, next, d_next, have_derivatives);
     if (moved(along_model)) {
