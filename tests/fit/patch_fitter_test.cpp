@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <functional>
+#include <numeric>
 #include <random>
 
 #include <Eigen/Dense>
@@ -110,13 +111,16 @@ TEST(PatchFitter, height_fields_of_other_degrees_are_reproduced_by_splines_of_th
 // domain's edges too), against a dense least-squares solve built from the textbook basis: each
 // point one row over the control points of its patch or curve. A cubic patch with many points per
 // knot cell is assembled from moments of the centred local parameters (the 40 x 40 grid: 1,681
-// points on 9 cells), one with few (12 x 12 on two patches of 16 cells) and the other degrees from
-// products of basis values: all must give the same least-squares solution.
+// points on 9 cells), in groups of consecutive points of one cell (the points also sorted by cell,
+// so that most groups are full), one with few (12 x 12 on two patches of 16 cells) and the other
+// degrees from products of basis values: all must give the same least-squares solution.
 TEST(PatchFitter, normal_equations_of_scattered_points_match_a_dense_least_squares_solve) {
   struct Case {
     int degree, grid, patches_u, n;
+    bool by_cell = false;
   };
-  for (const auto [degree, grid, patches_u, n] : {Case{3, 40, 1, 6}, Case{3, 12, 2, 7}, Case{2, 12, 2, 7}, Case{4, 12, 2, 7}}) {
+  for (const auto [degree, grid, patches_u, n, by_cell] :
+       {Case{3, 40, 1, 6}, Case{3, 40, 1, 6, true}, Case{3, 12, 2, 7}, Case{2, 12, 2, 7}, Case{4, 12, 2, 7}}) {
     const auto net = test::grid_network(grid, grid, patches_u, 1);
     std::vector<PatchParametrization> params;
     for (std::size_t p = 0; p < net.input.n_patches(); ++p) params.push_back(parametrize_patch(net.mesh, net.input, p));
@@ -131,6 +135,18 @@ TEST(PatchFitter, normal_equations_of_scattered_points_match_a_dense_least_squar
     }
     for (std::size_t k = 0; k < pts.curve_t.size(); ++k)
       if (!pts.curve_fixed[k]) pts.curve_t[k] = unit(rng), pts.curve_positions[k] += Vec3(noise(rng), noise(rng), noise(rng));
+    if (by_cell) {
+      // The one patch's points in order of their knot cell (3 x 3), ties in the random order.
+      std::vector<std::size_t> order(pts.patch_uv.size());
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      const auto cell = [&](std::size_t k) {
+        return std::min(2, static_cast<int>(3 * pts.patch_uv[k].x())) * 3 + std::min(2, static_cast<int>(3 * pts.patch_uv[k].y()));
+      };
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return cell(i) < cell(j); });
+      const std::vector<Vec2> uv = pts.patch_uv;
+      const std::vector<Vec3> positions = pts.patch_positions;
+      for (std::size_t k = 0; k < order.size(); ++k) pts.patch_uv[k] = uv[order[k]], pts.patch_positions[k] = positions[order[k]];
+    }
     const ControlPointMap map = number_control_points(net.input, n, degree);
     PatchFitter fitter(map, pts, 0.0);
     const std::vector<Vec3> x = fitter.solve(pts);

@@ -303,21 +303,40 @@ void accumulate_patch_moments(const UniformBasis& basis, const CubicMoments& tab
   // coordinate x the 4 x 4 of x c^a d^b.
   CellSums sums(static_cast<std::size_t>(spans * spans), k2 * k2 + 3 * pp);
   sums.reserve(std::min<std::size_t>(static_cast<std::size_t>(spans * spans), end - begin));
-  for (std::size_t k = begin; k < end; ++k) {
-    const Vec2& uv = points.patch_uv[k];
-    double tu, tv;
-    const int qu = basis.locate(uv.x(), tu), qv = basis.locate(uv.y(), tv);
-    double* acc = sums.at(static_cast<std::size_t>(qu * spans + qv));
-    Eigen::Matrix<double, k2, 1> mu, mv;
-    mu(0) = 1.0, mv(0) = 1.0;
-    mu(1) = tu - 0.5, mv(1) = tv - 0.5;
-    for (int e = 2; e < k2; ++e) mu(e) = mu(e - 1) * mu(1), mv(e) = mv(e - 1) * mv(1);
-    Eigen::Map<Eigen::Matrix<double, k2, k2>>(acc).noalias() += mu * mv.transpose();
-    const Eigen::Matrix4d w = mu.head<p1>() * mv.head<p1>().transpose();
-    const Vec3& x = points.patch_positions[k];
+  // Up to `group` consecutive points of one cell are added together (their monomials as the
+  // columns of mu and mv, the cell's sums += mu mv^T), so that the cell's 97 sums are loaded and
+  // stored once per group rather than once per point (consecutive points mostly share a cell: mesh
+  // vertices in order). On issue 6's patch (BM_fit_assembly_solve/141, 8 alternating bursts) 0.43
+  // -> 0.37 ms minimum, 0.52 -> 0.48 median, for 8 % more instructions: the stores bounded the loop.
+  constexpr int group = 4;
+  Eigen::Matrix<double, k2, group> mu, mv;
+  Eigen::Matrix<double, pp, group> w;
+  Eigen::Matrix<double, group, 3> xs;
+  std::array<std::int32_t, group> cells{};
+  for (std::size_t k = begin; k < end;) {
+    int g = 0;
+    for (; g < group && k < end; ++g, ++k) {
+      const Vec2& uv = points.patch_uv[k];
+      double tu, tv;
+      const int qu = basis.locate(uv.x(), tu), qv = basis.locate(uv.y(), tv);
+      cells[static_cast<std::size_t>(g)] = qu * spans + qv;
+      if (g > 0 && cells[static_cast<std::size_t>(g)] != cells[0]) break;
+      mu(0, g) = 1.0, mv(0, g) = 1.0;
+      mu(1, g) = tu - 0.5, mv(1, g) = tv - 0.5;
+      for (int e = 2; e < k2; ++e) mu(e, g) = mu(e - 1, g) * mu(1, g), mv(e, g) = mv(e - 1, g) * mv(1, g);
+      Eigen::Map<Eigen::Matrix4d>(w.col(g).data()).noalias() = mu.col(g).head<p1>() * mv.col(g).head<p1>().transpose();
+      xs.row(g) = points.patch_positions[k].transpose();
+    }
+    double* acc = sums.at(static_cast<std::size_t>(cells[0]));
+    Eigen::Map<Eigen::Matrix<double, k2, k2>> moments(acc);
     Eigen::Map<Eigen::Matrix<double, pp, 3>> rhs(acc + k2 * k2);
-    const auto flat = Eigen::Map<const Eigen::Matrix<double, pp, 1>>(w.data());
-    for (int c = 0; c < 3; ++c) rhs.col(c) += x[c] * flat;
+    if (g == group) {
+      moments.noalias() += mu * mv.transpose();
+      rhs.noalias() += w * xs;
+    } else {
+      moments.noalias() += mu.leftCols(g) * mv.leftCols(g).transpose();
+      rhs.noalias() += w.leftCols(g) * xs.topRows(g);
+    }
   }
   const BandScatter band(3, n, a, r);
   sums.drain([&](std::size_t cell, const double* acc) {
