@@ -134,7 +134,7 @@ SurfaceClosestPoint surface_newton(const Surface& surface, const Vec3& query, do
     // A step this small is the last (options.final_step). A Newton step inside the domain ends
     // there with the point of the quadratic Taylor model at s (the derivatives in hand), no
     // evaluation: its error is at most |D^3 S| |step|^3 / 6, with the step below final_step of the
-    // domain (1e-5 in the fit: 1e-15 times the third derivatives in domain units), and the model
+    // domain (1e-5 in the fit: 2e-16 times the third derivatives in domain units), and the model
     // decreases along the step (the Hessian is positive definite). Any other last step is tried
     // with the point alone and kept without a further iteration when it does not move away.
     const bool last = std::abs(step_u) <= options.final_step * (hi_u - lo_u) && std::abs(step_v) <= options.final_step * (hi_v - lo_v);
