@@ -5,8 +5,8 @@
 // for every page fault and have transparent huge pages in "madvise" mode: on a 4.8M-face scan
 // `meshfit fit` took 893k faults and 34-41 s without it, 88k faults and 26-28 s with it
 // (docs/performance.md; glibc's own GLIBC_TUNABLES=glibc.malloc.hugetlb=1, which a program cannot
-// set for itself, gave 40k faults and 32 s). A library never replaces the allocator on its own: this file is an object library
-// (meshfit_huge_pages) linked into executables only.
+// set for itself, gave 40k faults and 32 s). A library never replaces the allocator on its own:
+// this file is an object library (meshfit_huge_pages) linked into executables only.
 //
 // The memory still comes from malloc and goes back with free, so memory from either side may be
 // released by the other (C code, Eigen's malloc'd matrices and operator new's blocks all meet in

@@ -312,22 +312,22 @@ void accumulate_patch_moments(const UniformBasis& basis, const CubicMoments& tab
   Eigen::Matrix<double, k2, group> mu, mv;
   Eigen::Matrix<double, pp, group> w;
   Eigen::Matrix<double, group, 3> xs;
-  std::array<std::int32_t, group> cells{};
   for (std::size_t k = begin; k < end;) {
-    int g = 0;
+    int g = 0, group_cell = 0;  // the group's cell: its first point's
     for (; g < group && k < end; ++g, ++k) {
       const Vec2& uv = points.patch_uv[k];
       double tu, tv;
       const int qu = basis.locate(uv.x(), tu), qv = basis.locate(uv.y(), tv);
-      cells[static_cast<std::size_t>(g)] = qu * spans + qv;
-      if (g > 0 && cells[static_cast<std::size_t>(g)] != cells[0]) break;
+      const int cell = qu * spans + qv;
+      if (g == 0) group_cell = cell;
+      else if (cell != group_cell) break;  // point k starts the next group
       mu(0, g) = 1.0, mv(0, g) = 1.0;
       mu(1, g) = tu - 0.5, mv(1, g) = tv - 0.5;
       for (int e = 2; e < k2; ++e) mu(e, g) = mu(e - 1, g) * mu(1, g), mv(e, g) = mv(e - 1, g) * mv(1, g);
       Eigen::Map<Eigen::Matrix4d>(w.col(g).data()).noalias() = mu.col(g).head<p1>() * mv.col(g).head<p1>().transpose();
       xs.row(g) = points.patch_positions[k].transpose();
     }
-    double* acc = sums.at(static_cast<std::size_t>(cells[0]));
+    double* acc = sums.at(static_cast<std::size_t>(group_cell));
     Eigen::Map<Eigen::Matrix<double, k2, k2>> moments(acc);
     Eigen::Map<Eigen::Matrix<double, pp, 3>> rhs(acc + k2 * k2);
     if (g == group) {
