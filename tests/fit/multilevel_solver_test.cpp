@@ -111,7 +111,10 @@ TEST(MultilevelSolver, small_systems_are_solved_directly_from_either_start) {
   EXPECT_EQ(solver.levels(), 1);
   const Eigen::MatrixX2d b = Eigen::MatrixX2d::Random(a.rows(), 2);
   for (const auto start : {MultilevelSolver::Start::given, MultilevelSolver::Start::nested}) {
-    Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(a.rows(), 2);
+    // The nested start does not read x: NaN there would stay in a solve that started from it.
+    Eigen::MatrixX2d x = start == MultilevelSolver::Start::nested
+                             ? Eigen::MatrixX2d::Constant(a.rows(), 2, std::numeric_limits<double>::quiet_NaN())
+                             : Eigen::MatrixX2d::Zero(a.rows(), 2);
     ASSERT_TRUE(solver.solve(b, x, 1e-12, start));
     EXPECT_LT((x - direct_solve(a, b)).norm(), 1e-10 * x.norm());
   }
