@@ -144,7 +144,7 @@ TEST(UniformSurface, a_small_last_step_ends_at_the_same_point_without_an_evaluat
       const SurfaceClosestPoint b = detail::surface_newton(checked, q, u0, v0, full);
       // Then the parameters are those of the checked iteration to its tolerance, and the point is
       // the surface's and the distance the checked one to the model's error (|D^3 S| |step|^3 / 6,
-      // 1.6e-14 at most here, on a surface of size 1)
+      // over 1e-14 at some of these queries, on a surface of size 1)
       EXPECT_NEAR(a.u, exact.u, 1e-9);
       EXPECT_NEAR(a.v, exact.v, 1e-9);
       EXPECT_LT((a.point - s.evaluate(a.u, a.v)).norm(), 1e-13);

@@ -51,9 +51,9 @@ class MultilevelSolver {
     given,   //!< from x as passed
     //! From the nested-iteration (full multigrid) guess, x as passed unread: b restricted to each
     //! level, the coarsest solved exactly, each finer level started from the prolonged solution of
-    //! the one below and corrected by one cycle; about two cycles' work (4.5 M instructions a
-    //! column on issue 6's benchmark patch, a cycle 2 M; a BiCGSTAB iteration is two cycles). A
-    //! solve to 1e-5 there then takes 3 iterations, against 4 from a zero start. Its error is
+    //! the one below and corrected by one cycle. On issue 6's benchmark patch it takes 9 M
+    //! instructions a column of the 42 M of the column's whole solve (callgrind), and a solve to
+    //! 1e-5 from it 3 BiCGSTAB iterations, against 4 from a zero start. Its error is
     //! smooth, and larger than a zero start's at the same residual (parametrize.cpp).
     nested,
   };
