@@ -302,7 +302,7 @@ struct MultilevelSolver::Hierarchy {
   void cycle(std::size_t l, const View& r, View& z, double* work, double* product = nullptr) const {
     const Level& lv = levels[l];
     if (l + 1 == levels.size()) {
-      z = coarsest.solve(Vector(r));
+      z = coarsest.solve(r);
       if (product) View(product, z.size()).noalias() = lv.a * z;
       return;
     }
@@ -378,7 +378,7 @@ struct MultilevelSolver::Hierarchy {
     auto view = [&](double* at, std::size_t l) { return View(at, levels[l].a.rows()); };
     {
       View xc = view(xl[n_levels - 1], n_levels - 1);
-      xc = coarsest.solve(Vector(Eigen::Map<const Vector>(bl[n_levels - 1], levels.back().a.rows())));
+      xc = coarsest.solve(Eigen::Map<const Vector>(bl[n_levels - 1], levels.back().a.rows()));
     }
     for (std::size_t l = n_levels - 1; l-- > 0;) {
       const Level& lv = levels[l];
