@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
+#include <numeric>
 #include <random>
 
 #include <Eigen/SparseLU>
@@ -64,6 +66,34 @@ TEST(MultilevelSolver, solves_a_large_non_symmetric_mesh_laplacian_to_the_tolera
   for (int c = 0; c < 2; ++c) EXPECT_LE((b.col(c) - a * x.col(c)).norm(), 1e-10 * b.col(c).norm());
   EXPECT_LT((x - direct_solve(a, b)).norm(), 1e-7 * x.norm());
   EXPECT_LE(solver.last_iterations(), 30);
+}
+
+TEST(MultilevelSolver, solves_any_order_of_the_unknowns) {
+  // Given a 90 x 90 grid Laplacian with its unknowns reordered so that grid neighbours sit half the
+  // matrix apart (even grid positions first, then odd: the rows that the sweeps take as one step
+  // are neighbours almost everywhere) and also in a random order
+  const Matrix grid = grid_laplacian(90, 7, 0.3);
+  const auto n = static_cast<int>(grid.rows());
+  std::vector<int> interleaved(static_cast<std::size_t>(n)), shuffled(static_cast<std::size_t>(n));
+  for (int g = 0; g < n; ++g) interleaved[static_cast<std::size_t>(g)] = g % 2 == 0 ? g / 2 : (n + 1) / 2 + g / 2;
+  std::iota(shuffled.begin(), shuffled.end(), 0);
+  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(8));
+  for (const std::vector<int>& order : {interleaved, shuffled}) {
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm(n);
+    for (int g = 0; g < n; ++g) perm.indices()[g] = order[static_cast<std::size_t>(g)];
+    const Eigen::SparseMatrix<double> permuted = perm * Eigen::SparseMatrix<double>(grid) * perm.transpose();
+    const Matrix a(permuted);
+    const Eigen::MatrixX2d b = Eigen::MatrixX2d::Random(n, 2);
+    const MultilevelSolver solver(a);
+    // When it is solved to 1e-10 from zero and from the nested start
+    for (const auto start : {MultilevelSolver::Start::given, MultilevelSolver::Start::nested}) {
+      Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(n, 2);
+      ASSERT_TRUE(solver.solve(b, x, 1e-10, start));
+      // Then the solution is the direct one, in a few iterations
+      EXPECT_LT((x - direct_solve(a, b)).norm(), 1e-7 * x.norm());
+      EXPECT_LE(solver.last_iterations(), 30);
+    }
+  }
 }
 
 TEST(MultilevelSolver, continues_from_a_loose_solution_to_a_tight_one) {

@@ -22,18 +22,78 @@ namespace meshfit {
 namespace {
 
 using Matrix = MultilevelSolver::Matrix;
-using Vector = Eigen::VectorXd;
 
 struct Level {
+  //! The level's matrix as built; kept at the finest level only (MultilevelSolver::matrix), the
+  //! coarser ones are emptied once the next level is built from them.
   Matrix a;
-  Vector inv_diagonal;
-  //! Per row, the end of its entries left of the diagonal and the start of those right of it (rows
-  //! are sorted), so that the sweeps skip the diagonal without a test per entry.
-  std::vector<int> lower_end, upper_begin;
+  std::int32_t n = 0;  //!< unknowns
+  //! The sweep layout of A's off-diagonal entries: row i's at [outer[i], outer[i + 1]), first
+  //! those whose unknown comes before i in the sweep order (to split[i]), then those after it.
+  std::vector<int> outer, split;
+  std::vector<std::int32_t> inner;
+  std::vector<double> value, diagonal, inv_diagonal;
+  //! The sweep order: rows [0, half) and [half, n) in alternation, k then half + k for k = 0, 1,
+  //! ... (forward) and the reverse (backward). Two rows apart in the matrix are two dependency
+  //! chains that the processor overlaps, where a sweep in the natural order waits for each row's
+  //! result before the next (docs/performance.md).
+  std::int32_t half = 0;
+  //! Per step k: rows k and half + k are neighbours, so they are swept one after the other.
+  std::vector<char> coupled;
   std::int32_t n_coarse = 0;  //!< unknowns of the next level (0 at the coarsest)
   //! Smoothed-aggregation prolongation P (the restriction P^T is applied from it, by rows).
   Matrix prolong;
 };
+
+//! The sweep layout of l.a (its rows' entries by position in the sweep order, the diagonal apart);
+//! returns false when a diagonal entry is zero, missing or not finite.
+bool build_sweep_layout(Level& l) {
+  const Matrix& a = l.a;
+  const auto n = static_cast<std::int32_t>(a.rows());
+  l.n = n;
+  l.half = (n + 1) / 2;
+  auto position = [&](std::int32_t i) { return i < l.half ? 2 * i : 2 * (i - l.half) + 1; };
+  const int* a_outer = a.outerIndexPtr();
+  const int* a_inner = a.innerIndexPtr();
+  const double* a_value = a.valuePtr();
+  l.outer.assign(static_cast<std::size_t>(n) + 1, 0);
+  l.split.resize(static_cast<std::size_t>(n));
+  l.diagonal.assign(static_cast<std::size_t>(n), 0.0);
+  l.inv_diagonal.resize(static_cast<std::size_t>(n));
+  l.inner.resize(static_cast<std::size_t>(a.nonZeros()));
+  l.value.resize(l.inner.size());
+  l.coupled.assign(static_cast<std::size_t>(l.half), 0);
+  bool ok = true;
+  int at = 0;
+  for (std::int32_t i = 0; i < n; ++i) {
+    l.outer[static_cast<std::size_t>(i)] = at;
+    const std::int32_t pi = position(i);
+    // Two passes over the row: the entries before i in the sweep order, then those after.
+    for (int pass = 0; pass < 2; ++pass) {
+      if (pass == 1) l.split[static_cast<std::size_t>(i)] = at;
+      for (int e = a_outer[i]; e < a_outer[i + 1]; ++e) {
+        const std::int32_t c = a_inner[e];
+        if (c == i) {
+          if (pass == 0) l.diagonal[static_cast<std::size_t>(i)] += a_value[e];
+          continue;
+        }
+        if ((position(c) < pi) != (pass == 0)) continue;
+        l.inner[static_cast<std::size_t>(at)] = c;
+        l.value[static_cast<std::size_t>(at)] = a_value[e];
+        ++at;
+        // One step's two rows (k, half + k) meet: swept one after the other.
+        if ((position(c) ^ pi) == 1) l.coupled[static_cast<std::size_t>(std::min(c, i))] = 1;
+      }
+    }
+    const double d = l.diagonal[static_cast<std::size_t>(i)];
+    if (d == 0 || !std::isfinite(d)) ok = false;
+    l.inv_diagonal[static_cast<std::size_t>(i)] = 1.0 / d;
+  }
+  l.outer[static_cast<std::size_t>(n)] = at;
+  l.inner.resize(static_cast<std::size_t>(at));
+  l.value.resize(static_cast<std::size_t>(at));
+  return ok;
+}
 
 //! An empty compressed row-major matrix whose index arrays the caller fills: outer[0] = 0, and
 //! storage for `capacity` entries (resizeNonZeros to the final count when done).
@@ -76,7 +136,7 @@ std::vector<std::int32_t> aggregate(const Matrix& a, std::int32_t& n_aggregates)
 //! P = (I - w D^-1 A) P0, w = 2/3, P0 the aggregates' indicator, written row by row: row i holds
 //! agg[i] with 1 and agg[j] with -w a_ij / a_ii for each entry of A's row, those of one aggregate
 //! summed in that order (as a triplet list would sum them).
-Matrix smoothed_prolongation(const Matrix& a, const Vector& inv_diagonal, const std::vector<std::int32_t>& agg,
+Matrix smoothed_prolongation(const Matrix& a, const std::vector<double>& inv_diagonal, const std::vector<std::int32_t>& agg,
                              std::int32_t n_coarse) {
   constexpr double w = 2.0 / 3.0;
   const Eigen::Index n = a.rows();
@@ -95,7 +155,7 @@ Matrix smoothed_prolongation(const Matrix& a, const Vector& inv_diagonal, const 
     for (int e = outer[i], k = 1; e < outer[i + 1]; ++e, ++k) {
       int q = k;
       const int col = agg[static_cast<std::size_t>(inner[e])];
-      const double v = -w * inv_diagonal[i] * value[e];
+      const double v = -w * inv_diagonal[static_cast<std::size_t>(i)] * value[e];
       for (; q > 0 && p_inner[q - 1] > col; --q) p_inner[q] = p_inner[q - 1], p_value[q] = p_value[q - 1];
       p_inner[q] = col;
       p_value[q] = v;
@@ -224,50 +284,98 @@ Matrix galerkin_product(const Matrix& a, const Matrix& p) {
   return c;
 }
 
-//! A vector of the solve's scratch memory.
-using View = Eigen::Map<Vector>;
+//! The solve's vectors hold both columns side by side: unknown i's pair (column 0, column 1) at
+//! 2i and 2i + 1, so that one pass over a matrix's entries serves both (one two-wide multiply-add
+//! per entry).
+using Pair = Eigen::Array2d;
+inline Pair pair_at(const double* v, std::int32_t i) { return Eigen::Map<const Pair>(v + 2 * static_cast<std::ptrdiff_t>(i)); }
+inline void set_pair(double* v, std::int32_t i, const Pair& p) { Eigen::Map<Pair>(v + 2 * static_cast<std::ptrdiff_t>(i)) = p; }
 
-//! One backward Gauss-Seidel sweep on A z = r. With `product`, also A z of the swept z: row i's
-//! r_i minus its terms left of the diagonal (still the old z) is kept during the sweep, and A z is
-//! that plus the same terms with the new z, so a pass over the left half of each row instead of a
-//! product with A (the BiCGSTAB iteration's products, to rounding).
-void gauss_seidel_backward(const Level& l, const View& r, View& z, double* product) {
-  const Eigen::Index n = l.a.rows();
-  const int* outer = l.a.outerIndexPtr();
-  const int* inner = l.a.innerIndexPtr();
-  const double* value = l.a.valuePtr();
-  const int* lower_end = l.lower_end.data();
-  const int* upper_begin = l.upper_begin.data();
-  double* zp = z.data();
-  for (Eigen::Index i = n - 1; i >= 0; --i) {
-    double s = r[i];
-    for (int e = outer[i]; e < lower_end[i]; ++e) s -= value[e] * zp[inner[e]];
-    if (product) product[i] = s;
-    for (int e = upper_begin[i]; e < outer[i + 1]; ++e) s -= value[e] * zp[inner[e]];
-    zp[i] = s * l.inv_diagonal[i];
+//! A level's sweep layout as plain pointers, copied into the functions that use it: the pair
+//! stores may alias anything (Eigen's packet stores), which would have the compiler reload every
+//! member of the level after each store.
+struct Rows {
+  std::int32_t n, half;
+  const int* outer;
+  const int* split;
+  const std::int32_t* inner;
+  const double* value;
+  const double* diagonal;
+  const double* inv;
+  const char* coupled;
+  explicit Rows(const Level& l)
+      : n(l.n), half(l.half), outer(l.outer.data()), split(l.split.data()), inner(l.inner.data()), value(l.value.data()),
+        diagonal(l.diagonal.data()), inv(l.inv_diagonal.data()), coupled(l.coupled.data()) {}
+  //! s minus the entries [begin, end) times z.
+  Pair minus(int begin, int end, const double* z, Pair s) const {
+    for (int e = begin; e < end; ++e) s -= value[e] * pair_at(z, inner[e]);
+    return s;
   }
-  if (!product) return;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double s = product[i];
-    for (int e = outer[i]; e < lower_end[i]; ++e) s += value[e] * zp[inner[e]];
-    product[i] = s;
+  //! s plus the entries [begin, end) times z.
+  Pair plus(int begin, int end, const double* z, Pair s) const {
+    for (int e = begin; e < end; ++e) s += value[e] * pair_at(z, inner[e]);
+    return s;
+  }
+};
+
+//! y = b - A x.
+void residual(const Level& l, const double* b, const double* x, double* y) {
+  const Rows a(l);
+  for (std::int32_t i = 0; i < a.n; ++i) set_pair(y, i, a.minus(a.outer[i], a.outer[i + 1], x, pair_at(b, i) - a.diagonal[i] * pair_at(x, i)));
+}
+
+//! y = A x.
+void multiply(const Level& l, const double* x, double* y) {
+  const Rows a(l);
+  for (std::int32_t i = 0; i < a.n; ++i) set_pair(y, i, a.plus(a.outer[i], a.outer[i + 1], x, a.diagonal[i] * pair_at(x, i)));
+}
+
+//! The forward sweep (the sweep order) on A z = r from z = 0 (z need not be cleared): only the
+//! entries before each row meet non-zero values; the same result as a full sweep on a zero z.
+void gauss_seidel_from_zero(const Level& l, const double* r, double* z) {
+  const Rows a(l);
+  for (std::int32_t k = 0; k < a.half; ++k) {
+    const std::int32_t i = k, j = a.half + k;
+    if (j < a.n && !a.coupled[k]) {
+      const Pair s = a.minus(a.outer[i], a.split[i], z, pair_at(r, i));
+      const Pair t = a.minus(a.outer[j], a.split[j], z, pair_at(r, j));
+      set_pair(z, i, s * a.inv[i]);
+      set_pair(z, j, t * a.inv[j]);
+      continue;
+    }
+    set_pair(z, i, a.minus(a.outer[i], a.split[i], z, pair_at(r, i)) * a.inv[i]);
+    if (j < a.n) set_pair(z, j, a.minus(a.outer[j], a.split[j], z, pair_at(r, j)) * a.inv[j]);
   }
 }
 
-//! The forward sweep from z = 0 (z need not be cleared): only the entries left of the diagonal
-//! meet non-zero values; the same result as a full forward sweep on a zero z.
-void gauss_seidel_from_zero(const Level& l, const View& r, View& z) {
-  const Eigen::Index n = l.a.rows();
-  const int* outer = l.a.outerIndexPtr();
-  const int* inner = l.a.innerIndexPtr();
-  const double* value = l.a.valuePtr();
-  const int* lower_end = l.lower_end.data();
-  double* zp = z.data();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double s = r[i];
-    for (int e = outer[i]; e < lower_end[i]; ++e) s -= value[e] * zp[inner[e]];
-    zp[i] = s * l.inv_diagonal[i];
+//! One backward sweep (the reverse of the sweep order) on A z = r. With `product`, also A z of the
+//! swept z: row i's r_i minus its terms before it in the order (still the old z) is kept during the
+//! sweep, and A z is that plus the same terms with the new z, so a pass over those terms instead of
+//! a product with A (the BiCGSTAB iteration's products, to rounding).
+void gauss_seidel_backward(const Level& l, const double* r, double* z, double* product) {
+  const Rows a(l);
+  auto row = [&](std::int32_t i) {
+    const Pair kept = a.minus(a.outer[i], a.split[i], z, pair_at(r, i));
+    if (product) set_pair(product, i, kept);
+    set_pair(z, i, a.minus(a.split[i], a.outer[i + 1], z, kept) * a.inv[i]);
+  };
+  for (std::int32_t k = a.half; k-- > 0;) {
+    const std::int32_t i = k, j = a.half + k;
+    if (j < a.n && !a.coupled[k]) {
+      const Pair kj = a.minus(a.outer[j], a.split[j], z, pair_at(r, j));
+      const Pair ki = a.minus(a.outer[i], a.split[i], z, pair_at(r, i));
+      if (product) set_pair(product, j, kj), set_pair(product, i, ki);
+      const Pair t = a.minus(a.split[j], a.outer[j + 1], z, kj);
+      const Pair s = a.minus(a.split[i], a.outer[i + 1], z, ki);
+      set_pair(z, j, t * a.inv[j]);
+      set_pair(z, i, s * a.inv[i]);
+      continue;
+    }
+    if (j < a.n) row(j);
+    row(i);
   }
+  if (!product) return;
+  for (std::int32_t i = 0; i < a.n; ++i) set_pair(product, i, a.plus(a.outer[i], a.split[i], z, pair_at(product, i)));
 }
 
 //! Scratch memory of this thread's solves, kept for the next solve (up to `kept_scratch` doubles):
@@ -287,67 +395,83 @@ struct MultilevelSolver::Hierarchy {
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> coarsest;
   bool ok = true;
 
+  //! z = A^-1 r at the coarsest level, both columns.
+  void solve_coarsest(const double* r, double* z) const {
+    const auto n = static_cast<Eigen::Index>(levels.back().n);
+    using Pairs = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+    const Eigen::MatrixX2d rhs = Eigen::Map<const Pairs>(r, n, 2);
+    const Eigen::MatrixX2d solution = coarsest.solve(rhs);
+    Eigen::Map<Pairs>(z, n, 2) = solution;
+  }
+
   //! Doubles of a cycle's scratch: per level, the coarse right-hand side and correction and the
-  //! second visit's.
+  //! second visit's, two columns each.
   std::size_t cycle_scratch() const {
     std::size_t total = 0;
-    for (std::size_t l = 0; l + 1 < levels.size(); ++l) total += 4 * static_cast<std::size_t>(levels[l].n_coarse);
+    for (std::size_t l = 0; l + 1 < levels.size(); ++l) total += 8 * static_cast<std::size_t>(levels[l].n_coarse);
     return total;
   }
 
-  //! z = W-cycle approximation of A_l^{-1} r, using `work` (cycle_scratch() doubles from level l
-  //! on): the next level is visited twice unless it is the coarsest (solved exactly), which on the
-  //! issue benchmark's patch took BiCGSTAB from 8 to 6 iterations for 5 % fewer instructions.
-  //! With `product` (A_l's rows), also A_l z there.
-  void cycle(std::size_t l, const View& r, View& z, double* work, double* product = nullptr) const {
+  //! z = W-cycle approximation of A_l^{-1} r (both columns), using `work` (cycle_scratch() doubles
+  //! from level l on): the next level is visited twice unless it is the coarsest (solved exactly),
+  //! which on the issue benchmark's patch took BiCGSTAB from 8 to 6 iterations for 5 % fewer
+  //! instructions. With `product`, also A_l z there.
+  void cycle(std::size_t l, const double* r, double* z, double* work, double* product = nullptr) const {
     const Level& lv = levels[l];
     if (l + 1 == levels.size()) {
-      z = coarsest.solve(r);
-      if (product) View(product, z.size()).noalias() = lv.a * z;
+      solve_coarsest(r, z);
+      if (product) multiply(lv, z, product);
       return;
     }
     gauss_seidel_from_zero(lv, r, z);
     // Coarse right-hand side P^T (r - A z), the residual's rows scattered through P's rows. After
-    // the sweep from zero, row i's entries left of the diagonal and the diagonal cancel r_i (to
-    // rounding), so the residual is minus the entries right of it times z: half the row.
+    // the sweep from zero, row i's entries before it and the diagonal cancel r_i (to rounding), so
+    // the residual is minus the entries after it times z: half the row.
     const auto nc = static_cast<std::size_t>(lv.n_coarse);
-    View rc(work, lv.n_coarse), zc(work + nc, lv.n_coarse);
-    rc.setZero();
+    double* rc = work;
+    double* zc = work + 2 * nc;
+    std::fill_n(rc, 2 * nc, 0.0);
     {
-      const int* outer = lv.a.outerIndexPtr();
-      const int* inner = lv.a.innerIndexPtr();
-      const double* value = lv.a.valuePtr();
-      const int* upper_begin = lv.upper_begin.data();
       const int* p_outer = lv.prolong.outerIndexPtr();
       const int* p_inner = lv.prolong.innerIndexPtr();
       const double* p_value = lv.prolong.valuePtr();
-      const double* zp = z.data();
-      double* rcp = rc.data();
-      for (Eigen::Index i = 0; i < lv.a.rows(); ++i) {
-        double s = 0;
-        for (int e = upper_begin[i]; e < outer[i + 1]; ++e) s += value[e] * zp[inner[e]];
-        const double res = -s;
-        for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) rcp[p_inner[e]] += p_value[e] * res;
+      const Rows a(lv);
+      for (std::int32_t i = 0; i < a.n; ++i) {
+        const Pair res = a.minus(a.split[i], a.outer[i + 1], z, Pair::Zero());
+        for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) set_pair(rc, p_inner[e], pair_at(rc, p_inner[e]) + p_value[e] * res);
       }
     }
-    double* next = work + 4 * nc;
+    double* next = work + 8 * nc;
     cycle(l + 1, rc, zc, next);
     if (l + 2 < levels.size()) {
-      View rc2(work + 2 * nc, lv.n_coarse), zc2(work + 3 * nc, lv.n_coarse);
-      rc2 = rc;
-      rc2.noalias() -= levels[l + 1].a * zc;
+      double* rc2 = work + 4 * nc;
+      double* zc2 = work + 6 * nc;
+      residual(levels[l + 1], rc, zc, rc2);
       cycle(l + 1, rc2, zc2, next);
-      zc += zc2;
+      for (std::size_t k = 0; k < 2 * nc; ++k) zc[k] += zc2[k];
     }
-    z.noalias() += lv.prolong * zc;
+    prolong_add(lv, zc, z);
     gauss_seidel_backward(lv, r, z, product);
   }
 
+  //! z += P zc at level l.
+  static void prolong_add(const Level& lv, const double* zc, double* z) {
+    const int* p_outer = lv.prolong.outerIndexPtr();
+    const int* p_inner = lv.prolong.innerIndexPtr();
+    const double* p_value = lv.prolong.valuePtr();
+    const std::int32_t n = lv.n;
+    for (std::int32_t i = 0; i < n; ++i) {
+      Pair s = pair_at(z, i);
+      for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) s += p_value[e] * pair_at(zc, p_inner[e]);
+      set_pair(z, i, s);
+    }
+  }
+
   //! Doubles of nested_start's scratch: per level below the finest, its right-hand side, start,
-  //! residual and correction.
+  //! residual and correction, two columns each.
   std::size_t nested_scratch() const {
     std::size_t total = 0;
-    for (std::size_t l = 1; l < levels.size(); ++l) total += 4 * static_cast<std::size_t>(levels[l].a.rows());
+    for (std::size_t l = 1; l < levels.size(); ++l) total += 8 * static_cast<std::size_t>(levels[l].n);
     return total;
   }
 
@@ -355,96 +479,158 @@ struct MultilevelSolver::Hierarchy {
   //! level by P^T, the coarsest level solved exactly, and each finer level started from the
   //! prolonged solution of the next and corrected by one cycle. r and z are finest-level scratch,
   //! `work` the cycle's, `nested` nested_scratch() doubles.
-  void nested_start(const Vector& b, View& x, View& r, View& z, double* work, double* nested) const {
+  void nested_start(const double* b, double* x, double* r, double* z, double* work, double* nested) const {
     const std::size_t n_levels = levels.size();
     std::vector<const double*> bl(n_levels);
     std::vector<double*> xl(n_levels), rl(n_levels), zl(n_levels), wl(n_levels);
-    bl[0] = b.data(), xl[0] = x.data(), rl[0] = r.data(), zl[0] = z.data(), wl[0] = work;
+    bl[0] = b, xl[0] = x, rl[0] = r, zl[0] = z, wl[0] = work;
     for (std::size_t l = 1; l < n_levels; ++l) {
-      const std::size_t n = static_cast<std::size_t>(levels[l].a.rows());
+      const auto n = 2 * static_cast<std::size_t>(levels[l].n);
       double* restricted = nested;
       bl[l] = restricted, xl[l] = nested + n, rl[l] = nested + 2 * n, zl[l] = nested + 3 * n;
       nested += 4 * n;
-      wl[l] = wl[l - 1] + 4 * static_cast<std::size_t>(levels[l - 1].n_coarse);
+      wl[l] = wl[l - 1] + 8 * static_cast<std::size_t>(levels[l - 1].n_coarse);
       // b_l = P^T b_{l-1}, scattered through P's rows.
       const Level& fine = levels[l - 1];
       std::fill_n(restricted, n, 0.0);
       const int* p_outer = fine.prolong.outerIndexPtr();
       const int* p_inner = fine.prolong.innerIndexPtr();
       const double* p_value = fine.prolong.valuePtr();
-      for (Eigen::Index i = 0; i < fine.a.rows(); ++i)
-        for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) restricted[p_inner[e]] += p_value[e] * bl[l - 1][i];
+      const std::int32_t n_fine = fine.n;
+      for (std::int32_t i = 0; i < n_fine; ++i) {
+        const Pair bi = pair_at(bl[l - 1], i);
+        for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) set_pair(restricted, p_inner[e], pair_at(restricted, p_inner[e]) + p_value[e] * bi);
+      }
     }
-    auto view = [&](double* at, std::size_t l) { return View(at, levels[l].a.rows()); };
-    {
-      View xc = view(xl[n_levels - 1], n_levels - 1);
-      xc = coarsest.solve(Eigen::Map<const Vector>(bl[n_levels - 1], levels.back().a.rows()));
-    }
+    solve_coarsest(bl[n_levels - 1], xl[n_levels - 1]);
     for (std::size_t l = n_levels - 1; l-- > 0;) {
       const Level& lv = levels[l];
-      View xf = view(xl[l], l), rf = view(rl[l], l), zf = view(zl[l], l);
-      xf.noalias() = lv.prolong * view(xl[l + 1], l + 1);
-      rf = Eigen::Map<const Vector>(bl[l], lv.a.rows());
-      rf.noalias() -= lv.a * xf;
-      cycle(l, rf, zf, wl[l]);
-      xf += zf;
+      std::fill_n(xl[l], 2 * static_cast<std::size_t>(lv.n), 0.0);
+      prolong_add(lv, xl[l + 1], xl[l]);
+      residual(lv, bl[l], xl[l], rl[l]);
+      cycle(l, rl[l], zl[l], wl[l]);
+      for (std::size_t k = 0; k < 2 * static_cast<std::size_t>(lv.n); ++k) xl[l][k] += zl[l][k];
     }
   }
 
-  //! BiCGSTAB (right-preconditioned by the cycle) on A x = b from the given x (from nested_start's
-  //! when `nested`) until |b - A x| <= goal; returns the iterations taken. \pre no solve is running
-  //! on this thread.
-  int solve_column(const Vector& b, Vector& x, double goal, int max_iterations, bool nested) const;
+  //! BiCGSTAB (right-preconditioned by the cycle) on A x = b for both columns at once (each with
+  //! its own scalars), from the given x (from nested_start's when `nested`), until |b - A x| <=
+  //! goal in each; b and x hold the columns side by side. Returns each column's iterations. A
+  //! column that is done (or breaks down) keeps its x: its lanes of r and the search vectors are
+  //! zeroed and its step lengths are 0, so that the other column's passes leave it exactly as it
+  //! is. \pre no solve is running on this thread.
+  std::array<int, 2> solve_both(const double* b, double* x, std::array<double, 2> goal, int max_iterations, bool nested) const;
 };
 
-int MultilevelSolver::Hierarchy::solve_column(const Vector& b, Vector& x, double goal, int max_iterations, bool nested) const {
-  const Matrix& a = levels.front().a;
-  const Eigen::Index n = a.rows();
+std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, double* x, std::array<double, 2> goal, int max_iterations,
+                                                           bool nested) const {
+  const std::int32_t n = levels.front().n;
+  const std::size_t n2 = 2 * static_cast<std::size_t>(n);
   // Scratch: x, r (s in place), r0, p, v, y (z in place), t, then the cycle's.
   std::vector<double>& memory = scratch();
-  const std::size_t need = 7 * static_cast<std::size_t>(n) + cycle_scratch() + (nested ? nested_scratch() : 0);
+  const std::size_t need = 7 * n2 + cycle_scratch() + (nested ? nested_scratch() : 0);
   if (memory.size() < need) memory = std::vector<double>(need);
-  double* at = memory.data();
-  auto take = [&] {
-    View m(at, n);
-    at += n;
-    return m;
-  };
-  View xb = take(), r = take(), r0 = take(), p = take(), v = take(), y = take(), t = take();
-  double* work = at;
+  double* xb = memory.data();
+  double* r = xb + n2;
+  double* r0 = r + n2;
+  double* p = r0 + n2;
+  double* v = p + n2;
+  double* y = v + n2;
+  double* t = y + n2;
+  double* work = t + n2;
   if (nested) nested_start(b, xb, r0, y, work, work + cycle_scratch());
-  else xb = x;
-  r = b;
-  r.noalias() -= a * xb;
-  r0 = r;
-  p.setZero();
-  v.setZero();
-  double rho = 1, alpha = 1, omega = 1;
-  int it = 0;
-  for (bool active = r.norm() > goal; it < max_iterations && active; ++it) {
-    const double rho_next = r0.dot(r);
-    if (rho_next == 0 || omega == 0) break;
-    const double beta = (rho_next / rho) * (alpha / omega);
-    rho = rho_next;
-    p = r + beta * (p - omega * v);
-    cycle(0, p, y, work, v.data());  // and v = A y
-    const double r0v = r0.dot(v);
-    if (r0v == 0) break;
-    alpha = rho / r0v;
-    // s = r - alpha v, kept in r.
-    r -= alpha * v;
-    xb += alpha * y;
-    if (r.norm() <= goal) break;
-    cycle(0, r, y, work, t.data());  // z = M s, kept in y, and t = A z
-    const double tt = t.squaredNorm();
-    omega = tt > 0 ? t.dot(r) / tt : 0.0;
-    xb += omega * y;
-    r -= omega * t;
-    active = r.norm() > goal;
+  else std::copy_n(x, n2, xb);
+  residual(levels.front(), b, xb, r);
+  std::copy_n(r, n2, r0);
+  std::fill_n(p, n2, 0.0);
+  std::fill_n(v, n2, 0.0);
+  // Per column: the sums of the two lanes of a dot product.
+  auto dot = [&](const double* u, const double* w) {
+    Pair s = Pair::Zero();
+    for (std::int32_t i = 0; i < n; ++i) s += pair_at(u, i) * pair_at(w, i);
+    return s;
+  };
+  std::array<bool, 2> live{};
+  std::array<int, 2> iterations{1, 1};
+  // A column done: its lanes of the iteration's vectors are zeroed (x is kept).
+  auto finish = [&](int c, int count) {
+    live[static_cast<std::size_t>(c)] = false;
+    iterations[static_cast<std::size_t>(c)] = count;
+    for (double* u : {r, p, v, t})
+      for (std::size_t i = static_cast<std::size_t>(c); i < n2; i += 2) u[i] = 0.0;
+  };
+  {
+    const Pair rr = dot(r, r);
+    for (int c = 0; c < 2; ++c) {
+      live[static_cast<std::size_t>(c)] = true;
+      if (!(std::sqrt(rr[c]) > goal[static_cast<std::size_t>(c)])) finish(c, 1);
+    }
   }
-  if (xb.allFinite()) x = xb;
+  Pair rho = Pair::Ones(), alpha = Pair::Ones(), omega = Pair::Ones();
+  for (int it = 0; it < max_iterations && (live[0] || live[1]); ++it) {
+    const Pair rho_next = dot(r0, r);
+    Pair beta = Pair::Zero();
+    for (int c = 0; c < 2; ++c) {
+      if (!live[static_cast<std::size_t>(c)]) continue;
+      if (rho_next[c] == 0 || omega[c] == 0) {
+        finish(c, it + 1);
+        continue;
+      }
+      beta[c] = (rho_next[c] / rho[c]) * (alpha[c] / omega[c]);
+      rho[c] = rho_next[c];
+    }
+    if (!live[0] && !live[1]) break;
+    for (std::int32_t i = 0; i < n; ++i) set_pair(p, i, pair_at(r, i) + beta * (pair_at(p, i) - omega * pair_at(v, i)));
+    cycle(0, p, y, work, v);  // and v = A y
+    const Pair r0v = dot(r0, v);
+    Pair step = Pair::Zero();
+    for (int c = 0; c < 2; ++c) {
+      if (!live[static_cast<std::size_t>(c)]) continue;
+      if (r0v[c] == 0) {
+        finish(c, it + 1);
+        continue;
+      }
+      alpha[c] = rho[c] / r0v[c];
+      step[c] = alpha[c];
+    }
+    // s = r - alpha v, kept in r.
+    for (std::int32_t i = 0; i < n; ++i) {
+      set_pair(r, i, pair_at(r, i) - step * pair_at(v, i));
+      set_pair(xb, i, pair_at(xb, i) + step * pair_at(y, i));
+    }
+    {
+      const Pair ss = dot(r, r);
+      for (int c = 0; c < 2; ++c)
+        if (live[static_cast<std::size_t>(c)] && std::sqrt(ss[c]) <= goal[static_cast<std::size_t>(c)]) finish(c, it + 1);
+    }
+    if (!live[0] && !live[1]) break;
+    cycle(0, r, y, work, t);  // z = M s, kept in y, and t = A z
+    const Pair tt = dot(t, t), tr = dot(t, r);
+    step = Pair::Zero();
+    for (int c = 0; c < 2; ++c) {
+      if (!live[static_cast<std::size_t>(c)]) continue;
+      omega[c] = tt[c] > 0 ? tr[c] / tt[c] : 0.0;
+      step[c] = omega[c];
+    }
+    for (std::int32_t i = 0; i < n; ++i) {
+      set_pair(xb, i, pair_at(xb, i) + step * pair_at(y, i));
+      set_pair(r, i, pair_at(r, i) - step * pair_at(t, i));
+    }
+    const Pair rr = dot(r, r);
+    for (int c = 0; c < 2; ++c)
+      if (live[static_cast<std::size_t>(c)] && !(std::sqrt(rr[c]) > goal[static_cast<std::size_t>(c)])) finish(c, it + 2);
+  }
+  for (int c = 0; c < 2; ++c)
+    if (live[static_cast<std::size_t>(c)]) iterations[static_cast<std::size_t>(c)] = max_iterations + 1;
+  // Each column's last finite iterate (or its start).
+  for (std::size_t c = 0; c < 2; ++c) {
+    bool finite = true;
+    for (std::size_t i = c; i < n2; i += 2) finite = finite && std::isfinite(xb[i]);
+    if (finite)
+      for (std::size_t i = c; i < n2; i += 2) x[i] = xb[i];
+  }
   if (memory.size() > kept_scratch) std::vector<double>().swap(memory);
-  return it + 1;
+  return iterations;
 }
 
 MultilevelSolver::MultilevelSolver(const Matrix& a, const MultilevelOptions& options) : MultilevelSolver(Matrix(a), options) {}
@@ -458,20 +644,7 @@ MultilevelSolver::MultilevelSolver(Matrix&& a_in, const MultilevelOptions& optio
   for (;;) {
     Level& l = h_->levels.emplace_back();
     l.a.swap(a);
-    l.inv_diagonal = l.a.diagonal();
-    l.lower_end.resize(static_cast<std::size_t>(l.a.rows()));
-    l.upper_begin.resize(static_cast<std::size_t>(l.a.rows()));
-    for (Eigen::Index i = 0; i < l.a.rows(); ++i) {
-      const int* begin = l.a.innerIndexPtr() + l.a.outerIndexPtr()[i];
-      const int* end = l.a.innerIndexPtr() + l.a.outerIndexPtr()[i + 1];
-      const int* d = std::lower_bound(begin, end, static_cast<int>(i));
-      l.lower_end[static_cast<std::size_t>(i)] = static_cast<int>(d - l.a.innerIndexPtr());
-      l.upper_begin[static_cast<std::size_t>(i)] = static_cast<int>(d - l.a.innerIndexPtr()) + (d != end && *d == i ? 1 : 0);
-    }
-    for (Eigen::Index i = 0; i < l.inv_diagonal.size(); ++i) {
-      if (l.inv_diagonal[i] == 0 || !std::isfinite(l.inv_diagonal[i])) h_->ok = false;
-      l.inv_diagonal[i] = 1.0 / l.inv_diagonal[i];
-    }
+    if (!build_sweep_layout(l)) h_->ok = false;
     std::vector<std::int32_t> agg;  // coarse unknown of each unknown; empty: the coarsest level
     if (l.a.rows() > options_.coarsest_size) {
       agg = aggregate(l.a, l.n_coarse);
@@ -488,6 +661,8 @@ MultilevelSolver::MultilevelSolver(Matrix&& a_in, const MultilevelOptions& optio
     Matrix coarse = galerkin_product(l.a, l.prolong);
     a.swap(coarse);
   }
+  // The coarser levels' matrices are in their sweep layouts (and the coarsest's LU) now.
+  for (std::size_t k = 1; k < h_->levels.size(); ++k) Matrix().swap(h_->levels[k].a);
 }
 
 MultilevelSolver::~MultilevelSolver() = default;
@@ -501,18 +676,14 @@ bool MultilevelSolver::solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, dou
   const bool nested = start == Start::nested;
   iterations_ = 0;
   if (!h_->ok) return false;
-  // The two columns are independent solves, run side by side (each the same arithmetic on any
-  // thread count). Isolated: a thread waiting for the other column runs no outside task, which
-  // could start a solve on this thread's scratch.
-  std::array<Vector, 2> column{b.col(0), b.col(1)}, solution{x.col(0), x.col(1)};
-  std::array<double, 2> goal{tolerance * column[0].norm(), tolerance * column[1].norm()};
-  std::array<int, 2> iterations{0, 0};
-  auto run = [&](std::size_t c) { iterations[c] = h_->solve_column(column[c], solution[c], goal[c], options_.max_iterations, nested); };
-  tbb::this_task_arena::isolate([&] { tbb::parallel_invoke([&] { run(0); }, [&] { run(1); }); });
+  // The two columns side by side, one solve on this thread (the same arithmetic on any thread count).
+  const Block bb = b;
+  Block xs = x.rows() == b.rows() ? Block(x) : Block(Block::Zero(b.rows(), 2));
+  const std::array<double, 2> goal{tolerance * b.col(0).norm(), tolerance * b.col(1).norm()};
+  const std::array<int, 2> iterations = h_->solve_both(bb.data(), xs.data(), goal, options_.max_iterations, nested);
   iterations_ = std::max(iterations[0], iterations[1]);
-  // solve_column keeps a column's last finite iterate (or its start).
-  x.col(0) = solution[0];
-  x.col(1) = solution[1];
+  // solve_both keeps a column's last finite iterate (or its start).
+  x = xs;
   const Eigen::MatrixX2d residual = b - h_->levels.front().a * x;
   for (int c = 0; c < 2; ++c)
     if (!(residual.col(c).norm() <= goal[static_cast<std::size_t>(c)] * 1.0001 + 1e-300)) return false;

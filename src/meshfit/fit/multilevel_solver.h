@@ -11,12 +11,16 @@
 //! 141 x 141 grid patch it takes 6 iterations to a residual of 1e-8 (8 with a V-cycle), and the
 //! whole mean-value map with its patch disk 241 M instructions (636 M with the Cholesky-preconditioned
 //! iteration it replaced, 303 M with the first multigrid version; docs/performance.md).
+//! The two columns are one solve on the calling thread: every vector holds both side by side, so
+//! that each pass over a matrix serves both with two-wide arithmetic, and the Gauss-Seidel sweeps
+//! take the rows of the level's two halves in alternation (two independent dependency chains; an
+//! ordering of the sweep, not an approximation of it). On issue 6's patch that solves both columns
+//! on one core in about the time one column took alone (docs/performance.md).
 //! Deterministic whatever the thread count: the set-up builds rows in fixed slots and chunks joined
-//! in order, and the two columns are separate single-threaded solves run side by side. The set-up
-//! writes P and the coarse operators straight into compressed storage (no triplet lists or general
-//! sparse products); the iteration's vectors
-//! live in per-thread scratch memory kept between solves (up to 16 MiB), since fresh pages are
-//! what a solve of this size mostly pays for on a VM.
+//! in order, and the solve runs on one thread. The set-up writes P and the coarse operators
+//! straight into compressed storage (no triplet lists or general sparse products); the iteration's
+//! vectors live in per-thread scratch memory kept between solves (up to 16 MiB), since fresh pages
+//! are what a solve of this size mostly pays for on a VM.
 
 #include <Eigen/Sparse>
 #include <memory>
