@@ -23,6 +23,36 @@ namespace {
 
 using Matrix = MultilevelSolver::Matrix;
 
+//! A sparse matrix's transpose by rows (compressed row storage of P^T for P).
+struct Transpose {
+  std::vector<std::int32_t> outer, inner;
+  std::vector<double> value;
+};
+
+//! P^T by rows, by a counting sort of P's entries by column: fine rows in increasing order within
+//! each coarse row.
+Transpose transpose_of(const MultilevelSolver::Matrix& p) {
+  const auto n = static_cast<std::int32_t>(p.rows());
+  const auto n_coarse = static_cast<std::int32_t>(p.cols());
+  const int* p_outer = p.outerIndexPtr();
+  const int* p_inner = p.innerIndexPtr();
+  const double* p_value = p.valuePtr();
+  Transpose t;
+  t.outer.assign(static_cast<std::size_t>(n_coarse) + 1, 0);
+  t.inner.resize(static_cast<std::size_t>(p.nonZeros()));
+  t.value.resize(t.inner.size());
+  for (int e = 0; e < p_outer[n]; ++e) ++t.outer[static_cast<std::size_t>(p_inner[e]) + 1];
+  for (std::int32_t k = 0; k < n_coarse; ++k) t.outer[static_cast<std::size_t>(k) + 1] += t.outer[static_cast<std::size_t>(k)];
+  std::vector<std::int32_t> fill(t.outer.begin(), t.outer.end() - 1);
+  for (std::int32_t i = 0; i < n; ++i)
+    for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) {
+      const auto at = static_cast<std::size_t>(fill[static_cast<std::size_t>(p_inner[e])]++);
+      t.inner[at] = i;
+      t.value[at] = p_value[e];
+    }
+  return t;
+}
+
 struct Level {
   //! The level's matrix as built; kept at the finest level only (MultilevelSolver::matrix), the
   //! coarser ones are emptied once the next level is built from them.
@@ -41,8 +71,11 @@ struct Level {
   //! Per step k: rows k and half + k are neighbours, so they are swept one after the other.
   std::vector<char> coupled;
   std::int32_t n_coarse = 0;  //!< unknowns of the next level (0 at the coarsest)
-  //! Smoothed-aggregation prolongation P (the restriction P^T is applied from it, by rows).
+  //! Smoothed-aggregation prolongation P.
   Matrix prolong;
+  //! The restriction P^T by rows (each coarse unknown's fine rows in increasing order), so that a
+  //! coarse right-hand side is gathered row by row instead of scattered through P's rows.
+  Transpose restriction;
 };
 
 //! The sweep layout of l.a (its rows' entries by position in the sweep order, the diagonal apart);
@@ -205,27 +238,16 @@ class RowAccumulator {
 };
 
 //! The Galerkin coarse operator P^T A P, one coarse row at a time: row K of P^T A as a sparse row
-//! over the fine unknowns (from P^T's row K, the transpose of P by a counting sort), then times P.
-Matrix galerkin_product(const Matrix& a, const Matrix& p) {
+//! over the fine unknowns (from P^T's row K, `pt`), then times P.
+Matrix galerkin_product(const Matrix& a, const Matrix& p, const Transpose& pt) {
   const auto n = static_cast<std::int32_t>(a.rows());
   const auto n_coarse = static_cast<std::int32_t>(p.cols());
   const int* p_outer = p.outerIndexPtr();
   const int* p_inner = p.innerIndexPtr();
   const double* p_value = p.valuePtr();
-  // P^T by rows: fine rows in increasing order within each coarse row.
-  std::vector<std::int32_t> t_outer(static_cast<std::size_t>(n_coarse) + 1, 0), t_inner(static_cast<std::size_t>(p.nonZeros()));
-  std::vector<double> t_value(t_inner.size());
-  for (int e = 0; e < p_outer[n]; ++e) ++t_outer[static_cast<std::size_t>(p_inner[e]) + 1];
-  for (std::int32_t k = 0; k < n_coarse; ++k) t_outer[static_cast<std::size_t>(k) + 1] += t_outer[static_cast<std::size_t>(k)];
-  {
-    std::vector<std::int32_t> fill(t_outer.begin(), t_outer.end() - 1);
-    for (std::int32_t i = 0; i < n; ++i)
-      for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) {
-        const auto at = static_cast<std::size_t>(fill[static_cast<std::size_t>(p_inner[e])]++);
-        t_inner[at] = i;
-        t_value[at] = p_value[e];
-      }
-  }
+  const std::vector<std::int32_t>& t_outer = pt.outer;
+  const std::vector<std::int32_t>& t_inner = pt.inner;
+  const std::vector<double>& t_value = pt.value;
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
   const double* value = a.valuePtr();
@@ -404,12 +426,16 @@ struct MultilevelSolver::Hierarchy {
     Eigen::Map<Pairs>(z, n, 2) = solution;
   }
 
-  //! Doubles of a cycle's scratch: per level, the coarse right-hand side and correction and the
-  //! second visit's, two columns each.
+  //! Doubles of a cycle's scratch: level_scratch of every level but the coarsest.
   std::size_t cycle_scratch() const {
     std::size_t total = 0;
-    for (std::size_t l = 0; l + 1 < levels.size(); ++l) total += 8 * static_cast<std::size_t>(levels[l].n_coarse);
+    for (std::size_t l = 0; l + 1 < levels.size(); ++l) total += level_scratch(l);
     return total;
+  }
+  //! A cycle's doubles at level l: the fine residual, then the coarse right-hand side and
+  //! correction and the second visit's (two columns each).
+  std::size_t level_scratch(std::size_t l) const {
+    return 2 * static_cast<std::size_t>(levels[l].n) + 8 * static_cast<std::size_t>(levels[l].n_coarse);
   }
 
   //! z = W-cycle approximation of A_l^{-1} r (both columns), using `work` (cycle_scratch() doubles
@@ -424,34 +450,42 @@ struct MultilevelSolver::Hierarchy {
       return;
     }
     gauss_seidel_from_zero(lv, r, z);
-    // Coarse right-hand side P^T (r - A z), the residual's rows scattered through P's rows. After
-    // the sweep from zero, row i's entries before it and the diagonal cancel r_i (to rounding), so
-    // the residual is minus the entries after it times z: half the row.
+    // Coarse right-hand side P^T (r - A z). After the sweep from zero, row i's entries before it
+    // and the diagonal cancel r_i (to rounding), so the residual is minus the entries after it
+    // times z: half the row. Then gathered by P^T's rows.
     const auto nc = static_cast<std::size_t>(lv.n_coarse);
-    double* rc = work;
-    double* zc = work + 2 * nc;
-    std::fill_n(rc, 2 * nc, 0.0);
+    double* res = work;
+    double* rc = res + 2 * static_cast<std::size_t>(lv.n);
+    double* zc = rc + 2 * nc;
     {
-      const int* p_outer = lv.prolong.outerIndexPtr();
-      const int* p_inner = lv.prolong.innerIndexPtr();
-      const double* p_value = lv.prolong.valuePtr();
       const Rows a(lv);
-      for (std::int32_t i = 0; i < a.n; ++i) {
-        const Pair res = a.minus(a.split[i], a.outer[i + 1], z, Pair::Zero());
-        for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) set_pair(rc, p_inner[e], pair_at(rc, p_inner[e]) + p_value[e] * res);
-      }
+      for (std::int32_t i = 0; i < a.n; ++i) set_pair(res, i, a.minus(a.split[i], a.outer[i + 1], z, Pair::Zero()));
     }
-    double* next = work + 8 * nc;
+    restrict_to(lv, res, rc);
+    double* next = work + level_scratch(l);
     cycle(l + 1, rc, zc, next);
     if (l + 2 < levels.size()) {
-      double* rc2 = work + 4 * nc;
-      double* zc2 = work + 6 * nc;
+      double* rc2 = zc + 2 * nc;
+      double* zc2 = rc2 + 2 * nc;
       residual(levels[l + 1], rc, zc, rc2);
       cycle(l + 1, rc2, zc2, next);
       for (std::size_t k = 0; k < 2 * nc; ++k) zc[k] += zc2[k];
     }
     prolong_add(lv, zc, z);
     gauss_seidel_backward(lv, r, z, product);
+  }
+
+  //! rc = P^T f at level l.
+  static void restrict_to(const Level& lv, const double* f, double* rc) {
+    const std::int32_t* outer = lv.restriction.outer.data();
+    const std::int32_t* inner = lv.restriction.inner.data();
+    const double* value = lv.restriction.value.data();
+    const std::int32_t nc = lv.n_coarse;
+    for (std::int32_t k = 0; k < nc; ++k) {
+      Pair s = Pair::Zero();
+      for (std::int32_t e = outer[k]; e < outer[k + 1]; ++e) s += value[e] * pair_at(f, inner[e]);
+      set_pair(rc, k, s);
+    }
   }
 
   //! z += P zc at level l.
@@ -489,18 +523,8 @@ struct MultilevelSolver::Hierarchy {
       double* restricted = nested;
       bl[l] = restricted, xl[l] = nested + n, rl[l] = nested + 2 * n, zl[l] = nested + 3 * n;
       nested += 4 * n;
-      wl[l] = wl[l - 1] + 8 * static_cast<std::size_t>(levels[l - 1].n_coarse);
-      // b_l = P^T b_{l-1}, scattered through P's rows.
-      const Level& fine = levels[l - 1];
-      std::fill_n(restricted, n, 0.0);
-      const int* p_outer = fine.prolong.outerIndexPtr();
-      const int* p_inner = fine.prolong.innerIndexPtr();
-      const double* p_value = fine.prolong.valuePtr();
-      const std::int32_t n_fine = fine.n;
-      for (std::int32_t i = 0; i < n_fine; ++i) {
-        const Pair bi = pair_at(bl[l - 1], i);
-        for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) set_pair(restricted, p_inner[e], pair_at(restricted, p_inner[e]) + p_value[e] * bi);
-      }
+      wl[l] = wl[l - 1] + level_scratch(l - 1);
+      restrict_to(levels[l - 1], bl[l - 1], restricted);  // b_l = P^T b_{l-1}
     }
     solve_coarsest(bl[n_levels - 1], xl[n_levels - 1]);
     for (std::size_t l = n_levels - 1; l-- > 0;) {
@@ -658,7 +682,8 @@ MultilevelSolver::MultilevelSolver(Matrix&& a_in, const MultilevelOptions& optio
     }
     Matrix p = smoothed_prolongation(l.a, l.inv_diagonal, agg, l.n_coarse);
     l.prolong.swap(p);
-    Matrix coarse = galerkin_product(l.a, l.prolong);
+    l.restriction = transpose_of(l.prolong);
+    Matrix coarse = galerkin_product(l.a, l.prolong, l.restriction);
     a.swap(coarse);
   }
   // The coarser levels' matrices are in their sweep layouts (and the coarsest's LU) now.
