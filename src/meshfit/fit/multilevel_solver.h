@@ -55,8 +55,9 @@ class MultilevelSolver {
     given,   //!< from x as passed
     //! From the nested-iteration (full multigrid) guess, x as passed unread: b restricted to each
     //! level, the coarsest solved exactly, each finer level started from the prolonged solution of
-    //! the one below and corrected by one cycle. On issue 6's benchmark patch it takes 9 M
-    //! instructions a column of the 42 M of the column's whole solve (callgrind), and a solve to
+    //! the one below and corrected by one cycle. On issue 6's benchmark patch it took 9 M
+    //! instructions a column of the 42 M of the column's whole solve (callgrind, when each column
+    //! was a solve of its own), and a solve to
     //! 1e-5 from it 3 BiCGSTAB iterations, against 4 from a zero start. Its error is
     //! smooth, and larger than a zero start's at the same residual (parametrize.cpp).
     nested,
@@ -68,7 +69,9 @@ class MultilevelSolver {
   bool solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, double tolerance, Start start = Start::given) const;
 
   int levels() const;
-  const Matrix& matrix() const;  //!< A, as given
+  //! A, each row's entries reordered for the sweeps (the same matrix; not sorted by column within a
+  //! row).
+  const Matrix& matrix() const;
   int last_iterations() const { return iterations_; }  //!< BiCGSTAB iterations of the last solve
 
  private:
