@@ -54,13 +54,15 @@ Transpose transpose_of(const MultilevelSolver::Matrix& p) {
 }
 
 struct Level {
-  //! The level's matrix, each row's entries in the sweep layout once the next level is built from
-  //! it (sweep_layout_in_place): first those whose unknown comes before the row's in the sweep
-  //! order, then the diagonal (at diag[i]), then those after it.
+  //! The level's matrix as built; kept at the finest level only (MultilevelSolver::matrix), the
+  //! coarser ones are emptied once the next level is built from them.
   Matrix a;
   std::int32_t n = 0;  //!< unknowns
-  std::vector<int> diag;
-  std::vector<double> inv_diagonal;
+  //! The sweep layout of A's off-diagonal entries: row i's at [outer[i], outer[i + 1]), first
+  //! those whose unknown comes before i in the sweep order (to split[i]), then those after it.
+  std::vector<int> outer, split;
+  std::vector<std::int32_t> inner;
+  std::vector<double> value, diagonal, inv_diagonal;
   //! The sweep order: rows [0, half) and [half, n) in alternation, k then half + k for k = 0, 1,
   //! ... (forward) and the reverse (backward). Two rows apart in the matrix are two dependency
   //! chains that the processor overlaps, where a sweep in the natural order waits for each row's
@@ -69,77 +71,61 @@ struct Level {
   //! Per step k: rows k and half + k are neighbours, so they are swept one after the other.
   std::vector<char> coupled;
   std::int32_t n_coarse = 0;  //!< unknowns of the next level (0 at the coarsest)
-  //! The restriction P^T by rows (each coarse unknown's fine rows in increasing order), for P the
-  //! smoothed-aggregation prolongation (not kept: both directions use P^T), so that a coarse
-  //! right-hand side is gathered row by row instead of scattered through P's rows.
+  //! Smoothed-aggregation prolongation P.
+  Matrix prolong;
+  //! The restriction P^T by rows (each coarse unknown's fine rows in increasing order), so that a
+  //! coarse right-hand side is gathered row by row instead of scattered through P's rows.
   Transpose restriction;
 };
 
-//! The sweep order's size and l.inv_diagonal from l.a; returns false when a diagonal entry is
-//! zero, missing or not finite.
-bool set_diagonal(Level& l) {
+//! The sweep layout of l.a (its rows' entries by position in the sweep order, the diagonal apart);
+//! returns false when a diagonal entry is zero, missing or not finite.
+bool build_sweep_layout(Level& l) {
   const Matrix& a = l.a;
-  l.n = static_cast<std::int32_t>(a.rows());
-  l.half = (l.n + 1) / 2;
-  l.inv_diagonal.assign(static_cast<std::size_t>(l.n), 0.0);
-  for (std::int32_t i = 0; i < l.n; ++i)
-    for (Matrix::InnerIterator it(a, i); it; ++it)
-      if (it.col() == i) l.inv_diagonal[static_cast<std::size_t>(i)] += it.value();
-  bool ok = true;
-  for (double& d : l.inv_diagonal) {
-    if (d == 0 || !std::isfinite(d)) ok = false;
-    d = 1.0 / d;
-  }
-  return ok;
-}
-
-//! Reorders each row of l.a in place into the sweep layout (see Level; the entries before and
-//! after the row each in their order in the row) and sets l.diag and l.coupled. A row without a
-//! diagonal entry gets diag at its first entry after the row in the order (set_diagonal has
-//! reported it; the level is not solved). A repeated diagonal entry is summed into the first, and
-//! the repeat, left with 0, joins the entries after the row.
-void sweep_layout_in_place(Level& l) {
-  Matrix& a = l.a;
-  const std::int32_t n = l.n;
-  auto position = [&](std::int32_t c) { return c < l.half ? 2 * c : 2 * (c - l.half) + 1; };
-  const int* outer = a.outerIndexPtr();
-  int* inner = a.innerIndexPtr();
-  double* value = a.valuePtr();
-  l.diag.resize(static_cast<std::size_t>(n));
+  const auto n = static_cast<std::int32_t>(a.rows());
+  l.n = n;
+  l.half = (n + 1) / 2;
+  auto position = [&](std::int32_t i) { return i < l.half ? 2 * i : 2 * (i - l.half) + 1; };
+  const int* a_outer = a.outerIndexPtr();
+  const int* a_inner = a.innerIndexPtr();
+  const double* a_value = a.valuePtr();
+  l.outer.assign(static_cast<std::size_t>(n) + 1, 0);
+  l.split.resize(static_cast<std::size_t>(n));
+  l.diagonal.assign(static_cast<std::size_t>(n), 0.0);
+  l.inv_diagonal.resize(static_cast<std::size_t>(n));
+  l.inner.resize(static_cast<std::size_t>(a.nonZeros()));
+  l.value.resize(l.inner.size());
   l.coupled.assign(static_cast<std::size_t>(l.half), 0);
-  std::vector<std::int32_t> row_inner;
-  std::vector<double> row_value;
+  bool ok = true;
+  int at = 0;
   for (std::int32_t i = 0; i < n; ++i) {
+    l.outer[static_cast<std::size_t>(i)] = at;
     const std::int32_t pi = position(i);
-    row_inner.clear(), row_value.clear();
-    int diagonal = -1;
+    // Two passes over the row: the entries before i in the sweep order, then those after.
     for (int pass = 0; pass < 2; ++pass) {
-      if (pass == 1) {
-        diagonal = static_cast<int>(row_inner.size());
-        row_inner.push_back(i), row_value.push_back(0.0);
-      }
-      for (int e = outer[i]; e < outer[i + 1]; ++e) {
-        const std::int32_t c = inner[e];
-        if (c == i) continue;
+      if (pass == 1) l.split[static_cast<std::size_t>(i)] = at;
+      for (int e = a_outer[i]; e < a_outer[i + 1]; ++e) {
+        const std::int32_t c = a_inner[e];
+        if (c == i) {
+          if (pass == 0) l.diagonal[static_cast<std::size_t>(i)] += a_value[e];
+          continue;
+        }
         if ((position(c) < pi) != (pass == 0)) continue;
-        row_inner.push_back(c), row_value.push_back(value[e]);
+        l.inner[static_cast<std::size_t>(at)] = c;
+        l.value[static_cast<std::size_t>(at)] = a_value[e];
+        ++at;
         // One step's two rows (k, half + k) meet: swept one after the other.
         if ((position(c) ^ pi) == 1) l.coupled[static_cast<std::size_t>(std::min(c, i))] = 1;
       }
     }
-    // The diagonal entries: the first holds their sum, each repeat 0 after the row.
-    bool first = true;
-    for (int e = outer[i]; e < outer[i + 1]; ++e) {
-      if (inner[e] != i) continue;
-      if (first) row_value[static_cast<std::size_t>(diagonal)] += value[e], first = false;
-      else row_inner.push_back(i), row_value.push_back(0.0);
-    }
-    // No diagonal entry: the row keeps its size, the slot reserved for it is dropped.
-    if (first) row_inner.erase(row_inner.begin() + diagonal), row_value.erase(row_value.begin() + diagonal);
-    std::copy(row_inner.begin(), row_inner.end(), inner + outer[i]);
-    std::copy(row_value.begin(), row_value.end(), value + outer[i]);
-    l.diag[static_cast<std::size_t>(i)] = outer[i] + diagonal;
+    const double d = l.diagonal[static_cast<std::size_t>(i)];
+    if (d == 0 || !std::isfinite(d)) ok = false;
+    l.inv_diagonal[static_cast<std::size_t>(i)] = 1.0 / d;
   }
+  l.outer[static_cast<std::size_t>(n)] = at;
+  l.inner.resize(static_cast<std::size_t>(at));
+  l.value.resize(static_cast<std::size_t>(at));
+  return ok;
 }
 
 //! An empty compressed row-major matrix whose index arrays the caller fills: outer[0] = 0, and
@@ -333,19 +319,15 @@ inline void set_pair(double* v, std::int32_t i, const Pair& p) { Eigen::Map<Pair
 struct Rows {
   std::int32_t n, half;
   const int* outer;
-  const int* diag;
+  const int* split;
   const std::int32_t* inner;
   const double* value;
+  const double* diagonal;
   const double* inv;
   const char* coupled;
   explicit Rows(const Level& l)
-      : n(l.n), half(l.half), outer(l.a.outerIndexPtr()), diag(l.diag.data()), inner(l.a.innerIndexPtr()), value(l.a.valuePtr()),
-        inv(l.inv_diagonal.data()), coupled(l.coupled.data()) {}
-  //! s minus row i's entries before it in the sweep order times z.
-  Pair minus_before(std::int32_t i, const double* z, Pair s) const { return minus(outer[i], diag[i], z, s); }
-  //! s minus row i's entries after it in the sweep order times z.
-  Pair minus_after(std::int32_t i, const double* z, Pair s) const { return minus(diag[i] + 1, outer[i + 1], z, s); }
-  double diagonal(std::int32_t i) const { return value[diag[i]]; }
+      : n(l.n), half(l.half), outer(l.outer.data()), split(l.split.data()), inner(l.inner.data()), value(l.value.data()),
+        diagonal(l.diagonal.data()), inv(l.inv_diagonal.data()), coupled(l.coupled.data()) {}
   //! s minus the entries [begin, end) times z.
   Pair minus(int begin, int end, const double* z, Pair s) const {
     for (int e = begin; e < end; ++e) s -= value[e] * pair_at(z, inner[e]);
@@ -361,16 +343,13 @@ struct Rows {
 //! y = b - A x.
 void residual(const Level& l, const double* b, const double* x, double* y) {
   const Rows a(l);
-  for (std::int32_t i = 0; i < a.n; ++i) set_pair(y, i, a.minus_after(i, x, a.minus_before(i, x, pair_at(b, i) - a.diagonal(i) * pair_at(x, i))));
+  for (std::int32_t i = 0; i < a.n; ++i) set_pair(y, i, a.minus(a.outer[i], a.outer[i + 1], x, pair_at(b, i) - a.diagonal[i] * pair_at(x, i)));
 }
 
 //! y = A x.
 void multiply(const Level& l, const double* x, double* y) {
   const Rows a(l);
-  for (std::int32_t i = 0; i < a.n; ++i) {
-    const Pair s = a.plus(a.outer[i], a.diag[i], x, a.diagonal(i) * pair_at(x, i));
-    set_pair(y, i, a.plus(a.diag[i] + 1, a.outer[i + 1], x, s));
-  }
+  for (std::int32_t i = 0; i < a.n; ++i) set_pair(y, i, a.plus(a.outer[i], a.outer[i + 1], x, a.diagonal[i] * pair_at(x, i)));
 }
 
 //! The forward sweep (the sweep order) on A z = r from z = 0 (z need not be cleared): only the
@@ -380,14 +359,14 @@ void gauss_seidel_from_zero(const Level& l, const double* r, double* z) {
   for (std::int32_t k = 0; k < a.half; ++k) {
     const std::int32_t i = k, j = a.half + k;
     if (j < a.n && !a.coupled[k]) {
-      const Pair s = a.minus_before(i, z, pair_at(r, i));
-      const Pair t = a.minus_before(j, z, pair_at(r, j));
+      const Pair s = a.minus(a.outer[i], a.split[i], z, pair_at(r, i));
+      const Pair t = a.minus(a.outer[j], a.split[j], z, pair_at(r, j));
       set_pair(z, i, s * a.inv[i]);
       set_pair(z, j, t * a.inv[j]);
       continue;
     }
-    set_pair(z, i, a.minus_before(i, z, pair_at(r, i)) * a.inv[i]);
-    if (j < a.n) set_pair(z, j, a.minus_before(j, z, pair_at(r, j)) * a.inv[j]);
+    set_pair(z, i, a.minus(a.outer[i], a.split[i], z, pair_at(r, i)) * a.inv[i]);
+    if (j < a.n) set_pair(z, j, a.minus(a.outer[j], a.split[j], z, pair_at(r, j)) * a.inv[j]);
   }
 }
 
@@ -398,18 +377,18 @@ void gauss_seidel_from_zero(const Level& l, const double* r, double* z) {
 void gauss_seidel_backward(const Level& l, const double* r, double* z, double* product) {
   const Rows a(l);
   auto row = [&](std::int32_t i) {
-    const Pair kept = a.minus_before(i, z, pair_at(r, i));
+    const Pair kept = a.minus(a.outer[i], a.split[i], z, pair_at(r, i));
     if (product) set_pair(product, i, kept);
-    set_pair(z, i, a.minus_after(i, z, kept) * a.inv[i]);
+    set_pair(z, i, a.minus(a.split[i], a.outer[i + 1], z, kept) * a.inv[i]);
   };
   for (std::int32_t k = a.half; k-- > 0;) {
     const std::int32_t i = k, j = a.half + k;
     if (j < a.n && !a.coupled[k]) {
-      const Pair kj = a.minus_before(j, z, pair_at(r, j));
-      const Pair ki = a.minus_before(i, z, pair_at(r, i));
+      const Pair kj = a.minus(a.outer[j], a.split[j], z, pair_at(r, j));
+      const Pair ki = a.minus(a.outer[i], a.split[i], z, pair_at(r, i));
       if (product) set_pair(product, j, kj), set_pair(product, i, ki);
-      const Pair t = a.minus_after(j, z, kj);
-      const Pair s = a.minus_after(i, z, ki);
+      const Pair t = a.minus(a.split[j], a.outer[j + 1], z, kj);
+      const Pair s = a.minus(a.split[i], a.outer[i + 1], z, ki);
       set_pair(z, j, t * a.inv[j]);
       set_pair(z, i, s * a.inv[i]);
       continue;
@@ -418,33 +397,15 @@ void gauss_seidel_backward(const Level& l, const double* r, double* z, double* p
     row(i);
   }
   if (!product) return;
-  for (std::int32_t i = 0; i < a.n; ++i) set_pair(product, i, a.plus(a.outer[i], a.diag[i], z, pair_at(product, i)));
+  for (std::int32_t i = 0; i < a.n; ++i) set_pair(product, i, a.plus(a.outer[i], a.split[i], z, pair_at(product, i)));
 }
 
 //! Scratch memory of this thread's solves, kept for the next solve (up to `kept_scratch` doubles):
 //! on this VM every fresh 4 KiB page costs a fault of about 12 us, more than the arithmetic that
-//! fills it, and glibc returns large freed buffers to the system. Fresh memory is first touched on
-//! all cores (isolated: no outside task, which could start a solve on this thread's scratch, is
-//! taken up meanwhile), since the solve itself runs on one thread. \pre solves on one thread do not
-//! nest (a solve runs no TBB algorithm but that isolated touch, so no task is stolen into it).
-struct Scratch {
-  std::unique_ptr<double[]> data;
-  std::size_t size = 0;
-  double* reserve(std::size_t need) {
-    if (size >= need) return data.get();
-    data.reset();
-    data.reset(new double[need]);
-    size = need;
-    double* p = data.get();
-    tbb::this_task_arena::isolate([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, need, std::size_t{1} << 15),
-                        [&](const tbb::blocked_range<std::size_t>& r) { std::fill(p + r.begin(), p + r.end(), 0.0); });
-    });
-    return p;
-  }
-};
-Scratch& scratch() {
-  thread_local Scratch memory;
+//! fills it, and glibc returns large freed buffers to the system. \pre solves on one thread do not
+//! nest (a solve runs no TBB algorithm, so no task is stolen into it).
+std::vector<double>& scratch() {
+  thread_local std::vector<double> memory;
   return memory;
 }
 constexpr std::size_t kept_scratch = std::size_t{1} << 21;  // 16 MiB
@@ -471,19 +432,17 @@ struct MultilevelSolver::Hierarchy {
     for (std::size_t l = 0; l + 1 < levels.size(); ++l) total += level_scratch(l);
     return total;
   }
-  //! A cycle's doubles at level l: the level's residual (below the finest; the finest's is the
-  //! caller's), then the coarse right-hand side and correction and the second visit's (two columns
-  //! each).
+  //! A cycle's doubles at level l: the fine residual, then the coarse right-hand side and
+  //! correction and the second visit's (two columns each).
   std::size_t level_scratch(std::size_t l) const {
-    return (l > 0 ? 2 * static_cast<std::size_t>(levels[l].n) : 0) + 8 * static_cast<std::size_t>(levels[l].n_coarse);
+    return 2 * static_cast<std::size_t>(levels[l].n) + 8 * static_cast<std::size_t>(levels[l].n_coarse);
   }
 
   //! z = W-cycle approximation of A_l^{-1} r (both columns), using `work` (cycle_scratch() doubles
   //! from level l on): the next level is visited twice unless it is the coarsest (solved exactly),
   //! which on the issue benchmark's patch took BiCGSTAB from 8 to 6 iterations for 5 % fewer
-  //! instructions. With `product`, also A_l z there. At the finest level `fine` holds the residual
-  //! (2n doubles; it may be `product`, which is written only at the end).
-  void cycle(std::size_t l, const double* r, double* z, double* work, double* product, double* fine) const {
+  //! instructions. With `product`, also A_l z there.
+  void cycle(std::size_t l, const double* r, double* z, double* work, double* product = nullptr) const {
     const Level& lv = levels[l];
     if (l + 1 == levels.size()) {
       solve_coarsest(r, z);
@@ -495,21 +454,21 @@ struct MultilevelSolver::Hierarchy {
     // and the diagonal cancel r_i (to rounding), so the residual is minus the entries after it
     // times z: half the row. Then gathered by P^T's rows.
     const auto nc = static_cast<std::size_t>(lv.n_coarse);
-    double* res = l == 0 ? fine : work;
-    double* rc = l == 0 ? work : res + 2 * static_cast<std::size_t>(lv.n);
+    double* res = work;
+    double* rc = res + 2 * static_cast<std::size_t>(lv.n);
     double* zc = rc + 2 * nc;
     {
       const Rows a(lv);
-      for (std::int32_t i = 0; i < a.n; ++i) set_pair(res, i, a.minus_after(i, z, Pair::Zero()));
+      for (std::int32_t i = 0; i < a.n; ++i) set_pair(res, i, a.minus(a.split[i], a.outer[i + 1], z, Pair::Zero()));
     }
     restrict_to(lv, res, rc);
     double* next = work + level_scratch(l);
-    cycle(l + 1, rc, zc, next, nullptr, nullptr);
+    cycle(l + 1, rc, zc, next);
     if (l + 2 < levels.size()) {
       double* rc2 = zc + 2 * nc;
       double* zc2 = rc2 + 2 * nc;
       residual(levels[l + 1], rc, zc, rc2);
-      cycle(l + 1, rc2, zc2, next, nullptr, nullptr);
+      cycle(l + 1, rc2, zc2, next);
       for (std::size_t k = 0; k < 2 * nc; ++k) zc[k] += zc2[k];
     }
     prolong_add(lv, zc, z);
@@ -531,15 +490,14 @@ struct MultilevelSolver::Hierarchy {
 
   //! z += P zc at level l.
   static void prolong_add(const Level& lv, const double* zc, double* z) {
-    // By P^T's rows: each fine entry's terms in the order of its row of P (the coarse unknowns
-    // increasing), as a product by P's rows would add them.
-    const std::int32_t* outer = lv.restriction.outer.data();
-    const std::int32_t* inner = lv.restriction.inner.data();
-    const double* value = lv.restriction.value.data();
-    const std::int32_t nc = lv.n_coarse;
-    for (std::int32_t k = 0; k < nc; ++k) {
-      const Pair zk = pair_at(zc, k);
-      for (std::int32_t e = outer[k]; e < outer[k + 1]; ++e) set_pair(z, inner[e], pair_at(z, inner[e]) + value[e] * zk);
+    const int* p_outer = lv.prolong.outerIndexPtr();
+    const int* p_inner = lv.prolong.innerIndexPtr();
+    const double* p_value = lv.prolong.valuePtr();
+    const std::int32_t n = lv.n;
+    for (std::int32_t i = 0; i < n; ++i) {
+      Pair s = pair_at(z, i);
+      for (int e = p_outer[i]; e < p_outer[i + 1]; ++e) s += p_value[e] * pair_at(zc, p_inner[e]);
+      set_pair(z, i, s);
     }
   }
 
@@ -553,9 +511,9 @@ struct MultilevelSolver::Hierarchy {
 
   //! x = the nested-iteration (full multigrid) approximation of A^-1 b: b restricted to every
   //! level by P^T, the coarsest level solved exactly, and each finer level started from the
-  //! prolonged solution of the next and corrected by one cycle. r, z and fine are finest-level
-  //! scratch, `work` the cycle's, `nested` nested_scratch() doubles.
-  void nested_start(const double* b, double* x, double* r, double* z, double* fine, double* work, double* nested) const {
+  //! prolonged solution of the next and corrected by one cycle. r and z are finest-level scratch,
+  //! `work` the cycle's, `nested` nested_scratch() doubles.
+  void nested_start(const double* b, double* x, double* r, double* z, double* work, double* nested) const {
     const std::size_t n_levels = levels.size();
     std::vector<const double*> bl(n_levels);
     std::vector<double*> xl(n_levels), rl(n_levels), zl(n_levels), wl(n_levels);
@@ -574,7 +532,7 @@ struct MultilevelSolver::Hierarchy {
       std::fill_n(xl[l], 2 * static_cast<std::size_t>(lv.n), 0.0);
       prolong_add(lv, xl[l + 1], xl[l]);
       residual(lv, bl[l], xl[l], rl[l]);
-      cycle(l, rl[l], zl[l], wl[l], nullptr, fine);
+      cycle(l, rl[l], zl[l], wl[l]);
       for (std::size_t k = 0; k < 2 * static_cast<std::size_t>(lv.n); ++k) xl[l][k] += zl[l][k];
     }
   }
@@ -593,8 +551,10 @@ std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, doub
   const std::int32_t n = levels.front().n;
   const std::size_t n2 = 2 * static_cast<std::size_t>(n);
   // Scratch: x, r (s in place), r0, p, v, y (z in place), t, then the cycle's.
-  Scratch& memory = scratch();
-  double* xb = memory.reserve(7 * n2 + cycle_scratch() + (nested ? nested_scratch() : 0));
+  std::vector<double>& memory = scratch();
+  const std::size_t need = 7 * n2 + cycle_scratch() + (nested ? nested_scratch() : 0);
+  if (memory.size() < need) memory = std::vector<double>(need);
+  double* xb = memory.data();
   double* r = xb + n2;
   double* r0 = r + n2;
   double* p = r0 + n2;
@@ -602,7 +562,7 @@ std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, doub
   double* y = v + n2;
   double* t = y + n2;
   double* work = t + n2;
-  if (nested) nested_start(b, xb, r0, y, p, work, work + cycle_scratch());
+  if (nested) nested_start(b, xb, r0, y, work, work + cycle_scratch());
   else std::copy_n(x, n2, xb);
   residual(levels.front(), b, xb, r);
   std::copy_n(r, n2, r0);
@@ -645,7 +605,7 @@ std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, doub
     }
     if (!live[0] && !live[1]) break;
     for (std::int32_t i = 0; i < n; ++i) set_pair(p, i, pair_at(r, i) + beta * (pair_at(p, i) - omega * pair_at(v, i)));
-    cycle(0, p, y, work, v, v);  // and v = A y
+    cycle(0, p, y, work, v);  // and v = A y
     const Pair r0v = dot(r0, v);
     Pair step = Pair::Zero();
     for (int c = 0; c < 2; ++c) {
@@ -668,7 +628,7 @@ std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, doub
         if (live[static_cast<std::size_t>(c)] && std::sqrt(ss[c]) <= goal[static_cast<std::size_t>(c)]) finish(c, it + 1);
     }
     if (!live[0] && !live[1]) break;
-    cycle(0, r, y, work, t, t);  // z = M s, kept in y, and t = A z
+    cycle(0, r, y, work, t);  // z = M s, kept in y, and t = A z
     const Pair tt = dot(t, t), tr = dot(t, r);
     step = Pair::Zero();
     for (int c = 0; c < 2; ++c) {
@@ -693,7 +653,7 @@ std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, doub
     if (finite)
       for (std::size_t i = c; i < n2; i += 2) x[i] = xb[i];
   }
-  if (memory.size > kept_scratch) memory = Scratch();
+  if (memory.size() > kept_scratch) std::vector<double>().swap(memory);
   return iterations;
 }
 
@@ -708,7 +668,7 @@ MultilevelSolver::MultilevelSolver(Matrix&& a_in, const MultilevelOptions& optio
   for (;;) {
     Level& l = h_->levels.emplace_back();
     l.a.swap(a);
-    if (!set_diagonal(l)) h_->ok = false;
+    if (!build_sweep_layout(l)) h_->ok = false;
     std::vector<std::int32_t> agg;  // coarse unknown of each unknown; empty: the coarsest level
     if (l.a.rows() > options_.coarsest_size) {
       agg = aggregate(l.a, l.n_coarse);
@@ -718,16 +678,16 @@ MultilevelSolver::MultilevelSolver(Matrix&& a_in, const MultilevelOptions& optio
     if (agg.empty()) {
       h_->coarsest.compute(Eigen::SparseMatrix<double>(l.a));
       if (h_->coarsest.info() != Eigen::Success) h_->ok = false;
-      sweep_layout_in_place(l);
       break;
     }
-    const Matrix p = smoothed_prolongation(l.a, l.inv_diagonal, agg, l.n_coarse);
-    l.restriction = transpose_of(p);
-    Matrix coarse = galerkin_product(l.a, p, l.restriction);
-    // The aggregates, P and the coarse operator from the rows as given; the sweeps' layout after.
-    sweep_layout_in_place(l);
+    Matrix p = smoothed_prolongation(l.a, l.inv_diagonal, agg, l.n_coarse);
+    l.prolong.swap(p);
+    l.restriction = transpose_of(l.prolong);
+    Matrix coarse = galerkin_product(l.a, l.prolong, l.restriction);
     a.swap(coarse);
   }
+  // The coarser levels' matrices are in their sweep layouts (and the coarsest's LU) now.
+  for (std::size_t k = 1; k < h_->levels.size(); ++k) Matrix().swap(h_->levels[k].a);
 }
 
 MultilevelSolver::~MultilevelSolver() = default;

@@ -69,9 +69,7 @@ class MultilevelSolver {
   bool solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, double tolerance, Start start = Start::given) const;
 
   int levels() const;
-  //! A, each row's entries reordered for the sweeps (the same matrix; not sorted by column within a
-  //! row).
-  const Matrix& matrix() const;
+  const Matrix& matrix() const;  //!< A, as given
   int last_iterations() const { return iterations_; }  //!< BiCGSTAB iterations of the last solve
 
  private:
