@@ -12,7 +12,6 @@
 #include <Eigen/SparseLU>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include "meshfit/fit/parallel_rows.h"
