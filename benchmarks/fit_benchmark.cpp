@@ -12,7 +12,9 @@
 #include <tbb/parallel_for.h>
 
 #include "../tests/fit/fit_test_meshes.h"
+#include "../tests/fit/grid_laplacian.h"
 #include "meshfit/fit/fit_patches.h"
+#include "meshfit/fit/multilevel_solver.h"
 
 namespace {
 
@@ -88,6 +90,33 @@ void BM_parametrize(benchmark::State& state) {
   state.counters["flipped"] = static_cast<double>(last.flipped_faces);
 }
 BENCHMARK(BM_parametrize)->ArgsProduct({{141}, {0, 1}})->ArgNames({"m", "param"})->Unit(benchmark::kMillisecond);
+
+// The map's solve alone, its hierarchy built once: a k x k grid M-matrix (the mean-value matrix's
+// sparsity; issue 6's patch has 140 x 140 interior vertices), both columns from the nested start
+// to 1e-5 as the map solves them.
+void BM_multilevel_solve(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(0));
+  const MultilevelSolver::Matrix a = test::grid_laplacian(k, 6, 0.3);
+  Eigen::MatrixX2d smooth(a.rows(), 2);
+  for (int y = 0; y < k; ++y)
+    for (int x = 0; x < k; ++x) {
+      const double u = (x + 1.0) / (k + 1), v = (y + 1.0) / (k + 1);
+      smooth(y * k + x, 0) = u + 0.1 * std::sin(3 * v);
+      smooth(y * k + x, 1) = v + 0.1 * std::sin(2 * u);
+    }
+  const Eigen::MatrixX2d b = a * smooth;
+  const MultilevelSolver solver(a);
+  Eigen::MatrixX2d x(a.rows(), 2);
+  bool ok = true;
+  for (auto _ : state) {
+    ok = solver.solve(b, x, 1e-5, MultilevelSolver::Start::nested) && ok;
+    benchmark::DoNotOptimize(x.data());
+  }
+  if (!ok) state.SkipWithError("the solve did not meet its tolerance");
+  state.counters["iterations"] = solver.last_iterations();
+  state.counters["levels"] = solver.levels();
+}
+BENCHMARK(BM_multilevel_solve)->Arg(140)->ArgName("k")->Unit(benchmark::kMillisecond);
 
 // The issue's benchmark: the whole fit with exactly 5 parameter corrections (min_improvement 0), on
 // a grid of (m+1)^2 vertices whose four boundary corners are its only patch's corners; range(1)

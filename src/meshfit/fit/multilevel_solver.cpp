@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <deque>
@@ -14,6 +15,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "meshfit/core/uninitialized.h"
 #include "meshfit/fit/parallel_rows.h"
 
 namespace meshfit {
@@ -24,8 +26,9 @@ using Matrix = MultilevelSolver::Matrix;
 
 //! A sparse matrix's transpose by rows (compressed row storage of P^T for P).
 struct Transpose {
-  std::vector<std::int32_t> outer, inner;
-  std::vector<double> value;
+  std::vector<std::int32_t> outer;
+  UninitializedVector<std::int32_t> inner;
+  UninitializedVector<double> value;
 };
 
 //! P^T by rows, by a counting sort of P's entries by column: fine rows in increasing order within
@@ -59,9 +62,9 @@ struct Level {
   std::int32_t n = 0;  //!< unknowns
   //! The sweep layout of A's off-diagonal entries: row i's at [outer[i], outer[i + 1]), first
   //! those whose unknown comes before i in the sweep order (to split[i]), then those after it.
-  std::vector<int> outer, split;
-  std::vector<std::int32_t> inner;
-  std::vector<double> value, diagonal, inv_diagonal;
+  UninitializedVector<int> outer, split;
+  UninitializedVector<std::int32_t> inner;
+  UninitializedVector<double> value, diagonal, inv_diagonal;
   //! The sweep order: rows [0, half) and [half, n) in alternation, k then half + k for k = 0, 1,
   //! ... (forward) and the reverse (backward). Two rows apart in the matrix are two dependency
   //! chains that the processor overlaps, where a sweep in the natural order waits for each row's
@@ -78,53 +81,96 @@ struct Level {
 };
 
 //! The sweep layout of l.a (its rows' entries by position in the sweep order, the diagonal apart);
-//! returns false when a diagonal entry is zero, missing or not finite.
+//! returns false when a diagonal entry is zero, missing or not finite. In parallel over the rows
+//! (each row's entries in A's order, so the layout does not depend on the chunks): the rows' sizes,
+//! their starts, then the rows, each classified without a branch per entry (whether an entry comes
+//! before the row in the sweep order is a coin toss for the branch predictor: serial and with a
+//! branch, 0.9 ms of issue 6's map).
 bool build_sweep_layout(Level& l) {
   const Matrix& a = l.a;
   const auto n = static_cast<std::int32_t>(a.rows());
   l.n = n;
   l.half = (n + 1) / 2;
-  auto position = [&](std::int32_t i) { return i < l.half ? 2 * i : 2 * (i - l.half) + 1; };
+  const std::int32_t half = l.half;
+  auto position = [half](std::int32_t i) { return i < half ? 2 * i : 2 * (i - half) + 1; };
   const int* a_outer = a.outerIndexPtr();
   const int* a_inner = a.innerIndexPtr();
   const double* a_value = a.valuePtr();
-  l.outer.assign(static_cast<std::size_t>(n) + 1, 0);
+  l.outer.resize(static_cast<std::size_t>(n) + 1);
   l.split.resize(static_cast<std::size_t>(n));
-  l.diagonal.assign(static_cast<std::size_t>(n), 0.0);
+  l.diagonal.resize(static_cast<std::size_t>(n));
   l.inv_diagonal.resize(static_cast<std::size_t>(n));
-  l.inner.resize(static_cast<std::size_t>(a.nonZeros()));
-  l.value.resize(l.inner.size());
-  l.coupled.assign(static_cast<std::size_t>(l.half), 0);
-  bool ok = true;
-  int at = 0;
-  for (std::int32_t i = 0; i < n; ++i) {
-    l.outer[static_cast<std::size_t>(i)] = at;
-    const std::int32_t pi = position(i);
-    // Two passes over the row: the entries before i in the sweep order, then those after.
-    for (int pass = 0; pass < 2; ++pass) {
-      if (pass == 1) l.split[static_cast<std::size_t>(i)] = at;
-      for (int e = a_outer[i]; e < a_outer[i + 1]; ++e) {
-        const std::int32_t c = a_inner[e];
-        if (c == i) {
-          if (pass == 0) l.diagonal[static_cast<std::size_t>(i)] += a_value[e];
-          continue;
-        }
-        if ((position(c) < pi) != (pass == 0)) continue;
-        l.inner[static_cast<std::size_t>(at)] = c;
-        l.value[static_cast<std::size_t>(at)] = a_value[e];
-        ++at;
-        // One step's two rows (k, half + k) meet: swept one after the other.
-        if ((position(c) ^ pi) == 1) l.coupled[static_cast<std::size_t>(std::min(c, i))] = 1;
+  // Per row: it meets the other row of its step (k, half + k).
+  UninitializedVector<char> meets(static_cast<std::size_t>(n));
+  int* outer = l.outer.data();
+  constexpr std::size_t grain = 2048;
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(tbb::blocked_range<std::int32_t>(0, n, grain), [&](const tbb::blocked_range<std::int32_t>& rows) {
+      for (std::int32_t i = rows.begin(); i != rows.end(); ++i) {
+        int count = 0;
+        for (int e = a_outer[i]; e < a_outer[i + 1]; ++e) count += a_inner[e] != i;
+        outer[i + 1] = count;
       }
-    }
-    const double d = l.diagonal[static_cast<std::size_t>(i)];
-    if (d == 0 || !std::isfinite(d)) ok = false;
-    l.inv_diagonal[static_cast<std::size_t>(i)] = 1.0 / d;
-  }
-  l.outer[static_cast<std::size_t>(n)] = at;
-  l.inner.resize(static_cast<std::size_t>(at));
-  l.value.resize(static_cast<std::size_t>(at));
-  return ok;
+    });
+  });
+  outer[0] = 0;
+  for (std::int32_t i = 0; i < n; ++i) outer[i + 1] += outer[i];
+  l.inner.resize(static_cast<std::size_t>(outer[n]));
+  l.value.resize(l.inner.size());
+  std::int32_t* inner = l.inner.data();
+  double* value = l.value.data();
+  int* split = l.split.data();
+  double* diagonal = l.diagonal.data();
+  double* inv_diagonal = l.inv_diagonal.data();
+  std::atomic<bool> ok = true;
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(tbb::blocked_range<std::int32_t>(0, n, grain), [&](const tbb::blocked_range<std::int32_t>& rows) {
+      // A row's kept entries, one spare slot: each entry is written and kept by advancing the count.
+      std::vector<std::int32_t> cols;
+      std::vector<double> vals;
+      for (std::int32_t i = rows.begin(); i != rows.end(); ++i) {
+        const int begin = a_outer[i], end = a_outer[i + 1];
+        const auto length = static_cast<std::size_t>(end - begin) + 1;
+        if (cols.size() < length) cols.resize(length), vals.resize(length);
+        const std::int32_t pi = position(i);
+        double d = 0;
+        bool meet = false;
+        int kept = 0;
+        for (int e = begin; e < end; ++e) {
+          const std::int32_t c = a_inner[e];
+          const std::int32_t pc = position(c);
+          cols[static_cast<std::size_t>(kept)] = c;
+          vals[static_cast<std::size_t>(kept)] = a_value[e];
+          kept += pc < pi;
+          d += c == i ? a_value[e] : 0.0;
+          meet = meet | ((pc ^ pi) == 1);
+        }
+        int at = outer[i];
+        std::copy_n(cols.data(), kept, inner + at);
+        std::copy_n(vals.data(), kept, value + at);
+        at += kept;
+        split[i] = at;
+        kept = 0;
+        for (int e = begin; e < end; ++e) {
+          const std::int32_t c = a_inner[e];
+          cols[static_cast<std::size_t>(kept)] = c;
+          vals[static_cast<std::size_t>(kept)] = a_value[e];
+          kept += position(c) > pi;
+        }
+        std::copy_n(cols.data(), kept, inner + at);
+        std::copy_n(vals.data(), kept, value + at);
+        meets[static_cast<std::size_t>(i)] = meet ? 1 : 0;
+        diagonal[i] = d;
+        if (d == 0 || !std::isfinite(d)) ok.store(false, std::memory_order_relaxed);
+        inv_diagonal[i] = 1.0 / d;
+      }
+    });
+  });
+  // One step's two rows meet: swept one after the other.
+  l.coupled.resize(static_cast<std::size_t>(half));
+  for (std::int32_t k = 0; k < half; ++k)
+    l.coupled[static_cast<std::size_t>(k)] = meets[static_cast<std::size_t>(k)] || (half + k < n && meets[static_cast<std::size_t>(half + k)]);
+  return ok.load();
 }
 
 //! An empty compressed row-major matrix whose index arrays the caller fills: outer[0] = 0, and
@@ -168,7 +214,7 @@ std::vector<std::int32_t> aggregate(const Matrix& a, std::int32_t& n_aggregates)
 //! P = (I - w D^-1 A) P0, w = 2/3, P0 the aggregates' indicator, written row by row: row i holds
 //! agg[i] with 1 and agg[j] with -w a_ij / a_ii for each entry of A's row, those of one aggregate
 //! summed in that order (as a triplet list would sum them).
-Matrix smoothed_prolongation(const Matrix& a, const std::vector<double>& inv_diagonal, const std::vector<std::int32_t>& agg,
+Matrix smoothed_prolongation(const Matrix& a, const UninitializedVector<double>& inv_diagonal, const std::vector<std::int32_t>& agg,
                              std::int32_t n_coarse) {
   constexpr double w = 2.0 / 3.0;
   const Eigen::Index n = a.rows();
@@ -245,8 +291,8 @@ Matrix galerkin_product(const Matrix& a, const Matrix& p, const Transpose& pt) {
   const int* p_inner = p.innerIndexPtr();
   const double* p_value = p.valuePtr();
   const std::vector<std::int32_t>& t_outer = pt.outer;
-  const std::vector<std::int32_t>& t_inner = pt.inner;
-  const std::vector<double>& t_value = pt.value;
+  const UninitializedVector<std::int32_t>& t_inner = pt.inner;
+  const UninitializedVector<double>& t_value = pt.value;
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
   const double* value = a.valuePtr();
@@ -402,12 +448,25 @@ void gauss_seidel_backward(const Level& l, const double* r, double* z, double* p
 //! Scratch memory of this thread's solves, kept for the next solve (up to `kept_scratch` doubles):
 //! on this VM every fresh 4 KiB page costs a fault of about 12 us, more than the arithmetic that
 //! fills it, and glibc returns large freed buffers to the system. \pre solves on one thread do not
-//! nest (a solve runs no TBB algorithm, so no task is stolen into it).
-std::vector<double>& scratch() {
-  thread_local std::vector<double> memory;
+//! nest (a solve runs no TBB algorithm but first_touch's, isolated, so no task is stolen into it).
+UninitializedVector<double>& scratch() {
+  thread_local UninitializedVector<double> memory;
   return memory;
 }
 constexpr std::size_t kept_scratch = std::size_t{1} << 21;  // 16 MiB
+
+//! Writes each page of fresh memory once, on all cores: the solve runs on one thread, and on this
+//! VM a process's first solve of issue 6's patch spent about 8 ms faulting its 2.8 MB of scratch in
+//! (700 pages) when that thread alone did. Isolated: no outside task, which could start a solve on
+//! this thread's scratch, is taken up meanwhile.
+void first_touch(double* p, std::size_t size) {
+  constexpr std::size_t page = 4096 / sizeof(double), grain = 16 * page;
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, size, grain), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i < r.end(); i += page) p[i] = 0.0;
+    });
+  });
+}
 
 }  // namespace
 
@@ -542,17 +601,23 @@ struct MultilevelSolver::Hierarchy {
   //! column that is done (or breaks down) keeps its x: its lanes of r and the search vectors are
   //! zeroed and its step lengths are 0, so that the other column's passes leave it exactly as it
   //! is. \pre no solve is running on this thread.
-  std::array<int, 2> solve_both(const double* b, double* x, std::array<double, 2> goal, int max_iterations, bool nested) const;
+  //! `residual_norm` is each column's |b - A x| of the x returned.
+  std::array<int, 2> solve_both(const double* b, double* x, std::array<double, 2> goal, int max_iterations, bool nested,
+                                std::array<double, 2>& residual_norm) const;
 };
 
 std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, double* x, std::array<double, 2> goal, int max_iterations,
-                                                           bool nested) const {
+                                                           bool nested, std::array<double, 2>& residual_norm) const {
   const std::int32_t n = levels.front().n;
   const std::size_t n2 = 2 * static_cast<std::size_t>(n);
   // Scratch: x, r (s in place), r0, p, v, y (z in place), t, then the cycle's.
-  std::vector<double>& memory = scratch();
+  UninitializedVector<double>& memory = scratch();
   const std::size_t need = 7 * n2 + cycle_scratch() + (nested ? nested_scratch() : 0);
-  if (memory.size() < need) memory = std::vector<double>(need);
+  if (memory.size() < need) {
+    UninitializedVector<double>().swap(memory);
+    memory.resize(need);
+    first_touch(memory.data(), need);
+  }
   double* xb = memory.data();
   double* r = xb + n2;
   double* r0 = r + n2;
@@ -652,7 +717,11 @@ std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, doub
     if (finite)
       for (std::size_t i = c; i < n2; i += 2) x[i] = xb[i];
   }
-  if (memory.size() > kept_scratch) std::vector<double>().swap(memory);
+  // The returned x's residual, for the caller's check (t is free now).
+  residual(levels.front(), b, x, t);
+  const Pair tt = dot(t, t);
+  residual_norm = {std::sqrt(tt[0]), std::sqrt(tt[1])};
+  if (memory.size() > kept_scratch) UninitializedVector<double>().swap(memory);
   return iterations;
 }
 
@@ -697,20 +766,26 @@ int MultilevelSolver::levels() const { return static_cast<int>(h_->levels.size()
 const MultilevelSolver::Matrix& MultilevelSolver::matrix() const { return h_->levels.front().a; }
 
 bool MultilevelSolver::solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, double tolerance, Start start) const {
-  const bool nested = start == Start::nested;
-  iterations_ = 0;
-  if (!h_->ok) return false;
-  // The two columns side by side, one solve on this thread (the same arithmetic on any thread count).
   const Block bb = b;
   Block xs = x.rows() == b.rows() ? Block(x) : Block(Block::Zero(b.rows(), 2));
-  const std::array<double, 2> goal{tolerance * b.col(0).norm(), tolerance * b.col(1).norm()};
-  const std::array<int, 2> iterations = h_->solve_both(bb.data(), xs.data(), goal, options_.max_iterations, nested);
-  iterations_ = std::max(iterations[0], iterations[1]);
-  // solve_both keeps a column's last finite iterate (or its start).
+  const bool ok = solve(bb, xs, tolerance, start);
   x = xs;
-  const Eigen::MatrixX2d residual = b - h_->levels.front().a * x;
+  return ok;
+}
+
+bool MultilevelSolver::solve(const Block& b, Block& x, double tolerance, Start start) const {
+  const bool nested = start == Start::nested;
+  iterations_ = 0;
+  if (x.rows() != b.rows()) x = Block::Zero(b.rows(), 2);
+  if (!h_->ok) return false;
+  // The two columns side by side, one solve on this thread (the same arithmetic on any thread count).
+  const std::array<double, 2> goal{tolerance * b.col(0).norm(), tolerance * b.col(1).norm()};
+  std::array<double, 2> residual_norm{};
+  const std::array<int, 2> iterations = h_->solve_both(b.data(), x.data(), goal, options_.max_iterations, nested, residual_norm);
+  iterations_ = std::max(iterations[0], iterations[1]);
+  // solve_both keeps a column's last finite iterate (or its start), and measures its residual.
   for (int c = 0; c < 2; ++c)
-    if (!(residual.col(c).norm() <= goal[static_cast<std::size_t>(c)] * 1.0001 + 1e-300)) return false;
+    if (!(residual_norm[static_cast<std::size_t>(c)] <= goal[static_cast<std::size_t>(c)] * 1.0001 + 1e-300)) return false;
   return true;
 }
 

@@ -67,6 +67,9 @@ class MultilevelSolver {
   //! Returns true when both met it (x finite); false leaves x at the last finite iterate or, with
   //! a given start, unchanged.
   bool solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, double tolerance, Start start = Start::given) const;
+  //! The same with the columns side by side (the solve's own layout: no copies; x is sized and
+  //! cleared when its rows are not b's).
+  bool solve(const Block& b, Block& x, double tolerance, Start start = Start::given) const;
 
   int levels() const;
   const Matrix& matrix() const;  //!< A, as given

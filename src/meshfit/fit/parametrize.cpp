@@ -310,7 +310,8 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   const std::size_t m = disk.vertices.size() - nb;
   if (m == 0) return count_flipped_faces(mesh, disk, uv);
   const detail::VertexIndex index(mesh.n_vertices(), disk.vertices);
-  Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
+  // The right-hand side and the solution with their two columns side by side, as the solver keeps them.
+  MultilevelSolver::Block rhs = MultilevelSolver::Block::Zero(static_cast<Eigen::Index>(m), 2);
   // Row of interior vertex i: sum_j w_ij (x_i - x_j) = 0, w_ij = (tan(a/2) + tan(b/2)) / |x_i - x_j|,
   // a, b the angles at i next to edge ij; each face adds its angle's half-tangent to both edges at i.
   // Each row is gathered from the vertex's fan (an interior vertex's faces are all the patch's, and
@@ -410,13 +411,14 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   };
   detail::fill_rows_in_parallel(a, slot, make_fill);
   // Stores x (clamped to the square) and counts the folds.
-  auto store = [&](const Eigen::MatrixX2d& x) {
+  auto store = [&](const MultilevelSolver::Block& x) {
     for (std::size_t i = 0; i < m; ++i)
       uv[nb + i] = Vec2(std::clamp(x(static_cast<Eigen::Index>(i), 0), 0.0, 1.0), std::clamp(x(static_cast<Eigen::Index>(i), 1), 0.0, 1.0));
     return count_flipped_faces(mesh, disk, uv);
   };
-  Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
-  if (rhs.norm() == 0) return store(x);
+  // Unread by the nested start (the solve writes each column it finishes).
+  MultilevelSolver::Block x(static_cast<Eigen::Index>(m), 2);
+  if (rhs.norm() == 0) return store(MultilevelSolver::Block::Zero(static_cast<Eigen::Index>(m), 2));
   // Multigrid-preconditioned BiCGSTAB (linear in the patch size) from the nested-iteration guess to
   // a relative residual of 1e-5: initial parameters, which parameter correction refines only
   // slowly, so that rough errors of the map show in accurate fits even after many corrections. The
@@ -438,7 +440,7 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
   lu.compute(Eigen::SparseMatrix<double>(solver.matrix()));
   if (lu.info() != Eigen::Success) throw SolverError("mean-value parametrization: the system could not be factorized");
-  x = lu.solve(rhs);
+  x = Eigen::MatrixX2d(lu.solve(Eigen::MatrixX2d(rhs)));
   if (lu.info() != Eigen::Success || !x.allFinite()) throw SolverError("mean-value parametrization: solve failed");
   return store(x);
 }
