@@ -490,17 +490,20 @@ struct MultilevelSolver::Hierarchy {
     for (std::size_t l = 0; l + 1 < levels.size(); ++l) total += level_scratch(l);
     return total;
   }
-  //! A cycle's doubles at level l: the fine residual, then the coarse right-hand side and
-  //! correction and the second visit's (two columns each).
+  //! A cycle's doubles at level l: the fine residual (but at the finest level, whose residual is
+  //! in a vector of the caller's), then the coarse right-hand side and correction and the second
+  //! visit's (two columns each).
   std::size_t level_scratch(std::size_t l) const {
-    return 2 * static_cast<std::size_t>(levels[l].n) + 8 * static_cast<std::size_t>(levels[l].n_coarse);
+    return (l == 0 ? 0 : 2 * static_cast<std::size_t>(levels[l].n)) + 8 * static_cast<std::size_t>(levels[l].n_coarse);
   }
 
   //! z = W-cycle approximation of A_l^{-1} r (both columns), using `work` (cycle_scratch() doubles
   //! from level l on): the next level is visited twice unless it is the coarsest (solved exactly),
   //! which on the issue benchmark's patch took BiCGSTAB from 8 to 6 iterations for 5 % fewer
-  //! instructions. With `product`, also A_l z there.
-  void cycle(std::size_t l, const double* r, double* z, double* work, double* product = nullptr) const {
+  //! instructions. With `product`, also A_l z there. At the finest level `finest_residual` is a
+  //! vector of its size whose content is dead until the cycle ends (`product` itself, which the
+  //! backward sweep writes only after the residual is restricted, or a free one); nullptr below.
+  void cycle(std::size_t l, const double* r, double* z, double* work, double* product, double* finest_residual) const {
     const Level& lv = levels[l];
     if (l + 1 == levels.size()) {
       solve_coarsest(r, z);
@@ -512,8 +515,8 @@ struct MultilevelSolver::Hierarchy {
     // and the diagonal cancel r_i (to rounding), so the residual is minus the entries after it
     // times z: half the row. Then gathered by P^T's rows.
     const auto nc = static_cast<std::size_t>(lv.n_coarse);
-    double* res = work;
-    double* rc = res + 2 * static_cast<std::size_t>(lv.n);
+    double* res = l == 0 ? finest_residual : work;
+    double* rc = l == 0 ? work : res + 2 * static_cast<std::size_t>(lv.n);
     double* zc = rc + 2 * nc;
     {
       const Rows a(lv);
@@ -521,12 +524,12 @@ struct MultilevelSolver::Hierarchy {
     }
     restrict_to(lv, res, rc);
     double* next = work + level_scratch(l);
-    cycle(l + 1, rc, zc, next);
+    cycle(l + 1, rc, zc, next, nullptr, nullptr);
     if (l + 2 < levels.size()) {
       double* rc2 = zc + 2 * nc;
       double* zc2 = rc2 + 2 * nc;
       residual(levels[l + 1], rc, zc, rc2);
-      cycle(l + 1, rc2, zc2, next);
+      cycle(l + 1, rc2, zc2, next, nullptr, nullptr);
       for (std::size_t k = 0; k < 2 * nc; ++k) zc[k] += zc2[k];
     }
     prolong_add(lv, zc, z);
@@ -569,9 +572,9 @@ struct MultilevelSolver::Hierarchy {
 
   //! x = the nested-iteration (full multigrid) approximation of A^-1 b: b restricted to every
   //! level by P^T, the coarsest level solved exactly, and each finer level started from the
-  //! prolonged solution of the next and corrected by one cycle. r and z are finest-level scratch,
-  //! `work` the cycle's, `nested` nested_scratch() doubles.
-  void nested_start(const double* b, double* x, double* r, double* z, double* work, double* nested) const {
+  //! prolonged solution of the next and corrected by one cycle. r, z and `free` are finest-level
+  //! scratch, `work` the cycle's, `nested` nested_scratch() doubles.
+  void nested_start(const double* b, double* x, double* r, double* z, double* free, double* work, double* nested) const {
     const std::size_t n_levels = levels.size();
     std::vector<const double*> bl(n_levels);
     std::vector<double*> xl(n_levels), rl(n_levels), zl(n_levels), wl(n_levels);
@@ -590,7 +593,7 @@ struct MultilevelSolver::Hierarchy {
       std::fill_n(xl[l], 2 * static_cast<std::size_t>(lv.n), 0.0);
       prolong_add(lv, xl[l + 1], xl[l]);
       residual(lv, bl[l], xl[l], rl[l]);
-      cycle(l, rl[l], zl[l], wl[l]);
+      cycle(l, rl[l], zl[l], wl[l], nullptr, l == 0 ? free : nullptr);
       for (std::size_t k = 0; k < 2 * static_cast<std::size_t>(lv.n); ++k) xl[l][k] += zl[l][k];
     }
   }
@@ -610,23 +613,24 @@ std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, doub
                                                            bool nested, std::array<double, 2>& residual_norm) const {
   const std::int32_t n = levels.front().n;
   const std::size_t n2 = 2 * static_cast<std::size_t>(n);
-  // Scratch: x, r (s in place), r0, p, v, y (z in place), t, then the cycle's.
+  // Scratch: x (from a given start; from the nested one the iteration runs in the caller's x), r (s
+  // in place), r0, p, v, y (z in place), t, then the cycle's.
   UninitializedVector<double>& memory = scratch();
-  const std::size_t need = 7 * n2 + cycle_scratch() + (nested ? nested_scratch() : 0);
+  const std::size_t need = (nested ? 6 : 7) * n2 + cycle_scratch() + (nested ? nested_scratch() : 0);
   if (memory.size() < need) {
     UninitializedVector<double>().swap(memory);
     memory.resize(need);
     first_touch(memory.data(), need);
   }
-  double* xb = memory.data();
-  double* r = xb + n2;
+  double* xb = nested ? x : memory.data();
+  double* r = nested ? memory.data() : xb + n2;
   double* r0 = r + n2;
   double* p = r0 + n2;
   double* v = p + n2;
   double* y = v + n2;
   double* t = y + n2;
   double* work = t + n2;
-  if (nested) nested_start(b, xb, r0, y, work, work + cycle_scratch());
+  if (nested) nested_start(b, xb, r0, y, t, work, work + cycle_scratch());
   else std::copy_n(x, n2, xb);
   residual(levels.front(), b, xb, r);
   std::copy_n(r, n2, r0);
@@ -669,7 +673,7 @@ std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, doub
     }
     if (!live[0] && !live[1]) break;
     for (std::int32_t i = 0; i < n; ++i) set_pair(p, i, pair_at(r, i) + beta * (pair_at(p, i) - omega * pair_at(v, i)));
-    cycle(0, p, y, work, v);  // and v = A y
+    cycle(0, p, y, work, v, v);  // and v = A y
     const Pair r0v = dot(r0, v);
     Pair step = Pair::Zero();
     for (int c = 0; c < 2; ++c) {
@@ -692,7 +696,7 @@ std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, doub
         if (live[static_cast<std::size_t>(c)] && std::sqrt(ss[c]) <= goal[static_cast<std::size_t>(c)]) finish(c, it + 1);
     }
     if (!live[0] && !live[1]) break;
-    cycle(0, r, y, work, t);  // z = M s, kept in y, and t = A z
+    cycle(0, r, y, work, t, t);  // z = M s, kept in y, and t = A z
     const Pair tt = dot(t, t), tr = dot(t, r);
     step = Pair::Zero();
     for (int c = 0; c < 2; ++c) {
@@ -710,8 +714,8 @@ std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, doub
   }
   for (int c = 0; c < 2; ++c)
     if (live[static_cast<std::size_t>(c)]) iterations[static_cast<std::size_t>(c)] = max_iterations + 1;
-  // Each column's last finite iterate (or its start).
-  for (std::size_t c = 0; c < 2; ++c) {
+  // Each column's last finite iterate (or its start), unless the iteration ran in x.
+  for (std::size_t c = 0; c < 2 && xb != x; ++c) {
     bool finite = true;
     for (std::size_t i = c; i < n2; i += 2) finite = finite && std::isfinite(xb[i]);
     if (finite)

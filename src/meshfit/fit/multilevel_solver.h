@@ -64,8 +64,9 @@ class MultilevelSolver {
   };
 
   //! Solves A x = b for both columns from `start` until |b - A x| <= tolerance |b| in each column.
-  //! Returns true when both met it (x finite); false leaves x at the last finite iterate or, with
-  //! a given start, unchanged.
+  //! Returns true when both met it (x finite). False leaves each column of x at its last iterate
+  //! when that is finite; otherwise, from a given start, unchanged, and from the nested start (which
+  //! iterates in x) as the iteration left it.
   bool solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, double tolerance, Start start = Start::given) const;
   //! The same with the columns side by side (the solve's own layout: no copies; x is sized and
   //! cleared when its rows are not b's).
