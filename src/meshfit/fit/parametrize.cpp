@@ -332,15 +332,18 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   for (std::size_t row = 0; row < m; ++row) slot[row + 1] += slot[row];
   // A chunk's row builder, with its scratch (sized to the largest fan met): the fan of vertex i by
   // outgoing halfedge, in the rotation's order (neighbour t, the edge to it, its length and the
-  // weight gathered for it; face t is (i, neighbour t, next[t])). The row is written straight into
-  // its slot, insertion-sorted by column. `index` is this thread's (the fill is isolated).
+  // weight gathered for it). Face t is (i, neighbour t, neighbour t + 1): the rotation
+  // (SurfaceMesh::ccw_rotated, the opposite of the face's previous halfedge) goes from a face's
+  // edge at i to the face's other one, and an interior vertex's fan is closed. The row is written
+  // straight into its slot, insertion-sorted by column. `index` is this thread's (the fill is
+  // isolated).
   struct Fan {
-    std::vector<std::size_t> neighbour, next, other_edge;
+    std::vector<std::size_t> neighbour;
     std::vector<Vec3> edge;
     std::vector<double> length, inv_length, half_tan, weight;
     void reserve(std::size_t valence) {
       if (neighbour.size() >= valence) return;
-      neighbour.resize(valence), next.resize(valence), other_edge.resize(valence), edge.resize(valence);
+      neighbour.resize(valence), edge.resize(valence);
       length.resize(valence), inv_length.resize(valence), half_tan.resize(valence), weight.resize(valence);
     }
   };
@@ -352,8 +355,6 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
       const auto valence = static_cast<std::size_t>(slot[row + 1] - slot[row] - 1);
       fan.reserve(valence);
       std::size_t* neighbour = fan.neighbour.data();
-      std::size_t* next = fan.next.data();
-      std::size_t* other_edge = fan.other_edge.data();
       Vec3* edge = fan.edge.data();
       double* length = fan.length.data();
       double* inv_length = fan.inv_length.data();
@@ -362,10 +363,9 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
       {
         std::size_t t = 0;
         mesh.for_each_outgoing(vi, [&](Halfedge h) {
-          const auto j = static_cast<std::size_t>(index[mesh.to_vertex(h)]);
-          neighbour[t] = j;
-          next[t] = static_cast<std::size_t>(index[mesh.to_vertex(mesh.next(h))]);
-          edge[t] = mesh.position(disk.vertices[j]) - xi;
+          const Vertex w = mesh.to_vertex(h);
+          neighbour[t] = static_cast<std::size_t>(index[w]);
+          edge[t] = mesh.position(w) - xi;
           ++t;
         });
       }
@@ -376,18 +376,14 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
         inv_length[t] = 1.0 / std::max(length[t], std::numeric_limits<double>::min());
       }
       for (std::size_t t = 0; t < valence; ++t) {
-        // The face's other edge at i: the next halfedge of the rotation, else found by its vertex.
-        std::size_t u = t + 1 == valence ? 0 : t + 1;
-        if (neighbour[u] != next[t]) u = static_cast<std::size_t>(std::find(neighbour, neighbour + valence, next[t]) - neighbour);
-        MESHFIT_ENSURE(u < valence, "an interior vertex's fan is closed");
-        other_edge[t] = u;
+        const std::size_t u = t + 1 == valence ? 0 : t + 1;  // face t's other edge at i
         const double denom = length[t] * length[u] + edge[t].dot(edge[u]);
         half_tan[t] = denom > 0 ? edge[t].cross(edge[u]).norm() / denom : 1e12;
       }
-      std::fill_n(weight, valence, 0.0);
+      // Edge t's weight: the half-tangents of its two faces (t and the one before) over its length.
       for (std::size_t t = 0; t < valence; ++t) {
-        weight[t] += half_tan[t] * inv_length[t];
-        weight[other_edge[t]] += half_tan[t] * inv_length[other_edge[t]];
+        const std::size_t before = t == 0 ? valence - 1 : t - 1;
+        weight[t] = half_tan[t] * inv_length[t] + half_tan[before] * inv_length[t];
       }
       double diagonal = 0;
       for (std::size_t t = 0; t < valence; ++t) diagonal += weight[t];
