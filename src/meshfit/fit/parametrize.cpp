@@ -129,8 +129,11 @@ PatchDisk patch_disk(const SurfaceMesh& mesh, const FitInput& input, std::size_t
   return disk;
 }
 
-std::size_t count_flipped_faces(const SurfaceMesh& mesh, const PatchDisk& disk, const std::vector<Vec2>& uv) {
-  const detail::VertexIndex index(mesh.n_vertices(), disk.vertices);
+namespace {
+
+//! count_flipped_faces with the disk's vertex index in hand (a VertexIndex is one per thread).
+std::size_t count_flipped_faces(const SurfaceMesh& mesh, const PatchDisk& disk, const std::vector<Vec2>& uv,
+                                const detail::VertexIndex& index) {
   std::size_t flipped = 0;
   for (const Face f : disk.faces) {
     const auto vs = mesh.vertices(f);
@@ -145,6 +148,13 @@ std::size_t count_flipped_faces(const SurfaceMesh& mesh, const PatchDisk& disk, 
     if (on_boundary ? area2 < 0 : !(area2 > 0)) ++flipped;
   }
   return flipped;
+}
+
+}  // namespace
+
+std::size_t count_flipped_faces(const SurfaceMesh& mesh, const PatchDisk& disk, const std::vector<Vec2>& uv) {
+  const detail::VertexIndex index(mesh.n_vertices(), disk.vertices);
+  return count_flipped_faces(mesh, disk, uv, index);
 }
 
 namespace {
@@ -410,7 +420,7 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   auto store = [&](const MultilevelSolver::Block& x) {
     for (std::size_t i = 0; i < m; ++i)
       uv[nb + i] = Vec2(std::clamp(x(static_cast<Eigen::Index>(i), 0), 0.0, 1.0), std::clamp(x(static_cast<Eigen::Index>(i), 1), 0.0, 1.0));
-    return count_flipped_faces(mesh, disk, uv);
+    return count_flipped_faces(mesh, disk, uv, index);
   };
   // Unread by the nested start (the solve writes each column it finishes).
   MultilevelSolver::Block x(static_cast<Eigen::Index>(m), 2);
