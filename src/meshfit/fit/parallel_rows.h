@@ -4,6 +4,7 @@
 //! parallel (the mean-value matrix, the multigrid prolongation).
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <memory>
 #include <utility>
@@ -12,6 +13,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+
+#include "meshfit/core/assert.h"
 
 namespace meshfit::detail {
 
@@ -65,6 +68,32 @@ void fill_rows_in_parallel(SparseMatrix& m, const std::vector<int>& slot, MakeFi
       std::copy_n(chunks[c].value.get(), size, value + begin);
     });
   });
+}
+
+//! Fills the rows of `m` (compressed, row-major, its size set) in parallel when each row's size is
+//! known: `size[i]` entries for row i. The row starts are summed first, and then each row is written
+//! straight into its place by fill(i, inner, value) (from make_fill(), once per chunk of
+//! `rows_per_chunk`), which must return size[i]: no chunk buffers and no copy, so that a fresh
+//! process touches the matrix's memory once. Isolated, as fill_rows_in_parallel.
+template <class SparseMatrix, class MakeFill>
+void fill_rows_in_place(SparseMatrix& m, const std::vector<int>& size, MakeFill make_fill) {
+  constexpr std::size_t rows_per_chunk = 1024;
+  const std::size_t n = size.size();
+  int* outer = m.outerIndexPtr();
+  outer[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) outer[i + 1] = outer[i] + size[i];
+  m.resizeNonZeros(outer[n]);
+  int* inner = m.innerIndexPtr();
+  auto* value = m.valuePtr();
+  std::atomic<bool> ok = true;
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(std::size_t{0}, (n + rows_per_chunk - 1) / rows_per_chunk, [&](std::size_t c) {
+      auto fill = make_fill();
+      for (std::size_t i = c * rows_per_chunk, last = std::min(n, (c + 1) * rows_per_chunk); i != last; ++i)
+        if (fill(i, inner + outer[i], value + outer[i]) != size[i]) ok.store(false, std::memory_order_relaxed);
+    });
+  });
+  MESHFIT_ENSURE(ok.load(), "each row filled in place has the size given for it");
 }
 
 }  // namespace meshfit::detail

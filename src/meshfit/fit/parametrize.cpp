@@ -325,21 +325,25 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   // Row of interior vertex i: sum_j w_ij (x_i - x_j) = 0, w_ij = (tan(a/2) + tan(b/2)) / |x_i - x_j|,
   // a, b the angles at i next to edge ij; each face adds its angle's half-tangent to both edges at i.
   // Each row is gathered from the vertex's fan (an interior vertex's faces are all the patch's, and
-  // each neighbour is one outgoing halfedge). The rows are built in parallel (fill_rows_in_parallel),
-  // each within its vertex's valence + 1 entries (a closed fan has as many neighbours as faces); the
-  // valences are counted in parallel first.
+  // each neighbour is one outgoing halfedge). The valences and the rows' sizes (the diagonal and the
+  // interior neighbours; the boundary ones go to the right-hand side) are counted in parallel
+  // first, then the rows are built in parallel straight into their places (fill_rows_in_place).
   MultilevelSolver::Matrix a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-  std::vector<int> slot(m + 1, 0);
+  std::vector<int> valences(m), sizes(m);
+  const auto n_boundary = static_cast<std::int32_t>(nb);
   tbb::this_task_arena::isolate([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m, 4096), [&](const tbb::blocked_range<std::size_t>& rows) {
       for (std::size_t row = rows.begin(); row != rows.end(); ++row) {
-        int valence = 0;
-        mesh.for_each_outgoing(disk.vertices[nb + row], [&](Halfedge) { ++valence; });
-        slot[row + 1] = valence + 1;
+        int valence = 0, interior = 0;
+        mesh.for_each_outgoing(disk.vertices[nb + row], [&](Halfedge h) {
+          ++valence;
+          interior += index[mesh.to_vertex(h)] >= n_boundary;
+        });
+        valences[row] = valence;
+        sizes[row] = interior + 1;
       }
     });
   });
-  for (std::size_t row = 0; row < m; ++row) slot[row + 1] += slot[row];
   // A chunk's row builder, with its scratch (sized to the largest fan met): the fan of vertex i by
   // outgoing halfedge, in the rotation's order (neighbour t, the edge to it, its length and the
   // weight gathered for it). Face t is (i, neighbour t, neighbour t + 1): the rotation
@@ -362,7 +366,7 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
       const std::size_t i = nb + row;
       const Vertex vi = disk.vertices[i];
       const Vec3 xi = mesh.position(vi);
-      const auto valence = static_cast<std::size_t>(slot[row + 1] - slot[row] - 1);
+      const auto valence = static_cast<std::size_t>(valences[row]);
       fan.reserve(valence);
       std::size_t* neighbour = fan.neighbour.data();
       Vec3* edge = fan.edge.data();
@@ -415,7 +419,7 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
       return count;
     };
   };
-  detail::fill_rows_in_parallel(a, slot, make_fill);
+  detail::fill_rows_in_place(a, sizes, make_fill);
   // Stores x (clamped to the square) and counts the folds.
   auto store = [&](const MultilevelSolver::Block& x) {
     for (std::size_t i = 0; i < m; ++i)
