@@ -84,8 +84,8 @@ struct Level {
 //! returns false when a diagonal entry is zero, missing or not finite. In parallel over the rows
 //! (each row's entries in A's order, so the layout does not depend on the chunks): the rows' sizes,
 //! their starts, then the rows, each classified without a branch per entry (whether an entry comes
-//! before the row in the sweep order is a coin toss for the branch predictor: serial and with a
-//! branch, 0.9 ms of issue 6's map).
+//! before the row in the sweep order is a coin toss for the branch predictor). On issue 6's map,
+//! all levels: 0.92 ms serial with a branch per entry, 0.54 ms so (two threads, instrumented).
 bool build_sweep_layout(Level& l) {
   const Matrix& a = l.a;
   const auto n = static_cast<std::int32_t>(a.rows());
@@ -103,13 +103,29 @@ bool build_sweep_layout(Level& l) {
   // Per row: it meets the other row of its step (k, half + k).
   UninitializedVector<char> meets(static_cast<std::size_t>(n));
   int* outer = l.outer.data();
+  double* diagonal = l.diagonal.data();
+  double* inv_diagonal = l.inv_diagonal.data();
+  std::atomic<bool> ok = true;
   constexpr std::size_t grain = 2048;
+  // First each row's off-diagonal count, diagonal and meeting; then the starts; then the rows.
   tbb::this_task_arena::isolate([&] {
     tbb::parallel_for(tbb::blocked_range<std::int32_t>(0, n, grain), [&](const tbb::blocked_range<std::int32_t>& rows) {
       for (std::int32_t i = rows.begin(); i != rows.end(); ++i) {
+        const std::int32_t pi = position(i);
         int count = 0;
-        for (int e = a_outer[i]; e < a_outer[i + 1]; ++e) count += a_inner[e] != i;
+        double d = 0;
+        bool meet = false;
+        for (int e = a_outer[i]; e < a_outer[i + 1]; ++e) {
+          const std::int32_t c = a_inner[e];
+          count += c != i;
+          d += c == i ? a_value[e] : 0.0;
+          meet = meet | ((position(c) ^ pi) == 1);
+        }
         outer[i + 1] = count;
+        meets[static_cast<std::size_t>(i)] = meet ? 1 : 0;
+        diagonal[i] = d;
+        if (d == 0 || !std::isfinite(d)) ok.store(false, std::memory_order_relaxed);
+        inv_diagonal[i] = 1.0 / d;
       }
     });
   });
@@ -120,49 +136,29 @@ bool build_sweep_layout(Level& l) {
   std::int32_t* inner = l.inner.data();
   double* value = l.value.data();
   int* split = l.split.data();
-  double* diagonal = l.diagonal.data();
-  double* inv_diagonal = l.inv_diagonal.data();
-  std::atomic<bool> ok = true;
   tbb::this_task_arena::isolate([&] {
     tbb::parallel_for(tbb::blocked_range<std::int32_t>(0, n, grain), [&](const tbb::blocked_range<std::int32_t>& rows) {
       // A row's kept entries, one spare slot: each entry is written and kept by advancing the count.
       std::vector<std::int32_t> cols;
       std::vector<double> vals;
+      // Row i's entries whose sweep position `keep` accepts, in A's order, written at `at`; their count.
+      auto pack = [&](std::int32_t i, int at, auto keep) {
+        int kept = 0;
+        for (int e = a_outer[i]; e < a_outer[i + 1]; ++e) {
+          cols[static_cast<std::size_t>(kept)] = a_inner[e];
+          vals[static_cast<std::size_t>(kept)] = a_value[e];
+          kept += keep(position(a_inner[e]));
+        }
+        std::copy_n(cols.data(), kept, inner + at);
+        std::copy_n(vals.data(), kept, value + at);
+        return kept;
+      };
       for (std::int32_t i = rows.begin(); i != rows.end(); ++i) {
-        const int begin = a_outer[i], end = a_outer[i + 1];
-        const auto length = static_cast<std::size_t>(end - begin) + 1;
+        const auto length = static_cast<std::size_t>(a_outer[i + 1] - a_outer[i]) + 1;
         if (cols.size() < length) cols.resize(length), vals.resize(length);
         const std::int32_t pi = position(i);
-        double d = 0;
-        bool meet = false;
-        int kept = 0;
-        for (int e = begin; e < end; ++e) {
-          const std::int32_t c = a_inner[e];
-          const std::int32_t pc = position(c);
-          cols[static_cast<std::size_t>(kept)] = c;
-          vals[static_cast<std::size_t>(kept)] = a_value[e];
-          kept += pc < pi;
-          d += c == i ? a_value[e] : 0.0;
-          meet = meet | ((pc ^ pi) == 1);
-        }
-        int at = outer[i];
-        std::copy_n(cols.data(), kept, inner + at);
-        std::copy_n(vals.data(), kept, value + at);
-        at += kept;
-        split[i] = at;
-        kept = 0;
-        for (int e = begin; e < end; ++e) {
-          const std::int32_t c = a_inner[e];
-          cols[static_cast<std::size_t>(kept)] = c;
-          vals[static_cast<std::size_t>(kept)] = a_value[e];
-          kept += position(c) > pi;
-        }
-        std::copy_n(cols.data(), kept, inner + at);
-        std::copy_n(vals.data(), kept, value + at);
-        meets[static_cast<std::size_t>(i)] = meet ? 1 : 0;
-        diagonal[i] = d;
-        if (d == 0 || !std::isfinite(d)) ok.store(false, std::memory_order_relaxed);
-        inv_diagonal[i] = 1.0 / d;
+        split[i] = outer[i] + pack(i, outer[i], [pi](std::int32_t pc) { return pc < pi; });
+        pack(i, split[i], [pi](std::int32_t pc) { return pc > pi; });
       }
     });
   });
@@ -490,20 +486,19 @@ struct MultilevelSolver::Hierarchy {
     for (std::size_t l = 0; l + 1 < levels.size(); ++l) total += level_scratch(l);
     return total;
   }
-  //! A cycle's doubles at level l: the fine residual (but at the finest level, whose residual is
-  //! in a vector of the caller's), then the coarse right-hand side and correction and the second
-  //! visit's (two columns each).
-  std::size_t level_scratch(std::size_t l) const {
-    return (l == 0 ? 0 : 2 * static_cast<std::size_t>(levels[l].n)) + 8 * static_cast<std::size_t>(levels[l].n_coarse);
-  }
+  //! A cycle's doubles at level l: the coarse right-hand side and correction and the second
+  //! visit's (two columns each). The level's own residual is in a vector of the caller's.
+  std::size_t level_scratch(std::size_t l) const { return 8 * static_cast<std::size_t>(levels[l].n_coarse); }
 
   //! z = W-cycle approximation of A_l^{-1} r (both columns), using `work` (cycle_scratch() doubles
   //! from level l on): the next level is visited twice unless it is the coarsest (solved exactly),
   //! which on the issue benchmark's patch took BiCGSTAB from 8 to 6 iterations for 5 % fewer
-  //! instructions. With `product`, also A_l z there. At the finest level `finest_residual` is a
-  //! vector of its size whose content is dead until the cycle ends (`product` itself, which the
-  //! backward sweep writes only after the residual is restricted, or a free one); nullptr below.
-  void cycle(std::size_t l, const double* r, double* z, double* work, double* product, double* finest_residual) const {
+  //! instructions. With `product`, also A_l z there. `res` is a vector of the level's size whose
+  //! content is dead until the cycle ends, for the residual restricted to the next level: `product`
+  //! itself (the backward sweep writes it only after the restriction), or any free one; the next
+  //! level's visits take the second visit's right-hand side (not yet computed) and then the first
+  //! visit's (no longer needed).
+  void cycle(std::size_t l, const double* r, double* z, double* work, double* product, double* res) const {
     const Level& lv = levels[l];
     if (l + 1 == levels.size()) {
       solve_coarsest(r, z);
@@ -515,21 +510,20 @@ struct MultilevelSolver::Hierarchy {
     // and the diagonal cancel r_i (to rounding), so the residual is minus the entries after it
     // times z: half the row. Then gathered by P^T's rows.
     const auto nc = static_cast<std::size_t>(lv.n_coarse);
-    double* res = l == 0 ? finest_residual : work;
-    double* rc = l == 0 ? work : res + 2 * static_cast<std::size_t>(lv.n);
+    double* rc = work;
     double* zc = rc + 2 * nc;
+    double* rc2 = zc + 2 * nc;
+    double* zc2 = rc2 + 2 * nc;
     {
       const Rows a(lv);
       for (std::int32_t i = 0; i < a.n; ++i) set_pair(res, i, a.minus(a.split[i], a.outer[i + 1], z, Pair::Zero()));
     }
     restrict_to(lv, res, rc);
     double* next = work + level_scratch(l);
-    cycle(l + 1, rc, zc, next, nullptr, nullptr);
+    cycle(l + 1, rc, zc, next, nullptr, rc2);
     if (l + 2 < levels.size()) {
-      double* rc2 = zc + 2 * nc;
-      double* zc2 = rc2 + 2 * nc;
       residual(levels[l + 1], rc, zc, rc2);
-      cycle(l + 1, rc2, zc2, next, nullptr, nullptr);
+      cycle(l + 1, rc2, zc2, next, nullptr, rc);
       for (std::size_t k = 0; k < 2 * nc; ++k) zc[k] += zc2[k];
     }
     prolong_add(lv, zc, z);
@@ -563,27 +557,27 @@ struct MultilevelSolver::Hierarchy {
   }
 
   //! Doubles of nested_start's scratch: per level below the finest, its right-hand side, start,
-  //! residual and correction, two columns each.
+  //! residual, correction and the cycle's residual, two columns each.
   std::size_t nested_scratch() const {
     std::size_t total = 0;
-    for (std::size_t l = 1; l < levels.size(); ++l) total += 8 * static_cast<std::size_t>(levels[l].n);
+    for (std::size_t l = 1; l < levels.size(); ++l) total += 10 * static_cast<std::size_t>(levels[l].n);
     return total;
   }
 
   //! x = the nested-iteration (full multigrid) approximation of A^-1 b: b restricted to every
   //! level by P^T, the coarsest level solved exactly, and each finer level started from the
-  //! prolonged solution of the next and corrected by one cycle. r, z and `free` are finest-level
-  //! scratch, `work` the cycle's, `nested` nested_scratch() doubles.
-  void nested_start(const double* b, double* x, double* r, double* z, double* free, double* work, double* nested) const {
+  //! prolonged solution of the next and corrected by one cycle. r, z and `res` (the cycle's) are
+  //! finest-level scratch, `work` the cycle's, `nested` nested_scratch() doubles.
+  void nested_start(const double* b, double* x, double* r, double* z, double* res, double* work, double* nested) const {
     const std::size_t n_levels = levels.size();
     std::vector<const double*> bl(n_levels);
-    std::vector<double*> xl(n_levels), rl(n_levels), zl(n_levels), wl(n_levels);
-    bl[0] = b, xl[0] = x, rl[0] = r, zl[0] = z, wl[0] = work;
+    std::vector<double*> xl(n_levels), rl(n_levels), zl(n_levels), sl(n_levels), wl(n_levels);
+    bl[0] = b, xl[0] = x, rl[0] = r, zl[0] = z, sl[0] = res, wl[0] = work;
     for (std::size_t l = 1; l < n_levels; ++l) {
       const auto n = 2 * static_cast<std::size_t>(levels[l].n);
       double* restricted = nested;
-      bl[l] = restricted, xl[l] = nested + n, rl[l] = nested + 2 * n, zl[l] = nested + 3 * n;
-      nested += 4 * n;
+      bl[l] = restricted, xl[l] = nested + n, rl[l] = nested + 2 * n, zl[l] = nested + 3 * n, sl[l] = nested + 4 * n;
+      nested += 5 * n;
       wl[l] = wl[l - 1] + level_scratch(l - 1);
       restrict_to(levels[l - 1], bl[l - 1], restricted);  // b_l = P^T b_{l-1}
     }
@@ -593,7 +587,7 @@ struct MultilevelSolver::Hierarchy {
       std::fill_n(xl[l], 2 * static_cast<std::size_t>(lv.n), 0.0);
       prolong_add(lv, xl[l + 1], xl[l]);
       residual(lv, bl[l], xl[l], rl[l]);
-      cycle(l, rl[l], zl[l], wl[l], nullptr, l == 0 ? free : nullptr);
+      cycle(l, rl[l], zl[l], wl[l], nullptr, sl[l]);
       for (std::size_t k = 0; k < 2 * static_cast<std::size_t>(lv.n); ++k) xl[l][k] += zl[l][k];
     }
   }
@@ -771,7 +765,7 @@ const MultilevelSolver::Matrix& MultilevelSolver::matrix() const { return h_->le
 
 bool MultilevelSolver::solve(const Eigen::MatrixX2d& b, Eigen::MatrixX2d& x, double tolerance, Start start) const {
   const Block bb = b;
-  Block xs = x.rows() == b.rows() ? Block(x) : Block(Block::Zero(b.rows(), 2));
+  Block xs = x;  // sized and cleared by the solve when its rows are not b's
   const bool ok = solve(bb, xs, tolerance, start);
   x = xs;
   return ok;
@@ -787,7 +781,7 @@ bool MultilevelSolver::solve(const Block& b, Block& x, double tolerance, Start s
   std::array<double, 2> residual_norm{};
   const std::array<int, 2> iterations = h_->solve_both(b.data(), x.data(), goal, options_.max_iterations, nested, residual_norm);
   iterations_ = std::max(iterations[0], iterations[1]);
-  // solve_both keeps a column's last finite iterate (or its start), and measures its residual.
+  // solve_both leaves x as `solve` says, and measures the residual of what it leaves.
   for (int c = 0; c < 2; ++c)
     if (!(residual_norm[static_cast<std::size_t>(c)] <= goal[static_cast<std::size_t>(c)] * 1.0001 + 1e-300)) return false;
   return true;
