@@ -92,19 +92,12 @@ void BM_parametrize(benchmark::State& state) {
 BENCHMARK(BM_parametrize)->ArgsProduct({{141}, {0, 1}})->ArgNames({"m", "param"})->Unit(benchmark::kMillisecond);
 
 // The map's solve alone, its hierarchy built once: a k x k grid M-matrix (the mean-value matrix's
-// sparsity; issue 6's patch has 140 x 140 interior vertices), both columns from the nested start
-// to 1e-5 as the map solves them.
+// sparsity; issue 6's patch has 140 x 140 interior vertices) with smooth solutions, both columns
+// from the nested start to 1e-5 as the map solves them.
 void BM_multilevel_solve(benchmark::State& state) {
   const int k = static_cast<int>(state.range(0));
   const MultilevelSolver::Matrix a = test::grid_laplacian(k, 6, 0.3);
-  Eigen::MatrixX2d smooth(a.rows(), 2);
-  for (int y = 0; y < k; ++y)
-    for (int x = 0; x < k; ++x) {
-      const double u = (x + 1.0) / (k + 1), v = (y + 1.0) / (k + 1);
-      smooth(y * k + x, 0) = u + 0.1 * std::sin(3 * v);
-      smooth(y * k + x, 1) = v + 0.1 * std::sin(2 * u);
-    }
-  const Eigen::MatrixX2d b = a * smooth;
+  const Eigen::MatrixX2d b = a * test::smooth_grid_solution(k);
   const MultilevelSolver solver(a);
   Eigen::MatrixX2d x(a.rows(), 2);
   bool ok = true;

@@ -43,4 +43,16 @@ inline MultilevelSolver::Matrix grid_laplacian(int k, unsigned seed, double asym
   return a;
 }
 
+//! Two solutions on grid_laplacian's k x k grid that are smooth functions of the grid position
+//! (linear and quadratic in it: the parametrization's case), for right-hand sides A x.
+inline Eigen::MatrixX2d smooth_grid_solution(int k) {
+  Eigen::MatrixX2d smooth(k * k, 2);
+  for (int y = 0; y < k; ++y)
+    for (int x = 0; x < k; ++x) {
+      const double s = (x + 1.0) / (k + 1), t = (y + 1.0) / (k + 1);
+      smooth.row(y * k + x) << s + 0.3 * t, t * t - 0.5 * s * t;
+    }
+  return smooth;
+}
+
 }  // namespace meshfit::test

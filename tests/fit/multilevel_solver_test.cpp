@@ -81,12 +81,7 @@ TEST(MultilevelSolver, a_nested_start_meets_the_tolerance_in_fewer_iterations) {
   // parametrization's case: right-hand sides A x for x linear and quadratic in the position)
   const int k = 140;
   const Matrix a = grid_laplacian(k, 6, 0.3);
-  Eigen::MatrixX2d smooth(a.rows(), 2);
-  for (int y = 0; y < k; ++y)
-    for (int x = 0; x < k; ++x) {
-      const double s = (x + 1.0) / (k + 1), t = (y + 1.0) / (k + 1);
-      smooth.row(y * k + x) << s + 0.3 * t, t * t - 0.5 * s * t;
-    }
+  const Eigen::MatrixX2d smooth = test::smooth_grid_solution(k);
   const Eigen::MatrixX2d b = a * smooth;
   const MultilevelSolver solver(a);
   ASSERT_GE(solver.levels(), 3);
