@@ -21,7 +21,7 @@
 //! straight into compressed storage (no triplet lists or general sparse products); the iteration's
 //! vectors live in per-thread scratch memory kept between solves (up to 16 MiB), since fresh pages
 //! are what a solve of this size mostly pays for on a VM; fresh scratch is first touched on all
-//! cores, and the finest residual and the nested start's iterate share vectors that are dead
+//! cores, and each cycle's residual and the nested start's iterate live in vectors that are dead
 //! meanwhile, so that a process's first solve faults in as little as it can.
 
 #include <Eigen/Sparse>
