@@ -1,5 +1,6 @@
 // The programs' operator new (src/meshfit/core/huge_pages.cpp, linked into this test as into the CLI
-// and the benchmarks): large blocks advised as transparent huge pages, small ones left alone.
+// and the benchmarks): large blocks and the heap's growth advised as transparent huge pages, a
+// small block of its own mapping left alone.
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,10 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#if defined(__linux__)
+#include <unistd.h>
+#endif
 
 namespace {
 
@@ -70,6 +75,22 @@ TEST_F(HugePages, a_small_block_is_not_advised) {
   ASSERT_FALSE(flags.empty()) << "no mapping holds the block";
   EXPECT_FALSE(has_flag(flags, "hg")) << "VmFlags:" << flags;
 }
+
+#if defined(__GLIBC__)
+TEST_F(HugePages, the_heap_grown_by_allocations_is_advised_as_huge_pages) {
+  // 64 KiB blocks: below glibc's default mmap threshold, so taken from the heap, which they make
+  // grow (the program break moves) within at most 64 MiB + 64 KiB of them. The block after the
+  // growth lies in the grown part, which the growing allocation advised.
+  const void* const before = sbrk(0);
+  std::vector<std::vector<char>> blocks;
+  while (sbrk(0) == before && blocks.size() < 2048) blocks.emplace_back(std::size_t{64} << 10);
+  ASSERT_NE(sbrk(0), before) << "the heap did not grow";
+  const std::vector<char> probe(std::size_t{64} << 10);
+  const std::string flags = mapping_flags(probe.data() + probe.size() / 2);
+  ASSERT_FALSE(flags.empty()) << "no mapping holds the block";
+  EXPECT_TRUE(has_flag(flags, "hg")) << "VmFlags:" << flags;
+}
+#endif
 
 //! operator new's contract, which the replacement keeps. Not under AddressSanitizer, whose
 //! allocator stops the process on an impossible size unless told to return null.

@@ -18,6 +18,7 @@ namespace meshfit {
 bool keep_freed_memory();
 
 // The programs also replace operator new (huge_pages.cpp, the object library meshfit_huge_pages
-// linked into each executable): blocks of 4 MiB or more are advised as transparent huge pages.
+// linked into each executable): blocks of 4 MiB or more, and the heap as it grows, are advised as
+// transparent huge pages.
 
 }  // namespace meshfit

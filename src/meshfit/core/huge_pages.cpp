@@ -1,18 +1,26 @@
 // Replacement of the global operator new and delete for the programs built on meshfit (the CLI with
-// the editor's server, the benchmarks): allocations of 4 MiB or more are advised to the kernel as
-// transparent huge pages (madvise MADV_HUGEPAGE on the block's whole 2 MiB pages), so that a large
-// mesh's arrays are faulted in 2 MiB at a time instead of 4 KiB. This project's VMs take about 10 us
-// for every page fault and have transparent huge pages in "madvise" mode: on a 4.8M-face scan
-// `meshfit fit` took 893k faults and 34-41 s without it, 88k faults and 26-28 s with it
-// (docs/performance.md; glibc's own GLIBC_TUNABLES=glibc.malloc.hugetlb=1, which a program cannot
-// set for itself, gave 40k faults and 32 s). A library never replaces the allocator on its own:
-// this file is an object library (meshfit_huge_pages) linked into executables only.
+// the editor's server, the benchmarks): memory as transparent huge pages where the kernel allows
+// them ("madvise" mode, as on this project's VMs), so that it is faulted in 2 MiB at a time
+// instead of 4 KiB. These VMs take about 10 us for every 4 KiB page fault:
+// - blocks of 4 MiB or more are advised (madvise MADV_HUGEPAGE on the block's whole 2 MiB pages):
+//   on a 4.8M-face scan `meshfit fit` took 893k faults and 34-41 s without it, 88k faults and
+//   26-28 s with it;
+// - so is the heap that glibc grows with brk (its main arena, where blocks below the mmap threshold
+//   live): it grows 64 MiB at a time (M_TOP_PAD, address space only, resident as touched), and each
+//   growth is advised as soon as an allocation sees it. On issue 6's CLI run 5.4k -> 1.9k faults in
+//   the whole process, its map 20.5 -> 13.4 ms, the fit 28.9 -> 21.7 ms, the run 194 -> 153 ms
+//   and the peak memory 51.7 -> 52.6 MB (medians of 16, docs/performance.md). This
+//   is what glibc's GLIBC_TUNABLES=glibc.malloc.hugetlb=1 does, which a program cannot set for
+//   itself (it is read at start-up).
+// A library never replaces the allocator on its own: this file is an object library
+// (meshfit_huge_pages) linked into executables only.
 //
 // The memory still comes from malloc and goes back with free, so memory from either side may be
 // released by the other (C code, Eigen's malloc'd matrices and operator new's blocks all meet in
-// one heap). Only the sizes at or above the threshold pay one madvise call. Left out under
-// AddressSanitizer, which replaces the allocator itself and checks new/delete pairs.
+// one heap). Left out under AddressSanitizer, which replaces the allocator itself and checks
+// new/delete pairs.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -20,6 +28,10 @@
 
 #if defined(__linux__)
 #include <sys/mman.h>
+#include <unistd.h>
+#endif
+#if defined(__GLIBC__)
+#include <malloc.h>
 #endif
 
 #if defined(__linux__) && defined(MADV_HUGEPAGE) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
@@ -38,10 +50,40 @@ void advise_huge_pages(void* p, std::size_t size) noexcept {
   if (begin < end) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
+#if defined(__GLIBC__)
+constexpr int heap_step = 64 << 20;
+std::atomic<std::uintptr_t> heap_advised{0};  //!< the heap's end when last seen (0: not yet)
+
+//! Advises the heap's growth since it was last seen. sbrk(0) reads glibc's cached program break (no
+//! system call; a pointer that glibc moves under its arena lock, read here without it, which at
+//! worst sees the older value and leaves the growth to the next allocation). A growth is advised by
+//! the one allocation whose exchange takes it over; a heap that was trimmed is only remembered at
+//! its new end. The first call makes the heap grow heap_step at a time (address space, resident as
+//! touched), so that each growth holds whole 2 MiB pages.
+void advise_heap_growth() noexcept {
+  static const bool stepped = mallopt(M_TOP_PAD, heap_step) == 1;
+  static_cast<void>(stepped);
+  void* const brk = sbrk(0);
+  if (brk == reinterpret_cast<void*>(-1)) return;
+  const auto end = reinterpret_cast<std::uintptr_t>(brk);
+  std::uintptr_t seen = heap_advised.load(std::memory_order_relaxed);
+  while (seen != end)
+    if (heap_advised.compare_exchange_weak(seen, end, std::memory_order_relaxed)) {
+      constexpr std::uintptr_t page = 4096;
+      const std::uintptr_t begin = (seen + page - 1) & ~(page - 1);
+      if (seen != 0 && begin < end) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+      return;
+    }
+}
+#else
+void advise_heap_growth() noexcept {}
+#endif
+
 //! operator new's contract: a block of at least one byte, else the new-handler until it gives up.
 void* allocate(std::size_t size) {
   for (;;) {
     if (void* p = std::malloc(size == 0 ? 1 : size)) {
+      advise_heap_growth();
       if (size >= huge_threshold) advise_huge_pages(p, size);
       return p;
     }
