@@ -3,6 +3,8 @@
 // (STEP, IGES, OBJ, JSON), with a deviation picture and a JSON report.
 
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -13,7 +15,9 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli_common.h"
@@ -102,10 +106,23 @@ Stats stats(const std::vector<double>& d, std::size_t n) {
   return s;
 }
 
+//! TBB sets itself up on first use (its scheduler, its allocator library, the worker threads):
+//! 2.2-3.2 ms on this project's VMs, which the fit, the first stage to use it, paid. A thread of
+//! its own does it while the mesh is read and segmented (one core's work), joined when the result
+//! is destroyed; none when no thread can be started (TBB then sets itself up in the fit).
+std::jthread start_tbb() noexcept {
+  try {
+    return std::jthread([] { tbb::parallel_for(0, tbb::this_task_arena::max_concurrency(), [](int) {}); });
+  } catch (const std::exception&) {  // std::system_error, std::bad_alloc
+    return {};
+  }
+}
+
 int run_fit(const FitArgs& args) {
   const Stopwatch start;
   std::optional<tbb::global_control> threads;
   if (args.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(args.threads));
+  const std::jthread tbb_start = start_tbb();
   Progress progress(args.progress.quiet, args.progress.force);
   const auto report_fraction = [&progress](double f) { progress.fraction(f); };
   StageTimes seconds;
