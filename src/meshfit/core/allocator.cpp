@@ -15,8 +15,7 @@ bool keep_freed_memory() {
   constexpr int trim_threshold = 512 << 20;
   const bool mmap_ok = mallopt(M_MMAP_THRESHOLD, mmap_threshold) == 1;
   const bool trim_ok = mallopt(M_TRIM_THRESHOLD, trim_threshold) == 1;
-  const bool arena_ok = mallopt(M_ARENA_MAX, 1) == 1;
-  return mmap_ok && trim_ok && arena_ok;
+  return mmap_ok && trim_ok;
 #else
   return false;
 #endif

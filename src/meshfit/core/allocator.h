@@ -13,14 +13,8 @@ namespace meshfit {
 //! (the editor's refits, the benchmarks' loops) paid those faults again: on issue 6's one-patch
 //! fit 87k faults in 2 s of benchmark loop, 4.5k with these settings, and the fit 43 -> 28 ms
 //! (docs/performance.md). The peak memory of one run is unchanged (what is kept was in use
-//! before); a long-running process keeps up to its peak.
-//!
-//! All threads also allocate from that one heap (one arena): worker threads' blocks then come from
-//! memory the process already faulted in, and as huge pages (huge_pages.cpp advises the heap), where
-//! each thread's own arena would be fresh 4 KiB pages: on issue 6's CLI run the map 10.4 -> 9.6 ms.
-//! glibc's per-thread cache still serves small blocks without the heap's lock, and the parallel
-//! stages allocate per chunk of work, not per element. Must run before the program starts threads.
-//! Returns false when the C library is not glibc or refused a setting (nothing else changes then).
+//! before); a long-running process keeps up to its peak. Returns false when the C library is not
+//! glibc or refused a setting (nothing else changes then).
 bool keep_freed_memory();
 
 // The programs also replace operator new (huge_pages.cpp, the object library meshfit_huge_pages
