@@ -106,13 +106,14 @@ Stats stats(const std::vector<double>& d, std::size_t n) {
   return s;
 }
 
-//! TBB sets itself up on first use (its scheduler, its allocator library, the worker threads):
-//! 2.2-3.2 ms on this project's VMs, which the fit, the first stage to use it, paid. A thread of
-//! its own does it while the mesh is read and segmented (one core's work), joined when the result
-//! is destroyed; none when no thread can be started (TBB then sets itself up in the fit).
-std::jthread start_tbb() noexcept {
+//! TBB sets itself up on first use (its scheduler, its allocator library, the worker threads, the
+//! calling thread's arena): 2.2-3.2 ms on this project's VMs, which the fit, the first stage to use
+//! it, paid. A thread of its own sets up `arena` (in which the stages that use TBB then run) while
+//! the mesh is read and segmented (one core's work); joined when the result is destroyed. None
+//! when no thread can be started (the arena then sets itself up in the fit).
+std::jthread start_tbb(tbb::task_arena& arena) noexcept {
   try {
-    return std::jthread([] { tbb::parallel_for(0, tbb::this_task_arena::max_concurrency(), [](int) {}); });
+    return std::jthread([&arena] { arena.execute([] { tbb::parallel_for(0, tbb::this_task_arena::max_concurrency(), [](int) {}); }); });
   } catch (const std::exception&) {  // std::system_error, std::bad_alloc
     return {};
   }
@@ -122,7 +123,8 @@ int run_fit(const FitArgs& args) {
   const Stopwatch start;
   std::optional<tbb::global_control> threads;
   if (args.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(args.threads));
-  const std::jthread tbb_start = start_tbb();
+  tbb::task_arena arena;
+  const std::jthread tbb_start = start_tbb(arena);
   Progress progress(args.progress.quiet, args.progress.force);
   const auto report_fraction = [&progress](double f) { progress.fraction(f); };
   StageTimes seconds;
@@ -256,7 +258,7 @@ int run_fit(const FitArgs& args) {
     progress.stage("fit");
     t = {};
     const bool may_subdivide = args.tolerance && subdivisions < args.max_subdivisions && subdivision_stopped.empty();
-    result = fit_patches(cut_layout->mesh, *input_of_fit, may_subdivide ? fixed_n : fit_options);
+    result = arena.execute([&] { return fit_patches(cut_layout->mesh, *input_of_fit, may_subdivide ? fixed_n : fit_options); });
     seconds.add("fit", t);
     if (!may_subdivide) break;
     if (result->report.max_distance <= absolute_tolerance) {
@@ -279,7 +281,7 @@ int run_fit(const FitArgs& args) {
   progress.stage("deviation");
   t0 = {};
   const std::vector<double> distances =
-      vertex_deviation(cut.mesh, fit_input, fitted.network, deviation_projection(), report_fraction);
+      arena.execute([&] { return vertex_deviation(cut.mesh, fit_input, fitted.network, deviation_projection(), report_fraction); });
   const std::size_t n_input = input->n_vertices();
   const Stats dev = stats(distances, n_input);
   seconds.add("deviation", t0);
