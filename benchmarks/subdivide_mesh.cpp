@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "meshfit/core/allocator.h"
 #include "meshfit/core/error.h"
 #include "meshfit/mesh/load_mesh.h"
 #include "meshfit/mesh/subdivide.h"
@@ -13,6 +14,7 @@
 
 int main(int argc, char** argv) {
   using namespace meshfit;
+  keep_freed_memory();  // as the CLI: glibc's fixed mmap threshold would map every mid-sized block
   if (argc != 4) {
     std::cerr << "usage: meshfit_subdivide INPUT ITERATIONS OUTPUT\n";
     return 2;

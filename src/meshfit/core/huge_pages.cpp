@@ -59,7 +59,8 @@ std::atomic<std::uintptr_t> heap_advised{0};  //!< the heap's end when last seen
 //! worst sees the older value and leaves the growth to the next allocation). A growth is advised by
 //! the one allocation whose exchange takes it over; a heap that was trimmed is only remembered at
 //! its new end. The first call makes the heap grow heap_step at a time (address space, resident as
-//! touched), so that each growth holds whole 2 MiB pages.
+//! touched), so that each growth holds whole 2 MiB pages. Setting M_TOP_PAD also fixes glibc's mmap
+//! threshold at its value then (no dynamic raise): the programs set it with keep_freed_memory().
 void advise_heap_growth() noexcept {
   static const bool stepped = mallopt(M_TOP_PAD, heap_step) == 1;
   static_cast<void>(stepped);
