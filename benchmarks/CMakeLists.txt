@@ -12,6 +12,7 @@ add_executable(meshfit_benchmarks
   fit_benchmark.cpp
   export_benchmark.cpp
   view_benchmark.cpp
+  machine_benchmark.cpp
   benchmark_main.cpp
   # The fit tests' hand-built patch networks (grids of patches) for the fit and export benchmarks.
   ${PROJECT_SOURCE_DIR}/tests/fit/fit_test_meshes.cpp)
