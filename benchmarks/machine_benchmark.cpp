@@ -4,13 +4,12 @@
 // which memory beyond L2 misses the VM's small, shared share of L3 (docs/performance.md, the tenth
 // session's round). Run e.g.
 //   meshfit_benchmarks --benchmark_filter='BM_machine|BM_fit_patches/m:141/param:1$'
-// and compare the chase over 4 MiB (18-28 ns a step there when L3 holds it, 45-140 ns when it does
-// not) with the fit in the same minute; the multiply-add probe should stay put.
+// and compare the chase over 4 MiB (the same walk measured 17.5-31 ns a step there when L3 held it,
+// 45-140 ns when it did not) with the fit in the same minute; the multiply-add probe should stay put.
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdint>
 #include <numeric>
 #include <random>
@@ -20,7 +19,7 @@ namespace {
 
 //! A dependent walk through `KiB` of memory, one step per 64-byte line in a random cyclic order
 //! (so that neither the prefetchers nor the line's other words help): the latency of the level of
-//! the memory hierarchy that holds that much. Counter `ns_per_step`.
+//! the memory hierarchy that holds that much. Counter `per_step` (time a step).
 void BM_machine_chase(benchmark::State& state) {
   constexpr std::size_t line = 64 / sizeof(std::uint64_t);
   const auto n = static_cast<std::size_t>(state.range(0)) * 1024 / 64;
@@ -33,14 +32,12 @@ void BM_machine_chase(benchmark::State& state) {
   std::uint64_t at = 0;
   for (std::size_t i = 0; i < n; ++i) at = next[at];  // every line once: the walk's memory resident
   constexpr std::int64_t steps = 1 << 20;
-  double seconds = 0;
   for (auto _ : state) {
-    const auto start = std::chrono::steady_clock::now();
     for (std::int64_t s = 0; s < steps; ++s) at = next[at];
     benchmark::DoNotOptimize(at);
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
-  state.counters["ns_per_step"] = 1e9 * seconds / static_cast<double>(state.iterations() * steps);
+  // The benchmark's own time over the steps (the inverse of a rate): seconds a step.
+  state.counters["per_step"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_machine_chase)->Arg(256)->Arg(1024)->Arg(2048)->Arg(4096)->Arg(8192)->Arg(16384)->Unit(benchmark::kMillisecond);
 
