@@ -1,9 +1,10 @@
 // The programs' operator new (src/meshfit/core/huge_pages.cpp, linked into this test as into the CLI
 // and the benchmarks): large blocks and the heap's growth advised as transparent huge pages, a
-// small block of its own mapping left alone.
+// small block of its own mapping left alone; the heap above its mark made resident on the side.
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -12,9 +13,13 @@
 #include <new>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "meshfit/core/huge_pages.h"
+
 #if defined(__linux__)
+#include <sys/mman.h>
 #include <unistd.h>
 #endif
 
@@ -89,6 +94,47 @@ TEST_F(HugePages, the_heap_grown_by_allocations_is_advised_as_huge_pages) {
   const std::string flags = mapping_flags(probe.data() + probe.size() / 2);
   ASSERT_FALSE(flags.empty()) << "no mapping holds the block";
   EXPECT_TRUE(has_flag(flags, "hg")) << "VmFlags:" << flags;
+}
+#endif
+
+#if defined(__GLIBC__)
+//! How many of the 4 KiB pages of [begin, begin + bytes) are resident (begin page-aligned).
+std::size_t resident_pages(std::uintptr_t begin, std::size_t bytes) {
+  std::vector<unsigned char> in(bytes / 4096);
+  if (mincore(reinterpret_cast<void*>(begin), bytes, in.data()) != 0) return 0;
+  std::size_t n = 0;
+  for (const unsigned char c : in) n += c & 1;
+  return n;
+}
+
+TEST_F(HugePages, the_heap_above_its_mark_is_made_resident_on_the_side) {
+  {
+    // The kernel's MADV_POPULATE_WRITE (Linux 5.14), on a mapping of the test's own.
+    void* const probe = mmap(nullptr, 4096, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    ASSERT_NE(probe, MAP_FAILED);
+    const bool supported = madvise(probe, 4096, MADV_POPULATE_WRITE) == 0;
+    munmap(probe, 4096);
+    if (!supported) GTEST_SKIP() << "no MADV_POPULATE_WRITE in this kernel";
+  }
+  // A heap block (64 KiB: below glibc's default mmap threshold) sets the mark at least at its end;
+  // the megabyte from one page above the mark was never touched (nothing was allocated there) and
+  // lies below the program break (the heap grows 64 MiB ahead of its blocks, huge_pages.cpp).
+  const std::vector<char> block(std::size_t{64} << 10, 1);
+  const std::uintptr_t mark = meshfit::heap_mark();
+  ASSERT_GE(mark, reinterpret_cast<std::uintptr_t>(block.data()) + block.size());
+  const std::uintptr_t begin = ((mark + 4095) & ~std::uintptr_t{4095}) + 4096;
+  constexpr std::size_t bytes = std::size_t{1} << 20;
+  ASSERT_LE(begin + bytes, reinterpret_cast<std::uintptr_t>(sbrk(0))) << "the megabyte is not the heap's";
+  if (resident_pages(begin, bytes) == bytes / 4096) GTEST_SKIP() << "the pages above the mark are resident already";
+  std::size_t resident = 0;
+  {
+    const std::jthread ahead = meshfit::populate_heap_ahead(std::size_t{4} << 20);
+    ASSERT_TRUE(ahead.joinable()) << "no thread";
+    for (int wait = 0; wait < 1000 && (resident = resident_pages(begin, bytes)) < bytes / 4096; ++wait)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }  // stopped and joined here
+  EXPECT_EQ(resident, bytes / 4096) << "of the megabyte above the heap's mark, after 10 s";
+  EXPECT_EQ(block[block.size() / 2], 1) << "the block below the mark changed";
 }
 #endif
 

@@ -6,3 +6,4 @@ meshfit_module(core
 # only, never into the library (see huge_pages.cpp).
 add_library(meshfit_huge_pages OBJECT huge_pages.cpp)
 target_link_libraries(meshfit_huge_pages PRIVATE meshfit_options)
+target_include_directories(meshfit_huge_pages PUBLIC ${PROJECT_SOURCE_DIR}/src)
