@@ -149,8 +149,9 @@ namespace meshfit {
 std::jthread populate_heap_ahead(std::size_t ahead) noexcept {
   try {
     return std::jthread([ahead](std::stop_token stop) {
-      // Idle priority: the populates take a core only when no other thread wants it, so that they
-      // never slow the work they run beside (a failure leaves the thread at normal priority).
+      // Idle priority: the populates take a core only when no other thread wants it (a failure
+      // leaves the thread at normal priority). They may still slow the faults of the work beside
+      // them, which the host handles too: the read of issue 6's grid took 9.3 -> 12.6 ms.
       const sched_param idle{};
       pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle);
       constexpr std::uintptr_t page = 4096;

@@ -14,10 +14,10 @@ namespace meshfit {
 //! mark as operator new's blocks raise it, so that the program's own threads find their new memory
 //! resident instead of faulting it in. On this project's VMs (PVM; the kernel hands free 8 MiB
 //! blocks back to the host) a fresh huge page costs 0.1-0.3 ms when the host still backs it and
-//! about 3.5 ms when it must back it first, and a fresh `meshfit fit` of issue 6's grid met one to
-//! three of those inside its fit stage alone (docs/performance.md). The thread runs at idle
-//! priority (SCHED_IDLE), so it takes a core only when no other thread wants it; it looks at the
-//! mark every millisecond. The resident memory grows by up to `ahead` beyond what the process
+//! about 3.5 ms when it must back it first, and a fresh `meshfit fit` of issue 6's grid met one or
+//! two of those inside its fit stage alone (docs/performance.md). The thread runs at idle
+//! priority (SCHED_IDLE), so it takes a core only when no other thread wants it (its faults may
+//! still slow those of the threads beside it); it looks at the mark every millisecond. The resident memory grows by up to `ahead` beyond what the process
 //! touches anyway. Stopping the thread (the jthread's destructor) ends it after the populate in
 //! progress (at most 2 MiB). Returns an empty jthread where the replacement of operator new is left
 //! out (AddressSanitizer, systems other than Linux with glibc) or no thread can be started: nothing
