@@ -57,15 +57,20 @@
 
 namespace {
 
+constexpr std::uintptr_t page = 4096;
 constexpr std::size_t huge_page = std::size_t{2} << 20;
 constexpr std::size_t huge_threshold = std::size_t{4} << 20;  // holds at least one whole huge page
+
+//! x rounded down and up to a multiple of `unit` (a power of two).
+constexpr std::uintptr_t round_down(std::uintptr_t x, std::uintptr_t unit) { return x & ~(unit - 1); }
+constexpr std::uintptr_t round_up(std::uintptr_t x, std::uintptr_t unit) { return round_down(x + unit - 1, unit); }
 
 //! Advises the whole huge pages inside [p, p + size): a hint, whose refusal changes nothing (the
 //! pages are then faulted 4 KiB at a time, as without it).
 void advise_huge_pages(void* p, std::size_t size) noexcept {
   const auto at = reinterpret_cast<std::uintptr_t>(p);
-  const std::uintptr_t begin = (at + huge_page - 1) & ~(huge_page - 1);
-  const std::uintptr_t end = (at + size) & ~(huge_page - 1);
+  const std::uintptr_t begin = round_up(at, huge_page);
+  const std::uintptr_t end = round_down(at + size, huge_page);
   if (begin < end) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
@@ -89,8 +94,7 @@ std::uintptr_t advise_heap_growth() noexcept {
   std::uintptr_t seen = heap_advised.load(std::memory_order_relaxed);
   while (seen != end)
     if (heap_advised.compare_exchange_weak(seen, end, std::memory_order_relaxed)) {
-      constexpr std::uintptr_t page = 4096;
-      const std::uintptr_t begin = (seen + page - 1) & ~(page - 1);
+      const std::uintptr_t begin = round_up(seen, page);
       if (seen != 0 && begin < end) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
       break;
     }
@@ -154,7 +158,6 @@ std::jthread populate_heap_ahead(std::size_t ahead) noexcept {
       // them, which the host handles too: the read of issue 6's grid took 9.3 -> 12.6 ms.
       const sched_param idle{};
       pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle);
-      constexpr std::uintptr_t page = 4096;
       // The heap's start (/proc/self/stat's start_brk, field 47, after the parenthesized name):
       // a mark below it is not the heap's, and nothing is populated then.
       std::uintptr_t heap_start = std::numeric_limits<std::uintptr_t>::max();
@@ -181,17 +184,17 @@ std::jthread populate_heap_ahead(std::size_t ahead) noexcept {
           // `ahead` beyond it, within the heap's mapped part (below the program break), one huge
           // page at a time, so that a stop waits for one at most. The populate writes nothing: the
           // allocator's concurrent use of these pages is unaffected.
-          const std::uintptr_t to = std::min(reinterpret_cast<std::uintptr_t>(brk), high + ahead) & ~(huge_page - 1);
-          std::uintptr_t from = std::max(done, (high + page - 1) & ~(page - 1));
+          const std::uintptr_t to = round_down(std::min(reinterpret_cast<std::uintptr_t>(brk), high + ahead), huge_page);
+          std::uintptr_t from = std::max(done, round_up(high, page));
           while (from < to && !stop.stop_requested()) {
-            const std::uintptr_t next = std::min(to, (from + huge_page) & ~(huge_page - 1));
+            const std::uintptr_t next = std::min(to, round_down(from + huge_page, huge_page));
             if (madvise(reinterpret_cast<void*>(from), next - from, MADV_POPULATE_WRITE) != 0) {
               if (errno == EINTR) continue;
               return;  // not supported, or the heap shrank: give up
             }
             from = next;
           }
-          done = std::max(done, from);
+          done = from;  // from >= done from the start
         }
         tick.wait_for(lock, stop, std::chrono::milliseconds(1), [] { return false; });
       }

@@ -17,9 +17,9 @@ namespace meshfit {
 //! about 3.5 ms when it must back it first, and a fresh `meshfit fit` of issue 6's grid met one or
 //! two of those inside its fit stage alone (docs/performance.md). The thread runs at idle
 //! priority (SCHED_IDLE), so it takes a core only when no other thread wants it (its faults may
-//! still slow those of the threads beside it); it looks at the mark every millisecond. The resident memory grows by up to `ahead` beyond what the process
-//! touches anyway. Stopping the thread (the jthread's destructor) ends it after the populate in
-//! progress (at most 2 MiB). Returns an empty jthread where the replacement of operator new is left
+//! still slow those of the threads beside it); it looks at the mark every millisecond. The
+//! resident memory grows by up to `ahead` beyond what the process touches anyway. Stopping the
+//! thread (the jthread's destructor) ends it after the populate in progress (at most 2 MiB). Returns an empty jthread where the replacement of operator new is left
 //! out (AddressSanitizer, systems other than Linux with glibc) or no thread can be started: nothing
 //! changes then.
 std::jthread populate_heap_ahead(std::size_t ahead = std::size_t{8} << 20) noexcept;
