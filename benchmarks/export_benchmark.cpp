@@ -13,7 +13,7 @@
 
 #include "fit_test_meshes.h"
 #include "meshfit/export/build_brep.h"
-#include "meshfit/export/deviation.h"
+#include "meshfit/fit/deviation.h"
 #include "meshfit/export/write_cad.h"
 
 namespace {

@@ -4,7 +4,7 @@
 //
 // BM_ViewEditAndRefit: each iteration moves a corner a few vertices along one of its curves (POST
 // /api/edit) and fits (POST /api/fit, 8 control points, the default options): the partial refit of
-// src/viewer/view_refit.h, which fits only the patches the move changed, their curves shared with
+// fit_layout's partial refit (src/meshfit/fit/partial_refit.h), which fits only the patches the move changed, their curves shared with
 // the others fixed, and projects only their vertices again. Outside the timing it then undoes the
 // edit and fits the original layout again (so the timed fit is never a reuse).
 // BM_ViewEditAndFullRefit: the same, but the fit outside the timing is of other options (7 control

@@ -7,7 +7,6 @@ add_library(meshfit_viewer STATIC
   view_session.cpp
   view_ops.cpp
   view_fit.cpp
-  view_refit.cpp
   view_json.cpp
   view_api.cpp
   web_assets.cpp

@@ -11,11 +11,8 @@
 
 #include "meshfit/core/text_file.h"
 #include "meshfit/export/export_network.h"
-#include "meshfit/layout/layout_json.h"
-#include "meshfit/layout/quadrangulate.h"
 #include "viewer/base64.h"
 #include "viewer/view_json.h"
-#include "viewer/view_refit.h"
 
 namespace meshfit::view {
 namespace {
@@ -31,13 +28,6 @@ double number_option(const nlohmann::json& value, const char* key, const char* w
   return value.get<double>();
 }
 
-double seconds_since(std::chrono::steady_clock::time_point& t) {
-  const auto now = std::chrono::steady_clock::now();
-  const double s = std::chrono::duration<double>(now - t).count();
-  t = now;
-  return s;
-}
-
 }  // namespace
 
 ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
@@ -49,6 +39,8 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
       o.control_points = count_option(value, "control_points", 4, 200);
     } else if (key == "max_control_points") {
       o.max_control_points = count_option(value, "max_control_points", 4, 200);
+    } else if (key == "max_subdivisions") {
+      o.max_subdivisions = count_option(value, "max_subdivisions", 0, 6);
     } else if (key == "tolerance") {
       if (value.is_null()) continue;
       o.tolerance = number_option(value, "tolerance", "null or a positive number (a fraction of the bounding-box diagonal)");
@@ -70,7 +62,7 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
       o.parametrization = *method;
     } else {
       throw MalformedOp("fit: unknown option \"" + key +
-                        "\" (known: control_points, tolerance, max_control_points, parametrization, smoothing, corrections, relaxation, walk)");
+                        "\" (known: control_points, tolerance, max_control_points, max_subdivisions, parametrization, smoothing, corrections, relaxation, walk)");
     }
   }
   if (o.tolerance && o.max_control_points < o.control_points)
@@ -78,93 +70,32 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
   return o;
 }
 
-std::vector<Vec3> curve_positions(const PatchLayout& layout, CurveId curve) {
-  std::vector<Vec3> points;
-  for (const SurfacePoint& sp : layout.curve(curve).path) points.push_back(sp.position(layout.base()));
-  const auto less = [](const Vec3& a, const Vec3& b) { return std::tie(a.x(), a.y(), a.z()) < std::tie(b.x(), b.y(), b.z()); };
-  if (std::lexicographical_compare(points.rbegin(), points.rend(), points.begin(), points.end(), less)) std::reverse(points.begin(), points.end());
-  return points;
+FitLayoutOptions layout_fit_options(const ViewFitOptions& options) {
+  FitLayoutOptions o;
+  o.fit.control_points = options.control_points;
+  o.fit.tolerance = options.tolerance;
+  o.fit.max_control_points = options.max_control_points;
+  o.fit.parametrization = options.parametrization;
+  o.fit.smoothing = options.smoothing;
+  o.fit.max_corrections = options.corrections;
+  o.fit.relaxation = options.relaxation;
+  o.quadrangulate.walk_triangles = options.walk;
+  o.max_subdivisions = options.max_subdivisions;
+  return o;
 }
 
 std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, const ViewFitOptions& options, const ViewFit* previous) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto t = t0;
   auto fit = std::make_shared<ViewFit>();
+  static_cast<LayoutFit&>(*fit) = fit_layout(state->layout, layout_fit_options(options), previous);
   fit->state = std::move(state);
-  fit->options = options;
-
-  // 1. All quads, on a copy: the session's layout keeps its triangles. Triangles are paired as in
-  // the previous fit where its pairs are still there (same curve between them, bitwise).
-  fit->quads = fit->state->layout;
-  QuadrangulateOptions quad_options;
-  quad_options.walk_triangles = options.walk;
-  if (previous && !previous->merged_paths.empty() && previous->quads.base_ptr() == fit->quads.base_ptr())
-    quad_options.prefer_merge_across = [&](const PatchLayout& l, CurveId k) {
-      return std::find(previous->merged_paths.begin(), previous->merged_paths.end(), curve_positions(l, k)) != previous->merged_paths.end();
-    };
-  fit->quadrangulation = quadrangulate(fit->quads, quad_options);
-  for (const CurveId k : fit->quadrangulation.merged_across) fit->merged_paths.push_back(curve_positions(fit->state->layout, k));
-  fit->quads_text = layout_to_text(fit->quads);
-  fit->step_seconds.quadrangulate = seconds_since(t);
-  if (previous && previous->options == options && previous->quads.base_ptr() == fit->quads.base_ptr() &&
-      previous->quads_text == fit->quads_text) {
-    auto reused = std::make_shared<ViewFit>(*previous);
-    reused->state = fit->state;
-    reused->refitted = 0;
-    reused->step_seconds = {};
-    reused->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return reused;
-  }
-
-  // 2. Cut and fit (paper §3), as `meshfit fit` does.
-  fit->cut = fit->quads.cut();
-  fit->input = fit_input_from_layout(fit->quads, fit->cut, &fit->patch_origin);
-  fit->step_seconds.cut = seconds_since(t);
-  FitOptions fit_options;
-  fit_options.control_points = options.control_points;
-  fit_options.tolerance = options.tolerance;
-  fit_options.max_control_points = std::max(options.max_control_points, options.control_points);
-  fit_options.parametrization = options.parametrization;
-  fit_options.smoothing = options.smoothing;
-  fit_options.max_corrections = options.corrections;
-  fit_options.relaxation = options.relaxation;
-  // Only the changed patches, when there is a fit of the same options on the same mesh to keep the
-  // others from (view_refit.h); else, or when that is not worth it, every patch.
-  std::optional<PartialRefit> partial;
-  if (previous && previous->options == options && previous->quads.base_ptr() == fit->quads.base_ptr())
-    partial = refit_changed_patches(*previous, fit->cut.mesh, fit->input, fit_options);
-  if (partial) {
-    fit->result = std::move(partial->result);
-    fit->closest = std::move(partial->closest);
-    fit->refitted = partial->refitted;
-    fit->step_seconds.fit = partial->fit_seconds;
-    fit->step_seconds.deviation = partial->deviation_seconds;
-    seconds_since(t);
-  } else {
-    fit->result = fit_patches(fit->cut.mesh, fit->input, fit_options);
-    fit->refitted = fit->input.n_patches();
-    fit->step_seconds.fit = seconds_since(t);
-
-    // 3. Where each vertex lands on the surfaces; the deviation of the state's mesh vertices.
-    fit->closest = vertex_closest_points(fit->cut.mesh, fit->input, fit->result.network);
-    fit->step_seconds.deviation = seconds_since(t);
-  }
-  const std::size_t n = std::min(fit->state->mesh->n_vertices(), fit->closest.size());
-  double sum = 0;
-  for (std::size_t v = 0; v < n; ++v) {
-    const double d = fit->closest[v].closest.distance;
-    fit->max_deviation = std::max(fit->max_deviation, d);
-    sum += d * d;
-  }
-  fit->rms_deviation = n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
-  fit->diagonal = fit->result.report.diagonal;
-  fit->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  fit->view_options = options;
   return fit;
 }
 
 nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
   const FitReport& r = fit.result.report;
-  const auto relative = [&](double d) { return fit.diagonal > 0 ? d / fit.diagonal : 0.0; };
+  const double diagonal = r.diagonal;
+  const auto relative = [&](double d) { return diagonal > 0 ? d / diagonal : 0.0; };
   nlohmann::json per_patch = nlohmann::json::array();
   for (std::size_t p = 0; p < r.patches.size(); ++p) {
     const PatchFitReport& q = r.patches[p];
@@ -175,7 +106,7 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
                          {"rms", q.rms_distance},
                          {"flipped_faces", q.flipped_faces}});
   }
-  const ViewFitOptions& o = fit.options;
+  const ViewFitOptions& o = fit.view_options;
   return {{"stale", stale},
           {"control_points", r.control_points},
           {"degree", r.degree},
@@ -185,20 +116,22 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
           {"tolerance", r.tolerance ? nlohmann::json(*r.tolerance) : nlohmann::json(nullptr)},
           {"tolerance_met", r.tolerance_met},
           {"patches", fit.input.n_patches()},
+          {"subdivisions", fit.subdivisions},
           {"refitted", fit.refitted},
-          {"seconds", fit.seconds},
+          {"seconds", fit.wall.total},
           {"step_seconds",
-           {{"quadrangulate", fit.step_seconds.quadrangulate},
-            {"cut", fit.step_seconds.cut},
-            {"fit", fit.step_seconds.fit},
-            {"deviation", fit.step_seconds.deviation}}},
-          {"diagonal", fit.diagonal},
+           {{"quadrangulate", fit.wall.quadrangulate},
+            {"subdivide", fit.wall.subdivide},
+            {"cut", fit.wall.cut},
+            {"fit", fit.wall.fit},
+            {"deviation", fit.wall.deviation}}},
+          {"diagonal", diagonal},
           {"deviation",
-           {{"vertices", std::min(fit.state->mesh->n_vertices(), fit.closest.size())},
-            {"max", fit.max_deviation},
-            {"rms", fit.rms_deviation},
-            {"max_relative", relative(fit.max_deviation)},
-            {"rms_relative", relative(fit.rms_deviation)}}},
+           {{"vertices", fit.deviation_vertices},
+            {"max", fit.deviation.max},
+            {"rms", fit.deviation.rms},
+            {"max_relative", relative(fit.deviation.max)},
+            {"rms_relative", relative(fit.deviation.rms)}}},
           {"c0_gap", r.c0_gap},
           {"quadrangulation",
            {{"pairs_merged", fit.quadrangulation.pairs_merged},
@@ -209,6 +142,7 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
            {{"control_points", o.control_points},
             {"tolerance", o.tolerance ? nlohmann::json(*o.tolerance) : nlohmann::json(nullptr)},
             {"max_control_points", o.max_control_points},
+            {"max_subdivisions", o.max_subdivisions},
             {"parametrization", parametrization_name(o.parametrization)},
             {"smoothing", o.smoothing},
             {"corrections", o.corrections},

@@ -1,4 +1,5 @@
-#include "meshfit/export/deviation.h"
+#include "meshfit/export/deviation_ply.h"
+#include "meshfit/fit/deviation.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "meshfit/export/build_brep.h"
-#include "meshfit/export/deviation.h"
+#include "meshfit/fit/deviation.h"
 #include "meshfit/export/read_cad.h"
 #include "meshfit/export/write_cad.h"
 #include "meshfit/mesh/topology.h"

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "meshfit/export/brep_shape.h"
-#include "meshfit/export/deviation.h"
+#include "meshfit/fit/deviation.h"
 #include "meshfit/export/read_cad.h"
 #include "support/test_support.h"
 #include "corner_move.h"
@@ -286,8 +286,8 @@ TEST(ViewRefit, an_edit_refits_only_the_changed_patches_and_keeps_the_others_bit
   for (std::size_t p = 0; p < patches; ++p) EXPECT_EQ(r.patches[p].n_points, f.patches[p].n_points) << p;
   EXPECT_LT(r.max_distance, 1.5 * f.max_distance);
   EXPECT_LT(r.rms_distance, 1.2 * f.rms_distance);
-  EXPECT_LT(after->max_deviation, 1.5 * full->max_deviation);
-  EXPECT_LT(after->rms_deviation, 1.2 * full->rms_deviation);
+  EXPECT_LT(after->deviation.max, 1.5 * full->deviation.max);
+  EXPECT_LT(after->deviation.rms, 1.2 * full->deviation.rms);
   EXPECT_GT(r.max_distance, 0.0);
 }
 
@@ -307,17 +307,17 @@ TEST(ViewRefit, triangles_are_paired_as_in_the_previous_fit) {
   for (std::size_t k = 0; k < layout.curves.size() && !other; ++k) {
     const Curve& c = layout.curves[k];
     if (!c.alive || c.on_mesh_boundary() || !layout.patch(c.left).is_triangle() || !layout.patch(c.right).is_triangle()) continue;
-    if (detail::shared_curves(layout, c.left, c.right).size() == 1 && !contains(before->merged_paths, view::curve_positions(layout, CurveId(k))))
+    if (detail::shared_curves(layout, c.left, c.right).size() == 1 && !contains(before->merged_paths, curve_positions(layout, CurveId(k))))
       other = CurveId(k);
   }
   ASSERT_TRUE(other);
   // when a previous fit had paired that curve's triangles, the fit pairs them too.
   // (The hinted previous fit's quads text is cleared so that it is not reused whole.)
   view::ViewFit hinted = *before;
-  hinted.merged_paths = {view::curve_positions(layout, *other)};
+  hinted.merged_paths = {curve_positions(layout, *other)};
   hinted.quads_text.clear();
   const auto again = view::fit_view(session.current_ptr(), options, &hinted);
-  EXPECT_TRUE(contains(again->merged_paths, view::curve_positions(layout, *other)));
+  EXPECT_TRUE(contains(again->merged_paths, curve_positions(layout, *other)));
   EXPECT_NE(again->quads_text, before->quads_text);
 
   // After a corner move fitted with the first fit as the previous one, every pair of the first
@@ -331,7 +331,7 @@ TEST(ViewRefit, triangles_are_paired_as_in_the_previous_fit) {
   std::size_t kept = 0;
   for (const auto& path : before->merged_paths) {
     bool there = false;
-    for (std::size_t k = 0; k < edited.curves.size() && !there; ++k) there = edited.curves[k].alive && view::curve_positions(edited, CurveId(k)) == path;
+    for (std::size_t k = 0; k < edited.curves.size() && !there; ++k) there = edited.curves[k].alive && curve_positions(edited, CurveId(k)) == path;
     if (!there) continue;
     EXPECT_TRUE(contains(after->merged_paths, path));
     ++kept;

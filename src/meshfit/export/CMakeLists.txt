@@ -5,7 +5,7 @@ meshfit_module(export
     build_brep.cpp
     write_cad.cpp
     read_cad.cpp
-    deviation.cpp
+    deviation_ply.cpp
     network_obj.cpp
     network_json.cpp
     export_network.cpp

@@ -6,4 +6,7 @@ meshfit_module(fit
     patch_fitter.cpp
     supernodal_cholesky.cpp
     fit_patches.cpp
+    deviation.cpp
+    partial_refit.cpp
+    fit_layout.cpp
   DEPS meshfit_spline meshfit_layout TBB::tbb)

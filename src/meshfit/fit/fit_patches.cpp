@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include "meshfit/core/error.h"
+#include "meshfit/core/stopwatch.h"
 #include "meshfit/fit/vertex_index.h"
 #include "meshfit/spline/knot_vector.h"
 #include "meshfit/spline/uniform_basis.h"
@@ -97,9 +98,6 @@ FitPoints make_fit_points(const SurfaceMesh& mesh, const FitInput& input, const 
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 struct SideRef {
   std::size_t patch;
@@ -173,12 +171,6 @@ void relax_parameters(FitPoints& pts, const std::vector<Vec2>& earlier_uv, const
   });
   for (std::size_t i = 0; i < pts.curve_t.size(); ++i)
     if (!pts.curve_fixed[i]) pts.curve_t[i] = std::clamp(earlier_t[i] + w * (pts.curve_t[i] - earlier_t[i]), 0.0, 1.0);
-}
-
-double bounding_box_diagonal(const SurfaceMesh& mesh) {
-  Eigen::AlignedBox3d box;
-  for (const Vec3& x : mesh.positions()) box.extend(x);
-  return box.isEmpty() ? 0.0 : box.diagonal().norm();
 }
 
 void check_options(const FitOptions& o) {
@@ -291,6 +283,33 @@ void summarize_patch_reports(const FitInput& input, FitReport& report) {
     }
     pr.rms_distance = pr.n_points ? std::sqrt(sum2 / static_cast<double>(pr.n_points)) : 0.0;
   }
+}
+
+double bounding_box_diagonal(const SurfaceMesh& mesh) {
+  Eigen::AlignedBox3d box;
+  for (const Vec3& x : mesh.positions()) box.extend(x);
+  return box.isEmpty() ? 0.0 : box.diagonal().norm();
+}
+
+void summarize_fit_totals(const FitInput& input, FitReport& report) {
+  report.n_points = 0;
+  report.max_distance = 0;
+  double sum2 = 0;
+  auto add = [&](std::size_t count, double max, double rms) {
+    report.n_points += count;
+    report.max_distance = std::max(report.max_distance, max);
+    sum2 += rms * rms * static_cast<double>(count);
+  };
+  for (const PatchFitReport& pr : report.patches) add(pr.n_inner_points, pr.inner_max_distance, pr.inner_rms_distance);
+  std::unordered_set<std::int32_t> corners_done;
+  for (std::size_t c = 0; c < input.n_curves(); ++c) {
+    if (input.curve_vertices[c].empty()) continue;
+    const CurveFitReport& cr = report.curves[c];
+    add(cr.n_points, cr.max_distance, cr.rms_distance);
+    if (corners_done.insert(input.curve_vertices[c].front().value()).second) add(1, cr.start_distance, cr.start_distance);
+    if (corners_done.insert(input.curve_vertices[c].back().value()).second) add(1, cr.end_distance, cr.end_distance);
+  }
+  report.rms_distance = report.n_points ? std::sqrt(sum2 / static_cast<double>(report.n_points)) : 0.0;
 }
 
 FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitOptions& options, const FixedCurves& fixed) {

@@ -177,6 +177,14 @@ PatchNetwork make_patch_network(ControlPointMap map, std::vector<Vec3> unknowns)
 //! \pre report.patches.size() == input.n_patches(), report.curves.size() == input.n_curves()
 void summarize_patch_reports(const FitInput& input, FitReport& report);
 
+//! The length of the diagonal of the mesh's bounding box (FitReport::diagonal); 0 for no vertices.
+double bounding_box_diagonal(const SurfaceMesh& mesh);
+
+//! Sets report.n_points, max_distance and rms_distance from its parts: every patch's inner points
+//! and every used curve's points and corners (a corner once however many curves end there).
+//! \pre report.patches.size() == input.n_patches(), report.curves.size() == input.n_curves()
+void summarize_fit_totals(const FitInput& input, FitReport& report);
+
 //! FitReport::c0_gap of `network` on `input`: each side's boundary curve (in the curve's direction)
 //! against the network's curve at 33 uniform parameters and, when given, curve_t[c]'s parameters.
 double network_c0_gap(const PatchNetwork& network, const FitInput& input, const std::vector<std::vector<double>>& curve_t = {});

@@ -63,6 +63,7 @@ struct ClosestPointOptions {
   //! alone and kept when it does not move the point away. 0: every step is checked by the next one
   //! (the default).
   double final_step = 0.0;
+  bool operator==(const ClosestPointOptions&) const = default;
 };
 
 struct CurveClosestPoint {

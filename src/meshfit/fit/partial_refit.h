@@ -1,7 +1,7 @@
 #pragma once
 //! \file
-//! The partial refit of `meshfit view` (issue 8): after an edit, only the patches that changed since
-//! the previous fit are fitted again, the curves they share with unchanged patches held at those
+//! The partial refit behind fit_layout's `previous`: after an edit, only the patches that changed
+//! since the previous fit are fitted again, the curves they share with unchanged patches held at those
 //! patches' control points (fit_patches with FixedCurves, so C0 stays exact), and only the vertices
 //! of changed patches and on their boundaries are projected again.
 //!
@@ -15,11 +15,12 @@
 #include <optional>
 #include <vector>
 
-#include "meshfit/export/deviation.h"
+#include "meshfit/fit/deviation.h"
 #include "meshfit/fit/fit_patches.h"
-#include "viewer/view_fit.h"
 
-namespace meshfit::view {
+namespace meshfit {
+
+struct LayoutFit;
 
 struct PartialRefit {
   //! The whole network on the new FitInput (unchanged patches' surfaces copied bitwise, `map` and
@@ -33,13 +34,13 @@ struct PartialRefit {
   double fit_seconds = 0, deviation_seconds = 0;
 };
 
-//! The fit of `input` on `mesh` (the cut mesh of a quad layout on `previous`'s base mesh, fitted with
+//! The fit of `input` on `mesh` (the cut mesh of a quad layout on the base mesh of `previous.fitted`, fitted with
 //! `options` as `previous` was) with only the changed patches refitted, at previous's n (in tolerance
 //! mode too: the tolerance is then checked on the whole network).
 //! Returns nullopt when a full fit is due instead: more than half of the patches changed, or the
 //! tolerance is missed.
 //! \throw SolverError, TopologyError from fit_patches.
-std::optional<PartialRefit> refit_changed_patches(const ViewFit& previous, const SurfaceMesh& mesh, const FitInput& input,
+std::optional<PartialRefit> refit_changed_patches(const LayoutFit& previous, const SurfaceMesh& mesh, const FitInput& input,
                                                   const FitOptions& options);
 
-}  // namespace meshfit::view
+}  // namespace meshfit

@@ -1,9 +1,8 @@
-#include "viewer/view_refit.h"
+#include "meshfit/fit/partial_refit.h"
 
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -12,9 +11,11 @@
 #include <tbb/parallel_for.h>
 
 #include "meshfit/core/assert.h"
+#include "meshfit/core/stopwatch.h"
+#include "meshfit/fit/fit_layout.h"
 #include "meshfit/fit/patch_fitter.h"
 
-namespace meshfit::view {
+namespace meshfit {
 namespace {
 
 using PositionBits = std::array<std::uint64_t, 3>;
@@ -31,10 +32,6 @@ std::uint64_t mix(std::uint64_t h, std::uint64_t x) {
 struct PositionHash {
   std::size_t operator()(const PositionBits& b) const { return mix(mix(mix(0, b[0]), b[1]), b[2]); }
 };
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 std::vector<std::vector<Face>> faces_of_patches(const FitInput& input) {
   std::vector<std::vector<Face>> faces(input.n_patches());
@@ -77,7 +74,7 @@ std::vector<std::array<PositionBits, 3>> face_positions(const SurfaceMesh& mesh,
 }
 
 //! Per new patch, the previous fit's patch it is unchanged from (-1: changed).
-std::vector<std::int32_t> match_unchanged_patches(const ViewFit& previous, const SurfaceMesh& mesh, const FitInput& input,
+std::vector<std::int32_t> match_unchanged_patches(const LayoutFit& previous, const SurfaceMesh& mesh, const FitInput& input,
                                                   const std::vector<std::vector<Face>>& faces) {
   const SurfaceMesh& old_mesh = previous.cut.mesh;
   const FitInput& old_input = previous.input;
@@ -215,7 +212,7 @@ CurveFitReport reversed(CurveFitReport r) {
 
 }  // namespace
 
-std::optional<PartialRefit> refit_changed_patches(const ViewFit& previous, const SurfaceMesh& mesh, const FitInput& input,
+std::optional<PartialRefit> refit_changed_patches(const LayoutFit& previous, const SurfaceMesh& mesh, const FitInput& input,
                                                   const FitOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const FitResult& old = previous.result;
@@ -292,23 +289,7 @@ std::optional<PartialRefit> refit_changed_patches(const ViewFit& previous, const
   for (std::size_t c = 0; c < input.n_curves(); ++c)
     if (sub.curve[c] >= 0) r.curves[c] = part.report.curves[static_cast<std::size_t>(sub.curve[c])];
   summarize_patch_reports(input, r);
-  // Totals: every point once (inner points, curve points, corners).
-  double sum2 = 0;
-  auto add = [&](std::size_t count, double max, double rms) {
-    r.n_points += count;
-    r.max_distance = std::max(r.max_distance, max);
-    sum2 += rms * rms * static_cast<double>(count);
-  };
-  for (const PatchFitReport& pr : r.patches) add(pr.n_inner_points, pr.inner_max_distance, pr.inner_rms_distance);
-  std::vector<char> corner_done(mesh.n_vertices(), 0);
-  for (std::size_t c = 0; c < input.n_curves(); ++c) {
-    if (input.curve_vertices[c].empty()) continue;
-    const CurveFitReport& cr = r.curves[c];
-    add(cr.n_points, cr.max_distance, cr.rms_distance);
-    if (!corner_done[input.curve_vertices[c].front().index()]++) add(1, cr.start_distance, cr.start_distance);
-    if (!corner_done[input.curve_vertices[c].back().index()]++) add(1, cr.end_distance, cr.end_distance);
-  }
-  r.rms_distance = r.n_points ? std::sqrt(sum2 / static_cast<double>(r.n_points)) : 0.0;
+  summarize_fit_totals(input, r);  // every point once: inner points, curve points, corners
   if (options.tolerance) {
     r.tolerance = options.absolute_tolerance ? *options.tolerance : *options.tolerance * r.diagonal;
     r.tolerance_met = r.max_distance <= *r.tolerance;
@@ -323,7 +304,7 @@ std::optional<PartialRefit> refit_changed_patches(const ViewFit& previous, const
   //    projected as vertex_closest_points does.
   const auto t_dev = std::chrono::steady_clock::now();
   const SurfaceMesh& old_mesh = previous.cut.mesh;
-  const std::size_t n_base = previous.quads.base().n_vertices();
+  const std::size_t n_base = previous.fitted.base().n_vertices();
   std::unordered_map<PositionBits, std::int32_t, PositionHash> old_added;  // the cut's vertices on base edges
   for (std::size_t v = n_base; v < old_mesh.n_vertices(); ++v) {
     auto [it, inserted] = old_added.try_emplace(position_bits(old_mesh.positions()[v]), static_cast<std::int32_t>(v));
@@ -359,4 +340,4 @@ std::optional<PartialRefit> refit_changed_patches(const ViewFit& previous, const
   return refit;
 }
 
-}  // namespace meshfit::view
+}  // namespace meshfit
