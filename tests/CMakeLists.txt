@@ -13,6 +13,14 @@ target_compile_definitions(meshfit_test_support PRIVATE
   MESHFIT_CORPUS_DIR="${MESHFIT_CORPUS_DIR}")
 add_dependencies(meshfit_test_support meshfit_cli)
 
+# The independent check of written CAD files (support/cad_checker.h): OpenCASCADE's readers and
+# projections, no meshfit fitting or export code.
+add_library(meshfit_cad_checker STATIC support/cad_checker.cpp)
+target_include_directories(meshfit_cad_checker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(meshfit_cad_checker SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(meshfit_cad_checker PUBLIC meshfit_mesh PRIVATE meshfit_options
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKShHealing TKXSBase TKSTEP TKIGES)
+
 # The hand-built patch networks of the fit tests, for other test folders too.
 add_library(meshfit_fit_test_meshes STATIC fit/fit_test_meshes.cpp)
 target_include_directories(meshfit_fit_test_meshes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/fit)
