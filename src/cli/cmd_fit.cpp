@@ -3,6 +3,7 @@
 // (STEP, IGES, OBJ, JSON), with a deviation picture and a JSON report.
 
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -67,8 +68,11 @@ nlohmann::json shape_json(const ShapeSummary& s) {
 
 int run_fit(const FitArgs& args) {
   const Stopwatch start;
+  // --threads N: the work runs in an arena of N threads, more than the cores if asked (the
+  // global limit is raised with it), so that results can be checked not to depend on it.
   std::optional<tbb::global_control> threads;
   if (args.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(args.threads));
+  tbb::task_arena arena(args.threads > 0 ? args.threads : tbb::task_arena::automatic);
   Progress progress(args.progress.quiet, args.progress.force);
   const auto report_fraction = [&progress](double f) { progress.fraction(f); };
   const auto report_stage = [&progress](std::string_view stage) { progress.stage(std::string(stage)); };
@@ -133,7 +137,7 @@ int run_fit(const FitArgs& args) {
   options.fit.max_subdivisions = args.max_subdivisions;
   options.fit.stage = report_stage;
   options.stage = report_stage;
-  const MeshFit mesh_fit = fit_mesh(input, options);
+  const MeshFit mesh_fit = arena.execute([&] { return fit_mesh(input, options); });
   const LayoutFit& fit = mesh_fit.fit;
   const SegmentLayoutOptions& segmented_with = options.segmentations[mesh_fit.segmentation];
   if (args.layout.empty()) {
