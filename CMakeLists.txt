@@ -15,8 +15,13 @@ option(MESHFIT_BUILD_TESTS "Build the tests" ${MESHFIT_TOP_LEVEL})
 option(MESHFIT_BUILD_BENCHMARKS "Build the benchmarks" ${MESHFIT_TOP_LEVEL})
 option(MESHFIT_BUILD_EXAMPLES "Build the examples" ${MESHFIT_TOP_LEVEL})
 option(MESHFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-set(MESHFIT_CORPUS_DIR "$ENV{HOME}/.cache/meshfit/corpus" CACHE PATH
-    "Folder holding the dev corpus (filled by scripts/setup)")
+set(MESHFIT_CORPUS_DIR "" CACHE PATH
+    "Folder holding the dev corpus (filled by scripts/setup); empty: the one scripts/corpus-dir prints")
+if(NOT MESHFIT_CORPUS_DIR)
+  # Asked at every configure, so that the tests read the folder scripts/setup filled.
+  execute_process(COMMAND ${PROJECT_SOURCE_DIR}/scripts/corpus-dir OUTPUT_VARIABLE MESHFIT_CORPUS_DIR
+                  OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(OpenMesh REQUIRED CONFIG)

@@ -36,7 +36,8 @@ struct CliResult {
 CliResult run_cli(const std::vector<std::string>& args);
 
 std::filesystem::path meshfit_exe();
-//! Folder of the dev corpus (the cache filled by scripts/setup).
+//! Folder of the dev corpus (filled by scripts/setup): $MESHFIT_CORPUS_DIR, else the build's
+//! MESHFIT_CORPUS_DIR (by default what scripts/corpus-dir printed when the build was configured).
 std::filesystem::path corpus_dir();
 //! Path of a corpus mesh, e.g. corpus_mesh("fandisk.off"). Fails the test if it is missing.
 std::filesystem::path corpus_mesh(const std::string& file_name);
