@@ -23,6 +23,8 @@ if(NOT MESHFIT_CORPUS_DIR)
                   OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
 endif()
 
+include(cmake/package.cmake)
+
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(OpenMesh REQUIRED CONFIG)
 find_package(TBB REQUIRED CONFIG)
@@ -30,6 +32,13 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 # Debian's OpenCASCADE config wants all modules or none; its targets carry no include directories.
 find_package(OpenCASCADE REQUIRED CONFIG)
+# The packages whose targets the library's modules link, found again by an installed meshfit's
+# consumers (cmake/package.cmake).
+meshfit_package_dependency(Eigen3 3.4 CONFIG)
+meshfit_package_dependency(TBB CONFIG)
+meshfit_package_dependency(nlohmann_json 3.10 CONFIG)
+meshfit_package_dependency(OpenCASCADE CONFIG)
+meshfit_package_dependency(OpenMesh CONFIG)  # mesh/ links OpenMeshCore and OpenMeshTools
 
 # Flags every meshfit target gets.
 add_library(meshfit_options INTERFACE)
@@ -43,6 +52,7 @@ endif()
 add_subdirectory(src/meshfit)
 add_subdirectory(src/viewer)
 add_subdirectory(src/cli)
+meshfit_install()
 
 if(MESHFIT_BUILD_TESTS)
   enable_testing()

@@ -1,10 +1,14 @@
-# One target per module; `meshfit` links them all.
+# One target per module; `meshfit` links them all. Every module is installed and exported
+# (cmake/install.cmake) as meshfit::<module>, the name its alias has in this tree.
 function(meshfit_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(meshfit_${name} STATIC ${ARG_SOURCES})
   add_library(meshfit::${name} ALIAS meshfit_${name})
-  target_include_directories(meshfit_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(meshfit_${name} PUBLIC ${ARG_DEPS} PRIVATE meshfit_options)
+  set_target_properties(meshfit_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(meshfit_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(meshfit_${name} PUBLIC ${ARG_DEPS} PRIVATE $<BUILD_INTERFACE:meshfit_options>)
+  set_property(GLOBAL APPEND PROPERTY MESHFIT_MODULES meshfit_${name})
 endfunction()
 
 add_subdirectory(core)
@@ -17,4 +21,5 @@ add_subdirectory(export)
 
 add_library(meshfit INTERFACE)
 add_library(meshfit::meshfit ALIAS meshfit)
-target_link_libraries(meshfit INTERFACE meshfit_core meshfit_mesh meshfit_segmentation meshfit_spline meshfit_layout meshfit_fit meshfit_export)
+get_property(modules GLOBAL PROPERTY MESHFIT_MODULES)
+target_link_libraries(meshfit INTERFACE ${modules})

@@ -1,0 +1,60 @@
+# The installed package: the `meshfit` tool, the library's modules and headers, the exported CMake
+# package (find_package(meshfit) gives meshfit::meshfit) and the editor's page. Every path below is
+# relative to the install prefix, so that a moved prefix keeps working.
+#
+# meshfit_package_dependency(<find_package arguments>) names a package whose targets the
+# library's modules link: meshfitConfig.cmake finds it (find_dependency) before it imports the
+# modules. Call it beside the find_package that makes those targets. A package found through a
+# Find module of cmake/ needs that module installed beside meshfitConfig.cmake too, and the config
+# to put its own folder on CMAKE_MODULE_PATH while it finds its dependencies.
+include_guard(GLOBAL)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+function(meshfit_package_dependency)
+  list(JOIN ARGN " " arguments)
+  set_property(GLOBAL APPEND PROPERTY MESHFIT_PACKAGE_DEPENDENCIES "${arguments}")
+endfunction()
+
+set(MESHFIT_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/meshfit)
+# Where the installed tool looks for its page: <prefix>/<this> is <bin>/../<this> (web_assets.cpp).
+set(MESHFIT_WEB_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/meshfit/web)
+
+#! Installs everything; called once all targets exist.
+function(meshfit_install)
+  install(TARGETS meshfit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+  get_property(modules GLOBAL PROPERTY MESHFIT_MODULES)
+  install(TARGETS meshfit ${modules} EXPORT meshfitTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/meshfit/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/meshfit
+          FILES_MATCHING PATTERN "*.h")
+  install(EXPORT meshfitTargets NAMESPACE meshfit:: DESTINATION ${MESHFIT_CMAKE_INSTALL_DIR})
+
+  get_property(dependencies GLOBAL PROPERTY MESHFIT_PACKAGE_DEPENDENCIES)
+  set(MESHFIT_FIND_DEPENDENCIES "")
+  foreach(dependency IN LISTS dependencies)
+    string(APPEND MESHFIT_FIND_DEPENDENCIES "find_dependency(${dependency})\n")
+  endforeach()
+  configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/meshfitConfig.cmake.in
+                                ${PROJECT_BINARY_DIR}/meshfitConfig.cmake
+                                INSTALL_DESTINATION ${MESHFIT_CMAKE_INSTALL_DIR})
+  # 0.x: a minor version may break the API.
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/meshfitConfigVersion.cmake
+                                   COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/meshfitConfig.cmake ${PROJECT_BINARY_DIR}/meshfitConfigVersion.cmake
+          DESTINATION ${MESHFIT_CMAKE_INSTALL_DIR})
+
+  # The page: the files WebAssets::load reads, at the same paths under the web folder (three.js
+  # as npm installed it into web/node_modules, with its licence).
+  set(web ${PROJECT_SOURCE_DIR}/web)
+  install(FILES ${web}/index.html DESTINATION ${MESHFIT_WEB_INSTALL_DIR})
+  install(DIRECTORY ${web}/src/ DESTINATION ${MESHFIT_WEB_INSTALL_DIR}/src)
+  install(FILES ${web}/node_modules/three/LICENSE DESTINATION ${MESHFIT_WEB_INSTALL_DIR}/node_modules/three)
+  install(FILES ${web}/node_modules/three/build/three.module.js
+          DESTINATION ${MESHFIT_WEB_INSTALL_DIR}/node_modules/three/build)
+  install(FILES ${web}/node_modules/three/examples/jsm/controls/OrbitControls.js
+          DESTINATION ${MESHFIT_WEB_INSTALL_DIR}/node_modules/three/examples/jsm/controls)
+
+  install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+endfunction()
