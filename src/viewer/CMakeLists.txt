@@ -15,3 +15,6 @@ add_library(meshfit_viewer STATIC
 target_include_directories(meshfit_viewer PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(meshfit_viewer PUBLIC meshfit nlohmann_json::nlohmann_json PRIVATE PkgConfig::HTTPLIB meshfit_options)
 target_compile_definitions(meshfit_viewer PRIVATE MESHFIT_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
+# Where an installed tool finds its page, relative to its own folder (default_web_dir).
+file(RELATIVE_PATH web_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${MESHFIT_WEB_INSTALL_DIR})
+target_compile_definitions(meshfit_viewer PRIVATE MESHFIT_WEB_FROM_BIN="${web_from_bin}")

@@ -22,6 +22,7 @@ constexpr const char* javascript = "application/javascript; charset=utf-8";
 constexpr const char* css = "text/css; charset=utf-8";
 
 // The whole page. three.js comes from npm (web/package.json, locked by web/package-lock.json).
+// cmake/package.cmake installs these files at the same paths under share/meshfit/web.
 constexpr AssetFile asset_files[] = {
     {"/", "index.html", html},
     {"/style.css", "src/style.css", css},
@@ -33,6 +34,9 @@ constexpr AssetFile asset_files[] = {
     {"/vendor/three.module.js", "node_modules/three/build/three.module.js", javascript},
     {"/vendor/OrbitControls.js", "node_modules/three/examples/jsm/controls/OrbitControls.js", javascript},
 };
+// The file whose presence says that a folder holds the page (default_web_dir).
+static_assert(std::string_view(asset_files[0].route) == "/");
+constexpr const char* index_file = asset_files[0].file;
 
 }  // namespace
 
@@ -61,6 +65,18 @@ const WebAsset* WebAssets::find(std::string_view route) const {
   return nullptr;
 }
 
-std::filesystem::path default_web_dir() { return MESHFIT_WEB_DIR; }
+std::filesystem::path default_web_dir() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::canonical("/proc/self/exe", ec);
+  const fs::path installed = ec ? fs::path() : (exe.parent_path() / MESHFIT_WEB_FROM_BIN).lexically_normal();
+  const fs::path source_tree = MESHFIT_WEB_DIR;
+  for (const fs::path& dir : {installed, source_tree})
+    if (!dir.empty() && fs::is_regular_file(dir / index_file, ec)) return dir;
+  const std::string beside_tool = installed.empty() ? std::string("the install folder beside the tool (/proc/self/exe cannot be read)")
+                                                    : installed.string() + " (beside the installed tool)";
+  throw IoError("the viewer's page (" + std::string(index_file) + ") is in neither " + beside_tool + " nor " +
+                source_tree.string() + " (the source tree the tool was built from): install meshfit again, or run the build tree's tool");
+}
 
 }  // namespace meshfit::view

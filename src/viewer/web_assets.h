@@ -23,7 +23,7 @@ class WebAssets {
   explicit WebAssets(std::vector<WebAsset> assets) : assets_(std::move(assets)) {}
 
   //! Reads every file of the page from `web_dir` (web/ of the source tree, with the three.js
-  //! module installed there by `npm ci`).
+  //! module installed there by `npm ci`, or the installed copy: the same files at the same paths).
   //! \throw IoError naming the missing file and how to get it (scripts/setup runs npm ci).
   static WebAssets load(const std::filesystem::path& web_dir);
 
@@ -35,7 +35,11 @@ class WebAssets {
   std::vector<WebAsset> assets_;
 };
 
-//! The web folder of the source tree this binary was built from.
+//! The web folder of the page, the first of these that holds its index.html:
+//! - beside the running executable (/proc/self/exe) at the install layout's relative place,
+//!   <prefix>/bin/../share/meshfit/web for an installed tool, so that a moved prefix still works;
+//! - web/ of the source tree this binary was built from (a binary in the build tree).
+//! \throw IoError naming both folders when neither holds the page.
 std::filesystem::path default_web_dir();
 
 }  // namespace meshfit::view
