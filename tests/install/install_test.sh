@@ -4,10 +4,10 @@
 # and runs a consumer project with find_package(meshfit) against it, (3) starts its `meshfit view`
 # and fetches the page and two of its scripts over HTTP, which must be the installed copies (the
 # installed index.html is marked first, so a tool serving the source tree's page fails).
-# Usage: install_test.sh BUILD_DIR CONSUMER_SOURCE_DIR CMAKE GENERATOR CXX_COMPILER [CONSUMER_LINK_FLAGS]
-# (the link flags: the sanitizer runtimes of a sanitizer build's libraries)
+# Usage: install_test.sh BUILD_DIR CONSUMER_SOURCE_DIR CMAKE GENERATOR CXX_COMPILER [CXX_FLAGS [LINK_FLAGS]]
+# (the flags the consumer is compiled and linked with)
 set -euo pipefail
-build_dir=$1 consumer_src=$2 cmake=$3 generator=$4 cxx=$5 link_flags=${6:-}
+build_dir=$1 consumer_src=$2 cmake=$3 generator=$4 cxx=$5 cxx_flags=${6:-} link_flags=${7:-}
 
 fail() { echo "install test: $*" >&2; exit 1; }
 
@@ -32,7 +32,8 @@ if grep -rlF -e "$build_abs" -e "$tmp/prefix" "$config_dir"; then fail "the inst
 
 # (2) A consumer of the moved package.
 "$cmake" -S "$consumer_src" -B "$tmp/consumer" -G "$generator" -DCMAKE_CXX_COMPILER="$cxx" \
-  -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXE_LINKER_FLAGS="$link_flags" >"$tmp/consumer.log" 2>&1 &&
+  -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_FLAGS="$cxx_flags" -DCMAKE_EXE_LINKER_FLAGS="$link_flags" >"$tmp/consumer.log" 2>&1 &&
   "$cmake" --build "$tmp/consumer" >>"$tmp/consumer.log" 2>&1 ||
   { cat "$tmp/consumer.log" >&2; fail "the consumer project does not build against the moved prefix"; }
 out=$("$tmp/consumer/consumer" "$tmp/sphere.off") || fail "the consumer failed: $out"
