@@ -32,13 +32,16 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 # Debian's OpenCASCADE config wants all modules or none; its targets carry no include directories.
 find_package(OpenCASCADE REQUIRED CONFIG)
-# The packages whose targets the library's modules link, found again by an installed meshfit's
-# consumers (cmake/package.cmake).
-meshfit_package_dependency(Eigen3 3.4 CONFIG)
-meshfit_package_dependency(TBB CONFIG)
-meshfit_package_dependency(nlohmann_json 3.10 CONFIG)
-meshfit_package_dependency(OpenCASCADE CONFIG)
-meshfit_package_dependency(OpenMesh CONFIG)  # mesh/ links OpenMeshCore and OpenMeshTools
+# The packages whose targets the library's modules may link, found again by an installed meshfit's
+# consumers when a module links them (cmake/package.cmake).
+meshfit_package_dependency(Eigen3 3.4 CONFIG TARGETS Eigen3::Eigen)
+meshfit_package_dependency(TBB CONFIG TARGETS TBB::.*)
+meshfit_package_dependency(nlohmann_json 3.10 CONFIG TARGETS nlohmann_json::nlohmann_json)
+meshfit_package_dependency(OpenCASCADE CONFIG TARGETS TK.*)
+meshfit_package_dependency(OpenMesh CONFIG TARGETS OpenMesh.*)
+# SuiteSparse 7's CMake packages (Debian 12's SuiteSparse 5 has none: its libraries are linked by path).
+meshfit_package_dependency(CHOLMOD CONFIG TARGETS SuiteSparse::CHOLMOD)
+meshfit_package_dependency(UMFPACK CONFIG TARGETS SuiteSparse::UMFPACK)
 
 # Flags every meshfit target gets.
 add_library(meshfit_options INTERFACE)

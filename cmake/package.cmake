@@ -2,18 +2,65 @@
 # package (find_package(meshfit) gives meshfit::meshfit) and the editor's page. Every path below is
 # relative to the install prefix, so that a moved prefix keeps working.
 #
-# meshfit_package_dependency(<find_package arguments>) names a package whose targets the
-# library's modules link: meshfitConfig.cmake finds it (find_dependency) before it imports the
-# modules. Call it beside the find_package that makes those targets. A package found through a
-# Find module of cmake/ needs that module installed beside meshfitConfig.cmake too, and the config
-# to put its own folder on CMAKE_MODULE_PATH while it finds its dependencies.
+# meshfit_package_dependency(<find_package arguments> TARGETS <regex>) names a package whose
+# imported targets (the names matching <regex> whole) the library's modules may link.
+# meshfitConfig.cmake finds it (find_dependency with those arguments) before it imports the
+# modules, when a module links one of them; a package none links is left out. Configuring fails
+# when a module links an imported target that no such call covers. A package found through a Find
+# module of cmake/ needs that module installed beside meshfitConfig.cmake too, and the config to put
+# its own folder on CMAKE_MODULE_PATH while it finds its dependencies.
 include_guard(GLOBAL)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 function(meshfit_package_dependency)
-  list(JOIN ARGN " " arguments)
+  cmake_parse_arguments(ARG "" "TARGETS" "" ${ARGN})
+  if(NOT ARG_TARGETS OR NOT ARG_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "meshfit_package_dependency(<find_package arguments> TARGETS <regex>): ${ARGN}")
+  endif()
+  list(JOIN ARG_UNPARSED_ARGUMENTS " " arguments)
   set_property(GLOBAL APPEND PROPERTY MESHFIT_PACKAGE_DEPENDENCIES "${arguments}")
+  set_property(GLOBAL APPEND PROPERTY MESHFIT_PACKAGE_TARGETS "${ARG_TARGETS}")
+endfunction()
+
+#! The find_dependency calls for the imported targets `modules` link, in the order declared, in `out`.
+function(meshfit_find_dependencies out modules)
+  get_property(dependencies GLOBAL PROPERTY MESHFIT_PACKAGE_DEPENDENCIES)
+  get_property(patterns GLOBAL PROPERTY MESHFIT_PACKAGE_TARGETS)
+  set(used "")
+  foreach(module IN LISTS modules)
+    get_target_property(links ${module} LINK_LIBRARIES)
+    get_target_property(interface_links ${module} INTERFACE_LINK_LIBRARIES)
+    foreach(item IN LISTS links interface_links)
+      string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" item "${item}")
+      if(NOT TARGET "${item}")
+        continue()  # a module of this project, a library path, a generator expression
+      endif()
+      get_target_property(imported "${item}" IMPORTED)
+      if(NOT imported)
+        continue()
+      endif()
+      set(covered FALSE)
+      foreach(dependency pattern IN ZIP_LISTS dependencies patterns)
+        if(item MATCHES "^(${pattern})$")
+          list(APPEND used "${dependency}")
+          set(covered TRUE)
+          break()
+        endif()
+      endforeach()
+      if(NOT covered)
+        message(FATAL_ERROR "${module} links ${item}, which no meshfit_package_dependency(... TARGETS ...) covers: "
+                            "an installed meshfit's consumers would not find it")
+      endif()
+    endforeach()
+  endforeach()
+  set(text "")
+  foreach(dependency IN LISTS dependencies)
+    if(dependency IN_LIST used)
+      string(APPEND text "find_dependency(${dependency})\n")
+    endif()
+  endforeach()
+  set(${out} "${text}" PARENT_SCOPE)
 endfunction()
 
 set(MESHFIT_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/meshfit)
@@ -31,11 +78,7 @@ function(meshfit_install)
           FILES_MATCHING PATTERN "*.h")
   install(EXPORT meshfitTargets NAMESPACE meshfit:: DESTINATION ${MESHFIT_CMAKE_INSTALL_DIR})
 
-  get_property(dependencies GLOBAL PROPERTY MESHFIT_PACKAGE_DEPENDENCIES)
-  set(MESHFIT_FIND_DEPENDENCIES "")
-  foreach(dependency IN LISTS dependencies)
-    string(APPEND MESHFIT_FIND_DEPENDENCIES "find_dependency(${dependency})\n")
-  endforeach()
+  meshfit_find_dependencies(MESHFIT_FIND_DEPENDENCIES "${modules}")
   configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/meshfitConfig.cmake.in
                                 ${PROJECT_BINARY_DIR}/meshfitConfig.cmake
                                 INSTALL_DESTINATION ${MESHFIT_CMAKE_INSTALL_DIR})
