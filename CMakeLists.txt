@@ -15,8 +15,15 @@ option(MESHFIT_BUILD_TESTS "Build the tests" ${MESHFIT_TOP_LEVEL})
 option(MESHFIT_BUILD_BENCHMARKS "Build the benchmarks" ${MESHFIT_TOP_LEVEL})
 option(MESHFIT_BUILD_EXAMPLES "Build the examples" ${MESHFIT_TOP_LEVEL})
 option(MESHFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-set(MESHFIT_CORPUS_DIR "$ENV{HOME}/.cache/meshfit/corpus" CACHE PATH
-    "Folder holding the dev corpus (filled by scripts/setup)")
+set(MESHFIT_CORPUS_DIR "" CACHE PATH
+    "Folder holding the dev corpus (filled by scripts/setup); empty: the one scripts/corpus-dir prints")
+if(NOT MESHFIT_CORPUS_DIR)
+  # Asked at every configure, so that the tests read the folder scripts/setup filled.
+  execute_process(COMMAND ${PROJECT_SOURCE_DIR}/scripts/corpus-dir OUTPUT_VARIABLE MESHFIT_CORPUS_DIR
+                  OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+endif()
+
+include(cmake/package.cmake)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(OpenMesh REQUIRED CONFIG)
@@ -25,6 +32,16 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 # Debian's OpenCASCADE config wants all modules or none; its targets carry no include directories.
 find_package(OpenCASCADE REQUIRED CONFIG)
+# The packages whose targets the library's modules may link, found again by an installed meshfit's
+# consumers when a module links them (cmake/package.cmake).
+meshfit_package_dependency(Eigen3 3.4 CONFIG TARGETS Eigen3::Eigen)
+meshfit_package_dependency(TBB CONFIG TARGETS TBB::.*)
+meshfit_package_dependency(nlohmann_json 3.10 CONFIG TARGETS nlohmann_json::nlohmann_json)
+meshfit_package_dependency(OpenCASCADE CONFIG TARGETS TK.*)
+meshfit_package_dependency(OpenMesh CONFIG TARGETS OpenMesh.*)
+# SuiteSparse 7's CMake packages (Debian 12's SuiteSparse 5 has none: its libraries are linked by path).
+meshfit_package_dependency(CHOLMOD CONFIG TARGETS SuiteSparse::CHOLMOD)
+meshfit_package_dependency(UMFPACK CONFIG TARGETS SuiteSparse::UMFPACK)
 
 # Flags every meshfit target gets.
 add_library(meshfit_options INTERFACE)
@@ -38,6 +55,7 @@ endif()
 add_subdirectory(src/meshfit)
 add_subdirectory(src/viewer)
 add_subdirectory(src/cli)
+meshfit_install()
 
 if(MESHFIT_BUILD_TESTS)
   enable_testing()
