@@ -15,10 +15,10 @@ add_dependencies(meshfit_test_support meshfit_cli)
 
 # The independent check of written CAD files (support/cad_checker.h): OpenCASCADE's readers and
 # projections, no meshfit fitting or export code.
-add_library(meshfit_cad_checker STATIC support/cad_checker.cpp)
+add_library(meshfit_cad_checker STATIC support/cad_checker.cpp support/fit_check.cpp)
 target_include_directories(meshfit_cad_checker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(meshfit_cad_checker SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
-target_link_libraries(meshfit_cad_checker PUBLIC meshfit_mesh PRIVATE meshfit_options
+target_link_libraries(meshfit_cad_checker PUBLIC meshfit_mesh GTest::gtest nlohmann_json::nlohmann_json PRIVATE meshfit_options
   TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKShHealing TKXSBase TKSTEP TKIGES)
 
 # The hand-built patch networks of the fit tests, for other test folders too.

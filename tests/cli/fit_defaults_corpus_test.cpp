@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/fit_check.h"
 #include "support/test_support.h"
 
 namespace meshfit {
@@ -16,7 +17,13 @@ test::CliResult fit(const std::string& mesh, const test::TempDir& dir, std::vect
   std::vector<std::string> args = {"fit", test::corpus_mesh(mesh).string(), "-o", (dir / "out.step").string(), "--report",
                                    (dir / "r.json").string()};
   args.insert(args.end(), extra.begin(), extra.end());
-  return test::run_cli(args);
+  const test::CliResult r = test::run_cli(args);
+  if (r.exit_code == 0) {  // what was written, measured by the independent checker
+    const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
+    test::expect_step_matches_fit(dir / "out.step", test::check_mesh_from_file(test::corpus_mesh(mesh)), j["patches"].get<std::size_t>(),
+                                  j["deviation"]["max_relative"].get<double>());
+  }
+  return r;
 }
 
 TEST(FitDefaults, fandisk_is_fitted_within_half_a_percent_with_no_options) {

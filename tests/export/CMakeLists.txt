@@ -9,7 +9,7 @@ meshfit_test(deviation_test SOURCES deviation_test.cpp DEPS meshfit_export_check
 meshfit_test(network_obj_test SOURCES network_obj_test.cpp DEPS meshfit_export_check)
 meshfit_test(network_json_test SOURCES network_json_test.cpp DEPS meshfit_export_check nlohmann_json::nlohmann_json)
 meshfit_test(export_network_test SOURCES export_network_test.cpp DEPS meshfit_export_check)
-meshfit_test(export_corpus_test SOURCES export_corpus_test.cpp DEPS meshfit_export_check LABELS corpus)
+meshfit_test(export_corpus_test SOURCES export_corpus_test.cpp DEPS meshfit_export_check meshfit_cad_checker LABELS corpus)
 meshfit_test(cad_checker_test SOURCES cad_checker_test.cpp DEPS meshfit_cad_checker)
 target_include_directories(cad_checker_test SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(cad_checker_test PRIVATE TKernel TKMath TKBRep TKPrim TKTopAlgo TKXSBase TKSTEP)

@@ -4,6 +4,7 @@
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
+#include <GeomAPI_ProjectPointOnSurf.hxx>
 #include <GeomLProp_SLProps.hxx>
 #include <Geom2d_Curve.hxx>
 #include <Geom_Surface.hxx>
@@ -233,9 +234,9 @@ double CheckMesh::diagonal() const {
   return std::sqrt(dist2(lo, hi));
 }
 
-CheckMesh check_mesh_from_file(const std::filesystem::path& path) {
-  const LoadedMesh loaded = load_mesh_or_throw(path.string());
-  const SurfaceMesh& m = loaded.build.mesh;
+CheckMesh check_mesh_from_file(const std::filesystem::path& path) { return check_mesh(load_mesh_or_throw(path.string()).build.mesh); }
+
+CheckMesh check_mesh(const SurfaceMesh& m) {
   CheckMesh mesh;
   for (const Vec3& x : m.positions()) mesh.points.push_back({x.x(), x.y(), x.z()});
   for (std::size_t f = 0; f < m.n_faces(); ++f) {
@@ -341,7 +342,13 @@ CadCheck check_cad_file(const std::filesystem::path& cad_file, const CheckMesh& 
     const gp_Pnt p(x[0], x[1], x[2]);
     gp_Pnt2d uv = analysers[fi]->NextValueOfUV(gp_Pnt2d(u, v), p, 1e-12 * diagonal);
     const double uc = std::clamp(uv.X(), f.u0, f.u1), vc = std::clamp(uv.Y(), f.v0, f.v1);
-    const double d2 = std::min(nearest_sample2, p.SquareDistance(f.surface->Value(uc, vc)));
+    double d2 = std::min(nearest_sample2, p.SquareDistance(f.surface->Value(uc, vc)));
+    // A local projection can stop in another basin (folded or strongly curved patches): where it
+    // ends clearly farther than the tessellation, OpenCASCADE's global projection onto the face.
+    if (d2 > 1.0001 * hit.distance2 + 1e-24 * diagonal * diagonal) {
+      GeomAPI_ProjectPointOnSurf global(p, f.surface, f.u0, f.u1, f.v0, f.v1);
+      if (global.NbPoints() > 0) d2 = std::min(d2, global.LowerDistance() * global.LowerDistance());
+    }
     sum2 += d2;
     max2 = std::max(max2, d2);
   }

@@ -12,6 +12,10 @@
 #include <string>
 #include <vector>
 
+namespace meshfit {
+class SurfaceMesh;
+}
+
 namespace meshfit::test {
 
 //! A triangle mesh as plain arrays (#V by 3 positions, #F by 3 vertex indices).
@@ -48,6 +52,9 @@ struct CadCheck {
   double seam_angle_median = 0, seam_angle_p95 = 0, seam_angle_max = 0;
   std::string summary() const;  //!< every figure, for a failing test's message
 };
+
+//! The mesh's positions and triangles.
+CheckMesh check_mesh(const SurfaceMesh& mesh);
 
 //! Reads the mesh file `path` (OFF, OBJ with triangles, or any format meshfit reads; through the
 //! library's reader, which is not the code under check).
