@@ -20,7 +20,7 @@ test::CliResult fit(const std::string& mesh, const test::TempDir& dir, std::vect
 }
 
 TEST(FitDefaults, fandisk_is_fitted_within_half_a_percent_with_no_options) {
-  // Before the size and crease corners: 2 patches, 5% of the diagonal off.
+  // The paper's segmentation alone (no size or crease corners) gives 2 patches, 5% of the diagonal off.
   test::TempDir dir;
   const auto r = fit("fandisk.off", dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -49,10 +49,9 @@ struct FitOptions {
   //! error ~1e-18 of the patch size), and the last one or two iterations of 1e-13 are saved. A
   //! step below 1e-5 of the domain ends the iteration (the next step would be ~1e-10), its point
   //! the quadratic Taylor model of the derivatives in hand (ClosestPointOptions::final_step): later
-  //! corrections mostly move a point by one such step. On issue 6's benchmark, against checking
-  //! every step, 28 % less projection time with the same RMS and max to all 17 digits when the
-  //! step's point was evaluated, and 19 % less again with the model's point (RMS and max the same
-  //! to 7 digits).
+  //! corrections mostly move a point by one such step, so ending there saves most of their
+  //! evaluations. The model's point differs from the evaluated one by at most |D^3 S| |step|^3 / 6,
+  //! far below the tolerances a fit is measured to.
   ClosestPointOptions projection{.parameter_tolerance = 1e-9, .final_step = 1e-5};
   //! When set, called from the calling thread with the fraction in [0, 1] of the parameter
   //! corrections allowed at the current n that are done (for progress displays); it does not

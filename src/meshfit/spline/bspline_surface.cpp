@@ -368,7 +368,7 @@ struct RestrictedSurface {
 //     where e_s (e_t) bounds |P (S_s - mean)| (|P (S_t - mean)|) on the piece, P the projection
 //     onto the plane of the mean derivatives (|J w| >= |P J w|, and P J_mean = J_mean: the
 //     tangents' turning with the surface's bending is normal to that plane to first order and
-//     drops out; without P the bound was 20 times smaller than sigma_up on bunny00's pieces); so also
+//     drops out; without P the bound is far smaller than sigma_up on curved pieces); so also
 //     |S(x) - S(y)| >= sigma |x - y| (the mean value theorem: the segment's mean Jacobian is in
 //     the same hull),
 //   |J w| <= sigma_up = sqrt(max |S_s|^2 + max |S_t|^2), and
@@ -508,7 +508,7 @@ SurfaceClosestPoint SurfaceProjector::closest_point(const Vec3& query) const {
     // on that disk (a convex set holding x*, which is a minimum of f there), nothing in the piece
     // is nearer than d: the piece is done. From near the surface (a mesh vertex and its patch),
     // d* is the vertex's small distance, and this holds on far larger pieces than the whole-piece
-    // test (on bunny00's deviation: 3.1 of these splits a query, before).
+    // test, so far fewer pieces are split.
     if (bounds.sigma > 0) {
       const SurfaceClosestPoint r = descend(query, su, sv, rect);
       const double d = std::min(r.distance, best.distance);

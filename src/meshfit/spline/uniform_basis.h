@@ -97,8 +97,7 @@ class UniformSurface {
  private:
   int pu_, pv_, mu_, mv_;
   //! Per cell (a * mv_ + b), (pu_ + 1) by (pv_ + 1) coefficients, row k (power of s) major; each
-  //! padded to four doubles with a zero, so that Horner's rule runs in two-double vector operations
-  //! (on the issue 6 benchmark a derivative evaluation took 410 instructions with Vec3).
+  //! padded to four doubles with a zero, so that Horner's rule runs in two-double vector operations.
   std::vector<Eigen::Vector4d> coefficients_;
   //! The cell of (u, v), clamped to the domain, and the local parameters.
   const Eigen::Vector4d* cell(double u, double v, double& s, double& t) const {
