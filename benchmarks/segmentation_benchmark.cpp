@@ -10,9 +10,9 @@
 #include "benchmark_meshes.h"
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/shapes.h"
-#include "meshfit/segmentation/cut_mesh.h"
+#include "meshfit/layout/cut_mesh.h"
 #include "meshfit/segmentation/dual_graph.h"
-#include "meshfit/segmentation/plane_walk.h"
+#include "meshfit/layout/plane_walk.h"
 
 namespace {
 

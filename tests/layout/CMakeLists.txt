@@ -1,3 +1,5 @@
+meshfit_test(cut_mesh_test SOURCES cut_mesh_test.cpp)
+meshfit_test(plane_walk_test SOURCES plane_walk_test.cpp)
 meshfit_test(patch_layout_test SOURCES patch_layout_test.cpp)
 meshfit_test(validate_layout_test SOURCES validate_layout_test.cpp)
 meshfit_test(layout_json_test SOURCES layout_json_test.cpp)

@@ -13,7 +13,7 @@
 #include "meshfit/layout/patch_layout.h"
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/shapes.h"
-#include "meshfit/segmentation/plane_walk.h"
+#include "meshfit/layout/plane_walk.h"
 
 namespace meshfit::test {
 

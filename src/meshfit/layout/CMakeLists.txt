@@ -1,5 +1,7 @@
 meshfit_module(layout
   SOURCES
+    cut_mesh.cpp
+    plane_walk.cpp
     patch_layout.cpp
     validate_layout.cpp
     layout_json.cpp

@@ -5,7 +5,7 @@
 
 #include "meshfit/layout/detail/curve_cut.h"
 #include "meshfit/layout/detail/edit_routing.h"
-#include "meshfit/segmentation/plane_walk.h"
+#include "meshfit/layout/plane_walk.h"
 
 namespace meshfit {
 namespace {

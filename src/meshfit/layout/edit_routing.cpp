@@ -7,8 +7,8 @@
 #include "meshfit/core/error.h"
 #include "meshfit/layout/detail/curve_cut.h"
 #include "meshfit/segmentation/corners.h"
-#include "meshfit/segmentation/cut_mesh.h"
-#include "meshfit/segmentation/plane_walk.h"
+#include "meshfit/layout/cut_mesh.h"
+#include "meshfit/layout/plane_walk.h"
 
 namespace meshfit::detail {
 namespace {

@@ -12,7 +12,7 @@
 #include "meshfit/layout/detail/patch_surgery.h"
 #include "meshfit/layout/merge_patches.h"
 #include "meshfit/layout/refine_layout.h"
-#include "meshfit/segmentation/cut_mesh.h"
+#include "meshfit/layout/cut_mesh.h"
 
 namespace meshfit {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "meshfit/core/assert.h"
 #include "meshfit/mesh/refine.h"
-#include "meshfit/segmentation/cut_mesh.h"
+#include "meshfit/layout/cut_mesh.h"
 
 namespace meshfit {
 namespace {

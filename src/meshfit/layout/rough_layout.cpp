@@ -15,8 +15,8 @@
 #include "meshfit/core/progress.h"
 #include "meshfit/layout/detail/disk_embedding.h"
 #include "meshfit/mesh/topology.h"
-#include "meshfit/segmentation/cut_mesh.h"
-#include "meshfit/segmentation/plane_walk.h"
+#include "meshfit/layout/cut_mesh.h"
+#include "meshfit/layout/plane_walk.h"
 
 namespace meshfit {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "meshfit/layout/detail/curve_cut.h"
 #include "meshfit/layout/detail/patch_surgery.h"
-#include "meshfit/segmentation/cut_mesh.h"
+#include "meshfit/layout/cut_mesh.h"
 
 namespace meshfit {
 namespace {

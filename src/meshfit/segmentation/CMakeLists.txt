@@ -6,6 +6,4 @@ meshfit_module(segmentation
     grow_tiles.cpp
     segment_tiles.cpp
     validate_tiles.cpp
-    cut_mesh.cpp
-    plane_walk.cpp
   DEPS meshfit_mesh nlohmann_json::nlohmann_json)

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "meshfit/layout/patch_layout.h"
-#include "meshfit/segmentation/cut_mesh.h"
+#include "meshfit/layout/cut_mesh.h"
 
 namespace meshfit::detail {
 

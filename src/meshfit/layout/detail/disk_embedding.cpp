@@ -5,7 +5,7 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
-#include "meshfit/segmentation/plane_walk.h"
+#include "meshfit/layout/plane_walk.h"
 
 namespace meshfit::detail {
 

@@ -6,8 +6,8 @@
 #include <queue>
 
 #include "meshfit/core/assert.h"
-#include "meshfit/segmentation/cut_mesh.h"
-#include "meshfit/segmentation/plane_walk.h"
+#include "meshfit/layout/cut_mesh.h"
+#include "meshfit/layout/plane_walk.h"
 
 namespace meshfit::detail {
 

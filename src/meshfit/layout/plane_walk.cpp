@@ -1,4 +1,4 @@
-#include "meshfit/segmentation/plane_walk.h"
+#include "meshfit/layout/plane_walk.h"
 
 #include <algorithm>
 #include <cmath>

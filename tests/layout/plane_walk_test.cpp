@@ -1,4 +1,4 @@
-#include "meshfit/segmentation/plane_walk.h"
+#include "meshfit/layout/plane_walk.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/shapes.h"
-#include "meshfit/segmentation/cut_mesh.h"
+#include "meshfit/layout/cut_mesh.h"
 
 namespace meshfit {
 namespace {

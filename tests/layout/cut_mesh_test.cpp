@@ -1,4 +1,4 @@
-#include "meshfit/segmentation/cut_mesh.h"
+#include "meshfit/layout/cut_mesh.h"
 
 #include <gtest/gtest.h>
 
