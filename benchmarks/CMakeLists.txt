@@ -1,3 +1,8 @@
+# Loop subdivision for the benchmarks' big meshes: the only code that uses OpenMesh.
+add_library(meshfit_loop_subdivide STATIC loop_subdivide.cpp)
+target_include_directories(meshfit_loop_subdivide PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(meshfit_loop_subdivide PUBLIC meshfit_mesh PRIVATE OpenMeshCore OpenMeshTools meshfit_options)
+
 # One executable with every benchmark; run `build/benchmarks/meshfit_benchmarks --help`.
 add_executable(meshfit_benchmarks
   build_mesh_benchmark.cpp
@@ -16,13 +21,13 @@ add_executable(meshfit_benchmarks
   benchmark_main.cpp
   # The fit tests' hand-built patch networks (grids of patches) for the fit and export benchmarks.
   ${PROJECT_SOURCE_DIR}/tests/fit/fit_test_meshes.cpp)
-target_link_libraries(meshfit_benchmarks PRIVATE meshfit_huge_pages meshfit meshfit_viewer benchmark::benchmark meshfit_options)
+target_link_libraries(meshfit_benchmarks PRIVATE meshfit_huge_pages meshfit meshfit_viewer meshfit_loop_subdivide benchmark::benchmark meshfit_options)
 target_include_directories(meshfit_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests/fit ${PROJECT_SOURCE_DIR}/tests/view)
 target_compile_definitions(meshfit_benchmarks PRIVATE MESHFIT_CORPUS_DIR="${MESHFIT_CORPUS_DIR}")
 
 # Writes Loop-subdivided meshes for scripts/scaling-report.
 add_executable(meshfit_subdivide subdivide_mesh.cpp)
-target_link_libraries(meshfit_subdivide PRIVATE meshfit_huge_pages meshfit meshfit_options)
+target_link_libraries(meshfit_subdivide PRIVATE meshfit_huge_pages meshfit meshfit_loop_subdivide meshfit_options)
 
 # CI smoke run: one iteration of each small benchmark (meshes made in code, no corpus), so the
 # benchmarks keep building and running; times are not checked. Google Benchmark 1.7 takes

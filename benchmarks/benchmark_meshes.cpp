@@ -6,7 +6,7 @@
 
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/read_mesh.h"
-#include "meshfit/mesh/subdivide.h"
+#include "loop_subdivide.h"
 #include "meshfit/mesh/write_mesh.h"
 
 namespace meshfit::bench {

@@ -9,7 +9,7 @@
 #include "meshfit/core/allocator.h"
 #include "meshfit/core/error.h"
 #include "meshfit/mesh/load_mesh.h"
-#include "meshfit/mesh/subdivide.h"
+#include "loop_subdivide.h"
 #include "meshfit/mesh/write_mesh.h"
 
 int main(int argc, char** argv) {

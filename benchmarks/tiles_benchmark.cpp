@@ -12,7 +12,7 @@
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/read_mesh.h"
 #include "meshfit/mesh/shapes.h"
-#include "meshfit/mesh/subdivide.h"
+#include "loop_subdivide.h"
 #include "meshfit/segmentation/grow_tiles.h"
 
 namespace {

@@ -15,7 +15,6 @@ meshfit_module(mesh
     mesh_info.cpp
     shapes.cpp
     load_mesh.cpp
-    subdivide.cpp
     refine.cpp
     mesh_hash.cpp
-  DEPS meshfit_core OpenMeshCore OpenMeshTools)
+  DEPS meshfit_core)

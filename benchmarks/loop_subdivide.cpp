@@ -1,4 +1,4 @@
-#include "meshfit/mesh/subdivide.h"
+#include "loop_subdivide.h"
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Subdivider/Uniform/LoopT.hh>

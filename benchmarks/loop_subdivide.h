@@ -1,6 +1,7 @@
 #pragma once
 //! \file
-//! Loop subdivision (OpenMesh's uniform Loop subdivider), e.g. to make big test meshes.
+//! Loop subdivision (OpenMesh's uniform Loop subdivider), to make big meshes for the benchmarks.
+//! Kept out of the library so that only the benchmarks depend on OpenMesh.
 
 #include "meshfit/mesh/surface_mesh.h"
 
