@@ -159,80 +159,101 @@ void reverse_triangles(std::vector<Tri>& tris, std::vector<std::int32_t>& opp, c
   }
 }
 
-// The builder; with `take_positions` (the soup's own positions) it moves them into the mesh
-// instead of copying when every vertex is kept as it is.
-BuildResult build(const PolygonSoup& soup, const BuildOptions& options, std::vector<Vec3>* take_positions) {
-  BuildResult result;
-  Reporter report(soup);
-  const std::size_t n_soup_faces = soup.n_faces();
-  const auto n_soup_vertices = static_cast<std::int64_t>(soup.n_vertices());
+// One build, pass by pass. Each pass reads the state the passes before it left and adds its
+// problems to `report`; a pass that returns false has refused the soup (the build stops there).
+struct MeshBuild {
+  MeshBuild(const PolygonSoup& s, const BuildOptions& o)
+      : soup(s), options(o), report(s), n_soup_faces(s.n_faces()), n_soup_vertices(static_cast<std::int64_t>(s.n_vertices())) {}
 
-  if (n_soup_faces == 0) {
+  const PolygonSoup& soup;
+  const BuildOptions& options;
+  Reporter report;
+  const std::size_t n_soup_faces;
+  const std::int64_t n_soup_vertices;
+  std::vector<std::int64_t> rep;  // per soup vertex, its representative; empty: every vertex is its own
+  std::vector<Tri> tris;
+  std::vector<std::size_t> tri_origin;   // per triangle, its soup face
+  detail::EdgeMatch match;               // of `tris`, until orient_consistently takes its partners
+  std::vector<std::size_t> vertex_origin;  // per mesh vertex, its soup vertex
+  std::size_t n_used_vertices = 0;       // vertices after drop_isolated_vertices, before any split
+  std::vector<std::int32_t> opp;         // opposite halfedges; stays valid through the vertex splits
+  std::vector<std::int32_t> face_component;
+  std::size_t n_components = 0;
+  std::vector<detail::VertexStart> starts;
+
+  std::int64_t rep_of(std::int64_t v) const { return rep.empty() ? v : rep[static_cast<std::size_t>(v)]; }
+
+  // The result of a refused build: its problems only.
+  BuildResult refused() {
+    BuildResult result;
+    result.problems = report.take();
+    return result;
+  }
+
+  BuildResult refuse_empty_soup() {
     report.add(MeshProblem::empty_mesh, ProblemAction::refused, Tally{1, {}},
                std::string("mesh is empty: no faces (") + std::to_string(soup.n_vertices()) + " vertices)", "", false);
-    result.problems = report.take();
+    BuildResult result = refused();
     result.problems.front().message = soup.source + ": the mesh is empty: it has no faces";
     return result;
   }
 
   // 1. Indices in range and finite coordinates: nothing else can be checked without them.
   //    First the whole index array and every position at once; face by face only when that fails.
-  const bool soup_clean = [&] {
-    const auto [lo, hi] = std::minmax_element(soup.face_indices.begin(), soup.face_indices.end());
-    if (soup.face_indices.empty() || *lo < 0 || *hi >= n_soup_vertices) return false;
-    for (std::size_t f = 0; f < n_soup_faces; ++f)
-      if (soup.face_offsets[f + 1] - soup.face_offsets[f] < 3) return false;
-    return std::all_of(soup.positions.begin(), soup.positions.end(), [](const Vec3& x) { return x.allFinite(); });
-  }();
-  if (!soup_clean) {
-    Tally out_of_range, non_finite, too_few;
-    for (std::size_t f = 0; f < n_soup_faces; ++f) {
-      const auto face = soup.face(f);
-      if (face.size() < 3) too_few.add(f);
-      bool bad_index = false, bad_point = false;
-      for (auto v : face) {
-        if (v < 0 || v >= n_soup_vertices) bad_index = true;
-        else if (!soup.positions[static_cast<std::size_t>(v)].allFinite()) bad_point = true;
+  bool check_indices_and_coordinates() {
+    const bool soup_clean = [&] {
+      const auto [lo, hi] = std::minmax_element(soup.face_indices.begin(), soup.face_indices.end());
+      if (soup.face_indices.empty() || *lo < 0 || *hi >= n_soup_vertices) return false;
+      for (std::size_t f = 0; f < n_soup_faces; ++f)
+        if (soup.face_offsets[f + 1] - soup.face_offsets[f] < 3) return false;
+      return std::all_of(soup.positions.begin(), soup.positions.end(), [](const Vec3& x) { return x.allFinite(); });
+    }();
+    if (!soup_clean) {
+      Tally out_of_range, non_finite, too_few;
+      for (std::size_t f = 0; f < n_soup_faces; ++f) {
+        const auto face = soup.face(f);
+        if (face.size() < 3) too_few.add(f);
+        bool bad_index = false, bad_point = false;
+        for (auto v : face) {
+          if (v < 0 || v >= n_soup_vertices) bad_index = true;
+          else if (!soup.positions[static_cast<std::size_t>(v)].allFinite()) bad_point = true;
+        }
+        if (bad_index) out_of_range.add(f);
+        if (bad_point) non_finite.add(f);
       }
-      if (bad_index) out_of_range.add(f);
-      if (bad_point) non_finite.add(f);
+      report.add(MeshProblem::index_out_of_range, ProblemAction::refused, out_of_range,
+                 plural(out_of_range.count, "face names", "faces name") +
+                     std::string(" a vertex index outside 0..") + std::to_string(std::max<std::int64_t>(0, n_soup_vertices - 1)),
+                 "");
+      report.add(MeshProblem::non_finite_coordinate, ProblemAction::refused, non_finite,
+                 plural(non_finite.count, "face uses", "faces use") + std::string(" a vertex with a NaN or infinite coordinate"), "");
+      report.add(MeshProblem::too_few_vertices, ProblemAction::repaired, too_few,
+                 plural(too_few.count, "face has", "faces have") + std::string(" fewer than 3 vertices"), "dropped");
+      if (report.refused()) return false;
     }
-    report.add(MeshProblem::index_out_of_range, ProblemAction::refused, out_of_range,
-               plural(out_of_range.count, "face names", "faces name") +
-                   std::string(" a vertex index outside 0..") + std::to_string(std::max<std::int64_t>(0, n_soup_vertices - 1)),
-               "");
-    report.add(MeshProblem::non_finite_coordinate, ProblemAction::refused, non_finite,
-               plural(non_finite.count, "face uses", "faces use") + std::string(" a vertex with a NaN or infinite coordinate"), "");
-    report.add(MeshProblem::too_few_vertices, ProblemAction::repaired, too_few,
-               plural(too_few.count, "face has", "faces have") + std::string(" fewer than 3 vertices"), "dropped");
-    if (report.refused()) {
-      result.problems = report.take();
-      return result;
-    }
+    return true;
   }
 
   // 2. Coincident vertices (STL): one vertex per position.
-  std::vector<std::int64_t> rep;  // empty: every vertex is its own representative
-  const bool merge = options.merge_coincident_vertices.value_or(soup.merge_coincident_vertices);
-  if (merge) {
-    std::size_t merged = 0;
-    rep = merge_coincident(soup.positions, merged);
-    Tally t;
-    t.count = merged;
-    report.add(MeshProblem::coincident_vertices, ProblemAction::repaired, t,
-               plural(merged, "vertex coincides", "vertices coincide") + std::string(" with an earlier one"),
-               "merged", true);
+  void merge_coincident_vertices() {
+    const bool merge = options.merge_coincident_vertices.value_or(soup.merge_coincident_vertices);
+    if (merge) {
+      std::size_t merged = 0;
+      rep = merge_coincident(soup.positions, merged);
+      Tally t;
+      t.count = merged;
+      report.add(MeshProblem::coincident_vertices, ProblemAction::repaired, t,
+                 plural(merged, "vertex coincides", "vertices coincide") + std::string(" with an earlier one"),
+                 "merged", true);
+    }
   }
-  auto rep_of = [&](std::int64_t v) { return rep.empty() ? v : rep[static_cast<std::size_t>(v)]; };
 
   // 3. Faces to triangles: remove repeated vertices, triangulate polygons, drop zero-area triangles.
-  std::vector<Tri> tris;
-  std::vector<std::size_t> tri_origin;
-  // One triangle per corner beyond the second of each face; exact for a triangle soup.
-  const std::size_t n_corners = soup.face_indices.size();
-  tris.reserve(n_corners > 2 * n_soup_faces ? n_corners - 2 * n_soup_faces : 0);
-  tri_origin.reserve(tris.capacity());
-  {
+  void triangulate_faces() {
+    // One triangle per corner beyond the second of each face; exact for a triangle soup.
+    const std::size_t n_corners = soup.face_indices.size();
+    tris.reserve(n_corners > 2 * n_soup_faces ? n_corners - 2 * n_soup_faces : 0);
+    tri_origin.reserve(tris.capacity());
     Tally repeated_fixed, repeated_dropped, polygons, zero_area;
     auto keep = [&](const Tri& t, std::size_t f) {
       const Vec3& a = soup.positions[static_cast<std::size_t>(t[0])];
@@ -309,8 +330,8 @@ BuildResult build(const PolygonSoup& soup, const BuildOptions& options, std::vec
   //    either orientation): keep the first. Two triangles that share two edges are duplicates; so
   //    are two on an edge with 3+ halfedges whose third vertices agree. Dropping faces means
   //    matching again (rare).
-  detail::EdgeMatch match = detail::match_edges(soup.n_vertices(), tris);
-  {
+  void drop_duplicate_faces() {
+    match = detail::match_edges(soup.n_vertices(), tris);
     std::vector<char> drop;
     auto mark = [&](std::int32_t f, std::int32_t g) {
       if (drop.empty()) drop.assign(tris.size(), 0);
@@ -347,19 +368,21 @@ BuildResult build(const PolygonSoup& soup, const BuildOptions& options, std::vec
       match = detail::match_edges(soup.n_vertices(), tris);
     }
   }
-  if (tris.empty()) {
+
+  // The soup had faces, but none is left.
+  BuildResult refuse_no_face_left() {
     Tally t{1, {}};
     report.add(MeshProblem::empty_mesh, ProblemAction::refused, t, "", "");
     auto problems = report.take();
     for (auto& p : problems)
       if (p.kind == MeshProblem::empty_mesh) p.message = soup.source + ": the mesh is empty: no usable face is left";
+    BuildResult result;
     result.problems = std::move(problems);
     return result;
   }
 
   // 5. Isolated vertices: compact the vertex list to the used ones.
-  std::vector<std::size_t> vertex_origin;
-  {
+  void drop_isolated_vertices() {
     std::vector<char> used(soup.n_vertices(), 0);
     for (const Tri& t : tris)
       for (auto v : t) used[static_cast<std::size_t>(v)] = 1;
@@ -382,15 +405,11 @@ BuildResult build(const PolygonSoup& soup, const BuildOptions& options, std::vec
       report.add(MeshProblem::isolated_vertex, ProblemAction::repaired, isolated,
                  plural(isolated.count, "vertex is", "vertices are") + std::string(" used by no face"), "dropped", true);
     }
+    n_used_vertices = vertex_origin.size();
   }
-  const std::size_t nv = vertex_origin.size();
 
-  // 6. Edges with 3+ faces, and orientation by a walk over manifold edges. The walk's components
-  //    are the mesh's connected components once every vertex is one fan (step 7).
-  std::vector<std::int32_t> opp;  // opposite halfedges; stays valid through the vertex splits
-  std::vector<std::int32_t> face_component(tris.size(), -1);
-  std::size_t n_components = 0;
-  {
+  // 6. Edges with 3+ faces (refused, after the orientation has been checked too).
+  void find_non_manifold_edges() {
     Tally non_manifold;
     if (!match.crowded.empty()) {
       std::vector<char> nm_face(tris.size(), 0);
@@ -402,6 +421,12 @@ BuildResult build(const PolygonSoup& soup, const BuildOptions& options, std::vec
     report.add(MeshProblem::non_manifold_edge, ProblemAction::refused, non_manifold,
                plural(non_manifold.count, "face has", "faces have") + std::string(" an edge shared by 3 or more faces (non-manifold edge)"),
                "");
+  }
+
+  // 7. Orientation by a walk over manifold edges. The walk's components are the mesh's connected
+  //    components once every vertex is one fan (step 8). Takes `match`'s partners as `opp`.
+  bool orient_consistently() {
+    face_component.assign(tris.size(), -1);
     const std::vector<std::int32_t>& partner = match.partner;
 
     // Walk: flip[f] says whether f must be reversed relative to the first face of its component.
@@ -490,22 +515,19 @@ BuildResult build(const PolygonSoup& soup, const BuildOptions& options, std::vec
                  plural(t.count, "face was", "faces were") + std::string(" oriented against their neighbours"), "reversed");
       reverse_triangles(tris, opp, reverse);
     }
-    if (report.refused()) {
-      result.problems = report.take();
-      return result;
-    }
+    return !report.refused();
   }
 
-  // 7. Pinched vertices: the faces around a vertex must form one fan.
-  std::vector<detail::VertexStart> starts = detail::vertex_starts(nv, tris, opp);
-  {
+  // 8. Pinched vertices: the faces around a vertex must form one fan.
+  bool split_pinched_vertices() {
+    starts = detail::vertex_starts(n_used_vertices, tris, opp);
     const std::vector<std::int32_t> bad = detail::bad_vertices(starts, opp);
     Tally pinched;
     for (auto v : bad) pinched.add(vertex_origin[static_cast<std::size_t>(v)]);
     if (!bad.empty() && options.split_non_manifold_vertices) {
       // Every fan after the first gets a copy of the vertex: fans that start at a boundary
       // halfedge first, then closed ones.
-      const auto out = detail::outgoing_halfedges(nv, tris);
+      const auto out = detail::outgoing_halfedges(n_used_vertices, tris);
       std::vector<char> visited(opp.size(), 0);
       std::vector<std::pair<std::int32_t, std::size_t>> splits;  // (halfedge, new vertex slot)
       for (auto vi : bad) {
@@ -543,23 +565,11 @@ BuildResult build(const PolygonSoup& soup, const BuildOptions& options, std::vec
                  plural(pinched.count, "vertex is", "vertices are") +
                      std::string(" non-manifold (faces around it form several fans, like two cones touching at the tip)"),
                  "use --repair to split such vertices", true);
-    if (report.refused()) {
-      result.problems = report.take();
-      return result;
-    }
+    return !report.refused();
   }
 
-  // 8. Components; closed ones are turned outward.
-  std::vector<Vec3> positions;
-  if (vertex_origin.size() == soup.n_vertices() && nv == soup.n_vertices()) {
-    // vertex_origin is the identity
-    if (take_positions) positions = std::move(*take_positions);
-    else positions = soup.positions;
-  } else {
-    positions.resize(vertex_origin.size());
-    for (std::size_t v = 0; v < vertex_origin.size(); ++v) positions[v] = soup.positions[vertex_origin[v]];
-  }
-  {
+  // 9. Components; closed ones are turned outward. `positions` are the mesh vertices' positions.
+  void orient_closed_outward(const std::vector<Vec3>& positions) {
     if (n_components > 1) {
       Tally t;
       t.count = n_components;
@@ -606,13 +616,48 @@ BuildResult build(const PolygonSoup& soup, const BuildOptions& options, std::vec
     }
   }
 
-  std::vector<std::int32_t> vertex_halfedge(starts.size());
-  for (std::size_t v = 0; v < starts.size(); ++v) vertex_halfedge[v] = starts[v].start;
-  result.mesh = detail::assemble_surface_mesh(std::move(positions), std::move(tris), std::move(opp), std::move(vertex_halfedge));
-  result.face_origin = std::move(tri_origin);
-  result.vertex_origin = std::move(vertex_origin);
-  result.problems = report.take();
-  return result;
+  // The mesh vertices' positions; with `take` (the soup's own positions) they are moved instead of
+  // copied when every soup vertex is kept as it is.
+  std::vector<Vec3> kept_positions(std::vector<Vec3>* take) {
+    std::vector<Vec3> positions;
+    if (vertex_origin.size() == soup.n_vertices() && n_used_vertices == soup.n_vertices()) {
+      // vertex_origin is the identity
+      if (take) positions = std::move(*take);
+      else positions = soup.positions;
+    } else {
+      positions.resize(vertex_origin.size());
+      for (std::size_t v = 0; v < vertex_origin.size(); ++v) positions[v] = soup.positions[vertex_origin[v]];
+    }
+    return positions;
+  }
+
+  BuildResult assemble(std::vector<Vec3> positions) {
+    BuildResult result;
+    std::vector<std::int32_t> vertex_halfedge(starts.size());
+    for (std::size_t v = 0; v < starts.size(); ++v) vertex_halfedge[v] = starts[v].start;
+    result.mesh = detail::assemble_surface_mesh(std::move(positions), std::move(tris), std::move(opp), std::move(vertex_halfedge));
+    result.face_origin = std::move(tri_origin);
+    result.vertex_origin = std::move(vertex_origin);
+    result.problems = report.take();
+    return result;
+  }
+};
+
+BuildResult build(const PolygonSoup& soup, const BuildOptions& options, std::vector<Vec3>* take_positions) {
+  MeshBuild b(soup, options);
+  if (b.n_soup_faces == 0) return b.refuse_empty_soup();
+  if (!b.check_indices_and_coordinates()) return b.refused();
+  b.merge_coincident_vertices();
+  b.triangulate_faces();
+  b.drop_duplicate_faces();
+  if (b.tris.empty()) return b.refuse_no_face_left();
+  b.drop_isolated_vertices();
+  b.find_non_manifold_edges();
+  if (!b.orient_consistently()) return b.refused();
+  if (!b.split_pinched_vertices()) return b.refused();
+  std::vector<Vec3> positions = b.kept_positions(take_positions);
+  b.orient_closed_outward(positions);
+  return b.assemble(std::move(positions));
 }
 
 }  // namespace
