@@ -32,8 +32,8 @@ const Fixture& fixture(int level) {
   const SurfaceMesh& mesh = bench::cached("ico" + std::to_string(level), [&] { return build_mesh_or_throw(shapes::icosphere(level)).mesh; });
   Fixture f;
   f.layout = segment_layout(std::shared_ptr<const SurfaceMesh>(std::shared_ptr<const SurfaceMesh>(), &mesh)).rough.layout;
-  for (std::size_t k = 0; k < f.layout.curves.size() && !f.curve.valid(); ++k) {
-    const Curve& c = f.layout.curves[k];
+  for (std::size_t k = 0; k < f.layout.curves().size() && !f.curve.valid(); ++k) {
+    const Curve& c = f.layout.curves()[k];
     if (!c.alive || c.on_mesh_boundary() || c.path.size() < 5 || !c.path.front().is_vertex()) continue;
     f.curve = CurveId(k);
     f.middle = c.path[c.path.size() / 2].position(mesh);
@@ -50,7 +50,7 @@ void run(benchmark::State& state, Edit edit) {
   for (auto _ : state) {
     PatchLayout l = f.layout;
     edit(l, f);
-    benchmark::DoNotOptimize(l.curves.data());
+    benchmark::DoNotOptimize(l.curves().data());
   }
   state.counters["faces"] = static_cast<double>(f.layout.base().n_faces());
 }

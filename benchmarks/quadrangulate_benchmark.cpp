@@ -38,7 +38,7 @@ void run(benchmark::State& state, const std::string& key, const SurfaceMesh& mes
   for (auto _ : state) {
     PatchLayout copy = layout;
     r = quadrangulate(copy, options);
-    benchmark::DoNotOptimize(copy.patches.data());
+    benchmark::DoNotOptimize(copy.patches().data());
   }
   state.counters["faces"] = static_cast<double>(layout.base().n_faces());
   state.counters["triangles"] = static_cast<double>(r.triangles_before);

@@ -31,7 +31,7 @@ struct EditArgs {
 
 nlohmann::json layout_summary(const PatchLayout& l) {
   std::size_t triangles = 0, quads = 0;
-  for (const Patch& p : l.patches)
+  for (const Patch& p : l.patches())
     if (p.alive) (p.is_triangle() ? triangles : quads) += 1;
   return {{"patches", {{"triangles", triangles}, {"quads", quads}}},
           {"curves", l.n_alive_curves()},

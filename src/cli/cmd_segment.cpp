@@ -80,7 +80,7 @@ LayoutResult check_layout(RoughLayout rough, nlohmann::json& seconds) {
 
 std::pair<std::size_t, std::size_t> patch_counts(const PatchLayout& layout) {
   std::size_t triangles = 0, quads = 0;
-  for (const Patch& p : layout.patches)
+  for (const Patch& p : layout.patches())
     if (p.alive) (p.is_triangle() ? triangles : quads) += 1;
   return {triangles, quads};
 }
@@ -102,8 +102,8 @@ void write_colored(const std::string& path, const PatchLayout& layout, const Cut
 void write_curves(const std::string& path, const PatchLayout& layout, const CutLayout& cut) {
   std::vector<std::vector<Vec3>> polylines;
   std::vector<std::string> names;
-  for (std::size_t k = 0; k < layout.curves.size(); ++k) {
-    if (!layout.curves[k].alive) continue;
+  for (std::size_t k = 0; k < layout.curves().size(); ++k) {
+    if (!layout.curves()[k].alive) continue;
     std::vector<Vec3>& line = polylines.emplace_back();
     for (const Vertex v : cut.curve_vertices[k]) line.push_back(cut.mesh.position(v));
     names.push_back("curve_" + std::to_string(k));
@@ -189,7 +189,7 @@ int run_segment(const SegmentArgs& args) {
     layout->cut = pl.cut();
     RoughLayoutReport& r = layout->rough.report;
     r.triangles = r.quads = 0;
-    for (const Patch& p : pl.patches)
+    for (const Patch& p : pl.patches())
       if (p.alive) (p.is_triangle() ? r.triangles : r.quads) += 1;
     seconds["edits"] = seconds_since(t0);
   }

@@ -68,7 +68,7 @@ ApiResponse ViewApi::handle(const ApiRequest& request) {
 nlohmann::json ViewApi::summary() const {
   const ViewState& state = session_.current();
   std::size_t triangles = 0, quads = 0;
-  for (const Patch& p : state.layout.patches)
+  for (const Patch& p : state.layout.patches())
     if (p.alive) (p.is_triangle() ? triangles : quads) += 1;
   nlohmann::json operations = nlohmann::json::array();
   for (const auto& [name, op] : view_operations()) operations.push_back(name);
@@ -115,9 +115,9 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
     if (request.method != "GET") return error_response(405, request.method + " " + path + ": only GET");
     const long id = parse_id(std::string_view(path).substr(patches_prefix.size()));
     if (id < 0) return error_response(404, "no patch \"" + path.substr(patches_prefix.size()) + "\": ids are numbers");
-    if (static_cast<std::size_t>(id) >= state.layout.patches.size() || !state.layout.patches[static_cast<std::size_t>(id)].alive)
+    if (static_cast<std::size_t>(id) >= state.layout.patches().size() || !state.layout.patches()[static_cast<std::size_t>(id)].alive)
       return error_response(404, "no patch " + std::to_string(id) + " in the layout (" + std::to_string(state.layout.n_alive_patches()) +
-                                     " live patches, ids below " + std::to_string(state.layout.patches.size()) + ")");
+                                     " live patches, ids below " + std::to_string(state.layout.patches().size()) + ")");
     return json_response(patch_json(state, PatchId(static_cast<std::size_t>(id))));
   }
 

@@ -37,7 +37,7 @@ struct PatchMeasures {
 };
 
 PatchMeasures measure_patches(const ViewState& state) {
-  PatchMeasures m{std::vector<std::size_t>(state.layout.patches.size()), std::vector<double>(state.layout.patches.size())};
+  PatchMeasures m{std::vector<std::size_t>(state.layout.patches().size()), std::vector<double>(state.layout.patches().size())};
   for (std::size_t f = 0; f < state.cut.mesh.n_faces(); ++f) {
     const PatchId p = state.cut.face_patch[f];
     if (!p.valid()) continue;
@@ -104,7 +104,7 @@ nlohmann::json layout_view_json(const ViewState& state) {
   const SurfaceMesh& mesh = *state.mesh;
 
   // Which layout corners stand for user corners: the corners of the tiles whose site is a user corner.
-  std::vector<bool> user(layout.corners.size(), false);
+  std::vector<bool> user(layout.corners().size(), false);
   nlohmann::json user_corners = nlohmann::json::array();
   std::vector<CornerId> user_corner_ids;
   if (state.tiles) {
@@ -121,16 +121,16 @@ nlohmann::json layout_view_json(const ViewState& state) {
   }
 
   nlohmann::json corners = nlohmann::json::array();
-  for (std::size_t c = 0; c < layout.corners.size(); ++c) {
-    if (!layout.corners[c].alive) continue;
-    const SurfacePoint& p = layout.corners[c].point;
+  for (std::size_t c = 0; c < layout.corners().size(); ++c) {
+    if (!layout.corners()[c].alive) continue;
+    const SurfacePoint& p = layout.corners()[c].point;
     corners.push_back({{"id", c}, {"vertex", p.is_vertex() ? nlohmann::json(p.vertex.value()) : nlohmann::json(nullptr)},
                        {"position", point_json(p.position(mesh))}, {"user", bool(user[c])}});
   }
 
   nlohmann::json curves = nlohmann::json::array();
-  for (std::size_t k = 0; k < layout.curves.size(); ++k) {
-    const Curve& curve = layout.curves[k];
+  for (std::size_t k = 0; k < layout.curves().size(); ++k) {
+    const Curve& curve = layout.curves()[k];
     if (!curve.alive) continue;
     std::vector<Vec3> points;
     double length = 0;
@@ -151,8 +151,8 @@ nlohmann::json layout_view_json(const ViewState& state) {
 
   const PatchMeasures measures = measure_patches(state);
   nlohmann::json patches = nlohmann::json::array();
-  for (std::size_t p = 0; p < layout.patches.size(); ++p)
-    if (layout.patches[p].alive) patches.push_back(patch_json(state, PatchId(p), measures));
+  for (std::size_t p = 0; p < layout.patches().size(); ++p)
+    if (layout.patches()[p].alive) patches.push_back(patch_json(state, PatchId(p), measures));
 
   std::vector<std::int32_t> face_patch;
   face_patch.reserve(state.cut.face_patch.size());

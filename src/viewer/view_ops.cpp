@@ -70,9 +70,9 @@ ViewState remove_corner(const ViewSession& session, const ViewState& state, cons
     for (const Vec3& p : user) nearest_user = std::min(nearest_user, (p - edit.at).norm());
     double nearest = std::numeric_limits<double>::infinity();
     CornerId which;
-    for (std::size_t c = 0; c < state.layout.corners.size(); ++c) {
-      if (!state.layout.corners[c].alive) continue;
-      const double d = (state.layout.corners[c].point.position(*state.mesh) - edit.at).norm();
+    for (std::size_t c = 0; c < state.layout.corners().size(); ++c) {
+      if (!state.layout.corners()[c].alive) continue;
+      const double d = (state.layout.corners()[c].point.position(*state.mesh) - edit.at).norm();
       if (d < nearest) nearest = d, which = CornerId(c);
     }
     if (which.valid() && nearest < nearest_user && nearest <= snap_tolerance(*state.mesh, session.options().tiles.snap))

@@ -23,8 +23,8 @@ std::shared_ptr<const SurfaceMesh> icosphere_mesh() {
 // An interior curve of the layout and a point of its path near its middle: re-routing the curve
 // through that point is a valid edit.
 std::pair<CurveId, Vec3> a_valid_reroute(const PatchLayout& l) {
-  for (std::size_t k = 0; k < l.curves.size(); ++k) {
-    const Curve& c = l.curves[k];
+  for (std::size_t k = 0; k < l.curves().size(); ++k) {
+    const Curve& c = l.curves()[k];
     if (c.alive && !c.on_mesh_boundary() && c.path.size() > 4) return {CurveId(k), c.path[c.path.size() / 2].position(l.base())};
   }
   return {CurveId(), Vec3::Zero()};

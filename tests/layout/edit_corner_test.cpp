@@ -25,19 +25,19 @@ void expect_in_plane(const PatchLayout& l, CurveId k, const Vec3& o, const Vec3&
 
 std::vector<CurveId> curves_at(const PatchLayout& l, CornerId c) {
   std::vector<CurveId> out;
-  for (std::size_t k = 0; k < l.curves.size(); ++k)
-    if (l.curves[k].alive && (l.curves[k].start == c || l.curves[k].end == c)) out.push_back(CurveId(k));
+  for (std::size_t k = 0; k < l.curves().size(); ++k)
+    if (l.curves()[k].alive && (l.curves()[k].start == c || l.curves()[k].end == c)) out.push_back(CurveId(k));
   return out;
 }
 
 // Curves not at the corner are untouched.
 void expect_others_unchanged(const PatchLayout& before, const PatchLayout& after, CornerId c, bool boundary_curves_may_change) {
-  for (std::size_t k = 0; k < before.curves.size(); ++k) {
-    const Curve& x = before.curves[k];
+  for (std::size_t k = 0; k < before.curves().size(); ++k) {
+    const Curve& x = before.curves()[k];
     if (x.start == c || x.end == c) continue;
     if (boundary_curves_may_change && x.on_mesh_boundary()) continue;
-    ASSERT_EQ(x.path.size(), after.curves[k].path.size()) << "curve " << k;
-    for (std::size_t i = 0; i < x.path.size(); ++i) EXPECT_TRUE(x.path[i].vertex == after.curves[k].path[i].vertex);
+    ASSERT_EQ(x.path.size(), after.curves()[k].path.size()) << "curve " << k;
+    for (std::size_t i = 0; i < x.path.size(); ++i) EXPECT_TRUE(x.path[i].vertex == after.curves()[k].path[i].vertex);
   }
 }
 

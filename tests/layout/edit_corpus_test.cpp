@@ -36,14 +36,14 @@ TEST_P(EditCorpus, edits_are_valid_or_refused_cleanly) {
   // Re-route a few interior curves through a point of their own path a third along it, and move a
   // few corners to a neighbouring vertex.
   std::size_t curves = 0, corners = 0;
-  for (std::size_t k = 0; k < layout.curves.size() && curves < 4; ++k) {
-    const Curve& c = layout.curves[k];
+  for (std::size_t k = 0; k < layout.curves().size() && curves < 4; ++k) {
+    const Curve& c = layout.curves()[k];
     if (!c.alive || c.on_mesh_boundary() || c.path.size() < 6) continue;
     const Vec3 p = c.path[c.path.size() / 3].position(m);
     attempt([&](PatchLayout& l) { reroute_curve(l, CurveId(k), p); });
     ++curves;
   }
-  for (std::size_t c = 0; c < layout.corners.size() && corners < 4; c += 3) {
+  for (std::size_t c = 0; c < layout.corners().size() && corners < 4; c += 3) {
     const Vertex v = test::corner_vertex(layout, CornerId(c));
     const Vec3 to = m.position(m.to_vertex(m.vertex_halfedge(v)));
     attempt([&](PatchLayout& l) { move_corner(l, CornerId(c), to); });

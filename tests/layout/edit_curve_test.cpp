@@ -11,15 +11,15 @@ using test::grid_vertex;
 
 // The first interior curve of the layout.
 CurveId interior_curve(const PatchLayout& l) {
-  for (std::size_t k = 0; k < l.curves.size(); ++k)
-    if (l.curves[k].alive && !l.curves[k].on_mesh_boundary()) return CurveId(k);
+  for (std::size_t k = 0; k < l.curves().size(); ++k)
+    if (l.curves()[k].alive && !l.curves()[k].on_mesh_boundary()) return CurveId(k);
   return CurveId();
 }
 
 // Only curve k changed.
 void expect_only_curve_changed(const PatchLayout& before, const PatchLayout& after, CurveId k) {
   PatchLayout restored = after;
-  restored.curves[k.index()].path = before.curve(k).path;
+  restored.set_path(k, before.curve(k).path);
   test::expect_same_layout(restored, before);
 }
 
@@ -28,8 +28,8 @@ TEST(RerouteCurve, through_a_point_on_a_flat_grid) {
   PatchLayout l = test::four_quads(8);
   const PatchLayout before = l;
   CurveId k;
-  for (std::size_t i = 0; i < l.curves.size(); ++i) {
-    const Curve& c = l.curves[i];
+  for (std::size_t i = 0; i < l.curves().size(); ++i) {
+    const Curve& c = l.curves()[i];
     if ((c.start == CornerId(8) && c.end == CornerId(1)) || (c.start == CornerId(1) && c.end == CornerId(8))) k = CurveId(i);
   }
   ASSERT_TRUE(k.valid());
@@ -62,11 +62,11 @@ TEST(RerouteCurve, refusals) {
   PatchLayout l = test::four_quads(8);
   // A boundary curve, a point in neither of the curve's patches, a point at the curve's end.
   std::size_t boundary = 0;
-  while (!l.curves[boundary].on_mesh_boundary()) ++boundary;
+  while (!l.curves()[boundary].on_mesh_boundary()) ++boundary;
   test::expect_refused(l, [&](PatchLayout& x) { reroute_curve(x, CurveId(boundary), Vec3(0.3, 0.3, 0)); }, "mesh boundary");
   CurveId k;  // centre to (1/2, 0): between patches SW and SE
-  for (std::size_t i = 0; i < l.curves.size(); ++i)
-    if ((l.curves[i].start == CornerId(8) && l.curves[i].end == CornerId(1)) || (l.curves[i].start == CornerId(1) && l.curves[i].end == CornerId(8)))
+  for (std::size_t i = 0; i < l.curves().size(); ++i)
+    if ((l.curves()[i].start == CornerId(8) && l.curves()[i].end == CornerId(1)) || (l.curves()[i].start == CornerId(1) && l.curves()[i].end == CornerId(8)))
       k = CurveId(i);
   test::expect_refused(l, [&](PatchLayout& x) { reroute_curve(x, k, Vec3(0.25, 0.75, 0)); }, "allowed faces");
   test::expect_refused(l, [&](PatchLayout& x) { reroute_curve(x, k, Vec3(0.5, 0.49, 0)); }, "is an end of curve");
@@ -96,8 +96,8 @@ TEST(ReplaceSegment, without_via_points_reconnects_the_ends) {
   PatchLayout l = test::four_quads(8);
   // Detour the centre-to-(1/2, 0) curve first, then connect the detour's ends directly again.
   CurveId k;
-  for (std::size_t i = 0; i < l.curves.size(); ++i)
-    if ((l.curves[i].start == CornerId(8) && l.curves[i].end == CornerId(1)) || (l.curves[i].start == CornerId(1) && l.curves[i].end == CornerId(8)))
+  for (std::size_t i = 0; i < l.curves().size(); ++i)
+    if ((l.curves()[i].start == CornerId(8) && l.curves()[i].end == CornerId(1)) || (l.curves()[i].start == CornerId(1) && l.curves()[i].end == CornerId(8)))
       k = CurveId(i);
   replace_segment(l, k, Vec3(0.5, 0.125, 0), Vec3(0.5, 0.375, 0), {Vec3(0.375, 0.25, 0)});
   EXPECT_EQ(test::distance_to_path(l, k, Vec3(0.375, 0.25, 0)), 0.0);

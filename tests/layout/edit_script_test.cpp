@@ -18,8 +18,8 @@ namespace {
 
 // The curve between two corners.
 CurveId curve_between(const PatchLayout& l, CornerId a, CornerId b) {
-  for (std::size_t k = 0; k < l.curves.size(); ++k) {
-    const Curve& c = l.curves[k];
+  for (std::size_t k = 0; k < l.curves().size(); ++k) {
+    const Curve& c = l.curves()[k];
     if (c.alive && ((c.start == a && c.end == b) || (c.start == b && c.end == a))) return CurveId(k);
   }
   return CurveId();

@@ -10,8 +10,8 @@ namespace {
 // The layout corner nearest to p, and its distance.
 double nearest_corner_distance(const PatchLayout& l, const Vec3& p) {
   double best = std::numeric_limits<double>::infinity();
-  for (std::size_t c = 0; c < l.corners.size(); ++c)
-    if (l.corners[c].alive) best = std::min(best, (l.base().position(test::corner_vertex(l, CornerId(c))) - p).norm());
+  for (std::size_t c = 0; c < l.corners().size(); ++c)
+    if (l.corners()[c].alive) best = std::min(best, (l.base().position(test::corner_vertex(l, CornerId(c))) - p).norm());
   return best;
 }
 

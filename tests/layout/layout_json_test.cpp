@@ -37,10 +37,9 @@ PatchLayout with_dead_slots() {
   PatchLayout l = two_triangles();
   const CornerId c = l.add_corner(Vertex(20));
   const CurveId k = l.add_curve(c, CornerId(0), {SurfacePoint::at_vertex(Vertex(20)), SurfacePoint::at_vertex(Vertex(0))});
-  l.patches.push_back({{{k, true}}, true});
-  l.corners[c.index()].alive = false;
-  l.curves[k.index()].alive = false;
-  l.patches.back().alive = false;
+  test::tamper(l, [&](LayoutTables& t) { t.patches.push_back({{{k, true}}, false}); });
+  l.remove_curve(k);
+  l.remove_corner(c);
   return l;
 }
 
@@ -62,7 +61,7 @@ TEST(LayoutJson, round_trip_is_identical) {
 TEST(LayoutJson, walked_paths_keep_their_edge_parameters_bitwise) {
   const PatchLayout l = octahedron(3);
   std::size_t edge_points = 0;
-  for (const Curve& c : l.curves)
+  for (const Curve& c : l.curves())
     for (const SurfacePoint& p : c.path) edge_points += !p.is_vertex();
   ASSERT_GT(edge_points, 0u);
   const PatchLayout loaded = layout_from_json(json::parse(layout_to_json(l).dump(2)), l.base_ptr(), "memory");
@@ -107,7 +106,7 @@ TEST(LayoutJson, save_and_load_a_file) {
   EXPECT_EQ(json::parse(text), layout_to_json(l));
   EXPECT_EQ(text.rfind("{\n \"format\": \"meshfit-layout/1\",\n", 0), 0u) << text.substr(0, 80);
   EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')),
-            l.corners.size() + l.curves.size() + l.patches.size() + 2 * 3 + 4);
+            l.corners().size() + l.curves().size() + l.patches().size() + 2 * 3 + 4);
   EXPECT_EQ(layout_to_json(loaded), layout_to_json(l));
   // Saving again over it replaces it whole and leaves no temporary file behind.
   save_layout(dir / "layout.json", loaded);
@@ -119,9 +118,9 @@ TEST(LayoutJson, save_and_load_a_file) {
 TEST(LayoutJson, corners_are_written_like_path_points_and_old_vertex_corners_are_read) {
   const PatchLayout l = test::two_quads_at_an_edge_point();
   json j = layout_to_json(l);
-  const SurfacePoint p = l.corners[4].point;
+  const SurfacePoint p = l.corners()[4].point;
   EXPECT_EQ(j["corners"][4]["point"], json({{"e", {l.base().from_vertex(p.halfedge).value(), l.base().to_vertex(p.halfedge).value()}}, {"t", p.t}}));
-  EXPECT_EQ(j["corners"][0]["point"], json({{"v", l.corners[0].point.vertex.value()}}));
+  EXPECT_EQ(j["corners"][0]["point"], json({{"v", l.corners()[0].point.vertex.value()}}));
   // A file from before corners could lie inside edges: {"vertex": index}.
   for (std::size_t i = 0; i < 4; ++i) {
     json& c = j["corners"][i];

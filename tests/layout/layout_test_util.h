@@ -89,6 +89,17 @@ class LayoutBuilder {
   std::map<std::pair<int, int>, CurveId> curves_;
 };
 
+//! Changes `l`'s tables directly, past the mutators and their checks (for the layouts the
+//! validator must refuse); the wings stay as `f` leaves them.
+template <class F>
+void tamper(PatchLayout& l, F&& f) {
+  LayoutTables t = l.tables();
+  f(t);
+  std::vector<Vec3> user = l.user_corners;
+  l = PatchLayout::adopt(l.base_ptr(), std::move(t));
+  l.user_corners = std::move(user);
+}
+
 // --- the unit-square grid: vertex (i, j) is at (i / n, j / n)
 
 inline Vertex grid_vertex(int n, int i, int j) { return Vertex(j * (n + 1) + i); }
@@ -144,31 +155,25 @@ inline PatchLayout two_triangles(int n = 8) {
   return b.finish();
 }
 
-//! (b') two_triangles with the diagonal split by hand at the edge point of its path nearest the
+//! (b') two_triangles with the diagonal split at the edge point of its path nearest the
 //! middle: corner 4 is that point (inside an edge), curve 0 runs from (1, 0) to it and curve 5 on
 //! to (0, 1), and both patches are quads. With `flip_end`, curve 0's last point gives the same
 //! point on the opposite halfedge (1 - t).
 inline PatchLayout two_quads_at_an_edge_point(int n = 8, bool flip_end = false) {
   PatchLayout l = two_triangles(n);
   const SurfaceMesh& m = l.base();
-  std::vector<SurfacePoint> path = l.curves[0].path;
+  std::vector<SurfacePoint> path = l.curves()[0].path;
   std::size_t mid = 0;
   for (std::size_t i = 1; i + 1 < path.size(); ++i)
     if (!path[i].is_vertex() && (mid == 0 || std::abs(double(i) - double(path.size()) / 2) < std::abs(double(mid) - double(path.size()) / 2)))
       mid = i;
   EXPECT_GT(mid, 0u) << "the diagonal has no edge point";
-  const CornerId c = l.add_corner(path[mid]);
-  std::vector<SurfacePoint> first(path.begin(), path.begin() + static_cast<std::ptrdiff_t>(mid) + 1), second(path.begin() + static_cast<std::ptrdiff_t>(mid), path.end());
-  if (flip_end) first.back() = SurfacePoint::on_edge(m.opposite(first.back().halfedge), 1 - first.back().t);
-  const CornerId end = l.curves[0].end;
-  l.curves[0].path = std::move(first);
-  l.curves[0].end = c;
-  const CurveId k = l.add_curve(c, end, std::move(second));
-  l.curves[k.index()].left = PatchId(0);
-  l.curves[k.index()].right = PatchId(1);
-  l.patches[0].sides = {{CurveId(1), true}, {CurveId(0), true}, {k, true}, {CurveId(4), true}};
-  l.patches[1].sides = {{CurveId(2), true}, {CurveId(3), true}, {k, false}, {CurveId(0), false}};
-  l.update_wings();
+  l.split_curve(CurveId(0), mid);
+  if (flip_end)
+    tamper(l, [&](LayoutTables& t) {
+      SurfacePoint& end = t.curves[0].path.back();
+      end = SurfacePoint::on_edge(m.opposite(end.halfedge), 1 - end.t);
+    });
   return l;
 }
 
@@ -277,11 +282,11 @@ inline void expect_valid_cover(const PatchLayout& layout) {
   for (const auto& v : violations) ADD_FAILURE() << v.message;
   if (!violations.empty()) return;
   const CutLayout cut = layout.cut();
-  std::vector<double> area(layout.patches.size(), 0.0);
+  std::vector<double> area(layout.patches().size(), 0.0);
   for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f) area[cut.face_patch[f].index()] += cut.mesh.face_area(Face(f));
   double total = 0;
   for (std::size_t p = 0; p < area.size(); ++p) {
-    if (layout.patches[p].alive) {
+    if (layout.patches()[p].alive) {
       EXPECT_GT(area[p], 0.0) << "patch " << p;
     }
     total += area[p];
@@ -310,20 +315,20 @@ inline std::string list_violations(const std::vector<LayoutViolation>& violation
 inline void expect_same_layout(const PatchLayout& a, const PatchLayout& b) {
   ASSERT_EQ(a.base().n_faces(), b.base().n_faces()) << "the layouts belong to different meshes";
   EXPECT_EQ(a.user_corners, b.user_corners);
-  ASSERT_EQ(a.corners.size(), b.corners.size());
-  ASSERT_EQ(a.curves.size(), b.curves.size());
-  ASSERT_EQ(a.patches.size(), b.patches.size());
-  for (std::size_t i = 0; i < a.corners.size(); ++i) {
-    EXPECT_EQ(a.corners[i].alive, b.corners[i].alive) << "corner " << i;
-    if (a.corners[i].alive) {
-      const SurfacePoint &p = a.corners[i].point, &q = b.corners[i].point;
+  ASSERT_EQ(a.corners().size(), b.corners().size());
+  ASSERT_EQ(a.curves().size(), b.curves().size());
+  ASSERT_EQ(a.patches().size(), b.patches().size());
+  for (std::size_t i = 0; i < a.corners().size(); ++i) {
+    EXPECT_EQ(a.corners()[i].alive, b.corners()[i].alive) << "corner " << i;
+    if (a.corners()[i].alive) {
+      const SurfacePoint &p = a.corners()[i].point, &q = b.corners()[i].point;
       EXPECT_EQ(p.vertex, q.vertex) << "corner " << i;
       EXPECT_EQ(p.halfedge, q.halfedge) << "corner " << i;
       EXPECT_EQ(p.t, q.t) << "corner " << i;  // bitwise
     }
   }
-  for (std::size_t i = 0; i < a.curves.size(); ++i) {
-    const Curve &x = a.curves[i], &y = b.curves[i];
+  for (std::size_t i = 0; i < a.curves().size(); ++i) {
+    const Curve &x = a.curves()[i], &y = b.curves()[i];
     EXPECT_EQ(x.alive, y.alive) << "curve " << i;
     if (!x.alive) continue;
     EXPECT_EQ(x.start, y.start) << "curve " << i;
@@ -341,10 +346,10 @@ inline void expect_same_layout(const PatchLayout& a, const PatchLayout& b) {
       EXPECT_EQ(x.path[k].t, y.path[k].t) << "curve " << i << " point " << k;  // bitwise, not nearly
     }
   }
-  for (std::size_t i = 0; i < a.patches.size(); ++i) {
-    EXPECT_EQ(a.patches[i].alive, b.patches[i].alive) << "patch " << i;
-    if (a.patches[i].alive) {
-      EXPECT_EQ(a.patches[i].sides, b.patches[i].sides) << "patch " << i;
+  for (std::size_t i = 0; i < a.patches().size(); ++i) {
+    EXPECT_EQ(a.patches()[i].alive, b.patches()[i].alive) << "patch " << i;
+    if (a.patches()[i].alive) {
+      EXPECT_EQ(a.patches()[i].sides, b.patches()[i].sides) << "patch " << i;
     }
   }
 }

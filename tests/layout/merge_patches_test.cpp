@@ -49,9 +49,9 @@ TEST(MergePatches, two_triangles_become_a_quad) {
     for (const PatchSide& s : l.patch(a).sides) EXPECT_NE(s.curve, shared);
     EXPECT_EQ(l.n_alive_corners(), before.n_alive_corners());
     EXPECT_EQ(l.n_alive_curves() + 1, before.n_alive_curves());
-    for (std::size_t p = 0; p < l.patches.size(); ++p)
+    for (std::size_t p = 0; p < l.patches().size(); ++p)
       if (PatchId(p) != a && PatchId(p) != b) {
-        EXPECT_EQ(l.patches[p].sides, before.patches[p].sides) << "patch " << p;
+        EXPECT_EQ(l.patches()[p].sides, before.patches()[p].sides) << "patch " << p;
       }
     expect_valid_cover(l);
   }
@@ -61,7 +61,7 @@ TEST(MergePatches, refusals_leave_the_layout_unchanged) {
   PatchLayout octa = test::octahedron(3);
   // Not adjacent: the octant opposite patch 0 shares no corner with it.
   PatchId far;
-  for (std::size_t p = 1; p < octa.patches.size(); ++p)
+  for (std::size_t p = 1; p < octa.patches().size(); ++p)
     if (detail::shared_curves(octa, PatchId(0), PatchId(p)).empty()) far = PatchId(p);
   ASSERT_TRUE(far.valid());
   expect_refused(octa, PatchId(0), far, "share 0 curves");

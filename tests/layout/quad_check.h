@@ -15,7 +15,7 @@ inline QuadrangulateReport expect_quadrangulated(PatchLayout& layout, const Quad
   const long chi = static_cast<long>(layout.n_alive_corners()) - static_cast<long>(layout.n_alive_curves()) +
                    static_cast<long>(layout.n_alive_patches());
   const QuadrangulateReport r = quadrangulate(layout, options);
-  for (const Patch& p : layout.patches)
+  for (const Patch& p : layout.patches())
     if (p.alive) {
       EXPECT_TRUE(p.is_quad()) << p.sides.size() << " sides";
     }

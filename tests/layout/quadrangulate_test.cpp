@@ -78,8 +78,8 @@ TEST(Quadrangulate, preferred_curves_are_merged_across_first) {
   EXPECT_EQ(expect_quadrangulated(again, o).merged_across, first.merged_across);
   // and preferring a curve the default does not merge across merges across it.
   std::optional<CurveId> other;
-  for (std::size_t k = 0; k < start.curves.size() && !other; ++k)
-    if (start.curves[k].alive && !contains(first.merged_across, CurveId(k))) other = CurveId(k);
+  for (std::size_t k = 0; k < start.curves().size() && !other; ++k)
+    if (start.curves()[k].alive && !contains(first.merged_across, CurveId(k))) other = CurveId(k);
   ASSERT_TRUE(other);
   PatchLayout moved = start;
   o.prefer_merge_across = [&](const PatchLayout&, CurveId k) { return k == *other; };

@@ -59,10 +59,10 @@ TEST(RefineLayout, the_refined_layout_is_the_same_layout_on_a_finer_mesh) {
   const SurfaceMesh &old_mesh = c.layout.base(), &new_mesh = fine.base();
   EXPECT_GT(new_mesh.n_faces(), old_mesh.n_faces());
   for (std::size_t v = 0; v < old_mesh.n_vertices(); ++v) EXPECT_EQ(new_mesh.position(Vertex(v)), old_mesh.position(Vertex(v)));
-  ASSERT_EQ(fine.patches.size(), c.layout.patches.size());
-  for (std::size_t p = 0; p < fine.patches.size(); ++p) EXPECT_EQ(fine.patches[p].sides, c.layout.patches[p].sides);
-  for (std::size_t k = 0; k < fine.curves.size(); ++k) {
-    const Curve &a = c.layout.curves[k], &b = fine.curves[k];
+  ASSERT_EQ(fine.patches().size(), c.layout.patches().size());
+  for (std::size_t p = 0; p < fine.patches().size(); ++p) EXPECT_EQ(fine.patches()[p].sides, c.layout.patches()[p].sides);
+  for (std::size_t k = 0; k < fine.curves().size(); ++k) {
+    const Curve &a = c.layout.curves()[k], &b = fine.curves()[k];
     EXPECT_EQ(a.start, b.start);
     EXPECT_EQ(a.end, b.end);
     // The same geometric curve: the same end points, now mesh vertices.
@@ -80,7 +80,7 @@ TEST(RefineLayout, subdivision_refines_where_a_curve_crosses_a_single_face) {
   EXPECT_EQ(r.quads_split_four, 2u);
   EXPECT_EQ(r.triangles_split, 2u);
   EXPECT_EQ(c.layout.n_alive_patches(), 14u);
-  for (const Patch& p : c.layout.patches) {
+  for (const Patch& p : c.layout.patches()) {
     if (p.alive) {
       EXPECT_TRUE(p.is_quad());
     }

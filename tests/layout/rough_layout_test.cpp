@@ -43,9 +43,9 @@ void expect_valid_dual(const Built& b, bool smooth = true) {
   EXPECT_EQ(layout.n_alive_corners(), b.tiles.n_tiles());
   const RoughLayoutReport& r = b.rough.report;
   EXPECT_EQ(r.triangles + r.quads, layout.n_alive_patches());
-  for (const Patch& p : layout.patches) EXPECT_TRUE(p.is_triangle() || p.is_quad());
+  for (const Patch& p : layout.patches()) EXPECT_TRUE(p.is_triangle() || p.is_quad());
   std::size_t interior = 0;
-  for (const Curve& k : layout.curves) interior += k.on_mesh_boundary() ? 0 : 1;
+  for (const Curve& k : layout.curves()) interior += k.on_mesh_boundary() ? 0 : 1;
   EXPECT_EQ(r.smoothed + r.smoothing_fallbacks, smooth ? interior : 0u);
   EXPECT_EQ(r.fallback_reasons.size(), r.smoothing_fallbacks);
   for (double ratio : r.length_ratios) EXPECT_LE(ratio, 1.2);
@@ -67,7 +67,7 @@ TEST(RoughLayout, open_surfaces_use_the_boundary_as_curves) {
     const Built b = build(soup);
     expect_valid_dual(b);
     std::size_t boundary_curves = 0;
-    for (const Curve& k : b.rough.layout.curves) boundary_curves += k.on_mesh_boundary() ? 1 : 0;
+    for (const Curve& k : b.rough.layout.curves()) boundary_curves += k.on_mesh_boundary() ? 1 : 0;
     EXPECT_GT(boundary_curves, 0u);
   }
 }

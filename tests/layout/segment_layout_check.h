@@ -128,9 +128,9 @@ inline nlohmann::json expect_consistent_segment_outputs(const std::string& input
 
   // The report agrees with the layout.
   std::size_t triangles = 0, quads = 0, interior = 0;
-  for (const Patch& p : layout.patches)
+  for (const Patch& p : layout.patches())
     if (p.alive) (p.is_triangle() ? triangles : quads) += 1;
-  for (const Curve& k : layout.curves)
+  for (const Curve& k : layout.curves())
     if (k.alive && !k.on_mesh_boundary()) ++interior;
   EXPECT_EQ(j["patches"]["triangles"].get<std::size_t>(), triangles);
   EXPECT_EQ(j["patches"]["quads"].get<std::size_t>(), quads);
@@ -174,8 +174,8 @@ inline nlohmann::json expect_consistent_segment_outputs(const std::string& input
   const ObjLines obj = obj_lines(dir / "k.obj");
   EXPECT_EQ(obj.l, layout.n_alive_curves());
   std::set<std::string> expected;
-  for (std::size_t k = 0; k < layout.curves.size(); ++k)
-    if (layout.curves[k].alive) expected.insert("curve_" + std::to_string(k));
+  for (std::size_t k = 0; k < layout.curves().size(); ++k)
+    if (layout.curves()[k].alive) expected.insert("curve_" + std::to_string(k));
   EXPECT_EQ(std::set<std::string>(obj.names.begin(), obj.names.end()), expected);
   return j;
 }

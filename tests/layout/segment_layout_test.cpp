@@ -38,7 +38,7 @@ void expect_valid(const std::shared_ptr<const SurfaceMesh>& input, const Segment
   EXPECT_NEAR(area(*s.tiled.mesh), area(*input), 1e-9 * area(*input));
   // The patches cover the surface: their areas add up to the mesh's.
   const CutLayout cut = layout.cut();
-  std::vector<double> patch_area(layout.patches.size(), 0.0);
+  std::vector<double> patch_area(layout.patches().size(), 0.0);
   for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f) patch_area[cut.face_patch[f].index()] += cut.mesh.face_area(Face(f));
   double total = 0;
   for (std::size_t p = 0; p < patch_area.size(); ++p) {
@@ -140,7 +140,7 @@ TEST(SegmentLayout, user_corners_at_vertices_become_corners_at_those_vertices) {
   // Then the layout's corners are those vertices
   expect_valid(mesh, s);
   std::vector<Vertex> got;
-  for (const LayoutCorner& c : s.rough.layout.corners) {
+  for (const LayoutCorner& c : s.rough.layout.corners()) {
     ASSERT_TRUE(c.point.is_vertex());
     got.push_back(c.point.vertex);
   }

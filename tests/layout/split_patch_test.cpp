@@ -50,7 +50,7 @@ TEST(SplitPatch, corner_to_corner_makes_two_triangles) {
   EXPECT_TRUE(l.patch(r.added).is_triangle());
   // Untouched patches keep their ids and sides.
   const PatchLayout original = test::four_quads(8);
-  for (std::size_t p = 1; p < 4; ++p) EXPECT_EQ(l.patches[p].sides, original.patches[p].sides);
+  for (std::size_t p = 1; p < 4; ++p) EXPECT_EQ(l.patches()[p].sides, original.patches()[p].sides);
   expect_valid_cover(l);
 }
 

@@ -23,17 +23,20 @@ using test::two_triangles;
 
 std::string id(std::size_t i) { return std::to_string(i); }
 
-// Records `sides` as patch p's sides and fixes left/right of its curves as add_patch would.
+// Records `sides` as patch p's sides and fixes left/right of its curves as set_sides would, but
+// without its checks (the sides may be ones set_sides refuses).
 void replace_sides(PatchLayout& l, std::size_t p, std::vector<PatchSide> sides) {
-  for (const PatchSide& s : l.patches[p].sides) {
-    Curve& c = l.curves[s.curve.index()];
-    (s.forward ? c.left : c.right) = PatchId();
-  }
-  for (const PatchSide& s : sides) {
-    Curve& c = l.curves[s.curve.index()];
-    (s.forward ? c.left : c.right) = PatchId(p);
-  }
-  l.patches[p].sides = std::move(sides);
+  test::tamper(l, [&](LayoutTables& t) {
+    for (const PatchSide& s : t.patches[p].sides) {
+      Curve& c = t.curves[s.curve.index()];
+      (s.forward ? c.left : c.right) = PatchId();
+    }
+    for (const PatchSide& s : sides) {
+      Curve& c = t.curves[s.curve.index()];
+      (s.forward ? c.left : c.right) = PatchId(p);
+    }
+    t.patches[p].sides = std::move(sides);
+  });
   l.update_wings();
 }
 
@@ -74,7 +77,7 @@ TEST(ValidateLayout, corners_may_lie_inside_edges) {
   for (bool flip : {false, true}) {
     // Given two quads meeting at a corner inside an edge (one curve naming it on the other halfedge)
     const PatchLayout l = test::two_quads_at_an_edge_point(8, flip);
-    ASSERT_FALSE(l.corners[4].point.is_vertex());
+    ASSERT_FALSE(l.corners()[4].point.is_vertex());
     // it is valid, and the cut gives both curves the same end vertex there
     const auto v = validate_layout(l);
     EXPECT_TRUE(v.empty()) << list_violations(v);
@@ -86,20 +89,20 @@ TEST(ValidateLayout, corners_may_lie_inside_edges) {
 
 TEST(ValidateLayout, corners_inside_edges_are_checked) {
   PatchLayout l = test::two_quads_at_an_edge_point();
-  const SurfacePoint p = l.corners[4].point;
+  const SurfacePoint p = l.corners()[4].point;
   {  // the same point on the other halfedge is the same corner
     PatchLayout twin = l;
-    twin.corners.push_back({SurfacePoint::on_edge(l.base().opposite(p.halfedge), 1 - p.t), true});
+    test::tamper(twin, [&](LayoutTables& t) { t.corners.push_back({SurfacePoint::on_edge(l.base().opposite(p.halfedge), 1 - p.t), true}); });
     EXPECT_VIOLATION(validate_layout(twin), "corners 4 and 5 are both at a point on the edge");
   }
   {  // a curve that does not end at its corner's point
     PatchLayout moved = l;
-    moved.corners[4].point.t = p.t == 0.5 ? 0.25 : 0.5;
+    test::tamper(moved, [&](LayoutTables& t) { t.corners[4].point.t = p.t == 0.5 ? 0.25 : 0.5; });
     EXPECT_VIOLATION(validate_layout(moved), "curve 0: its path ends at a point on the edge", "not at its end corner 4");
   }
   {  // a corner outside the mesh
     PatchLayout bad = l;
-    bad.corners[4].point = SurfacePoint::on_edge(p.halfedge, 1.5);
+    test::tamper(bad, [&](LayoutTables& t) { t.corners[4].point = SurfacePoint::on_edge(p.halfedge, 1.5); });
     EXPECT_VIOLATION(validate_layout(bad), "corner 4 has edge parameter t = 1.5");
   }
 }
@@ -109,9 +112,11 @@ TEST(ValidateLayout, dead_elements_are_ignored) {
   PatchLayout l = four_quads();
   const CornerId c = l.add_corner(Vertex(10));
   const CurveId k = l.add_curve(c, CornerId(0), {SurfacePoint::at_vertex(Vertex(10)), SurfacePoint::at_vertex(Vertex(0))});
-  l.patches.push_back({{{k, true}}, false});
-  l.corners[c.index()].alive = false;
-  l.curves[k.index()].alive = false;
+  test::tamper(l, [&](LayoutTables& t) {
+    t.patches.push_back({{{k, true}}, false});
+    t.corners[c.index()].alive = false;
+    t.curves[k.index()].alive = false;
+  });
   // it stays valid
   const auto v = validate_layout(l);
   EXPECT_TRUE(v.empty()) << list_violations(v);
@@ -122,7 +127,7 @@ TEST(ValidateLayout, dead_elements_are_ignored) {
 TEST(ValidateLayout, clockwise_sides_are_caught) {
   for (std::size_t p : {0u, 2u}) {
     PatchLayout l = four_quads();
-    std::vector<PatchSide> sides = l.patches[p].sides;
+    std::vector<PatchSide> sides = l.patches()[p].sides;
     std::reverse(sides.begin(), sides.end());
     for (PatchSide& s : sides) s.forward = !s.forward;
     replace_sides(l, p, sides);
@@ -132,7 +137,7 @@ TEST(ValidateLayout, clockwise_sides_are_caught) {
 
 TEST(ValidateLayout, clockwise_triangle_on_a_sphere_is_caught) {
   PatchLayout l = octahedron(2);
-  std::vector<PatchSide> sides = l.patches[5].sides;
+  std::vector<PatchSide> sides = l.patches()[5].sides;
   std::reverse(sides.begin(), sides.end());
   for (PatchSide& s : sides) s.forward = !s.forward;
   replace_sides(l, 5, sides);
@@ -203,13 +208,13 @@ TEST(ValidateLayout, patches_with_two_or_five_sides_are_caught) {
 
 TEST(ValidateLayout, a_patch_cut_down_to_two_sides_is_caught) {
   PatchLayout l = two_triangles();
-  l.patches[0].sides.pop_back();
+  test::tamper(l, [](LayoutTables& t) { t.patches[0].sides.pop_back(); });
   EXPECT_VIOLATION(validate_layout(l), "patch 0 has 2 sides");
 }
 
 TEST(ValidateLayout, sides_that_do_not_meet_are_caught) {
   PatchLayout l = four_quads();
-  std::vector<PatchSide> sides = l.patches[0].sides;
+  std::vector<PatchSide> sides = l.patches()[0].sides;
   std::swap(sides[1], sides[2]);
   replace_sides(l, 0, sides);
   EXPECT_VIOLATION(validate_layout(l), "patch 0: side 0", "consecutive sides must meet");
@@ -218,8 +223,8 @@ TEST(ValidateLayout, sides_that_do_not_meet_are_caught) {
 TEST(ValidateLayout, a_boundary_curve_inside_the_mesh_is_caught) {
   // The curve between SW and SE claims to have nothing on its right.
   PatchLayout l = four_quads();
-  const CurveId k = l.patches[0].sides[1].curve;
-  l.curves[k.index()].right = PatchId();
+  const CurveId k = l.patches()[0].sides[1].curve;
+  test::tamper(l, [&](LayoutTables& t) { t.curves[k.index()].right = PatchId(); });
   const auto v = validate_layout(l);
   EXPECT_VIOLATION(v, "curve " + id(k.index()) + " has no right patch", "inside the mesh");
 }
@@ -229,12 +234,12 @@ TEST(ValidateLayout, a_mesh_boundary_without_curves_is_caught) {
   const int n = 8;
   PatchLayout l = two_triangles(n);
   // bottom curve (1) rerouted one row up: the row of faces below it belongs to no patch
-  auto& path = l.curves[1].path;
-  path.clear();
+  std::vector<SurfacePoint> path;
   path.push_back(SurfacePoint::at_vertex(grid_vertex(n, 0, 0)));
   for (int i = 1; i < n; ++i) path.push_back(SurfacePoint::at_vertex(grid_vertex(n, i, 1)));
   path.push_back(SurfacePoint::at_vertex(grid_vertex(n, n - 1, 0)));
   path.push_back(SurfacePoint::at_vertex(grid_vertex(n, n, 0)));
+  l.set_path(CurveId(1), std::move(path));
   const auto v = validate_layout(l);
   EXPECT_VIOLATION(v, "mesh-boundary edges lie on no curve");
   EXPECT_VIOLATION(v, "in no patch");
@@ -253,7 +258,7 @@ TEST(ValidateLayout, a_boundary_curve_with_the_mesh_on_its_right_is_caught) {
 
 TEST(ValidateLayout, a_missing_patch_is_caught) {
   PatchLayout l = four_quads();
-  l.patches[2].alive = false;
+  test::tamper(l, [](LayoutTables& t) { t.patches[2].alive = false; });
   l.update_wings();
   const auto v = validate_layout(l);
   EXPECT_VIOLATION(v, "in no patch");
@@ -262,19 +267,21 @@ TEST(ValidateLayout, a_missing_patch_is_caught) {
 
 TEST(ValidateLayout, wrong_wings_are_caught) {
   PatchLayout l = four_quads();
-  Curve& c = l.curves[l.patches[1].sides[0].curve.index()];
-  std::swap(c.left_prev, c.left_next);
+  test::tamper(l, [](LayoutTables& t) {
+    Curve& c = t.curves[t.patches[1].sides[0].curve.index()];
+    std::swap(c.left_prev, c.left_next);
+  });
   const auto v = validate_layout(l);
-  EXPECT_VIOLATION(v, "curve " + id(l.patches[1].sides[0].curve.index()) + ": left_prev", "winged-edge");
+  EXPECT_VIOLATION(v, "curve " + id(l.patches()[1].sides[0].curve.index()) + ": left_prev", "winged-edge");
   // A boundary curve with a wing on its outside is wrong too.
   PatchLayout m = four_quads();
-  m.curves[0].right_next = CurveId(1);
+  test::tamper(m, [](LayoutTables& t) { t.curves[0].right_next = CurveId(1); });
   EXPECT_VIOLATION(validate_layout(m), "curve 0: right_next", "no patch has the curve on that side");
 }
 
 TEST(ValidateLayout, a_path_not_ending_at_its_corners_is_caught) {
   PatchLayout l = four_quads();
-  l.curves[0].path.pop_back();
+  test::tamper(l, [](LayoutTables& t) { t.curves[0].path.pop_back(); });
   EXPECT_VIOLATION(validate_layout(l), "curve 0: its path ends at", "end corner");
 }
 
@@ -283,33 +290,38 @@ TEST(ValidateLayout, a_curve_through_a_corner_is_caught) {
   const int n = 8;
   PatchLayout l = four_quads(n);
   const CornerId far = l.add_corner(grid_vertex(n, 6, 0));
-  l.curves[0].end = far;
-  l.curves[0].path = grid_line(n, grid_vertex(n, 0, 0), grid_vertex(n, 6, 0));
+  test::tamper(l, [&](LayoutTables& t) {
+    t.curves[0].end = far;
+    t.curves[0].path = grid_line(n, grid_vertex(n, 0, 0), grid_vertex(n, 6, 0));
+  });
   EXPECT_VIOLATION(validate_layout(l), "curve 0 passes through corner");
 }
 
 TEST(ValidateLayout, a_path_that_is_not_simple_is_caught) {
   const int n = 8;
   PatchLayout l = four_quads(n);
-  auto& path = l.curves[0].path;  // (0,0) .. (4,0): up to (1,1) and back to (1,0) on the way
+  std::vector<SurfacePoint> path = l.curve(CurveId(0)).path;  // (0,0) .. (4,0): up to (1,1) and back to (1,0) on the way
   path.insert(path.begin() + 2, {SurfacePoint::at_vertex(grid_vertex(n, 1, 1)), SurfacePoint::at_vertex(grid_vertex(n, 1, 0))});
+  l.set_path(CurveId(0), std::move(path));
   EXPECT_VIOLATION(validate_layout(l), "curve 0", "not simple");
 }
 
 TEST(ValidateLayout, dangling_references_are_caught) {
   PatchLayout l = four_quads();
-  l.curves[0].start = CornerId(99);
-  l.patches[1].sides[2].curve = CurveId(-1);
-  l.corners.push_back({SurfacePoint::at_vertex(Vertex(3)), true});
+  test::tamper(l, [](LayoutTables& t) {
+    t.curves[0].start = CornerId(99);
+    t.patches[1].sides[2].curve = CurveId(-1);
+  });
+  l.add_corner(Vertex(3));
   const auto v = validate_layout(l);
   EXPECT_VIOLATION(v, "curve 0: its start corner 99 is out of range");
   EXPECT_VIOLATION(v, "patch 1: side 2 names no curve");
-  EXPECT_VIOLATION(v, "corner " + id(l.corners.size() - 1) + " is the end of no curve");
+  EXPECT_VIOLATION(v, "corner " + id(l.corners().size() - 1) + " is the end of no curve");
 }
 
 TEST(ValidateLayout, or_throw_lists_every_violation) {
   PatchLayout l = four_quads();
-  l.patches[2].alive = false;
+  test::tamper(l, [](LayoutTables& t) { t.patches[2].alive = false; });
   const auto v = validate_layout(l);
   ASSERT_GE(v.size(), 2u);
   try {

@@ -183,7 +183,7 @@ TEST(Creases, corners_go_where_creases_meet_and_along_them_and_the_layout_puts_i
   const RoughLayout r = build_rough_layout(shared, p);
   std::size_t found = 0;
   for (const CreaseCorner& k : ends)
-    for (const LayoutCorner& lc : r.layout.corners) found += lc.alive && lc.point.is_vertex() && lc.point.vertex == k.vertex;
+    for (const LayoutCorner& lc : r.layout.corners()) found += lc.alive && lc.point.is_vertex() && lc.point.vertex == k.vertex;
   EXPECT_EQ(found, 8u);
 }
 

@@ -304,8 +304,8 @@ TEST(ViewRefit, triangles_are_paired_as_in_the_previous_fit) {
   };
   // and a curve between two triangles that the shape-scored pairing does not merge across,
   std::optional<CurveId> other;
-  for (std::size_t k = 0; k < layout.curves.size() && !other; ++k) {
-    const Curve& c = layout.curves[k];
+  for (std::size_t k = 0; k < layout.curves().size() && !other; ++k) {
+    const Curve& c = layout.curves()[k];
     if (!c.alive || c.on_mesh_boundary() || !layout.patch(c.left).is_triangle() || !layout.patch(c.right).is_triangle()) continue;
     if (detail::shared_curves(layout, c.left, c.right).size() == 1 && !contains(before->merged_paths, view::curve_positions(layout, CurveId(k))))
       other = CurveId(k);
@@ -331,7 +331,7 @@ TEST(ViewRefit, triangles_are_paired_as_in_the_previous_fit) {
   std::size_t kept = 0;
   for (const auto& path : before->merged_paths) {
     bool there = false;
-    for (std::size_t k = 0; k < edited.curves.size() && !there; ++k) there = edited.curves[k].alive && view::curve_positions(edited, CurveId(k)) == path;
+    for (std::size_t k = 0; k < edited.curves().size() && !there; ++k) there = edited.curves()[k].alive && view::curve_positions(edited, CurveId(k)) == path;
     if (!there) continue;
     EXPECT_TRUE(contains(after->merged_paths, path));
     ++kept;

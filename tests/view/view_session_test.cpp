@@ -103,7 +103,7 @@ TEST(ViewSession, refused_edits_change_nothing_and_say_why) {
 TEST(ViewSession, removing_a_corner_the_segmentation_placed_names_it) {
   ViewSession s = test::sphere_session();
   const view::ViewState& st = s.current();
-  const Vec3 p = st.layout.corners[0].point.position(*st.mesh);
+  const Vec3 p = st.layout.corners()[0].point.position(*st.mesh);
   try {
     s.apply(test::point_op("remove_corner", p));
     FAIL() << "removed an automatic corner";

@@ -133,10 +133,10 @@ FitInput fit_input_from_side_chains(std::vector<PatchId> face_patch,
 
 FitInput fit_input_from_layout(const PatchLayout& layout, const CutLayout& cut, std::vector<PatchId>* patch_origin) {
   FitInput in;
-  std::vector<PatchId> dense(layout.patches.size());
+  std::vector<PatchId> dense(layout.patches().size());
   std::vector<PatchId> origin;
-  for (std::size_t p = 0; p < layout.patches.size(); ++p) {
-    const Patch& patch = layout.patches[p];
+  for (std::size_t p = 0; p < layout.patches().size(); ++p) {
+    const Patch& patch = layout.patches()[p];
     if (!patch.alive) continue;
     if (!patch.is_quad()) {
       std::ostringstream m;

@@ -35,8 +35,8 @@ CornerStar corner_star(const PatchLayout& l, CornerId c) {
   CornerStar star;
   std::map<CurveId, CurveId> next;
   std::vector<CurveId> arriving;
-  for (std::size_t pi = 0; pi < l.patches.size(); ++pi) {
-    const Patch& p = l.patches[pi];
+  for (std::size_t pi = 0; pi < l.patches().size(); ++pi) {
+    const Patch& p = l.patches()[pi];
     if (!p.alive) continue;
     const std::size_t n = p.sides.size();
     for (std::size_t i = 0; i < n; ++i) {
@@ -47,8 +47,8 @@ CornerStar corner_star(const PatchLayout& l, CornerId c) {
     }
   }
   std::vector<CurveId> at_corner;
-  for (std::size_t k = 0; k < l.curves.size(); ++k) {
-    const Curve& curve = l.curves[k];
+  for (std::size_t k = 0; k < l.curves().size(); ++k) {
+    const Curve& curve = l.curves()[k];
     if (!curve.alive || (curve.start != c && curve.end != c)) continue;
     at_corner.push_back(CurveId(k));
     star.on_boundary = star.on_boundary || curve.on_mesh_boundary();
@@ -80,7 +80,7 @@ CornerId far_end(const Curve& k, CornerId c) { return k.start == c ? k.end : k.s
 // again at the chain's vertex nearest the target.
 SurfacePoint slide_along_boundary(PatchLayout& l, CornerId c, const CornerStar& star, const Vec3& target) {
   const CurveId leaving = star.curves.front(), arriving = star.curves.back();
-  Curve &out = l.curves[leaving.index()], &in = l.curves[arriving.index()];
+  const Curve &out = l.curve(leaving), &in = l.curve(arriving);
   if (!out.on_mesh_boundary() || !in.on_mesh_boundary() || out.start != c || in.end != c)
     throw TopologyError("corner " + str(c) + " is on the mesh boundary but not between two boundary curves");
   const SurfaceMesh& mesh = l.base();
@@ -92,8 +92,8 @@ SurfacePoint slide_along_boundary(PatchLayout& l, CornerId c, const CornerStar& 
                                                   (chain[best].position(mesh) - target).squaredNorm()))
       best = i;
   if (best == 0) throw TopologyError("corner " + str(c) + ": its boundary curves have no vertex to move it to");
-  in.path.assign(chain.begin(), chain.begin() + static_cast<std::ptrdiff_t>(best) + 1);
-  out.path.assign(chain.begin() + static_cast<std::ptrdiff_t>(best), chain.end());
+  l.set_path(arriving, std::vector<SurfacePoint>(chain.begin(), chain.begin() + static_cast<std::ptrdiff_t>(best) + 1));
+  l.set_path(leaving, std::vector<SurfacePoint>(chain.begin() + static_cast<std::ptrdiff_t>(best), chain.end()));
   return chain[best];
 }
 
@@ -122,15 +122,15 @@ void move_corner(PatchLayout& layout, CornerId c, const Vec3& to) {
     const CutLayout cut = l.cut();
     const std::vector<char> allowed = detail::base_faces_of(l, cut, star.patches);
     const SurfacePoint a = star.on_boundary ? slide_along_boundary(l, c, star, target.closest) : move_inside(l, c, target, allowed);
-    for (std::size_t other = 0; other < l.corners.size(); ++other)
-      if (l.corners[other].alive && CornerId(other) != c && same_point(mesh, corner_point(l, CornerId(other)), a))
+    for (std::size_t other = 0; other < l.corners().size(); ++other)
+      if (l.corners()[other].alive && CornerId(other) != c && same_point(mesh, corner_point(l, CornerId(other)), a))
         throw TopologyError("the new position " + detail::point_text(mesh, a) + " is where corner " + str(other) + " is");
     detail::set_corner_point(l, c, a);
     const Vec3 pa = a.position(mesh);
     const std::size_t d = star.curves.size();
     const bool even = !star.on_boundary && d % 2 == 0;
     for (std::size_t i = 0; i < d; ++i) {
-      Curve& k = l.curves[star.curves[i].index()];
+      const Curve& k = l.curve(star.curves[i]);
       if (k.on_mesh_boundary()) continue;
       const CornerId b = far_end(k, c);
       const Vec3 pb = corner_point(l, b).position(mesh);
@@ -144,8 +144,8 @@ void move_corner(PatchLayout& layout, CornerId c, const Vec3& to) {
                                                            " and the projection of their midpoint " + detail::format_position(*mid)});
       }
       planes.push_back({detail::normal_section(mesh, a, corner_point(l, b)), "the normal section through the new position and corner " + str(b)});
-      k.path = detail::route_on_planes(mesh, corner_point(l, k.start), corner_point(l, k.end), planes, allowed,
-                                       "curve " + str(star.curves[i]));
+      l.set_path(star.curves[i], detail::route_on_planes(mesh, corner_point(l, k.start), corner_point(l, k.end), planes, allowed,
+                                                         "curve " + str(star.curves[i])));
     }
   });
 }

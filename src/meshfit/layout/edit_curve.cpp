@@ -50,7 +50,7 @@ void reroute_curve(PatchLayout& layout, CurveId k, const Vec3& through) {
   const detail::MeshTarget target =
       detail::snap_to_mesh(mesh, through, std::string(op) + ": the point curve " + str(k) + " is to pass through");
   apply_edit(layout, op, [&](PatchLayout& l) {
-    Curve& c = l.curves[k.index()];
+    const Curve& c = l.curve(k);
     refuse_on_boundary(c, k);
     const SurfacePoint a = corner_point(l, c.start), b = corner_point(l, c.end), p = SurfacePoint::at_vertex(target.vertex);
     if (same_point(mesh, a, p) || same_point(mesh, b, p))
@@ -69,7 +69,7 @@ void reroute_curve(PatchLayout& layout, CurveId k, const Vec3& through) {
     if (std::any_of(path.begin(), path.end(), [&](const SurfacePoint& q) { return same_point(mesh, q, b); }))
       throw TopologyError("curve " + str(k) + ": the plane reaches the curve's end before the point " + point_text(mesh, p));
     detail::append_path(mesh, path, half(p, b, "the point and its end"));
-    c.path = std::move(path);
+    l.set_path(k, std::move(path));
   });
 }
 
@@ -97,7 +97,7 @@ void replace_segment(PatchLayout& layout, CurveId k, const Vec3& from, const Vec
     std::reverse(through.begin(), through.end());
   }
   apply_edit(layout, op, [&](PatchLayout& l) {
-    Curve& c = l.curves[k.index()];
+    const Curve& c = l.curve(k);
     refuse_on_boundary(c, k);
     const std::vector<char> allowed = faces_beside(l, c);
     std::vector<SurfacePoint> stops = {c.path[first]};
@@ -117,7 +117,7 @@ void replace_segment(PatchLayout& layout, CurveId k, const Vec3& from, const Vec
                                                         "curve " + str(k) + ", new segment piece " + str(i)));
     }
     detail::append_path(mesh, path, std::vector<SurfacePoint>(c.path.begin() + static_cast<std::ptrdiff_t>(last), c.path.end()));
-    c.path = std::move(path);
+    l.set_path(k, std::move(path));
   });
 }
 

@@ -23,7 +23,7 @@ MeshTarget snap_to_mesh(const SurfaceMesh& mesh, const Vec3& p, const std::strin
 }
 
 std::vector<char> base_faces_of(const PatchLayout& layout, const CutLayout& cut, std::span<const PatchId> patches) {
-  std::vector<char> in_set(layout.patches.size(), 0);
+  std::vector<char> in_set(layout.patches().size(), 0);
   for (const PatchId p : patches) in_set[p.index()] = 1;
   std::vector<char> allowed(layout.base().n_faces(), 0);
   for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f)

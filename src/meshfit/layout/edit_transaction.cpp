@@ -34,13 +34,13 @@ const Element& live_element(const std::vector<Element>& elements, IdType id, con
 }  // namespace detail
 
 const Patch& live_patch(const PatchLayout& layout, PatchId p, std::string_view operation) {
-  return detail::live_element(layout.patches, p, "patch", operation);
+  return detail::live_element(layout.patches(), p, "patch", operation);
 }
 const Curve& live_curve(const PatchLayout& layout, CurveId k, std::string_view operation) {
-  return detail::live_element(layout.curves, k, "curve", operation);
+  return detail::live_element(layout.curves(), k, "curve", operation);
 }
 const LayoutCorner& live_corner(const PatchLayout& layout, CornerId c, std::string_view operation) {
-  return detail::live_element(layout.corners, c, "corner", operation);
+  return detail::live_element(layout.corners(), c, "corner", operation);
 }
 
 }  // namespace meshfit

@@ -122,8 +122,8 @@ json layout_to_json(const PatchLayout& layout) {
   j["format"] = layout_format;
   j["mesh"] = {{"hash", mesh_hash(mesh)}, {"vertices", mesh.n_vertices()}, {"faces", mesh.n_faces()}};
   json& corners = j["corners"] = json::array();
-  for (std::size_t i = 0; i < layout.corners.size(); ++i) {
-    const LayoutCorner& c = layout.corners[i];
+  for (std::size_t i = 0; i < layout.corners().size(); ++i) {
+    const LayoutCorner& c = layout.corners()[i];
     if (!c.alive) {
       corners.push_back({{"id", i}, {"alive", false}});
       continue;
@@ -136,8 +136,8 @@ json layout_to_json(const PatchLayout& layout) {
     corners.push_back(std::move(e));
   }
   json& curves = j["curves"] = json::array();
-  for (std::size_t i = 0; i < layout.curves.size(); ++i) {
-    const Curve& c = layout.curves[i];
+  for (std::size_t i = 0; i < layout.curves().size(); ++i) {
+    const Curve& c = layout.curves()[i];
     if (!c.alive) {
       curves.push_back({{"id", i}, {"alive", false}});
       continue;
@@ -156,8 +156,8 @@ json layout_to_json(const PatchLayout& layout) {
                       {"path", std::move(path)}});
   }
   json& patches = j["patches"] = json::array();
-  for (std::size_t i = 0; i < layout.patches.size(); ++i) {
-    const Patch& p = layout.patches[i];
+  for (std::size_t i = 0; i < layout.patches().size(); ++i) {
+    const Patch& p = layout.patches()[i];
     if (!p.alive) {
       patches.push_back({{"id", i}, {"alive", false}});
       continue;
@@ -201,15 +201,15 @@ PatchLayout layout_from_json(const json& j, std::shared_ptr<const SurfaceMesh> b
   const json& corners = r.array(j, "corners", "");
   const json& curves = r.array(j, "curves", "");
   const json& patches = r.array(j, "patches", "");
-  PatchLayout layout(std::move(base));
-  layout.corners.resize(corners.size());
-  layout.curves.resize(curves.size());
-  layout.patches.resize(patches.size());
+  LayoutTables tables;
+  tables.corners.resize(corners.size());
+  tables.curves.resize(curves.size());
+  tables.patches.resize(patches.size());
 
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const std::string where = "corners[" + std::to_string(i) + "]";
     const json& e = corners[i];
-    LayoutCorner& c = layout.corners[i];
+    LayoutCorner& c = tables.corners[i];
     c.alive = r.entry(e, where, i);
     if (!c.alive) continue;
     // Written like a path point; files from before corners could lie inside edges have "vertex".
@@ -237,7 +237,7 @@ PatchLayout layout_from_json(const json& j, std::shared_ptr<const SurfaceMesh> b
   for (std::size_t i = 0; i < curves.size(); ++i) {
     const std::string where = "curves[" + std::to_string(i) + "]";
     const json& e = curves[i];
-    Curve& c = layout.curves[i];
+    Curve& c = tables.curves[i];
     c.alive = r.entry(e, where, i);
     if (!c.alive) continue;
     c.start = r.id<CornerId>(e, "start", where, corners.size(), "corner", false);
@@ -261,7 +261,7 @@ PatchLayout layout_from_json(const json& j, std::shared_ptr<const SurfaceMesh> b
   for (std::size_t i = 0; i < patches.size(); ++i) {
     const std::string where = "patches[" + std::to_string(i) + "]";
     const json& e = patches[i];
-    Patch& p = layout.patches[i];
+    Patch& p = tables.patches[i];
     p.alive = r.entry(e, where, i);
     if (!p.alive) continue;
     const json& sides = r.array(e, "sides", where);
@@ -274,29 +274,33 @@ PatchLayout layout_from_json(const json& j, std::shared_ptr<const SurfaceMesh> b
     }
   }
 
+  std::vector<Vec3> user_corners;
   if (const auto user = j.find("user_corners"); user != j.end()) {
     if (!user->is_array()) r.fail("user_corners", "expected an array of [x, y, z]");
     for (std::size_t i = 0; i < user->size(); ++i) {
       const std::string where = "user_corners[" + std::to_string(i) + "]";
       const json& p = (*user)[i];
       if (!p.is_array() || p.size() != 3) r.fail(where, "expected [x, y, z]");
-      layout.user_corners.emplace_back(r.number(p[0], where + "[0]"), r.number(p[1], where + "[1]"), r.number(p[2], where + "[2]"));
+      user_corners.emplace_back(r.number(p[0], where + "[0]"), r.number(p[1], where + "[1]"), r.number(p[2], where + "[2]"));
     }
   }
 
   // 3. Wings left out are derived from the patches.
   if (any_missing) {
-    PatchLayout derived = layout;
+    PatchLayout derived = PatchLayout::adopt(base, tables);
     derived.update_wings();
     for (std::size_t i = 0; i < curves.size(); ++i) {
-      Curve& c = layout.curves[i];
-      const Curve& d = derived.curves[i];
+      Curve& c = tables.curves[i];
+      const Curve& d = derived.curves()[i];
       if (missing[i].left_prev) c.left_prev = d.left_prev;
       if (missing[i].left_next) c.left_next = d.left_next;
       if (missing[i].right_prev) c.right_prev = d.right_prev;
       if (missing[i].right_next) c.right_next = d.right_next;
     }
   }
+
+  PatchLayout layout = PatchLayout::adopt(std::move(base), std::move(tables));
+  layout.user_corners = std::move(user_corners);
 
   // 4. The result must be a valid layout.
   const auto violations = validate_layout(layout);

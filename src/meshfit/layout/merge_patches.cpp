@@ -38,14 +38,9 @@ void merge_triangles_unchecked(PatchLayout& layout, PatchId a, PatchId b) {
   };
   std::vector<PatchSide> quad = after(a);
   for (const PatchSide& s : after(b)) quad.push_back(s);
-  for (const PatchSide& s : quad) {
-    Curve& c = layout.curves[s.curve.index()];
-    (s.forward ? c.left : c.right) = a;
-  }
-  layout.patches[a.index()].sides = std::move(quad);
-  layout.patches[b.index()].alive = false;
-  layout.patches[b.index()].sides.clear();
-  layout.curves[k.index()].alive = false;
+  layout.remove_patch(b);
+  layout.set_sides(a, std::move(quad));
+  layout.remove_curve(k);
 }
 
 }  // namespace detail

@@ -79,34 +79,87 @@ struct CutLayout {
   std::vector<std::vector<Vertex>> curve_vertices;  //!< per curve id, its chain of cut-mesh vertices (empty if dead)
 };
 
+//! The three tables of a layout, indexed by id. Stored as given by `PatchLayout::adopt`; otherwise
+//! changed only through PatchLayout's mutators.
+struct LayoutTables {
+  std::vector<LayoutCorner> corners;
+  std::vector<Curve> curves;
+  std::vector<Patch> patches;
+};
+
+//! The part of a curve split by `PatchLayout::split_curve`.
+struct CurveSplit {
+  CornerId corner;  //!< the new corner between the two parts
+  CurveId second;   //!< the new curve from the corner to the old end
+};
+
+//! A layout's connectivity is reached through its read accessors and changed only through its
+//! mutators, which keep these invariants on every layout they are given in a consistent state:
+//! - a curve's `left` (`right`) is the live patch that has it as a forward (backward) side, or
+//!   invalid when there is none;
+//! - a curve's wings are its neighbours in that patch's side list (what `update_wings` derives);
+//! - a live patch's sides form a closed chain of live curves (each side ends where the next
+//!   starts) and no two live patches claim the same side of a curve;
+//! - a live curve runs between live corners.
+//! A mutator that would break one throws InternalError and leaves the layout unchanged. What the
+//! mutators do not keep (3 or 4 sides, disk patches, paths that meet their corners and do not
+//! cross, every face in a patch) is `validate_layout`'s to check.
 class PatchLayout {
  public:
   PatchLayout() = default;
   explicit PatchLayout(std::shared_ptr<const SurfaceMesh> base) : base_(std::move(base)) {}
+  //! A layout with `tables` exactly as given (a stored layout): nothing is checked or derived, so
+  //! `validate_layout` says whether they are consistent. Corner points are kept as given.
+  static PatchLayout adopt(std::shared_ptr<const SurfaceMesh> base, LayoutTables tables);
 
   const SurfaceMesh& base() const { return *base_; }
   const std::shared_ptr<const SurfaceMesh>& base_ptr() const { return base_; }
 
-  std::vector<LayoutCorner> corners;
-  std::vector<Curve> curves;
-  std::vector<Patch> patches;
+  const std::vector<LayoutCorner>& corners() const { return tables_.corners; }
+  const std::vector<Curve>& curves() const { return tables_.curves; }
+  const std::vector<Patch>& patches() const { return tables_.patches; }
+  const LayoutTables& tables() const { return tables_; }
+
+  const LayoutCorner& corner(CornerId c) const { return tables_.corners[c.index()]; }
+  const Curve& curve(CurveId k) const { return tables_.curves[k.index()]; }
+  const Patch& patch(PatchId p) const { return tables_.patches[p.index()]; }
+
   //! The user's corner points (paper §2.1) the layout was segmented with, as points on the mesh;
   //! kept so that adding or removing one can segment again (see edit_user_corners.h). Empty for a
   //! layout made without them.
   std::vector<Vec3> user_corners;
 
-  const LayoutCorner& corner(CornerId c) const { return corners[c.index()]; }
-  const Curve& curve(CurveId k) const { return curves[k.index()]; }
-  const Patch& patch(PatchId p) const { return patches[p.index()]; }
-
   //! A new corner at `p` (stored in canonical form).
   CornerId add_corner(const SurfacePoint& p);
   CornerId add_corner(Vertex v) { return add_corner(SurfacePoint::at_vertex(v)); }
+  //! Moves live corner c to `p` (canonical form). The curves ending at c keep their paths: the
+  //! caller routes them anew with `set_path`.
+  void move_corner(CornerId c, const SurfacePoint& p);
+  //! Removes live corner c. \pre no live curve starts or ends at c.
+  void remove_corner(CornerId c);
+
+  //! A new curve from live corner `start` to live corner `end`, side of no patch yet.
   CurveId add_curve(CornerId start, CornerId end, std::vector<SurfacePoint> path);
-  //! Adds a patch with the given sides and records it as left/right patch of each side's curve.
+  //! Replaces live curve k's path; its corners and patches stay.
+  void set_path(CurveId k, std::vector<SurfacePoint> path);
+  //! Splits live curve k at its path point `index` (0 < index < path.size() - 1): a new corner
+  //! there; k keeps the part from its start to the corner, a new curve runs from the corner to k's
+  //! old end, and the patches beside k list the two parts in k's place (so each gains a side).
+  CurveSplit split_curve(CurveId k, std::size_t index);
+  //! Removes live curve k. \pre no live patch has it as a side.
+  void remove_curve(CurveId k);
+
+  //! A new patch with the given sides, which become its curves' left (forward) or right (backward)
+  //! patch. \pre the sides are free (see the class invariants).
   PatchId add_patch(std::vector<PatchSide> sides);
+  //! Replaces live patch p's sides: the curves it no longer has lose it, the new ones gain it.
+  void set_sides(PatchId p, std::vector<PatchSide> sides);
+  //! Removes live patch p: its curves lose it on that side.
+  void remove_patch(PatchId p);
+
   //! Recomputes every curve's winged-edge pointers (left/right prev/next) from the live patches'
-  //! side lists; pointers no live patch supports become invalid. `left`/`right` are left as they are.
+  //! side lists; pointers no live patch supports become invalid. `left`/`right` are left as they
+  //! are. The mutators keep the pointers current; this relinks an adopted layout.
   void update_wings();
 
   std::size_t n_alive_patches() const;
@@ -123,7 +176,19 @@ class PatchLayout {
   CutLayout cut() const;
 
  private:
+  Curve& live_curve(CurveId k, const char* operation);
+  Patch& live_patch(PatchId p, const char* operation);
+  LayoutCorner& live_corner(CornerId c, const char* operation);
+  //! Checks that `sides` may become the sides of patch `p` (closed chain of live curves, each side
+  //! free or already p's).
+  void check_sides(PatchId p, const std::vector<PatchSide>& sides, const char* operation) const;
+  //! Makes p the patch of its sides' curves and sets their wings on that side.
+  void attach(PatchId p);
+  //! Undoes `attach` for the sides of p that name p.
+  void detach(PatchId p);
+
   std::shared_ptr<const SurfaceMesh> base_;
+  LayoutTables tables_;
 };
 
 //! One failed invariant of a layout.

@@ -109,9 +109,9 @@ double merge_score(const PatchLayout& l, PatchId a, PatchId b, CurveId k) {
 // augmenting paths that leave the preferred pairs as they are.
 std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l, const QuadrangulateOptions& options) {
   std::vector<Candidate> candidates;
-  std::vector<std::vector<std::int32_t>> adjacent(l.patches.size());
-  for (std::size_t ps = 0; ps < l.patches.size(); ++ps) {
-    const Patch& p = l.patches[ps];
+  std::vector<std::vector<std::int32_t>> adjacent(l.patches().size());
+  for (std::size_t ps = 0; ps < l.patches().size(); ++ps) {
+    const Patch& p = l.patches()[ps];
     if (!p.alive || !p.is_triangle()) continue;
     for (const PatchSide& s : p.sides) {
       const Curve& c = l.curve(s.curve);
@@ -127,8 +127,8 @@ std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l, c
   std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
     return x.preferred != y.preferred ? x.preferred : x.score < y.score;
   });
-  std::vector<std::int32_t> mate(l.patches.size(), -1);
-  std::vector<char> locked(l.patches.size(), 0);  // matched as preferred: augmenting paths leave them
+  std::vector<std::int32_t> mate(l.patches().size(), -1);
+  std::vector<char> locked(l.patches().size(), 0);  // matched as preferred: augmenting paths leave them
   for (const Candidate& c : candidates)
     if (mate[c.a.index()] < 0 && mate[c.b.index()] < 0) {
       mate[c.a.index()] = c.b.value();
@@ -148,14 +148,14 @@ std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l, c
 
 // The curves to split: every side of a left-over triangle, carried to the opposite side of each quad.
 std::vector<char> curves_to_split(const PatchLayout& l) {
-  std::vector<char> split(l.curves.size(), 0);
+  std::vector<char> split(l.curves().size(), 0);
   std::deque<CurveId> queue;
   auto mark = [&](CurveId k) {
     if (split[k.index()]) return;
     split[k.index()] = 1;
     queue.push_back(k);
   };
-  for (const Patch& p : l.patches)
+  for (const Patch& p : l.patches())
     if (p.alive && p.is_triangle())
       for (const PatchSide& s : p.sides) mark(s.curve);
   while (!queue.empty()) {
@@ -174,7 +174,7 @@ std::vector<char> curves_to_split(const PatchLayout& l) {
 // the edge when the path is one segment along an edge. The path is replaced by its snapped form.
 std::size_t middle_point(PatchLayout& l, CurveId k) {
   const SurfaceMesh& m = l.base();
-  Curve& c = l.curves[k.index()];
+  const Curve& c = l.curve(k);
   std::vector<SurfacePoint> path = snap_path(m, c.path, CutOptions{}.snap_fraction);
   if (path.size() < 2) throw TopologyError("curve " + std::to_string(k.value()) + " collapses when the mesh is cut");
   path.front() = c.path.front();
@@ -211,7 +211,7 @@ std::size_t middle_point(PatchLayout& l, CurveId k) {
       best = i;
     }
   }
-  c.path = std::move(path);
+  l.set_path(k, std::move(path));
   return best;
 }
 
@@ -274,11 +274,11 @@ std::size_t side_towards(const PatchLayout& l, PatchId p, PatchId q) { return l.
 //! layout is about to be changed (before the first split).
 void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& options, QuadrangulateReport& report, bool& changed) {
   const SurfaceMesh& m = l.base();
-  const std::size_t np = l.patches.size();
+  const std::size_t np = l.patches().size();
   std::vector<char> left_over(np, 0), used(np, 0);
   std::size_t n_left = 0;
   for (std::size_t p = 0; p < np; ++p)
-    if (l.patches[p].alive && l.patches[p].is_triangle()) left_over[p] = 1, ++n_left;
+    if (l.patches()[p].alive && l.patches()[p].is_triangle()) left_over[p] = 1, ++n_left;
   if (n_left == 0) return;
   // 1. The walks.
   struct Walk {
@@ -386,7 +386,7 @@ void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& option
       detail::merge_triangles_unchecked(l, walking, walk.partner);
       report.triangles_walked += 2;
     } else {
-      detail::split_curve(l, walk.boundary, middle_point(l, walk.boundary));
+      l.split_curve(walk.boundary, middle_point(l, walk.boundary));
       ++report.triangles_to_boundary;
     }
     report.quads_walked += steps.size();
@@ -404,25 +404,25 @@ void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options,
   if (options.merge && options.walk_triangles && !options.split_all) walk_left_over_triangles(l, options, report, walked);
   std::vector<char> split = curves_to_split(l);
   if (options.split_all)
-    for (std::size_t k = 0; k < l.curves.size(); ++k) split[k] = l.curves[k].alive ? 1 : 0;
+    for (std::size_t k = 0; k < l.curves().size(); ++k) split[k] = l.curves()[k].alive ? 1 : 0;
   // The patches to split, as they are now, and their sides' split state.
   std::vector<PatchId> todo;
-  for (std::size_t p = 0; p < l.patches.size(); ++p) {
-    if (!l.patches[p].alive) continue;
-    const bool any = std::any_of(l.patches[p].sides.begin(), l.patches[p].sides.end(), [&](const PatchSide& s) { return split[s.curve.index()]; });
+  for (std::size_t p = 0; p < l.patches().size(); ++p) {
+    if (!l.patches()[p].alive) continue;
+    const bool any = std::any_of(l.patches()[p].sides.begin(), l.patches()[p].sides.end(), [&](const PatchSide& s) { return split[s.curve.index()]; });
     if (any) todo.push_back(PatchId(p));
   }
   if (todo.empty()) return;
   // 1. A corner at the middle of every curve to split (the cut does not change: the paths stay).
   std::vector<char> is_middle;  // per corner
-  const std::size_t n_curves = l.curves.size();
+  const std::size_t n_curves = l.curves().size();
   for (std::size_t k = 0; k < n_curves; ++k) {
     if (!split[k]) continue;
-    const CornerId c = detail::split_curve(l, CurveId(k), middle_point(l, CurveId(k)));
-    is_middle.resize(l.corners.size(), 0);
+    const CornerId c = l.split_curve(CurveId(k), middle_point(l, CurveId(k))).corner;
+    is_middle.resize(l.corners().size(), 0);
     is_middle[c.index()] = 1;
   }
-  is_middle.resize(l.corners.size(), 0);
+  is_middle.resize(l.corners().size(), 0);
   // 2. Routes inside each patch, all in one cut.
   const CutLayout cut = l.cut();
   detail::PatchRouter router(l, cut);
@@ -507,7 +507,7 @@ void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options,
 QuadQuality quad_quality(const PatchLayout& layout) {
   QuadQuality q;
   std::vector<double> angles, ratios;
-  for (const Patch& p : layout.patches) {
+  for (const Patch& p : layout.patches()) {
     if (!p.alive || !p.is_quad()) continue;
     ++q.quads;
     const Shape s = shape_of(layout, p);
@@ -526,7 +526,7 @@ QuadQuality quad_quality(const PatchLayout& layout) {
 
 QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOptions& options, std::optional<CutLayout>* cut) {
   QuadrangulateReport report;
-  for (const Patch& p : layout.patches)
+  for (const Patch& p : layout.patches())
     if (p.alive) (p.is_triangle() ? report.triangles_before : report.quads_before)++;
   report.before = quad_quality(layout);
   bool walked = false;
@@ -572,8 +572,8 @@ QuadrangulateReport subdivide_layout(PatchLayout& layout, QuadrangulateOptions o
       if (pass == 2) throw;
       if (around.empty()) finer = layout;
       around.clear();
-      for (std::size_t k = 0; k < finer.curves.size(); ++k)
-        if (finer.curves[k].alive) around.push_back(CurveId(k));
+      for (std::size_t k = 0; k < finer.curves().size(); ++k)
+        if (finer.curves()[k].alive) around.push_back(CurveId(k));
     }
   }
 }

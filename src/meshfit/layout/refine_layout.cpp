@@ -58,8 +58,8 @@ Vertex midpoint_vertex(const SurfaceMesh& m, Vertex a, Vertex b, std::size_t n_o
 std::vector<CurveId> curves_crossing_single_face(const PatchLayout& layout) {
   const SurfaceMesh& m = layout.base();
   std::vector<CurveId> result;
-  for (std::size_t k = 0; k < layout.curves.size(); ++k) {
-    const Curve& c = layout.curves[k];
+  for (std::size_t k = 0; k < layout.curves().size(); ++k) {
+    const Curve& c = layout.curves()[k];
     if (!c.alive) continue;
     std::vector<SurfacePoint> path = snap_path(m, c.path, CutOptions{}.snap_fraction);
     if (path.size() != 2) continue;
@@ -80,15 +80,12 @@ PatchLayout refine_layout_mesh(const PatchLayout& layout, std::span<const CurveI
   RefineResult refined = refine_faces(coarse, marked);
   auto fine = std::make_shared<const SurfaceMesh>(std::move(refined.mesh));
 
-  PatchLayout result(fine);
-  result.corners = layout.corners;
-  result.curves = layout.curves;
-  result.patches = layout.patches;
-  result.user_corners = layout.user_corners;
-  for (LayoutCorner& c : result.corners)
+  // The connectivity carries over as it is; only the points move onto the finer mesh.
+  LayoutTables tables = layout.tables();
+  for (LayoutCorner& c : tables.corners)
     if (!c.alive) c.point = SurfacePoint::at_vertex(Vertex(0));
-  for (std::size_t k = 0; k < result.curves.size(); ++k) {
-    Curve& c = result.curves[k];
+  for (std::size_t k = 0; k < tables.curves.size(); ++k) {
+    Curve& c = tables.curves[k];
     c.path.clear();
     if (!c.alive) continue;
     const std::vector<Vertex>& chain = cut.curve_vertices[k];
@@ -99,9 +96,11 @@ PatchLayout refine_layout_mesh(const PatchLayout& layout, std::span<const CurveI
         c.path.push_back(SurfacePoint::at_vertex(mid));
       c.path.push_back(SurfacePoint::at_vertex(chain[i]));
     }
-    result.corners[c.start.index()].point = SurfacePoint::at_vertex(chain.front());
-    result.corners[c.end.index()].point = SurfacePoint::at_vertex(chain.back());
+    tables.corners[c.start.index()].point = SurfacePoint::at_vertex(chain.front());
+    tables.corners[c.end.index()].point = SurfacePoint::at_vertex(chain.back());
   }
+  PatchLayout result = PatchLayout::adopt(fine, std::move(tables));
+  result.user_corners = layout.user_corners;
   return result;
 }
 

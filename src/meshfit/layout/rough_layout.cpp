@@ -488,7 +488,7 @@ class Builder {
     std::map<TilePair, std::size_t> pair_index;
     for (const auto& [pair, x] : crossing) pair_index.emplace(pair, pair_index.size());
     auto radius_id = [&](const TilePair& pair, int t) {
-      return CurveId(r.layout.curves.size() + 2 * pair_index[pair] + (t == pair.first ? 0 : 1));
+      return CurveId(r.layout.curves().size() + 2 * pair_index[pair] + (t == pair.first ? 0 : 1));
     };
     // First the shortest radii in each tile, one after the other (cheap: A* towards the crossing).
     std::vector<std::size_t> to_embed;
@@ -556,7 +556,7 @@ class Builder {
       const Vertex v(vs);
       if (m_.is_boundary(v) || n_around_[vs] >= 3) reserved_[vs] = 1;
     }
-    for (const LayoutCorner& c : r.layout.corners) reserved_[c.point.vertex.index()] = 1;
+    for (const LayoutCorner& c : r.layout.corners()) reserved_[c.point.vertex.index()] = 1;
     Occupancy occupancy(m_);
 
     // Chains that reach the mesh boundary: the curve is the boundary arc between the two corners.
@@ -591,7 +591,7 @@ class Builder {
     std::vector<TilePair> pairs;
     for (auto& [pair, c] : chains_)
       if (!c.curve.valid()) pairs.push_back(pair);
-    const std::size_t base_id = r.layout.curves.size();
+    const std::size_t base_id = r.layout.curves().size();
     std::vector<std::vector<SurfacePoint>> paths(pairs.size());
     std::deque<std::size_t> todo;
     for (std::size_t i = 0; i < pairs.size(); ++i) {
@@ -670,10 +670,10 @@ class Builder {
       if (std::find(list.begin(), list.end(), cut.face_patch[f]) == list.end()) list.push_back(cut.face_patch[f]);
     }
     Occupancy occupancy(m_);
-    for (std::size_t k = 0; k < r.layout.curves.size(); ++k) occupancy.add(CurveId(k), r.layout.curves[k].path);
-    for (std::size_t ks = 0; ks < r.layout.curves.size(); ++ks) {
-      progress.report(0.6 + 0.4 * static_cast<double>(ks) / static_cast<double>(r.layout.curves.size()));
-      Curve& curve = r.layout.curves[ks];
+    for (std::size_t k = 0; k < r.layout.curves().size(); ++k) occupancy.add(CurveId(k), r.layout.curves()[k].path);
+    for (std::size_t ks = 0; ks < r.layout.curves().size(); ++ks) {
+      progress.report(0.6 + 0.4 * static_cast<double>(ks) / static_cast<double>(r.layout.curves().size()));
+      const Curve& curve = r.layout.curves()[ks];
       if (!curve.alive || curve.on_mesh_boundary()) continue;
       const CurveId k(ks);
       const PatchId left = curve.left, right = curve.right;
@@ -715,7 +715,7 @@ class Builder {
         continue;
       }
       occupancy.remove(k, curve.path);
-      curve.path = walk.points;
+      r.layout.set_path(k, walk.points);
       occupancy.add(k, curve.path);
       ++r.report.smoothed;
       r.report.smoothed_curves.push_back(k);

@@ -46,7 +46,7 @@ CornerId corner_at(PatchLayout& l, PatchId p, const SurfacePoint& x, SplitResult
   if (place->at_corner) return l.side_start(sides[place->side]);
   // Judged as the cut will see it: the path snapped, its ends kept.
   const CurveId k = sides[place->side].curve;
-  Curve& c = l.curves[k.index()];
+  const Curve& c = l.curve(k);
   std::vector<SurfacePoint> snapped = snap_path(m, c.path, CutOptions{}.snap_fraction);
   if (snapped.size() < 2) throw TopologyError("curve " + std::to_string(k.value()) + " collapses when cut");
   snapped.front() = c.path.front();
@@ -58,13 +58,12 @@ CornerId corner_at(PatchLayout& l, PatchId p, const SurfacePoint& x, SplitResult
   if (index == 0)
     throw TopologyError("the point " + describe(m, x) + " is too close to an end of curve " + std::to_string(k.value()) +
                         " to become a corner");
-  c.path = std::move(snapped);
-  CurveId second;
-  const CornerId corner = detail::split_curve(l, k, index, &second);
-  result.new_corners.push_back(corner);
+  l.set_path(k, std::move(snapped));
+  const CurveSplit split = l.split_curve(k, index);
+  result.new_corners.push_back(split.corner);
   result.split_curves.push_back(k);
-  result.split_off.push_back(second);
-  return corner;
+  result.split_off.push_back(split.second);
+  return split.corner;
 }
 
 }  // namespace

@@ -50,9 +50,9 @@ class Checker {
   void add(std::string message) { out_.push_back({std::move(message)}); }
 
   const SurfaceMesh& base() const { return L_.base(); }
-  bool corner_ok(CornerId c) const { return c.valid() && c.index() < L_.corners.size() && L_.corner(c).alive; }
-  bool curve_ok(CurveId k) const { return k.valid() && k.index() < L_.curves.size() && L_.curve(k).alive; }
-  bool patch_ok(PatchId p) const { return p.valid() && p.index() < L_.patches.size() && L_.patch(p).alive; }
+  bool corner_ok(CornerId c) const { return c.valid() && c.index() < L_.corners().size() && L_.corner(c).alive; }
+  bool curve_ok(CurveId k) const { return k.valid() && k.index() < L_.curves().size() && L_.curve(k).alive; }
+  bool patch_ok(PatchId p) const { return p.valid() && p.index() < L_.patches().size() && L_.patch(p).alive; }
   template <class Tag>
   static std::string why_bad(Id<Tag> id, std::size_t n) {
     if (!id.valid()) return "is missing";
@@ -64,8 +64,8 @@ class Checker {
   void check_corners() {
     std::vector<std::int32_t> corner_at(base().n_vertices(), -1);
     std::map<std::pair<std::int32_t, double>, std::int32_t> corner_on_edge;  // (edge, canonical t) -> corner
-    for (std::size_t i = 0; i < L_.corners.size(); ++i) {
-      const LayoutCorner& c = L_.corners[i];
+    for (std::size_t i = 0; i < L_.corners().size(); ++i) {
+      const LayoutCorner& c = L_.corners()[i];
       if (!c.alive) continue;
       if (const std::string why = detail::point_problem(base(), c.point); !why.empty()) {
         add("corner " + str(i) + " " + why);
@@ -77,14 +77,14 @@ class Checker {
       if (other >= 0) add("corners " + str(other) + " and " + str(i) + " are both at " + describe(base(), p));
       else other = static_cast<std::int32_t>(i);
     }
-    std::vector<char> used(L_.corners.size(), 0);
-    for (const Curve& k : L_.curves) {
+    std::vector<char> used(L_.corners().size(), 0);
+    for (const Curve& k : L_.curves()) {
       if (!k.alive) continue;
       for (CornerId c : {k.start, k.end})
         if (c.valid() && c.index() < used.size()) used[c.index()] = 1;
     }
-    for (std::size_t i = 0; i < L_.corners.size(); ++i)
-      if (L_.corners[i].alive && !used[i]) add("corner " + str(i) + " is the end of no curve");
+    for (std::size_t i = 0; i < L_.corners().size(); ++i)
+      if (L_.corners()[i].alive && !used[i]) add("corner " + str(i) + " is the end of no curve");
   }
 
   // --- curves: ends at live corners, paths from corner to corner, simple, patches on their sides
@@ -92,14 +92,14 @@ class Checker {
     std::vector<std::int32_t> visited(base().n_vertices(), -1);
     std::vector<std::pair<std::int32_t, double>> edge_points;
     std::vector<Face> fa, fb;
-    for (std::size_t ki = 0; ki < L_.curves.size(); ++ki) {
-      const Curve& k = L_.curves[ki];
+    for (std::size_t ki = 0; ki < L_.curves().size(); ++ki) {
+      const Curve& k = L_.curves()[ki];
       if (!k.alive) continue;
       const std::string name = "curve " + str(ki);
       bool ends_ok = true;
       for (const auto& [c, role] : {std::pair{k.start, "start"}, std::pair{k.end, "end"}}) {
         if (!corner_ok(c)) {
-          add(c.valid() ? name + ": its " + role + " corner " + str(c) + " " + why_bad(c, L_.corners.size())
+          add(c.valid() ? name + ": its " + role + " corner " + str(c) + " " + why_bad(c, L_.corners().size())
                         : name + " has no " + role + " corner");
           ends_ok = false;
         }
@@ -107,9 +107,9 @@ class Checker {
       if (ends_ok && k.start == k.end) add(name + " starts and ends at the same corner " + str(k.start));
       // Patches on its sides.
       if (!k.left.valid()) add(name + " has no left patch (every curve has a patch on its left)");
-      else if (!patch_ok(k.left)) add(name + ": its left patch " + str(k.left) + " " + why_bad(k.left, L_.patches.size()));
+      else if (!patch_ok(k.left)) add(name + ": its left patch " + str(k.left) + " " + why_bad(k.left, L_.patches().size()));
       if (k.right.valid() && !patch_ok(k.right))
-        add(name + ": its right patch " + str(k.right) + " " + why_bad(k.right, L_.patches.size()));
+        add(name + ": its right patch " + str(k.right) + " " + why_bad(k.right, L_.patches().size()));
       if (k.left.valid() && k.left == k.right) add(name + " has patch " + str(k.left) + " on both sides");
       // The path.
       if (const std::string why = detail::path_problem(base(), k.path); !why.empty()) {
@@ -157,11 +157,11 @@ class Checker {
 
   // --- patches: 3 or 4 sides meeting at corners, each side's curve knows the patch
   void check_patches() {
-    const std::size_t n_curves = L_.curves.size();
+    const std::size_t n_curves = L_.curves().size();
     std::vector<std::vector<PatchId>> forward_users(n_curves), backward_users(n_curves);
-    patch_sides_ok_.assign(L_.patches.size(), 0);
-    for (std::size_t pi = 0; pi < L_.patches.size(); ++pi) {
-      const Patch& p = L_.patches[pi];
+    patch_sides_ok_.assign(L_.patches().size(), 0);
+    for (std::size_t pi = 0; pi < L_.patches().size(); ++pi) {
+      const Patch& p = L_.patches()[pi];
       if (!p.alive) continue;
       const std::string name = "patch " + str(pi);
       const std::size_t n = p.sides.size();
@@ -202,7 +202,7 @@ class Checker {
       patch_sides_ok_[pi] = corners_ok;
     }
     for (std::size_t ki = 0; ki < n_curves; ++ki) {
-      const Curve& k = L_.curves[ki];
+      const Curve& k = L_.curves()[ki];
       if (!k.alive) continue;
       auto list = [](const std::vector<PatchId>& ps) {
         std::string s;
@@ -224,9 +224,9 @@ class Checker {
       CurveId left_prev, left_next, right_prev, right_next;
       PatchId left_patch, right_patch;
     };
-    std::vector<Wings> expect(L_.curves.size());
-    for (std::size_t pi = 0; pi < L_.patches.size(); ++pi) {
-      const Patch& p = L_.patches[pi];
+    std::vector<Wings> expect(L_.curves().size());
+    for (std::size_t pi = 0; pi < L_.patches().size(); ++pi) {
+      const Patch& p = L_.patches()[pi];
       if (!p.alive) continue;
       const std::size_t n = p.sides.size();
       for (std::size_t i = 0; i < n; ++i) {
@@ -241,8 +241,8 @@ class Checker {
         }
       }
     }
-    for (std::size_t ki = 0; ki < L_.curves.size(); ++ki) {
-      const Curve& k = L_.curves[ki];
+    for (std::size_t ki = 0; ki < L_.curves().size(); ++ki) {
+      const Curve& k = L_.curves()[ki];
       if (!k.alive) continue;
       const Wings& w = expect[ki];
       auto compare = [&](CurveId have, CurveId want, const char* field, PatchId around, const char* which) {
@@ -270,7 +270,7 @@ class Checker {
     if (given_cut_) {
       mp = &given_cut_->mesh;
       chains = &given_cut_->curve_vertices;
-      if (chains->size() != L_.curves.size() || given_cut_->face_patch.size() != mp->n_faces()) {
+      if (chains->size() != L_.curves().size() || given_cut_->face_patch.size() != mp->n_faces()) {
         add("the given cut mesh does not belong to this layout (its curve or face counts differ)");
         return;
       }
@@ -291,12 +291,12 @@ class Checker {
     // 1. Chains: simple, joined by edges, disjoint except at corners; boundary curves on the boundary.
     std::vector<std::int32_t> corner_at(m.n_vertices(), -1), touched(m.n_vertices(), -1), visited(m.n_vertices(), -1);
     // A corner's cut-mesh vertex is where its curves' chains end (its own index for a vertex).
-    std::vector<std::int32_t> cut_vertex_of(L_.corners.size(), -1);
-    for (std::size_t i = 0; i < L_.corners.size(); ++i)
-      if (L_.corners[i].alive && L_.corners[i].point.is_vertex() && L_.corners[i].point.vertex.index() < m.n_vertices())
-        cut_vertex_of[i] = L_.corners[i].point.vertex.value();
-    for (std::size_t ki = 0; ki < L_.curves.size(); ++ki) {
-      const Curve& k = L_.curves[ki];
+    std::vector<std::int32_t> cut_vertex_of(L_.corners().size(), -1);
+    for (std::size_t i = 0; i < L_.corners().size(); ++i)
+      if (L_.corners()[i].alive && L_.corners()[i].point.is_vertex() && L_.corners()[i].point.vertex.index() < m.n_vertices())
+        cut_vertex_of[i] = L_.corners()[i].point.vertex.value();
+    for (std::size_t ki = 0; ki < L_.curves().size(); ++ki) {
+      const Curve& k = L_.curves()[ki];
       const auto& chain = (*chains)[ki];
       if (!k.alive || chain.size() < 2) continue;
       for (const auto& [c, v] : {std::pair{k.start, chain.front()}, std::pair{k.end, chain.back()}}) {
@@ -307,12 +307,12 @@ class Checker {
         else have = v.value();
       }
     }
-    for (std::size_t i = 0; i < L_.corners.size(); ++i)
+    for (std::size_t i = 0; i < L_.corners().size(); ++i)
       if (cut_vertex_of[i] >= 0) corner_at[static_cast<std::size_t>(cut_vertex_of[i])] = static_cast<std::int32_t>(i);
     std::vector<std::int32_t> edge_owner(m.n_edges(), -1);
     bool chains_ok = true;
-    for (std::size_t ki = 0; ki < L_.curves.size(); ++ki) {
-      const Curve& k = L_.curves[ki];
+    for (std::size_t ki = 0; ki < L_.curves().size(); ++ki) {
+      const Curve& k = L_.curves()[ki];
       if (!k.alive) continue;
       const auto id = static_cast<std::int32_t>(ki);
       const std::string name = "curve " + str(ki);
@@ -419,8 +419,8 @@ class Checker {
     // 3. Each patch's sides enclose one region, on their inner side (counter-clockwise order).
     //    The inner side of a forward side is the curve's left, of a backward side its right.
     std::vector<std::vector<PatchId>> claims(region_first.size());
-    for (std::size_t pi = 0; pi < L_.patches.size(); ++pi) {
-      const Patch& p = L_.patches[pi];
+    for (std::size_t pi = 0; pi < L_.patches().size(); ++pi) {
+      const Patch& p = L_.patches()[pi];
       if (!p.alive || !patch_sides_ok_[pi]) continue;
       const std::string name = "patch " + str(pi);
       std::vector<std::int32_t> inner, outer;
@@ -499,13 +499,13 @@ class Checker {
     if (!chains_ok) return;  // the disk test below assumes disjoint simple chains
 
     // 5. Each patch is a disk whose one boundary loop is the loop of its sides.
-    std::vector<std::vector<std::int32_t>> patch_faces(L_.patches.size());
+    std::vector<std::vector<std::int32_t>> patch_faces(L_.patches().size());
     for (std::size_t f = 0; f < n_faces; ++f)
       if (label[f].valid()) patch_faces[label[f].index()].push_back(static_cast<std::int32_t>(f));
     std::vector<std::int32_t> vertex_mark(m.n_vertices(), -1);
     std::vector<char> reached(n_faces, 0);
-    for (std::size_t pi = 0; pi < L_.patches.size(); ++pi) {
-      if (!L_.patches[pi].alive || !patch_sides_ok_[pi] || patch_faces[pi].empty()) continue;
+    for (std::size_t pi = 0; pi < L_.patches().size(); ++pi) {
+      if (!L_.patches()[pi].alive || !patch_sides_ok_[pi] || patch_faces[pi].empty()) continue;
       const PatchId p(pi);
       const std::string name = "patch " + str(pi);
       const auto& faces = patch_faces[pi];
@@ -541,8 +541,8 @@ class Checker {
       // The boundary is the loop of the sides: every side edge has the patch inside, and there are no others.
       std::int64_t n_side_edges = 0;
       bool sides_match = true;
-      for (std::size_t i = 0; i < L_.patches[pi].sides.size() && sides_match; ++i) {
-        const PatchSide& s = L_.patches[pi].sides[i];
+      for (std::size_t i = 0; i < L_.patches()[pi].sides.size() && sides_match; ++i) {
+        const PatchSide& s = L_.patches()[pi].sides[i];
         const auto& chain = (*chains)[s.curve.index()];
         for (std::size_t j = 0; j + 1 < chain.size(); ++j) {
           ++n_side_edges;

@@ -15,7 +15,7 @@ namespace meshfit::detail {
 
 //! The corner's point on the base mesh. Edit code reaches corners only through these two.
 inline SurfacePoint corner_point(const PatchLayout& layout, CornerId c) { return layout.corner(c).point; }
-inline void set_corner_point(PatchLayout& layout, CornerId c, const SurfacePoint& p) { layout.corners[c.index()].point = p; }
+inline void set_corner_point(PatchLayout& layout, CornerId c, const SurfacePoint& p) { layout.move_corner(c, p); }
 
 //! Where a 3D position lands on the mesh: the closest point (snap_corners, with its default
 //! tolerance), the face holding it, and that face's vertex nearest to it.

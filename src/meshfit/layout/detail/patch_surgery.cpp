@@ -11,33 +11,6 @@
 
 namespace meshfit::detail {
 
-CornerId split_curve(PatchLayout& layout, CurveId k, std::size_t index, CurveId* second) {
-  const Curve old = layout.curve(k);
-  MESHFIT_ENSURE(index > 0 && index + 1 < old.path.size(), "split_curve: point " << index << " is not inside curve " << k.value());
-  const CornerId m = layout.add_corner(old.path[index]);
-  const SurfacePoint mp = layout.corner(m).point;
-  std::vector<SurfacePoint> first(old.path.begin(), old.path.begin() + static_cast<std::ptrdiff_t>(index) + 1);
-  std::vector<SurfacePoint> rest(old.path.begin() + static_cast<std::ptrdiff_t>(index), old.path.end());
-  first.back() = rest.front() = mp;
-  layout.curves[k.index()].path = std::move(first);
-  layout.curves[k.index()].end = m;
-  const CurveId k2 = layout.add_curve(m, old.end, std::move(rest));
-  layout.curves[k2.index()].left = old.left;
-  layout.curves[k2.index()].right = old.right;
-  for (PatchId p : {old.left, old.right}) {
-    if (!p.valid()) continue;
-    auto& sides = layout.patches[p.index()].sides;
-    const auto it = std::find_if(sides.begin(), sides.end(), [&](const PatchSide& s) { return s.curve == k; });
-    if (it == sides.end()) continue;
-    const bool forward = it->forward;
-    const auto at = sides.erase(it);
-    if (forward) sides.insert(at, {{k, true}, {k2, true}});
-    else sides.insert(at, {{k2, false}, {k, false}});
-  }
-  if (second) *second = k2;
-  return m;
-}
-
 std::optional<std::size_t> side_starting_at(const PatchLayout& layout, PatchId p, CornerId c) {
   const auto& sides = layout.patch(p).sides;
   for (std::size_t i = 0; i < sides.size(); ++i)
@@ -52,14 +25,6 @@ std::vector<PatchSide> sides_between(const std::vector<PatchSide>& sides, std::s
   std::vector<PatchSide> out;
   for (std::size_t i = from; i != to || out.empty(); i = (i + 1) % sides.size()) out.push_back(sides[i]);
   return out;
-}
-
-void assign(PatchLayout& layout, PatchId p, std::vector<PatchSide> sides) {
-  for (const PatchSide& s : sides) {
-    Curve& c = layout.curves[s.curve.index()];
-    (s.forward ? c.left : c.right) = p;
-  }
-  layout.patches[p.index()].sides = std::move(sides);
 }
 
 std::size_t side_index(const PatchLayout& layout, PatchId p, CornerId c) {
@@ -78,7 +43,7 @@ std::pair<PatchId, CurveId> split_patch_along(PatchLayout& layout, PatchId p, Co
   std::vector<PatchSide> first = sides_between(sides, ia, ib), second = sides_between(sides, ib, ia);
   first.push_back({q, true});
   second.push_back({q, false});
-  assign(layout, p, std::move(first));
+  layout.set_sides(p, std::move(first));
   const PatchId other = layout.add_patch(std::move(second));
   return {other, q};
 }
@@ -99,7 +64,7 @@ void split_patch_around(PatchLayout& layout, PatchId p, const SurfacePoint& cent
     std::vector<PatchSide> piece = sides_between(sides, at[prev], at[i]);
     piece.push_back({spokes[i], false});
     piece.push_back({spokes[prev], true});
-    if (i == 0) assign(layout, p, std::move(piece));
+    if (i == 0) layout.set_sides(p, std::move(piece));
     else layout.add_patch(std::move(piece));
   }
 }
@@ -109,13 +74,13 @@ PatchRouter::PatchRouter(const PatchLayout& layout, const CutLayout& cut)
       cut_(cut),
       base_point_(cut.mesh.n_vertices()),
       on_curve_(cut.mesh.n_vertices(), 0),
-      faces_of_patch_(layout.patches.size()),
+      faces_of_patch_(layout.patches().size()),
       embedding_(cut.mesh) {
   const SurfaceMesh& base = layout.base();
   for (std::size_t v = 0; v < base.n_vertices(); ++v) base_point_[v] = SurfacePoint::at_vertex(Vertex(v));
-  for (std::size_t k = 0; k < layout.curves.size(); ++k) {
-    if (!layout.curves[k].alive) continue;
-    const std::vector<SurfacePoint> snapped = snap_path(base, layout.curves[k].path, CutOptions{}.snap_fraction);
+  for (std::size_t k = 0; k < layout.curves().size(); ++k) {
+    if (!layout.curves()[k].alive) continue;
+    const std::vector<SurfacePoint> snapped = snap_path(base, layout.curves()[k].path, CutOptions{}.snap_fraction);
     const auto& chain = cut.curve_vertices[k];
     MESHFIT_ENSURE(snapped.size() == chain.size(), "curve " << k << ": its cut chain does not match its path");
     for (std::size_t i = 0; i < chain.size(); ++i) {

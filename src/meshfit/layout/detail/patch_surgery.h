@@ -1,6 +1,6 @@
 #pragma once
-// Internal to the layout module: the pieces split_patch and quadrangulate are made of. Curves are
-// split at points of their paths (new corners), patches are split along routes traced in their
+// Internal to the layout module: the pieces split_patch and quadrangulate are made of (beside
+// PatchLayout::split_curve). Patches are split along routes traced in their
 // Tutte embedding in the cut mesh and mapped back onto the base mesh. Nothing here validates: the
 // callers run the result through apply_edit.
 
@@ -13,12 +13,6 @@
 #include "meshfit/layout/patch_layout.h"
 
 namespace meshfit::detail {
-
-//! Splits live curve k at its path point `index` (0 < index < path.size() - 1): a new corner there;
-//! k keeps the part from its start to the corner, a new curve (returned in `second`) runs from the
-//! corner to k's old end, and both patches beside k list the two halves in k's place (so each
-//! gains a side). Returns the new corner.
-CornerId split_curve(PatchLayout& layout, CurveId k, std::size_t index, CurveId* second = nullptr);
 
 //! Where the patch's side list has `c` as a side's start corner, or nothing.
 std::optional<std::size_t> side_starting_at(const PatchLayout& layout, PatchId p, CornerId c);
