@@ -4,9 +4,9 @@
 #include <map>
 #include <system_error>
 
+#include "loop_subdivide.h"
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/read_mesh.h"
-#include "loop_subdivide.h"
 #include "meshfit/mesh/write_mesh.h"
 
 namespace meshfit::bench {

@@ -6,10 +6,10 @@
 #include <iostream>
 #include <string>
 
+#include "loop_subdivide.h"
 #include "meshfit/core/allocator.h"
 #include "meshfit/core/error.h"
 #include "meshfit/mesh/load_mesh.h"
-#include "loop_subdivide.h"
 #include "meshfit/mesh/write_mesh.h"
 
 int main(int argc, char** argv) {

@@ -8,11 +8,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include "loop_subdivide.h"
 #include "benchmark_meshes.h"
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/read_mesh.h"
 #include "meshfit/mesh/shapes.h"
-#include "loop_subdivide.h"
 #include "meshfit/segmentation/grow_tiles.h"
 
 namespace {
