@@ -7,8 +7,8 @@
 #include "meshfit/core/error.h"
 #include "meshfit/layout/detail/curve_cut.h"
 #include "meshfit/segmentation/corners.h"
-#include "meshfit/segmentation/cut_mesh.h"
-#include "meshfit/segmentation/plane_walk.h"
+#include "meshfit/layout/cut_mesh.h"
+#include "meshfit/layout/plane_walk.h"
 
 namespace meshfit::detail {
 namespace {
@@ -23,7 +23,7 @@ MeshTarget snap_to_mesh(const SurfaceMesh& mesh, const Vec3& p, const std::strin
 }
 
 std::vector<char> base_faces_of(const PatchLayout& layout, const CutLayout& cut, std::span<const PatchId> patches) {
-  std::vector<char> in_set(layout.patches.size(), 0);
+  std::vector<char> in_set(layout.patches().size(), 0);
   for (const PatchId p : patches) in_set[p.index()] = 1;
   std::vector<char> allowed(layout.base().n_faces(), 0);
   for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f)
