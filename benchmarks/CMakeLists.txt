@@ -13,16 +13,15 @@ add_executable(meshfit_benchmarks
   export_benchmark.cpp
   view_benchmark.cpp
   machine_benchmark.cpp
-  benchmark_main.cpp
   # The fit tests' hand-built patch networks (grids of patches) for the fit and export benchmarks.
   ${PROJECT_SOURCE_DIR}/tests/fit/fit_test_meshes.cpp)
-target_link_libraries(meshfit_benchmarks PRIVATE meshfit_huge_pages meshfit meshfit_viewer benchmark::benchmark meshfit_options)
+target_link_libraries(meshfit_benchmarks PRIVATE meshfit meshfit_viewer benchmark::benchmark_main meshfit_options)
 target_include_directories(meshfit_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests/fit ${PROJECT_SOURCE_DIR}/tests/view)
 target_compile_definitions(meshfit_benchmarks PRIVATE MESHFIT_CORPUS_DIR="${MESHFIT_CORPUS_DIR}")
 
 # Writes Loop-subdivided meshes for scripts/scaling-report.
 add_executable(meshfit_subdivide subdivide_mesh.cpp)
-target_link_libraries(meshfit_subdivide PRIVATE meshfit_huge_pages meshfit meshfit_options)
+target_link_libraries(meshfit_subdivide PRIVATE meshfit meshfit_options)
 
 # CI smoke run: one iteration of each small benchmark (meshes made in code, no corpus), so the
 # benchmarks keep building and running; times are not checked. Google Benchmark 1.7 takes

@@ -6,7 +6,6 @@
 #include <iostream>
 #include <string>
 
-#include "meshfit/core/allocator.h"
 #include "meshfit/core/error.h"
 #include "meshfit/mesh/load_mesh.h"
 #include "meshfit/mesh/subdivide.h"
@@ -14,7 +13,6 @@
 
 int main(int argc, char** argv) {
   using namespace meshfit;
-  keep_freed_memory();  // as the CLI: glibc's fixed mmap threshold would map every mid-sized block
   if (argc != 4) {
     std::cerr << "usage: meshfit_subdivide INPUT ITERATIONS OUTPUT\n";
     return 2;

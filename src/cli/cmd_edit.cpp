@@ -7,7 +7,6 @@
 
 #include "cli_common.h"
 #include "meshfit/core/error.h"
-#include "meshfit/core/huge_pages.h"
 #include "meshfit/layout/edit_script.h"
 #include "meshfit/layout/layout_json.h"
 #include "meshfit/mesh/mesh_hash.h"
@@ -41,7 +40,6 @@ nlohmann::json layout_summary(const PatchLayout& l) {
 
 int run_edit(const EditArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::jthread heap_ahead = populate_heap_ahead();  // as in `meshfit fit` (huge_pages.h)
   LoadOptions load;
   load.build.split_non_manifold_vertices = args.repair;
   const LoadedMesh loaded = load_mesh_or_throw(args.mesh, load);

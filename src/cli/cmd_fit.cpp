@@ -23,7 +23,6 @@
 #include "cli_common.h"
 #include "progress.h"
 #include "meshfit/core/error.h"
-#include "meshfit/core/huge_pages.h"
 #include "meshfit/export/deviation.h"
 #include "meshfit/export/export_network.h"
 #include "meshfit/fit/fit_input.h"
@@ -126,9 +125,6 @@ int run_fit(const FitArgs& args) {
   if (args.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(args.threads));
   tbb::task_arena arena;
   const std::jthread tbb_start = start_tbb(arena);
-  // The heap's next pages faulted in on the side while the mesh is read and segmented, so that the
-  // later stages (the fit's map above all) find them resident (huge_pages.h).
-  const std::jthread heap_ahead = populate_heap_ahead();
   Progress progress(args.progress.quiet, args.progress.force);
   const auto report_fraction = [&progress](double f) { progress.fraction(f); };
   StageTimes seconds;

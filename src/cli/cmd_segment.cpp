@@ -13,7 +13,6 @@
 
 #include "cli_common.h"
 #include "meshfit/core/error.h"
-#include "meshfit/core/huge_pages.h"
 #include "meshfit/core/palette.h"
 #include "meshfit/layout/edit_script.h"
 #include "meshfit/layout/layout_json.h"
@@ -112,7 +111,6 @@ void write_curves(const std::string& path, const PatchLayout& layout, const CutL
 }
 
 int run_segment(const SegmentArgs& args) {
-  const std::jthread heap_ahead = populate_heap_ahead();  // as in `meshfit fit` (huge_pages.h)
   nlohmann::json seconds;
   Progress progress(args.progress.quiet, args.progress.force);
   progress.stage("read");

@@ -5,12 +5,10 @@
 #include <vector>
 
 #include "cli_common.h"
-#include "meshfit/core/allocator.h"
 #include "meshfit/core/error.h"
 
 int main(int argc, char** argv) {
   using namespace meshfit;
-  keep_freed_memory();  // repeated fits (the editor) reuse memory instead of faulting it in again
   CLI::App app{"meshfit: fit networks of cubic B-spline patches to triangle meshes"};
   app.set_version_flag("--version", std::string("meshfit ") + MESHFIT_VERSION);
   app.require_subcommand(1);
