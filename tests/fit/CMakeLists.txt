@@ -4,3 +4,5 @@ meshfit_test(fit_patches_test SOURCES fit_patches_test.cpp fit_test_meshes.cpp D
 meshfit_test(fit_input_test SOURCES fit_input_test.cpp fit_test_meshes.cpp)
 meshfit_test(multilevel_solver_test SOURCES multilevel_solver_test.cpp)
 meshfit_test(supernodal_cholesky_test SOURCES supernodal_cholesky_test.cpp)
+meshfit_test(linear_solver_test SOURCES linear_solver_test.cpp)
+meshfit_test(solver_threads_test SOURCES solver_threads_test.cpp LABELS corpus)

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -15,6 +16,7 @@
 
 #include "meshfit/core/assert.h"
 #include "meshfit/core/error.h"
+#include "meshfit/fit/linear_solver.h"
 #include "meshfit/fit/multilevel_solver.h"
 #include "meshfit/fit/parallel_rows.h"
 #include "meshfit/fit/vertex_index.h"
@@ -421,14 +423,23 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   };
   detail::fill_rows_in_place(a, sizes, make_fill);
   // Stores x (clamped to the square) and counts the folds.
-  auto store = [&](const MultilevelSolver::Block& x) {
+  auto store = [&](const auto& x) {
     for (std::size_t i = 0; i < m; ++i)
       uv[nb + i] = Vec2(std::clamp(x(static_cast<Eigen::Index>(i), 0), 0.0, 1.0), std::clamp(x(static_cast<Eigen::Index>(i), 1), 0.0, 1.0));
     return count_flipped_faces(mesh, disk, uv, index);
   };
+  if (rhs.norm() == 0) return store(MultilevelSolver::Block::Zero(static_cast<Eigen::Index>(m), 2));
+  if (default_sparse_backend() != SparseBackend::own) {
+    try {
+      SparseLu lu;
+      lu.compute(SparseLu::Matrix(a));
+      return store(lu.solve(Eigen::MatrixXd(rhs)));
+    } catch (const SolverError& e) {
+      throw SolverError(std::string("mean-value parametrization: ") + e.what());
+    }
+  }
   // Unread by the nested start (the solve writes each column it finishes).
   MultilevelSolver::Block x(static_cast<Eigen::Index>(m), 2);
-  if (rhs.norm() == 0) return store(MultilevelSolver::Block::Zero(static_cast<Eigen::Index>(m), 2));
   // Multigrid-preconditioned BiCGSTAB (linear in the patch size) from the nested-iteration guess to
   // a relative residual of 1e-5: initial parameters, which parameter correction refines only
   // slowly, so that rough errors of the map show in accurate fits even after many corrections. The

@@ -3,10 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <cmath>
 #include <map>
-#include <numbers>
-#include <optional>
 #include <sstream>
 
 #include <Eigen/Dense>
@@ -14,418 +11,60 @@
 
 #include "meshfit/core/assert.h"
 #include "meshfit/core/error.h"
-#include "meshfit/spline/basis.h"
-#include "meshfit/spline/knot_vector.h"
+#include "meshfit/fit/patch_assembly.h"
+#include "meshfit/fit/thin_plate.h"
 
 namespace meshfit {
 namespace {
 
-// Calls f(a, c, e) once for every pair of a patch's control points a = i*n + j, c = k*n + l whose
-// supports overlap, with c at or after a in the half band (k = i..i+p, and l >= j when k == i),
-// and e the pair's index in the patch's half-band storage ((p + 1) * (2p + 1) entries per row).
-template <class F>
-void for_each_half_band_pair(int n, int p, F&& f) {
-  const int b = 2 * p + 1, half = (p + 1) * b;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int di = 0; di <= p; ++di)
-        for (int dj = di == 0 ? 0 : -p; dj <= p; ++dj) {
-          const int k = i + di, l = j + dj;
-          if (k >= n || l < 0 || l >= n) continue;
-          f(i * n + j, k * n + l, static_cast<std::size_t>((i * n + j) * half + di * b + (dj + p)));
-        }
-}
-
-}  // namespace
-
-int side_control_point(int side, int k, int n) {
-  switch (side) {
-    case 0: return k * n;
-    case 1: return (n - 1) * n + k;
-    case 2: return (n - 1 - k) * n + (n - 1);
-    default: return n - 1 - k;
-  }
-}
-
-ControlPointMap number_control_points(const FitInput& input, int n, int degree) {
-  ControlPointMap map;
-  map.degree = degree;
-  map.n = n;
-  std::vector<bool> used(input.n_curves(), false);
-  for (const auto& sides : input.patch_sides)
-    for (const PatchSide& s : sides) used[s.curve.index()] = true;
-  std::int32_t next = 0;
-  std::map<std::int32_t, std::int32_t> corner;  // corner vertex -> unknown
-  auto corner_unknown = [&](Vertex v) {
-    auto [it, inserted] = corner.try_emplace(v.value(), next);
-    if (inserted) ++next;
-    return it->second;
-  };
-  map.curve.resize(input.n_curves());
-  for (std::size_t c = 0; c < input.n_curves(); ++c) {
-    if (!used[c]) continue;
-    map.curve[c].assign(static_cast<std::size_t>(n), -1);
-    map.curve[c].front() = corner_unknown(input.curve_vertices[c].front());
-    map.curve[c].back() = corner_unknown(input.curve_vertices[c].back());
-  }
-  map.n_corners = static_cast<std::size_t>(next);
-  for (std::size_t c = 0; c < input.n_curves(); ++c)
-    for (int k = 1; used[c] && k + 1 < n; ++k) map.curve[c][static_cast<std::size_t>(k)] = next++;
-  map.patch.resize(input.n_patches());
-  for (std::size_t p = 0; p < input.n_patches(); ++p) {
-    auto& local = map.patch[p];
-    local.assign(static_cast<std::size_t>(n * n), -1);
-    for (int side = 0; side < 4; ++side) {
-      const PatchSide& s = input.patch_sides[p][static_cast<std::size_t>(side)];
-      for (int k = 0; k < n; ++k) {
-        const int ck = s.forward ? k : n - 1 - k;
-        local[static_cast<std::size_t>(side_control_point(side, k, n))] = map.curve[s.curve.index()][static_cast<std::size_t>(ck)];
-      }
-    }
-    for (int i = 1; i + 1 < n; ++i)
-      for (int j = 1; j + 1 < n; ++j) local[static_cast<std::size_t>(i * n + j)] = next++;
-  }
-  map.n_unknowns = static_cast<std::size_t>(next);
-  return map;
-}
-
-namespace {
-
-//! Gauss-Legendre nodes and weights on [0,1] with m points (exact for degree 2m - 1).
-void gauss_legendre(int m, std::vector<double>& nodes, std::vector<double>& weights) {
-  nodes.assign(static_cast<std::size_t>(m), 0.0);
-  weights.assign(static_cast<std::size_t>(m), 0.0);
-  for (int i = 0; i < m; ++i) {
-    double x = std::cos(std::numbers::pi * (i + 0.75) / (m + 0.5));
-    double dp = 1.0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1.0, p1 = x;
-      for (int k = 2; k <= m; ++k) {
-        const double pk = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = pk;
-      }
-      if (m == 1) p1 = x, p0 = 1.0;
-      dp = m * (x * p1 - p0) / (x * x - 1);
-      const double dx = p1 / dp;
-      x -= dx;
-      if (std::abs(dx) < 1e-16) break;
-    }
-    nodes[static_cast<std::size_t>(i)] = 0.5 * (1 - x);
-    weights[static_cast<std::size_t>(i)] = 1.0 / ((1 - x * x) * dp * dp);  // 2 / ((1-x^2) P'^2), halved for [0,1]
-  }
-}
+using detail::for_each_half_band_pair;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-//! Adds knot cells' sums to the half band `a` and right-hand side `r` of a patch (n x n control
-//! points, degree p). A cell's `uv` are the m x m sums U V^T (column-major, m = (p+1)(p+2)/2, U the
-//! distinct products Nu_i Nu_k for i <= k in row order, V likewise in v) and its `rhs` the sums of
-//! x Nu_i Nv_j, pp x 3 column-major with row i (p + 1) + j (pp = (p+1)^2).
-class BandScatter {
- public:
-  BandScatter(int p, int n, double* a, Vec3* r) : p_(p), n_(n), a_(a), r_(r) {
-    for (int i = 0, e = 0; i <= p; ++i)
-      for (int k = i; k <= p; ++k) tri_[static_cast<std::size_t>(i * (p + 1) + k)] = e++;
-  }
-  void add(int iu, int iv, const double* uv, const double* rhs) const {
-    const int p = p_, p1 = p + 1, b = 2 * p + 1, half = p1 * b, m = p1 * (p1 + 1) / 2, pp = p1 * p1;
-    const int* tri = tri_.data();  // tri[i * p1 + k] (i <= k): index of Nu_i Nu_k among the m products
-    for (int i = 0; i < p1; ++i)
-      for (int j = 0; j < p1; ++j) {
-        const std::ptrdiff_t row = (iu + i) * n_ + (iv + j);
-        const int w = i * p1 + j;
-        r_[row] += Vec3(rhs[w], rhs[pp + w], rhs[2 * pp + w]);
-        double* band_row = a_ + row * half;
-        // (k2, l2) after (i, j) in local order: the rest of row i, then the full rows below;
-        // the product U_(i k2) V_(j l2) is uv[V index * m + U index].
-        for (int k2 = i; k2 < p1; ++k2) {
-          const double* u_col = uv + tri[i * p1 + k2];
-          for (int l2 = k2 == i ? j : 0; l2 < p1; ++l2) band_row[(k2 - i) * b + p + l2 - j] += u_col[tri[std::min(j, l2) * p1 + std::max(j, l2)] * m];
-        }
-      }
-  }
-
- private:
-  int p_, n_;
-  double* a_;
-  Vec3* r_;
-  std::array<int, (max_spline_degree + 1) * (max_spline_degree + 1)> tri_{};
-};
-
-//! A patch's sums per knot cell: `block` doubles for each touched cell, zeroed at its first touch,
-//! kept in first-touch order until drained.
-class CellSums {
- public:
-  CellSums(std::size_t n_cells, std::size_t block) : block_(block), slot_of_cell_(n_cells, -1) {}
-  void reserve(std::size_t n_cells) { sums_.reserve(n_cells * block_); }
-  bool touched(std::size_t cell) const { return slot_of_cell_[cell] >= 0; }
-  bool empty() const { return cells_.empty(); }
-  std::size_t doubles() const { return sums_.size(); }
-  double* at(std::size_t cell) {
-    std::int32_t& slot = slot_of_cell_[cell];
-    if (slot < 0) {
-      slot = static_cast<std::int32_t>(cells_.size());
-      cells_.push_back(cell);
-      sums_.resize(sums_.size() + block_, 0.0);
-    }
-    return sums_.data() + static_cast<std::size_t>(slot) * block_;
-  }
-  //! f(cell, its sums) for every touched cell in first-touch order; then none is touched.
-  template <class F>
-  void drain(F&& f) {
-    for (std::size_t s = 0; s < cells_.size(); ++s) {
-      f(cells_[s], static_cast<const double*>(sums_.data() + s * block_));
-      slot_of_cell_[cells_[s]] = -1;
-    }
-    cells_.clear();
-    sums_.clear();
-  }
-
- private:
-  std::size_t block_;
-  std::vector<std::int32_t> slot_of_cell_;
-  std::vector<std::size_t> cells_;
-  std::vector<double> sums_;
-};
-
-//! Local normal equations (half band, see PatchFitter::half_band) of the patch points [begin, end),
-//! added to a and r; the degree fixed at compile time (Fixed > 0) or taken from the basis.
-//!
-//! A point in knot cell (iu, iv) with basis values Nu, Nv adds Nu_i Nv_j Nu_k Nv_l = U_ik V_jl to
-//! the entry of local control points (i, j) and (k, l), U and V the m = (p+1)(p+2)/2 distinct
-//! products of its u and of its v values. So the points are summed per cell as the m x m outer
-//! product U V^T (100 products for a cubic, in rows the compiler vectorizes, against 136 scattered
-//! band updates) and the right-hand side as (x Nu_i) Nv_j; each touched cell is added to the band
-//! once at the end (or when its scratch exceeds a bound, for high degrees), in first-touch order.
-template <int Fixed>
-void accumulate_patch_points(const UniformBasis& basis, const FitPoints& points, std::size_t begin, std::size_t end,
-                             double* a, Vec3* r) {
-  constexpr int max_p1 = max_spline_degree + 1, max_m = max_p1 * (max_p1 + 1) / 2;
-  // Compile-time sizes for a fixed degree, else run-time sizes within the largest degree's.
-  constexpr int P1 = Fixed > 0 ? Fixed + 1 : Eigen::Dynamic, M = Fixed > 0 ? (Fixed + 1) * (Fixed + 2) / 2 : Eigen::Dynamic;
-  constexpr int PP = Fixed > 0 ? (Fixed + 1) * (Fixed + 1) : Eigen::Dynamic;
-  constexpr int max_products = Fixed > 0 ? M : max_m, max_values = Fixed > 0 ? P1 : max_p1;
-  using Products = Eigen::Matrix<double, M, 1, 0, max_products, 1>;
-  using Values = Eigen::Matrix<double, P1, 1, 0, max_values, 1>;
-  const int p = Fixed > 0 ? Fixed : basis.degree(), p1 = p + 1, n = basis.n(), spans = n - p;
-  const int m = p1 * (p1 + 1) / 2, pp = p1 * p1;
-  // Per cell: U V^T (m x m, column-major), then the right-hand side, pp x 3 column-major (row i p1 + j).
-  const std::size_t block = static_cast<std::size_t>(m * m + 3 * pp);
-  CellSums sums(static_cast<std::size_t>(spans * spans), block);
-  const BandScatter band(p, n, a, r);
-  auto to_band = [&](std::size_t cell, const double* acc) {
-    band.add(static_cast<int>(cell) / spans, static_cast<int>(cell) % spans, acc, acc + m * m);
-  };
-  constexpr std::size_t max_scratch = std::size_t{1} << 17;  // doubles (1 MiB); a cubic's 49 cells take 7,252
-  // The basis values of a batch of points first (independent chains of Horner steps, which the
-  // processor overlaps), then their products into the cells.
-  constexpr std::size_t batch = 32;
-  std::array<std::array<double, max_p1>, batch> nu, nv;
-  std::array<std::int32_t, batch> cell;
-  Products cu(m), cv(m);
-  Values bu(p1), bv(p1);
-  for (std::size_t first = begin; first < end; first += batch) {
-    const std::size_t count = std::min(batch, end - first);
-    for (std::size_t q = 0; q < count; ++q) {
-      const Vec2& uv = points.patch_uv[first + q];
-      cell[q] = basis.evaluate<Fixed>(uv.x(), 0, nu[q]) * spans + basis.evaluate<Fixed>(uv.y(), 0, nv[q]);
-    }
-    for (std::size_t q = 0; q < count; ++q) {
-      const auto at_cell = static_cast<std::size_t>(cell[q]);
-      if (!sums.touched(at_cell) && sums.doubles() + block > max_scratch && !sums.empty()) sums.drain(to_band);
-      double* acc = sums.at(at_cell);
-      for (int i = 0; i < p1; ++i) bu(i) = nu[q][static_cast<std::size_t>(i)], bv(i) = nv[q][static_cast<std::size_t>(i)];
-      for (int i = 0, e = 0; i < p1; ++i)
-        for (int k2 = i; k2 < p1; ++k2, ++e) cu(e) = bu(i) * bu(k2), cv(e) = bv(i) * bv(k2);
-      Eigen::Map<Eigen::Matrix<double, M, M>>(acc, m, m).noalias() += cu * cv.transpose();
-      // Nu_i Nv_j at i p1 + j: the columns of bv bu^T.
-      Eigen::Matrix<double, P1, P1, 0, max_values, max_values> w = bv * bu.transpose();
-      const Vec3& x = points.patch_positions[first + q];
-      Eigen::Map<Eigen::Matrix<double, PP, 3>> rhs(acc + m * m, pp, 3);
-      const auto flat = Eigen::Map<const Eigen::Matrix<double, PP, 1>>(w.data(), pp);
-      for (int c = 0; c < 3; ++c) rhs.col(c) += x[c] * flat;
-    }
-  }
-  sums.drain(to_band);
-}
-
-//! The cubic case of accumulate_patch_points by moments. On a knot span the basis functions are
-//! cubics in the centred local parameter c = t - 1/2, so the products U (Nu_i Nu_k) are sextics:
-//! U = Du m(c), m(c) = (1, c, ..., c^6), and a cell's sum of U V^T is Du (sum m(c) m(d)^T) Dv^T.
-//! Per point that is the 7 x 7 moments (49 products, against 100 for U V^T and the 2 x 4 cubics of
-//! the basis values), and x times the 4 x 4 moments of degree 3 for the right-hand side; the cell's
-//! sums are formed from them once, at the end. Centred, |c| <= 1/2 and a product's terms sum in
-//! absolute value to at most its value's bound (1), so the moments lose no more to rounding than
-//! the products did.
-struct CubicMoments {
-  static constexpr int p1 = 4, m = 10, k2 = 7, pp = 16;
-  //! Per span: the basis functions' coefficients in c (C, row j the function, column i of c^i) and
-  //! the products' (D, row e the product Nu_i Nu_k, i <= k, in row order; column a of c^a).
-  std::vector<Eigen::Matrix4d> c;
-  std::vector<Eigen::Matrix<double, m, k2>> d;
-
-  explicit CubicMoments(const UniformBasis& basis) {
-    const int spans = basis.n() - 3;
-    c.resize(static_cast<std::size_t>(spans));
-    d.resize(static_cast<std::size_t>(spans));
-    for (int q = 0; q < spans; ++q) {
-      const std::span<const double> t_power = basis.power_coefficients(q);  // [j * p1 + i]: t^i in N_(q + j)
-      Eigen::Matrix4d& cc = c[static_cast<std::size_t>(q)];
-      cc.setZero();
-      // t^i = (c + 1/2)^i = sum_k binom(i, k) c^k 2^(k - i)
-      for (int j = 0; j < p1; ++j)
-        for (int i = 0; i < p1; ++i) {
-          double binom = 1.0, half_power = std::ldexp(1.0, -i);
-          for (int k = 0; k <= i; ++k) {
-            cc(j, k) += t_power[static_cast<std::size_t>(j * p1 + i)] * binom * half_power;
-            binom = binom * (i - k) / (k + 1);
-            half_power *= 2.0;
-          }
-        }
-      Eigen::Matrix<double, m, k2>& dd = d[static_cast<std::size_t>(q)];
-      dd.setZero();
-      for (int i = 0, e = 0; i < p1; ++i)
-        for (int k = i; k < p1; ++k, ++e)
-          for (int x = 0; x < p1; ++x)
-            for (int y = 0; y < p1; ++y) dd(e, x + y) += cc(i, x) * cc(k, y);
-    }
-  }
-};
-
-void accumulate_patch_moments(const UniformBasis& basis, const CubicMoments& tables, const FitPoints& points, std::size_t begin,
-                              std::size_t end, double* a, Vec3* r) {
-  constexpr int p1 = CubicMoments::p1, m = CubicMoments::m, k2 = CubicMoments::k2, pp = CubicMoments::pp;
-  const int n = basis.n(), spans = n - 3;
-  // Per touched cell: the moments (7 x 7, column-major: (a, b) of c^a d^b at b * 7 + a), then per
-  // coordinate x the 4 x 4 of x c^a d^b.
-  CellSums sums(static_cast<std::size_t>(spans * spans), k2 * k2 + 3 * pp);
-  sums.reserve(std::min<std::size_t>(static_cast<std::size_t>(spans * spans), end - begin));
-  // Up to `group` consecutive points of one cell are added together (their monomials as the
-  // columns of mu and mv, the cell's sums += mu mv^T), so that the cell's 97 sums are loaded and
-  // stored once per group rather than once per point (consecutive points mostly share a cell: mesh
-  // vertices in order). On issue 6's patch (BM_fit_assembly_solve/141, 8 alternating bursts) 0.43
-  // -> 0.37 ms minimum, 0.52 -> 0.48 median, for 8 % more instructions: the stores bounded the loop.
-  constexpr int group = 4;
-  Eigen::Matrix<double, k2, group> mu, mv;
-  Eigen::Matrix<double, pp, group> w;
-  Eigen::Matrix<double, group, 3> xs;
-  for (std::size_t k = begin; k < end;) {
-    int g = 0, group_cell = 0;  // the group's cell: its first point's
-    for (; g < group && k < end; ++g, ++k) {
-      const Vec2& uv = points.patch_uv[k];
-      double tu, tv;
-      const int qu = basis.locate(uv.x(), tu), qv = basis.locate(uv.y(), tv);
-      const int cell = qu * spans + qv;
-      if (g == 0) group_cell = cell;
-      else if (cell != group_cell) break;  // point k starts the next group
-      mu(0, g) = 1.0, mv(0, g) = 1.0;
-      mu(1, g) = tu - 0.5, mv(1, g) = tv - 0.5;
-      for (int e = 2; e < k2; ++e) mu(e, g) = mu(e - 1, g) * mu(1, g), mv(e, g) = mv(e - 1, g) * mv(1, g);
-      Eigen::Map<Eigen::Matrix4d>(w.col(g).data()).noalias() = mu.col(g).head<p1>() * mv.col(g).head<p1>().transpose();
-      xs.row(g) = points.patch_positions[k].transpose();
-    }
-    double* acc = sums.at(static_cast<std::size_t>(group_cell));
-    Eigen::Map<Eigen::Matrix<double, k2, k2>> moments(acc);
-    Eigen::Map<Eigen::Matrix<double, pp, 3>> rhs(acc + k2 * k2);
-    if (g == group) {
-      moments.noalias() += mu * mv.transpose();
-      rhs.noalias() += w * xs;
-    } else {
-      moments.noalias() += mu.leftCols(g) * mv.leftCols(g).transpose();
-      rhs.noalias() += w.leftCols(g) * xs.topRows(g);
-    }
-  }
-  const BandScatter band(3, n, a, r);
-  sums.drain([&](std::size_t cell, const double* acc) {
-    const int iu = static_cast<int>(cell) / spans, iv = static_cast<int>(cell) % spans;
-    const auto& du = tables.d[static_cast<std::size_t>(iu)];
-    const auto& dv = tables.d[static_cast<std::size_t>(iv)];
-    const Eigen::Matrix<double, m, m> uv_sums = du * Eigen::Map<const Eigen::Matrix<double, k2, k2>>(acc) * dv.transpose();
-    // x Nu_i Nv_j at row i p1 + j: (Cu X Cv^T)(i, j), so the column-major (Cv X^T Cu^T).
-    Eigen::Matrix<double, pp, 3> rhs_sums;
-    const Eigen::Matrix4d& cu = tables.c[static_cast<std::size_t>(iu)];
-    const Eigen::Matrix4d& cv = tables.c[static_cast<std::size_t>(iv)];
-    for (int c = 0; c < 3; ++c) {
-      const Eigen::Map<const Eigen::Matrix4d> xm(acc + k2 * k2 + c * pp);
-      const Eigen::Matrix4d o = cv * xm.transpose() * cu.transpose();
-      rhs_sums.col(c) = Eigen::Map<const Eigen::Matrix<double, pp, 1>>(o.data());
-    }
-    band.add(iu, iv, uv_sums.data(), rhs_sums.data());
-  });
-}
-
-}  // namespace
-
-std::array<std::vector<double>, 3> basis_gram_matrices(int degree, int n) {
-  const std::vector<double> knots = clamped_uniform_knots(degree, n);
-  std::array<std::vector<double>, 3> gram;
-  for (auto& g : gram) g.assign(static_cast<std::size_t>(n * n), 0.0);
-  std::vector<double> nodes, weights;
-  gauss_legendre(degree + 1, nodes, weights);
-  const int p1 = degree + 1;
-  std::vector<double> ders(static_cast<std::size_t>(3 * p1));
-  for (int span = degree; span < n; ++span) {
-    const double a = knots[static_cast<std::size_t>(span)], b = knots[static_cast<std::size_t>(span + 1)];
-    if (!(b > a)) continue;
-    for (std::size_t q = 0; q < nodes.size(); ++q) {
-      const double u = a + (b - a) * nodes[q], w = (b - a) * weights[q];
-      basis_derivatives(knots, degree, span, u, 2, ders);
-      for (int d = 0; d < 3; ++d)
-        for (int r = 0; r < p1; ++r)
-          for (int s = 0; s < p1; ++s)
-            gram[static_cast<std::size_t>(d)][static_cast<std::size_t>((span - degree + r) * n + (span - degree + s))] +=
-                w * (ders[static_cast<std::size_t>(d * p1 + r)] * ders[static_cast<std::size_t>(d * p1 + s)]);
-    }
-  }
-  return gram;
-}
-
-PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing, FixedUnknowns fixed)
-    : map_(std::move(map)), band_(2 * map_.degree + 1), basis_(map_.degree, map_.n, 0), fixed_(std::move(fixed)) {
-  const int n = map_.n, p = map_.degree;
-  const std::size_t n_patches = map_.patch.size(), n_curves = map_.curve.size();
-  // Fairness weights: smoothing times the patch's points (inside and on its sides) per unit domain area.
-  lambda_.assign(n_patches, 0.0);
-  for (std::size_t q = 0; q < n_patches; ++q) lambda_[q] = static_cast<double>(points.patch_begin[q + 1] - points.patch_begin[q]);
+//! lambda_p = smoothing * N_p * h^4 per patch (see PatchFitter).
+std::vector<double> patch_fairness_weights(const ControlPointMap& map, const FitPoints& points, double smoothing) {
+  const int n = map.n, p = map.degree;
+  const std::size_t n_patches = map.patch.size(), n_curves = map.curve.size();
+  // Smoothing times the patch's points (inside and on its sides) per unit domain area.
+  std::vector<double> lambda(n_patches, 0.0);
+  for (std::size_t q = 0; q < n_patches; ++q) lambda[q] = static_cast<double>(points.patch_begin[q + 1] - points.patch_begin[q]);
   // Curve points count for both patches of the curve: find them through the shared unknowns.
   {
     std::vector<std::vector<std::size_t>> curve_patches(n_curves);
     std::map<std::pair<std::int32_t, std::int32_t>, std::size_t> curve_of_ends;
     for (std::size_t c = 0; c < n_curves; ++c)
-      if (!map_.curve[c].empty() && n > 2) curve_of_ends.emplace(std::pair{map_.curve[c][1], map_.curve[c][1]}, c);
+      if (!map.curve[c].empty() && n > 2) curve_of_ends.emplace(std::pair{map.curve[c][1], map.curve[c][1]}, c);
     for (std::size_t q = 0; q < n_patches; ++q)
       for (int side = 0; side < 4; ++side) {
-        const std::int32_t g = map_.patch[q][static_cast<std::size_t>(side_control_point(side, 1, n))];
+        const std::int32_t g = map.patch[q][static_cast<std::size_t>(side_control_point(side, 1, n))];
         if (auto it = curve_of_ends.find({g, g}); it != curve_of_ends.end()) curve_patches[it->second].push_back(q);
       }
     for (std::size_t c = 0; c < n_curves; ++c)
       for (const std::size_t q : curve_patches[c])
-        lambda_[q] += static_cast<double>(points.curve_begin[c + 1] - points.curve_begin[c]);
+        lambda[q] += static_cast<double>(points.curve_begin[c + 1] - points.curve_begin[c]);
   }
   // lambda_p = smoothing * N_p * h^4 (h = 1 / (n - degree), the knot spacing): the fairness term's
   // diagonal is then about `smoothing` times the data term's whatever n, the point count or the scale.
   const double h = 1.0 / (n - p);
-  for (double& l : lambda_) l *= smoothing * h * h * h * h;
+  for (double& l : lambda) l *= smoothing * h * h * h * h;
+  return lambda;
+}
 
-  // Thin-plate band of one patch: K_(ij)(kl) = G2_ik G0_jl + 2 G1_ik G1_jl + G0_ik G2_jl.
-  const auto gram = basis_gram_matrices(p, n);
-  // Half band as the data term (see solve).
-  fairness_.assign(static_cast<std::size_t>(n * n * half_band()), 0.0);
-  for_each_half_band_pair(n, p, [&](int a, int c, std::size_t e) {
-    // a = (i, j), c = (k, l): G_ik and G_jl.
-    const auto ik = static_cast<std::size_t>((a / n) * n + c / n), jl = static_cast<std::size_t>((a % n) * n + c % n);
-    fairness_[e] = gram[2][ik] * gram[0][jl] + 2 * gram[1][ik] * gram[1][jl] + gram[0][ik] * gram[2][jl];
-  });
+}  // namespace
 
-  // Static condensation: each patch's interior unknowns (numbered last, (n-2)^2 per patch in local
-  // order) couple only to that patch, so they are eliminated per patch with a dense Cholesky
-  // factorization and only the boundary unknowns (corners and curves) form the sparse system.
-  const int m_interior = (n - 2) * (n - 2);
-  n_boundary_ = map_.n_unknowns - n_patches * static_cast<std::size_t>(std::max(m_interior, 0));
-  condensed_ = n > 2 && m_interior <= max_condensed_interior;
+PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing, FixedUnknowns fixed)
+    : map_(std::move(map)), band_(2 * map_.degree + 1), basis_(map_.degree, map_.n, 0), fixed_(std::move(fixed)) {
+  lambda_ = patch_fairness_weights(map_, points, smoothing);
+  // Thin-plate band of one patch, in the data term's half band (see solve).
+  fairness_ = detail::thin_plate_band(map_.degree, map_.n);
+  choose_condensation();
+  check_fixed_unknowns();
+  build_pattern();
+}
+
+void PatchFitter::check_fixed_unknowns() {
   fixed_index_.assign(n_boundary_, -1);
   if (fixed_.values.size() != fixed_.unknowns.size()) throw InvalidInputError("fit: fixed unknowns and their values differ in number");
   for (std::size_t k = 0; k < fixed_.unknowns.size(); ++k) {
@@ -437,6 +76,17 @@ PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double sm
     if (!m.str().empty()) throw InvalidInputError(m.str());
     fixed_index_[static_cast<std::size_t>(g)] = static_cast<std::int32_t>(k);
   }
+}
+
+void PatchFitter::choose_condensation() {
+  const int n = map_.n;
+  const std::size_t n_patches = map_.patch.size();
+  // Static condensation: each patch's interior unknowns (numbered last, (n-2)^2 per patch in local
+  // order) couple only to that patch, so they are eliminated per patch with a dense Cholesky
+  // factorization and only the boundary unknowns (corners and curves) form the sparse system.
+  const int m_interior = (n - 2) * (n - 2);
+  n_boundary_ = map_.n_unknowns - n_patches * static_cast<std::size_t>(std::max(m_interior, 0));
+  condensed_ = n > 2 && m_interior <= max_condensed_interior;
   for (std::size_t q = 0; q < n_patches && condensed_; ++q)
     for (int i = 1; i + 1 < n; ++i)
       for (int j = 1; j + 1 < n; ++j)
@@ -454,7 +104,11 @@ PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double sm
     for (int a = 0; a < n * n; ++a)
       (a / n == 0 || a / n == n - 1 || a % n == 0 || a % n == n - 1 ? boundary_local_ : interior_local_).push_back(a);
   }
+}
 
+void PatchFitter::build_pattern() {
+  const int n = map_.n, p = map_.degree;
+  const std::size_t n_patches = map_.patch.size(), n_curves = map_.curve.size();
   // Sparsity pattern (lower triangle) and the slots of every local band entry.
   std::vector<Eigen::Triplet<double, std::int32_t>> triplets;
   auto add_pair = [&](std::int32_t r, std::int32_t c) {
@@ -548,23 +202,16 @@ PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double sm
 
 std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
   const auto t0 = std::chrono::steady_clock::now();
+  assemble_local_systems(points);
+  return condensed_ ? solve_condensed(t0) : solve_full(t0);
+}
+
+void PatchFitter::assemble_local_systems(const FitPoints& points) {
   const int n = map_.n, p = map_.degree, p1 = p + 1, half = half_band();
   const std::size_t n_patches = map_.patch.size(), n_curves = map_.curve.size();
   const std::size_t patch_band = static_cast<std::size_t>(n * n * half), curve_band = static_cast<std::size_t>(n * p1);
-
-  // Cubic points are summed by moments when a chunk has at least 16 points per knot cell on average:
-  // each touched cell's moments cost about 1,600 multiply-adds to turn into products, which fewer
-  // points do not repay (callgrind, the assembly of `meshfit fit bunny00.off`, 342 patches of about
-  // 220 points on 25 cells: 2.13 G instructions by moments alone, 1.65 G with this rule, 1.65 G by
-  // products alone; issue 6's chunks of 2,048 points on 49 cells take the moments).
-  constexpr std::size_t moment_points_per_cell = 16;
-  const auto cells = static_cast<std::size_t>((n - p) * (n - p));
-  const std::optional<CubicMoments> moments = p == 3 ? std::optional<CubicMoments>(std::in_place, basis_) : std::nullopt;
-  auto accumulate_patch = [&](std::size_t begin, std::size_t end, double* a, Vec3* r) {
-    if (p == 3 && end - begin >= moment_points_per_cell * cells) accumulate_patch_moments(basis_, *moments, points, begin, end, a, r);
-    else if (p == 3) accumulate_patch_points<3>(basis_, points, begin, end, a, r);
-    else accumulate_patch_points<0>(basis_, points, begin, end, a, r);
-  };
+  const detail::LocalAssembly local(basis_);
+  auto accumulate_patch = [&](std::size_t begin, std::size_t end, double* a, Vec3* r) { local.add_patch_points(points, begin, end, a, r); };
   // Per patch, in parallel; a patch with many points is summed over fixed chunks of points (the
   // same chunks for any thread count) in chunk order, so results do not depend on the threads.
   patch_a_.resize(n_patches);
@@ -603,17 +250,13 @@ std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
     auto& r = curve_r_[c];
     a.assign(curve_band, 0.0);
     r.assign(static_cast<std::size_t>(n), Vec3::Zero());
-    std::array<double, max_spline_degree + 1> nt{};
-    for (std::size_t k = points.curve_begin[c]; k < points.curve_begin[c + 1]; ++k) {
-      const int first = basis_.evaluate(points.curve_t[k], 0, nt);
-      for (int i = 0; i < p1; ++i) {
-        const auto row = static_cast<std::size_t>(first + i);
-        r[row] += nt[static_cast<std::size_t>(i)] * points.curve_positions[k];
-        for (int j = i; j < p1; ++j) a[row * static_cast<std::size_t>(p1) + static_cast<std::size_t>(j - i)] += nt[static_cast<std::size_t>(i)] * nt[static_cast<std::size_t>(j)];
-      }
-    }
+    local.add_curve_points(points, c, a.data(), r.data());
   });
-  if (condensed_) return solve_condensed(t0);
+}
+
+std::vector<Vec3> PatchFitter::solve_full(std::chrono::steady_clock::time_point t0) {
+  const std::size_t n_patches = map_.patch.size();
+  const auto patch_band = static_cast<std::size_t>(map_.n * map_.n * half_band());
   // Sum into the global system in a fixed order.
   double* values = matrix_.valuePtr();
   std::fill(values, values + matrix_.nonZeros(), 0.0);
@@ -681,11 +324,13 @@ void PatchFitter::add_curves(double* values, Eigen::MatrixX3d& rhs) const {
 }
 
 Eigen::MatrixX3d PatchFitter::factorize_and_solve(const Eigen::MatrixX3d& rhs) {
-  if (!cholesky_.analyzed()) cholesky_.analyze_pattern(matrix_);
-  if (!cholesky_.factorize(matrix_)) throw not_positive_definite();
-  Eigen::MatrixX3d x = cholesky_.solve(rhs);
-  if (!x.allFinite()) throw SolverError("fit: the least-squares solution is not finite");
-  return x;
+  if (!cholesky_.analyzed()) cholesky_.analyze(matrix_);
+  try {
+    cholesky_.factorize(matrix_);
+  } catch (const SolverError&) {
+    throw not_positive_definite();
+  }
+  return cholesky_.solve(rhs);
 }
 
 std::vector<Vec3> PatchFitter::solve_condensed(std::chrono::steady_clock::time_point t0) {

@@ -14,34 +14,13 @@
 
 #include "meshfit/core/error.h"
 #include "meshfit/core/types.h"
+#include "meshfit/fit/control_point_map.h"
 #include "meshfit/fit/fit_input.h"
-#include "meshfit/fit/supernodal_cholesky.h"
+#include "meshfit/fit/linear_solver.h"
+#include "meshfit/fit/thin_plate.h"
 #include "meshfit/spline/uniform_basis.h"
 
 namespace meshfit {
-
-//! Patch-local control points to global unknowns.
-//! Unknowns are numbered corners first (in order of first appearance over the curves' ends), then
-//! each curve's n - 2 interior control points (curve order), then each patch's (n-2)^2 interior ones.
-struct ControlPointMap {
-  int degree = 3;
-  int n = 0;  //!< control points per side, the same for every patch and both directions
-  std::size_t n_unknowns = 0;
-  std::size_t n_corners = 0;
-  //! patch[p][i * n + j]: unknown of patch p's control point P_ij (i along u, j along v).
-  std::vector<std::vector<std::int32_t>> patch;
-  //! curve[c][k]: unknown of curve c's k-th control point, k = 0 at the curve's start; empty for an
-  //! unused curve id. The side k of a patch holds these in its own direction (reversed when
-  //! backward), in the row/column given by fit_input.h's domain convention.
-  std::vector<std::vector<std::int32_t>> curve;
-};
-
-//! \pre validate_fit_input passed, n >= degree + 1, degree >= 1.
-ControlPointMap number_control_points(const FitInput& input, int n, int degree = 3);
-
-//! Patch-local index i * n + j of the control point that is the k-th (in the side's traversal
-//! order) control point of side `side`.
-int side_control_point(int side, int k, int n);
 
 //! The points being fitted and their parameters.
 //! Patch points lie inside a patch and have (u,v) on its square; curve points lie on a curve (its
@@ -79,7 +58,7 @@ struct FixedUnknowns {
 //! sides (its natural boundary condition), a bias of about smoothing * h^2 * |S_uu| there.
 //!
 //! The normal matrix depends on the parameters: each `solve` re-assembles and refactorizes it
-//! numerically (SupernodalCholesky, AMD ordering), reusing the ordering and symbolic analysis of
+//! numerically (SparseCholesky, linear_solver.h), reusing the ordering and symbolic analysis of
 //! the first call.
 //! Each patch's interior unknowns couple only to that patch: where a patch has at most 484 of them
 //! (n <= 24) they are eliminated per patch (static condensation, dense Cholesky, in parallel) and
@@ -123,6 +102,22 @@ class PatchFitter {
 
   //! Patches with at most this many interior control points are condensed (see the constructor).
   static constexpr int max_condensed_interior = 484;
+
+  // The constructor's passes, in order.
+  //! Sets condensed_, n_boundary_ and the local boundary / interior indices.
+  void choose_condensation();
+  //! Checks fixed_ and indexes it (fixed_index_). \throw InvalidInputError as the constructor.
+  void check_fixed_unknowns();
+  //! The lower triangle's pattern of matrix_, the slots of the local systems' entries in it, and the
+  //! entries in fixed unknowns' rows or columns.
+  void build_pattern();
+
+  // The solve's passes: the local systems, then one of the two solves (each sums them into
+  // matrix_ and its right-hand side, eliminates the fixed unknowns and solves).
+  //! The patches' and curves' local normal equations (patch_a_, patch_r_, curve_a_, curve_r_).
+  void assemble_local_systems(const FitPoints& points);
+  //! The sparse solve of all unknowns (patches not condensed). `t0`: when the solve started.
+  std::vector<Vec3> solve_full(std::chrono::steady_clock::time_point t0);
   //! The condensed solve: patch interiors eliminated per patch, the boundary unknowns solved sparse.
   std::vector<Vec3> solve_condensed(std::chrono::steady_clock::time_point t0);
   //! Adds the curves' local systems to the matrix values and the right-hand sides.
@@ -164,13 +159,9 @@ class PatchFitter {
   };
   std::vector<FixedEntry> fixed_entries_;
   Eigen::SparseMatrix<double> matrix_;  //!< lower triangle of the normal matrix
-  SupernodalCholesky cholesky_;  //!< of matrix_; analyzed at the first solve
+  SparseCholesky cholesky_;  //!< of matrix_; analyzed at the first solve
   double assembly_seconds_ = 0;
   double solve_seconds_ = 0;
 };
-
-//! 1D Gram matrices of the clamped uniform basis: gram[d][i * n + k] = integral over [0,1] of
-//! N_i^(d) N_k^(d), d = 0, 1, 2 (dense n by n, zero outside |i - k| <= degree).
-std::array<std::vector<double>, 3> basis_gram_matrices(int degree, int n);
 
 }  // namespace meshfit

@@ -1,0 +1,218 @@
+#include "meshfit/fit/linear_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "meshfit/core/error.h"
+
+namespace meshfit {
+namespace {
+
+using Matrix = SparseCholesky::Matrix;
+
+//! A sparse SPD matrix made like the fit's boundary systems: dense SPD blocks over overlapping
+//! index sets of a k by k grid's neighbours, plus `shift` on the diagonal (full, both triangles).
+Eigen::MatrixXd block_spd(int k, int block, unsigned seed, double shift) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  std::uniform_int_distribution<int> cell(0, k * k - 1);
+  const int n = k * k;
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(n, n);
+  for (int b = 0; b < n / 2; ++b) {
+    const int c = cell(rng);
+    std::vector<int> ids;
+    for (int d = 0; d < block; ++d) ids.push_back((c + d * (d % 2 ? 1 : k)) % n);
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    Eigen::MatrixXd g(static_cast<Eigen::Index>(ids.size()), 3);
+    for (Eigen::Index i = 0; i < g.size(); ++i) g.data()[i] = value(rng);
+    const Eigen::MatrixXd local = g * g.transpose();
+    for (std::size_t i = 0; i < ids.size(); ++i)
+      for (std::size_t j = 0; j < ids.size(); ++j) dense(ids[i], ids[j]) += local(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+  }
+  dense.diagonal().array() += shift;
+  return dense;
+}
+
+Matrix sparse(const Eigen::MatrixXd& dense) {
+  Matrix a = dense.sparseView();
+  a.makeCompressed();
+  return a;
+}
+
+Matrix lower(const Eigen::MatrixXd& dense) { return sparse(dense.triangularView<Eigen::Lower>()); }
+
+//! Lower triangle of the pattern of `a` with the values of `dense` at those places.
+Matrix with_values(const Matrix& pattern, const Eigen::MatrixXd& dense) {
+  Matrix a = pattern;
+  for (Eigen::Index c = 0; c < a.outerSize(); ++c)
+    for (Matrix::InnerIterator it(a, c); it; ++it) it.valueRef() = dense(it.row(), it.col());
+  return a;
+}
+
+Eigen::MatrixXd random_columns(Eigen::Index rows, Eigen::Index cols, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  Eigen::MatrixXd b(rows, cols);
+  for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = value(rng);
+  return b;
+}
+
+//! A k by k grid M-matrix with diagonals (a triangulated grid's graph), as the mean-value map's:
+//! positive non-symmetric weights, each row's diagonal the sum of its weights plus one to a fixed
+//! boundary where the row is on the grid's border.
+Eigen::MatrixXd grid_m_matrix(int k, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> weight(0.2, 1.0);
+  const int n = k * k;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  for (int y = 0; y < k; ++y)
+    for (int x = 0; x < k; ++x)
+      for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}, std::pair{1, 1}, std::pair{-1, 0}, std::pair{0, -1}, std::pair{-1, -1}}) {
+        const int x2 = x + dx, y2 = y + dy, i = y * k + x;
+        const double w = weight(rng);
+        a(i, i) += w;
+        if (x2 >= 0 && x2 < k && y2 >= 0 && y2 < k) a(i, y2 * k + x2) -= w;
+      }
+  return a;
+}
+
+std::vector<SparseBackend> backends() {
+  std::vector<SparseBackend> all;
+  for (const SparseBackend b : {SparseBackend::eigen, SparseBackend::suitesparse})
+    if (has_sparse_backend(b)) all.push_back(b);
+  return all;
+}
+
+class LinearSolver : public ::testing::TestWithParam<SparseBackend> {};
+
+TEST_P(LinearSolver, cholesky_solves_a_known_spd_system) {
+  // Given a sparse SPD matrix and a known solution
+  const Eigen::MatrixXd dense = block_spd(20, 7, 1, 0.5);
+  const Eigen::MatrixXd expected = random_columns(dense.rows(), 3, 2);
+  // When its lower triangle is factorized and A x = A expected solved
+  SparseCholesky chol(GetParam());
+  chol.analyze(lower(dense));
+  chol.factorize(lower(dense));
+  const Eigen::MatrixXd x = chol.solve(dense * expected);
+  // Then x is the known solution within round-off
+  EXPECT_EQ(chol.backend(), GetParam());
+  EXPECT_LT((x - expected).cwiseAbs().maxCoeff(), 1e-10);
+}
+
+TEST_P(LinearSolver, cholesky_reads_only_the_lower_triangle) {
+  const Eigen::MatrixXd dense = block_spd(12, 5, 3, 0.5);
+  Eigen::MatrixXd garbage_above = dense;
+  garbage_above.triangularView<Eigen::StrictlyUpper>().setConstant(1e6);
+  const Eigen::MatrixXd b = random_columns(dense.rows(), 2, 4);
+  SparseCholesky from_lower(GetParam()), from_full(GetParam());
+  from_lower.factorize(lower(dense));
+  from_full.factorize(sparse(garbage_above));
+  EXPECT_LT((from_lower.solve(b) - from_full.solve(b)).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST_P(LinearSolver, cholesky_keeps_its_analysis_across_new_values) {
+  // Given one pattern with two sets of values
+  const Eigen::MatrixXd first = block_spd(16, 6, 5, 0.5);
+  const Matrix pattern = lower(first);
+  Eigen::MatrixXd second = 2.0 * first;
+  second.diagonal().array() += 3.0;
+  const Eigen::MatrixXd b = random_columns(first.rows(), 3, 6);
+  // When analyzed once and factorized for each
+  SparseCholesky chol(GetParam());
+  chol.analyze(pattern);
+  chol.factorize(pattern);
+  const Eigen::MatrixXd x1 = chol.solve(b);
+  chol.factorize(with_values(pattern, second));
+  const Eigen::MatrixXd x2 = chol.solve(b);
+  // Then each solves its own matrix, and refactorizing the first gives bitwise its first solution
+  EXPECT_TRUE(chol.analyzed());
+  EXPECT_LT((first * x1 - b).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT((second * x2 - b).cwiseAbs().maxCoeff(), 1e-10);
+  chol.factorize(pattern);
+  EXPECT_EQ(chol.solve(b), x1);
+}
+
+TEST_P(LinearSolver, cholesky_of_an_indefinite_matrix_throws_solver_error) {
+  // Given an SPD matrix and the same pattern made indefinite (one negative diagonal entry)
+  const Eigen::MatrixXd spd = block_spd(10, 5, 7, 0.5);
+  Eigen::MatrixXd indefinite = spd;
+  indefinite(17, 17) = -10.0;
+  SparseCholesky chol(GetParam());
+  chol.analyze(lower(spd));
+  // Then factorizing it throws and leaves the solver unfactorized; the SPD values still factorize
+  EXPECT_THROW(chol.factorize(lower(indefinite)), SolverError);
+  EXPECT_FALSE(chol.factorized());
+  EXPECT_THROW(chol.solve(Eigen::MatrixXd::Ones(spd.rows(), 1)), SolverError);
+  chol.factorize(lower(spd));
+  const Eigen::MatrixXd b = random_columns(spd.rows(), 1, 8);
+  EXPECT_LT((spd * chol.solve(b) - b).cwiseAbs().maxCoeff(), 1e-10);
+}
+
+TEST_P(LinearSolver, cholesky_of_a_singular_matrix_throws_solver_error) {
+  // An SPD matrix with one row and column cleared: positive semidefinite, a zero pivot.
+  Eigen::MatrixXd singular = block_spd(10, 5, 9, 0.5);
+  singular.row(5).setZero();
+  singular.col(5).setZero();
+  SparseCholesky chol(GetParam());
+  EXPECT_THROW(chol.factorize(lower(singular)), SolverError);
+}
+
+TEST_P(LinearSolver, lu_solves_a_known_non_symmetric_system) {
+  const Eigen::MatrixXd a = grid_m_matrix(25, 10);
+  ASSERT_GT((a - a.transpose()).cwiseAbs().maxCoeff(), 0.1);
+  const Eigen::MatrixXd expected = random_columns(a.rows(), 2, 11);
+  SparseLu lu(GetParam());
+  lu.compute(sparse(a));
+  EXPECT_LT((lu.solve(a * expected) - expected).cwiseAbs().maxCoeff(), 1e-10);
+}
+
+TEST_P(LinearSolver, lu_of_a_singular_matrix_throws_solver_error) {
+  Eigen::MatrixXd a = grid_m_matrix(8, 12);
+  a.row(20).setZero();
+  a.col(20).setZero();
+  SparseLu lu(GetParam());
+  EXPECT_THROW(lu.compute(sparse(a)), SolverError);
+  EXPECT_THROW(lu.solve(Eigen::MatrixXd::Ones(a.rows(), 1)), SolverError);
+}
+
+TEST_P(LinearSolver, the_same_matrix_gives_bitwise_the_same_solution) {
+  const Eigen::MatrixXd spd = block_spd(20, 7, 13, 0.5);
+  const Eigen::MatrixXd b = random_columns(spd.rows(), 3, 14);
+  SparseCholesky c1(GetParam()), c2(GetParam());
+  c1.factorize(lower(spd));
+  c2.factorize(lower(spd));
+  EXPECT_EQ(c1.solve(b), c2.solve(b));
+  const Eigen::MatrixXd a = grid_m_matrix(20, 15);
+  SparseLu l1(GetParam()), l2(GetParam());
+  l1.compute(sparse(a));
+  l2.compute(sparse(a));
+  EXPECT_EQ(l1.solve(b.leftCols(2)), l2.solve(b.leftCols(2)));
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, LinearSolver, ::testing::ValuesIn(backends()),
+                         [](const ::testing::TestParamInfo<SparseBackend>& p) { return std::string(sparse_backend_name(p.param)); });
+
+TEST(LinearSolverBackends, the_backends_agree_within_round_off) {
+  if (!has_sparse_backend(SparseBackend::suitesparse)) GTEST_SKIP() << "built without SuiteSparse";
+  const Eigen::MatrixXd spd = block_spd(20, 7, 16, 0.5);
+  const Eigen::MatrixXd b = random_columns(spd.rows(), 3, 17);
+  SparseCholesky eigen(SparseBackend::eigen), suitesparse(SparseBackend::suitesparse);
+  eigen.factorize(lower(spd));
+  suitesparse.factorize(lower(spd));
+  EXPECT_LT((eigen.solve(b) - suitesparse.solve(b)).cwiseAbs().maxCoeff(), 1e-11);
+  EXPECT_EQ(default_sparse_backend(), SparseBackend::suitesparse);
+}
+
+TEST(LinearSolverBackends, a_backend_the_build_lacks_is_refused) {
+  if (has_sparse_backend(SparseBackend::suitesparse)) GTEST_SKIP() << "built with SuiteSparse";
+  EXPECT_THROW(SparseCholesky{SparseBackend::suitesparse}, SolverError);
+  EXPECT_THROW(SparseLu{SparseBackend::suitesparse}, SolverError);
+  EXPECT_EQ(default_sparse_backend(), SparseBackend::eigen);
+}
+
+}  // namespace
+}  // namespace meshfit
