@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <initializer_list>
+#include <string>
 #include <random>
 #include <vector>
 
@@ -80,16 +82,18 @@ Eigen::MatrixXd grid_m_matrix(int k, unsigned seed) {
   return a;
 }
 
-std::vector<SparseBackend> backends() {
-  std::vector<SparseBackend> all;
-  for (const SparseBackend b : {SparseBackend::eigen, SparseBackend::suitesparse})
-    if (has_sparse_backend(b)) all.push_back(b);
-  return all;
+template <class Backend>
+std::vector<Backend> available(std::initializer_list<Backend> all) {
+  std::vector<Backend> result;
+  for (const Backend b : all)
+    if (has_backend(b)) result.push_back(b);
+  return result;
 }
 
-class LinearSolver : public ::testing::TestWithParam<SparseBackend> {};
+class Cholesky : public ::testing::TestWithParam<CholeskyBackend> {};
+class Lu : public ::testing::TestWithParam<LuBackend> {};
 
-TEST_P(LinearSolver, cholesky_solves_a_known_spd_system) {
+TEST_P(Cholesky, solves_a_known_spd_system) {
   // Given a sparse SPD matrix and a known solution
   const Eigen::MatrixXd dense = block_spd(20, 7, 1, 0.5);
   const Eigen::MatrixXd expected = random_columns(dense.rows(), 3, 2);
@@ -103,7 +107,7 @@ TEST_P(LinearSolver, cholesky_solves_a_known_spd_system) {
   EXPECT_LT((x - expected).cwiseAbs().maxCoeff(), 1e-10);
 }
 
-TEST_P(LinearSolver, cholesky_reads_only_the_lower_triangle) {
+TEST_P(Cholesky, reads_only_the_lower_triangle) {
   const Eigen::MatrixXd dense = block_spd(12, 5, 3, 0.5);
   Eigen::MatrixXd garbage_above = dense;
   garbage_above.triangularView<Eigen::StrictlyUpper>().setConstant(1e6);
@@ -114,7 +118,7 @@ TEST_P(LinearSolver, cholesky_reads_only_the_lower_triangle) {
   EXPECT_LT((from_lower.solve(b) - from_full.solve(b)).cwiseAbs().maxCoeff(), 1e-12);
 }
 
-TEST_P(LinearSolver, cholesky_keeps_its_analysis_across_new_values) {
+TEST_P(Cholesky, keeps_its_analysis_across_new_values) {
   // Given one pattern with two sets of values
   const Eigen::MatrixXd first = block_spd(16, 6, 5, 0.5);
   const Matrix pattern = lower(first);
@@ -136,7 +140,7 @@ TEST_P(LinearSolver, cholesky_keeps_its_analysis_across_new_values) {
   EXPECT_EQ(chol.solve(b), x1);
 }
 
-TEST_P(LinearSolver, cholesky_of_an_indefinite_matrix_throws_solver_error) {
+TEST_P(Cholesky, an_indefinite_matrix_throws_solver_error) {
   // Given an SPD matrix and the same pattern made indefinite (one negative diagonal entry)
   const Eigen::MatrixXd spd = block_spd(10, 5, 7, 0.5);
   Eigen::MatrixXd indefinite = spd;
@@ -152,25 +156,43 @@ TEST_P(LinearSolver, cholesky_of_an_indefinite_matrix_throws_solver_error) {
   EXPECT_LT((spd * chol.solve(b) - b).cwiseAbs().maxCoeff(), 1e-10);
 }
 
-TEST_P(LinearSolver, cholesky_of_a_singular_matrix_throws_solver_error) {
-  // An SPD matrix with one row and column cleared: positive semidefinite, a zero pivot.
+TEST_P(Cholesky, a_singular_matrix_throws_solver_error) {
+  // An SPD matrix with one row and column cleared but the diagonal entry kept (stored as 0):
+  // positive semidefinite, a zero pivot.
   Eigen::MatrixXd singular = block_spd(10, 5, 9, 0.5);
   singular.row(5).setZero();
   singular.col(5).setZero();
+  Matrix a = lower(singular);
+  a.coeffRef(5, 5) = 0.0;
+  a.makeCompressed();
   SparseCholesky chol(GetParam());
-  EXPECT_THROW(chol.factorize(lower(singular)), SolverError);
+  EXPECT_THROW(chol.factorize(a), SolverError);
 }
 
-TEST_P(LinearSolver, lu_solves_a_known_non_symmetric_system) {
+TEST_P(Cholesky, the_same_matrix_gives_bitwise_the_same_solution) {
+  const Eigen::MatrixXd spd = block_spd(20, 7, 13, 0.5);
+  const Eigen::MatrixXd b = random_columns(spd.rows(), 3, 14);
+  SparseCholesky c1(GetParam()), c2(GetParam());
+  c1.factorize(lower(spd));
+  c2.factorize(lower(spd));
+  EXPECT_EQ(c1.solve(b), c2.solve(b));
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Cholesky,
+                         ::testing::ValuesIn(available({CholeskyBackend::supernodal, CholeskyBackend::eigen, CholeskyBackend::cholmod})),
+                         [](const ::testing::TestParamInfo<CholeskyBackend>& p) { return std::string(backend_name(p.param)); });
+
+TEST_P(Lu, solves_a_known_non_symmetric_system) {
   const Eigen::MatrixXd a = grid_m_matrix(25, 10);
   ASSERT_GT((a - a.transpose()).cwiseAbs().maxCoeff(), 0.1);
   const Eigen::MatrixXd expected = random_columns(a.rows(), 2, 11);
   SparseLu lu(GetParam());
-  lu.compute(sparse(a));
+  lu.compute(sparse(a));  // a temporary: the solver keeps its own copy
+  EXPECT_EQ(lu.backend(), GetParam());
   EXPECT_LT((lu.solve(a * expected) - expected).cwiseAbs().maxCoeff(), 1e-10);
 }
 
-TEST_P(LinearSolver, lu_of_a_singular_matrix_throws_solver_error) {
+TEST_P(Lu, a_singular_matrix_throws_solver_error) {
   Eigen::MatrixXd a = grid_m_matrix(8, 12);
   a.row(20).setZero();
   a.col(20).setZero();
@@ -179,39 +201,40 @@ TEST_P(LinearSolver, lu_of_a_singular_matrix_throws_solver_error) {
   EXPECT_THROW(lu.solve(Eigen::MatrixXd::Ones(a.rows(), 1)), SolverError);
 }
 
-TEST_P(LinearSolver, the_same_matrix_gives_bitwise_the_same_solution) {
-  const Eigen::MatrixXd spd = block_spd(20, 7, 13, 0.5);
-  const Eigen::MatrixXd b = random_columns(spd.rows(), 3, 14);
-  SparseCholesky c1(GetParam()), c2(GetParam());
-  c1.factorize(lower(spd));
-  c2.factorize(lower(spd));
-  EXPECT_EQ(c1.solve(b), c2.solve(b));
+TEST_P(Lu, the_same_matrix_gives_bitwise_the_same_solution) {
   const Eigen::MatrixXd a = grid_m_matrix(20, 15);
+  const Eigen::MatrixXd b = random_columns(a.rows(), 2, 16);
   SparseLu l1(GetParam()), l2(GetParam());
   l1.compute(sparse(a));
   l2.compute(sparse(a));
-  EXPECT_EQ(l1.solve(b.leftCols(2)), l2.solve(b.leftCols(2)));
+  EXPECT_EQ(l1.solve(b), l2.solve(b));
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, LinearSolver, ::testing::ValuesIn(backends()),
-                         [](const ::testing::TestParamInfo<SparseBackend>& p) { return std::string(sparse_backend_name(p.param)); });
+INSTANTIATE_TEST_SUITE_P(Backends, Lu, ::testing::ValuesIn(available({LuBackend::eigen, LuBackend::umfpack})),
+                         [](const ::testing::TestParamInfo<LuBackend>& p) { return std::string(backend_name(p.param)); });
 
-TEST(LinearSolverBackends, the_backends_agree_within_round_off) {
-  if (!has_sparse_backend(SparseBackend::suitesparse)) GTEST_SKIP() << "built without SuiteSparse";
+TEST(LinearSolverBackends, the_cholesky_backends_agree_within_round_off) {
   const Eigen::MatrixXd spd = block_spd(20, 7, 16, 0.5);
   const Eigen::MatrixXd b = random_columns(spd.rows(), 3, 17);
-  SparseCholesky eigen(SparseBackend::eigen), suitesparse(SparseBackend::suitesparse);
-  eigen.factorize(lower(spd));
-  suitesparse.factorize(lower(spd));
-  EXPECT_LT((eigen.solve(b) - suitesparse.solve(b)).cwiseAbs().maxCoeff(), 1e-11);
-  EXPECT_EQ(default_sparse_backend(), SparseBackend::suitesparse);
+  SparseCholesky reference(CholeskyBackend::eigen);
+  reference.factorize(lower(spd));
+  for (const CholeskyBackend backend : available({CholeskyBackend::supernodal, CholeskyBackend::cholmod})) {
+    SparseCholesky other(backend);
+    other.factorize(lower(spd));
+    EXPECT_LT((reference.solve(b) - other.solve(b)).cwiseAbs().maxCoeff(), 1e-11) << backend_name(backend);
+  }
+}
+
+TEST(LinearSolverBackends, the_defaults_are_the_fastest_built) {
+  EXPECT_EQ(default_cholesky_backend(), CholeskyBackend::supernodal);
+  EXPECT_EQ(default_lu_backend(), has_backend(LuBackend::umfpack) ? LuBackend::umfpack : LuBackend::eigen);
+  EXPECT_EQ(has_backend(CholeskyBackend::cholmod), has_backend(LuBackend::umfpack));  // both SuiteSparse
 }
 
 TEST(LinearSolverBackends, a_backend_the_build_lacks_is_refused) {
-  if (has_sparse_backend(SparseBackend::suitesparse)) GTEST_SKIP() << "built with SuiteSparse";
-  EXPECT_THROW(SparseCholesky{SparseBackend::suitesparse}, SolverError);
-  EXPECT_THROW(SparseLu{SparseBackend::suitesparse}, SolverError);
-  EXPECT_EQ(default_sparse_backend(), SparseBackend::eigen);
+  if (has_backend(CholeskyBackend::cholmod)) GTEST_SKIP() << "built with SuiteSparse";
+  EXPECT_THROW(SparseCholesky{CholeskyBackend::cholmod}, SolverError);
+  EXPECT_THROW(SparseLu{LuBackend::umfpack}, SolverError);
 }
 
 }  // namespace

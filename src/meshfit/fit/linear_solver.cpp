@@ -13,15 +13,20 @@
 
 #include "meshfit/core/error.h"
 #include "meshfit/fit/supernodal_cholesky.h"
-#include <cstdlib>
-#include <cstring>
 
 namespace meshfit {
 namespace {
 
-SparseBackend available(SparseBackend backend) {
-  if (!has_sparse_backend(backend))
-    throw SolverError(std::string("sparse solver: this build has no ") + sparse_backend_name(backend) + " backend");
+constexpr bool with_suitesparse =
+#if defined(MESHFIT_HAVE_SUITESPARSE)
+    true;
+#else
+    false;
+#endif
+
+template <class Backend>
+Backend available(Backend backend) {
+  if (!has_backend(backend)) throw SolverError(std::string("sparse solver: this build has no ") + backend_name(backend) + " backend");
   return backend;
 }
 
@@ -32,43 +37,34 @@ Eigen::MatrixXd finite_or_throw(Eigen::MatrixXd x, const char* what) {
 
 }  // namespace
 
-SparseBackend default_sparse_backend() {
-  if (const char* e = std::getenv("MESHFIT_SPARSE_BACKEND")) {
-    if (std::strcmp(e, "own") == 0) return SparseBackend::own;
-    if (std::strcmp(e, "eigen") == 0) return SparseBackend::eigen;
+CholeskyBackend default_cholesky_backend() { return CholeskyBackend::supernodal; }
+LuBackend default_lu_backend() { return with_suitesparse ? LuBackend::umfpack : LuBackend::eigen; }
+bool has_backend(CholeskyBackend backend) { return backend != CholeskyBackend::cholmod || with_suitesparse; }
+bool has_backend(LuBackend backend) { return backend != LuBackend::umfpack || with_suitesparse; }
+
+const char* backend_name(CholeskyBackend backend) {
+  switch (backend) {
+    case CholeskyBackend::supernodal: return "supernodal";
+    case CholeskyBackend::eigen: return "eigen";
+    case CholeskyBackend::cholmod: break;
   }
-#if defined(MESHFIT_HAVE_SUITESPARSE)
-  return SparseBackend::suitesparse;
-#else
-  return SparseBackend::eigen;
-#endif
+  return "cholmod";
 }
 
-bool has_sparse_backend(SparseBackend backend) {
-#if defined(MESHFIT_HAVE_SUITESPARSE)
-  return backend == SparseBackend::eigen || backend == SparseBackend::suitesparse || backend == SparseBackend::own;
-#else
-  return backend == SparseBackend::eigen || backend == SparseBackend::own;
-#endif
-}
+const char* backend_name(LuBackend backend) { return backend == LuBackend::umfpack ? "umfpack" : "eigen"; }
 
-const char* sparse_backend_name(SparseBackend backend) {
-  return backend == SparseBackend::suitesparse ? "suitesparse" : backend == SparseBackend::own ? "own" : "eigen";
-}
-
-// One of the backends' factorizations, made on first use.
+// The backend's factorization, made by `analyze`.
 struct SparseCholesky::Impl {
-  using Eigen_ = Eigen::SimplicialLLT<Matrix, Eigen::Lower>;
-  std::optional<Eigen_> eigen;
+  std::optional<SupernodalCholesky> supernodal;
+  std::optional<Eigen::SimplicialLLT<Matrix, Eigen::Lower>> eigen;
 #if defined(MESHFIT_HAVE_SUITESPARSE)
   std::optional<Eigen::CholmodSupernodalLLT<Matrix, Eigen::Lower>> cholmod;
 #endif
-  std::optional<SupernodalCholesky> own;
   bool analyzed = false;
   bool factorized = false;
 };
 
-SparseCholesky::SparseCholesky(SparseBackend backend) : backend_(available(backend)), impl_(std::make_unique<Impl>()) {}
+SparseCholesky::SparseCholesky(CholeskyBackend backend) : backend_(available(backend)), impl_(std::make_unique<Impl>()) {}
 SparseCholesky::~SparseCholesky() = default;
 SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
 SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
@@ -79,24 +75,22 @@ bool SparseCholesky::factorized() const { return impl_->factorized; }
 void SparseCholesky::analyze(const Matrix& lower) {
   Impl& s = *impl_;
   s.analyzed = s.factorized = false;
+  switch (backend_) {
+    case CholeskyBackend::supernodal:
+      s.supernodal.emplace().analyze_pattern(lower);
+      break;
+    case CholeskyBackend::eigen:
+      s.eigen.emplace().analyzePattern(lower);
+      break;
+    case CholeskyBackend::cholmod:
 #if defined(MESHFIT_HAVE_SUITESPARSE)
-  if (backend_ == SparseBackend::suitesparse) {
-    s.cholmod.emplace();
-    s.cholmod->cholmod().print = 0;  // failures are reported by SolverError, not on stdout
-    s.cholmod->analyzePattern(lower);
-    if (s.cholmod->info() != Eigen::Success) throw SolverError("sparse Cholesky: the symbolic analysis failed");
-    s.analyzed = true;
-    return;
-  }
+      s.cholmod.emplace();
+      s.cholmod->cholmod().print = 0;  // failures are reported by SolverError, not on stdout
+      s.cholmod->analyzePattern(lower);
+      if (s.cholmod->info() != Eigen::Success) throw SolverError("sparse Cholesky: CHOLMOD's analysis failed");
 #endif
-  if (backend_ == SparseBackend::own) {
-    s.own.emplace();
-    s.own->analyze_pattern(lower);
-    s.analyzed = true;
-    return;
+      break;
   }
-  s.eigen.emplace();
-  s.eigen->analyzePattern(lower);
   s.analyzed = true;
 }
 
@@ -104,30 +98,39 @@ void SparseCholesky::factorize(const Matrix& lower) {
   Impl& s = *impl_;
   if (!s.analyzed) analyze(lower);
   s.factorized = false;
-  Eigen::ComputationInfo info = Eigen::Success;
+  bool ok = false;
+  switch (backend_) {
+    case CholeskyBackend::supernodal:
+      ok = s.supernodal->factorize(lower);
+      break;
+    case CholeskyBackend::eigen:
+      s.eigen->factorize(lower);
+      ok = s.eigen->info() == Eigen::Success;
+      break;
+    case CholeskyBackend::cholmod:
 #if defined(MESHFIT_HAVE_SUITESPARSE)
-  if (backend_ == SparseBackend::suitesparse) {
-    s.cholmod->factorize(lower);
-    info = s.cholmod->info();
-  }
+      s.cholmod->factorize(lower);
+      ok = s.cholmod->info() == Eigen::Success;
 #endif
-  if (backend_ == SparseBackend::eigen) {
-    s.eigen->factorize(lower);
-    info = s.eigen->info();
+      break;
   }
-  if (backend_ == SparseBackend::own && !s.own->factorize(lower)) info = Eigen::NumericalIssue;
-  if (info != Eigen::Success) throw SolverError("sparse Cholesky: the matrix is not positive definite");
+  if (!ok) throw SolverError("sparse Cholesky: the matrix is not positive definite");
   s.factorized = true;
 }
 
 Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& b) const {
   const Impl& s = *impl_;
   if (!s.factorized) throw SolverError("sparse Cholesky: solve without a factorization");
+  switch (backend_) {
+    case CholeskyBackend::supernodal: return finite_or_throw(s.supernodal->solve(b), "sparse Cholesky");
+    case CholeskyBackend::eigen: return finite_or_throw(s.eigen->solve(b), "sparse Cholesky");
+    case CholeskyBackend::cholmod: break;
+  }
 #if defined(MESHFIT_HAVE_SUITESPARSE)
-  if (backend_ == SparseBackend::suitesparse) return finite_or_throw(s.cholmod->solve(b), "sparse Cholesky");
+  return finite_or_throw(s.cholmod->solve(b), "sparse Cholesky");
+#else
+  throw SolverError("sparse Cholesky: this build has no cholmod backend");
 #endif
-  if (backend_ == SparseBackend::own) return finite_or_throw(s.own->solve(b), "sparse Cholesky");
-  return finite_or_throw(s.eigen->solve(b), "sparse Cholesky");
 }
 
 struct SparseLu::Impl {
@@ -139,7 +142,7 @@ struct SparseLu::Impl {
   bool factorized = false;
 };
 
-SparseLu::SparseLu(SparseBackend backend) : backend_(available(backend)), impl_(std::make_unique<Impl>()) {}
+SparseLu::SparseLu(LuBackend backend) : backend_(available(backend)), impl_(std::make_unique<Impl>()) {}
 SparseLu::~SparseLu() = default;
 SparseLu::SparseLu(SparseLu&&) noexcept = default;
 SparseLu& SparseLu::operator=(SparseLu&&) noexcept = default;
@@ -147,21 +150,20 @@ SparseLu& SparseLu::operator=(SparseLu&&) noexcept = default;
 void SparseLu::compute(const Matrix& a) {
   Impl& s = *impl_;
   s.factorized = false;
-  Eigen::ComputationInfo info = Eigen::Success;
+  bool ok = false;
+  if (backend_ == LuBackend::eigen) {
+    s.eigen.emplace().compute(a);
+    ok = s.eigen->info() == Eigen::Success;
+  }
 #if defined(MESHFIT_HAVE_SUITESPARSE)
-  if (backend_ == SparseBackend::suitesparse) {
+  if (backend_ == LuBackend::umfpack) {
     s.a = a;
-    s.umfpack.emplace();
-    s.umfpack->compute(s.a);
-    info = s.umfpack->info();
+    s.a.makeCompressed();
+    s.umfpack.emplace().compute(s.a);
+    ok = s.umfpack->info() == Eigen::Success;
   }
 #endif
-  if (backend_ == SparseBackend::eigen) {
-    s.eigen.emplace();
-    s.eigen->compute(a);
-    info = s.eigen->info();
-  }
-  if (info != Eigen::Success) throw SolverError("sparse LU: the matrix is singular");
+  if (!ok) throw SolverError("sparse LU: the matrix is singular");
   s.factorized = true;
 }
 
@@ -169,7 +171,7 @@ Eigen::MatrixXd SparseLu::solve(const Eigen::MatrixXd& b) const {
   const Impl& s = *impl_;
   if (!s.factorized) throw SolverError("sparse LU: solve without a factorization");
 #if defined(MESHFIT_HAVE_SUITESPARSE)
-  if (backend_ == SparseBackend::suitesparse) return finite_or_throw(s.umfpack->solve(b), "sparse LU");
+  if (backend_ == LuBackend::umfpack) return finite_or_throw(s.umfpack->solve(b), "sparse LU");
 #endif
   return finite_or_throw(s.eigen->solve(b), "sparse LU");
 }

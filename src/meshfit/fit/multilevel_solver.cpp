@@ -15,7 +15,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "meshfit/core/uninitialized.h"
 #include "meshfit/fit/parallel_rows.h"
 
 namespace meshfit {
@@ -27,8 +26,8 @@ using Matrix = MultilevelSolver::Matrix;
 //! A sparse matrix's transpose by rows (compressed row storage of P^T for P).
 struct Transpose {
   std::vector<std::int32_t> outer;
-  UninitializedVector<std::int32_t> inner;
-  UninitializedVector<double> value;
+  std::vector<std::int32_t> inner;
+  std::vector<double> value;
 };
 
 //! P^T by rows, by a counting sort of P's entries by column: fine rows in increasing order within
@@ -62,9 +61,9 @@ struct Level {
   std::int32_t n = 0;  //!< unknowns
   //! The sweep layout of A's off-diagonal entries: row i's at [outer[i], outer[i + 1]), first
   //! those whose unknown comes before i in the sweep order (to split[i]), then those after it.
-  UninitializedVector<int> outer, split;
-  UninitializedVector<std::int32_t> inner;
-  UninitializedVector<double> value, diagonal, inv_diagonal;
+  std::vector<int> outer, split;
+  std::vector<std::int32_t> inner;
+  std::vector<double> value, diagonal, inv_diagonal;
   //! The sweep order: rows [0, half) and [half, n) in alternation, k then half + k for k = 0, 1,
   //! ... (forward) and the reverse (backward). Two rows apart in the matrix are two dependency
   //! chains that the processor overlaps, where a sweep in the natural order waits for each row's
@@ -101,7 +100,7 @@ bool build_sweep_layout(Level& l) {
   l.diagonal.resize(static_cast<std::size_t>(n));
   l.inv_diagonal.resize(static_cast<std::size_t>(n));
   // Per row: it meets the other row of its step (k, half + k).
-  UninitializedVector<char> meets(static_cast<std::size_t>(n));
+  std::vector<char> meets(static_cast<std::size_t>(n));
   int* outer = l.outer.data();
   double* diagonal = l.diagonal.data();
   double* inv_diagonal = l.inv_diagonal.data();
@@ -210,7 +209,7 @@ std::vector<std::int32_t> aggregate(const Matrix& a, std::int32_t& n_aggregates)
 //! P = (I - w D^-1 A) P0, w = 2/3, P0 the aggregates' indicator, written row by row: row i holds
 //! agg[i] with 1 and agg[j] with -w a_ij / a_ii for each entry of A's row, those of one aggregate
 //! summed in that order (as a triplet list would sum them).
-Matrix smoothed_prolongation(const Matrix& a, const UninitializedVector<double>& inv_diagonal, const std::vector<std::int32_t>& agg,
+Matrix smoothed_prolongation(const Matrix& a, const std::vector<double>& inv_diagonal, const std::vector<std::int32_t>& agg,
                              std::int32_t n_coarse) {
   constexpr double w = 2.0 / 3.0;
   const Eigen::Index n = a.rows();
@@ -287,8 +286,8 @@ Matrix galerkin_product(const Matrix& a, const Matrix& p, const Transpose& pt) {
   const int* p_inner = p.innerIndexPtr();
   const double* p_value = p.valuePtr();
   const std::vector<std::int32_t>& t_outer = pt.outer;
-  const UninitializedVector<std::int32_t>& t_inner = pt.inner;
-  const UninitializedVector<double>& t_value = pt.value;
+  const std::vector<std::int32_t>& t_inner = pt.inner;
+  const std::vector<double>& t_value = pt.value;
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
   const double* value = a.valuePtr();
@@ -441,29 +440,6 @@ void gauss_seidel_backward(const Level& l, const double* r, double* z, double* p
   for (std::int32_t i = 0; i < a.n; ++i) set_pair(product, i, a.plus(a.outer[i], a.split[i], z, pair_at(product, i)));
 }
 
-//! Scratch memory of this thread's solves, kept for the next solve (up to `kept_scratch` doubles):
-//! on this VM every fresh 4 KiB page costs a fault of about 12 us, more than the arithmetic that
-//! fills it, and glibc returns large freed buffers to the system. \pre solves on one thread do not
-//! nest (a solve runs no TBB algorithm but first_touch's, isolated, so no task is stolen into it).
-UninitializedVector<double>& scratch() {
-  thread_local UninitializedVector<double> memory;
-  return memory;
-}
-constexpr std::size_t kept_scratch = std::size_t{1} << 21;  // 16 MiB
-
-//! Writes each page of fresh memory once, on all cores: the solve runs on one thread, and on this
-//! VM a process's first solve of issue 6's patch spent about 8 ms faulting its 2.8 MB of scratch in
-//! (700 pages) when that thread alone did. Isolated: no outside task, which could start a solve on
-//! this thread's scratch, is taken up meanwhile.
-void first_touch(double* p, std::size_t size) {
-  constexpr std::size_t page = 4096 / sizeof(double), grain = 16 * page;
-  tbb::this_task_arena::isolate([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, size, grain), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t i = r.begin(); i < r.end(); i += page) p[i] = 0.0;
-    });
-  });
-}
-
 }  // namespace
 
 struct MultilevelSolver::Hierarchy {
@@ -597,7 +573,7 @@ struct MultilevelSolver::Hierarchy {
   //! goal in each; b and x hold the columns side by side. Returns each column's iterations. A
   //! column that is done (or breaks down) keeps its x: its lanes of r and the search vectors are
   //! zeroed and its step lengths are 0, so that the other column's passes leave it exactly as it
-  //! is. \pre no solve is running on this thread.
+  //! is.
   //! `residual_norm` is each column's |b - A x| of the x returned.
   std::array<int, 2> solve_both(const double* b, double* x, std::array<double, 2> goal, int max_iterations, bool nested,
                                 std::array<double, 2>& residual_norm) const;
@@ -609,13 +585,7 @@ std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, doub
   const std::size_t n2 = 2 * static_cast<std::size_t>(n);
   // Scratch: x (from a given start; from the nested one the iteration runs in the caller's x), r (s
   // in place), r0, p, v, y (z in place), t, then the cycle's.
-  UninitializedVector<double>& memory = scratch();
-  const std::size_t need = (nested ? 6 : 7) * n2 + cycle_scratch() + (nested ? nested_scratch() : 0);
-  if (memory.size() < need) {
-    UninitializedVector<double>().swap(memory);
-    memory.resize(need);
-    first_touch(memory.data(), need);
-  }
+  std::vector<double> memory((nested ? 6 : 7) * n2 + cycle_scratch() + (nested ? nested_scratch() : 0));
   double* xb = nested ? x : memory.data();
   double* r = nested ? memory.data() : xb + n2;
   double* r0 = r + n2;
@@ -719,7 +689,6 @@ std::array<int, 2> MultilevelSolver::Hierarchy::solve_both(const double* b, doub
   residual(levels.front(), b, x, t);
   const Pair tt = dot(t, t);
   residual_norm = {std::sqrt(tt[0]), std::sqrt(tt[1])};
-  if (memory.size() > kept_scratch) UninitializedVector<double>().swap(memory);
   return iterations;
 }
 

@@ -6,23 +6,16 @@
 //! aggregates' indicator, restriction P^T, Galerkin coarse operators; one forward Gauss-Seidel
 //! sweep before and one backward after the coarse correction, which visits the next level twice
 //! unless that is the coarsest; a sparse LU at the coarsest level).
-//! Multigrid keeps the work per unknown about constant (not measured here beyond one size), where
-//! the fill of a sparse Cholesky factorization of a 2D mesh grows faster: on the issue benchmark's
-//! 141 x 141 grid patch it takes 6 iterations to a residual of 1e-8 (8 with a V-cycle), and the
-//! whole mean-value map with its patch disk 241 M instructions (636 M with the Cholesky-preconditioned
-//! iteration it replaced, 303 M with the first multigrid version; docs/performance.md).
+//! Multigrid keeps the work per unknown about constant, where the fill of a sparse factorization of
+//! a 2D mesh grows faster: on a 141 x 141 grid patch it takes 6 iterations to a residual of 1e-8
+//! (8 with a V-cycle).
 //! The two columns are one solve on the calling thread: every vector holds both side by side, so
 //! that each pass over a matrix serves both with two-wide arithmetic, and the Gauss-Seidel sweeps
 //! take the rows of the level's two halves in alternation (two independent dependency chains; an
-//! ordering of the sweep, not an approximation of it). On issue 6's patch that solves both columns
-//! on one core in about the time one column took alone (docs/performance.md).
+//! ordering of the sweep, not an approximation of it).
 //! Deterministic whatever the thread count: the set-up builds rows in fixed slots and chunks joined
 //! in order, and the solve runs on one thread. The set-up writes P and the coarse operators
-//! straight into compressed storage (no triplet lists or general sparse products); the iteration's
-//! vectors live in per-thread scratch memory kept between solves (up to 16 MiB), since fresh pages
-//! are what a solve of this size mostly pays for on a VM; fresh scratch is first touched on all
-//! cores, and each cycle's residual and the nested start's iterate live in vectors that are dead
-//! meanwhile, so that a process's first solve faults in as little as it can.
+//! straight into compressed storage (no triplet lists or general sparse products).
 
 #include <Eigen/Sparse>
 #include <memory>

@@ -9,7 +9,6 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/SparseLU>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -423,23 +422,14 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   };
   detail::fill_rows_in_place(a, sizes, make_fill);
   // Stores x (clamped to the square) and counts the folds.
-  auto store = [&](const auto& x) {
+  auto store = [&](const MultilevelSolver::Block& x) {
     for (std::size_t i = 0; i < m; ++i)
       uv[nb + i] = Vec2(std::clamp(x(static_cast<Eigen::Index>(i), 0), 0.0, 1.0), std::clamp(x(static_cast<Eigen::Index>(i), 1), 0.0, 1.0));
     return count_flipped_faces(mesh, disk, uv, index);
   };
-  if (rhs.norm() == 0) return store(MultilevelSolver::Block::Zero(static_cast<Eigen::Index>(m), 2));
-  if (default_sparse_backend() != SparseBackend::own) {
-    try {
-      SparseLu lu;
-      lu.compute(SparseLu::Matrix(a));
-      return store(lu.solve(Eigen::MatrixXd(rhs)));
-    } catch (const SolverError& e) {
-      throw SolverError(std::string("mean-value parametrization: ") + e.what());
-    }
-  }
   // Unread by the nested start (the solve writes each column it finishes).
   MultilevelSolver::Block x(static_cast<Eigen::Index>(m), 2);
+  if (rhs.norm() == 0) return store(MultilevelSolver::Block::Zero(static_cast<Eigen::Index>(m), 2));
   // Multigrid-preconditioned BiCGSTAB (linear in the patch size) from the nested-iteration guess to
   // a relative residual of 1e-5: initial parameters, which parameter correction refines only
   // slowly, so that rough errors of the map show in accurate fits even after many corrections. The
@@ -458,11 +448,13 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
     if (solver.solve(rhs, x, 1e-12)) return store(x);
   }
   // Fallback when the iteration does not converge: a direct sparse LU.
-  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-  lu.compute(Eigen::SparseMatrix<double>(solver.matrix()));
-  if (lu.info() != Eigen::Success) throw SolverError("mean-value parametrization: the system could not be factorized");
-  x = Eigen::MatrixX2d(lu.solve(Eigen::MatrixX2d(rhs)));
-  if (lu.info() != Eigen::Success || !x.allFinite()) throw SolverError("mean-value parametrization: solve failed");
+  try {
+    SparseLu lu;
+    lu.compute(SparseLu::Matrix(solver.matrix()));
+    x = lu.solve(Eigen::MatrixX2d(rhs));
+  } catch (const SolverError& e) {
+    throw SolverError(std::string("mean-value parametrization: ") + e.what());
+  }
   return store(x);
 }
 
