@@ -83,8 +83,7 @@ struct Level {
 //! returns false when a diagonal entry is zero, missing or not finite. In parallel over the rows
 //! (each row's entries in A's order, so the layout does not depend on the chunks): the rows' sizes,
 //! their starts, then the rows, each classified without a branch per entry (whether an entry comes
-//! before the row in the sweep order is a coin toss for the branch predictor). On issue 6's map,
-//! all levels: 0.92 ms serial with a branch per entry, 0.54 ms so (two threads, instrumented).
+//! before the row in the sweep order is a coin toss for the branch predictor).
 bool build_sweep_layout(Level& l) {
   const Matrix& a = l.a;
   const auto n = static_cast<std::int32_t>(a.rows());
@@ -299,7 +298,7 @@ Matrix galerkin_product(const Matrix& a, const Matrix& p, const Transpose& pt) {
     std::vector<double> values;
     std::vector<int> row_end;  //!< per row of the chunk, the end of its entries in cols
   };
-  // 64 coarse rows or more per chunk: the second level (182 rows on issue 6's patch) in two.
+  // 64 coarse rows or more per chunk: the second level (182 rows on a 141 x 141 grid) in two.
   const std::int32_t n_chunks = std::clamp<std::int32_t>(n_coarse / 64, 1, 8);
   std::vector<Chunk> chunks(static_cast<std::size_t>(n_chunks));
   auto rows_of = [&](std::int32_t q) { return static_cast<std::int32_t>(static_cast<std::int64_t>(n_coarse) * q / n_chunks); };
@@ -468,8 +467,7 @@ struct MultilevelSolver::Hierarchy {
 
   //! z = W-cycle approximation of A_l^{-1} r (both columns), using `work` (cycle_scratch() doubles
   //! from level l on): the next level is visited twice unless it is the coarsest (solved exactly),
-  //! which on the issue benchmark's patch took BiCGSTAB from 8 to 6 iterations for 5 % fewer
-  //! instructions. With `product`, also A_l z there. `res` is a vector of the level's size whose
+  //! which saves BiCGSTAB more iterations (8 to 6 on a 141 x 141 grid) than it costs. With `product`, also A_l z there. `res` is a vector of the level's size whose
   //! content is dead until the cycle ends, for the residual restricted to the next level: `product`
   //! itself (the backward sweep writes it only after the restriction), or any free one; the next
   //! level's visits take the second visit's right-hand side (not yet computed) and then the first

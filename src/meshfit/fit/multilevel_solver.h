@@ -25,9 +25,9 @@ namespace meshfit {
 
 struct MultilevelOptions {
   int max_iterations = 200;      //!< BiCGSTAB iterations
-  //! Stop coarsening at or below this many unknowns. 100: on issue 6's 141 x 141 grid patch the
-  //! levels are 19,600, 2,209, 182 and 21 unknowns; at 400 the sparse LU of the 182 took 0.6 ms,
-  //! against 0.1 ms for the fourth level and its LU, with the same iteration count.
+  //! Stop coarsening at or below this many unknowns: a 141 x 141 grid patch gets levels of 19,600,
+  //! 2,209, 182 and 21 unknowns, where a sparse LU of the 21 costs less than one of the 182 and the
+  //! iterations stay the same.
   int coarsest_size = 100;
 };
 
@@ -50,11 +50,9 @@ class MultilevelSolver {
     given,   //!< from x as passed
     //! From the nested-iteration (full multigrid) guess, x as passed unread: b restricted to each
     //! level, the coarsest solved exactly, each finer level started from the prolonged solution of
-    //! the one below and corrected by one cycle. On issue 6's benchmark patch it took 9 M
-    //! instructions a column of the 42 M of the column's whole solve (callgrind, when each column
-    //! was a solve of its own), and a solve to
-    //! 1e-5 from it 3 BiCGSTAB iterations, against 4 from a zero start. Its error is
-    //! smooth, and larger than a zero start's at the same residual (parametrize.cpp).
+    //! the one below and corrected by one cycle. On a 141 x 141 grid patch a solve to 1e-5 takes 3
+    //! BiCGSTAB iterations from it, against 4 from a zero start. Its error is smooth, and larger
+    //! than a zero start's at the same residual (parametrize.cpp).
     nested,
   };
 

@@ -291,8 +291,8 @@ void parametrize_coons(const SurfaceMesh& mesh, const FitInput& input, std::size
         for (int h = 0; h < 30 && !accepted; ++h, step *= 0.5) {
           const double un = std::clamp(u + step.x(), 0.0, 1.0), vn = std::clamp(v + step.y(), 0.0, 1.0);
           // A move this small would end the iteration when accepted: stop without trying it (at the
-          // minimum no step decreases the distance, and trying all 30 halvings there was a fifth
-          // of the map's instructions on the issue benchmark's patch).
+          // minimum no step decreases the distance, and trying all 30 halvings there costs more
+          // than the whole search before it).
           if (std::abs(un - u) + std::abs(vn - v) < 1e-13) {
             converged = true;
             break;
@@ -438,9 +438,8 @@ std::size_t parametrize_mean_value(const SurfaceMesh& mesh, const PatchDisk& dis
   // fits are those of the exact map. On the 6-quad sphere
   // (FitPatches.sphere_error_converges_at_about_fourth_order, 14 x 14 control points, 40
   // corrections) the RMS is 9.88e-7 from this map and 9.91e-7 from the exact one; from the nested
-  // start to 1e-4 it is 1.01e-6 and to 1e-3 4.90e-6. On issue 6's benchmark patch it takes 3
-  // iterations where a zero start to 1e-6 took 5, for the same RMS after 5 corrections (6.629e-5
-  // against 6.634e-5; 5.766e-7 against 5.768e-7 without the noise, 20 x 20 control points). On to
+  // start to 1e-4 it is 1.01e-6 and to 1e-3 4.90e-6. On a noisy 141 x 141 grid patch it takes 3
+  // iterations where a zero start to 1e-6 takes 5, for the same RMS after 5 corrections. On to
   // 1e-12 from there if that leaves a face flipped (the tolerance, not the map, would be at fault).
   const MultilevelSolver solver{std::move(a)};
   if (solver.solve(rhs, x, 1e-5, MultilevelSolver::Start::nested)) {

@@ -202,8 +202,7 @@ void accumulate_patch_moments(const UniformBasis& basis, const CubicMoments& tab
   // Up to `group` consecutive points of one cell are added together (their monomials as the
   // columns of mu and mv, the cell's sums += mu mv^T), so that the cell's 97 sums are loaded and
   // stored once per group rather than once per point (consecutive points mostly share a cell: mesh
-  // vertices in order). On issue 6's patch (BM_fit_assembly_solve/141, 8 alternating bursts) 0.43
-  // -> 0.37 ms minimum, 0.52 -> 0.48 median, for 8 % more instructions: the stores bounded the loop.
+  // vertices in order): the stores, not the arithmetic, bound the loop.
   constexpr int group = 4;
   Eigen::Matrix<double, k2, group> mu, mv;
   Eigen::Matrix<double, pp, group> w;
@@ -263,9 +262,7 @@ LocalAssembly::~LocalAssembly() = default;
 void LocalAssembly::add_patch_points(const FitPoints& points, std::size_t begin, std::size_t end, double* a, Vec3* r) const {
   // Cubic points are summed by moments when a chunk has at least 16 points per knot cell on average:
   // each touched cell's moments cost about 1,600 multiply-adds to turn into products, which fewer
-  // points do not repay (callgrind, the assembly of `meshfit fit bunny00.off`, 342 patches of about
-  // 220 points on 25 cells: 2.13 G instructions by moments alone, 1.65 G with this rule, 1.65 G by
-  // products alone; chunks of 2,048 points on 49 cells take the moments).
+  // points do not repay.
   constexpr std::size_t moment_points_per_cell = 16;
   const int n = basis_.n(), p = basis_.degree();
   const auto cells = static_cast<std::size_t>((n - p) * (n - p));

@@ -93,8 +93,8 @@ class PatchFitter {
   double solve_seconds() const { return solve_seconds_; }
 
  private:
-  //! Points per chunk of a patch's assembly (2048: issue 6's 20,164 points make 10 chunks, which
-  //! two threads share evenly; with 4096 one thread summed 3 of the 5).
+  //! Points per chunk of a patch's assembly: small enough that a large patch (20,000 points) makes
+  //! enough chunks for the threads to share evenly.
   static constexpr std::size_t chunk_points = 2048;
   //! Entries per local row: (k, l) with k - i in 0..degree and l - j in -degree..degree (only l >= j
   //! when k == i), at (k - i) * band + (l - j + degree).

@@ -280,8 +280,7 @@ bool SupernodalCholesky::factorize(const Matrix& a) {
     if (dest_[k] != npos) values_[dest_[k]] = a.valuePtr()[k];
   const std::size_t n_snodes = supernodes();
   // Small factors in column order on this thread: a task per supernode costs more than it saves
-  // there (the parallel path for every size: issue 6's fit's 6 solves 0.167-0.180 -> 0.176-0.198 ms,
-  // BM_fit_network/m:300/k:10 15.1-15.9 -> 15.8-17.4 ms, 3 runs each in turn).
+  // there.
   constexpr std::size_t parallel_from = std::size_t{1} << 16;  // factor entries
   if (values_.size() < parallel_from) {
     std::vector<int> position(n(), 0);
