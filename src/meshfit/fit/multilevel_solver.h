@@ -6,23 +6,16 @@
 //! aggregates' indicator, restriction P^T, Galerkin coarse operators; one forward Gauss-Seidel
 //! sweep before and one backward after the coarse correction, which visits the next level twice
 //! unless that is the coarsest; a sparse LU at the coarsest level).
-//! Multigrid keeps the work per unknown about constant (not measured here beyond one size), where
-//! the fill of a sparse Cholesky factorization of a 2D mesh grows faster: on the issue benchmark's
-//! 141 x 141 grid patch it takes 6 iterations to a residual of 1e-8 (8 with a V-cycle), and the
-//! whole mean-value map with its patch disk 241 M instructions (636 M with the Cholesky-preconditioned
-//! iteration it replaced, 303 M with the first multigrid version; docs/performance.md).
+//! Multigrid keeps the work per unknown about constant, where the fill of a sparse factorization of
+//! a 2D mesh grows faster: on a 141 x 141 grid patch it takes 6 iterations to a residual of 1e-8
+//! (8 with a V-cycle).
 //! The two columns are one solve on the calling thread: every vector holds both side by side, so
 //! that each pass over a matrix serves both with two-wide arithmetic, and the Gauss-Seidel sweeps
 //! take the rows of the level's two halves in alternation (two independent dependency chains; an
-//! ordering of the sweep, not an approximation of it). On issue 6's patch that solves both columns
-//! on one core in about the time one column took alone (docs/performance.md).
+//! ordering of the sweep, not an approximation of it).
 //! Deterministic whatever the thread count: the set-up builds rows in fixed slots and chunks joined
 //! in order, and the solve runs on one thread. The set-up writes P and the coarse operators
-//! straight into compressed storage (no triplet lists or general sparse products); the iteration's
-//! vectors live in per-thread scratch memory kept between solves (up to 16 MiB), since fresh pages
-//! are what a solve of this size mostly pays for on a VM; fresh scratch is first touched on all
-//! cores, and each cycle's residual and the nested start's iterate live in vectors that are dead
-//! meanwhile, so that a process's first solve faults in as little as it can.
+//! straight into compressed storage (no triplet lists or general sparse products).
 
 #include <Eigen/Sparse>
 #include <memory>
@@ -32,9 +25,9 @@ namespace meshfit {
 
 struct MultilevelOptions {
   int max_iterations = 200;      //!< BiCGSTAB iterations
-  //! Stop coarsening at or below this many unknowns. 100: on issue 6's 141 x 141 grid patch the
-  //! levels are 19,600, 2,209, 182 and 21 unknowns; at 400 the sparse LU of the 182 took 0.6 ms,
-  //! against 0.1 ms for the fourth level and its LU, with the same iteration count.
+  //! Stop coarsening at or below this many unknowns: a 141 x 141 grid patch gets levels of 19,600,
+  //! 2,209, 182 and 21 unknowns, where a sparse LU of the 21 costs less than one of the 182 and the
+  //! iterations stay the same.
   int coarsest_size = 100;
 };
 
@@ -57,11 +50,9 @@ class MultilevelSolver {
     given,   //!< from x as passed
     //! From the nested-iteration (full multigrid) guess, x as passed unread: b restricted to each
     //! level, the coarsest solved exactly, each finer level started from the prolonged solution of
-    //! the one below and corrected by one cycle. On issue 6's benchmark patch it took 9 M
-    //! instructions a column of the 42 M of the column's whole solve (callgrind, when each column
-    //! was a solve of its own), and a solve to
-    //! 1e-5 from it 3 BiCGSTAB iterations, against 4 from a zero start. Its error is
-    //! smooth, and larger than a zero start's at the same residual (parametrize.cpp).
+    //! the one below and corrected by one cycle. On a 141 x 141 grid patch a solve to 1e-5 takes 3
+    //! BiCGSTAB iterations from it, against 4 from a zero start. Its error is smooth, and larger
+    //! than a zero start's at the same residual (parametrize.cpp).
     nested,
   };
 
