@@ -3,9 +3,15 @@
 // segmentation runs again), checks through the API that the layout changed, removes the corner by
 // clicking it, tries to remove a corner the segmentation placed (refused: the page shows the
 // server's reason), undoes, downloads the layout; merges two triangle patches by clicking them,
-// drags a corner, fits, shows the fitted surfaces and their statistics on hover, downloads the
-// STEP file and checks it with the export tests' read-back (view_cad_check), takes a screenshot
-// and checks it is not blank, and stops the server with SIGTERM. Every wait polls a condition.
+// drags a corner, splits a patch and re-routes a curve by clicking (each on a target the server is
+// first seen to accept through the API, and then required to apply), fits, shows the fitted
+// surfaces and their statistics on hover, downloads the STEP file and checks it with the export
+// tests' read-back (view_cad_check), takes a screenshot and checks it is not blank, and stops the
+// server with SIGTERM. Every wait polls a condition.
+//
+// Click targets are computed here, from the camera's field of view and pose read from the page
+// and a ray cast against the layout's cut mesh; the page's screenPosition and pick must agree
+// with them at every target clicked.
 //
 // node view_browser_test.mjs --meshfit EXE --cad-check EXE --web WEB_DIR --mesh MESH --screenshot OUT.png [--chromium PATH]
 
@@ -92,6 +98,166 @@ try {
   const box = await page.locator('#canvas').boundingBox();
   const center = [box.x + box.width / 2, box.y + box.height / 2];
   const waitRevision = (r) => page.waitForSelector(`body[data-state="ready"][data-revision="${r}"]`, { timeout: 45000 });
+  // Changes finish (applied or refused) one by one; the page counts them.
+  const changes = async () => Number(await page.evaluate(() => document.body.dataset.changes));
+  const waitChanges = (n) => page.waitForSelector(`body[data-state="ready"][data-changes="${n}"]`, { timeout: 60000 });
+  const layout = async () => JSON.parse((await api('/api/layout')).text);
+  const lastMessage = () => page.locator('#message').textContent();
+  const status = () => page.evaluate(() => document.body.dataset.status);
+
+  // Where a 3D point is on the canvas and what a click there hits, computed here from the page's
+  // camera (its pose and field of view as numbers) and the layout's cut mesh: clicks aim at these
+  // targets, and the page's own screenPosition and pick are checked against them, never trusted.
+  const V = {
+    sub: (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]],
+    dot: (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2],
+    cross: (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]],
+    dist: (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]),
+    mix: (ps, ws) => [0, 1, 2].map((k) => ps.reduce((s, p, i) => s + ws[i] * p[k], 0)),
+  };
+  const decode = (b64, Type) => {
+    const b = Buffer.from(b64, 'base64');
+    return new Type(b.buffer.slice(b.byteOffset, b.byteOffset + b.length));
+  };
+  // The nearest point of a polyline to p: { point, d }.
+  const nearestOnPolyline = (p, pts) => {
+    let best = { point: pts[0], d: V.dist(p, pts[0]) };
+    for (let i = 0; i + 1 < pts.length; ++i) {
+      const ab = V.sub(pts[i + 1], pts[i]), len2 = V.dot(ab, ab);
+      const t = len2 > 0 ? Math.min(1, Math.max(0, V.dot(V.sub(p, pts[i]), ab) / len2)) : 0;
+      const q = V.mix([pts[i], ab], [1, t]);
+      const d = V.dist(p, q);
+      if (d < best.d) best = { point: q, d };
+    }
+    return best;
+  };
+  const geometry = async () => {
+    const lay = await layout();
+    const cam = await page.evaluate(() => {
+      const v = window.meshfit.view, c = v.camera, r = v.canvas.getBoundingClientRect();
+      return { type: c.type, fov: c.fov, zoom: c.zoom, near: c.near, far: c.far, view: c.view, filmOffset: c.filmOffset,
+               world: Array.from(c.matrixWorld.elements), projection: Array.from(c.projectionMatrix.elements), width: r.width, height: r.height };
+    });
+    const W = cam.width, H = cam.height;
+    // The lens: a symmetric perspective frustum from the vertical field of view and the canvas's
+    // own aspect ratio; the page's projection matrix must be that one.
+    const sy = 1 / Math.tan((cam.fov * Math.PI) / 360), sx = sy / (W / H);
+    const lens = [sx, 0, 0, 0, 0, sy, 0, 0, 0, 0, -(cam.far + cam.near) / (cam.far - cam.near), -1, 0, 0, (-2 * cam.far * cam.near) / (cam.far - cam.near), 0];
+    const lensOff = Math.max(...lens.map((e, i) => Math.abs(e - cam.projection[i]) / Math.max(1, Math.abs(e))));
+    check(cam.type === 'PerspectiveCamera' && cam.zoom === 1 && cam.view === null && cam.filmOffset === 0 && lensOff < 1e-6,
+      `the page's projection is the perspective of its ${cam.fov}° field of view on the ${W}×${H} canvas (off by ${lensOff.toExponential(1)})`);
+    // The pose: the camera's axes and position in the world (a rotation and a translation).
+    const m = cam.world;
+    const axes = [[m[0], m[1], m[2]], [m[4], m[5], m[6]], [m[8], m[9], m[10]]], eye = [m[12], m[13], m[14]];
+    const poseOff = Math.max(...[0, 1, 2].flatMap((i) => [0, 1, 2].map((j) => Math.abs(V.dot(axes[i], axes[j]) - (i === j ? 1 : 0)))));
+    check(poseOff < 1e-6 && m[3] === 0 && m[7] === 0 && m[11] === 0 && m[15] === 1, `the camera's pose is a rotation and a translation (off by ${poseOff.toExponential(1)})`);
+
+    const pos = decode(lay.cut.positions, Float32Array), tri = decode(lay.cut.triangles, Uint32Array);
+    const facePatch = decode(lay.cut.face_patch, Int32Array);
+    const nFaces = tri.length / 3;
+    const vertex = (i) => [pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]];
+    const corners3 = (f) => [vertex(tri[3 * f]), vertex(tri[3 * f + 1]), vertex(tri[3 * f + 2])];
+    let lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+    for (let i = 0; i < pos.length; ++i) lo[i % 3] = Math.min(lo[i % 3], pos[i]), hi[i % 3] = Math.max(hi[i % 3], pos[i]);
+    const diagonal = V.dist(lo, hi);
+    // The corners are drawn as spheres of 0.8 % of the diagonal (user corners 35 % larger), and
+    // a click on one picks it.
+    const r = 0.008 * diagonal;
+    const spheres = [...lay.corners.map((c) => ({ center: c.position, radius: r, corner: c.id })),
+                     ...lay.user_corners.map((u) => ({ center: u.at, radius: 1.35 * r, user: u.index }))];
+    const curves = new Map(lay.curves.map((c) => {
+      const p = decode(c.points, Float32Array);
+      const pts = [];
+      for (let i = 0; i + 2 < p.length; i += 3) pts.push([p[i], p[i + 1], p[i + 2]]);
+      return [c.id, { ...c, pts }];
+    }));
+    const key = (p) => `${p[0]},${p[1]},${p[2]}`;
+    const atPosition = new Map();   // the cut's vertices at a position (a curve's vertices are there once per side)
+    for (let i = 0; i < pos.length / 3; ++i) {
+      const k = key(vertex(i));
+      if (!atPosition.has(k)) atPosition.set(k, []);
+      atPosition.get(k).push(i);
+    }
+    const facesOf = Array.from({ length: pos.length / 3 }, () => []);
+    for (let f = 0; f < nFaces; ++f) for (let k = 0; k < 3; ++k) facesOf[tri[3 * f + k]].push(f);
+
+    const project = (p) => {
+      const d = V.sub(p, eye);
+      const x = V.dot(axes[0], d), y = V.dot(axes[1], d), w = -V.dot(axes[2], d);
+      return [((sx * x) / w + 1) / 2 * W, ((1 - (sy * y) / w) / 2) * H, w];
+    };
+    // The world length of one pixel at p's depth.
+    const pixel = (p) => (2 * project(p)[2]) / (sy * H);
+    // The ray through canvas point (x, y): eye + t·dir, t the depth along the view axis.
+    const rayAt = (x, y) => {
+      const c = [(2 * x / W - 1) / sx, (1 - 2 * y / H) / sy, -1];
+      return [0, 1, 2].map((k) => axes[0][k] * c[0] + axes[1][k] * c[1] + axes[2][k] * c[2]);
+    };
+    // The first thing a click at (x, y) hits: a corner's sphere (unless surfaceOnly) or a face of the cut.
+    const hitAt = (x, y, surfaceOnly = false) => {
+      const dir = rayAt(x, y);
+      let best = null;
+      for (let f = 0; f < nFaces; ++f) {   // Möller–Trumbore
+        const [a, b, c] = corners3(f);
+        const e1 = V.sub(b, a), e2 = V.sub(c, a), pv = V.cross(dir, e2), det = V.dot(e1, pv);
+        if (Math.abs(det) < 1e-20) continue;
+        const tv = V.sub(eye, a), u = V.dot(tv, pv) / det;
+        if (u < 0 || u > 1) continue;
+        const qv = V.cross(tv, e1), w = V.dot(dir, qv) / det;
+        if (w < 0 || u + w > 1) continue;
+        const t = V.dot(e2, qv) / det;
+        if (t > 0 && (!best || t < best.t)) best = { t, kind: 'surface', face: f, patch: facePatch[f] };
+      }
+      if (!surfaceOnly)
+        for (const s of spheres) {
+          const oc = V.sub(eye, s.center), a = V.dot(dir, dir), b = V.dot(oc, dir), c = V.dot(oc, oc) - s.radius ** 2;
+          const disc = b * b - a * c;
+          if (disc < 0) continue;
+          const t = (-b - Math.sqrt(disc)) / a;
+          if (t > 0 && (!best || t < best.t)) best = { t, kind: s.corner !== undefined ? 'corner' : 'user_corner', id: s.corner ?? s.user };
+        }
+      if (best) best.point = V.mix([eye, dir], [1, best.t]);
+      return best;
+    };
+    // Where a click hits face f at its point p, also a pixel and a half around it (so that rounding
+    // the pointer's position cannot change what is hit), on a face not seen edge-on; or null.
+    const surfaceTarget = (p, f) => {
+      const [x, y] = project(p);
+      if (x < 5 || y < 5 || x > W - 5 || y > H - 5) return null;
+      const [a, b, c] = corners3(f), n = V.cross(V.sub(b, a), V.sub(c, a)), dir = rayAt(x, y);
+      if (Math.abs(V.dot(n, dir)) < 0.3 * Math.hypot(...n) * Math.hypot(...dir)) return null;
+      const h = hitAt(x, y);
+      if (h?.face !== f || V.dist(h.point, p) > 1e-4 * diagonal) return null;
+      for (const [dx, dy] of [[1.5, 0], [-1.5, 0], [0, 1.5], [0, -1.5]]) if (hitAt(x + dx, y + dy)?.face !== f) return null;
+      return [x, y];
+    };
+    // Where a click picks corner `id` (at its centre and a pixel around it), or null.
+    const cornerTarget = (c) => {
+      const [x, y] = project(c.position);
+      if (x < 5 || y < 5 || x > W - 5 || y > H - 5) return null;
+      for (const [dx, dy] of [[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1]]) {
+        const h = hitAt(x + dx, y + dy);
+        if (h?.kind !== 'corner' || h.id !== c.id) return null;
+      }
+      return [x, y];
+    };
+    // Checks the page at a target: its screenPosition of p and what its pick finds at (x, y).
+    const onPage = async (what, p, [x, y], expect) => {
+      const got = await page.evaluate(([p, x, y]) => {
+        const v = window.meshfit.view;
+        const h = v.pick(x, y);
+        return { at: v.screenPosition(p), hit: h && { kind: h.kind, id: h.id, patch: h.patch?.id, point: h.point } };
+      }, [p, x, y]);
+      const off = Math.hypot(got.at[0] - x, got.at[1] - y);
+      const h = got.hit;
+      const same = h?.kind === expect.kind && (expect.kind === 'surface'
+        ? h.patch === expect.patch && V.dist(h.point, p) <= 0.1 * pixel(p) : h.id === expect.id);
+      const picked = h && { ...h, point: undefined, ...(h.point && { off: V.dist(h.point, p) }) };
+      check(off < 0.25 && same, `${what} at (${x.toFixed(1)}, ${y.toFixed(1)}): the page's screenPosition is ${off.toFixed(3)} px from it, ` +
+        `its pick there finds ${JSON.stringify(picked)} (expected ${JSON.stringify(expect)}${expect.kind === 'surface' ? `, within ${(0.1 * pixel(p)).toExponential(1)}` : ''})`);
+    };
+    return { lay, diagonal, project, pixel, hitAt, surfaceTarget, cornerTarget, onPage, curves, facePatch, nFaces, corners3, vertex, tri, atPosition, facesOf, key };
+  };
 
   // Given the page, when the mesh is clicked in the middle of the view, then a user corner is added.
   // The first frames may still be settling the camera after "ready": poll the pick for a while.
@@ -102,6 +268,8 @@ try {
     hitAtCenter = await pickCenter();
   }
   check(hitAtCenter === 'surface', `the middle of the view shows the surface (got ${hitAtCenter})`);
+  let g = await geometry();
+  check(g.hitAt(box.width / 2, box.height / 2)?.kind === 'surface', 'and so does the independent projection');
   await page.mouse.click(...center);
   await waitRevision(s0.revision + 1);
   const s1 = await session();
@@ -118,18 +286,18 @@ try {
   check(s2.user_corners === 0 && s2.edits === 2, 'clicking the user corner removes it');
 
   // A corner the segmentation placed cannot be removed: the page shows why, nothing changes.
-  const auto = await page.evaluate(() => {
-    const v = window.meshfit.view;
-    for (const c of v.layout.corners) {
-      if (c.user) continue;
-      const [x, y] = v.screenPosition(c.position);
-      const hit = v.pick(x, y);
-      if (hit?.kind === 'corner' && hit.id === c.id) return [x, y];
+  g = await geometry();
+  let auto = null;
+  for (const c of g.lay.corners) {
+    const at = c.user ? null : g.cornerTarget(c);
+    if (at) {
+      auto = { c, at };
+      break;
     }
-    return null;
-  });
+  }
   check(auto !== null, 'a corner placed by the segmentation is visible');
-  await page.mouse.click(box.x + auto[0], box.y + auto[1]);
+  await g.onPage(`corner ${auto.c.id}`, auto.c.position, auto.at, { kind: 'corner', id: auto.c.id });
+  await page.mouse.click(box.x + auto.at[0], box.y + auto.at[1]);
   await page.waitForSelector('#message.error', { timeout: 45000 });
   const message = await page.locator('#message').textContent();
   check(/placed by the segmentation/.test(message), `a refused edit shows the server's reason: "${message}"`);
@@ -148,27 +316,16 @@ try {
   const downloaded = JSON.parse(readFileSync(await download.path(), 'utf8'));
   check(downloaded.format === 'meshfit-layout/1' && downloaded.patches.length > 0, 'the layout downloads as meshfit-layout/1');
 
-  // Changes finish (applied or refused) one by one; the page counts them.
-  const changes = async () => Number(await page.evaluate(() => document.body.dataset.changes));
-  const waitChanges = (n) => page.waitForSelector(`body[data-state="ready"][data-changes="${n}"]`, { timeout: 60000 });
-  const layout = async () => JSON.parse((await api('/api/layout')).text);
-  const lastMessage = () => page.locator('#message').textContent();
-
-  // Where on the canvas a pick finds this patch's surface (the centroid of one of its faces), or null.
-  const patchOnScreen = (id) => page.evaluate((id) => {
-    const v = window.meshfit.view;
-    const pos = v.objects.patches.geometry.attributes.position.array;
-    const rect = v.canvas.getBoundingClientRect();
-    for (let f = 0; f < v.facePatch.length; f += 7) {
-      if (v.facePatch[f] !== id) continue;
-      const c = [0, 1, 2].map((k) => (pos[9 * f + k] + pos[9 * f + 3 + k] + pos[9 * f + 6 + k]) / 3);
-      const [x, y] = v.screenPosition(c);
-      if (x < 5 || y < 5 || x > rect.width - 5 || y > rect.height - 5) continue;
-      const hit = v.pick(x, y);
-      if (hit?.kind === 'surface' && hit.patch?.id === id) return [x, y];
+  // Where a click hits this patch (the centroid of one of its faces) in geometry g, or null.
+  const patchOnScreen = (g, id) => {
+    for (let f = 0; f < g.nFaces; f += 7) {
+      if (g.facePatch[f] !== id) continue;
+      const point = V.mix(g.corners3(f), [1 / 3, 1 / 3, 1 / 3]);
+      const at = g.surfaceTarget(point, f);
+      if (at) return { point, at };
     }
     return null;
-  }, id);
+  };
 
   // Merge: with the merge tool, click two neighbouring triangle patches. The library may refuse a
   // pair (a quad that would be invalid): then the page says why, and the next pair is tried.
@@ -182,9 +339,13 @@ try {
   check(pairs.length > 0, `the segmentation has neighbouring triangle patches (${pairs.length} pairs)`);
   let merged = null;
   const refusedMerges = [];
+  g = await geometry();
   for (const [a, b] of pairs) {
-    const pa = await patchOnScreen(a), pb = await patchOnScreen(b);
-    if (!pa || !pb) continue;
+    const ta = patchOnScreen(g, a), tb = patchOnScreen(g, b);
+    if (!ta || !tb) continue;
+    await g.onPage(`patch ${a}`, ta.point, ta.at, { kind: 'surface', patch: a });
+    await g.onPage(`patch ${b}`, tb.point, tb.at, { kind: 'surface', patch: b });
+    const [pa, pb] = [ta.at, tb.at];
     const before = await session();
     const n = await changes();
     await page.mouse.click(box.x + pa[0], box.y + pa[1]);
@@ -207,25 +368,21 @@ try {
   // Drag a corner: press on a corner placed by the segmentation, move over the surface, release.
   // A move the library refuses (a curve it cannot route) shows why; another corner or direction is tried.
   await page.click('#tool-move');
-  const candidates = await page.evaluate(() => {
-    const v = window.meshfit.view;
-    const rect = v.canvas.getBoundingClientRect();
-    const out = [];
-    for (const c of v.layout.corners) {
-      const [x, y] = v.screenPosition(c.position);
-      const hit = v.pick(x, y);
-      if (hit?.kind !== 'corner' || hit.id !== c.id) continue;
-      for (const [dx, dy] of [[18, 0], [0, 18], [-18, 0], [0, -18]]) {
-        const t = v.pick(x + dx, y + dy, true);
-        if (t?.kind === 'surface' && x + dx > 0 && y + dy > 0 && x + dx < rect.width && y + dy < rect.height) out.push({ id: c.id, vertex: c.vertex, from: [x, y], to: [x + dx, y + dy] });
-      }
+  g = await geometry();
+  const candidates = [];
+  for (const c of g.lay.corners) {
+    const from = g.cornerTarget(c);
+    if (!from) continue;
+    for (const [dx, dy] of [[18, 0], [0, 18], [-18, 0], [0, -18]]) {
+      const to = [from[0] + dx, from[1] + dy];
+      if (to[0] > 5 && to[1] > 5 && to[0] < box.width - 5 && to[1] < box.height - 5 && g.hitAt(...to, true)?.kind === 'surface') candidates.push({ id: c.id, vertex: c.vertex, position: c.position, from, to });
     }
-    return out;
-  });
+  }
   check(candidates.length > 0, `corners to drag are visible (${candidates.length} tries possible)`);
   let dragged = null;
   const refusedMoves = [];
   for (const c of candidates.slice(0, 12)) {
+    await g.onPage(`corner ${c.id}`, c.position, c.from, { kind: 'corner', id: c.id });
     const before = await session();
     const n = await changes();
     await page.mouse.move(box.x + c.from[0], box.y + c.from[1]);
@@ -247,52 +404,213 @@ try {
   const ops = script.edits.map((e) => e.op);
   check(ops.includes('merge') && ops[ops.length - 1] === 'move_corner', `the edit script records the merge and the move (${ops.join(', ')})`);
 
-  // Split and reroute through the page: the two picks of each tool make an operation the server
-  // reads (applied, or refused by the library with its reason, never malformed); undone if applied.
-  const status = () => page.evaluate(() => document.body.dataset.status);
-  for (const [tool, what] of [['split', 'split a patch between two boundary points'], ['reroute', 're-route a curve through a point']]) {
-    await page.click(`#tool-${tool}`);
-    const l = await layout();
-    let spots = null;
-    for (const p of l.patches) {
-      const at = await page.evaluate((id) => {
-        // Two faces of the patch far apart on the screen.
-        const v = window.meshfit.view;
-        const pos = v.objects.patches.geometry.attributes.position.array;
-        const found = [];
-        for (let f = 0; f < v.facePatch.length; f += 5) {
-          if (v.facePatch[f] !== id) continue;
-          const c = [0, 1, 2].map((k) => (pos[9 * f + k] + pos[9 * f + 3 + k] + pos[9 * f + 6 + k]) / 3);
-          const [x, y] = v.screenPosition(c);
-          const hit = v.pick(x, y);
-          if (hit?.kind === 'surface' && hit.patch?.id === id) found.push([x, y]);
-        }
-        if (found.length < 2) return null;
-        let best = [found[0], found[1]], far = 0;
-        for (const a of found) for (const b of found) {
-          const d = Math.hypot(a[0] - b[0], a[1] - b[1]);
-          if (d > far) far = d, best = [a, b];
-        }
-        return far > 40 ? best : null;
-      }, p.id);
-      if (at) { spots = at; break; }
+  // Split and re-route, each on a target the server accepts: the operation the two clicks will
+  // make is tried through the API first (and undone), then made by clicking, and must be applied
+  // with the same result.
+  const post = async (path, body = {}) => {
+    const r = await fetch(new URL(path, url), { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
+    return { status: r.status, text: await r.text() };
+  };
+  const layoutText = async () => (await api('/api/layout.json')).text;
+  const errorOf = (r) => { try { return JSON.parse(r.text).error; } catch { return r.text; } };
+  // Tries `op` through the API: null when refused (its reason in `refused`), else the layout it
+  // gives, after checking that it is undone.
+  const tryOp = async (op, beforeText, refused) => {
+    const r = await post('/api/edit', op);
+    if (r.status !== 200) {
+      refused.push(`HTTP ${r.status}: ${errorOf(r)}`);
+      return null;
     }
-    check(spots !== null, `a patch is big enough on the screen to ${what}`);
-    const before = await session();
-    n = await changes();
-    await page.mouse.click(box.x + spots[0][0], box.y + spots[0][1]);
-    await page.mouse.click(box.x + spots[1][0], box.y + spots[1][1]);
-    await waitChanges(n + 1);
-    const st = await status();
-    check(st === '200' || st === '422', `the page's ${tool} is an operation the server reads (HTTP ${st}: "${await lastMessage()}")`);
-    const after = await session();
-    check(after.revision === before.revision + (st === '200' ? 1 : 0), `${tool}: applied or refused, nothing in between`);
-    if (st === '200') {
-      n = await changes();
-      await page.click('#command-undo');
-      await waitChanges(n + 1);
-    }
+    const result = { layout: await layout(), text: await layoutText() };
+    check((await post('/api/undo')).status === 200 && (await layoutText()) === beforeText, `${op.op} tried through the API is undone`);
+    return result;
+  };
+  const lastEdit = async () => JSON.parse((await api('/api/edits.json')).text).edits.at(-1);
+  // Points of the cut mesh near the middle of curve c, each inside a face of one of `patches`
+  // (half way between a point of the curve and the face's other corners): { point, face, at }.
+  function* nearCurve(g, c, patches) {
+    const pts = g.curves.get(c).pts, mid = Math.floor(pts.length / 2);
+    for (let k = 0; k <= pts.length / 4; ++k)
+      for (const i of k ? [mid - k, mid + k] : [mid]) {
+        if (i < 1 || i > pts.length - 2) continue;
+        for (const v of g.atPosition.get(g.key(pts[i])) ?? [])
+          for (const f of g.facesOf[v]) {
+            if (!patches.includes(g.facePatch[f])) continue;
+            const others = [0, 1, 2].map((j) => g.tri[3 * f + j]).filter((u) => u !== v).map(g.vertex);
+            const point = V.mix([g.vertex(v), ...others], [0.5, 0.25, 0.25]);
+            const at = g.surfaceTarget(point, f);
+            if (at) yield { point, face: f, at };
+          }
+      }
   }
+  // The nearest of the given curves to p: [{ curve, point, d }, the second nearest].
+  const nearestCurves = (g, p, ids) => ids.map((id) => ({ curve: id, ...nearestOnPolyline(p, g.curves.get(id).pts) })).sort((a, b) => a.d - b.d);
+
+  // A split point for side `curve` of patch p: a click the page's split tool takes to a point of
+  // that side, closer to one point of the side's path than to any other by two pixels (the
+  // server snaps it to that point; a pixel of rounding cannot change which).
+  const splitEnd = (g, p, curve) => {
+    const sides = p.sides.map((s) => s.curve);
+    for (const t of nearCurve(g, curve, [p.id])) {
+      const [near] = nearestCurves(g, t.point, sides);
+      if (near.curve !== curve) continue;
+      const ds = g.curves.get(curve).pts.map((q) => V.dist(q, near.point)).sort((a, b) => a - b);
+      if (ds[1] - ds[0] >= 2 * g.pixel(t.point)) return { ...t, on: near.point };
+    }
+    return null;
+  };
+  await page.click('#tool-split');
+  g = await geometry();
+  const beforeSplit = g.lay, beforeSplitText = await layoutText();
+  let split = null, splitTries = 0;
+  const refusedSplits = [];
+  for (const p of [...beforeSplit.patches].sort((a, b) => b.area - a.area)) {
+    if (splitTries >= 24) break;
+    const ends = p.sides.map((s) => splitEnd(g, p, s.curve));
+    const pairs = [];
+    for (let i = 0; i < ends.length; ++i) for (let j = i + 1; j < ends.length; ++j) if (ends[i] && ends[j]) pairs.push([i, j]);
+    pairs.sort((a, b) => (b[1] - b[0] === 2) - (a[1] - a[0] === 2));   // a quad's opposite sides first
+    for (const [i, j] of pairs) {
+      if (splitTries++ >= 24) break;
+      const op = { op: 'split', patch: p.id, from: ends[i].on, to: ends[j].on };
+      const result = await tryOp(op, beforeSplitText, refusedSplits);
+      if (result) {
+        split = { p, op, from: ends[i], to: ends[j], result };
+        break;
+      }
+    }
+    if (split) break;
+  }
+  check(split !== null, `a patch on the screen splits between two of its sides (tried ${splitTries} through the API; refused: ${refusedSplits.slice(0, 3).join(' | ')})`);
+  // What a split does: one patch more, and two new corners, each at the point of the side's path
+  // nearest to where the operation asked for it.
+  const splitDid = (l, op) => {
+    const sides = split.p.sides.map((s) => s.curve);
+    const fresh = l.corners.filter((c) => !beforeSplit.corners.some((b) => b.id === c.id));
+    const off = [op.from, op.to].map((x) => {
+      const side = g.curves.get(nearestCurves(g, x, sides)[0].curve).pts;
+      const at = side.reduce((a, b) => (V.dist(b, x) < V.dist(a, x) ? b : a));
+      return Math.min(...fresh.map((c) => V.dist(c.position, at)));
+    });
+    return { ok: l.patches.length === beforeSplit.patches.length + 1 && fresh.length === 2 && Math.max(...off) <= 1e-6 * g.diagonal,
+             text: `${beforeSplit.patches.length} -> ${l.patches.length} patches, ${fresh.length} new corners, ` +
+                   `${off.map((d) => d.toExponential(1)).join(' and ')} from the sides' points nearest to the two points` };
+  };
+  const splitApi = splitDid(split.result.layout, split.op);
+  check(splitApi.ok, `split through the API: ${splitApi.text}`);
+  await g.onPage('the first split point', split.from.point, split.from.at, { kind: 'surface', patch: split.p.id });
+  await g.onPage('the second split point', split.to.point, split.to.at, { kind: 'surface', patch: split.p.id });
+  n = await changes();
+  await page.mouse.click(box.x + split.from.at[0], box.y + split.from.at[1]);
+  await page.mouse.click(box.x + split.to.at[0], box.y + split.to.at[1]);
+  await waitChanges(n + 1);
+  check((await status()) === '200', `clicking two sides of patch ${split.p.id} with the split tool splits it (HTTP ${await status()}: "${await lastMessage()}")`);
+  const splitEdit = await lastEdit();
+  const splitPage = splitDid(await layout(), splitEdit);
+  check(splitEdit.op === 'split' && splitEdit.patch === split.p.id && splitPage.ok, `the page's split: ${JSON.stringify(splitEdit)}: ${splitPage.text}`);
+  check((await layoutText()) === split.result.text, 'the page made the split tried through the API (the same layout)');
+  n = await changes();
+  await page.click('#command-undo');
+  await waitChanges(n + 1);
+  check((await layoutText()) === beforeSplitText, 'undo takes the split back');
+
+  // Re-route: select an interior curve by clicking near its middle, then click a point in the
+  // middle of one of its patches, off the curve; the curve then passes through the mesh vertex
+  // there (the server snaps the point to the nearest vertex: the point is next to one).
+  await page.click('#tool-reroute');
+  g = await geometry();
+  const beforeReroute = g.lay, beforeRerouteText = await layoutText();
+  const allCurves = beforeReroute.curves.map((c) => c.id);
+  const patchById = new Map(beforeReroute.patches.map((p) => [p.id, p]));
+  // A click the reroute tool takes for curve c: c is the nearest curve by two pixels.
+  const curvePick = (c) => {
+    for (const t of nearCurve(g, c.id, [c.left, c.right])) {
+      const [a, b] = nearestCurves(g, t.point, allCurves);
+      if (a.curve === c.id && b.d - a.d >= 2 * g.pixel(t.point)) return t;
+    }
+    return null;
+  };
+  // Up to `count` clicks in the middle of patch q (next to its vertices farthest from its sides),
+  // each at least 2 % of the diagonal from curve c: { point, vertex, off, face, at }.
+  const middleOf = (q, c, count) => {
+    const sides = patchById.get(q).sides.map((s) => s.curve);
+    const seen = new Set(), far = [];
+    for (let f = 0; f < g.nFaces; ++f) {
+      if (g.facePatch[f] !== q) continue;
+      for (let j = 0; j < 3; ++j) {
+        const v = g.tri[3 * f + j];
+        if (seen.has(v)) continue;
+        seen.add(v);
+        far.push({ v, d: nearestCurves(g, g.vertex(v), sides)[0].d });
+      }
+    }
+    far.sort((a, b) => b.d - a.d);
+    const out = [];
+    for (const { v } of far.slice(0, 60)) {
+      const vertex = g.vertex(v), off = nearestOnPolyline(vertex, g.curves.get(c.id).pts).d;
+      if (off < 0.02 * g.diagonal) continue;
+      for (const f of g.facesOf[v]) {
+        const others = [0, 1, 2].map((j) => g.tri[3 * f + j]).filter((u) => u !== v).map(g.vertex);
+        const point = V.mix([vertex, ...others], [0.7, 0.15, 0.15]);
+        const at = g.surfaceTarget(point, f);
+        if (at) {
+          out.push({ point, vertex, off, face: f, at });
+          break;
+        }
+      }
+      if (out.length >= count) break;
+    }
+    return out;
+  };
+  // Whether curve c of layout l passes through the vertex (it is a point of its path).
+  const passes = (l, c, vertex) => {
+    const k = l.curves.find((x) => x.id === c);
+    const p = k ? decode(k.points, Float32Array) : [];
+    let d = Infinity;
+    for (let i = 0; i + 2 < p.length; i += 3) d = Math.min(d, V.dist([p[i], p[i + 1], p[i + 2]], vertex));
+    return d;
+  };
+  let reroute = null, rerouteTries = 0;
+  const refusedReroutes = [];
+  for (const c of beforeReroute.curves.filter((c) => !c.boundary && c.left !== null && c.right !== null).sort((a, b) => b.length - a.length)) {
+    if (rerouteTries >= 20) break;
+    const pick = curvePick(c);
+    if (!pick) continue;
+    for (const q of [c.left, c.right]) {
+      for (const through of middleOf(q, c, 2)) {
+        if (rerouteTries++ >= 20) break;
+        const op = { op: 'reroute_curve', curve: c.id, through: through.point };
+        const result = await tryOp(op, beforeRerouteText, refusedReroutes);
+        if (result) {
+          reroute = { c, pick, through, op, result };
+          break;
+        }
+      }
+      if (reroute) break;
+    }
+    if (reroute) break;
+  }
+  check(reroute !== null, `an interior curve re-routes through the middle of one of its patches (tried ${rerouteTries} through the API; refused: ${refusedReroutes.slice(0, 3).join(' | ')})`);
+  const rerouteApi = passes(reroute.result.layout, reroute.c.id, reroute.through.vertex);
+  check(rerouteApi <= 1e-6 * g.diagonal, `re-routed through the API, curve ${reroute.c.id} passes through the vertex (${rerouteApi.toExponential(1)} from it), ` +
+    `${(reroute.through.off / g.diagonal * 100).toFixed(1)} % of the diagonal off its old path`);
+  await g.onPage(`a point near curve ${reroute.c.id}`, reroute.pick.point, reroute.pick.at, { kind: 'surface', patch: g.facePatch[reroute.pick.face] });
+  await g.onPage('the point to pass through', reroute.through.point, reroute.through.at, { kind: 'surface', patch: g.facePatch[reroute.through.face] });
+  n = await changes();
+  await page.mouse.click(box.x + reroute.pick.at[0], box.y + reroute.pick.at[1]);
+  await page.mouse.click(box.x + reroute.through.at[0], box.y + reroute.through.at[1]);
+  await waitChanges(n + 1);
+  check((await status()) === '200', `clicking curve ${reroute.c.id}, then a point off it re-routes it (HTTP ${await status()}: "${await lastMessage()}")`);
+  const rerouteEdit = await lastEdit();
+  const reroutePage = passes(await layout(), reroute.c.id, reroute.through.vertex);
+  const clickedOff = V.dist(rerouteEdit.through, reroute.through.point) / g.pixel(reroute.through.point);
+  check(rerouteEdit.op === 'reroute_curve' && rerouteEdit.curve === reroute.c.id && clickedOff <= 1 && reroutePage <= 1e-6 * g.diagonal,
+    `the page's re-route: ${JSON.stringify(rerouteEdit)}, ${clickedOff.toFixed(2)} px from the point clicked; the curve passes ${reroutePage.toExponential(1)} from the vertex`);
+  check((await layoutText()) === reroute.result.text, 'the page made the re-route tried through the API (the same layout)');
+  n = await changes();
+  await page.click('#command-undo');
+  await waitChanges(n + 1);
+  check((await layoutText()) === beforeRerouteText, 'undo takes the re-route back');
 
   // Fit with 6 control points; the surfaces can be shown by deviation; a patch's statistics on hover.
   await page.fill('#fit-control-points', '6');
