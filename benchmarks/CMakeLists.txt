@@ -17,7 +17,6 @@ add_executable(meshfit_benchmarks
   fit_benchmark.cpp
   export_benchmark.cpp
   view_benchmark.cpp
-  machine_benchmark.cpp
   # The fit tests' hand-built patch networks (grids of patches) for the fit and export benchmarks.
   ${PROJECT_SOURCE_DIR}/tests/fit/fit_test_meshes.cpp)
 target_link_libraries(meshfit_benchmarks PRIVATE meshfit meshfit_viewer meshfit_loop_subdivide benchmark::benchmark_main meshfit_options)

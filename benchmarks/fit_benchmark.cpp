@@ -1,5 +1,5 @@
 // Fitting: least-squares assembly + solve, parameter correction, and the whole fit, on one patch
-// sampled from z = 0.3 sin(3x) cos(2y) over [0,1]^2 with noise 1e-4 (issue 6's benchmark shape),
+// sampled from z = 0.3 sin(3x) cos(2y) over [0,1]^2 with noise 1e-4 (the one-patch target's shape),
 // 10 x 10 cubic control points, for growing point counts (grid of (m+1)^2 vertices).
 
 #include <benchmark/benchmark.h>
@@ -92,7 +92,7 @@ void BM_parametrize(benchmark::State& state) {
 BENCHMARK(BM_parametrize)->ArgsProduct({{141}, {0, 1}})->ArgNames({"m", "param"})->Unit(benchmark::kMillisecond);
 
 // The map's solve alone, its hierarchy built once: a k x k grid M-matrix (the mean-value matrix's
-// sparsity; issue 6's patch has 140 x 140 interior vertices) with smooth solutions, both columns
+// sparsity; the one-patch target's patch has 140 x 140 interior vertices) with smooth solutions, both columns
 // from the nested start to 1e-5 as the map solves them.
 void BM_multilevel_solve(benchmark::State& state) {
   const int k = static_cast<int>(state.range(0));

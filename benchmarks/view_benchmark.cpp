@@ -1,4 +1,4 @@
-// `meshfit view` responsiveness (issue 8): one edit plus the refit, through the viewer's API layer
+// `meshfit view` responsiveness: one edit plus the refit, through the viewer's API layer
 // (ViewApi::handle, as the server calls it), on ~100k-face meshes. The target is "well under a
 // second" for the edit and the refit of the affected patches.
 //

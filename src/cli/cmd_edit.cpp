@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli_common.h"
+#include "meshfit/core/stopwatch.h"
 #include "meshfit/core/error.h"
 #include "meshfit/layout/edit_script.h"
 #include "meshfit/layout/layout_json.h"
@@ -84,7 +85,7 @@ int run_edit(const EditArgs& args) {
                            {"faces", result_mesh.n_faces()},
                            {"file", applied.mesh_changed ? (args.mesh_out.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.mesh_out))
                                                          : nlohmann::json(loaded.source)}};
-  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report["seconds"] = seconds_since(t0);
   if (!args.report.empty()) write_json_file(args.report, report);
 
   const nlohmann::json& after = report["after"];

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli_common.h"
+#include "meshfit/core/stopwatch.h"
 #include "meshfit/core/error.h"
 #include "meshfit/core/palette.h"
 #include "meshfit/layout/edit_script.h"
@@ -45,10 +46,6 @@ struct SegmentArgs {
   //! The layout is built only for the outputs that need it; --tiles alone stops after the tiles.
   bool wants_layout() const { return !layout.empty() || !colored.empty() || !curves.empty() || !edits.empty(); }
 };
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 //! The layout and what was derived from it, when the outputs ask for one.
 struct LayoutResult {

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "cli_common.h"
+#include "meshfit/core/stopwatch.h"
 #include "meshfit/layout/layout_json.h"
 #include "meshfit/segmentation/corners.h"
 #include "viewer/view_server.h"
@@ -70,7 +71,7 @@ int run_view(const ViewArgs& args) {
         const int s = sigtimedwait(&stop_signals, nullptr, &tick);
         if (s > 0) stopped_by = s;
         if (args.open_timeout && !server.page_opened() &&
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > *args.open_timeout)
+            seconds_since(start) > *args.open_timeout)
           stopped_by = -1;
       } else {
         // Until run() has returned: a stop before the server listens would be lost.

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "meshfit/core/stopwatch.h"
+
 namespace meshfit::cli {
 
 Progress::Progress(bool quiet, bool force) : enabled_(!quiet && (force || isatty(STDERR_FILENO) == 1)), every_percent_(enabled_ && force) {
@@ -55,7 +57,7 @@ void Progress::done() {
 
 // Called with the mutex held.
 void Progress::draw(bool final_line) {
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double seconds = seconds_since(start_);
   const double f = fraction_;
   char line[160];
   if (final_line) {

@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <tbb/parallel_for.h>
 
+#include "meshfit/core/stopwatch.h"
 #include "meshfit/core/assert.h"
 #include "meshfit/core/error.h"
 #include "meshfit/fit/patch_assembly.h"
@@ -18,10 +19,6 @@ namespace meshfit {
 namespace {
 
 using detail::for_each_half_band_pair;
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 //! lambda_p = smoothing * N_p * h^4 per patch (see PatchFitter).
 std::vector<double> patch_fairness_weights(const ControlPointMap& map, const FitPoints& points, double smoothing) {

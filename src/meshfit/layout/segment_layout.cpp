@@ -4,6 +4,7 @@
 
 #include "meshfit/core/assert.h"
 #include "meshfit/core/progress.h"
+#include "meshfit/core/stopwatch.h"
 #include "meshfit/mesh/refine.h"
 
 namespace meshfit {
@@ -22,9 +23,9 @@ SegmentedLayout segment_layout(std::shared_ptr<const SurfaceMesh> mesh, const Se
     layout_options.progress = this_pass.sub(0.55, 1.0).callback();
     auto t0 = std::chrono::steady_clock::now();
     result.tiled = segment_tiles(current, tile_options);
-    result.tiles_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.tiles_seconds += seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
-    auto layout_time = [&] { result.layout_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    auto layout_time = [&] { result.layout_seconds += seconds_since(t0); };
     if (!origin.empty())
       for (Face& f : result.tiled.face_origin) f = origin[f.index()];
     try {
