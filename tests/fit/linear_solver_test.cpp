@@ -209,10 +209,15 @@ TEST(LinearSolverBackends, the_defaults_are_the_fastest_built) {
   EXPECT_EQ(has_backend(CholeskyBackend::cholmod), has_backend(LuBackend::umfpack));  // both SuiteSparse
 }
 
-TEST(LinearSolverBackends, a_backend_the_build_lacks_is_refused) {
-  if (has_backend(CholeskyBackend::cholmod)) GTEST_SKIP() << "built with SuiteSparse";
-  EXPECT_THROW(SparseCholesky{CholeskyBackend::cholmod}, SolverError);
-  EXPECT_THROW(SparseLu{LuBackend::umfpack}, SolverError);
+TEST(LinearSolverBackends, the_suitesparse_backends_are_made_exactly_when_the_build_has_them) {
+  // A build without SuiteSparse (CMake did not find it) refuses them with a SolverError.
+  if (has_backend(CholeskyBackend::cholmod)) {
+    EXPECT_EQ(SparseCholesky{CholeskyBackend::cholmod}.backend(), CholeskyBackend::cholmod);
+    EXPECT_EQ(SparseLu{LuBackend::umfpack}.backend(), LuBackend::umfpack);
+  } else {
+    EXPECT_THROW(SparseCholesky{CholeskyBackend::cholmod}, SolverError);
+    EXPECT_THROW(SparseLu{LuBackend::umfpack}, SolverError);
+  }
 }
 
 }  // namespace
