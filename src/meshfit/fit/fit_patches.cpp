@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include "meshfit/core/error.h"
+#include "meshfit/core/statistics.h"
 #include "meshfit/core/stopwatch.h"
 #include "meshfit/fit/vertex_index.h"
 #include "meshfit/spline/knot_vector.h"
@@ -151,11 +152,9 @@ Projection project(const PatchNetwork& net, FitPoints& pts, const ClosestPointOp
       pr.curve_distance[k] = cp.distance;
     });
   });
-  double sum = 0;
-  for (const double d : pr.patch_distance) sum += d * d, pr.max = std::max(pr.max, d);
-  for (const double d : pr.curve_distance) sum += d * d, pr.max = std::max(pr.max, d);
-  const std::size_t count = pr.patch_distance.size() + pr.curve_distance.size();
-  pr.rms = count ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
+  const MaxRms m = max_rms({pr.patch_distance, pr.curve_distance});
+  pr.max = m.max;
+  pr.rms = m.rms;
   return pr;
 }
 
