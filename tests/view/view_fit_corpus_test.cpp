@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "meshfit/mesh/load_mesh.h"
+#include "support/fit_check.h"
 #include "support/test_support.h"
 #include "view_test_util.h"
 
@@ -37,6 +38,13 @@ TEST(ViewFitCorpus, walking_left_over_triangles_is_an_option_of_the_fit) {
   EXPECT_GT(split["patches"].get<int>(), walked["patches"].get<int>());
   EXPECT_EQ(split["c0_gap"].get<double>(), 0.0);
   EXPECT_EQ(walked["c0_gap"].get<double>(), 0.0);
+  // The downloaded STEP file of the last fit, measured by the independent checker.
+  const view::ApiResponse step = api.handle({"GET", "/api/fit.step", "", "", ""});
+  ASSERT_EQ(step.status, 200);
+  test::TempDir dir;
+  test::write_file(dir / "fit.step", step.body);
+  test::expect_step_matches_fit(dir / "fit.step", test::check_mesh(*mesh), split["patches"].get<std::size_t>(),
+                                split["deviation"]["max_relative"].get<double>());
 }
 
 }  // namespace
