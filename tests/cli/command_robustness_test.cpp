@@ -51,30 +51,16 @@ TEST(CommandRobustness, damaged_files_of_every_format_are_fitted_whole_or_refuse
   // file cut short, pieces repeated),
   test::TempDir dir;
   const PolygonSoup soup = shapes::icosphere(1);
-  const std::pair<const char*, MeshFormat> formats[] = {
-      {"m.obj", MeshFormat::obj},           {"m.off", MeshFormat::off},           {"a.ply", MeshFormat::ply_ascii},
-      {"l.ply", MeshFormat::ply_binary_le}, {"b.ply", MeshFormat::ply_binary_be}, {"a.stl", MeshFormat::stl_ascii},
-      {"b.stl", MeshFormat::stl_binary}};
   std::mt19937 random(2026);
-  for (const auto& [name, format] : formats) {
+  for (const auto& [name, format] : test::every_mesh_format()) {
     write_mesh(dir / name, soup, {.format = format});
     const std::string original = test::read_file(dir / name);
     for (int trial = 0; trial < 8; ++trial) {
-      std::string data = original;
-      const int n_edits = 1 + static_cast<int>(random() % 3);
-      for (int e = 0; e < n_edits && !data.empty(); ++e) {
-        const std::size_t at = random() % data.size();
-        switch (random() % 4) {
-          case 0: data[at] = static_cast<char>(random() % 256); break;
-          case 1: data.resize(at); break;
-          case 2: data.insert(at, data.substr(at, random() % 40)); break;
-          default: data[at] = "0123456789-.e \n/#"[random() % 16]; break;
-        }
-      }
+      const std::string data = test::damaged(original, random, 3);
       // when fitted or segmented, then the command writes its output or refuses with exit 3.
       const fs::path file = dir / ("damaged-" + std::to_string(trial) + "-" + name);
       test::write_file(file, data);
-      expect_whole_or_refused(file, dir, std::string(name) + " trial " + std::to_string(trial));
+      expect_whole_or_refused(file, dir, name + " trial " + std::to_string(trial));
     }
   }
 }

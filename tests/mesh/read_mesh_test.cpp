@@ -123,27 +123,12 @@ TEST(ReadMesh, mutated_files_give_a_valid_soup_or_invalid_input) {
   // Given valid files of every format, damaged at random (bytes changed, cut, repeated).
   test::TempDir dir;
   const PolygonSoup soup = test::small_soup();
-  const std::pair<const char*, MeshFormat> formats[] = {
-      {"m.obj", MeshFormat::obj},        {"m.off", MeshFormat::off},
-      {"a.ply", MeshFormat::ply_ascii},  {"l.ply", MeshFormat::ply_binary_le},
-      {"b.ply", MeshFormat::ply_binary_be}, {"a.stl", MeshFormat::stl_ascii},
-      {"b.stl", MeshFormat::stl_binary}};
   std::mt19937 random(12345);
-  for (const auto& [name, format] : formats) {
+  for (const auto& [name, format] : test::every_mesh_format()) {
     write_mesh(dir / name, soup, {.format = format});
     const std::string original = test::read_file(dir / name);
     for (int trial = 0; trial < 400; ++trial) {
-      std::string data = original;
-      const int n_edits = 1 + static_cast<int>(random() % 4);
-      for (int e = 0; e < n_edits && !data.empty(); ++e) {
-        const std::size_t at = random() % data.size();
-        switch (random() % 4) {
-          case 0: data[at] = static_cast<char>(random() % 256); break;
-          case 1: data.resize(at); break;
-          case 2: data.insert(at, data.substr(at, random() % 40)); break;
-          default: data[at] = "0123456789-.e \n/#"[random() % 16]; break;
-        }
-      }
+      const std::string data = test::damaged(original, random, 4);
       // When read, then the result is a soup that keeps its invariants, or InvalidInputError.
       try {
         const PolygonSoup back = read_mesh_buffer(data, format, name);

@@ -1,5 +1,7 @@
 #include "support/test_support.h"
 
+#include "meshfit/mesh/polygon_soup.h"
+
 #include <array>
 #include <cctype>
 #include <atomic>
@@ -68,6 +70,26 @@ CliResult run_cli(const std::vector<std::string>& args) {
   r.out = read_file(dir / "out");
   r.err = read_file(dir / "err");
   return r;
+}
+
+std::string damaged(std::string data, std::mt19937& random, int max_edits) {
+  const int n_edits = 1 + static_cast<int>(random() % static_cast<unsigned>(max_edits));
+  for (int e = 0; e < n_edits && !data.empty(); ++e) {
+    const std::size_t at = random() % data.size();
+    switch (random() % 4) {
+      case 0: data[at] = static_cast<char>(random() % 256); break;
+      case 1: data.resize(at); break;
+      case 2: data.insert(at, data.substr(at, random() % 40)); break;
+      default: data[at] = "0123456789-.e \n/#"[random() % 16]; break;
+    }
+  }
+  return data;
+}
+
+std::vector<std::pair<std::string, MeshFormat>> every_mesh_format() {
+  return {{"m.obj", MeshFormat::obj},           {"m.off", MeshFormat::off},           {"a.ply", MeshFormat::ply_ascii},
+          {"l.ply", MeshFormat::ply_binary_le}, {"b.ply", MeshFormat::ply_binary_be}, {"a.stl", MeshFormat::stl_ascii},
+          {"b.stl", MeshFormat::stl_binary}};
 }
 
 fs::path meshfit_exe() { return MESHFIT_EXE; }

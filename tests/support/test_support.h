@@ -3,9 +3,15 @@
 //! Helpers shared by the tests: temporary folders, running the CLI, the dev corpus.
 
 #include <filesystem>
+#include <random>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
+
+namespace meshfit {
+enum class MeshFormat;  // meshfit/mesh/polygon_soup.h (not included: its Eigen clashes with resolv.h's _res in httplib users)
+}
 
 namespace meshfit::test {
 
@@ -43,6 +49,13 @@ std::filesystem::path corpus_dir();
 std::filesystem::path corpus_mesh(const std::string& file_name);
 //! The dev set named in DESIGN.md.
 std::vector<std::string> dev_corpus();
+
+//! `data` damaged at random: 1 to `max_edits` edits, each a byte changed to any value, the data cut
+//! short there, a piece of up to 40 bytes repeated, or a byte changed to one of number syntax.
+std::string damaged(std::string data, std::mt19937& random, int max_edits);
+
+//! A file name and the format for every format meshfit reads (binary PLY in both byte orders).
+std::vector<std::pair<std::string, MeshFormat>> every_mesh_format();
 
 //! The fractions a progress callback was given (options' `progress`) are a progress: in [0, 1],
 //! never decreasing, about every 1 % (at most 101 steps and the final 1), ending at 1.
