@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <random>
+#include <grp.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "meshfit/mesh/write_mesh.h"
@@ -31,11 +33,40 @@ TEST(ReadMesh, device_is_io_error) {
 }
 
 TEST(ReadMesh, unreadable_file_is_io_error) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root can read any file";
+  // Given a file nobody may read,
   test::TempDir dir;
   test::write_file(dir / "a.off", "OFF\n0 0 0\n");
   std::filesystem::permissions(dir / "a.off", std::filesystem::perms::none);
-  expect_error<IoError>([&] { read_mesh(dir / "a.off"); }, {(dir / "a.off").string(), "cannot open"});
+  if (::geteuid() != 0) {
+    expect_error<IoError>([&] { read_mesh(dir / "a.off"); }, {(dir / "a.off").string(), "cannot open"});
+    return;
+  }
+  // root may read it anyway, so as root the read runs in a child process that has become the
+  // unprivileged user nobody (65534). The child reads from inside the folder, so the folder's
+  // ancestors need not be traversable by nobody; its exit status says what happened.
+  std::filesystem::permissions(dir.path(), std::filesystem::perms::group_exec | std::filesystem::perms::others_exec,
+                               std::filesystem::perm_options::add);
+  const ::pid_t child = ::fork();
+  ASSERT_GE(child, 0) << "fork failed";
+  if (child == 0) {
+    if (::chdir(dir.path().c_str()) != 0 || ::setgroups(0, nullptr) != 0 || ::setgid(65534) != 0 || ::setuid(65534) != 0) ::_exit(10);
+    int code = 11;
+    try {
+      read_mesh("a.off");
+    } catch (const IoError& e) {
+      const std::string what = e.what();
+      code = what.find("a.off") != std::string::npos && what.find("cannot open") != std::string::npos ? 0 : 12;
+    } catch (...) {
+      code = 13;
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "the child ended by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  // Then the reader refused it with an IoError naming the file.
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "10: could not become nobody, 11: the read succeeded, 12: an IoError without the file's "
+                                       "name or \"cannot open\", 13: another error";
 }
 
 TEST(ReadMesh, empty_file_is_invalid_input) {

@@ -144,9 +144,11 @@ TEST(GrowTiles, different_seeds_are_still_valid) {
   EXPECT_GT(std::unique(first_sites.begin(), first_sites.end()) - first_sites.begin(), 1);
 }
 
-TEST(GrowTiles, paper_disk_test_adds_at_least_as_many_corners) {
-  // Given a small grid where growth fills notches (faces joining the tile across two edges)
-  const SurfaceMesh mesh = mesh_of(shapes::plane_grid(3, 3));
+TEST(GrowTiles, paper_disk_test_adds_more_corners_than_the_exact_one) {
+  // Given a grid where growth fills notches (faces joining the tile across two edges): at 5x5 the
+  // literal test meets such faces and still converges (from 7x7 on it runs out of corners; at 3x3
+  // it never meets one)
+  const SurfaceMesh mesh = mesh_of(shapes::plane_grid(5, 5));
   TileOptions exact, paper;
   paper.disk_test = DiskTest::paper;
   // When both tests grow tiles from the same seed
@@ -155,8 +157,8 @@ TEST(GrowTiles, paper_disk_test_adds_at_least_as_many_corners) {
   // Then both are valid, and the paper's test added non-disk corners the exact one did not need
   expect_valid(mesh, a);
   expect_valid(mesh, b);
-  EXPECT_GE(count_reason(b, CornerReason::non_disk), count_reason(a, CornerReason::non_disk));
-  EXPECT_GE(b.n_tiles(), a.n_tiles());
+  EXPECT_GT(count_reason(b, CornerReason::non_disk), count_reason(a, CornerReason::non_disk));
+  EXPECT_GT(b.n_tiles(), a.n_tiles());
 }
 
 TEST(GrowTiles, bounds_stop_with_a_topology_error_naming_the_condition) {

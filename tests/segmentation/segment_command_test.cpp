@@ -162,16 +162,30 @@ TEST(SegmentCommand, same_seed_same_tiles) {
 }
 
 TEST(SegmentCommand, paper_disk_test_option) {
+  // Given a 5x5 grid, where the paper's literal disk test meets faces filling a notch and still
+  // converges (GrowTiles.paper_disk_test_adds_more_corners_than_the_exact_one),
   test::TempDir dir;
-  const auto r = test::run_cli({"segment", "shape:plane", "--disk-test", "paper", "--tiles", (dir / "t.ply").string(), "--report",
-                                (dir / "r.json").string()});
-  // The literal test may not converge on a dense grid; either way the outcome is clear.
-  if (r.exit_code == 0) {
-    EXPECT_EQ(nlohmann::json::parse(test::read_file(dir / "r.json"))["disk_test"], "paper");
-  } else {
-    EXPECT_EQ(r.exit_code, 3);
-    EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
-  }
+  write_mesh(dir / "grid.off", shapes::plane_grid(5, 5));
+  auto segment = [&](const std::string& disk_test) {
+    const auto r = test::run_cli({"segment", (dir / "grid.off").string(), "--disk-test", disk_test, "--tiles",
+                                  (dir / (disk_test + ".ply")).string(), "--report", (dir / (disk_test + ".json")).string()});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(test::read_file(dir / (disk_test + ".json")));
+  };
+  // when segmented with each test, the report names the test used, and the paper's adds
+  // non-disk corners the exact one does not need;
+  const auto exact = segment("exact"), paper = segment("paper");
+  EXPECT_EQ(exact["disk_test"], "exact");
+  EXPECT_EQ(paper["disk_test"], "paper");
+  EXPECT_TRUE(paper["valid"].get<bool>());
+  EXPECT_GT(paper["corners_by_reason"]["non_disk"].get<int>(), exact["corners_by_reason"]["non_disk"].get<int>());
+  EXPECT_GT(paper["tiles"].get<int>(), exact["tiles"].get<int>());
+  // on the dense 32x32 plane, where the exact test converges, the paper's runs out of corners even
+  // on the refined mesh: a topology error (exit 3) that says so.
+  const auto dense = test::run_cli({"segment", "shape:plane", "--disk-test", "paper", "--tiles", (dir / "t.ply").string()});
+  EXPECT_EQ(dense.exit_code, 3);
+  EXPECT_NE(dense.err.find("did not converge"), std::string::npos) << dense.err;
+  EXPECT_EQ(test::run_cli({"segment", "shape:plane", "--tiles", (dir / "t.ply").string()}).exit_code, 0);
 }
 
 TEST(SegmentCommand, a_tiny_handle_is_refined_and_the_refined_mesh_written) {

@@ -3,11 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "meshfit/core/error.h"
+#include "meshfit/layout/patch_layout.h"
 #include "meshfit/layout/rough_layout.h"
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/shapes.h"
@@ -78,22 +81,43 @@ TEST(TileSize, a_sphere_gets_tiles_of_bounded_radius_and_enough_of_them) {
   EXPECT_GT(largest_tile_radius(mesh, coarse), r);
 }
 
-TEST(TileSize, a_torus_and_a_plane_keep_valid_tiles_of_bounded_radius) {
-  for (const PolygonSoup& soup : {shapes::torus(64, 24), shapes::plane_grid(40, 40), shapes::open_cylinder(48, 24)}) {
+//! Tiles with a largest radius of 0.08 x the diagonal, the corner cap high enough for the size
+//! corners to reach it; checks the tiles and that bound.
+TilePartition bounded_tiles(const SurfaceMesh& mesh) {
+  TileOptions o;
+  o.max_tile_radius = 0.08;
+  o.max_corners = mesh.n_faces();  // not the default cap of #F / 8, half of which size corners may use
+  const TilePartition p = grow_tiles(mesh, o);
+  EXPECT_TRUE(validate_tiles(mesh, p).valid()) << validate_tiles(mesh, p).summary();
+  EXPECT_LE(largest_tile_radius(mesh, p), 0.08 * diagonal(mesh) * (1 + 1e-12));
+  EXPECT_GT(count_reason(p, CornerReason::size), 0u);
+  return p;
+}
+
+TEST(TileSize, a_torus_and_a_plane_keep_valid_tiles_of_bounded_radius_and_their_rough_layout) {
+  for (const PolygonSoup& soup : {shapes::torus(64, 24), shapes::plane_grid(40, 40)}) {
     SCOPED_TRACE(soup.source);
-    const SurfaceMesh mesh = mesh_of(soup);
-    TileOptions o;
-    o.max_tile_radius = 0.08;
-    o.max_corners = mesh.n_faces();  // not the default cap of #F / 8, half of which size corners may use
-    const TilePartition p = grow_tiles(mesh, o);
-    EXPECT_TRUE(validate_tiles(mesh, p).valid()) << validate_tiles(mesh, p).summary();
-    EXPECT_LE(largest_tile_radius(mesh, p), 0.08 * diagonal(mesh) * (1 + 1e-12));
-    // And the rough layout of them builds. (Known gap: on the open cylinder at this size it stops
-    // with "no boundary arc joins the corners of tiles ..."; not yet fixed.)
-    if (soup.source != "shape:open_cylinder") {
-      const auto shared = std::make_shared<const SurfaceMesh>(mesh);
-      EXPECT_NO_THROW(build_rough_layout(shared, p));
-    }
+    const auto mesh = std::make_shared<const SurfaceMesh>(mesh_of(soup));
+    const TilePartition p = bounded_tiles(*mesh);
+    // And the rough layout of them is valid, one corner per tile.
+    const RoughLayout r = build_rough_layout(mesh, p);
+    for (const LayoutViolation& v : validate_layout(r.layout)) ADD_FAILURE() << v.message;
+    EXPECT_EQ(r.corner_of_tile.size(), p.n_tiles());
+  }
+}
+
+TEST(TileSize, the_open_cylinders_bounded_tiles_have_no_rough_layout_yet) {
+  // A failing case of the segmentation work that is to take any triangle mesh in: on the open
+  // cylinder the bounded tiles are valid, but the rough layout of them stops where two tiles'
+  // corners lie on a boundary loop with no arc of it between them. When that work makes this
+  // layout build, this test fails: then check it as the torus and the plane are checked above.
+  const auto mesh = std::make_shared<const SurfaceMesh>(mesh_of(shapes::open_cylinder(48, 24)));
+  const TilePartition p = bounded_tiles(*mesh);
+  try {
+    build_rough_layout(mesh, p);
+    ADD_FAILURE() << "the rough layout of the open cylinder's bounded tiles builds now";
+  } catch (const TopologyError& e) {
+    EXPECT_NE(std::string(e.what()).find("no boundary arc joins the corners of tiles"), std::string::npos) << e.what();
   }
 }
 

@@ -1,10 +1,12 @@
 // Every dev-corpus mesh: tile growth (refining the mesh where tiles run out of faces) converges and
 // the partition passes validate_tiles on the mesh that was partitioned.
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -53,23 +55,38 @@ TEST_P(TilesCorpus, exact_test_converges_to_valid_tiles) {
             << " ms=" << ms << reasons(p) << "\n";
 }
 
-TEST_P(TilesCorpus, paper_test_adds_at_least_as_many_corners_or_does_not_converge) {
-  // Both tests on the mesh the exact one partitions (refined where it had to be).
+// The paper's literal disk test (a face whose three vertices are in the tile is refused) never lets
+// a tile close the fan around a vertex, so a tile can have no interior vertex; on these meshes that
+// needs more tiles than faces allow. On the mesh the exact test partitions, the literal test stops
+// at the corner bound with non-disk corners still missing, and even without that bound it runs out
+// of faces to put corners on: a comparison of corner counts has nothing to compare here (the small
+// grid of GrowTiles.paper_disk_test_adds_more_corners_than_the_exact_one has it).
+TEST_P(TilesCorpus, paper_test_does_not_converge_where_the_exact_test_does) {
   const TiledMesh tiled = segment_tiles(corpus_mesh(GetParam()));
   const SurfaceMesh& mesh = *tiled.mesh;
-  const TilePartition& exact = tiled.tiles;
-  TileOptions o;
-  o.disk_test = DiskTest::paper;
-  try {
-    const TilePartition paper = grow_tiles(mesh, o);
-    const TileValidation v = validate_tiles(mesh, paper);
-    EXPECT_TRUE(v.valid()) << v.summary();
-    std::cout << "[paper] " << GetParam() << " tiles=" << paper.n_tiles() << " (exact " << exact.n_tiles()
-              << ") extra=" << static_cast<long>(paper.n_tiles()) - static_cast<long>(exact.n_tiles()) << reasons(paper) << "\n";
-  } catch (const TopologyError& e) {
-    // The literal test forbids interior vertices in a tile, so on dense meshes it runs into the bounds.
-    std::cout << "[paper] " << GetParam() << " did not converge (exact " << exact.n_tiles() << "): " << std::string(e.what()).substr(0, 200) << "\n";
-  }
+  EXPECT_TRUE(validate_tiles(mesh, tiled.tiles).valid());
+  auto paper_error = [&](std::size_t max_corners) -> std::optional<TileGrowthError> {
+    TileOptions o;
+    o.disk_test = DiskTest::paper;
+    o.max_corners = max_corners;
+    try {
+      grow_tiles(mesh, o);
+    } catch (const TileGrowthError& e) {
+      return e;
+    }
+    return std::nullopt;
+  };
+  // With the default bounds: the corner bound, with non-disk corners still failing;
+  const auto bounded = paper_error(0);
+  ASSERT_TRUE(bounded) << "the paper's test converged on " << GetParam() << ": compare its corners with the exact test's";
+  EXPECT_EQ(bounded->bound(), GrowthBound::corners) << bounded->what();
+  EXPECT_TRUE(std::any_of(bounded->failures().begin(), bounded->failures().end(),
+                          [](const GrowthFailure& f) { return f.condition == CornerReason::non_disk; }))
+      << bounded->what();
+  // with as many corners allowed as there are faces: no face left for a corner.
+  const auto unbounded = paper_error(mesh.n_faces());
+  ASSERT_TRUE(unbounded) << "the paper's test converged on " << GetParam() << ": compare its corners with the exact test's";
+  EXPECT_EQ(unbounded->bound(), GrowthBound::no_free_face) << unbounded->what();
 }
 
 INSTANTIATE_TEST_SUITE_P(DevCorpus, TilesCorpus, ::testing::ValuesIn(test::dev_corpus()),
