@@ -2,7 +2,9 @@
 // refusals.
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -93,7 +95,15 @@ TEST(FitCommand, four_boundary_corners_on_a_disk_give_one_quad_patch) {
   ASSERT_EQ(f.run.exit_code, 0) << f.run.err;
   EXPECT_EQ(f.report["patches"].get<int>(), 1);
   EXPECT_EQ(f.report["control_points"].get<int>(), 10);
-  EXPECT_LT(f.report["deviation"]["max_relative"].get<double>(), 3e-2);
+  // The surface is z = 0.1 sin(2 pi x) cos(pi y) over the unit square, one cubic patch of 10 x 10
+  // control points: 7 spans a side, h = 1/7. Cubic spline approximation is within
+  // (5/384) h^4 (max |d^4z/dx^4| + max |d^4z/dy^4|) of it (the interpolant's bound, summed over the
+  // two directions), 9.0e-4 or 6.3e-4 of the diagonal; a least-squares fit at the vertices does
+  // as well, up to the parametrization's distortion of x and y.
+  const double pi = std::numbers::pi;
+  const double d4 = 0.1 * std::pow(2 * pi, 4) + 0.1 * std::pow(pi, 4);
+  const double bound = 5.0 / 384 * std::pow(1.0 / 7, 4) * d4 / f.report["diagonal"].get<double>();
+  EXPECT_LT(f.report["deviation"]["max_relative"].get<double>(), bound);
 }
 
 TEST(FitCommand, results_do_not_depend_on_the_thread_count) {
@@ -202,6 +212,8 @@ TEST(FitCommand, relaxation_over_relaxes_the_parameter_corrections) {
 
 TEST(FitCommand, degree_sets_the_splines_degree_and_the_fewest_control_points_it_needs) {
   test::TempDir dir;
+  const Fitted cubic = fit("shape:torus", dir);
+  ASSERT_EQ(cubic.run.exit_code, 0) << cubic.run.err;
   for (const int degree : {2, 5}) {
     const auto json = dir / (std::to_string(degree) + "-degree.json");
     const Fitted f = fit("shape:torus", dir, {"--degree", std::to_string(degree), "-o", json.string(), "-o", (dir / "d.step").string()});
@@ -212,7 +224,13 @@ TEST(FitCommand, degree_sets_the_splines_degree_and_the_fewest_control_points_it
     EXPECT_TRUE(f.report["shape"]["valid"].get<bool>());
     EXPECT_EQ(f.report["shape"]["closed_shells"].get<int>(), 1);
     EXPECT_EQ(f.report["c0_gap"].get<double>(), 0.0);
-    EXPECT_LT(f.report["deviation"]["max_relative"].get<double>(), 1e-2);
+    // The degree changes the spline space only: on the same layout with the same 8 x 8 control
+    // points, a quadratic (6 spans a side) or quintic (3 spans) fit is to be about as close as the
+    // default cubic one (5 spans), within 25 % of its deviation, and within the README's 0.62 % of
+    // the diagonal at n = 8.
+    const double max_relative = f.report["deviation"]["max_relative"].get<double>();
+    EXPECT_LT(max_relative, 1.25 * cubic.report["deviation"]["max_relative"].get<double>());
+    EXPECT_LT(max_relative, 0.0062);
   }
   // Without --control-points a high degree gets degree + 1 of them; with too few, a clear refusal.
   const Fitted high = fit("shape:torus", dir, {"--degree", "9"});

@@ -90,7 +90,10 @@ TEST(FitPatches, relaxed_correction_gets_further_in_the_same_corrections) {
   EXPECT_EQ(h[0], plain.report.rms_history[0]);
   EXPECT_EQ(h[1], plain.report.rms_history[1]);
   for (std::size_t i = 1; i < h.size(); ++i) EXPECT_LT(h[i], h[i - 1]);
-  // Here the plain corrections take the RMS from 6.97e-5 to 6.78e-5, the relaxed ones to 6.56e-5.
+  // The corrections converge slowly here (the RMS falls by a few per cent in ten), where each
+  // correction's step is small and a relaxed one goes w = 1.8 times as far; the first correction is
+  // plain in both, so over the ten the relaxed gain is somewhat less than 1.8 times the plain one:
+  // at least 1.5 times.
   const double plain_gain = h[0] - plain.report.rms_distance, relaxed_gain = h[0] - relaxed.report.rms_distance;
   EXPECT_GT(relaxed_gain, 1.5 * plain_gain) << plain.report.rms_distance << " plain, " << relaxed.report.rms_distance << " relaxed";
 }
@@ -103,10 +106,14 @@ TEST(FitPatches, an_overshooting_relaxed_correction_is_redone_plain) {
   FitOptions relaxed_options = plain_options;
   relaxed_options.relaxation = 2.0;
   const FitResult relaxed = fit_patches(net.mesh, net.input, relaxed_options);
+  // w = 2 overshoots on this coarse sphere (at least one retry), and after a retry the corrections
+  // are plain (at most one).
   EXPECT_EQ(relaxed.report.relaxation_retries, 1);
   const auto& h = relaxed.report.rms_history;
   ASSERT_EQ(h.size(), static_cast<std::size_t>(relaxed.report.corrections) + 1);
   for (std::size_t i = 1; i < h.size(); ++i) EXPECT_LE(h[i], h[i - 1]);
+  // The first relaxed correction is the second, so the retry is at the second or later; the plain
+  // ones after it make more than two.
   EXPECT_GT(relaxed.report.corrections, 2);
 }
 

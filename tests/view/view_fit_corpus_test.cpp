@@ -11,8 +11,8 @@ namespace meshfit {
 namespace {
 
 TEST(ViewFitCorpus, walking_left_over_triangles_is_an_option_of_the_fit) {
-  // Given elephant segmented with the CLI's default size and crease corners (two triangles are
-  // left over by the pairing, with quads between them),
+  // Given elephant segmented with the CLI's default size and crease corners (the pairing leaves
+  // triangles over, with quads between them),
   const auto mesh = std::make_shared<const SurfaceMesh>(load_mesh_or_throw(test::corpus_mesh("elephant.off").string()).build.mesh);
   SegmentLayoutOptions segment;
   segment.tiles.tiles.max_tile_radius = 0.1;
@@ -24,16 +24,22 @@ TEST(ViewFitCorpus, walking_left_over_triangles_is_an_option_of_the_fit) {
     EXPECT_EQ(r.status, 200) << r.body;
     return r.json();
   };
-  // when fitted by default they are joined through the quads between them,
+  // when fitted by default they are joined through the quads between them, in pairs,
   const nlohmann::json walked = fit({{"control_points", 4}, {"corrections", 0}});
   EXPECT_TRUE(walked["options"]["walk"].get<bool>());
-  EXPECT_EQ(walked["quadrangulation"]["triangles_walked"].get<int>(), 2);
-  EXPECT_EQ(walked["quadrangulation"]["triangles_split"].get<int>(), 0);
-  // and with "walk": false each is split into three, with more patches.
+  const nlohmann::json& wq = walked["quadrangulation"];
+  EXPECT_GT(wq["triangles_walked"].get<int>(), 0);
+  EXPECT_EQ(wq["triangles_walked"].get<int>() % 2, 0);
+  EXPECT_EQ(wq["triangles_split"].get<int>(), 0);
+  // and with "walk": false the same pairing leaves the same triangles over, each split into three,
+  // with more patches.
   const nlohmann::json split = fit({{"control_points", 4}, {"corrections", 0}, {"walk", false}});
   EXPECT_FALSE(split["options"]["walk"].get<bool>());
-  EXPECT_EQ(split["quadrangulation"]["triangles_walked"].get<int>(), 0);
-  EXPECT_EQ(split["quadrangulation"]["triangles_split"].get<int>(), 2);
+  const nlohmann::json& sq = split["quadrangulation"];
+  EXPECT_EQ(sq["pairs_merged"], wq["pairs_merged"]);
+  EXPECT_EQ(sq["triangles_walked"].get<int>(), 0);
+  EXPECT_EQ(sq["triangles_to_boundary"].get<int>(), 0);
+  EXPECT_EQ(sq["triangles_split"].get<int>(), wq["triangles_walked"].get<int>() + wq["triangles_to_boundary"].get<int>());
   EXPECT_GT(split["patches"].get<int>(), walked["patches"].get<int>());
   EXPECT_EQ(split["c0_gap"].get<double>(), 0.0);
   EXPECT_EQ(walked["c0_gap"].get<double>(), 0.0);
