@@ -124,8 +124,9 @@ TEST_P(EditCorpus, edits_are_valid_or_refused_cleanly_and_most_apply) {
     if (!target) continue;
     const Vec3 p = m.position(*target);
     ASSERT_GT(test::distance_to_path(layout, CurveId(k), p), 0.0);
-    if (attempt([&](PatchLayout& l) { reroute_curve(l, CurveId(k), p); }))
+    if (attempt([&](PatchLayout& l) { reroute_curve(l, CurveId(k), p); })) {
       EXPECT_TRUE(passes_through(layout.curve(CurveId(k)), *target)) << "curve " << k;
+    }
     ++curves;
   }
   EXPECT_EQ(curves, 4u) << "every dev-corpus layout has four smoothed interior curves to re-route";
@@ -141,8 +142,9 @@ TEST_P(EditCorpus, edits_are_valid_or_refused_cleanly_and_most_apply) {
     }
     const auto to = move_target(layout, CornerId(c));
     if (!all_smoothed || !to || m.is_boundary(*to)) continue;
-    if (attempt([&](PatchLayout& l) { move_corner(l, CornerId(c), m.position(*to)); }))
+    if (attempt([&](PatchLayout& l) { move_corner(l, CornerId(c), m.position(*to)); })) {
       EXPECT_EQ(test::corner_vertex(layout, CornerId(c)), *to);
+    }
     ++corners;
   }
   const std::size_t attempted = curves + corners;
