@@ -40,6 +40,16 @@ TEST_P(FitCorpusCheck, the_written_step_and_iges_files_meet_the_readmes_bounds) 
   EXPECT_LE(reported, max_mesh_to_surface) << "the report's deviation; limit " << max_mesh_to_surface;
   EXPECT_LE(step.surface_to_mesh_max, max_surface_to_mesh) << "limit " << max_surface_to_mesh;
 
+  // Patch count: the layout is the dual of the tiles (paper §2.3), so on a closed surface whose
+  // triangle patches all pair up Euler's formula gives tiles - chi quads; a left-over triangle adds
+  // at most three (split into three quads); boundary tiles only lower the count. The bound keeps the
+  // quadrangulation from multiplying patches (strips of splits running on through every quad).
+  const auto& q = report["quadrangulation"];
+  const long long left_over = q["triangles_before"].get<long long>() - 2 * q["pairs_merged"].get<long long>();
+  const long long most = report["tiles"].get<long long>() - test::mesh_topology(mesh).euler_characteristic + 3 * left_over;
+  EXPECT_GE(patches, 1u);
+  EXPECT_LE(static_cast<long long>(patches), most) << "limit tiles - chi + 3 x left-over triangles = " << most;
+
   const test::CadCheck iges = test::check_cad_file(dir / "out.igs", mesh);
   SCOPED_TRACE("IGES: " + iges.summary());
   ASSERT_TRUE(iges.read);

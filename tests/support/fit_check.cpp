@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <numeric>
 #include <utility>
@@ -28,6 +29,11 @@ MeshTopology mesh_topology(const CheckMesh& mesh) {
   for (const auto& [edge, count] : edge_count)
     if (count == 1) open[find(edge.first)] = true;
   MeshTopology r;
+  std::vector<char> used(mesh.points.size(), 0);
+  for (const auto& t : mesh.triangles)
+    for (const int v : t) used[static_cast<std::size_t>(v)] = 1;
+  r.euler_characteristic = static_cast<long long>(std::count(used.begin(), used.end(), 1)) - static_cast<long long>(edge_count.size()) +
+                           static_cast<long long>(mesh.triangles.size());
   r.components = open.size();
   for (const auto& [root, is_open] : open) {
     if (!is_open) ++r.closed_components;

@@ -23,6 +23,7 @@ inline constexpr double max_seam_gap = 1e-6;
 struct MeshTopology {
   std::size_t components = 0, closed_components = 0;
   bool has_boundary = false;
+  long long euler_characteristic = 0;  //!< vertices used by triangles - edges + triangles
 };
 MeshTopology mesh_topology(const CheckMesh& mesh);
 
