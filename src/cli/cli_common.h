@@ -87,5 +87,6 @@ Command add_segment_command(CLI::App& parent);
 Command add_edit_command(CLI::App& parent);
 Command add_fit_command(CLI::App& parent);
 Command add_view_command(CLI::App& parent);
+Command add_render_command(CLI::App& parent);
 
 }  // namespace meshfit::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::add_edit_command(app));
   commands.push_back(cli::add_fit_command(app));
   commands.push_back(cli::add_view_command(app));
+  commands.push_back(cli::add_render_command(app));
 
   try {
     app.parse(argc, argv);
