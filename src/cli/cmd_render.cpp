@@ -62,9 +62,10 @@ class TempFolder {
 };
 
 //! MESHFIT_CHROMIUM when set, else the first of chromium / chromium-browser on PATH (Debian's
-//! package installs /usr/bin/chromium); empty when there is none.
+//! package installs /usr/bin/chromium); empty when there is none (or MESHFIT_CHROMIUM names no
+//! executable).
 fs::path find_chromium() {
-  if (const char* env = std::getenv("MESHFIT_CHROMIUM"); env && *env) return env;
+  if (const char* env = std::getenv("MESHFIT_CHROMIUM"); env && *env) return access(env, X_OK) == 0 ? fs::path(env) : fs::path();
   const char* path = std::getenv("PATH");
   std::stringstream dirs(path ? path : "/usr/bin");
   std::string dir;
