@@ -125,6 +125,7 @@ function floats(b64) {
   const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
   return new Float32Array(bytes.buffer);
 }
+try {
 const renderer = new THREE.WebGLRenderer({antialias: true, preserveDrawingBuffer: true});
 renderer.setPixelRatio(1);
 renderer.setSize(W, H);
@@ -183,6 +184,10 @@ if (legend) {
   g.textAlign = 'right';
   g.fillText(legend.title, W - 4, 8);
 }
+console.log('meshfit-render: drawn');
+} catch (e) {
+  console.log('meshfit-render: failed: ' + e);
+}
 </script></body></html>
 )";
   return h.str();
@@ -221,6 +226,7 @@ int run_process(const std::vector<std::string>& argv, const fs::path& log, std::
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+//! The end of a text file, at most `max_chars` of it.
 std::string tail(const fs::path& file, std::size_t max_chars) {
   std::ifstream in(file);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -273,6 +279,7 @@ int run_render(const RenderArgs& args) {
                                       "--disable-background-networking", "--disable-component-update", "--disable-sync",
                                       "--disable-extensions", "--hide-scrollbars", "--force-device-scale-factor=1",
                                       "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                                      "--enable-logging=stderr", "--v=0",  // the page's console, to see whether it drew
                                       "--allow-file-access-from-files",  // the page imports three.module.js beside it
                                       "--user-data-dir=" + (folder.path() / "profile").string(), "--virtual-time-budget=30000",
                                       "--window-size=" + std::to_string(width) + "," + std::to_string(height),
@@ -282,6 +289,12 @@ int run_render(const RenderArgs& args) {
   if (status != 0 || !fs::exists(shot) || fs::file_size(shot, ec) == 0)
     throw InternalError("render: chromium (" + chromium.string() + ") did not write the picture (exit status " + std::to_string(status) +
                         "): " + tail(log, 2000));
+  const std::string console = tail(log, std::string::npos);
+  if (console.find("\"meshfit-render: drawn\"") == std::string::npos) {
+    const std::size_t failed = console.find("meshfit-render: failed: ");
+    throw InternalError("render: the page did not draw the scene in chromium" +
+                        (failed != std::string::npos ? ": " + console.substr(failed, console.find('\n', failed) - failed) : ": " + tail(log, 2000)));
+  }
   std::ifstream in(shot, std::ios::binary);
   const std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   write_file_atomically(args.output, png);

@@ -235,5 +235,22 @@ TEST_F(RenderCommand, missing_chromium_exits_1_naming_the_package) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A browser that writes a screenshot without the page saying it drew the scene (no WebGL, a
+// script error) is a failure, not a blank picture.
+TEST_F(RenderCommand, a_page_that_did_not_draw_is_an_error) {
+  const fs::path fake = path("fake-chromium");
+  test::write_file(fake, "#!/bin/sh\nfor a in \"$@\"; do case \"$a\" in --screenshot=*) printf 'PNG' > \"${a#--screenshot=}\";; esac; done\n"
+                         "echo 'no WebGL here' >&2\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  ASSERT_EQ(setenv("MESHFIT_CHROMIUM", fake.c_str(), 1), 0);
+  const fs::path out = path("blank.png");
+  const auto r = test::run_cli({"render", "shape:icosphere", "-o", out.string()});
+  unsetenv("MESHFIT_CHROMIUM");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("did not draw"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no WebGL here"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace
 }  // namespace meshfit
