@@ -39,6 +39,7 @@ struct RenderArgs {
   std::string layout, network, output, size = "800x600";
   RenderView view = RenderView::iso;
   RenderColor color = RenderColor::patches;
+  double deviation_scale = 0;
 };
 
 //! A folder of its own under the temporary directory, removed with everything in it.
@@ -116,7 +117,7 @@ import * as THREE from './three.module.js';
     h << "const legend = {title: " << script_string(scene.legend->title) << ", min: " << number(scene.legend->min)
       << ", max: " << number(scene.legend->max) << ", stops: [";
     for (std::size_t k = 0; k < scene.legend->stops.size(); ++k) h << (k ? "," : "") << array_json(scene.legend->stops[k]);
-    h << "]};\n";
+    h << "], beyond: " << (scene.legend->beyond ? array_json(*scene.legend->beyond) : std::string("null")) << "};\n";
   } else {
     h << "const legend = null;\n";
   }
@@ -163,7 +164,7 @@ if (legend) {
   c.width = W; c.height = H;
   document.body.appendChild(c);
   const g = c.getContext('2d');
-  const x0 = W - LEGEND_W + 6, top = 30, bottom = H - 30, bar = Math.max(10, Math.round(LEGEND_W / 5));
+  const x0 = W - LEGEND_W + 6, top = 46, bottom = H - 30, bar = Math.max(10, Math.round(LEGEND_W / 5));
   const grad = g.createLinearGradient(0, bottom, 0, top);
   legend.stops.forEach((s, i) => grad.addColorStop(i / (legend.stops.length - 1),
     `rgb(${Math.round(255 * s[0])},${Math.round(255 * s[1])},${Math.round(255 * s[2])})`));
@@ -179,6 +180,13 @@ if (legend) {
     const v = legend.min + (k / 4) * (legend.max - legend.min);
     const text = v === 0 ? '0' : Math.abs(v) < 0.01 || Math.abs(v) >= 1e4 ? v.toExponential(2) : v.toPrecision(3);
     g.fillText(text, x0 + bar + 4, y);
+  }
+  if (legend.beyond) {
+    const s = legend.beyond;
+    g.fillStyle = `rgb(${Math.round(255 * s[0])},${Math.round(255 * s[1])},${Math.round(255 * s[2])})`;
+    g.fillRect(x0, top - 14, bar, 10);
+    g.fillStyle = '#202020';
+    g.fillText('more', x0 + bar + 4, top - 9);
   }
   g.textBaseline = 'top';
   g.textAlign = 'right';
@@ -262,7 +270,7 @@ int run_render(const RenderArgs& args) {
   RenderScene scene;
   if (!args.network.empty()) {
     const NetworkDocument doc = read_network_json(args.network);
-    scene = network_scene(doc.network, loaded.build.mesh, args.color);
+    scene = network_scene(doc.network, loaded.build.mesh, args.color, args.deviation_scale);
   } else if (!args.layout.empty()) {
     const std::shared_ptr<const SurfaceMesh> mesh(std::shared_ptr<const SurfaceMesh>(), &loaded.build.mesh);
     scene = layout_scene(load_layout(args.layout, mesh), args.color);
@@ -325,6 +333,9 @@ Command add_render_command(CLI::App& parent) {
                   " the mesh coloured by its distance to the nearest surface, blue 0 to red the largest, with a legend")
       ->transform(CLI::CheckedTransformer(colors, CLI::ignore_case))
       ->default_str("patches");
+  app->add_option("--deviation-scale", args->deviation_scale,
+                  "with --color deviation: the distance shown red, larger ones magenta (default: the largest distance)")
+      ->check(CLI::PositiveNumber);
   app->add_option("--size", args->size, "picture size in pixels, WIDTHxHEIGHT")->capture_default_str();
   return {app, [args] { return run_render(*args); }};
 }

@@ -137,7 +137,7 @@ RenderScene layout_scene(const PatchLayout& layout, RenderColor color) {
   return scene;
 }
 
-RenderScene network_scene(const PatchNetwork& network, const SurfaceMesh& mesh, RenderColor color) {
+RenderScene network_scene(const PatchNetwork& network, const SurfaceMesh& mesh, RenderColor color, double deviation_scale) {
   RenderScene scene;
   int boundary_cells = 16;
   for (const BSplineSurface& s : network.patches) boundary_cells = std::max(boundary_cells, grid_cells(s));
@@ -145,13 +145,16 @@ RenderScene network_scene(const PatchNetwork& network, const SurfaceMesh& mesh, 
     const std::vector<double> distance = distances_to_network(mesh, network);
     double largest = 0;
     for (const double d : distance) largest = std::max(largest, d);
-    const double scale = largest > 0 ? largest : 1;
+    const double scale = deviation_scale > 0 ? deviation_scale : largest > 0 ? largest : 1;
     add_faces(scene, mesh, [](Face) { return Rgb{}; });
     scene.colors.clear();
     for (std::size_t i = 0; i < mesh.n_faces(); ++i)
       for (const Vertex v : mesh.vertices(Face(static_cast<int>(i)))) push(scene.colors, rgb(deviation_color(distance[v.index()], scale)));
-    RenderLegend legend{"mesh to surfaces", 0, largest, {}};
+    RenderLegend legend;
+    legend.title = "mesh to surfaces";
+    legend.max = scale;
     for (int k = 0; k <= 8; ++k) legend.stops.push_back(rgb(deviation_color(k / 8.0, 1.0)));
+    if (largest > scale) legend.beyond = rgb(deviation_color(2.0, 1.0));
     scene.legend = std::move(legend);
     add_patch_boundaries(scene, network, boundary_cells);
     return scene;

@@ -23,6 +23,8 @@ struct RenderLegend {
   std::string title;
   double min = 0, max = 0;
   std::vector<std::array<double, 3>> stops;
+  //! Some values exceed `max`; they are drawn in this colour (shown above the scale).
+  std::optional<std::array<double, 3>> beyond;
 };
 
 struct RenderScene {
@@ -59,9 +61,10 @@ RenderScene layout_scene(const PatchLayout& layout, RenderColor color);
 //! The network's surfaces, each evaluated on a grid (4 cells per knot span, at least 16 a side)
 //! and smooth shaded with its own normals, so seams and kinks show; every patch's boundary drawn.
 //! patches: patch_color per patch; normal: the normal as colour; deviation: the *mesh* coloured by
-//! each vertex's distance to the nearest surface of the network (blue 0 .. red the largest), with
-//! the patch boundaries drawn over it and a legend.
-RenderScene network_scene(const PatchNetwork& network, const SurfaceMesh& mesh, RenderColor color);
+//! each vertex's distance to the nearest surface of the network (deviation_color: blue 0 .. red at
+//! `deviation_scale`, magenta beyond; unset or 0: the largest distance), with the patch boundaries
+//! drawn over it and a legend.
+RenderScene network_scene(const PatchNetwork& network, const SurfaceMesh& mesh, RenderColor color, double deviation_scale = 0);
 
 //! The view's camera: the bounding rectangle of everything drawn, seen from the view's direction,
 //! fills 90 % of the picture's free part (the picture less the legend strip when there is one) in

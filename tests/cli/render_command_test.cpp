@@ -159,7 +159,7 @@ TEST_F(RenderCommand, colour_modes_change_the_pixels_but_not_the_outline) {
 
 // A network fitted to the mesh itself is close to it nearly everywhere, so its deviation colours
 // sit at the blue end of the scale (red only at the largest distance), and the legend strip on
-// the right shows the whole scale, red at its top and blue at its bottom.
+// the right shows the whole scale, red at its top (46 pixels down) and blue at its bottom (30 up).
 TEST_F(RenderCommand, deviation_colours_are_mostly_the_low_end_and_have_a_legend) {
   const Picture p = render({"shape:icosphere", "--network", network().string(), "--color", "deviation", "--size", "400x300"}, "deviation.png");
   ASSERT_EQ(p.width, 400);
@@ -175,13 +175,29 @@ TEST_F(RenderCommand, deviation_colours_are_mostly_the_low_end_and_have_a_legend
   EXPECT_GT(bluish, 10 * reddish) << bluish << " bluish, " << reddish << " reddish";
   bool red_top = false, blue_bottom = false;
   for (int x = legend_left; x < 400; ++x) {
-    const std::uint8_t* top = p.at(x, 35);
+    const std::uint8_t* top = p.at(x, 50);
     const std::uint8_t* bottom = p.at(x, 300 - 35);
     red_top |= top[0] > 200 && top[1] < 80 && top[2] < 80;
     blue_bottom |= bottom[2] > 200 && bottom[0] < 80 && bottom[1] < 80;
   }
   EXPECT_TRUE(red_top);
   EXPECT_TRUE(blue_bottom);
+}
+
+// A scale below most distances paints most of the sphere magenta (beyond the scale).
+TEST_F(RenderCommand, deviation_scale_sets_the_red_end) {
+  const Picture p = render({"shape:icosphere", "--network", network().string(), "--color", "deviation", "--deviation-scale", "1e-9",
+                            "--view", "front", "--size", "300x200"},
+                           "deviation-scale.png");
+  ASSERT_EQ(p.width, 300);
+  std::size_t magenta = 0, drawn = 0;
+  for (int y = 0; y < p.height; ++y)
+    for (int x = 0; x < 300 - std::max(80, 300 / 6); ++x) {
+      const std::uint8_t* c = p.at(x, y);
+      drawn += p.drawn(x, y);
+      magenta += c[0] > c[1] + 60 && c[2] > c[1] + 60;
+    }
+  EXPECT_GT(magenta, drawn / 2) << magenta << " magenta of " << drawn;
 }
 
 TEST_F(RenderCommand, layout_is_drawn_in_patch_colours) {
