@@ -153,10 +153,12 @@ camera.position.set(...cam.position);
 camera.up.set(...cam.up);
 camera.lookAt(new THREE.Vector3(...cam.target));
 camera.updateProjectionMatrix();
-scene.add(new THREE.HemisphereLight(0xffffff, 0x555555, 1.2));
-const light = new THREE.DirectionalLight(0xffffff, 1.6);
-light.position.set(-0.4, 0.6, 1);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x444444, 0.7));
+const light = new THREE.DirectionalLight(0xffffff, 2.0);
+light.position.set(-1, 1.2, 1.5);
+light.target.position.set(0, 0, -1);  // the light's direction fixed to the camera, wherever the object is
 camera.add(light);
+camera.add(light.target);
 scene.add(camera);
 renderer.render(scene, camera);
 if (legend) {
