@@ -5,6 +5,7 @@
 // copy the editor's page uses), one frame rendered synchronously with software GL (SwiftShader),
 // then the screenshot. No display and no network are involved.
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -209,18 +210,23 @@ int run_process(const std::vector<std::string>& argv, const fs::path& log, std::
   std::vector<char*> c_argv;
   for (const auto& a : argv) c_argv.push_back(const_cast<char*>(a.c_str()));
   c_argv.push_back(nullptr);
+  // Everything the child does between fork and exec is async-signal-safe (this process may have
+  // worker threads): the log is opened here.
+  const int log_fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+  if (log_fd < 0) throw IoError("render: cannot create " + log.string());
   const pid_t pid = fork();
-  if (pid < 0) throw InternalError("render: fork failed");
+  if (pid < 0) {
+    close(log_fd);
+    throw InternalError("render: fork failed");
+  }
   if (pid == 0) {
-    std::FILE* f = std::fopen(log.c_str(), "w");
-    if (f) {
-      dup2(fileno(f), 1);
-      dup2(fileno(f), 2);
-    }
+    dup2(log_fd, 1);
+    dup2(log_fd, 2);
     setpgid(0, 0);  // chromium's helpers join its group, so that a timeout ends them all
     execv(c_argv[0], c_argv.data());
     _exit(127);
   }
+  close(log_fd);
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   int status = 0;
   for (;;) {
