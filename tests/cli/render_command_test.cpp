@@ -239,16 +239,22 @@ TEST_F(RenderCommand, bad_inputs_exit_3_and_write_no_file) {
   }
 }
 
-// A missing browser is not bad input: exit 1, naming the package and scripts/setup.
-TEST_F(RenderCommand, missing_chromium_exits_1_naming_the_package) {
-  ASSERT_EQ(setenv("MESHFIT_CHROMIUM", path("no-chromium").c_str(), 1), 0);
-  const fs::path out = path("no-browser.png");
+//! `meshfit render shape:icosphere -o OUT` with MESHFIT_CHROMIUM set to `browser`; checks that it
+//! exits 1 and writes nothing.
+test::CliResult render_failing_with_browser(const fs::path& browser, const fs::path& out) {
+  EXPECT_EQ(setenv("MESHFIT_CHROMIUM", browser.c_str(), 1), 0);
   const auto r = test::run_cli({"render", "shape:icosphere", "-o", out.string()});
   unsetenv("MESHFIT_CHROMIUM");
   EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  return r;
+}
+
+// A missing browser is not bad input: exit 1, naming the package and scripts/setup.
+TEST_F(RenderCommand, missing_chromium_exits_1_naming_the_package) {
+  const auto r = render_failing_with_browser(path("no-chromium"), path("no-browser.png"));
   EXPECT_NE(r.err.find("chromium"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("scripts/setup"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out));
 }
 
 // A browser that writes a screenshot without the page saying it drew the scene (no WebGL, a
@@ -258,14 +264,9 @@ TEST_F(RenderCommand, a_page_that_did_not_draw_is_an_error) {
   test::write_file(fake, "#!/bin/sh\nfor a in \"$@\"; do case \"$a\" in --screenshot=*) printf 'PNG' > \"${a#--screenshot=}\";; esac; done\n"
                          "echo 'no WebGL here' >&2\n");
   fs::permissions(fake, fs::perms::owner_all);
-  ASSERT_EQ(setenv("MESHFIT_CHROMIUM", fake.c_str(), 1), 0);
-  const fs::path out = path("blank.png");
-  const auto r = test::run_cli({"render", "shape:icosphere", "-o", out.string()});
-  unsetenv("MESHFIT_CHROMIUM");
-  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const auto r = render_failing_with_browser(fake, path("blank.png"));
   EXPECT_NE(r.err.find("did not draw"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("no WebGL here"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace
