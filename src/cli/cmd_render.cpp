@@ -333,14 +333,14 @@ Command add_render_command(CLI::App& parent) {
                                                 {"bottom", RenderView::bottom}};
   app->add_option("--view", args->view, "direction (y up): front looks along -z, right along -x, top along -y, iso from (1, 1, 1)")
       ->transform(CLI::CheckedTransformer(views, CLI::ignore_case))
-      ->default_str("iso");
+      ->option_text("iso|front|back|left|right|top|bottom (iso)");
   const std::map<std::string, RenderColor> colors{
       {"patches", RenderColor::patches}, {"deviation", RenderColor::deviation}, {"normal", RenderColor::normal}};
   app->add_option("--color", args->color,
-                  "patches: a colour per patch (grey for a mesh alone); normal: the surface normal as colour; deviation (with --network):"
-                  " the mesh coloured by its distance to the nearest surface, blue 0 to red the largest, with a legend")
+                  "patches: a colour per patch (grey for a mesh alone); normal: the unit normal as colour; deviation (with --network):"
+                   " the mesh coloured by its distance to the nearest surface, blue 0 to red the largest (or --deviation-scale), with a legend")
       ->transform(CLI::CheckedTransformer(colors, CLI::ignore_case))
-      ->default_str("patches");
+      ->option_text("patches|deviation|normal (patches)");
   app->add_option("--deviation-scale", args->deviation_scale,
                   "with --color deviation: the distance shown red, larger ones magenta (default: the largest distance)")
       ->check(CLI::PositiveNumber);
