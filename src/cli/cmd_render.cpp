@@ -1,4 +1,4 @@
-// meshfit render INPUT [--layout L.json | --network N.json] -o OUT.png [--view V] [--color C] [--size WxH]
+// meshfit render INPUT [--layout L.json | --network N.json | --step S.step] -o OUT.png [--view V] [--color C] [--size WxH]
 //
 // The picture is drawn by Debian's chromium, headless, from a static page written into a private
 // temporary folder: the scene's data inline (render_scene.h computes it), three.js beside it (the
@@ -37,7 +37,7 @@ namespace fs = std::filesystem;
 
 struct RenderArgs {
   InputOptions input;
-  std::string layout, network, output, size = "800x600";
+  std::string layout, network, step, output, size = "800x600";
   RenderView view = RenderView::iso;
   RenderColor color = RenderColor::patches;
   double deviation_scale = 0;
@@ -276,7 +276,9 @@ int run_render(const RenderArgs& args) {
 
   const LoadedMesh loaded = load_mesh_or_throw(args.input.input, args.input.load_options());
   RenderScene scene;
-  if (!args.network.empty()) {
+  if (!args.step.empty()) {
+    scene = cad_scene(tessellate_faces(read_cad(args.step)), args.color);
+  } else if (!args.network.empty()) {
     const NetworkDocument doc = read_network_json(args.network);
     scene = network_scene(doc.network, loaded.build.mesh, args.color, args.deviation_scale);
   } else if (!args.layout.empty()) {
@@ -327,6 +329,11 @@ Command add_render_command(CLI::App& parent) {
   app->add_option("--network", args->network,
                   "draw this fitted network (meshfit-network/1, from `meshfit fit -o N.json`): every patch smooth shaded, boundaries drawn")
       ->excludes(layout);
+  app->add_option("--step", args->step,
+                  "draw this CAD file (.step/.stp or .iges/.igs, e.g. from `meshfit fit -o F.step`) as OpenCASCADE meshes its faces:"
+                  " smooth shaded with the surfaces' normals, a colour per face, face boundaries drawn")
+      ->excludes(layout)
+      ->excludes("--network");
   app->add_option("-o,--output", args->output, "the PNG to write (whole or not at all)")->required();
   const std::map<std::string, RenderView> views{{"iso", RenderView::iso},   {"front", RenderView::front}, {"back", RenderView::back},
                                                 {"left", RenderView::left}, {"right", RenderView::right}, {"top", RenderView::top},

@@ -191,6 +191,28 @@ RenderScene network_scene(const PatchNetwork& network, const SurfaceMesh& mesh, 
   return scene;
 }
 
+RenderScene cad_scene(const std::vector<FaceTessellation>& faces, RenderColor color) {
+  reject_deviation(color, "a CAD file");
+  RenderScene scene;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const FaceTessellation& t = faces[f];
+    const Rgb patch = rgb(patch_color(f, false));
+    for (const auto& triangle : t.triangles)
+      for (const int k : triangle) {
+        const auto i = static_cast<std::size_t>(k);
+        const Vec3 n = t.normals[i].norm() > 0 ? t.normals[i].normalized() : Vec3::Zero();
+        push(scene.positions, t.positions[i]);
+        push(scene.normals, n);
+        push(scene.colors, color == RenderColor::normal ? normal_color(n) : patch);
+      }
+    for (const auto& [a, b] : t.boundary) {
+      push(scene.lines, t.positions[static_cast<std::size_t>(a)]);
+      push(scene.lines, t.positions[static_cast<std::size_t>(b)]);
+    }
+  }
+  return scene;
+}
+
 RenderCamera fit_camera(const RenderScene& scene, RenderView view, int width, int height) {
   Vec3 eye = Vec3(1, 1, 1).normalized(), up(0, 1, 0);
   switch (view) {

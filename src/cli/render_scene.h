@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "meshfit/export/read_cad.h"
 #include "meshfit/fit/fit_patches.h"
 #include "meshfit/layout/patch_layout.h"
 #include "meshfit/mesh/surface_mesh.h"
@@ -65,6 +66,11 @@ RenderScene layout_scene(const PatchLayout& layout, RenderColor color);
 //! `deviation_scale`, magenta beyond; unset or 0: the largest distance), with the patch boundaries
 //! drawn over it and a legend.
 RenderScene network_scene(const PatchNetwork& network, const SurfaceMesh& mesh, RenderColor color, double deviation_scale = 0);
+
+//! The faces of a CAD file as OpenCASCADE meshes them (tessellate_faces), smooth shaded with the
+//! surfaces' own normals, every face's boundary drawn; patches: patch_color per face (the patch
+//! order for a meshfit file); normal: the normal as colour. \throw InvalidInputError for deviation.
+RenderScene cad_scene(const std::vector<FaceTessellation>& faces, RenderColor color);
 
 //! The view's camera: the bounding rectangle of everything drawn, seen from the view's direction,
 //! fills 90 % of the picture's free part (the picture less the legend strip when there is one) in

@@ -77,7 +77,7 @@ class RenderCommand : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = std::make_unique<test::TempDir>();
-    const auto r = test::run_cli({"fit", "shape:icosphere", "-q", "-o", (*dir_ / "sphere.json").string()});
+    const auto r = test::run_cli({"fit", "shape:icosphere", "-q", "-o", (*dir_ / "sphere.json").string(), "-o", (*dir_ / "sphere.step").string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   static void TearDownTestSuite() { dir_.reset(); }
@@ -125,6 +125,19 @@ TEST_F(RenderCommand, fitted_network_of_the_sphere_has_the_disk_silhouette) {
 
 // The unit square seen from the front is a filled 180 x 180 square in the middle of 300 x 200:
 // drawn everywhere inside (no holes, the mesh is shaded, never white), nothing outside.
+TEST_F(RenderCommand, step_file_of_the_sphere_has_the_disk_silhouette_and_the_networks_pixels) {
+  // The written STEP file, meshed by OpenCASCADE, outlines the same disk as the network it holds;
+  // coloured by normals instead of faces, most of its pixels change.
+  const Picture step = render({"shape:icosphere", "--step", path("sphere.step").string(), "--size", "200x200"}, "step.png");
+  EXPECT_LT(mismatch(step, [](double x, double y) { return std::hypot(x - 100, y - 100) <= 90; }), 0.02);
+  const Picture normals = render({"shape:icosphere", "--step", path("sphere.step").string(), "--color", "normal", "--size", "200x200"},
+                                 "step-normal.png");
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i + 2 < step.rgb.size() && i + 2 < normals.rgb.size(); i += 3)
+    differ += step.rgb[i] != normals.rgb[i] || step.rgb[i + 1] != normals.rgb[i + 1] || step.rgb[i + 2] != normals.rgb[i + 2];
+  EXPECT_GT(differ, step.rgb.size() / 3 / 4) << "the normal colouring changes the pixels";
+}
+
 TEST_F(RenderCommand, front_view_of_the_plane_is_a_filled_square) {
   const Picture p = render({"shape:plane", "--view", "front", "--size", "300x200"}, "plane.png");
   ASSERT_EQ(p.width, 300);

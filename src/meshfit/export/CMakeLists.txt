@@ -12,5 +12,5 @@ meshfit_module(export
   DEPS meshfit_fit meshfit_mesh meshfit_spline nlohmann_json::nlohmann_json TBB::tbb)
 target_include_directories(meshfit_export SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(meshfit_export PRIVATE
-  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKShHealing TKXSBase TKSTEP TKIGES)
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKShHealing TKMesh TKXSBase TKSTEP TKIGES)
 target_compile_definitions(meshfit_export PRIVATE MESHFIT_VERSION="${PROJECT_VERSION}")

@@ -11,7 +11,15 @@
 
 #include <tbb/parallel_for.h>
 
+#include <BRepBndLib.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
+#include <Bnd_Box.hxx>
+#include <GeomLProp_SLProps.hxx>
+#include <Poly_PolygonOnTriangulation.hxx>
+#include <Poly_Triangulation.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopLoc_Location.hxx>
 #include <BRep_Tool.hxx>
 #include <GeomAPI_ProjectPointOnCurve.hxx>
 #include <GeomAPI_ProjectPointOnSurf.hxx>
@@ -189,6 +197,53 @@ std::vector<double> distances_to_faces(const BrepShape& shape, const std::vector
   for (std::size_t f = 0; f < n_faces; ++f)
     for (std::size_t k = 0; k < face_points[f].size(); ++k)
       result[face_points[f][k]] = std::min(result[face_points[f][k]], face_distances[f][k]);
+  return result;
+}
+
+std::vector<FaceTessellation> tessellate_faces(const BrepShape& shape, double relative_deflection) {
+  const TopoDS_Shape& s = shape.impl().shape;
+  if (s.IsNull()) throw InvalidInputError("tessellate_faces: an empty shape");
+  if (!(relative_deflection > 0)) throw InvalidInputError("tessellate_faces: the deflection must be positive");
+  Bnd_Box box;
+  BRepBndLib::Add(s, box);
+  const double diagonal = box.IsVoid() ? 1.0 : std::sqrt(box.SquareExtent());
+  BRepMesh_IncrementalMesh mesher(s, relative_deflection * diagonal, false, 0.5, false);
+  TopTools_IndexedMapOfShape faces;
+  TopExp::MapShapes(s, TopAbs_FACE, faces);
+  std::vector<FaceTessellation> result(static_cast<std::size_t>(faces.Extent()));
+  for (int i = 1; i <= faces.Extent(); ++i) {
+    const TopoDS_Face face = TopoDS::Face(faces(i));
+    FaceTessellation& t = result[static_cast<std::size_t>(i - 1)];
+    TopLoc_Location location;
+    const Handle(Poly_Triangulation) mesh = BRep_Tool::Triangulation(face, location);
+    if (mesh.IsNull()) continue;
+    const bool reversed = face.Orientation() == TopAbs_REVERSED;
+    const Handle(Geom_Surface) surface = BRep_Tool::Surface(face);
+    for (int k = 1; k <= mesh->NbNodes(); ++k) {
+      t.positions.push_back(vec(mesh->Node(k).Transformed(location.Transformation())));
+      Vec3 normal = Vec3::Zero();
+      if (mesh->HasUVNodes()) {
+        const gp_Pnt2d uv = mesh->UVNode(k);
+        GeomLProp_SLProps props(surface, uv.X(), uv.Y(), 1, 1e-12);
+        if (props.IsNormalDefined()) {
+          const gp_Dir d = props.Normal().Transformed(location.Transformation());
+          normal = Vec3(d.X(), d.Y(), d.Z()) * (reversed ? -1.0 : 1.0);
+        }
+      }
+      t.normals.push_back(normal);
+    }
+    for (int k = 1; k <= mesh->NbTriangles(); ++k) {
+      int a = 0, b = 0, c = 0;
+      mesh->Triangle(k).Get(a, b, c);
+      if (reversed) std::swap(b, c);
+      t.triangles.push_back({a - 1, b - 1, c - 1});
+    }
+    for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
+      const Handle(Poly_PolygonOnTriangulation) polygon = BRep_Tool::PolygonOnTriangulation(TopoDS::Edge(e.Current()), mesh, location);
+      if (polygon.IsNull()) continue;
+      for (int k = 1; k < polygon->NbNodes(); ++k) t.boundary.push_back({polygon->Node(k) - 1, polygon->Node(k + 1) - 1});
+    }
+  }
   return result;
 }
 

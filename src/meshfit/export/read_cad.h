@@ -3,6 +3,7 @@
 //! Reading STEP and IGES files back with OpenCASCADE (to verify what was written), and distances
 //! from points to the faces of a shape.
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <vector>
@@ -40,5 +41,20 @@ struct FaceSeed {
 std::vector<double> distances_to_faces(const BrepShape& shape, const std::vector<Vec3>& points,
                                        const std::vector<std::vector<std::size_t>>& candidate_faces = {},
                                        const std::vector<FaceSeed>& seeds = {});
+
+//! One face of a shape as triangles, for pictures: its nodes with the surface's unit normal at each
+//! (turned with the face's orientation; zero where undefined), its triangles (counter-clockwise
+//! about the normals) and its boundary as segments between nodes.
+struct FaceTessellation {
+  std::vector<Vec3> positions, normals;
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<std::array<int, 2>> boundary;
+};
+
+//! Every face of `shape` (in TopExp::MapShapes order, the patch order for a meshfit file) meshed by
+//! OpenCASCADE (BRepMesh_IncrementalMesh) with a chordal deflection of `relative_deflection` times
+//! the shape's bounding-box diagonal.
+//! \throw InvalidInputError for an empty shape or a non-positive deflection.
+std::vector<FaceTessellation> tessellate_faces(const BrepShape& shape, double relative_deflection = 1e-3);
 
 }  // namespace meshfit
