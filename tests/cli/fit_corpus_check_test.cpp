@@ -58,13 +58,7 @@ TEST_P(FitCorpusCheck, the_written_step_and_iges_files_meet_the_readmes_bounds) 
   EXPECT_NEAR(iges.surface_to_mesh_max, step.surface_to_mesh_max, test::projection_agreement * step.surface_to_mesh_max);
 }
 
-INSTANTIATE_TEST_SUITE_P(DevCorpus, FitCorpusCheck, ::testing::ValuesIn(test::dev_corpus()),
-                         [](const ::testing::TestParamInfo<std::string>& param) {
-                           std::string name = param.param.substr(0, param.param.find('.'));
-                           for (char& c : name)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(DevCorpus, FitCorpusCheck, ::testing::ValuesIn(test::dev_corpus()), test::CorpusTestName{});
 
 }  // namespace
 }  // namespace meshfit

@@ -34,8 +34,7 @@ TEST_P(FitDeterminism, one_and_eight_threads_write_the_same_network_and_step_dat
       << "the STEP DATA section differs between 1 and 8 threads";
 }
 
-INSTANTIATE_TEST_SUITE_P(DevCorpus, FitDeterminism, ::testing::Values("fandisk.off", "elephant.off", "bunny00.off"),
-                         [](const ::testing::TestParamInfo<std::string>& param) { return param.param.substr(0, param.param.find('.')); });
+INSTANTIATE_TEST_SUITE_P(DevCorpus, FitDeterminism, ::testing::Values("fandisk.off", "elephant.off", "bunny00.off"), test::CorpusTestName{});
 
 }  // namespace
 }  // namespace meshfit

@@ -40,13 +40,7 @@ TEST_P(ExportCorpus, fitted_network_reads_back_valid_with_the_reported_deviation
   test::expect_step_matches_fit(dir / "check.step", test::check_mesh(cut.mesh), input.n_patches(), largest / fitted.report.diagonal);
 }
 
-INSTANTIATE_TEST_SUITE_P(DevCorpus, ExportCorpus, ::testing::ValuesIn(test::dev_corpus()),
-                         [](const auto& param_info) {
-                           std::string n = param_info.param.substr(0, param_info.param.find('.'));
-                           for (char& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(DevCorpus, ExportCorpus, ::testing::ValuesIn(test::dev_corpus()), test::CorpusTestName{});
 
 }  // namespace
 }  // namespace meshfit

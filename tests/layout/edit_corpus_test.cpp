@@ -161,8 +161,7 @@ TEST_P(EditCorpus, edits_are_valid_or_refused_cleanly_and_most_apply) {
   std::cout << GetParam() << ": " << applied << " edits applied, " << refused << " refused\n";
 }
 
-INSTANTIATE_TEST_SUITE_P(Corpus, EditCorpus, testing::ValuesIn(test::dev_corpus()),
-                         [](const testing::TestParamInfo<std::string>& p) { return p.param.substr(0, p.param.find('.')); });
+INSTANTIATE_TEST_SUITE_P(Corpus, EditCorpus, testing::ValuesIn(test::dev_corpus()), test::CorpusTestName{});
 
 }  // namespace
 }  // namespace meshfit

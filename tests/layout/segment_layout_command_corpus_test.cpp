@@ -14,10 +14,7 @@ TEST_P(SegmentLayoutCommandCorpus, outputs_agree_with_the_layout) {
   test::expect_consistent_segment_outputs(test::corpus_mesh(GetParam()).string());
 }
 
-INSTANTIATE_TEST_SUITE_P(Corpus, SegmentLayoutCommandCorpus, testing::Values("fandisk.off", "sphere966.off", "mesh_with_border.off"),
-                         [](const testing::TestParamInfo<std::string>& p) {
-                           return p.param.substr(0, p.param.find('.'));
-                         });
+INSTANTIATE_TEST_SUITE_P(Corpus, SegmentLayoutCommandCorpus, testing::Values("fandisk.off", "sphere966.off", "mesh_with_border.off"), test::CorpusTestName{});
 
 }  // namespace
 }  // namespace meshfit

@@ -89,13 +89,7 @@ TEST_P(TilesCorpus, paper_test_does_not_converge_where_the_exact_test_does) {
   EXPECT_EQ(unbounded->bound(), GrowthBound::no_free_face) << unbounded->what();
 }
 
-INSTANTIATE_TEST_SUITE_P(DevCorpus, TilesCorpus, ::testing::ValuesIn(test::dev_corpus()),
-                         [](const ::testing::TestParamInfo<std::string>& param_info) {
-                           std::string n = param_info.param.substr(0, param_info.param.find('.'));
-                           for (char& ch : n)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(DevCorpus, TilesCorpus, ::testing::ValuesIn(test::dev_corpus()), test::CorpusTestName{});
 
 }  // namespace
 }  // namespace meshfit

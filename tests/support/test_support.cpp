@@ -92,6 +92,13 @@ std::vector<std::pair<std::string, MeshFormat>> every_mesh_format() {
           {"b.stl", MeshFormat::stl_binary}};
 }
 
+std::string CorpusTestName::corpus_test_name(const std::string& file_name) {
+  std::string name = file_name.substr(0, file_name.find('.'));
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return name;
+}
+
 fs::path meshfit_exe() { return MESHFIT_EXE; }
 
 fs::path corpus_dir() {

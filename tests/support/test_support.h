@@ -57,6 +57,16 @@ std::string damaged(std::string data, std::mt19937& random, int max_edits);
 //! A file name and the format for every format meshfit reads (binary PLY in both byte orders).
 std::vector<std::pair<std::string, MeshFormat>> every_mesh_format();
 
+//! A gtest name for a parameterized test over corpus files: the file's name without its extension,
+//! every character gtest does not allow turned into '_' (INSTANTIATE_TEST_SUITE_P's last argument).
+struct CorpusTestName {
+  template <class ParamInfo>
+  std::string operator()(const ParamInfo& info) const {
+    return corpus_test_name(info.param);
+  }
+  static std::string corpus_test_name(const std::string& file_name);
+};
+
 //! The fractions a progress callback was given (options' `progress`) are a progress: in [0, 1],
 //! never decreasing, about every 1 % (at most 101 steps and the final 1), ending at 1.
 void expect_progress(const std::vector<double>& fractions);
