@@ -59,6 +59,12 @@ void summarize_deviation(LayoutFit& fit, std::size_t input_vertices) {
   fit.deviation = max_rms(d);
 }
 
+//! Whether `previous` is a fit of the same options on the same mesh as `options` and `quads`: what
+//! reuse and the partial refit need.
+bool fits_alike(const LayoutFit* previous, const FitLayoutOptions& options, const PatchLayout& quads) {
+  return previous && same_fit(previous->options, options) && previous->quads.base_ptr() == quads.base_ptr();
+}
+
 //! The stages after make_quads: subdivision, cut, fit (with the tolerance's subdivisions), deviation.
 void fit_quads(LayoutFit& fit, CutLayout cut, std::size_t input_vertices, const FitLayoutOptions& options, const LayoutFit* previous) {
   const FitOptions& fit_options = options.fit;
@@ -77,8 +83,16 @@ void fit_quads(LayoutFit& fit, CutLayout cut, std::size_t input_vertices, const 
 
   // Only the changed patches, at the previous fit's n and subdivisions, when the previous fit is of
   // the same options on the same mesh (partial_refit.h); else, or when that is not worth it, all.
-  const bool partial = previous && same_fit(previous->options, options) && previous->quads.base_ptr() == fit.quads.base_ptr();
-  if (partial) {
+  // The cut of the layout to fit (made when subdivision did not hand it over) and its fit input.
+  auto cut_stage = [&] {
+    announce(options, "cut");
+    const Stopwatch t;
+    if (!fitted_cut) fitted_cut = fit.fitted.cut();
+    FitInput input = fit_input_from_layout(fit.fitted, *fitted_cut, &fit.patch_origin);
+    add_time(fit, &FitStageSeconds::cut, t);
+    return input;
+  };
+  if (fits_alike(previous, options, fit.quads)) {
     // Restored when the partial refit is not taken: a full fit starts from here.
     std::optional<std::tuple<PatchLayout, std::optional<CutLayout>, int>> start;
     if (fit.subdivisions < previous->subdivisions) start.emplace(fit.fitted, fitted_cut, fit.subdivisions);
@@ -87,13 +101,9 @@ void fit_quads(LayoutFit& fit, CutLayout cut, std::size_t input_vertices, const 
     } catch (const EditRefused&) {
     }
     if (fit.subdivisions == previous->subdivisions) {
-      announce(options, "cut");
-      Stopwatch t;
-      if (!fitted_cut) fitted_cut = fit.fitted.cut();
-      FitInput input = fit_input_from_layout(fit.fitted, *fitted_cut, &fit.patch_origin);
-      add_time(fit, &FitStageSeconds::cut, t);
+      FitInput input = cut_stage();
       announce(options, "fit");
-      t = {};
+      const Stopwatch t;
       std::optional<PartialRefit> refit = refit_changed_patches(*previous, fitted_cut->mesh, input, fit_options);
       if (refit) {
         fit.subdivision_stopped = previous->subdivision_stopped;
@@ -117,13 +127,9 @@ void fit_quads(LayoutFit& fit, CutLayout cut, std::size_t input_vertices, const 
                                     : fit_options.absolute_tolerance ? *fit_options.tolerance
                                                                      : *fit_options.tolerance * bounding_box_diagonal(fit.quads.base());
   for (;;) {
-    announce(options, "cut");
-    Stopwatch t;
-    if (!fitted_cut) fitted_cut = fit.fitted.cut();
-    fit.input = fit_input_from_layout(fit.fitted, *fitted_cut, &fit.patch_origin);
-    add_time(fit, &FitStageSeconds::cut, t);
+    fit.input = cut_stage();
     announce(options, "fit");
-    t = {};
+    const Stopwatch t;
     const bool may_subdivide = fit_options.tolerance && fit.subdivisions < options.max_subdivisions && fit.subdivision_stopped.empty();
     fit.result = fit_patches(fitted_cut->mesh, fit.input, may_subdivide ? fixed_n : fit_options);
     add_time(fit, &FitStageSeconds::fit, t);
@@ -183,8 +189,7 @@ LayoutFit fit_layout(const PatchLayout& layout, const FitLayoutOptions& options,
   LayoutFit fit;
   fit.options = without_callbacks(options);
   CutLayout cut = make_quads(fit, layout, options, previous, true);
-  if (previous && same_fit(previous->options, options) && previous->quads.base_ptr() == fit.quads.base_ptr() &&
-      previous->quads_text == fit.quads_text) {
+  if (fits_alike(previous, options, fit.quads) && previous->quads_text == fit.quads_text) {
     LayoutFit reused = *previous;
     reused.refitted = 0;
     reused.wall = reused.cpu = {};
