@@ -33,19 +33,30 @@ void reject_deviation(RenderColor color, const char* what) {
                             " has no surfaces");
 }
 
-//! Triangles of `mesh`, face f coloured face_color(f).
-template <class FaceColor>
-void add_faces(RenderScene& scene, const SurfaceMesh& mesh, FaceColor&& face_color) {
+//! Triangles of `mesh`, face f's corners coloured corner_colors(f) (three colours, in the order of
+//! mesh.vertices(f)).
+template <class CornerColors>
+void add_faces(RenderScene& scene, const SurfaceMesh& mesh, CornerColors&& corner_colors) {
   scene.positions.reserve(scene.positions.size() + 9 * mesh.n_faces());
   scene.colors.reserve(scene.colors.size() + 9 * mesh.n_faces());
   for (std::size_t i = 0; i < mesh.n_faces(); ++i) {
     const Face f(static_cast<int>(i));
-    const Rgb c = face_color(f);
-    for (const Vertex v : mesh.vertices(f)) {
-      push(scene.positions, mesh.position(v));
-      push(scene.colors, c);
+    const std::array<Rgb, 3> colors = corner_colors(f);
+    const auto vs = mesh.vertices(f);
+    for (std::size_t k = 0; k < 3; ++k) {
+      push(scene.positions, mesh.position(vs[k]));
+      push(scene.colors, colors[k]);
     }
   }
+}
+
+//! add_faces with one colour per face, face_color(f).
+template <class FaceColor>
+auto uniform(FaceColor face_color) {
+  return [face_color](Face f) {
+    const Rgb c = face_color(f);
+    return std::array<Rgb, 3>{c, c, c};
+  };
 }
 
 //! Every patch's four sides as polylines of `cells` segments.
@@ -114,7 +125,7 @@ int legend_width(int width) { return std::max(80, width / 6); }
 RenderScene mesh_scene(const SurfaceMesh& mesh, RenderColor color) {
   reject_deviation(color, "a mesh alone");
   RenderScene scene;
-  add_faces(scene, mesh, [&](Face f) { return color == RenderColor::normal ? normal_color(mesh.face_normal(f)) : mesh_grey; });
+  add_faces(scene, mesh, uniform([&](Face f) { return color == RenderColor::normal ? normal_color(mesh.face_normal(f)) : mesh_grey; }));
   return scene;
 }
 
@@ -122,11 +133,11 @@ RenderScene layout_scene(const PatchLayout& layout, RenderColor color) {
   reject_deviation(color, "a layout");
   const CutLayout cut = layout.cut();
   RenderScene scene;
-  add_faces(scene, cut.mesh, [&](Face f) {
+  add_faces(scene, cut.mesh, uniform([&](Face f) {
     if (color == RenderColor::normal) return normal_color(cut.mesh.face_normal(f));
     const PatchId p = cut.face_patch[f.index()];
     return p.valid() ? rgb(patch_color(p.index(), layout.patch(p).is_triangle())) : mesh_grey;
-  });
+  }));
   for (const Curve& c : layout.curves()) {
     if (!c.alive) continue;
     for (std::size_t k = 1; k < c.path.size(); ++k) {
@@ -146,10 +157,12 @@ RenderScene network_scene(const PatchNetwork& network, const SurfaceMesh& mesh, 
     double largest = 0;
     for (const double d : distance) largest = std::max(largest, d);
     const double scale = deviation_scale > 0 ? deviation_scale : largest > 0 ? largest : 1;
-    add_faces(scene, mesh, [](Face) { return Rgb{}; });
-    scene.colors.clear();
-    for (std::size_t i = 0; i < mesh.n_faces(); ++i)
-      for (const Vertex v : mesh.vertices(Face(static_cast<int>(i)))) push(scene.colors, rgb(deviation_color(distance[v.index()], scale)));
+    add_faces(scene, mesh, [&](Face f) {
+      const auto vs = mesh.vertices(f);
+      std::array<Rgb, 3> colors;
+      for (std::size_t k = 0; k < 3; ++k) colors[k] = rgb(deviation_color(distance[vs[k].index()], scale));
+      return colors;
+    });
     RenderLegend legend;
     legend.title = "mesh to surfaces";
     legend.max = scale;
