@@ -30,25 +30,21 @@ TEST(ViewApiConcurrency, edits_undos_and_fits_at_once_keep_the_revisions_consist
     EXPECT_TRUE(r.status == 200 || r.status == 409 || r.status == 422) << path << ": " << r.status << " " << r.body;
     return r;
   };
+  //! A change request: its revision kept when it was applied.
+  auto change = [&](const char* path, const std::string& body) {
+    const view::ApiResponse r = post(path, body);
+    if (r.status != 200) return;
+    std::lock_guard lock(mutex);
+    revisions.push_back(r.json()["revision"].get<long long>());
+    ++changes;
+  };
   // when one thread edits, one undoes and redoes, and one fits, all at once,
   std::vector<std::thread> threads;
   threads.emplace_back([&] {
-    for (int i = 0; i < 12; ++i) {
-      const view::ApiResponse r = post("/api/edit", move->dump());
-      if (r.status != 200) continue;
-      std::lock_guard lock(mutex);
-      revisions.push_back(r.json()["revision"].get<long long>());
-      ++changes;
-    }
+    for (int i = 0; i < 12; ++i) change("/api/edit", move->dump());
   });
   threads.emplace_back([&] {
-    for (int i = 0; i < 24; ++i) {
-      const view::ApiResponse r = post(i % 2 ? "/api/redo" : "/api/undo", "{}");
-      if (r.status != 200) continue;
-      std::lock_guard lock(mutex);
-      revisions.push_back(r.json()["revision"].get<long long>());
-      ++changes;
-    }
+    for (int i = 0; i < 24; ++i) change(i % 2 ? "/api/redo" : "/api/undo", "{}");
   });
   threads.emplace_back([&] {
     for (int i = 0; i < 3; ++i) {
