@@ -18,6 +18,7 @@ add_subdirectory(spline)
 add_subdirectory(layout)
 add_subdirectory(fit)
 add_subdirectory(export)
+add_subdirectory(pipeline)
 
 add_library(meshfit INTERFACE)
 add_library(meshfit::meshfit ALIAS meshfit)
