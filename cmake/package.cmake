@@ -1,4 +1,4 @@
-# The installed package: the `meshfit` tool, the library's modules and headers, the exported CMake
+# The installed package: the `meshfit` tool, the Python module, the library's modules and headers, the exported CMake
 # package (find_package(meshfit) gives meshfit::meshfit) and the editor's page. Every path below is
 # relative to the install prefix, so that a moved prefix keeps working.
 #
@@ -63,6 +63,9 @@ function(meshfit_find_dependencies out modules)
   set(${out} "${text}" PARENT_SCOPE)
 endfunction()
 
+# Where the Python module goes, relative to the prefix: Debian's layout, which /usr/bin/python3
+# searches under /usr and /usr/local.
+set(MESHFIT_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING "Python module folder, relative to the install prefix")
 set(MESHFIT_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/meshfit)
 # Where the installed tool looks for its page: <prefix>/<this> is <bin>/../<this> (web_assets.cpp).
 set(MESHFIT_WEB_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/meshfit/web)
@@ -70,6 +73,10 @@ set(MESHFIT_WEB_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/meshfit/web)
 #! Installs everything; called once all targets exist.
 function(meshfit_install)
   install(TARGETS meshfit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+  if(TARGET meshfit_python)
+    install(TARGETS meshfit_python LIBRARY DESTINATION ${MESHFIT_PYTHON_INSTALL_DIR})
+  endif()
 
   get_property(modules GLOBAL PROPERTY MESHFIT_MODULES)
   install(TARGETS meshfit ${modules} EXPORT meshfitTargets

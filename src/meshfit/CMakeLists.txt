@@ -8,6 +8,12 @@ function(meshfit_module name)
   target_include_directories(meshfit_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
                                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(meshfit_${name} PUBLIC ${ARG_DEPS} PRIVATE $<BUILD_INTERFACE:meshfit_options>)
+  if(MESHFIT_BUILD_PYTHON)
+    # The Python module links the modules into a shared object. Nothing interposes their
+    # functions, so they are optimized as in an executable.
+    set_target_properties(meshfit_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(meshfit_${name} PRIVATE -fno-semantic-interposition)
+  endif()
   set_property(GLOBAL APPEND PROPERTY MESHFIT_MODULES meshfit_${name})
 endfunction()
 

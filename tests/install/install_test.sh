@@ -3,11 +3,13 @@
 # then (1) checks that its CMake files name no path of the build or of the first prefix, (2) builds
 # and runs a consumer project with find_package(meshfit) against it, (3) starts its `meshfit view`
 # and fetches the page and two of its scripts over HTTP, which must be the installed copies (the
-# installed index.html is marked first, so a tool serving the source tree's page fails).
-# Usage: install_test.sh BUILD_DIR CONSUMER_SOURCE_DIR CMAKE GENERATOR CXX_COMPILER [CXX_FLAGS [LINK_FLAGS]]
+# installed index.html is marked first, so a tool serving the source tree's page fails), (4) when
+# PYTHON is given, imports the installed Python module from PYTHON_DIR (relative to the prefix) and
+# fits a mesh with it.
+# Usage: install_test.sh BUILD_DIR CONSUMER_SOURCE_DIR CMAKE GENERATOR CXX_COMPILER [CXX_FLAGS [LINK_FLAGS [PYTHON PYTHON_DIR]]]
 # (the flags the consumer is compiled and linked with)
 set -euo pipefail
-build_dir=$1 consumer_src=$2 cmake=$3 generator=$4 cxx=$5 cxx_flags=${6:-} link_flags=${7:-}
+build_dir=$1 consumer_src=$2 cmake=$3 generator=$4 cxx=$5 cxx_flags=${6:-} link_flags=${7:-} python=${8:-} python_dir=${9:-}
 
 fail() { echo "install test: $*" >&2; exit 1; }
 
@@ -84,4 +86,21 @@ status=0
 wait "$server" || status=$?
 server=
 [ "$status" -eq 0 ] || fail "meshfit view exited with $status on SIGTERM: $(cat "$tmp/view.err")"
-echo "install test: ok (consumer built, moved meshfit view served the installed page on port $port)"
+
+# (4) The moved Python module, imported from the prefix (not the build tree) and fitting a sphere.
+python_note=
+if [ -n "$python" ]; then
+  module_dir=$prefix/$python_dir
+  compgen -G "$module_dir/meshfit*.so" >/dev/null || fail "no Python module installed in $python_dir"
+  out=$(cd "$tmp" && PYTHONPATH="$module_dir" "$python" -c '
+import os, sys, meshfit
+assert os.path.dirname(os.path.realpath(meshfit.__file__)) == os.path.realpath(sys.argv[1]), meshfit.__file__
+net = meshfit.fit(meshfit.read_mesh("shape:icosphere"), control_points=5, corrections=2)
+print(net.patches, net.control_points.shape[1], net.report["deviation"]["max_relative"])
+' "$module_dir" 2>&1) || fail "the installed Python module: $out"
+  read -r py_patches py_n py_deviation <<<"$out"
+  [ "$py_patches" -ge 2 ] && [ "$py_n" -eq 5 ] || fail "the installed Python module fitted: $out"
+  awk -v d="$py_deviation" 'BEGIN { exit !(d > 0 && d < 0.01) }' || fail "the installed Python module's fit deviates by $py_deviation"
+  python_note=", the installed Python module fitted $py_patches patches"
+fi
+echo "install test: ok (consumer built, moved meshfit view served the installed page on port $port$python_note)"
