@@ -160,9 +160,10 @@ struct FitJobResult {
   nlohmann::json report;               //!< what `meshfit fit --report` writes
 };
 
-//! Steps 1-7 of the job on a loaded mesh: the layout (segmented with the settings' segmentation and
-//! its fallbacks, loaded from FitSettings::layout, or `job.options.layout`), the edits, the fit, the
-//! outputs (each whole or not at all), the deviation PLY and the report file when asked. The work
+//! The rest of the job on a loaded mesh (what `meshfit fit` does once it has read it): the layout
+//! (segmented with the settings' segmentation and its fallbacks, loaded from FitSettings::layout, or
+//! `job.options.layout`), the edits, the fit, the outputs (each whole or not at all), the deviation
+//! PLY and the report file when asked. The work
 //! runs in an arena of FitSettings::threads threads when that is set. The report's "seconds" and
 //! "cpu_seconds" start with the mesh's read and build times.
 //! \throw as SegmentationSettings::options, load_layout, fit_mesh, export_network, write_deviation_ply.
