@@ -21,6 +21,13 @@ target_include_directories(meshfit_cad_checker SYSTEM PRIVATE ${OpenCASCADE_INCL
 target_link_libraries(meshfit_cad_checker PUBLIC meshfit_mesh GTest::gtest nlohmann_json::nlohmann_json PRIVATE meshfit_options
   TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKShHealing TKXSBase TKSTEP TKIGES)
 
+# CAD meshes made in code (support/cad_meshes.h): OpenCASCADE solids tessellated by BRepMesh.
+add_library(meshfit_cad_meshes STATIC support/cad_meshes.cpp)
+target_include_directories(meshfit_cad_meshes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(meshfit_cad_meshes SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(meshfit_cad_meshes PRIVATE meshfit_options
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKPrim TKBO TKFillet TKOffset TKMesh TKShHealing)
+
 # The hand-built patch networks of the fit tests, for other test folders too.
 add_library(meshfit_fit_test_meshes STATIC fit/fit_test_meshes.cpp)
 target_include_directories(meshfit_fit_test_meshes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/fit)
@@ -47,5 +54,6 @@ add_subdirectory(layout)
 add_subdirectory(fit)
 add_subdirectory(export)
 add_subdirectory(cli)
+add_subdirectory(corpus)
 add_subdirectory(view)
 add_subdirectory(install)
