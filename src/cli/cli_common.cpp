@@ -28,12 +28,15 @@ nlohmann::json quadrangulate_json(const QuadrangulateReport& r) {
 
 void InputOptions::add_to(CLI::App& app) {
   app.add_option("INPUT", input, "mesh file (.obj .off .ply .stl) or shape:NAME for a built-in shape")->required();
-  app.add_flag("--repair", repair, "split non-manifold vertices into one vertex per fan instead of refusing the mesh");
+  app.add_flag("--repair", repair,
+               "instead of refusing the mesh: cut it along edges of 3 or more faces into manifold sheets (each oriented on its own, "
+               "fitted as a shell of its own) and split non-manifold vertices into one vertex per fan");
 }
 
 LoadOptions InputOptions::load_options() const {
   LoadOptions o;
   o.build.split_non_manifold_vertices = repair;
+  o.build.cut_non_manifold_edges = repair;
   return o;
 }
 

@@ -43,6 +43,7 @@ int run_edit(const EditArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
   LoadOptions load;
   load.build.split_non_manifold_vertices = args.repair;
+  load.build.cut_non_manifold_edges = args.repair;
   const LoadedMesh loaded = load_mesh_or_throw(args.mesh, load);
   // Not owning: `loaded` outlives every layout here.
   const std::shared_ptr<const SurfaceMesh> mesh(std::shared_ptr<const SurfaceMesh>(), &loaded.build.mesh);
@@ -113,7 +114,7 @@ Command add_edit_command(CLI::App& parent) {
       "that refines the mesh, the new layout belongs to the refined mesh: write it with --mesh-out to load the layout again.");
   app->add_option("LAYOUT", args->layout, "the layout (meshfit-layout/1 JSON) to edit")->required();
   app->add_option("--mesh", args->mesh, "the mesh the layout belongs to (the layout records its hash)")->required();
-  app->add_flag("--repair", args->repair, "split non-manifold vertices (as when the layout was made)");
+  app->add_flag("--repair", args->repair, "cut non-manifold edges and split non-manifold vertices (as when the layout was made)");
   app->add_option("--ops", args->ops, "the edit script (meshfit-edits/1 JSON)")->required();
   app->add_option("-o,--output", args->output, "output JSON: the edited layout")->required();
   app->add_option("--mesh-out", args->mesh_out, "output mesh: the mesh the edited layout belongs to (refined if segmenting again refined it)");

@@ -231,6 +231,10 @@ int run_fit(const FitArgs& args) {
 
   if (!args.progress.quiet) {
     std::cout << "mesh: " << input->n_faces() << " faces, " << info.components.size() << " components, diagonal " << diagonal << "\n";
+    // What --repair changed, with its places (the safe repairs are in the report's problems).
+    for (const auto& p : loaded.build.problems)
+      if (p.action == ProblemAction::repaired && (p.kind == MeshProblem::non_manifold_edge || p.kind == MeshProblem::non_manifold_vertex))
+        std::cout << "repaired: " << p.message << "\n";
     std::cout << "patches: " << fit.input.n_patches() << " quads (" << quads.triangles_before << " triangles merged or split";
     if (fit.subdivisions) std::cout << ", subdivided " << fit.subdivisions << " times";
     std::cout << "), " << fit.fitted.n_alive_corners() << " corners\n";

@@ -78,7 +78,10 @@ class Reporter {
       s << " (first: ";
       for (std::size_t i = 0; i < t.first.size(); ++i) {
         if (i) s << ", ";
-        if (vertices) s << "vertex " << t.first[i];
+        if (vertices) {
+          const Vec3& x = soup_.positions[t.first[i]];
+          s << "vertex " << t.first[i] << " at (" << x.x() << ", " << x.y() << ", " << x.z() << ")";
+        }
         else s << soup_.where(t.first[i]);
       }
       s << (t.count > t.first.size() ? ", ..." : "") << ")";
@@ -194,7 +197,12 @@ struct MeshBuild {
     report.add(MeshProblem::empty_mesh, ProblemAction::refused, Tally{1, {}},
                std::string("mesh is empty: no faces (") + std::to_string(soup.n_vertices()) + " vertices)", "", false);
     BuildResult result = refused();
-    result.problems.front().message = soup.source + ": the mesh is empty: it has no faces";
+    const std::size_t n = soup.n_vertices();
+    result.problems.front().message =
+        n == 0 ? soup.source + ": the mesh is empty: it has no vertices and no faces"
+               : soup.source + ": the mesh is empty: it has no faces, only " + std::to_string(n) + plural(n, " vertex", " vertices") +
+                     " (a point cloud, not a surface); meshfit fits surfaces given as triangles or polygons: mesh the points first "
+                     "(surface reconstruction)";
     return result;
   }
 
@@ -408,7 +416,10 @@ struct MeshBuild {
     n_used_vertices = vertex_origin.size();
   }
 
-  // 6. Edges with 3+ faces (refused, after the orientation has been checked too).
+  // 6. Edges with 3+ faces: refused (after the orientation has been checked too), or with repair
+  //    cut: `match` already pairs none of their halfedges, so each face there keeps the edge as a
+  //    boundary edge of its own; the orientation walk, which crosses paired edges only, then
+  //    orients every sheet on its own, and the vertices the sheets share are split in step 8.
   void find_non_manifold_edges() {
     Tally non_manifold;
     if (!match.crowded.empty()) {
@@ -418,9 +429,32 @@ struct MeshBuild {
       for (std::size_t f = 0; f < tris.size(); ++f)
         if (nm_face[f]) non_manifold.add(tri_origin[f]);
     }
-    report.add(MeshProblem::non_manifold_edge, ProblemAction::refused, non_manifold,
-               plural(non_manifold.count, "face has", "faces have") + std::string(" an edge shared by 3 or more faces (non-manifold edge)"),
-               "");
+    if (non_manifold.count == 0) return;
+    if (!options.cut_non_manifold_edges) {
+      report.add(MeshProblem::non_manifold_edge, ProblemAction::refused, non_manifold,
+                 plural(non_manifold.count, "face has", "faces have") + std::string(" an edge shared by 3 or more faces (non-manifold edge)"),
+                 "use --repair to cut the surface along such edges into manifold sheets, each oriented on its own and fitted as a "
+                 "shell of its own");
+      return;
+    }
+    // Where: the first edges by their two ends (soup vertex indices, as in the file) and midpoint.
+    std::ostringstream places;
+    const std::size_t shown = std::min(match.crowded.size(), max_examples);
+    for (std::size_t i = 0; i < shown; ++i) {
+      const auto& edge = match.crowded[i];
+      const auto h = edge.front();
+      const auto a = vertex_origin[static_cast<std::size_t>(detail::tail_vertex(tris, h))];
+      const auto b = vertex_origin[static_cast<std::size_t>(detail::head_vertex(tris, h))];
+      const Vec3 mid = 0.5 * (soup.positions[a] + soup.positions[b]);
+      places << (i ? ", " : "") << "edge " << std::min(a, b) << "-" << std::max(a, b) << " (" << edge.size() << " faces) at (" << mid.x()
+             << ", " << mid.y() << ", " << mid.z() << ")";
+    }
+    if (match.crowded.size() > shown) places << ", ...";
+    report.add(MeshProblem::non_manifold_edge, ProblemAction::repaired, non_manifold,
+               plural(non_manifold.count, "face has", "faces have") + std::string(" an edge shared by 3 or more faces (") +
+                   std::to_string(match.crowded.size()) + plural(match.crowded.size(), " non-manifold edge: ", " non-manifold edges: ") +
+                   places.str() + ")",
+               "cut along them into manifold sheets, each oriented on its own");
   }
 
   // 7. Orientation by a walk over manifold edges. The walk's components are the mesh's connected
@@ -524,7 +558,8 @@ struct MeshBuild {
     const std::vector<std::int32_t> bad = detail::bad_vertices(starts, opp);
     Tally pinched;
     for (auto v : bad) pinched.add(vertex_origin[static_cast<std::size_t>(v)]);
-    if (!bad.empty() && options.split_non_manifold_vertices) {
+    const bool split = options.split_non_manifold_vertices || options.cut_non_manifold_edges;
+    if (!bad.empty() && split) {
       // Every fan after the first gets a copy of the vertex: fans that start at a boundary
       // halfedge first, then closed ones.
       const auto out = detail::outgoing_halfedges(n_used_vertices, tris);
@@ -556,7 +591,7 @@ struct MeshBuild {
       }
       starts = detail::vertex_starts(vertex_origin.size(), tris, opp);
     }
-    if (options.split_non_manifold_vertices)
+    if (split)
       report.add(MeshProblem::non_manifold_vertex, ProblemAction::repaired, pinched,
                  plural(pinched.count, "vertex is", "vertices are") + std::string(" non-manifold (faces around it form several fans)"),
                  "split into one vertex per fan", true);

@@ -22,7 +22,7 @@ enum class MeshProblem {
   coincident_vertices,      //!< STL vertices at the same position (merged)
   zero_area_face,           //!< a triangle of zero area (dropped)
   duplicate_face,           //!< a face with the same vertices as an earlier one (dropped)
-  non_manifold_edge,        //!< an edge with 3 or more faces (refused)
+  non_manifold_edge,        //!< an edge with 3 or more faces (refused; cut into sheets with repair)
   inconsistent_orientation, //!< neighbours traverse their shared edge the same way (faces flipped)
   non_orientable,           //!< no consistent orientation exists (refused)
   inward_orientation,       //!< a closed component whose normals point inward (flipped)
@@ -48,6 +48,11 @@ struct ProblemReport {
 struct BuildOptions {
   //! Split non-manifold (pinched) vertices into one vertex per fan instead of refusing.
   bool split_non_manifold_vertices = false;
+  //! Cut the surface along edges of 3 or more faces instead of refusing: every face there keeps
+  //! the edge as a boundary edge of its own, so the surface falls into manifold sheets that are
+  //! oriented each on its own. The vertices the sheets then share are pinched: this implies
+  //! `split_non_manifold_vertices`.
+  bool cut_non_manifold_edges = false;
   //! Merge coincident vertices: by default only when the soup asks for it (STL).
   std::optional<bool> merge_coincident_vertices;
   //! Flip closed components whose signed volume is negative so normals point outward.
