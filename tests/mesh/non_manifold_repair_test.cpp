@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -114,14 +115,44 @@ TEST(NonManifoldRepair, three_fins_on_one_line_become_three_open_sheets) {
 
 TEST(NonManifoldRepair, each_sheet_is_oriented_on_its_own) {
   // Fin 1 runs the other way from fins 0 and 2, and fin 0 disagrees with itself: as one surface
-  // there is no consistent orientation; cut, each sheet takes the orientation most of its faces have.
+  // there is no consistent orientation; cut, each sheet takes the orientation most of its faces
+  // have. Fins 1 and 2 enclose the wedge between them with their normals pointing out of it: one
+  // sheet.
   const BuildResult r = build_mesh(book(3, 4, 3, 0b010, true), repair());
   ASSERT_TRUE(r.usable()) << r.refusal();
   EXPECT_EQ(find(r, MeshProblem::non_orientable), nullptr);
   const ProblemReport* o = find(r, MeshProblem::inconsistent_orientation);
   ASSERT_NE(o, nullptr);
   EXPECT_EQ(o->count, 12u);  // half of fin 0's 24 faces, nothing of fins 1 and 2
-  EXPECT_EQ(compute_mesh_info(r.mesh).components.size(), 3u);
+  EXPECT_EQ(compute_mesh_info(r.mesh).components.size(), 2u);
+  const ProblemReport* e = find(r, MeshProblem::non_manifold_edge);
+  ASSERT_NE(e, nullptr);
+  EXPECT_NE(e->message.find("(4 pairs of faces that enclose a solid wedge there kept together)"), std::string::npos) << e->message;
+}
+
+TEST(NonManifoldRepair, two_solids_that_touch_along_an_edge_stay_closed) {
+  // Two tetrahedra on the edge 0-1, in opposite quadrants about it, each oriented outward.
+  const std::vector<Vec3> pos = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 1, 0), Vec3(0.5, 0, 1), Vec3(0.5, -1, 0), Vec3(0.5, 0, -1)};
+  PolygonSoup s;
+  s.source = "touching.off";
+  s.positions = pos;
+  for (std::array<std::int64_t, 4> t : {std::array<std::int64_t, 4>{0, 1, 2, 3}, std::array<std::int64_t, 4>{0, 1, 4, 5}}) {
+    const Vec3 &a = pos[t[0]], &b = pos[t[1]], &c = pos[t[2]], &d = pos[t[3]];
+    if ((b - a).cross(c - a).dot(d - a) < 0) std::swap(t[2], t[3]);
+    for (const std::vector<std::int64_t>& f : {std::vector<std::int64_t>{t[0], t[2], t[1]}, std::vector<std::int64_t>{t[0], t[1], t[3]},
+                                               std::vector<std::int64_t>{t[0], t[3], t[2]}, std::vector<std::int64_t>{t[1], t[2], t[3]}})
+      s.add_face(f);
+  }
+  const BuildResult r = build_mesh(s, repair());
+  ASSERT_TRUE(r.usable()) << r.refusal();
+  const MeshInfo info = compute_mesh_info(r.mesh);
+  ASSERT_EQ(info.components.size(), 2u);
+  for (const auto& c : info.components) {
+    EXPECT_EQ(c.boundary_loops, 0u) << "closed, no slit along the edge";
+    EXPECT_EQ(c.euler_characteristic, 2);
+  }
+  EXPECT_EQ(find(r, MeshProblem::inconsistent_orientation), nullptr);
+  EXPECT_EQ(find(r, MeshProblem::inward_orientation), nullptr);
 }
 
 TEST(NonManifoldRepair, a_fin_on_a_plane_cuts_the_plane_into_two_sheets) {

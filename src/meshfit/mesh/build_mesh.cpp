@@ -416,10 +416,47 @@ struct MeshBuild {
     n_used_vertices = vertex_origin.size();
   }
 
+  // Around one edge of 3+ faces, the faces that bound one solid wedge are paired again: sorted by
+  // angle about the edge, a face whose halfedge runs against the edge's direction (smaller to
+  // larger vertex) followed by one that runs along it enclose the wedge between them with both
+  // normals pointing out of it, as two solids that touch along an edge do. Returns the pairs made.
+  std::size_t pair_solid_wedges(const std::vector<std::int32_t>& edge) {
+    auto at = [&](std::int32_t v) -> const Vec3& { return soup.positions[vertex_origin[static_cast<std::size_t>(v)]]; };
+    const std::int32_t lo = std::min(detail::tail_vertex(tris, edge[0]), detail::head_vertex(tris, edge[0]));
+    const std::int32_t hi = std::max(detail::tail_vertex(tris, edge[0]), detail::head_vertex(tris, edge[0]));
+    const Vec3 d = (at(hi) - at(lo)).normalized();
+    auto across = [&](std::int32_t h) {  // towards the face's third vertex, perpendicular to the edge
+      const Vec3 u = at(detail::tail_vertex(tris, detail::prev_halfedge(h))) - at(lo);
+      return Vec3(u - u.dot(d) * d);
+    };
+    const Vec3 e1 = across(edge[0]).normalized(), e2 = d.cross(e1);
+    std::vector<std::pair<double, std::int32_t>> around;
+    for (auto h : edge) {
+      const Vec3 u = across(h);
+      around.emplace_back(std::atan2(u.dot(e2), u.dot(e1)), h);
+    }
+    std::sort(around.begin(), around.end());
+    const std::size_t k = around.size();
+    std::vector<char> taken(k, 0);
+    std::size_t pairs = 0;
+    for (std::size_t i = 0; i < k; ++i) {
+      const std::size_t j = (i + 1) % k;
+      const std::int32_t f = around[i].second, g = around[j].second;
+      const bool f_against = detail::tail_vertex(tris, f) == hi, g_along = detail::tail_vertex(tris, g) == lo;
+      if (taken[i] || taken[j] || !f_against || !g_along) continue;
+      taken[i] = taken[j] = 1;
+      match.partner[static_cast<std::size_t>(f)] = g;
+      match.partner[static_cast<std::size_t>(g)] = f;
+      ++pairs;
+    }
+    return pairs;
+  }
+
   // 6. Edges with 3+ faces: refused (after the orientation has been checked too), or with repair
-  //    cut: `match` already pairs none of their halfedges, so each face there keeps the edge as a
-  //    boundary edge of its own; the orientation walk, which crosses paired edges only, then
-  //    orients every sheet on its own, and the vertices the sheets share are split in step 8.
+  //    cut: `match` pairs none of their halfedges; the faces that bound one solid wedge are paired
+  //    again (pair_solid_wedges), every other face there keeps the edge as a boundary edge of its
+  //    own. The orientation walk, which crosses paired edges only, then orients every sheet on its
+  //    own, and the vertices the sheets share are split in step 8.
   void find_non_manifold_edges() {
     Tally non_manifold;
     if (!match.crowded.empty()) {
@@ -437,6 +474,8 @@ struct MeshBuild {
                  "shell of its own");
       return;
     }
+    std::size_t paired = 0;
+    for (const auto& edge : match.crowded) paired += pair_solid_wedges(edge);
     // Where: the first edges by their two ends (soup vertex indices, as in the file) and midpoint.
     std::ostringstream places;
     const std::size_t shown = std::min(match.crowded.size(), max_examples);
@@ -454,7 +493,10 @@ struct MeshBuild {
                plural(non_manifold.count, "face has", "faces have") + std::string(" an edge shared by 3 or more faces (") +
                    std::to_string(match.crowded.size()) + plural(match.crowded.size(), " non-manifold edge: ", " non-manifold edges: ") +
                    places.str() + ")",
-               "cut along them into manifold sheets, each oriented on its own");
+               "cut along them into manifold sheets, each oriented on its own" +
+                   (paired == 0 ? std::string()
+                                : " (" + std::to_string(paired) + plural(paired, " pair", " pairs") +
+                                      " of faces that enclose a solid wedge there kept together)"));
   }
 
   // 7. Orientation by a walk over manifold edges. The walk's components are the mesh's connected
