@@ -3,6 +3,8 @@
 add_library(meshfit_fit_verdict STATIC fit_verdict.cpp)
 target_link_libraries(meshfit_fit_verdict PUBLIC meshfit_cad_checker meshfit_test_support PRIVATE meshfit meshfit_options)
 
+# The corpus tests are one a line of the data file: a changed file rebuilds (and so rediscovers) them.
+set_source_files_properties(corpus_classification_test.cpp PROPERTIES OBJECT_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus-classification.tsv)
 meshfit_test(corpus_classification_test SOURCES corpus_classification_test.cpp DEPS meshfit_fit_verdict LABELS corpus)
 target_compile_definitions(corpus_classification_test PRIVATE
   MESHFIT_CORPUS_CLASSIFICATION="${CMAKE_CURRENT_SOURCE_DIR}/corpus-classification.tsv")

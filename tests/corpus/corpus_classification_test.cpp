@@ -32,7 +32,7 @@ TEST(CorpusClassification, every_corpus_file_has_one_line_and_every_line_a_file)
   for (const auto& c : classification()) EXPECT_TRUE(lines.insert(c.name).second) << c.name << " is classified twice (line " << c.line << ")";
   for (const auto& f : files) EXPECT_TRUE(lines.contains(f)) << f << " is in the corpus but not classified";
   for (const auto& l : lines) EXPECT_TRUE(files.contains(l)) << l << " is classified but not in " << test::corpus_dir();
-  EXPECT_GE(files.size(), 141u) << "the corpus is incomplete: run scripts/setup";
+  EXPECT_EQ(files.size(), 143u) << "libcgal-demo's data/meshes has 143 OFF, PLY and STL files: run scripts/setup";
 }
 
 class CorpusFile : public ::testing::TestWithParam<std::string> {};
