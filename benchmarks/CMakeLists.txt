@@ -17,10 +17,18 @@ add_executable(meshfit_benchmarks
   fit_benchmark.cpp
   export_benchmark.cpp
   view_benchmark.cpp
+  cad_mesh_benchmark.cpp
+  # The CAD meshes made in code (OpenCASCADE solids tessellated by BRepMesh).
+  ${PROJECT_SOURCE_DIR}/tests/support/cad_meshes.cpp
   # The fit tests' hand-built patch networks (grids of patches) for the fit and export benchmarks.
   ${PROJECT_SOURCE_DIR}/tests/fit/fit_test_meshes.cpp)
 target_link_libraries(meshfit_benchmarks PRIVATE meshfit meshfit_viewer meshfit_loop_subdivide benchmark::benchmark_main meshfit_options)
 target_include_directories(meshfit_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests/fit ${PROJECT_SOURCE_DIR}/tests/view)
+# cad_meshes.cpp includes "support/cad_meshes.h" and OpenCASCADE's modelling and meshing.
+target_include_directories(meshfit_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(meshfit_benchmarks SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(meshfit_benchmarks PRIVATE
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKPrim TKBO TKFillet TKOffset TKMesh TKShHealing)
 target_compile_definitions(meshfit_benchmarks PRIVATE MESHFIT_CORPUS_DIR="${MESHFIT_CORPUS_DIR}")
 
 # Writes Loop-subdivided meshes for scripts/scaling-report.
@@ -33,7 +41,7 @@ target_link_libraries(meshfit_subdivide PRIVATE meshfit meshfit_loop_subdivide m
 if(MESHFIT_BUILD_TESTS)
   add_test(NAME benchmarks_smoke
            COMMAND meshfit_benchmarks
-                   "--benchmark_filter=BM_BuildMesh_Grid/100$|_Icosphere/4$|BM_GrowTiles_Torus/32$|BM_Basis|BM_Surface|BM_fit_.*/50$"
+                   "--benchmark_filter=BM_BuildMesh_Grid/100$|_Icosphere/4$|BM_GrowTiles_Torus/32$|BM_Basis|BM_Surface|BM_fit_.*/50$|BM_CadMesh_.*/box-hole-coarse$"
                    --benchmark_min_time=0)
   set_tests_properties(benchmarks_smoke PROPERTIES LABELS "benchmark" TIMEOUT 120)
 endif()
