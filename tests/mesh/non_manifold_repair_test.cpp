@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <sstream>
 
 #include "meshfit/mesh/build_mesh.h"
@@ -116,18 +117,15 @@ TEST(NonManifoldRepair, three_fins_on_one_line_become_three_open_sheets) {
 TEST(NonManifoldRepair, each_sheet_is_oriented_on_its_own) {
   // Fin 1 runs the other way from fins 0 and 2, and fin 0 disagrees with itself: as one surface
   // there is no consistent orientation; cut, each sheet takes the orientation most of its faces
-  // have. Fins 1 and 2 enclose the wedge between them with their normals pointing out of it: one
-  // sheet.
+  // have. (Fins 1 and 2 enclose a wedge with their normals out of it, but pairing them would leave
+  // fin 0 a second edge between the same vertices: all three are cut.)
   const BuildResult r = build_mesh(book(3, 4, 3, 0b010, true), repair());
   ASSERT_TRUE(r.usable()) << r.refusal();
   EXPECT_EQ(find(r, MeshProblem::non_orientable), nullptr);
   const ProblemReport* o = find(r, MeshProblem::inconsistent_orientation);
   ASSERT_NE(o, nullptr);
   EXPECT_EQ(o->count, 12u);  // half of fin 0's 24 faces, nothing of fins 1 and 2
-  EXPECT_EQ(compute_mesh_info(r.mesh).components.size(), 2u);
-  const ProblemReport* e = find(r, MeshProblem::non_manifold_edge);
-  ASSERT_NE(e, nullptr);
-  EXPECT_NE(e->message.find("(4 pairs of faces that enclose a solid wedge there kept together)"), std::string::npos) << e->message;
+  EXPECT_EQ(compute_mesh_info(r.mesh).components.size(), 3u);
 }
 
 TEST(NonManifoldRepair, two_solids_that_touch_along_an_edge_stay_closed) {
@@ -153,6 +151,33 @@ TEST(NonManifoldRepair, two_solids_that_touch_along_an_edge_stay_closed) {
   }
   EXPECT_EQ(find(r, MeshProblem::inconsistent_orientation), nullptr);
   EXPECT_EQ(find(r, MeshProblem::inward_orientation), nullptr);
+  const ProblemReport* e = find(r, MeshProblem::non_manifold_edge);
+  ASSERT_NE(e, nullptr);
+  EXPECT_NE(e->message.find("(2 pairs of faces that enclose a solid wedge there kept together)"), std::string::npos) << e->message;
+}
+
+TEST(NonManifoldRepair, a_sheet_that_meets_itself_along_a_cut_edge_is_joined_there_again) {
+  // A closed tetrahedron 0-1-2-3 and a fin 0-1-4 on its edge 0-1, the fin's face running along the
+  // edge like one of the tetrahedron's: no pairing encloses every face, so the edge is cut; the
+  // tetrahedron's two faces there still share both vertices (one fan each), so they are joined again.
+  const std::vector<Vec3> pos = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 1, 0), Vec3(0.5, 0.3, 1), Vec3(0.5, -1, -1)};
+  PolygonSoup s;
+  s.source = "fin.off";
+  s.positions = pos;
+  for (const std::vector<std::int64_t>& f : {std::vector<std::int64_t>{0, 2, 1}, std::vector<std::int64_t>{0, 1, 3},
+                                             std::vector<std::int64_t>{0, 3, 2}, std::vector<std::int64_t>{1, 2, 3},
+                                             std::vector<std::int64_t>{0, 1, 4}})
+    s.add_face(f);
+  const BuildResult r = build_mesh(s, repair());
+  ASSERT_TRUE(r.usable()) << r.refusal();
+  const MeshInfo info = compute_mesh_info(r.mesh);
+  ASSERT_EQ(info.components.size(), 2u);
+  std::size_t closed = 0;
+  for (const auto& c : info.components) closed += c.boundary_loops == 0 ? 1 : 0;
+  EXPECT_EQ(closed, 1u) << "the tetrahedron is closed again";
+  const ProblemReport* e = find(r, MeshProblem::non_manifold_edge);
+  ASSERT_NE(e, nullptr);
+  EXPECT_NE(e->message.find("1 cut edge was joined again where a sheet meets itself"), std::string::npos) << e->message;
 }
 
 TEST(NonManifoldRepair, a_fin_on_a_plane_cuts_the_plane_into_two_sheets) {
@@ -163,6 +188,40 @@ TEST(NonManifoldRepair, a_fin_on_a_plane_cuts_the_plane_into_two_sheets) {
   const ProblemReport* e = find(r, MeshProblem::non_manifold_edge);
   ASSERT_NE(e, nullptr);
   EXPECT_NE(e->message.find("(4 faces)"), std::string::npos) << e->message;
+}
+
+TEST(NonManifoldRepair, random_tangles_are_repaired_into_manifold_meshes_or_refused_by_name) {
+  // Triangles on few vertices: edges of 3 to 8 faces, pinched vertices, flipped faces, duplicates.
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> coordinate(-1, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    PolygonSoup s;
+    s.source = "tangle.off";
+    const int n = 6 + trial % 10;
+    for (int v = 0; v < n; ++v) s.positions.emplace_back(coordinate(random), coordinate(random), coordinate(random));
+    for (int f = 0; f < 3 * n; ++f) {
+      const std::int64_t a = random() % n, b = random() % n, c = random() % n;
+      const std::int64_t face[3] = {a, b, c};
+      s.add_face(face);
+    }
+    const BuildResult r = build_mesh(s, repair());
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    EXPECT_EQ(find(r, MeshProblem::non_manifold_edge) != nullptr && find(r, MeshProblem::non_manifold_edge)->action == ProblemAction::refused,
+              false);
+    if (!r.usable()) {
+      // Only a surface no orientation fits (a Moebius-like loop of faces) is left to refuse.
+      for (const auto& p : r.problems)
+        if (p.action == ProblemAction::refused) EXPECT_TRUE(p.kind == MeshProblem::non_orientable || p.kind == MeshProblem::empty_mesh) << p.message;
+      continue;
+    }
+    // A manifold mesh: the same triangles again make a valid SurfaceMesh on their own.
+    std::vector<std::array<std::int32_t, 3>> tris;
+    for (std::size_t f = 0; f < r.mesh.n_faces(); ++f) {
+      const auto vs = r.mesh.vertices(Face(static_cast<std::int32_t>(f)));
+      tris.push_back({vs[0].value(), vs[1].value(), vs[2].value()});
+    }
+    EXPECT_NO_THROW(SurfaceMesh::from_triangles(std::vector<Vec3>(r.mesh.positions().begin(), r.mesh.positions().end()), tris));
+  }
 }
 
 TEST(NonManifoldRepair, fit_with_repair_gives_one_shell_a_sheet_and_reports_the_cut) {

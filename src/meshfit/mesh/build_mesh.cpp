@@ -89,6 +89,14 @@ class Reporter {
     if (!done.empty()) s << "; " << done;
     problems_.push_back({kind, action, t.count, t.first, s.str()});
   }
+  // Adds `text` to the message of the problem of `kind` reported last.
+  void append(MeshProblem kind, const std::string& text) {
+    for (auto p = problems_.rbegin(); p != problems_.rend(); ++p)
+      if (p->kind == kind) {
+        p->message += text;
+        return;
+      }
+  }
   std::vector<ProblemReport> take() {
     std::stable_sort(problems_.begin(), problems_.end(),
                      [](const ProblemReport& a, const ProblemReport& b) { return a.kind < b.kind; });
@@ -433,23 +441,59 @@ struct MeshBuild {
     std::vector<std::pair<double, std::int32_t>> around;
     for (auto h : edge) {
       const Vec3 u = across(h);
-      around.emplace_back(std::atan2(u.dot(e2), u.dot(e1)), h);
+      const double angle = std::atan2(u.dot(e2), u.dot(e1));
+      around.emplace_back(std::isfinite(angle) ? angle : 0.0, h);  // a total order for the sort, whatever the input
     }
     std::sort(around.begin(), around.end());
     const std::size_t k = around.size();
     std::vector<char> taken(k, 0);
-    std::size_t pairs = 0;
+    std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
     for (std::size_t i = 0; i < k; ++i) {
       const std::size_t j = (i + 1) % k;
       const std::int32_t f = around[i].second, g = around[j].second;
       const bool f_against = detail::tail_vertex(tris, f) == hi, g_along = detail::tail_vertex(tris, g) == lo;
       if (taken[i] || taken[j] || !f_against || !g_along) continue;
       taken[i] = taken[j] = 1;
+      pairs.emplace_back(f, g);
+    }
+    // All or none: a face left over beside paired ones would be a second edge between the same two
+    // vertices.
+    if (2 * pairs.size() != k) return 0;
+    for (const auto& [f, g] : pairs) {
       match.partner[static_cast<std::size_t>(f)] = g;
       match.partner[static_cast<std::size_t>(g)] = f;
-      ++pairs;
     }
-    return pairs;
+    return pairs.size();
+  }
+
+  // After a cut and the vertex split: two boundary halfedges that run opposite ways between the
+  // same two vertices lie on one sheet (each vertex is one fan of it, which has one boundary
+  // halfedge out and one in), so the sheet meets itself along a cut edge: that edge is an ordinary
+  // edge of the sheet again, closing the fans at both ends. Returns how many were joined.
+  std::size_t rejoin_slits() {
+    std::vector<std::pair<std::pair<std::int32_t, std::int32_t>, std::int32_t>> boundary;  // ((lo, hi), halfedge)
+    for (std::size_t h = 0; h < opp.size(); ++h)
+      if (opp[h] < 0) {
+        const auto hi = static_cast<std::int32_t>(h);
+        const std::int32_t a = detail::tail_vertex(tris, hi), b = detail::head_vertex(tris, hi);
+        boundary.push_back({{std::min(a, b), std::max(a, b)}, hi});
+      }
+    std::sort(boundary.begin(), boundary.end());
+    std::size_t joined = 0;
+    for (std::size_t i = 0; i < boundary.size();) {
+      std::size_t j = i;
+      while (j < boundary.size() && boundary[j].first == boundary[i].first) ++j;
+      if (j - i == 2) {
+        const std::int32_t f = boundary[i].second, g = boundary[i + 1].second;
+        if (detail::tail_vertex(tris, f) == detail::head_vertex(tris, g)) {
+          opp[static_cast<std::size_t>(f)] = g;
+          opp[static_cast<std::size_t>(g)] = f;
+          ++joined;
+        }
+      }
+      i = j;
+    }
+    return joined;
   }
 
   // 6. Edges with 3+ faces: refused (after the orientation has been checked too), or with repair
@@ -632,6 +676,14 @@ struct MeshBuild {
         for (const auto& [h, slot] : splits) tris[static_cast<std::size_t>(h / 3)][static_cast<std::size_t>(h % 3)] = copies[slot];
       }
       starts = detail::vertex_starts(vertex_origin.size(), tris, opp);
+    }
+    if (options.cut_non_manifold_edges && !match.crowded.empty()) {
+      const std::size_t joined = rejoin_slits();
+      if (joined > 0) {
+        report.append(MeshProblem::non_manifold_edge, "; " + std::to_string(joined) + plural(joined, " cut edge was", " cut edges were") +
+                                                          " joined again where a sheet meets itself");
+        starts = detail::vertex_starts(vertex_origin.size(), tris, opp);
+      }
     }
     if (split)
       report.add(MeshProblem::non_manifold_vertex, ProblemAction::repaired, pinched,
