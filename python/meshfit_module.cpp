@@ -163,7 +163,7 @@ struct Mesh {
 Mesh read_mesh_file(py::handle path_object, bool repair) {
   const std::string path = as_path("path", path_object);
   LoadOptions options;
-  options.build.split_non_manifold_vertices = repair;
+  options.build.set_repair(repair);
   py::gil_scoped_release release;
   return {std::make_shared<const LoadedMesh>(load_mesh_or_throw(path, options))};
 }
@@ -188,7 +188,7 @@ Mesh mesh_from_arrays(py::handle vertices, py::handle faces, bool repair) {
   loaded->soup_vertices = soup.n_vertices();
   loaded->soup_faces = soup.n_faces();
   BuildOptions options;
-  options.split_non_manifold_vertices = repair;
+  options.set_repair(repair);
   loaded->build = build_mesh_or_throw(std::move(soup), options);
   return {std::move(loaded)};
 }

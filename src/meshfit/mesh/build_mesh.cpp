@@ -78,13 +78,24 @@ class Reporter {
       s << " (first: ";
       for (std::size_t i = 0; i < t.first.size(); ++i) {
         if (i) s << ", ";
-        if (vertices) s << "vertex " << t.first[i];
+        if (vertices) {
+          const Vec3& x = soup_.positions[t.first[i]];
+          s << "vertex " << t.first[i] << " at (" << x.x() << ", " << x.y() << ", " << x.z() << ")";
+        }
         else s << soup_.where(t.first[i]);
       }
       s << (t.count > t.first.size() ? ", ..." : "") << ")";
     }
     if (!done.empty()) s << "; " << done;
     problems_.push_back({kind, action, t.count, t.first, s.str()});
+  }
+  // Adds `text` to the message of the problem of `kind` reported last.
+  void append(MeshProblem kind, const std::string& text) {
+    for (auto p = problems_.rbegin(); p != problems_.rend(); ++p)
+      if (p->kind == kind) {
+        p->message += text;
+        return;
+      }
   }
   std::vector<ProblemReport> take() {
     std::stable_sort(problems_.begin(), problems_.end(),
@@ -194,7 +205,12 @@ struct MeshBuild {
     report.add(MeshProblem::empty_mesh, ProblemAction::refused, Tally{1, {}},
                std::string("mesh is empty: no faces (") + std::to_string(soup.n_vertices()) + " vertices)", "", false);
     BuildResult result = refused();
-    result.problems.front().message = soup.source + ": the mesh is empty: it has no faces";
+    const std::size_t n = soup.n_vertices();
+    result.problems.front().message =
+        n == 0 ? soup.source + ": the mesh is empty: it has no vertices and no faces"
+               : soup.source + ": the mesh is empty: it has no faces, only " + std::to_string(n) + plural(n, " vertex", " vertices") +
+                     " (a point cloud, not a surface); meshfit fits surfaces given as triangles or polygons: mesh the points first "
+                     "(surface reconstruction)";
     return result;
   }
 
@@ -408,7 +424,83 @@ struct MeshBuild {
     n_used_vertices = vertex_origin.size();
   }
 
-  // 6. Edges with 3+ faces (refused, after the orientation has been checked too).
+  // Around one edge of 3+ faces, the faces that bound one solid wedge are paired again: sorted by
+  // angle about the edge, a face whose halfedge runs against the edge's direction (smaller to
+  // larger vertex) followed by one that runs along it enclose the wedge between them with both
+  // normals pointing out of it, as two solids that touch along an edge do. Returns the pairs made.
+  std::size_t pair_solid_wedges(const std::vector<std::int32_t>& edge) {
+    auto at = [&](std::int32_t v) -> const Vec3& { return soup.positions[vertex_origin[static_cast<std::size_t>(v)]]; };
+    const std::int32_t lo = std::min(detail::tail_vertex(tris, edge[0]), detail::head_vertex(tris, edge[0]));
+    const std::int32_t hi = std::max(detail::tail_vertex(tris, edge[0]), detail::head_vertex(tris, edge[0]));
+    const Vec3 d = (at(hi) - at(lo)).normalized();
+    auto across = [&](std::int32_t h) {  // towards the face's third vertex, perpendicular to the edge
+      const Vec3 u = at(detail::tail_vertex(tris, detail::prev_halfedge(h))) - at(lo);
+      return Vec3(u - u.dot(d) * d);
+    };
+    const Vec3 e1 = across(edge[0]).normalized(), e2 = d.cross(e1);
+    std::vector<std::pair<double, std::int32_t>> around;
+    for (auto h : edge) {
+      const Vec3 u = across(h);
+      const double angle = std::atan2(u.dot(e2), u.dot(e1));
+      around.emplace_back(std::isfinite(angle) ? angle : 0.0, h);  // a total order for the sort, whatever the input
+    }
+    std::sort(around.begin(), around.end());
+    const std::size_t k = around.size();
+    std::vector<char> taken(k, 0);
+    std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+    for (std::size_t i = 0; i < k; ++i) {
+      const std::size_t j = (i + 1) % k;
+      const std::int32_t f = around[i].second, g = around[j].second;
+      const bool f_against = detail::tail_vertex(tris, f) == hi, g_along = detail::tail_vertex(tris, g) == lo;
+      if (taken[i] || taken[j] || !f_against || !g_along) continue;
+      taken[i] = taken[j] = 1;
+      pairs.emplace_back(f, g);
+    }
+    // All or none: a face left over beside paired ones would be a second edge between the same two
+    // vertices.
+    if (2 * pairs.size() != k) return 0;
+    for (const auto& [f, g] : pairs) {
+      match.partner[static_cast<std::size_t>(f)] = g;
+      match.partner[static_cast<std::size_t>(g)] = f;
+    }
+    return pairs.size();
+  }
+
+  // After a cut and the vertex split: two boundary halfedges that run opposite ways between the
+  // same two vertices lie on one sheet (each vertex is one fan of it, which has one boundary
+  // halfedge out and one in), so the sheet meets itself along a cut edge: that edge is an ordinary
+  // edge of the sheet again, closing the fans at both ends. Returns how many were joined.
+  std::size_t rejoin_slits() {
+    std::vector<std::pair<std::pair<std::int32_t, std::int32_t>, std::int32_t>> boundary;  // ((lo, hi), halfedge)
+    for (std::size_t h = 0; h < opp.size(); ++h)
+      if (opp[h] < 0) {
+        const auto hi = static_cast<std::int32_t>(h);
+        const std::int32_t a = detail::tail_vertex(tris, hi), b = detail::head_vertex(tris, hi);
+        boundary.push_back({{std::min(a, b), std::max(a, b)}, hi});
+      }
+    std::sort(boundary.begin(), boundary.end());
+    std::size_t joined = 0;
+    for (std::size_t i = 0; i < boundary.size();) {
+      std::size_t j = i;
+      while (j < boundary.size() && boundary[j].first == boundary[i].first) ++j;
+      if (j - i == 2) {
+        const std::int32_t f = boundary[i].second, g = boundary[i + 1].second;
+        if (detail::tail_vertex(tris, f) == detail::head_vertex(tris, g)) {
+          opp[static_cast<std::size_t>(f)] = g;
+          opp[static_cast<std::size_t>(g)] = f;
+          ++joined;
+        }
+      }
+      i = j;
+    }
+    return joined;
+  }
+
+  // 6. Edges with 3+ faces: refused (after the orientation has been checked too), or with repair
+  //    cut: `match` pairs none of their halfedges; the faces that bound one solid wedge are paired
+  //    again (pair_solid_wedges), every other face there keeps the edge as a boundary edge of its
+  //    own. The orientation walk, which crosses paired edges only, then orients every sheet on its
+  //    own, and the vertices the sheets share are split in step 8.
   void find_non_manifold_edges() {
     Tally non_manifold;
     if (!match.crowded.empty()) {
@@ -418,9 +510,37 @@ struct MeshBuild {
       for (std::size_t f = 0; f < tris.size(); ++f)
         if (nm_face[f]) non_manifold.add(tri_origin[f]);
     }
-    report.add(MeshProblem::non_manifold_edge, ProblemAction::refused, non_manifold,
-               plural(non_manifold.count, "face has", "faces have") + std::string(" an edge shared by 3 or more faces (non-manifold edge)"),
-               "");
+    if (non_manifold.count == 0) return;
+    if (!options.cut_non_manifold_edges) {
+      report.add(MeshProblem::non_manifold_edge, ProblemAction::refused, non_manifold,
+                 plural(non_manifold.count, "face has", "faces have") + std::string(" an edge shared by 3 or more faces (non-manifold edge)"),
+                 "use --repair to cut the surface along such edges into manifold sheets, each oriented on its own and fitted as a "
+                 "shell of its own");
+      return;
+    }
+    std::size_t paired = 0;
+    for (const auto& edge : match.crowded) paired += pair_solid_wedges(edge);
+    // Where: the first edges by their two ends (soup vertex indices, as in the file) and midpoint.
+    std::ostringstream places;
+    const std::size_t shown = std::min(match.crowded.size(), max_examples);
+    for (std::size_t i = 0; i < shown; ++i) {
+      const auto& edge = match.crowded[i];
+      const auto h = edge.front();
+      const auto a = vertex_origin[static_cast<std::size_t>(detail::tail_vertex(tris, h))];
+      const auto b = vertex_origin[static_cast<std::size_t>(detail::head_vertex(tris, h))];
+      const Vec3 mid = 0.5 * (soup.positions[a] + soup.positions[b]);
+      places << (i ? ", " : "") << "edge " << std::min(a, b) << "-" << std::max(a, b) << " (" << edge.size() << " faces) at (" << mid.x()
+             << ", " << mid.y() << ", " << mid.z() << ")";
+    }
+    if (match.crowded.size() > shown) places << ", ...";
+    report.add(MeshProblem::non_manifold_edge, ProblemAction::repaired, non_manifold,
+               plural(non_manifold.count, "face has", "faces have") + std::string(" an edge shared by 3 or more faces (") +
+                   std::to_string(match.crowded.size()) + plural(match.crowded.size(), " non-manifold edge: ", " non-manifold edges: ") +
+                   places.str() + ")",
+               "cut along them into manifold sheets, each oriented on its own" +
+                   (paired == 0 ? std::string()
+                                : " (" + std::to_string(paired) + plural(paired, " pair", " pairs") +
+                                      " of faces that enclose a solid wedge there kept together)"));
   }
 
   // 7. Orientation by a walk over manifold edges. The walk's components are the mesh's connected
@@ -524,7 +644,8 @@ struct MeshBuild {
     const std::vector<std::int32_t> bad = detail::bad_vertices(starts, opp);
     Tally pinched;
     for (auto v : bad) pinched.add(vertex_origin[static_cast<std::size_t>(v)]);
-    if (!bad.empty() && options.split_non_manifold_vertices) {
+    const bool split = options.split_non_manifold_vertices || options.cut_non_manifold_edges;
+    if (!bad.empty() && split) {
       // Every fan after the first gets a copy of the vertex: fans that start at a boundary
       // halfedge first, then closed ones.
       const auto out = detail::outgoing_halfedges(n_used_vertices, tris);
@@ -556,7 +677,15 @@ struct MeshBuild {
       }
       starts = detail::vertex_starts(vertex_origin.size(), tris, opp);
     }
-    if (options.split_non_manifold_vertices)
+    if (options.cut_non_manifold_edges && !match.crowded.empty()) {
+      const std::size_t joined = rejoin_slits();
+      if (joined > 0) {
+        report.append(MeshProblem::non_manifold_edge, "; " + std::to_string(joined) + plural(joined, " cut edge was", " cut edges were") +
+                                                          " joined again where a sheet meets itself");
+        starts = detail::vertex_starts(vertex_origin.size(), tris, opp);
+      }
+    }
+    if (split)
       report.add(MeshProblem::non_manifold_vertex, ProblemAction::repaired, pinched,
                  plural(pinched.count, "vertex is", "vertices are") + std::string(" non-manifold (faces around it form several fans)"),
                  "split into one vertex per fan", true);
