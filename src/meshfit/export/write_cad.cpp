@@ -108,7 +108,12 @@ void write_iges(const std::filesystem::path& path, const BrepShape& shape, const
   translate_to(path, [&](const std::filesystem::path& tmp) {
     IGESControl_Controller::Init();
     Interface_Static::SetCVal("xstep.cascade.unit", detail::step_unit_name(options.units));
-    IGESControl_Writer writer(names(options.units).iges, 0);
+    // B-rep mode (1): the shape's topology as IGES 5.3 B-rep entities (manifold solid 186, shell
+    // 514, face 510, loop 508, edge and vertex lists 504 / 502), each edge written once and shared
+    // by its faces, so a closed network reads back as a closed shell without free edges. Face
+    // mode (0) would write every face as a trimmed surface on its own, each with its own copy of
+    // its edges.
+    IGESControl_Writer writer(names(options.units).iges, 1);
     {
       // The writer scales from the model's "cascade unit" to the file's: the same, so the
       // geometry is written as is.

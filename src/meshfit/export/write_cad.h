@@ -1,6 +1,6 @@
 #pragma once
 //! \file
-//! Writing a BrepShape as STEP (AP214) or IGES (trimmed surfaces) with OpenCASCADE, whole or not
+//! Writing a BrepShape as STEP (AP214) or IGES (B-rep entities) with OpenCASCADE, whole or not
 //! at all (temporary file beside the target, then rename), with OpenCASCADE's console output off.
 
 #include <filesystem>
@@ -35,8 +35,11 @@ struct CadWriteOptions {
 //!        refuses the shape. Nothing is left at `path` (or beside it) on failure.
 void write_step(const std::filesystem::path& path, const BrepShape& shape, const CadWriteOptions& options = {});
 
-//! Writes `shape` as IGES 5.3 in face mode: each face a trimmed B-spline surface (entities 144/128).
-//! The global section names meshfit and its version as the sending system.
+//! Writes `shape` as IGES 5.3 in B-rep mode: solids as manifold solid B-rep objects (entity 186),
+//! their shells (514) of faces (510) on B-spline surfaces (128) bounded by loops (508) of shared
+//! edges (504) and vertices (502), so that the faces' common edges are one entity and a closed
+//! network reads back as a closed shell with no free edges, as its STEP does. The global section
+//! names meshfit and its version as the sending system.
 //! \throw As write_step.
 void write_iges(const std::filesystem::path& path, const BrepShape& shape, const CadWriteOptions& options = {});
 
