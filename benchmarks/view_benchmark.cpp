@@ -14,9 +14,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <map>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include "benchmark_meshes.h"
 #include "corner_move.h"
@@ -34,8 +36,19 @@ struct Fixture {
   std::string move;  // the edit: {"op": "move_corner", ...}
 };
 
+// A POST that must succeed; a fit (which runs in the background) is waited for, and its summary
+// returned.
 view::ApiResponse post(view::ViewApi& api, const std::string& path, const std::string& body) {
   view::ApiResponse r = api.handle({"POST", path, body, "application/json", ""});
+  if (path == "/api/fit" && r.status == 202) {
+    std::string state = "running";
+    while (state == "running") {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      state = api.handle({"GET", "/api/fit/progress", "", "", ""}).json()["state"].get<std::string>();
+    }
+    r = api.handle({"GET", "/api/fit", "", "", ""});
+    if (state != "done") r.status = 500;
+  }
   if (r.status != 200) throw std::runtime_error(path + ": " + r.body);
   return r;
 }

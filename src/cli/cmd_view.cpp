@@ -28,6 +28,7 @@ struct ViewArgs {
   SegmentationArgs segmentation;  //!< the same segmentation options and defaults as segment and fit
   int port = 8000;
   std::optional<double> open_timeout;
+  std::optional<double> memory_budget;  //!< GB
 };
 
 //! Blocks SIGINT and SIGTERM in this thread and every thread it starts afterwards, so that only
@@ -57,6 +58,7 @@ int run_view(const ViewArgs& args) {
     session.emplace(mesh, std::move(corners), options);
   view::ApiOptions api_options;
   api_options.title = loaded.source;
+  if (args.memory_budget) api_options.memory_budget = static_cast<std::size_t>(*args.memory_budget * 1e9);
   view::ViewApi api(std::move(*session), view::WebAssets::load(view::default_web_dir()), api_options);
   view::ViewServer server(api);
   server.bind(args.port);
@@ -69,7 +71,10 @@ int run_view(const ViewArgs& args) {
     while (!finished) {
       if (!stopped_by) {
         const int s = sigtimedwait(&stop_signals, nullptr, &tick);
-        if (s > 0) stopped_by = s;
+        if (s > 0) {
+          stopped_by = s;
+          api.cancel_fit();  // a running fit ends at its next check; the API's destructor waits for it
+        }
         if (args.open_timeout && !server.page_opened() &&
             seconds_since(start) > *args.open_timeout)
           stopped_by = -1;
@@ -102,7 +107,8 @@ Command add_view_command(CLI::App& parent) {
       "Serves a page and its JSON API on 127.0.0.1 only and prints the address to open. Every change made on the page is an\n"
       "edit-script operation; the page downloads the layout (meshfit-layout/1), the edit script (meshfit-edits/1, replayed by\n"
       "`meshfit fit --edits`) and the fitted surfaces as STEP or IGES.\n"
-      "Ctrl-C (SIGINT) or SIGTERM stops the server (exit 0).");
+      "Fits run in the background (the page shows their progress and can cancel them). Ctrl-C (SIGINT) or SIGTERM cancels a\n"
+      "running fit and stops the server (exit 0).");
   args->input.add_to(*app);
   app->add_option("--layout", args->layout, "start from this layout (meshfit-layout/1) of INPUT instead of segmenting")->check(CLI::ExistingFile);
   if (CLI::Option* corners = args->segmentation.add_to(*app)) corners->excludes("--layout");
@@ -111,6 +117,9 @@ Command add_view_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--open-timeout", args->open_timeout,
                   "stop (exit 0) when no browser has opened the page within this many seconds; keeps a forgotten server from running on")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--memory-budget", args->memory_budget,
+                  "GB a fit may take by its estimate; larger fits are refused with what they would need (default: half of the machine's memory)")
       ->check(CLI::PositiveNumber);
   return {app, [args] { return run_view(*args); }};
 }

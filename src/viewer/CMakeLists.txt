@@ -7,6 +7,7 @@ add_library(meshfit_viewer STATIC
   view_session.cpp
   view_ops.cpp
   view_fit.cpp
+  fit_job.cpp
   view_json.cpp
   view_api.cpp
   web_assets.cpp

@@ -42,7 +42,48 @@ ApiResponse error_response(int status, const std::string& message) {
 }
 
 ViewApi::ViewApi(ViewSession session, WebAssets assets, ApiOptions options)
-    : session_(std::move(session)), assets_(std::move(assets)), options_(std::move(options)) {}
+    : session_(std::move(session)),
+      assets_(std::move(assets)),
+      options_(std::move(options)) {
+  memory_budget_ = options_.memory_budget ? options_.memory_budget : default_memory_budget();
+}
+
+ViewApi::~ViewApi() = default;  // job_'s destructor cancels the fit and joins its thread
+
+bool ViewApi::cancel_fit() {
+  std::lock_guard lock(mutex_);
+  if (!job_ || job_->finished()) return false;
+  job_->cancel();
+  return true;
+}
+
+void ViewApi::collect_fit() {
+  if (!job_ || !job_->finished()) return;
+  FitJob::Outcome outcome = job_->take();
+  last_job_ = job_->progress_json();
+  job_.reset();
+  if (outcome.fit) fit_ = std::move(outcome.fit);
+}
+
+nlohmann::json ViewApi::fit_progress() const {
+  if (job_) return job_->progress_json();
+  return last_job_.is_null() ? nlohmann::json{{"state", "idle"}} : last_job_;
+}
+
+std::size_t ViewApi::quad_patches(const ViewFitOptions& options) {
+  const ViewState* state = &session_.current();
+  if (quad_count_.state != state || quad_count_.walk != options.walk)
+    quad_count_ = {state, options.walk, quad_patch_count(state->layout, options)};
+  return quad_count_.quads;
+}
+
+nlohmann::json ViewApi::fit_limits() {
+  const ViewFitOptions defaults;
+  const std::size_t quads = quad_patches(defaults);
+  return {{"memory_budget", memory_budget_},
+          {"quads", quads},
+          {"largest_control_points", largest_control_points(quads, session_.current().mesh->n_faces(), 0, memory_budget_)}};
+}
 
 void ViewApi::set_allowed_hosts(std::vector<std::string> hosts) {
   std::lock_guard lock(mutex_);
@@ -51,6 +92,7 @@ void ViewApi::set_allowed_hosts(std::vector<std::string> hosts) {
 
 ApiResponse ViewApi::handle(const ApiRequest& request) {
   std::lock_guard lock(mutex_);
+  collect_fit();
   ApiResponse response;
   if (!options_.allowed_hosts.empty() && !request.host.empty() &&
       std::find(options_.allowed_hosts.begin(), options_.allowed_hosts.end(), request.host) == options_.allowed_hosts.end())
@@ -65,7 +107,7 @@ ApiResponse ViewApi::handle(const ApiRequest& request) {
   return response;
 }
 
-nlohmann::json ViewApi::summary() const {
+nlohmann::json ViewApi::summary() {
   const ViewState& state = session_.current();
   std::size_t triangles = 0, quads = 0;
   for (const Patch& p : state.layout.patches())
@@ -89,6 +131,8 @@ nlohmann::json ViewApi::summary() const {
           {"operations", operations},
           {"user_corners", state.layout.user_corners.size()},
           {"fit", fit_ ? nlohmann::json({{"stale", fit_stale()}, {"patches", fit_->input.n_patches()}}) : nlohmann::json(nullptr)},
+          {"fit_job", fit_progress()},
+          {"fit_limits", fit_limits()},
           {"tiles", state.tiles ? nlohmann::json(state.tiles->n_tiles()) : nlohmann::json(nullptr)},
           {"layout",
            {{"corners", state.layout.n_alive_corners()},
@@ -150,6 +194,7 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
       {"/api/layout.json", [&] { return download(layout_to_text(state.layout), "layout.json"); }},
       {"/api/edits.json", [&] { return download(session_.edit_script().dump(2) + "\n", "edits.json"); }},
       {"/api/fit", [&] { return fit_ ? json_response(fit_summary_json(*fit_, fit_stale())) : no_fit(); }},
+      {"/api/fit/progress", [&] { return json_response(fit_progress()); }},
       {"/api/fit/surface", [&] { return fit_ ? json_response(fit_surface_json(*fit_)) : no_fit(); }},
       {"/api/fit.step", [&] { return cad_download("step", "model/step"); }},
       {"/api/fit.iges", [&] { return cad_download("iges", "model/iges"); }},
@@ -179,7 +224,9 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
       return error_response(422, e.what());
     }
   };
+  const auto fit_running = [] { return error_response(409, "a fit is running: edits, undo and redo wait until it ends or is cancelled"); };
   const auto change = [&](const std::function<void(const nlohmann::json&)>& act) {
+    if (job_) return fit_running();
     return guarded([&](const nlohmann::json& body) {
       act(body);
       return json_response(summary());
@@ -189,21 +236,47 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
       {"/api/edit", [&] { return change([&](const nlohmann::json& op) { session_.apply(op); }); }},
       {"/api/undo",
        [&] {
+         if (job_) return fit_running();
          if (!session_.can_undo()) return error_response(409, "undo: nothing to undo");
          return change([&](const nlohmann::json&) { session_.undo(); });
        }},
       {"/api/redo",
        [&] {
+         if (job_) return fit_running();
          if (!session_.can_redo()) return error_response(409, "redo: nothing to redo");
          return change([&](const nlohmann::json&) { session_.redo(); });
        }},
       {"/api/fit",
        [&] {
          return guarded([&](const nlohmann::json& body) {
-           auto fit = fit_view(session_.current_ptr(), fit_options_from_json(body), fit_.get());
-           fit_ = std::move(fit);
-           return json_response(fit_summary_json(*fit_, false));
+           const ViewFitOptions options = fit_options_from_json(body);
+           if (job_) {
+             const nlohmann::json p = job_->progress_json();
+             return error_response(409, "a fit is running (" + p["stage"].get<std::string>() + ", " +
+                                            std::to_string(static_cast<int>(100 * p["fraction"].get<double>())) + " %): wait for it or cancel it");
+           }
+           const std::size_t quads = quad_patches(options);
+           const std::size_t faces = session_.current().mesh->n_faces();
+           const FitMemoryEstimate estimate = estimate_fit_memory(quads, faces, options);
+           if (estimate.bytes > memory_budget_) {
+             const int n = largest_control_points(quads, faces, options.tolerance ? options.max_subdivisions : 0, memory_budget_);
+             std::string advice = n >= 4 ? "use at most " + std::to_string(n) + " control points per side"
+                                         : "no control-point count fits; the mesh is too large for the budget";
+             if (options.tolerance) advice += (n >= 4 ? " as max_control_points" : "") + std::string(", or fewer subdivisions");
+             return error_response(422, "this fit would need about " + format_bytes(estimate.bytes) + " of memory (" +
+                                            std::to_string(estimate.patches) + " patches of " + std::to_string(estimate.control_points) + " x " +
+                                            std::to_string(estimate.control_points) + " control points) but the budget is " +
+                                            format_bytes(memory_budget_) + ": " + advice);
+           }
+           job_ = std::make_unique<FitJob>(session_.current_ptr(), options, fit_, estimate);
+           return json_response(job_->progress_json(), 202);
          });
+       }},
+      {"/api/fit/cancel",
+       [&] {
+         if (!job_) return error_response(409, "no fit is running");
+         job_->cancel();
+         return json_response(job_->progress_json());
        }},
   };
 

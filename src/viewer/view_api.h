@@ -16,16 +16,22 @@
 //! | POST /api/undo, /api/redo | 200 with the session summary; 409 when there is nothing to undo / redo |
 //! | GET /api/layout.json | download: the layout (meshfit-layout/1) |
 //! | GET /api/edits.json | download: the edit script of the session so far (meshfit-edits/1) |
-//! | POST /api/fit | body: fit options (view_fit.h); fits the current layout: 200 with the fit summary and per-patch statistics, 400 bad options, 422 refused |
+//! | POST /api/fit | body: fit options (view_fit.h); starts fitting the current layout in the background (FitJob): 202 with its progress, 400 bad options, 409 while a fit runs, 422 when its memory estimate exceeds the budget |
+//! | GET /api/fit/progress | the running fit's progress, else how the last one ended (FitJob::progress_json), else {"state": "idle"} |
+//! | POST /api/fit/cancel | stops the running fit: 200 with its progress ("cancelling"), 409 when none runs |
 //! | GET /api/fit | the last fit's summary (stale when the layout changed since); 404 before the first fit |
 //! | GET /api/fit/surface | the fitted surfaces at the mesh's vertices with their deviation (fit_surface_json); 404 before a fit |
 //! | GET /api/fit.step, /api/fit.iges | download: the last fit as STEP / IGES; 404 before a fit, 409 when it is stale |
+//!
+//! While a fit runs, edits, undo and redo get 409 ("a fit is running"); everything else answers.
+//! A fit that ends becomes the last fit at the next request.
 //!
 //! Anything else is 404 (405 for a known route with another method). Bodies larger than
 //! `max_body` get 413; POST bodies must be `application/json` (415 otherwise: a page of another
 //! site cannot send that without the browser asking first, which this server never allows);
 //! a Host header other than the allowed ones gets 403 (DNS rebinding).
 
+#include <memory>
 #include <mutex>
 #include <string>
 #include <utility>
@@ -33,6 +39,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "viewer/fit_job.h"
 #include "viewer/view_fit.h"
 #include "viewer/view_session.h"
 #include "viewer/web_assets.h"
@@ -60,11 +67,16 @@ struct ApiOptions {
   std::size_t max_body = 1 << 20;        //!< larger request bodies get 413
   std::vector<std::string> allowed_hosts;  //!< Host headers accepted; empty: any
   std::string title = "mesh";            //!< the input's name, shown by the page
+  //! Fits whose memory estimate (estimate_fit_memory) exceeds this are refused; 0: half of the
+  //! machine's memory (default_memory_budget).
+  std::size_t memory_budget = 0;
 };
 
 class ViewApi {
  public:
   ViewApi(ViewSession session, WebAssets assets, ApiOptions options = {});
+  //! Cancels a running fit and waits for it.
+  ~ViewApi();
 
   //! Answers one request. Safe to call from several threads (one request at a time is served).
   ApiResponse handle(const ApiRequest& request);
@@ -72,16 +84,34 @@ class ViewApi {
   //! Sets the Host headers accepted (the server knows its port only once bound).
   void set_allowed_hosts(std::vector<std::string> hosts);
   const ApiOptions& options() const { return options_; }
+  //! Asks a running fit to stop (SIGTERM); returns whether one was running.
+  bool cancel_fit();
 
  private:
   ApiResponse route(const ApiRequest& request);
-  nlohmann::json summary() const;
+  nlohmann::json summary();
   //! The last fit is of a state other than the current one.
   bool fit_stale() const;
+  //! Takes the outcome of a fit that has ended: its fit becomes the last fit.
+  void collect_fit();
+  //! The running fit's progress, else the last one's end, else {"state": "idle"}.
+  nlohmann::json fit_progress() const;
+  //! The current layout's patches made all quads (cached per state and quadrangulation option).
+  std::size_t quad_patches(const ViewFitOptions& options);
+  //! {"memory_budget", "quads", "largest_control_points"}: what the page bounds its fit options by.
+  nlohmann::json fit_limits();
 
   std::mutex mutex_;
   ViewSession session_;
   std::shared_ptr<const ViewFit> fit_;  //!< the last fit, or null
+  std::unique_ptr<FitJob> job_;          //!< the running fit (or one ended, not collected yet), or null
+  nlohmann::json last_job_;              //!< the progress of the last fit that ended, or null
+  std::size_t memory_budget_ = 0;
+  struct QuadCount {
+    const ViewState* state = nullptr;
+    bool walk = false;
+    std::size_t quads = 0;
+  } quad_count_;
   WebAssets assets_;
   ApiOptions options_;
 };

@@ -5,12 +5,17 @@
 #include <cmath>
 #include <cerrno>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
 #include <system_error>
 #include <tuple>
 
+#include <unistd.h>
+
 #include "meshfit/core/text_file.h"
 #include "meshfit/export/export_network.h"
+#include "meshfit/layout/edit_transaction.h"
+#include "meshfit/layout/quadrangulate.h"
 #include "viewer/base64.h"
 #include "viewer/view_json.h"
 
@@ -84,12 +89,91 @@ FitLayoutOptions layout_fit_options(const ViewFitOptions& options) {
   return o;
 }
 
-std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, const ViewFitOptions& options, const ViewFit* previous) {
+std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, const ViewFitOptions& options, const ViewFit* previous,
+                                        const FitMonitor& monitor) {
   auto fit = std::make_shared<ViewFit>();
-  static_cast<LayoutFit&>(*fit) = fit_layout(state->layout, layout_fit_options(options), previous);
+  FitLayoutOptions o = layout_fit_options(options);
+  o.stage = monitor.stage;
+  o.fit.progress = monitor.progress;
+  o.fit.cancel = monitor.cancel;
+  static_cast<LayoutFit&>(*fit) = fit_layout(state->layout, o, previous);
   fit->state = std::move(state);
   fit->view_options = options;
   return fit;
+}
+
+namespace {
+
+// The model of estimate_fit_memory, fitted to the peak resident memory of `meshfit fit
+// --corrections 0` on cow and armadillo (docs/view.md, "Memory"): bytes per unknown times log2 of
+// the unknowns, plus bytes per mesh face.
+constexpr double bytes_per_unknown_log = 240.0;
+constexpr double bytes_per_face = 400.0;
+constexpr double fixed_bytes = 20e6;
+
+double model_bytes(double quads, int n, std::size_t faces) {
+  const double unknowns = std::max(1.0, quads * n * n);
+  return fixed_bytes + bytes_per_face * static_cast<double>(faces) + bytes_per_unknown_log * unknowns * std::log2(std::max(2.0, unknowns));
+}
+
+}  // namespace
+
+FitMemoryEstimate estimate_fit_memory(std::size_t quads, std::size_t faces, const ViewFitOptions& options) {
+  FitMemoryEstimate e;
+  e.patches = quads;
+  e.control_points = options.control_points;
+  if (options.tolerance) {
+    for (int s = 0; s < options.max_subdivisions; ++s) e.patches *= 4;
+    e.control_points = std::max(options.control_points, options.max_control_points);
+  }
+  e.bytes = static_cast<std::size_t>(model_bytes(static_cast<double>(e.patches), e.control_points, faces));
+  return e;
+}
+
+int largest_control_points(std::size_t quads, std::size_t faces, int subdivisions, std::size_t budget) {
+  double patches = static_cast<double>(quads);
+  for (int s = 0; s < subdivisions; ++s) patches *= 4;
+  int n = 3;
+  while (n < 200 && model_bytes(patches, n + 1, faces) <= static_cast<double>(budget)) ++n;
+  return n;
+}
+
+std::size_t quad_patch_count(const PatchLayout& layout, const ViewFitOptions& options) {
+  PatchLayout copy = layout;
+  try {
+    quadrangulate(copy, layout_fit_options(options).quadrangulate);
+  } catch (const EditRefused&) {
+    return layout.n_alive_patches();
+  }
+  return copy.n_alive_patches();
+}
+
+std::size_t default_memory_budget() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return std::size_t{4} << 30;  // unknown: a conservative 4 GiB
+  return static_cast<std::size_t>(pages) * static_cast<std::size_t>(page) / 2;
+}
+
+std::string format_bytes(std::size_t bytes) {
+  char text[32];
+  const double b = static_cast<double>(bytes);
+  if (b >= 1e9)
+    std::snprintf(text, sizeof text, "%.1f GB", b / 1e9);
+  else
+    std::snprintf(text, sizeof text, "%.0f MB", b / 1e6);
+  return text;
+}
+
+nlohmann::json fit_options_json(const ViewFitOptions& o) {
+  return {{"control_points", o.control_points},
+          {"tolerance", o.tolerance ? nlohmann::json(*o.tolerance) : nlohmann::json(nullptr)},
+          {"max_control_points", o.max_control_points},
+          {"max_subdivisions", o.max_subdivisions},
+          {"parametrization", parametrization_name(o.parametrization)},
+          {"smoothing", o.smoothing},
+          {"corrections", o.corrections},
+          {"relaxation", o.relaxation},
+          {"walk", o.walk}};
 }
 
 nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
@@ -138,16 +222,7 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
             {"triangles_walked", fit.quadrangulation.triangles_walked},
             {"triangles_to_boundary", fit.quadrangulation.triangles_to_boundary},
             {"triangles_split", fit.quadrangulation.triangles_split}}},
-          {"options",
-           {{"control_points", o.control_points},
-            {"tolerance", o.tolerance ? nlohmann::json(*o.tolerance) : nlohmann::json(nullptr)},
-            {"max_control_points", o.max_control_points},
-            {"max_subdivisions", o.max_subdivisions},
-            {"parametrization", parametrization_name(o.parametrization)},
-            {"smoothing", o.smoothing},
-            {"corrections", o.corrections},
-            {"relaxation", o.relaxation},
-            {"walk", o.walk}}},
+          {"options", fit_options_json(o)},
           {"per_patch", per_patch}};
 }
 

@@ -5,10 +5,13 @@
 //! and the fit as the page's JSON and as STEP or IGES bytes. The fit is not an edit-script
 //! operation: it changes nothing in the session.
 
+#include <atomic>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -54,11 +57,46 @@ struct ViewFit : LayoutFit {
   ViewFitOptions view_options;
 };
 
+//! What a fit reports while it runs and the flag that stops it (each optional): fit_layout's stage
+//! names and the pipeline's progress fraction of the current stage, called from the fitting thread.
+struct FitMonitor {
+  std::function<void(std::string_view)> stage{};
+  std::function<void(double)> progress{};
+  //! Polled by the fit (FitOptions::cancel); once set the fit throws Cancelled.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
 //! Fits `state->layout` with fit_layout, reusing or partly refitting `previous` (fit_layout.h).
 //! \throw EditRefused when the layout cannot be made all quads; InvalidInputError for bad options;
-//!        SolverError, TopologyError from fit_patches.
+//!        SolverError, TopologyError from fit_patches; Cancelled when monitor.cancel was set.
 std::shared_ptr<const ViewFit> fit_view(std::shared_ptr<const ViewState> state, const ViewFitOptions& options,
-                                        const ViewFit* previous = nullptr);
+                                        const ViewFit* previous = nullptr, const FitMonitor& monitor = {});
+
+//! The memory a fit may take at its largest, from a model of the fit's peak resident memory
+//! (measured on the corpus, docs/view.md): the sparse factor of the least squares grows like
+//! U log U for U = patches x n^2 unknowns, the points and the mesh like the faces. With a tolerance
+//! the largest fit is the one after every allowed subdivision (patches x 4^max_subdivisions) at
+//! max_control_points; otherwise the layout's quads at control_points.
+struct FitMemoryEstimate {
+  std::size_t patches = 0;  //!< quads of the largest fit
+  int control_points = 0;   //!< per side, of the largest fit
+  std::size_t bytes = 0;
+};
+//! `quads`: the patches of the layout made all quads (quad_patch_count).
+FitMemoryEstimate estimate_fit_memory(std::size_t quads, std::size_t faces, const ViewFitOptions& options);
+//! The largest control points per side whose fit of `quads` quads (times 4^subdivisions) stays
+//! within `budget` bytes by estimate_fit_memory; 3 when not even 4 does.
+int largest_control_points(std::size_t quads, std::size_t faces, int subdivisions, std::size_t budget);
+//! The patches of `layout` made all quads (quadrangulate on a copy); the live patches when it
+//! cannot be made all quads.
+std::size_t quad_patch_count(const PatchLayout& layout, const ViewFitOptions& options);
+//! Half of the machine's physical memory: the default budget of the editor's fits.
+std::size_t default_memory_budget();
+//! "2.1 GB", "340 MB".
+std::string format_bytes(std::size_t bytes);
+
+//! The options as fit_options_from_json reads them (every key).
+nlohmann::json fit_options_json(const ViewFitOptions& options);
 
 //! {"stale": bool, "control_points", "degree", "parametrization", "tolerance", "tolerance_met",
 //!  "patches", "subdivisions", "refitted", "seconds", "step_seconds": {"quadrangulate", "subdivide", "cut", "fit", "deviation"}, "diagonal", "deviation": {"vertices", "max", "rms", "max_relative",

@@ -4,6 +4,7 @@ meshfit_test(view_server_test SOURCES view_server_test.cpp DEPS meshfit_viewer P
 meshfit_test(view_ops_test SOURCES view_ops_test.cpp DEPS meshfit_viewer)
 meshfit_test(view_api_concurrency_test SOURCES view_api_concurrency_test.cpp DEPS meshfit_viewer)
 meshfit_test(view_fit_test SOURCES view_fit_test.cpp DEPS meshfit_viewer)
+meshfit_test(view_fit_job_test SOURCES view_fit_job_test.cpp DEPS meshfit_viewer)
 meshfit_test(view_fit_corpus_test SOURCES view_fit_corpus_test.cpp DEPS meshfit_viewer meshfit_cad_checker LABELS corpus)
 meshfit_test(view_cli_parity_test SOURCES view_cli_parity_test.cpp DEPS meshfit_viewer LABELS corpus)
 meshfit_test(view_command_test SOURCES view_command_test.cpp DEPS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)

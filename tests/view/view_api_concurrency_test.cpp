@@ -48,7 +48,7 @@ TEST(ViewApiConcurrency, edits_undos_and_fits_at_once_keep_the_revisions_consist
   });
   threads.emplace_back([&] {
     for (int i = 0; i < 3; ++i) {
-      const view::ApiResponse r = post("/api/fit", R"({"control_points": 4, "corrections": 0})");
+      const view::ApiResponse r = test::fit_and_wait(api, R"({"control_points": 4, "corrections": 0})");
       ASSERT_EQ(r.status, 200) << r.body;
       EXPECT_EQ(r.json()["c0_gap"].get<double>(), 0.0);
       std::lock_guard lock(mutex);

@@ -1,8 +1,13 @@
-// The viewer's fit on a dev-corpus mesh whose layout leaves triangles no pairing can match: the
-// "walk" option reaches the quadrangulation.
+// The viewer's fit on corpus meshes: on one whose layout leaves triangles no pairing can match, the
+// "walk" option reaches the quadrangulation; on closed ones, the IGES download is a solid without
+// free edges.
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+
+#include "meshfit/export/brep_shape.h"
+#include "meshfit/export/read_cad.h"
 #include "meshfit/mesh/load_mesh.h"
 #include "support/fit_check.h"
 #include "support/test_support.h"
@@ -21,7 +26,7 @@ TEST(ViewFitCorpus, walking_left_over_triangles_is_an_option_of_the_fit) {
   segment.tiles.tiles.crease_angle = 45;
   view::ViewApi api(view::ViewSession(mesh, {}, segment), test::small_page());
   auto fit = [&](const nlohmann::json& options) {
-    const view::ApiResponse r = api.handle({"POST", "/api/fit", options.dump(), "application/json", ""});
+    const view::ApiResponse r = test::fit_and_wait(api, options.dump());
     EXPECT_EQ(r.status, 200) << r.body;
     return r.json();
   };
@@ -52,6 +57,47 @@ TEST(ViewFitCorpus, walking_left_over_triangles_is_an_option_of_the_fit) {
   test::expect_step_matches_fit(dir / "fit.step", test::check_mesh(*mesh), split["patches"].get<std::size_t>(),
                                 split["deviation"]["max_relative"].get<double>());
 }
+
+}  // namespace
+}  // namespace meshfit
+
+namespace meshfit {
+namespace {
+
+// The IGES download of a closed corpus mesh's fit is one solid as read: its faces share their
+// edges (IGES B-rep entities), so no edge is free before any sewing, as in the STEP download; and
+// the independent checker reads it valid, one face per patch, within the fit's deviation.
+class ViewIgesCorpusTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ViewIgesCorpusTest, the_iges_download_of_a_closed_mesh_reads_back_without_free_edges) {
+  const auto mesh = std::make_shared<const SurfaceMesh>(load_mesh_or_throw(test::corpus_mesh(GetParam()).string()).build.mesh);
+  SegmentLayoutOptions segment;
+  segment.tiles.tiles.max_tile_radius = 0.1;
+  segment.tiles.tiles.min_tile_faces = 200;
+  segment.tiles.tiles.crease_angle = 45;
+  view::ViewApi api(view::ViewSession(mesh, {}, segment), test::small_page());
+  const view::ApiResponse r = test::fit_and_wait(api, R"({"control_points": 8, "corrections": 2})");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json fit = r.json();
+  test::TempDir dir;
+  for (const char* ext : {"iges", "step"}) {
+    SCOPED_TRACE(ext);
+    const view::ApiResponse file = api.handle({"GET", std::string("/api/fit.") + ext, "", "", ""});
+    ASSERT_EQ(file.status, 200);
+    const std::filesystem::path path = dir / (std::string("fit.") + ext);
+    test::write_file(path, file.body);
+    const ShapeSummary s = summarize_shape(read_cad(path));
+    EXPECT_TRUE(s.valid) << s.check_message;
+    EXPECT_EQ(s.faces, fit["patches"].get<std::size_t>());
+    EXPECT_EQ(s.solids, 1u);
+    EXPECT_EQ(s.closed_shells, 1u);
+    EXPECT_EQ(s.free_edges, 0u);
+    std::cout << GetParam() << " " << ext << ": " << s.faces << " faces, " << s.solids << " solids, " << s.free_edges << " free edges as read\n";
+    test::expect_step_matches_fit(path, test::check_mesh(*mesh), fit["patches"].get<std::size_t>(), fit["deviation"]["max_relative"].get<double>());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, ViewIgesCorpusTest, ::testing::Values("cow.off", "fandisk.off"), test::CorpusTestName{});
 
 }  // namespace
 }  // namespace meshfit

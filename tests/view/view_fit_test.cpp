@@ -24,17 +24,20 @@ using view::ApiResponse;
 using test::decode;
 
 // A downloaded STEP or IGES file (by `file`'s extension) of the fit `fit` (its GET /api/fit) of
-// `mesh`, read back: valid, one face per patch; a STEP file a solid without free edges whose faces
-// are within the fit's deviation of the vertices (and not much nearer: they are the surfaces).
+// `mesh` (closed), read back: valid, one face per patch, a solid whose one closed shell has no free
+// edges as read (the faces share their edges), its faces within the fit's deviation of the
+// vertices (and not much nearer: they are the surfaces).
 void expect_reads_back(const std::filesystem::path& file, const std::string& bytes, const SurfaceMesh& mesh, const nlohmann::json& fit) {
   test::write_file(file, bytes);
   const BrepShape shape = read_cad(file);
   const ShapeSummary s = summarize_shape(shape);
+  SCOPED_TRACE(file.filename().string());
   EXPECT_TRUE(s.valid) << s.check_message;
   EXPECT_EQ(s.faces, fit["patches"].get<std::size_t>());
-  if (file.extension() != ".step") return;
-  EXPECT_EQ(bytes.rfind("ISO-10303-21", 0), 0u);
+  if (file.extension() == ".step") EXPECT_EQ(bytes.rfind("ISO-10303-21", 0), 0u);
   EXPECT_EQ(s.solids, 1u);
+  EXPECT_EQ(s.shells, 1u);
+  EXPECT_EQ(s.closed_shells, 1u);
   EXPECT_EQ(s.free_edges, 0u);
   const std::vector<Vec3> points(mesh.positions().begin(), mesh.positions().end());
   double max = 0;
@@ -50,7 +53,7 @@ class ViewFitTest : public ::testing::Test {
 
   ApiResponse get(const std::string& path) { return api_.handle({"GET", path, "", "", ""}); }
   ApiResponse post(const std::string& path, const std::string& body) { return api_.handle({"POST", path, body, "application/json", ""}); }
-  ApiResponse fit(const nlohmann::json& options) { return post("/api/fit", options.dump()); }
+  ApiResponse fit(const nlohmann::json& options) { return test::fit_and_wait(api_, options.dump()); }
 
   static void expect_error(const ApiResponse& r, int status, const std::string& words) {
     EXPECT_EQ(r.status, status) << r.body;
@@ -208,7 +211,7 @@ TEST_F(ViewFitTest, bad_fit_requests_are_refused_and_change_nothing) {
   expect_error(api_.handle({"PUT", "/api/fit", "{}", "application/json", ""}), 405, "");
   expect_error(get("/api/fit"), 404, "no fit yet");
   // An empty body is the default options.
-  EXPECT_EQ(post("/api/fit", "").status, 200);
+  EXPECT_EQ(test::fit_and_wait(api_, "").status, 200);
 }
 
 TEST_F(ViewFitTest, a_tolerance_raises_the_control_points_until_it_is_met) {
@@ -368,12 +371,12 @@ TEST_F(ViewFitTest, after_an_edit_only_changed_patches_are_refitted_and_the_step
   auto handle = [&](const char* method, const std::string& path, const std::string& body) {
     return api.handle({method, path, body, "application/json", ""});
   };
-  ASSERT_EQ(handle("POST", "/api/fit", R"({"control_points": 6})").status, 200);
+  ASSERT_EQ(test::fit_and_wait(api, R"({"control_points": 6})").status, 200);
   const auto move = test::corner_move(view::ViewSession(mesh, {}, small_patches()));
   ASSERT_TRUE(move);
   ASSERT_EQ(handle("POST", "/api/edit", move->dump()).status, 200);
   // when it is fitted again,
-  const ApiResponse r = handle("POST", "/api/fit", R"({"control_points": 6})");
+  const ApiResponse r = test::fit_and_wait(api, R"({"control_points": 6})");
   ASSERT_EQ(r.status, 200) << r.body;
   const nlohmann::json f = r.json();
   // then fewer patches than there are were refitted, the network is C0,

@@ -1,7 +1,10 @@
 #pragma once
 // Sessions on meshes made in code, for the viewer tests.
 
+#include <chrono>
 #include <cstring>
+#include <string>
+#include <thread>
 #include <memory>
 #include <vector>
 
@@ -35,6 +38,21 @@ std::vector<T> decode(const nlohmann::json& b64) {
   std::vector<T> out(bytes.size() / sizeof(T));
   std::memcpy(out.data(), bytes.data(), bytes.size());
   return out;
+}
+
+//! POST /api/fit with `body` and waits for the fit in the background to end: GET /api/fit's answer
+//! when it ended with a fit, its error (FitJob's status and message) when it failed or was
+//! cancelled, and the POST's own answer when that was not 202 (refused before it started).
+inline view::ApiResponse fit_and_wait(view::ViewApi& api, const std::string& body) {
+  const view::ApiResponse started = api.handle({"POST", "/api/fit", body, "application/json", ""});
+  if (started.status != 202) return started;
+  for (;;) {
+    const nlohmann::json p = api.handle({"GET", "/api/fit/progress", "", "", ""}).json();
+    const std::string state = p["state"].get<std::string>();
+    if (state == "done") return api.handle({"GET", "/api/fit", "", "", ""});
+    if (state == "failed" || state == "cancelled") return view::error_response(p["status"].get<int>(), p["error"].get<std::string>());
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
 }
 
 //! The API's default options but a request body limit of `max_body` bytes.

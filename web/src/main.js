@@ -39,11 +39,31 @@ async function refresh(fitted = false) {
   return session;
 }
 
+// Polls the fit that runs in the background (POST /api/fit answered 202) until it ends, showing
+// its stage and progress; returns its summary, or throws its failure or cancel as an ApiError.
+async function waitForFit() {
+  document.body.dataset.state = 'fitting';
+  for (;;) {
+    const p = await api.get('/api/fit/progress');
+    panel.showFitProgress(p);
+    if (p.state === 'done') return api.get('/api/fit');
+    if (p.state === 'failed' || p.state === 'cancelled') throw new api.ApiError(p.status, p.state === 'cancelled' ? `fit cancelled (stopped in ${(1000 * (p.cancel_seconds ?? 0)).toFixed(0)} ms)` : p.error);
+    await new Promise((r) => setTimeout(r, 150));
+  }
+}
+
 // Posts a change (an edit, undo, redo, fit); a refusal shows the server's reason and changes nothing.
 async function change(path, body, done) {
   busy(true);
   try {
-    const answer = await api.post(path, body);
+    let answer = await api.post(path, body);
+    if (path === '/api/fit') {
+      try {
+        answer = await waitForFit();
+      } finally {
+        panel.showFitProgress(null);
+      }
+    }
     await refresh(path === '/api/fit');
     panel.message(done ? done(answer) : body?.op ? `${body.op}: done` : `${path.split('/').pop()}: done`);
     document.body.dataset.status = '200';
@@ -61,6 +81,7 @@ async function change(path, body, done) {
 const ctx = {
   edit: (op) => change('/api/edit', op),
   change: (path) => change(path),
+  cancelFit: () => api.post('/api/fit/cancel').catch((e) => panel.message(e.message, true)),
   fit: (options) => change('/api/fit', options, (f) => `fit: ${f.patches} patches, ${f.control_points}×${f.control_points} control points, ${f.refitted ? `${f.refitted} of ${f.patches} refitted` : 'unchanged, reused'} in ${f.seconds.toFixed(2)} s`),
   download: api.download,
   layout: () => view.layout,

@@ -11,6 +11,20 @@ export class Panel {
     this.commandButtons = commands.map((c) => ({ command: c, button: this.button($('commands'), c.label, `command-${c.id}`, () => c.run(ctx)) }));
     this.setTool(this.tool);
     $('fit-run').addEventListener('click', () => this.runFit());
+    $('fit-cancel').addEventListener('click', () => this.ctx.cancelFit());
+  }
+
+  // A running fit's progress (GET /api/fit/progress), or null once it has ended.
+  showFitProgress(p) {
+    const running = p !== null && (p.state === 'running' || p.state === 'cancelling');
+    $('fit-progress').hidden = !running;
+    $('fit-run').disabled = running;
+    document.body.dataset.fitProgress = p === null ? '' : String(p.fraction);
+    if (!running) return;
+    $('fit-progress-bar').value = p.fraction;
+    $('fit-progress-text').textContent =
+      p.state === 'cancelling' ? 'cancelling…' : `${p.stage} ${Math.round(100 * p.stage_fraction)} % · ${Math.round(100 * p.fraction)} % in all · ${p.seconds.toFixed(1)} s`;
+    $('fit-cancel').disabled = p.state === 'cancelling';
   }
 
   // The fit panel's options as the body of POST /api/fit.
@@ -30,6 +44,8 @@ export class Panel {
 
   runFit() {
     const o = this.fitOptions();
+    const most = Number($('fit-control-points').max);
+    if (o.control_points > most) return this.message(`fit: at most ${most} control points per side fit the memory budget for this layout`, true);
     if (!Number.isInteger(o.control_points)) return this.message('fit: the control points must be a whole number', true);
     if (o.tolerance !== null && !(o.tolerance > 0)) return this.message('fit: the tolerance must be empty or a positive number', true);
     if (!Number.isInteger(o.corrections) || o.corrections < 0) return this.message('fit: the parameter corrections must be a whole number >= 0', true);
@@ -82,6 +98,11 @@ export class Panel {
       `${p.quads} quads, ${p.triangles} triangles · ${s.layout.curves} curves · ${s.layout.corners} corners ` +
       `(${s.user_corners} user) · ${s.edits} edits`;
     document.body.dataset.revision = String(s.revision);
+    // The control points a fit of this layout may have within the server's memory budget.
+    const l = s.fit_limits;
+    const most = Math.max(4, Math.min(200, l.largest_control_points));
+    $('fit-control-points').max = String(most);
+    $('fit-limit').textContent = `at most ${most} control points per side for ${l.quads} quads within the memory budget of ${(l.memory_budget / 1e9).toFixed(1)} GB`;
   }
 
   message(text, isError = false) {

@@ -158,6 +158,7 @@ void fit_quads(LayoutFit& fit, CutLayout cut, std::size_t input_vertices, const 
 //! `options` without its callbacks, as a LayoutFit keeps them.
 FitLayoutOptions without_callbacks(FitLayoutOptions options) {
   options.fit.progress = {};
+  options.fit.cancel = nullptr;
   options.quadrangulate.prefer_merge_across = {};
   options.stage = {};
   return options;

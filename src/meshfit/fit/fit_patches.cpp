@@ -13,6 +13,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "meshfit/core/cancel.h"
 #include "meshfit/core/error.h"
 #include "meshfit/core/statistics.h"
 #include "meshfit/core/stopwatch.h"
@@ -334,6 +335,7 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
   });
   for (const auto& pp : params) report.flipped_faces += pp.flipped_faces;
   report.seconds.parametrization = seconds_since(t_param);
+  throw_if_cancelled(options.cancel);
 
   // Which patch sides each curve is.
   std::vector<std::vector<SideRef>> curve_sides(input.n_curves());
@@ -354,7 +356,9 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
     ControlPointMap map = number_control_points(input, n, options.degree);
     FixedUnknowns held = fixed_unknowns(input, map, fixed);
     PatchFitter fitter(std::move(map), pts, options.smoothing, std::move(held));
+    fitter.set_cancel(options.cancel);
     auto fit_once = [&](FitPoints& at) {
+      throw_if_cancelled(options.cancel);
       std::vector<Vec3> x = fitter.solve(at);
       report.seconds.assembly += fitter.assembly_seconds();
       report.seconds.solve += fitter.solve_seconds();

@@ -4,6 +4,7 @@
 //! (paper §3): initial parameters, global least squares with shared boundary unknowns (exact C0),
 //! thin-plate fairness, parameter correction, and resolution by control point count or tolerance.
 
+#include <atomic>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -57,6 +58,9 @@ struct FitOptions {
   //! corrections allowed at the current n that are done (for progress displays); it does not
   //! change the result.
   std::function<void(double)> progress{};
+  //! When set, polled between and inside the solves (core/cancel.h): once it is true the fit
+  //! throws Cancelled at its next check. It does not change the result of a fit that ends.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 //! The fitted network: one surface per patch on [0,1]^2 (fit_input.h's domain convention) and the
@@ -163,7 +167,8 @@ struct FitResult {
 //!        control_points < degree + 1, negative smoothing or tolerance), or fixed curves that are
 //!        not control_points points each, not on a used curve id, not finite, given with a
 //!        tolerance, or that disagree at a shared corner; TopologyError when a patch is not enclosed
-//!        by its sides; SolverError when the least squares cannot be solved.
+//!        by its sides; SolverError when the least squares cannot be solved; Cancelled when
+//!        options.cancel was set.
 FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitOptions& options = {},
                       const FixedCurves& fixed = {});
 

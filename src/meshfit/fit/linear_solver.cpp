@@ -62,6 +62,7 @@ struct SparseCholesky::Impl {
 #endif
   bool analyzed = false;
   bool factorized = false;
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 SparseCholesky::SparseCholesky(CholeskyBackend backend) : backend_(available(backend)), impl_(std::make_unique<Impl>()) {}
@@ -70,6 +71,10 @@ SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
 SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
 
 bool SparseCholesky::analyzed() const { return impl_->analyzed; }
+void SparseCholesky::set_cancel(const std::atomic<bool>* flag) {
+  impl_->cancel = flag;
+  if (impl_->supernodal) impl_->supernodal->set_cancel(flag);
+}
 bool SparseCholesky::factorized() const { return impl_->factorized; }
 
 void SparseCholesky::analyze(const Matrix& lower) {
@@ -78,6 +83,7 @@ void SparseCholesky::analyze(const Matrix& lower) {
   switch (backend_) {
     case CholeskyBackend::supernodal:
       s.supernodal.emplace().analyze_pattern(lower);
+      s.supernodal->set_cancel(s.cancel);
       break;
     case CholeskyBackend::eigen:
       s.eigen.emplace().analyzePattern(lower);

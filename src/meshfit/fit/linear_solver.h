@@ -14,6 +14,7 @@
 //! its speed, not its results.
 //! A solver object is used by one thread at a time; distinct objects may run concurrently.
 
+#include <atomic>
 #include <memory>
 
 #include <Eigen/Dense>
@@ -71,6 +72,10 @@ class SparseCholesky {
   bool analyzed() const;
   bool factorized() const;
   CholeskyBackend backend() const { return backend_; }
+  //! A flag the supernodal backend's factorization polls between supernodes (core/cancel.h):
+  //! once it is set, `factorize` stops and throws SolverError (the caller tells the two apart by
+  //! the flag). The other backends do not poll it.
+  void set_cancel(const std::atomic<bool>* flag);
 
  private:
   struct Impl;

@@ -11,6 +11,7 @@
 
 #include "meshfit/core/stopwatch.h"
 #include "meshfit/core/assert.h"
+#include "meshfit/core/cancel.h"
 #include "meshfit/core/error.h"
 #include "meshfit/fit/patch_assembly.h"
 #include "meshfit/fit/thin_plate.h"
@@ -200,6 +201,7 @@ void PatchFitter::build_pattern() {
 std::vector<Vec3> PatchFitter::solve(const FitPoints& points) {
   const auto t0 = std::chrono::steady_clock::now();
   assemble_local_systems(points);
+  throw_if_cancelled(cancel_);
   return condensed_ ? solve_condensed(t0) : solve_full(t0);
 }
 
@@ -216,6 +218,7 @@ void PatchFitter::assemble_local_systems(const FitPoints& points) {
   curve_a_.resize(n_curves);
   curve_r_.resize(n_curves);
   tbb::parallel_for(std::size_t{0}, n_patches, [&](std::size_t q) {
+    if (cancel_requested(cancel_)) return;  // solve throws once the assembly returns
     auto& a = patch_a_[q];
     auto& r = patch_r_[q];
     a.assign(patch_band, 0.0);
@@ -322,9 +325,11 @@ void PatchFitter::add_curves(double* values, Eigen::MatrixX3d& rhs) const {
 
 Eigen::MatrixX3d PatchFitter::factorize_and_solve(const Eigen::MatrixX3d& rhs) {
   if (!cholesky_.analyzed()) cholesky_.analyze(matrix_);
+  throw_if_cancelled(cancel_);
   try {
     cholesky_.factorize(matrix_);
   } catch (const SolverError&) {
+    throw_if_cancelled(cancel_);  // a factorization stopped by the flag is no verdict on the matrix
     throw not_positive_definite();
   }
   return cholesky_.solve(rhs);
@@ -348,6 +353,7 @@ std::vector<Vec3> PatchFitter::solve_condensed(std::chrono::steady_clock::time_p
   std::vector<Eigen::MatrixX3d> reduced_rhs(n_patches);
   std::vector<char> failed(n_patches, 0);
   tbb::parallel_for(std::size_t{0}, n_patches, [&](std::size_t q) {
+    if (cancel_requested(cancel_)) return;
     Eigen::MatrixXd d = Eigen::MatrixXd::Zero(nn, nn);
     const auto& a = patch_a_[q];
     for_each_half_band_pair(n, p, [&](int x, int y, std::size_t e) {
@@ -373,6 +379,7 @@ std::vector<Vec3> PatchFitter::solve_condensed(std::chrono::steady_clock::time_p
     condensed_x_[q] = x;
     condensed_y_[q] = y;
   });
+  throw_if_cancelled(cancel_);
   if (std::find(failed.begin(), failed.end(), 1) != failed.end()) throw not_positive_definite();
   // The boundary system, summed in a fixed order.
   double* values = matrix_.valuePtr();

@@ -5,6 +5,7 @@
 //! all patches around them, curve-interior control points by the curve's two patches, the rest
 //! owned by one patch. One sparse SPD normal matrix, one factorization, three right-hand sides.
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <vector>
@@ -84,6 +85,12 @@ class PatchFitter {
   //! \throw SolverError when the normal matrix is not positive definite (too few points for the
   //!        control points and no smoothing) or the solution is not finite.
   std::vector<Vec3> solve(const FitPoints& points);
+  //! The flag `solve` polls (core/cancel.h) in its assembly and factorization: once it is set,
+  //! `solve` throws Cancelled. Null (the default): never.
+  void set_cancel(const std::atomic<bool>* flag) {
+    cancel_ = flag;
+    cholesky_.set_cancel(flag);
+  }
 
   const ControlPointMap& map() const { return map_; }
   //! The fairness weights lambda_p.
@@ -160,6 +167,7 @@ class PatchFitter {
   std::vector<FixedEntry> fixed_entries_;
   Eigen::SparseMatrix<double> matrix_;  //!< lower triangle of the normal matrix
   SparseCholesky cholesky_;  //!< of matrix_; analyzed at the first solve
+  const std::atomic<bool>* cancel_ = nullptr;
   double assembly_seconds_ = 0;
   double solve_seconds_ = 0;
 };

@@ -12,6 +12,7 @@
 #include <tbb/task_arena.h>
 
 #include "meshfit/core/assert.h"
+#include "meshfit/core/cancel.h"
 
 namespace meshfit {
 namespace {
@@ -92,6 +93,7 @@ std::vector<int> indistinguishable_groups(const SupernodalCholesky::Matrix& full
 void SupernodalCholesky::analyze_pattern(const Matrix& a) {
   MESHFIT_ENSURE(a.rows() == a.cols() && a.isCompressed(), "supernodal Cholesky: a square compressed matrix");
   const int n = static_cast<int>(a.rows());
+  analyzed_ = factorized_ = false;  // until the analysis is complete (it may be cancelled)
   // AMD (Eigen's, as SimplicialLLT's) on the quotient graph of indistinguishable columns (equal
   // patterns with the diagonal: a curve's interior unknowns), each group's columns kept together
   // in ascending order: much cheaper than AMD on all columns, and such groups become supernodes.
@@ -148,6 +150,7 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
   std::vector<std::vector<int>> children(static_cast<std::size_t>(n));
   std::vector<int> parent(static_cast<std::size_t>(n), -1), mark(static_cast<std::size_t>(n), -1);
   for (int j = 0; j < n; ++j) {
+    if (j % 256 == 0) throw_if_cancelled(cancel_);  // the symbolic factorization: O(entries of L)
     auto& s = structure[static_cast<std::size_t>(j)];
     mark[static_cast<std::size_t>(j)] = j;
     auto add = [&](int r) {
@@ -180,6 +183,7 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
   rows_.clear();
   value_begin_.assign(1, 0);
   for (std::size_t s = 0; s < n_snodes; ++s) {
+    if (s % 256 == 0) throw_if_cancelled(cancel_);
     const int f = first_[s], l = first_[s + 1];
     for (int c = f; c < l; ++c) {
       snode_[static_cast<std::size_t>(c)] = static_cast<int>(s);
@@ -249,6 +253,7 @@ bool SupernodalCholesky::factor_supernode(std::size_t t, std::vector<int>& posit
   for (int i = 0; i < height; ++i) position[static_cast<std::size_t>(t_rows[i])] = i;
   Block block(values_.data() + value_begin_[t], height, width, Eigen::OuterStride<>(height));
   for (int u = update_begin_[t]; u < update_begin_[t + 1]; ++u) {
+    if (cancel_requested(cancel_)) return false;  // a large supernode gathers many updates
     const Update& up = updates_[static_cast<std::size_t>(u)];
     const auto s = static_cast<std::size_t>(up.source);
     const int s_width = first_[s + 1] - first_[s];
@@ -286,7 +291,7 @@ bool SupernodalCholesky::factorize(const Matrix& a) {
     std::vector<int> position(n(), 0);
     Eigen::MatrixXd product;
     for (std::size_t t = 0; t < n_snodes; ++t)
-      if (!factor_supernode(t, position, product)) return false;
+      if (cancel_requested(cancel_) || !factor_supernode(t, position, product)) return false;
     factorized_ = true;
     return true;
   }
@@ -308,6 +313,7 @@ bool SupernodalCholesky::factorize(const Matrix& a) {
   tbb::this_task_arena::isolate([&] {
     tbb::parallel_for_each(leaves.begin(), leaves.end(), [&](int t, tbb::feeder<int>& feeder) {
       Scratch& own = scratch.local();
+      if (cancel_requested(cancel_)) failed.store(true, std::memory_order_relaxed);
       if (!failed.load(std::memory_order_relaxed) && !factor_supernode(static_cast<std::size_t>(t), own.position, own.product))
         failed.store(true, std::memory_order_relaxed);
       const int p = parent_[static_cast<std::size_t>(t)];

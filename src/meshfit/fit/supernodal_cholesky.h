@@ -16,6 +16,7 @@
 //! on all cores (TBB), each supernode's arithmetic in a fixed order, so the same values give bitwise
 //! the same factor whatever the thread count.
 
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -34,6 +35,10 @@ class SupernodalCholesky {
   //! Numeric factorization of `a`, which has the pattern given to analyze_pattern (only the values
   //! may differ). Returns false when `a` is not (numerically) positive definite.
   bool factorize(const Matrix& a);
+  //! A flag `factorize` polls before each supernode and `analyze_pattern` in its symbolic
+  //! factorization (core/cancel.h): once it is set, `factorize` stops and returns false,
+  //! `analyze_pattern` throws Cancelled (and leaves the solver not analyzed). Null: never.
+  void set_cancel(const std::atomic<bool>* flag) { cancel_ = flag; }
   //! A^-1 b after a successful factorize.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
 
@@ -46,6 +51,7 @@ class SupernodalCholesky {
   //! Supernode s covers the permuted columns [first_[s], first_[s + 1]); its block has
   //! rows_[row_begin_[s] ..] rows: its own columns, then the rows below (sorted), column-major
   //! at value_begin_[s] with leading dimension = its row count.
+  const std::atomic<bool>* cancel_ = nullptr;
   std::vector<int> first_;
   std::vector<int> row_begin_;
   std::vector<int> rows_;
