@@ -54,7 +54,8 @@ try {
 
 // The server, on a port it picks; the address is on its stdout.
 function startServer() {
-  const child = spawn(args.meshfit, ['view', args.mesh, '--port', '0', '--open-timeout', '60'], { stdio: ['ignore', 'pipe', 'pipe'] });
+  // A memory budget of 4 GB, so that the fit panel's bound on the control points is below 200.
+  const child = spawn(args.meshfit, ['view', args.mesh, '--port', '0', '--open-timeout', '60', '--memory-budget', '4'], { stdio: ['ignore', 'pipe', 'pipe'] });
   let err = '';
   child.stderr.on('data', (d) => { err += d; });
   const exited = new Promise((resolve) => child.on('exit', (code, signal) => resolve({ code, signal })));
@@ -649,6 +650,105 @@ try {
   const checked = spawnSync(args['cad-check'], [stepPath, args.mesh, join(work, 'fit.json')], { encoding: 'utf8' });
   process.stdout.write(checked.stdout);
   check(checked.status === 0, `the downloaded STEP file reads back valid, one face per patch, within the fit's deviation ${checked.stderr}`);
+  // The IGES download too: B-rep entities, so the closed mesh's fit reads back as a closed solid
+  // without free edges.
+  const [igesDownload] = await Promise.all([page.waitForEvent('download'), page.click('#command-download-iges')]);
+  const igesPath = join(work, 'fit.iges');
+  await igesDownload.saveAs(igesPath);
+  const igesChecked = spawnSync(args['cad-check'], [igesPath, args.mesh, join(work, 'fit.json')], { encoding: 'utf8' });
+  process.stdout.write(igesChecked.stdout);
+  check(igesChecked.status === 0 && igesChecked.stdout.includes('ok: no free edges (0)'),
+    `the downloaded IGES file reads back as a closed solid without free edges, within the fit's deviation ${igesChecked.stderr}`);
+
+  // Fits run in the background: the panel bounds the control points by the server's memory budget
+  // (a fit over it is refused with what it would need), shows a running fit's stage and progress;
+  // the server keeps answering while edits wait; Cancel stops the fit within half a second.
+  const limits = (await session()).fit_limits;
+  const most = Math.max(4, Math.min(200, limits.largest_control_points));
+  check(most < 200 && Number(await page.getAttribute('#fit-control-points', 'max')) === most &&
+    (await page.textContent('#fit-limit')).includes(`at most ${most} control points`),
+    `the panel bounds the control points by the memory budget: at most ${most} (${JSON.stringify(limits)})`);
+  await page.fill('#fit-control-points', String(most + 1));
+  await page.click('#fit-run');
+  check((await lastMessage()).includes('memory budget'), `more than that is refused on the page: "${await lastMessage()}"`);
+  const overBudget = await fetch(new URL('/api/fit', url), { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ control_points: most + 1 }) });
+  const overText = await overBudget.text();
+  check(overBudget.status === 422 && overText.includes('would need about') && overText.includes('budget is 4.0 GB'), `and by the server, saying what it would need: ${overText}`);
+  await page.fill('#fit-control-points', String(Math.min(most, 60)));
+  await page.fill('#fit-corrections', '20');
+  n = await changes();
+  const fitBefore = (await api('/api/fit')).text;
+  await page.click('#fit-run');
+  await page.waitForSelector('#fit-progress:not([hidden])', { timeout: 30000 });
+  // Into the parameter corrections (the fit stage past 0 %).
+  await page.waitForFunction(() => /^fit [1-9]\d* %/.test(document.getElementById('fit-progress-text').textContent), null, { timeout: 120000 });
+  const progressText = await page.textContent('#fit-progress-text');
+  check(/^fit \d+ % · \d+ % in all · [\d.]+ s$/.test(progressText) && Number(await page.getAttribute('#fit-progress-bar', 'value')) > 0,
+    `the page shows the running fit's stage and progress: "${progressText}"`);
+  const asked = Date.now();
+  const during = await api('/api/session');
+  const answeredMs = Date.now() - asked;
+  check(during.status === 200 && JSON.parse(during.text).fit_job.state === 'running' && answeredMs < 1000,
+    `the server answers while the fit runs (the session in ${answeredMs} ms)`);
+  const waiting = await fetch(new URL('/api/undo', url), { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: '{}' });
+  const waitingText = await waiting.text();
+  check(waiting.status === 409 && waitingText.includes('a fit is running'), `edits wait while it runs: ${waitingText}`);
+  await page.click('#fit-cancel');
+  await waitChanges(n + 1);
+  const endedFit = JSON.parse((await api('/api/fit/progress')).text);
+  check(endedFit.state === 'cancelled' && endedFit.cancel_seconds < 0.5,
+    `Cancel stops the fit within half a second: ${endedFit.state} in ${(1000 * endedFit.cancel_seconds).toFixed(0)} ms`);
+  check((await lastMessage()).includes('fit cancelled') && (await page.isHidden('#fit-progress')) && (await api('/api/fit')).text === fitBefore,
+    `the page says so, hides the progress and keeps the last fit: "${await lastMessage()}"`);
+
+  // The panel at 1280 × 800: Fit, Undo, Redo and the status line stay in sight with the panel
+  // scrolled to its end; the keys undo, redo, cancel a pending selection and frame the model.
+  const small = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  small.on('pageerror', (e) => pageErrors.push(e.message));
+  await small.goto(url);
+  await small.waitForSelector('body[data-state="ready"]', { timeout: 60000 });
+  await small.evaluate(() => document.getElementById('panel').scrollTo(0, 1e6));
+  for (const sel of ['#fit-run', '#command-undo', '#command-redo', '#message']) {
+    const b = await small.locator(sel).boundingBox();
+    check(b !== null && b.y >= 0 && b.y + b.height <= 800 && b.x >= 0 && b.x + b.width <= 1280,
+      `${sel} is in sight at 1280 × 800 with the panel scrolled to its end (${JSON.stringify(b)})`);
+  }
+  const smallChanges = async () => Number(await small.evaluate(() => document.body.dataset.changes));
+  const pressAndWait = async (keys) => {
+    const k = await smallChanges();
+    await small.keyboard.press(keys);
+    await small.waitForSelector(`body[data-state="ready"][data-changes="${k + 1}"]`, { timeout: 60000 });
+    return (await session()).history.position;
+  };
+  await small.locator('#canvas').hover();
+  let position = (await session()).history.position;
+  if (!(await session()).history.can_undo) position = await pressAndWait('Control+y');
+  check((await pressAndWait('Control+z')) === position - 1, 'Ctrl+Z undoes');
+  check((await pressAndWait('Control+y')) === position, 'Ctrl+Y redoes');
+  check((await pressAndWait('Control+z')) === position - 1 && (await pressAndWait('Control+Shift+Z')) === position, 'Ctrl+Shift+Z redoes too');
+  const smallBox = await small.locator('#canvas').boundingBox();
+  const smallMessage = () => small.locator('#message').textContent();
+  await small.click('#tool-merge');
+  let picked = false;
+  for (let i = 0; i < 25 && !picked; ++i) {
+    await small.mouse.click(smallBox.x + smallBox.width / 2 + (i % 5) * 12 - 24, smallBox.y + smallBox.height / 2 + Math.floor(i / 5) * 12 - 24);
+    picked = /merge: patch \d+ selected/.test(await smallMessage());
+  }
+  check(picked, `a first pick of the merge tool is pending: "${await smallMessage()}"`);
+  await small.keyboard.press('Escape');
+  check((await smallMessage()).includes('selection cancelled'), `Escape cancels it: "${await smallMessage()}"`);
+  const cameraDistance = () => small.evaluate(() => {
+    const v = window.meshfit.view;
+    return v.camera.position.distanceTo(v.controls.target) / v.diagonal;
+  });
+  await small.mouse.move(smallBox.x + smallBox.width / 2, smallBox.y + smallBox.height / 2);
+  for (let i = 0; i < 5; ++i) await small.mouse.wheel(0, -300);
+  await small.waitForTimeout(300);
+  const zoomed = await cameraDistance();
+  await small.keyboard.press('f');
+  const framed = await cameraDistance();
+  check(Math.abs(zoomed - 1.4) > 0.05 && Math.abs(framed - 1.4) < 1e-6, `F frames the model again (camera at ${zoomed.toFixed(3)} diagonals after zooming, ${framed.toFixed(3)} after F)`);
+  await small.close();
 
   // The picture is not blank: many different pixels.
   await page.locator('#canvas').screenshot({ path: args.screenshot });

@@ -145,6 +145,26 @@ canvas.addEventListener('pointermove', (e) => {
   });
 });
 
+// Keys (not while typing in the panel's fields): Ctrl+Z undo, Ctrl+Y or Ctrl+Shift+Z redo, Escape
+// cancels a pending selection, F frames the model.
+window.addEventListener('keydown', (e) => {
+  if (e.target.closest?.('input, select, textarea')) return;
+  const key = e.key.toLowerCase();
+  const ready = document.body.dataset.state === 'ready';
+  const command = (id) => {
+    e.preventDefault();
+    const b = document.getElementById(`command-${id}`);
+    if (!ready) return panel.message(`${id}: wait until the page is ready`, true);
+    if (b.disabled) return panel.message(`${id}: nothing to ${id}`, true);
+    b.click();
+  };
+  if ((e.ctrlKey || e.metaKey) && key === 'z' && !e.shiftKey) return command('undo');
+  if ((e.ctrlKey || e.metaKey) && (key === 'y' || (key === 'z' && e.shiftKey))) return command('redo');
+  if (e.ctrlKey || e.metaKey || e.altKey) return;
+  if (key === 'escape') return panel.cancelSelection();
+  if (key === 'f') return view.frame();
+});
+
 busy(true);
 refresh()
   .then(() => busy(false))

@@ -8,7 +8,11 @@ export class Panel {
     this.ctx = ctx;
     this.tool = tools[0];
     this.toolButtons = tools.map((t) => this.button($('tools'), t.label, `tool-${t.id}`, () => this.setTool(t)));
-    this.commandButtons = commands.map((c) => ({ command: c, button: this.button($('commands'), c.label, `command-${c.id}`, () => c.run(ctx)) }));
+    // Undo and Redo beside Fit in the panel's top bar, which stays in sight; the rest below.
+    this.commandButtons = commands.map((c) => ({
+      command: c,
+      button: this.button($(c.id === 'undo' || c.id === 'redo' ? 'action-buttons' : 'commands'), c.label, `command-${c.id}`, () => c.run(ctx)),
+    }));
     this.setTool(this.tool);
     $('fit-run').addEventListener('click', () => this.runFit());
     $('fit-cancel').addEventListener('click', () => this.ctx.cancelFit());
@@ -80,6 +84,12 @@ export class Panel {
     b.addEventListener('click', onClick);
     parent.appendChild(b);
     return b;
+  }
+
+  // Escape: the tool forgets a pending selection (the first of two picks).
+  cancelSelection() {
+    this.tool?.reset?.(this.ctx);
+    this.message(`${this.tool.label}: selection cancelled`);
   }
 
   setTool(tool) {

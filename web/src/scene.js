@@ -110,16 +110,22 @@ export class View {
     this.diagonal = mesh.bbox.diagonal || 1;
     const g = faceColoredGeometry(this.mesh.positions, this.mesh.triangles, () => plainColor);
     this.replace('base', new THREE.Mesh(g, surfaceMaterial()));
-    if (frame) {
-      const [lo, hi] = [new THREE.Vector3(...mesh.bbox.min), new THREE.Vector3(...mesh.bbox.max)];
-      const center = lo.clone().add(hi).multiplyScalar(0.5);
-      this.controls.target.copy(center);
-      this.camera.position.copy(center).add(new THREE.Vector3(0.35, 0.45, 1).normalize().multiplyScalar(1.4 * this.diagonal));
-      this.camera.near = this.diagonal / 1000;
-      this.camera.far = this.diagonal * 20;
-      this.camera.updateProjectionMatrix();
-      this.controls.update();
-    }
+    this.bbox = mesh.bbox;
+    if (frame) this.frame();
+    this.render();
+  }
+
+  // The whole model in view, from the default direction (key F).
+  frame() {
+    if (!this.bbox) return;
+    const [lo, hi] = [new THREE.Vector3(...this.bbox.min), new THREE.Vector3(...this.bbox.max)];
+    const center = lo.clone().add(hi).multiplyScalar(0.5);
+    this.controls.target.copy(center);
+    this.camera.position.copy(center).add(new THREE.Vector3(0.35, 0.45, 1).normalize().multiplyScalar(1.4 * this.diagonal));
+    this.camera.near = this.diagonal / 1000;
+    this.camera.far = this.diagonal * 20;
+    this.camera.updateProjectionMatrix();
+    this.controls.update();
     this.render();
   }
 

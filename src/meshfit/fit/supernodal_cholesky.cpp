@@ -100,7 +100,9 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
   perm_.assign(static_cast<std::size_t>(n), 0);
   if (n > 0) {
     const Matrix full = symmetric_pattern(a);
+    throw_if_cancelled(cancel_);
     const std::vector<int> group = indistinguishable_groups(full);
+    throw_if_cancelled(cancel_);
     const int n_groups = group.empty() ? 0 : *std::max_element(group.begin(), group.end()) + 1;
     std::vector<int> representative(static_cast<std::size_t>(n_groups), -1);
     for (int j = 0; j < n; ++j)
@@ -108,6 +110,7 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
     // The quotient graph's pattern, sorted rows.
     std::vector<int> outer(1, 0), inner, seen(static_cast<std::size_t>(n_groups), -1);
     for (int g = 0; g < n_groups; ++g) {
+      if (g % 1024 == 0) throw_if_cancelled(cancel_);
       const std::size_t begin = inner.size();
       for (Matrix::InnerIterator it(full, representative[static_cast<std::size_t>(g)]); it; ++it) {
         const int h = group[static_cast<std::size_t>(it.row())];
@@ -126,6 +129,7 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
     std::fill(quotient.valuePtr(), quotient.valuePtr() + inner.size(), 1.0);
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;  // order.indices()[new] = old
     Eigen::AMDOrdering<int>()(quotient, order);
+    throw_if_cancelled(cancel_);
     std::vector<int> group_start(static_cast<std::size_t>(n_groups) + 1, 0);
     for (int j = 0; j < n; ++j) ++group_start[static_cast<std::size_t>(group[static_cast<std::size_t>(j)]) + 1];
     std::vector<int> at(static_cast<std::size_t>(n_groups), 0);  // first new index of each group
@@ -138,12 +142,14 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
   }
   // Below-diagonal rows of each permuted column of A.
   std::vector<std::vector<int>> below(static_cast<std::size_t>(n));
-  for (int j = 0; j < n; ++j)
+  for (int j = 0; j < n; ++j) {
+    if (j % 4096 == 0) throw_if_cancelled(cancel_);
     for (Matrix::InnerIterator it(a, j); it; ++it) {
       if (it.row() <= j) continue;
       const int r = perm_[static_cast<std::size_t>(it.row())], c = perm_[static_cast<std::size_t>(j)];
       below[static_cast<std::size_t>(std::min(r, c))].push_back(std::max(r, c));
     }
+  }
   // Column structures of L (rows below the diagonal): a column's own rows and its children's
   // rows other than itself; its parent in the elimination tree is its first row.
   std::vector<std::vector<int>> structure(static_cast<std::size_t>(n));
@@ -197,7 +203,8 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
   }
   // Where each stored lower entry of A goes.
   dest_.assign(static_cast<std::size_t>(a.nonZeros()), npos);
-  for (int j = 0; j < n; ++j)
+  for (int j = 0; j < n; ++j) {
+    if (j % 4096 == 0) throw_if_cancelled(cancel_);
     for (Eigen::Index k = a.outerIndexPtr()[j]; k < a.outerIndexPtr()[j + 1]; ++k) {
       const int i = a.innerIndexPtr()[k];
       if (i < j) continue;
@@ -211,6 +218,7 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
       dest_[static_cast<std::size_t>(k)] = value_begin_[s] + static_cast<std::size_t>(c - first_[s]) * static_cast<std::size_t>(end - begin) +
                                            static_cast<std::size_t>(at - begin);
     }
+  }
   // Updates: each supernode's rows below its block, grouped by the supernode they are columns of.
   std::vector<std::vector<Update>> into(n_snodes);
   for (std::size_t s = 0; s < n_snodes; ++s) {
