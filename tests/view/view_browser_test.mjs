@@ -161,11 +161,13 @@ try {
     let lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
     for (let i = 0; i < pos.length; ++i) lo[i % 3] = Math.min(lo[i % 3], pos[i]), hi[i % 3] = Math.max(hi[i % 3], pos[i]);
     const diagonal = V.dist(lo, hi);
-    // The corners are drawn as spheres of 0.8 % of the diagonal (user corners 35 % larger), and
-    // a click on one picks it.
-    const r = 0.008 * diagonal;
-    const spheres = [...lay.corners.map((c) => ({ center: c.position, radius: r, corner: c.id })),
-                     ...lay.user_corners.map((u) => ({ center: u.at, radius: 1.35 * r, user: u.index }))];
+    // The corners are drawn as spheres 10 px across on the screen (user corners 35 % larger):
+    // radius 5 px times the world size of a pixel at the sphere's distance from the eye; a click
+    // on one picks it.
+    const perPixel = (2 * Math.tan((cam.fov * Math.PI) / 360)) / H;
+    const r = (c) => 5 * perPixel * V.dist(eye, c);
+    const spheres = [...lay.corners.map((c) => ({ center: c.position, radius: r(c.position), corner: c.id })),
+                     ...lay.user_corners.map((u) => ({ center: u.at, radius: 1.35 * r(u.at), user: u.index }))];
     const curves = new Map(lay.curves.map((c) => {
       const p = decode(c.points, Float32Array);
       const pts = [];
@@ -745,6 +747,16 @@ try {
   for (let i = 0; i < 5; ++i) await small.mouse.wheel(0, -300);
   await small.waitForTimeout(300);
   const zoomed = await cameraDistance();
+  // Corner dots keep their size on the screen when zoomed: 10 px across.
+  const dotPixels = await small.evaluate(() => {
+    const v = window.meshfit.view, d = v.objects.corners, m = new v.camera.matrixWorld.constructor();
+    d.getMatrixAt(0, m);
+    const s = Math.hypot(m.elements[0], m.elements[1], m.elements[2]);
+    const p = d.userData.dots.points[0], e = v.camera.position;
+    const perPixel = (2 * Math.tan((v.camera.fov * Math.PI) / 360)) / v.canvas.getBoundingClientRect().height;
+    return (2 * s) / (perPixel * Math.hypot(p[0] - e.x, p[1] - e.y, p[2] - e.z));
+  });
+  check(Math.abs(dotPixels - 10) < 1e-3, `corner dots stay 10 px across when zoomed (${dotPixels.toFixed(3)} px)`);
   await small.keyboard.press('f');
   const framed = await cameraDistance();
   check(Math.abs(zoomed - 1.4) > 0.05 && Math.abs(framed - 1.4) < 1e-6, `F frames the model again (camera at ${zoomed.toFixed(3)} diagonals after zooming, ${framed.toFixed(3)} after F)`);

@@ -30,6 +30,8 @@ function faceColoredGeometry(positions, triangles, faceColor) {
 
 const rgb = (c) => [c[0] / 255, c[1] / 255, c[2] / 255];
 const selectionColor = new THREE.Color(0xffb000);
+// Corner dots' diameter on the screen in CSS pixels (user corners 35 % larger).
+const cornerPixels = 10;
 
 // The deviation colour scale of `meshfit fit --deviation` (deviation_color in
 // src/meshfit/export/deviation.h): blue at 0, cyan, green, yellow, red at the scale; magenta above.
@@ -88,6 +90,7 @@ export class View {
     this.pending = true;
     requestAnimationFrame(() => {
       this.pending = false;
+      this.scaleDots();
       this.renderer.render(this.scene, this.camera);
     });
   }
@@ -159,9 +162,8 @@ export class View {
     lines.setAttribute('position', new THREE.Float32BufferAttribute(segments, 3));
     this.replace('curves', new THREE.LineSegments(lines, new THREE.LineBasicMaterial({ color: 0x111111 })));
 
-    const r = 0.008 * this.diagonal;
-    this.replace('corners', this.dots(layout.corners.map((c) => c.position), r, (i) => (layout.corners[i].user ? userCornerColor : autoCornerColor)));
-    this.replace('userCorners', this.dots(layout.user_corners.map((c) => c.at), 1.35 * r, () => userCornerColor));
+    this.replace('corners', this.dots(layout.corners.map((c) => c.position), cornerPixels, (i) => (layout.corners[i].user ? userCornerColor : autoCornerColor)));
+    this.replace('userCorners', this.dots(layout.user_corners.map((c) => c.at), 1.35 * cornerPixels, () => userCornerColor));
     this.select(null);
     this.render();
   }
@@ -207,7 +209,7 @@ export class View {
       patchMesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: selectionColor, transparent: true, opacity: 0.45, side: THREE.DoubleSide, depthWrite: false }));
     }
     this.replace('selectionPatches', patchMesh);
-    this.replace('selectionPoints', sel.points?.length ? this.dots(sel.points, 0.011 * this.diagonal, () => selectionColor) : null);
+    this.replace('selectionPoints', sel.points?.length ? this.dots(sel.points, 1.4 * cornerPixels, () => selectionColor) : null);
     let curveLines = null;
     if (sel.curves?.length && this.layout) {
       const segments = [];
@@ -223,15 +225,31 @@ export class View {
     this.render();
   }
 
-  dots(points, radius, color) {
+  // Spheres at `points` that keep `pixels` across on the screen whatever the zoom: scaleDots
+  // sizes each by its distance to the camera before every frame and pick.
+  dots(points, pixels, color) {
     if (!points.length) return null;
-    const mesh = new THREE.InstancedMesh(new THREE.SphereGeometry(radius, 12, 8), new THREE.MeshLambertMaterial(), points.length);
-    const m = new THREE.Matrix4();
-    points.forEach((p, i) => {
-      mesh.setMatrixAt(i, m.makeTranslation(p[0], p[1], p[2]));
-      mesh.setColorAt(i, color(i));
-    });
+    const mesh = new THREE.InstancedMesh(new THREE.SphereGeometry(1, 12, 8), new THREE.MeshLambertMaterial(), points.length);
+    points.forEach((p, i) => mesh.setColorAt(i, color(i)));
+    mesh.userData.dots = { points, pixels };
+    this.scaleDots([mesh]);
     return mesh;
+  }
+
+  // A sphere of radius (pixels / 2) × the world size of a pixel at its distance from the eye.
+  scaleDots(meshes = [this.objects.corners, this.objects.userCorners, this.objects.selectionPoints]) {
+    const perPixel = (2 * Math.tan((this.camera.fov * Math.PI) / 360)) / Math.max(1, this.canvas.getBoundingClientRect().height);
+    const eye = this.camera.position, m = new THREE.Matrix4();
+    for (const mesh of meshes) {
+      if (!mesh?.userData.dots) continue;
+      const { points, pixels } = mesh.userData.dots;
+      points.forEach((p, i) => {
+        const r = (pixels / 2) * perPixel * Math.hypot(p[0] - eye.x, p[1] - eye.y, p[2] - eye.z);
+        mesh.setMatrixAt(i, m.makeScale(r, r, r).setPosition(p[0], p[1], p[2]));
+      });
+      mesh.instanceMatrix.needsUpdate = true;
+      mesh.boundingSphere = null;  // recomputed by the next raycast
+    }
   }
 
   setColoring(mode) {
@@ -266,6 +284,7 @@ export class View {
   // then the surface. On the fitted surfaces: { kind: 'fit', point, patch: the fit's per-patch
   // statistics, deviation } (tools take no picks there).
   pick(x, y, surfaceOnly = false) {
+    this.scaleDots();
     const rect = this.canvas.getBoundingClientRect();
     this.raycaster.setFromCamera(new THREE.Vector2((x / rect.width) * 2 - 1, -(y / rect.height) * 2 + 1), this.camera);
     const o = this.objects;
