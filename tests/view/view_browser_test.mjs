@@ -760,6 +760,17 @@ try {
   await small.keyboard.press('f');
   const framed = await cameraDistance();
   check(Math.abs(zoomed - 1.4) > 0.05 && Math.abs(framed - 1.4) < 1e-6, `F frames the model again (camera at ${zoomed.toFixed(3)} diagonals after zooming, ${framed.toFixed(3)} after F)`);
+  // Hovering a patch highlights it and names it.
+  let hovered = null;
+  for (let i = 0; i < 25 && !hovered; ++i) {
+    await small.mouse.move(smallBox.x + smallBox.width / 2 + (i % 5) * 12 - 24, smallBox.y + smallBox.height / 2 + Math.floor(i / 5) * 12 - 24);
+    await small.waitForTimeout(50);
+    const text = await small.locator('#hover').textContent();
+    const id = /^patch (\d+)/.exec(text)?.[1];
+    const lit = await small.evaluate(() => window.meshfit.view.objects.hover?.userData.patch ?? null);
+    if (id !== undefined) hovered = { id: Number(id), lit, text };
+  }
+  check(hovered !== null && hovered.lit === hovered.id, `hovering a patch highlights it and names it: ${JSON.stringify(hovered)}`);
   await small.close();
 
   // The picture is not blank: many different pixels.

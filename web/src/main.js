@@ -134,6 +134,10 @@ canvas.addEventListener('pointerup', (e) => {
   const op = hit && panel.tool.onPick(hit, ctx);
   if (op) ctx.edit(op);
 });
+canvas.addEventListener('pointerleave', () => {
+  view.hoverPatch(null);
+  panel.hover(null);
+});
 let hoverFrame = null;
 canvas.addEventListener('pointermove', (e) => {
   if (hoverFrame) return;
@@ -141,6 +145,7 @@ canvas.addEventListener('pointermove', (e) => {
     hoverFrame = null;
     const hit = view.pick(e.offsetX, e.offsetY, dragging !== null);
     if (dragging) view.select({ points: hit ? [dragging.position, hit.point] : [dragging.position] });
+    view.hoverPatch(hit?.kind === 'surface' && hit.patch ? hit.patch.id : null);
     panel.hover(hit);
   });
 });

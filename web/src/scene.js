@@ -164,6 +164,7 @@ export class View {
 
     this.replace('corners', this.dots(layout.corners.map((c) => c.position), cornerPixels, (i) => (layout.corners[i].user ? userCornerColor : autoCornerColor)));
     this.replace('userCorners', this.dots(layout.user_corners.map((c) => c.at), 1.35 * cornerPixels, () => userCornerColor));
+    this.replace('hover', null);
     this.select(null);
     this.render();
   }
@@ -227,6 +228,24 @@ export class View {
 
   // Spheres at `points` that keep `pixels` across on the screen whatever the zoom: scaleDots
   // sizes each by its distance to the camera before every frame and pick.
+  // The patch under the pointer drawn lighter over the layout (id, or null for none).
+  hoverPatch(id) {
+    if ((this.objects.hover?.userData.patch ?? null) === id) return;
+    let mesh = null;
+    if (id !== null && this.layout) {
+      const triangles = uint32(this.layout.cut.triangles);
+      const keep = [];
+      for (let f = 0; f < this.facePatch.length; ++f) if (this.facePatch[f] === id) keep.push(triangles[3 * f], triangles[3 * f + 1], triangles[3 * f + 2]);
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.BufferAttribute(float32(this.layout.cut.positions), 3));
+      g.setIndex(keep);
+      mesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false }));
+      mesh.userData.patch = id;
+    }
+    this.replace('hover', mesh);
+    this.render();
+  }
+
   dots(points, pixels, color) {
     if (!points.length) return null;
     const mesh = new THREE.InstancedMesh(new THREE.SphereGeometry(1, 12, 8), new THREE.MeshLambertMaterial(), points.length);
