@@ -39,11 +39,31 @@ async function refresh(fitted = false) {
   return session;
 }
 
+// Polls the fit that runs in the background (POST /api/fit answered 202) until it ends, showing
+// its stage and progress; returns its summary, or throws its failure or cancel as an ApiError.
+async function waitForFit() {
+  document.body.dataset.state = 'fitting';
+  for (;;) {
+    const p = await api.get('/api/fit/progress');
+    panel.showFitProgress(p);
+    if (p.state === 'done') return api.get('/api/fit');
+    if (p.state === 'failed' || p.state === 'cancelled') throw new api.ApiError(p.status, p.state === 'cancelled' ? `fit cancelled (stopped in ${(1000 * (p.cancel_seconds ?? 0)).toFixed(0)} ms)` : p.error);
+    await new Promise((r) => setTimeout(r, 150));
+  }
+}
+
 // Posts a change (an edit, undo, redo, fit); a refusal shows the server's reason and changes nothing.
 async function change(path, body, done) {
   busy(true);
   try {
-    const answer = await api.post(path, body);
+    let answer = await api.post(path, body);
+    if (path === '/api/fit') {
+      try {
+        answer = await waitForFit();
+      } finally {
+        panel.showFitProgress(null);
+      }
+    }
     await refresh(path === '/api/fit');
     panel.message(done ? done(answer) : body?.op ? `${body.op}: done` : `${path.split('/').pop()}: done`);
     document.body.dataset.status = '200';
@@ -61,6 +81,7 @@ async function change(path, body, done) {
 const ctx = {
   edit: (op) => change('/api/edit', op),
   change: (path) => change(path),
+  cancelFit: () => api.post('/api/fit/cancel').catch((e) => panel.message(e.message, true)),
   fit: (options) => change('/api/fit', options, (f) => `fit: ${f.patches} patches, ${f.control_points}×${f.control_points} control points, ${f.refitted ? `${f.refitted} of ${f.patches} refitted` : 'unchanged, reused'} in ${f.seconds.toFixed(2)} s`),
   download: api.download,
   layout: () => view.layout,
@@ -113,6 +134,10 @@ canvas.addEventListener('pointerup', (e) => {
   const op = hit && panel.tool.onPick(hit, ctx);
   if (op) ctx.edit(op);
 });
+canvas.addEventListener('pointerleave', () => {
+  view.hoverPatch(null);
+  panel.hover(null);
+});
 let hoverFrame = null;
 canvas.addEventListener('pointermove', (e) => {
   if (hoverFrame) return;
@@ -120,8 +145,29 @@ canvas.addEventListener('pointermove', (e) => {
     hoverFrame = null;
     const hit = view.pick(e.offsetX, e.offsetY, dragging !== null);
     if (dragging) view.select({ points: hit ? [dragging.position, hit.point] : [dragging.position] });
+    view.hoverPatch(hit?.kind === 'surface' && hit.patch ? hit.patch.id : null);
     panel.hover(hit);
   });
+});
+
+// Keys (not while typing in the panel's fields): Ctrl+Z undo, Ctrl+Y or Ctrl+Shift+Z redo, Escape
+// cancels a pending selection, F frames the model.
+window.addEventListener('keydown', (e) => {
+  if (e.target.closest?.('input, select, textarea')) return;
+  const key = e.key.toLowerCase();
+  const ready = document.body.dataset.state === 'ready';
+  const command = (id) => {
+    e.preventDefault();
+    const b = document.getElementById(`command-${id}`);
+    if (!ready) return panel.message(`${id}: wait until the page is ready`, true);
+    if (b.disabled) return panel.message(`${id}: nothing to ${id}`, true);
+    b.click();
+  };
+  if ((e.ctrlKey || e.metaKey) && key === 'z' && !e.shiftKey) return command('undo');
+  if ((e.ctrlKey || e.metaKey) && (key === 'y' || (key === 'z' && e.shiftKey))) return command('redo');
+  if (e.ctrlKey || e.metaKey || e.altKey) return;
+  if (key === 'escape') return panel.cancelSelection();
+  if (key === 'f') return view.frame();
 });
 
 busy(true);

@@ -30,6 +30,8 @@ function faceColoredGeometry(positions, triangles, faceColor) {
 
 const rgb = (c) => [c[0] / 255, c[1] / 255, c[2] / 255];
 const selectionColor = new THREE.Color(0xffb000);
+// Corner dots' diameter on the screen in CSS pixels (user corners 35 % larger).
+const cornerPixels = 10;
 
 // The deviation colour scale of `meshfit fit --deviation` (deviation_color in
 // src/meshfit/export/deviation.h): blue at 0, cyan, green, yellow, red at the scale; magenta above.
@@ -88,6 +90,7 @@ export class View {
     this.pending = true;
     requestAnimationFrame(() => {
       this.pending = false;
+      this.scaleDots();
       this.renderer.render(this.scene, this.camera);
     });
   }
@@ -110,16 +113,22 @@ export class View {
     this.diagonal = mesh.bbox.diagonal || 1;
     const g = faceColoredGeometry(this.mesh.positions, this.mesh.triangles, () => plainColor);
     this.replace('base', new THREE.Mesh(g, surfaceMaterial()));
-    if (frame) {
-      const [lo, hi] = [new THREE.Vector3(...mesh.bbox.min), new THREE.Vector3(...mesh.bbox.max)];
-      const center = lo.clone().add(hi).multiplyScalar(0.5);
-      this.controls.target.copy(center);
-      this.camera.position.copy(center).add(new THREE.Vector3(0.35, 0.45, 1).normalize().multiplyScalar(1.4 * this.diagonal));
-      this.camera.near = this.diagonal / 1000;
-      this.camera.far = this.diagonal * 20;
-      this.camera.updateProjectionMatrix();
-      this.controls.update();
-    }
+    this.bbox = mesh.bbox;
+    if (frame) this.frame();
+    this.render();
+  }
+
+  // The whole model in view, from the default direction (key F).
+  frame() {
+    if (!this.bbox) return;
+    const [lo, hi] = [new THREE.Vector3(...this.bbox.min), new THREE.Vector3(...this.bbox.max)];
+    const center = lo.clone().add(hi).multiplyScalar(0.5);
+    this.controls.target.copy(center);
+    this.camera.position.copy(center).add(new THREE.Vector3(0.35, 0.45, 1).normalize().multiplyScalar(1.4 * this.diagonal));
+    this.camera.near = this.diagonal / 1000;
+    this.camera.far = this.diagonal * 20;
+    this.camera.updateProjectionMatrix();
+    this.controls.update();
     this.render();
   }
 
@@ -153,9 +162,9 @@ export class View {
     lines.setAttribute('position', new THREE.Float32BufferAttribute(segments, 3));
     this.replace('curves', new THREE.LineSegments(lines, new THREE.LineBasicMaterial({ color: 0x111111 })));
 
-    const r = 0.008 * this.diagonal;
-    this.replace('corners', this.dots(layout.corners.map((c) => c.position), r, (i) => (layout.corners[i].user ? userCornerColor : autoCornerColor)));
-    this.replace('userCorners', this.dots(layout.user_corners.map((c) => c.at), 1.35 * r, () => userCornerColor));
+    this.replace('corners', this.dots(layout.corners.map((c) => c.position), cornerPixels, (i) => (layout.corners[i].user ? userCornerColor : autoCornerColor)));
+    this.replace('userCorners', this.dots(layout.user_corners.map((c) => c.at), 1.35 * cornerPixels, () => userCornerColor));
+    this.replace('hover', null);
     this.select(null);
     this.render();
   }
@@ -201,7 +210,7 @@ export class View {
       patchMesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: selectionColor, transparent: true, opacity: 0.45, side: THREE.DoubleSide, depthWrite: false }));
     }
     this.replace('selectionPatches', patchMesh);
-    this.replace('selectionPoints', sel.points?.length ? this.dots(sel.points, 0.011 * this.diagonal, () => selectionColor) : null);
+    this.replace('selectionPoints', sel.points?.length ? this.dots(sel.points, 1.4 * cornerPixels, () => selectionColor) : null);
     let curveLines = null;
     if (sel.curves?.length && this.layout) {
       const segments = [];
@@ -217,15 +226,49 @@ export class View {
     this.render();
   }
 
-  dots(points, radius, color) {
+  // Spheres at `points` that keep `pixels` across on the screen whatever the zoom: scaleDots
+  // sizes each by its distance to the camera before every frame and pick.
+  // The patch under the pointer drawn lighter over the layout (id, or null for none).
+  hoverPatch(id) {
+    if ((this.objects.hover?.userData.patch ?? null) === id) return;
+    let mesh = null;
+    if (id !== null && this.layout) {
+      const triangles = uint32(this.layout.cut.triangles);
+      const keep = [];
+      for (let f = 0; f < this.facePatch.length; ++f) if (this.facePatch[f] === id) keep.push(triangles[3 * f], triangles[3 * f + 1], triangles[3 * f + 2]);
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.BufferAttribute(float32(this.layout.cut.positions), 3));
+      g.setIndex(keep);
+      mesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false }));
+      mesh.userData.patch = id;
+    }
+    this.replace('hover', mesh);
+    this.render();
+  }
+
+  dots(points, pixels, color) {
     if (!points.length) return null;
-    const mesh = new THREE.InstancedMesh(new THREE.SphereGeometry(radius, 12, 8), new THREE.MeshLambertMaterial(), points.length);
-    const m = new THREE.Matrix4();
-    points.forEach((p, i) => {
-      mesh.setMatrixAt(i, m.makeTranslation(p[0], p[1], p[2]));
-      mesh.setColorAt(i, color(i));
-    });
+    const mesh = new THREE.InstancedMesh(new THREE.SphereGeometry(1, 12, 8), new THREE.MeshLambertMaterial(), points.length);
+    points.forEach((p, i) => mesh.setColorAt(i, color(i)));
+    mesh.userData.dots = { points, pixels };
+    this.scaleDots([mesh]);
     return mesh;
+  }
+
+  // A sphere of radius (pixels / 2) × the world size of a pixel at its distance from the eye.
+  scaleDots(meshes = [this.objects.corners, this.objects.userCorners, this.objects.selectionPoints]) {
+    const perPixel = (2 * Math.tan((this.camera.fov * Math.PI) / 360)) / Math.max(1, this.canvas.getBoundingClientRect().height);
+    const eye = this.camera.position, m = new THREE.Matrix4();
+    for (const mesh of meshes) {
+      if (!mesh?.userData.dots) continue;
+      const { points, pixels } = mesh.userData.dots;
+      points.forEach((p, i) => {
+        const r = (pixels / 2) * perPixel * Math.hypot(p[0] - eye.x, p[1] - eye.y, p[2] - eye.z);
+        mesh.setMatrixAt(i, m.makeScale(r, r, r).setPosition(p[0], p[1], p[2]));
+      });
+      mesh.instanceMatrix.needsUpdate = true;
+      mesh.boundingSphere = null;  // recomputed by the next raycast
+    }
   }
 
   setColoring(mode) {
@@ -260,6 +303,7 @@ export class View {
   // then the surface. On the fitted surfaces: { kind: 'fit', point, patch: the fit's per-patch
   // statistics, deviation } (tools take no picks there).
   pick(x, y, surfaceOnly = false) {
+    this.scaleDots();
     const rect = this.canvas.getBoundingClientRect();
     this.raycaster.setFromCamera(new THREE.Vector2((x / rect.width) * 2 - 1, -(y / rect.height) * 2 + 1), this.camera);
     const o = this.objects;

@@ -12,6 +12,7 @@
 #include <tbb/task_arena.h>
 
 #include "meshfit/core/assert.h"
+#include "meshfit/core/cancel.h"
 
 namespace meshfit {
 namespace {
@@ -92,13 +93,16 @@ std::vector<int> indistinguishable_groups(const SupernodalCholesky::Matrix& full
 void SupernodalCholesky::analyze_pattern(const Matrix& a) {
   MESHFIT_ENSURE(a.rows() == a.cols() && a.isCompressed(), "supernodal Cholesky: a square compressed matrix");
   const int n = static_cast<int>(a.rows());
+  analyzed_ = factorized_ = false;  // until the analysis is complete (it may be cancelled)
   // AMD (Eigen's, as SimplicialLLT's) on the quotient graph of indistinguishable columns (equal
   // patterns with the diagonal: a curve's interior unknowns), each group's columns kept together
   // in ascending order: much cheaper than AMD on all columns, and such groups become supernodes.
   perm_.assign(static_cast<std::size_t>(n), 0);
   if (n > 0) {
     const Matrix full = symmetric_pattern(a);
+    throw_if_cancelled(cancel_);
     const std::vector<int> group = indistinguishable_groups(full);
+    throw_if_cancelled(cancel_);
     const int n_groups = group.empty() ? 0 : *std::max_element(group.begin(), group.end()) + 1;
     std::vector<int> representative(static_cast<std::size_t>(n_groups), -1);
     for (int j = 0; j < n; ++j)
@@ -106,6 +110,7 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
     // The quotient graph's pattern, sorted rows.
     std::vector<int> outer(1, 0), inner, seen(static_cast<std::size_t>(n_groups), -1);
     for (int g = 0; g < n_groups; ++g) {
+      if (g % 1024 == 0) throw_if_cancelled(cancel_);
       const std::size_t begin = inner.size();
       for (Matrix::InnerIterator it(full, representative[static_cast<std::size_t>(g)]); it; ++it) {
         const int h = group[static_cast<std::size_t>(it.row())];
@@ -124,6 +129,7 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
     std::fill(quotient.valuePtr(), quotient.valuePtr() + inner.size(), 1.0);
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;  // order.indices()[new] = old
     Eigen::AMDOrdering<int>()(quotient, order);
+    throw_if_cancelled(cancel_);
     std::vector<int> group_start(static_cast<std::size_t>(n_groups) + 1, 0);
     for (int j = 0; j < n; ++j) ++group_start[static_cast<std::size_t>(group[static_cast<std::size_t>(j)]) + 1];
     std::vector<int> at(static_cast<std::size_t>(n_groups), 0);  // first new index of each group
@@ -136,18 +142,21 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
   }
   // Below-diagonal rows of each permuted column of A.
   std::vector<std::vector<int>> below(static_cast<std::size_t>(n));
-  for (int j = 0; j < n; ++j)
+  for (int j = 0; j < n; ++j) {
+    if (j % 4096 == 0) throw_if_cancelled(cancel_);
     for (Matrix::InnerIterator it(a, j); it; ++it) {
       if (it.row() <= j) continue;
       const int r = perm_[static_cast<std::size_t>(it.row())], c = perm_[static_cast<std::size_t>(j)];
       below[static_cast<std::size_t>(std::min(r, c))].push_back(std::max(r, c));
     }
+  }
   // Column structures of L (rows below the diagonal): a column's own rows and its children's
   // rows other than itself; its parent in the elimination tree is its first row.
   std::vector<std::vector<int>> structure(static_cast<std::size_t>(n));
   std::vector<std::vector<int>> children(static_cast<std::size_t>(n));
   std::vector<int> parent(static_cast<std::size_t>(n), -1), mark(static_cast<std::size_t>(n), -1);
   for (int j = 0; j < n; ++j) {
+    if (j % 256 == 0) throw_if_cancelled(cancel_);  // the symbolic factorization: O(entries of L)
     auto& s = structure[static_cast<std::size_t>(j)];
     mark[static_cast<std::size_t>(j)] = j;
     auto add = [&](int r) {
@@ -180,6 +189,7 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
   rows_.clear();
   value_begin_.assign(1, 0);
   for (std::size_t s = 0; s < n_snodes; ++s) {
+    if (s % 256 == 0) throw_if_cancelled(cancel_);
     const int f = first_[s], l = first_[s + 1];
     for (int c = f; c < l; ++c) {
       snode_[static_cast<std::size_t>(c)] = static_cast<int>(s);
@@ -193,7 +203,8 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
   }
   // Where each stored lower entry of A goes.
   dest_.assign(static_cast<std::size_t>(a.nonZeros()), npos);
-  for (int j = 0; j < n; ++j)
+  for (int j = 0; j < n; ++j) {
+    if (j % 4096 == 0) throw_if_cancelled(cancel_);
     for (Eigen::Index k = a.outerIndexPtr()[j]; k < a.outerIndexPtr()[j + 1]; ++k) {
       const int i = a.innerIndexPtr()[k];
       if (i < j) continue;
@@ -207,6 +218,7 @@ void SupernodalCholesky::analyze_pattern(const Matrix& a) {
       dest_[static_cast<std::size_t>(k)] = value_begin_[s] + static_cast<std::size_t>(c - first_[s]) * static_cast<std::size_t>(end - begin) +
                                            static_cast<std::size_t>(at - begin);
     }
+  }
   // Updates: each supernode's rows below its block, grouped by the supernode they are columns of.
   std::vector<std::vector<Update>> into(n_snodes);
   for (std::size_t s = 0; s < n_snodes; ++s) {
@@ -249,6 +261,7 @@ bool SupernodalCholesky::factor_supernode(std::size_t t, std::vector<int>& posit
   for (int i = 0; i < height; ++i) position[static_cast<std::size_t>(t_rows[i])] = i;
   Block block(values_.data() + value_begin_[t], height, width, Eigen::OuterStride<>(height));
   for (int u = update_begin_[t]; u < update_begin_[t + 1]; ++u) {
+    if (cancel_requested(cancel_)) return false;  // a large supernode gathers many updates
     const Update& up = updates_[static_cast<std::size_t>(u)];
     const auto s = static_cast<std::size_t>(up.source);
     const int s_width = first_[s + 1] - first_[s];
@@ -286,7 +299,7 @@ bool SupernodalCholesky::factorize(const Matrix& a) {
     std::vector<int> position(n(), 0);
     Eigen::MatrixXd product;
     for (std::size_t t = 0; t < n_snodes; ++t)
-      if (!factor_supernode(t, position, product)) return false;
+      if (cancel_requested(cancel_) || !factor_supernode(t, position, product)) return false;
     factorized_ = true;
     return true;
   }
@@ -308,6 +321,7 @@ bool SupernodalCholesky::factorize(const Matrix& a) {
   tbb::this_task_arena::isolate([&] {
     tbb::parallel_for_each(leaves.begin(), leaves.end(), [&](int t, tbb::feeder<int>& feeder) {
       Scratch& own = scratch.local();
+      if (cancel_requested(cancel_)) failed.store(true, std::memory_order_relaxed);
       if (!failed.load(std::memory_order_relaxed) && !factor_supernode(static_cast<std::size_t>(t), own.position, own.product))
         failed.store(true, std::memory_order_relaxed);
       const int p = parent_[static_cast<std::size_t>(t)];
