@@ -46,6 +46,8 @@ struct FitArgs {
   int corrections = FitOptions{}.max_corrections;
   double min_improvement = FitOptions{}.min_improvement;
   double relaxation = FitOptions{}.relaxation;
+  Continuity continuity = FitOptions{}.continuity;
+  double g1_weight = FitOptions{}.g1_weight;
   int threads = 0;
   std::vector<std::string> outputs;
   std::string deviation;
@@ -64,6 +66,21 @@ nlohmann::json shape_json(const ShapeSummary& s) {
           {"closed_shells", s.closed_shells}, {"solids", s.solids},
           {"volume", s.volume},         {"free_edges", s.free_edges},
           {"free_edge_loops", s.free_edge_loops}, {"valid", s.valid}};
+}
+
+//! The report's continuity: the totals, and per used curve id its class and normal jumps (degrees).
+nlohmann::json continuity_json(const ContinuityReport& c) {
+  nlohmann::json curves = nlohmann::json::array();
+  for (std::size_t id = 0; id < c.curves.size(); ++id) {
+    const CurveContinuity& cc = c.curves[id];
+    if (!cc.shared) continue;
+    curves.push_back({{"curve", id}, {"kind", cc.crease ? "crease" : "smooth"}, {"dihedral", cc.dihedral},
+                      {"max_jump", cc.max_jump}, {"median_jump", cc.median_jump}});
+  }
+  return {{"mode", continuity_name(c.continuity)}, {"crease_angle", c.crease_angle}, {"smooth_curves", c.smooth_curves},
+          {"crease_curves", c.crease_curves}, {"g1_curves", c.g1_curves}, {"smooth_samples", c.smooth_samples},
+          {"smooth_median", c.smooth_median}, {"smooth_p95", c.smooth_p95}, {"smooth_max", c.smooth_max},
+          {"crease_max_difference", c.crease_max_difference}, {"curves", curves}};
 }
 
 int run_fit(const FitArgs& args) {
@@ -131,6 +148,11 @@ int run_fit(const FitArgs& args) {
   fit_options.max_corrections = args.corrections;
   fit_options.min_improvement = args.min_improvement;
   fit_options.relaxation = args.relaxation;
+  fit_options.continuity = args.continuity;
+  fit_options.g1_weight = args.g1_weight;
+  // Creases of the continuity: --crease-angle when it is on, else the default one.
+  const std::optional<double>& crease = args.segmentation.crease_angle;
+  fit_options.crease_angle = crease && *crease > 0 ? *crease : SegmentationArgs::default_crease_angle;
   fit_options.progress = report_fraction;
   options.fit.quadrangulate = args.segmentation.quadrangulate_options();
   options.fit.subdivide = args.subdivide;
@@ -208,6 +230,7 @@ int run_fit(const FitArgs& args) {
     j["tolerance"] = fr.tolerance ? nlohmann::json(*fr.tolerance) : nlohmann::json(nullptr);
     j["tolerance_met"] = fr.tolerance_met;
     j["c0_gap"] = fr.c0_gap;
+    j["continuity"] = continuity_json(fr.continuity);
     j["flipped_faces"] = fr.flipped_faces;
     j["fit_points"] = {{"count", fr.n_points}, {"max", fr.max_distance}, {"rms", fr.rms_distance},
                        {"max_relative", fr.max_relative()}, {"rms_relative", fr.rms_relative()}};
@@ -241,6 +264,10 @@ int run_fit(const FitArgs& args) {
     if (fr.tolerance)
       std::cout << "tolerance: " << *fr.tolerance << (fr.tolerance_met ? " met" : " NOT met (raise --max-control-points)") << "\n";
     std::cout << "C0 gap between neighbouring patches: " << fr.c0_gap << "\n";
+    const ContinuityReport& cr = fr.continuity;
+    std::cout << "continuity: " << continuity_name(cr.continuity) << "; normal jump over " << cr.smooth_curves << " smooth curves: median "
+              << cr.smooth_median << ", p95 " << cr.smooth_p95 << ", max " << cr.smooth_max << " degrees; " << cr.crease_curves
+              << " crease curves\n";
     if (shape)
       std::cout << "shape: " << shape->faces << " faces, " << shape->shells << " shells (" << shape->closed_shells << " closed), "
                 << shape->solids << " solids, " << shape->free_edges << " free edges\n";
@@ -301,6 +328,14 @@ Command add_fit_command(CLI::App& parent) {
                   "over-relaxed parameter correction: from the second correction on, every point's parameters move this many times"
                   " the way its projection moved them (1: the paper's plain correction; a refit that is no better is redone plain)")
       ->check(CLI::Range(1.0, 2.0))->capture_default_str();
+  const std::map<std::string, Continuity> continuities{{"g1", Continuity::g1}, {"c0", Continuity::c0}};
+  app->add_option("--continuity", args->continuity,
+                  "across curves the mesh is smooth along: g1 (tangent planes agree) or c0 (positions only, the paper's fit);"
+                  " curves along creases sharper than --crease-angle stay c0")
+      ->transform(CLI::CheckedTransformer(continuities, CLI::ignore_case))
+      ->default_str("g1");
+  app->add_option("--g1-weight", args->g1_weight, "weight of the G1 conditions against the data term of their curve's patches")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   app->add_option("--degree", args->degree,
                   "spline degree in u and v (3: cubic, the paper's); --control-points must be at least degree + 1")
       ->check(CLI::Range(1, max_spline_degree))->capture_default_str();

@@ -56,7 +56,8 @@ TEST(FitInputFromLayout, one_quad_on_a_height_field_with_its_four_boundary_corne
 TEST(FitInputFromLayout, four_quads_on_a_plane_are_fitted_exactly) {
   const Converted c = convert(test::four_quads(8));
   ASSERT_EQ(c.input.n_patches(), 4u);
-  const FitResult r = fit_patches(c.cut.mesh, c.input, {.control_points = 5});
+  // The paper's C0 fit (G1's penalty weight costs digits of rounding: continuity_test).
+  const FitResult r = fit_patches(c.cut.mesh, c.input, {.control_points = 5, .continuity = Continuity::c0});
   EXPECT_LT(r.report.max_distance, 1e-12);
   EXPECT_EQ(r.report.c0_gap, 0.0);
   ASSERT_EQ(r.network.patches.size(), 4u);

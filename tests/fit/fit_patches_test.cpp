@@ -19,9 +19,10 @@ const Vec3& side_point(const BSplineSurface& s, int side, int k) {
   return s.control_point(a / n, a % n);
 }
 
+// The paper's C0 fit (the G1 penalty's weight costs digits of rounding: continuity_test).
 TEST(FitPatches, plane_is_fitted_exactly) {
   const auto net = test::grid_network(12, 12, 2, 2);
-  const FitResult r = fit_patches(net.mesh, net.input, {.control_points = 5});
+  const FitResult r = fit_patches(net.mesh, net.input, {.control_points = 5, .continuity = Continuity::c0});
   EXPECT_LT(r.report.max_distance, 1e-12);
   // Shared control points are bitwise equal, so the boundaries meet exactly.
   EXPECT_EQ(r.report.c0_gap, 0.0);
@@ -74,7 +75,8 @@ TEST(FitPatches, parameter_correction_lowers_the_error) {
 // same number of corrections; the history still falls at every accepted correction.
 TEST(FitPatches, relaxed_correction_gets_further_in_the_same_corrections) {
   const auto net = test::grid_network(24, 24, 2, 2, [](double x, double y) { return 0.3 * std::sin(3 * x) * std::cos(2 * y); });
-  const FitOptions plain_options{.control_points = 6, .max_corrections = 10, .min_improvement = 0.0};
+  // The paper's C0 fit, whose corrections this measures.
+  const FitOptions plain_options{.control_points = 6, .max_corrections = 10, .min_improvement = 0.0, .continuity = Continuity::c0};
   FitOptions relaxed_options = plain_options;
   relaxed_options.relaxation = 1.8;
   const FitResult plain = fit_patches(net.mesh, net.input, plain_options);
@@ -157,7 +159,8 @@ TEST(FitPatches, result_scales_with_the_mesh) {
   // Given the same sphere network at scale 1 and 1000
   const auto a = test::cube_network(12, true, 1.0);
   const auto b = test::cube_network(12, true, 1000.0);
-  const FitOptions options{.control_points = 7, .smoothing = 1e-4};
+  // (the paper's C0 fit: with the G1 penalty's weight, rounding differs by up to 2e-9 of the size)
+  const FitOptions options{.control_points = 7, .smoothing = 1e-4, .continuity = Continuity::c0};
   const FitResult ra = fit_patches(a.mesh, a.input, options);
   const FitResult rb = fit_patches(b.mesh, b.input, options);
   // Then control points and errors scale by 1000 and the iterations agree
@@ -305,11 +308,13 @@ TEST(FitPatches, parametrization_names_round_trip) {
 
 TEST(FitPatches, sphere_error_converges_at_about_fourth_order) {
   // Given a fine sphere mesh (vertices on the sphere) as 6 quads, fitted without fairness and with
-  // parameter correction run close to convergence
+  // parameter correction run close to convergence, C0 (the paper's fit; G1 converges at about
+  // second order here: next to its valence-3 corners the conditions take freedom, continuity.h)
   const auto net = test::cube_network(40, true);
   std::vector<double> h, e;
   for (const int n : {7, 10, 14}) {
-    const FitResult r = fit_patches(net.mesh, net.input, {.control_points = n, .smoothing = 0.0, .max_corrections = 40, .min_improvement = 1e-4});
+    const FitResult r = fit_patches(net.mesh, net.input, {.control_points = n, .smoothing = 0.0, .max_corrections = 40, .min_improvement = 1e-4,
+                                                                     .continuity = Continuity::c0});
     h.push_back(1.0 / (n - 3));  // knot spacing
     e.push_back(r.report.rms_distance);
   }

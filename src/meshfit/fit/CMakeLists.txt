@@ -1,5 +1,6 @@
 meshfit_module(fit
   SOURCES
+    continuity.cpp
     control_point_map.cpp
     fit_input.cpp
     linear_solver.cpp

@@ -1,5 +1,6 @@
 #include "meshfit/fit/control_point_map.h"
 
+#include <algorithm>
 #include <map>
 
 namespace meshfit {
@@ -13,10 +14,11 @@ int side_control_point(int side, int k, int n) {
   }
 }
 
-ControlPointMap number_control_points(const FitInput& input, int n, int degree) {
+ControlPointMap number_control_points(const FitInput& input, int n, int degree, int boundary_rows) {
   ControlPointMap map;
   map.degree = degree;
   map.n = n;
+  map.boundary_rows = boundary_rows;
   std::vector<bool> used(input.n_curves(), false);
   for (const auto& sides : input.patch_sides)
     for (const PatchSide& s : sides) used[s.curve.index()] = true;
@@ -48,9 +50,14 @@ ControlPointMap number_control_points(const FitInput& input, int n, int degree) 
         local[static_cast<std::size_t>(side_control_point(side, k, n))] = map.curve[s.curve.index()][static_cast<std::size_t>(ck)];
       }
     }
-    for (int i = 1; i + 1 < n; ++i)
-      for (int j = 1; j + 1 < n; ++j) local[static_cast<std::size_t>(i * n + j)] = next++;
   }
+  // Interior control points: with two boundary rows, the ones next to a side of every patch first.
+  auto next_to_side = [&](int i, int j) { return std::min({i, j, n - 1 - i, n - 1 - j}) < boundary_rows; };
+  for (int pass = boundary_rows == 2 ? 0 : 1; pass < 2; ++pass)
+    for (std::size_t p = 0; p < input.n_patches(); ++p)
+      for (int i = 1; i + 1 < n; ++i)
+        for (int j = 1; j + 1 < n; ++j)
+          if (next_to_side(i, j) == (pass == 0)) map.patch[p][static_cast<std::size_t>(i * n + j)] = next++;
   map.n_unknowns = static_cast<std::size_t>(next);
   return map;
 }

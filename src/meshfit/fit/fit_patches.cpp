@@ -100,12 +100,6 @@ FitPoints make_fit_points(const SurfaceMesh& mesh, const FitInput& input, const 
 namespace {
 
 
-struct SideRef {
-  std::size_t patch;
-  int side;
-  bool forward;
-};
-
 //! Side `side` of a patch surface as its boundary curve in the direction of the side's curve:
 //! the surface's boundary row or column (bitwise, see BSplineSurface::boundary_curve), reversed
 //! where the curve runs against the surface's parameter (sides 2 and 3 run against it; a backward
@@ -181,6 +175,8 @@ void check_options(const FitOptions& o) {
   else if (!(o.smoothing >= 0) || !std::isfinite(o.smoothing)) m << "smoothing must be finite and >= 0";
   else if (o.max_corrections < 0) m << "max corrections must be >= 0";
   else if (!(o.relaxation >= 1.0 && o.relaxation <= 2.0)) m << "relaxation must be in [1, 2]";
+  else if (!(o.crease_angle > 0 && o.crease_angle < 180)) m << "crease angle must be in (0, 180) degrees";
+  else if (!(o.g1_weight > 0) || !std::isfinite(o.g1_weight)) m << "G1 weight must be finite and positive";
   if (!m.str().empty()) throw InvalidInputError("fit options: " + m.str());
 }
 
@@ -201,19 +197,14 @@ PatchNetwork make_patch_network(ControlPointMap map, std::vector<Vec3> unknowns)
 }
 
 double network_c0_gap(const PatchNetwork& network, const FitInput& input, const std::vector<std::vector<double>>& curve_t) {
-  std::vector<std::vector<SideRef>> curve_sides(input.n_curves());
-  for (std::size_t p = 0; p < input.n_patches(); ++p)
-    for (int k = 0; k < 4; ++k) {
-      const PatchSide& s = input.patch_sides[p][static_cast<std::size_t>(k)];
-      curve_sides[s.curve.index()].push_back({p, k, s.forward});
-    }
+  const std::vector<std::vector<CurveSideRef>> curve_sides = curve_side_refs(input);
   double gap = 0;
   for (std::size_t c = 0; c < input.n_curves(); ++c) {
     if (curve_sides[c].empty()) continue;
     std::vector<double> ts = c < curve_t.size() ? curve_t[c] : std::vector<double>{};
     for (int i = 0; i <= 32; ++i) ts.push_back(i / 32.0);
     const BSplineCurve curve = network.curve(c);
-    for (const SideRef& s : curve_sides[c]) {
+    for (const CurveSideRef& s : curve_sides[c]) {
       const BSplineCurve side = side_curve(network.patches[s.patch], s.side, s.forward);
       for (const double t : ts) gap = std::max(gap, (side.evaluate(t) - curve.evaluate(t)).norm());
     }
@@ -336,12 +327,12 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
   report.seconds.parametrization = seconds_since(t_param);
 
   // Which patch sides each curve is.
-  std::vector<std::vector<SideRef>> curve_sides(input.n_curves());
-  for (std::size_t p = 0; p < input.n_patches(); ++p)
-    for (int k = 0; k < 4; ++k) {
-      const PatchSide& s = input.patch_sides[p][static_cast<std::size_t>(k)];
-      curve_sides[s.curve.index()].push_back({p, k, s.forward});
-    }
+  const std::vector<std::vector<CurveSideRef>> curve_sides = curve_side_refs(input);
+
+  // Smooth curves and, for G1, their conditions (independent of n).
+  const std::vector<CurveClass> classes = classify_curves(mesh, input, options.crease_angle);
+  const bool g1 = options.continuity == Continuity::g1;
+  const std::vector<G1Curve> g1_conditions = g1 ? g1_curves(mesh, input, classes) : std::vector<G1Curve>{};
 
   if (options.tolerance) report.tolerance = options.absolute_tolerance ? *options.tolerance : *options.tolerance * report.diagonal;
   int n = options.control_points;
@@ -351,9 +342,14 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
   for (;;) {
     report.tried_control_points.push_back(n);
     FitPoints pts = make_fit_points(mesh, input, params, n, options.min_points_per_control_point);
-    ControlPointMap map = number_control_points(input, n, options.degree);
+    ControlPointMap map = number_control_points(input, n, options.degree, g1 ? 2 : 1);
     FixedUnknowns held = fixed_unknowns(input, map, fixed);
-    PatchFitter fitter(std::move(map), pts, options.smoothing, std::move(held));
+    std::vector<QuadraticTerm> penalties;
+    for (const G1Curve& g : g1_conditions) {
+      const auto points_of = [&](std::size_t p) { return static_cast<double>(pts.patch_begin[p + 1] - pts.patch_begin[p]); };
+      penalties.push_back(g1_penalty(map, g, options.g1_weight * (points_of(g.a.patch) + points_of(g.b.patch))));
+    }
+    PatchFitter fitter(std::move(map), pts, options.smoothing, std::move(held), std::move(penalties));
     auto fit_once = [&](FitPoints& at) {
       std::vector<Vec3> x = fitter.solve(at);
       report.seconds.assembly += fitter.assembly_seconds();
@@ -473,6 +469,8 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
     curve_t[c].assign(final_points.curve_t.begin() + static_cast<std::ptrdiff_t>(final_points.curve_begin[c]),
                       final_points.curve_t.begin() + static_cast<std::ptrdiff_t>(final_points.curve_begin[c + 1]));
   report.c0_gap = network_c0_gap(result.network, input, curve_t);
+  report.continuity = measure_continuity(result.network, input, classes, options.continuity, options.crease_angle);
+  report.continuity.g1_curves = g1_conditions.size();
   report.seconds.total = seconds_since(t_start);
   result.report = std::move(report);
   return result;

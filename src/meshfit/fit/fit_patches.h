@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "meshfit/fit/continuity.h"
 #include "meshfit/fit/fit_input.h"
 #include "meshfit/fit/parametrize.h"
 #include "meshfit/fit/patch_fitter.h"
@@ -53,6 +54,16 @@ struct FitOptions {
   //! evaluations. The model's point differs from the evaluated one by at most |D^3 S| |step|^3 / 6,
   //! far below the tolerances a fit is measured to.
   ClosestPointOptions projection{.parameter_tolerance = 1e-9, .final_step = 1e-5};
+  //! Across curves the mesh is smooth along (continuity.h): g1 adds the G1 conditions to the least
+  //! squares as a penalty; c0 fits positions only (shared control points, the paper's fit).
+  Continuity continuity = Continuity::g1;
+  //! A curve more than half of whose mesh edges are sharper than this (degrees, the angle between
+  //! the faces' normals) is a crease: it stays C0.
+  double crease_angle = 45;
+  //! The G1 penalty's weight relative to the data term of the curve's two patches (continuity.h's
+  //! g1_penalty with this times the two patches' point count): large, so that the conditions hold
+  //! to a small fraction of a degree.
+  double g1_weight = 1e4;
   //! When set, called from the calling thread with the fraction in [0, 1] of the parameter
   //! corrections allowed at the current n that are done (for progress displays); it does not
   //! change the result.
@@ -146,6 +157,8 @@ struct FitReport {
   //! Per curve id of the input (all zero for an unused id). Every point is in exactly one of:
   //! a patch's inner points, a curve's points, a corner (several curves report the same corner).
   std::vector<CurveFitReport> curves;
+  //! Normal jumps along the shared curves (measure_continuity), smooth and crease curves apart.
+  ContinuityReport continuity;
   struct Seconds {
     double parametrization = 0, assembly = 0, solve = 0, projection = 0, total = 0;
   } seconds;

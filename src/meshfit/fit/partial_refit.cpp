@@ -296,6 +296,9 @@ std::optional<PartialRefit> refit_changed_patches(const LayoutFit& previous, con
     if (!r.tolerance_met) return std::nullopt;
   }
   r.c0_gap = network_c0_gap(refit.result.network, input);
+  r.continuity = measure_continuity(refit.result.network, input, classify_curves(mesh, input, options.crease_angle), options.continuity,
+                                    options.crease_angle);
+  r.continuity.g1_curves = part.report.continuity.g1_curves;
   r.seconds.total = seconds_since(t0);
   refit.fit_seconds = r.seconds.total;
 

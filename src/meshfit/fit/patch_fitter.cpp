@@ -51,8 +51,10 @@ std::vector<double> patch_fairness_weights(const ControlPointMap& map, const Fit
 
 }  // namespace
 
-PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing, FixedUnknowns fixed)
-    : map_(std::move(map)), band_(2 * map_.degree + 1), basis_(map_.degree, map_.n, 0), fixed_(std::move(fixed)) {
+PatchFitter::PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing, FixedUnknowns fixed,
+                         std::vector<QuadraticTerm> penalties)
+    : map_(std::move(map)), band_(2 * map_.degree + 1), basis_(map_.degree, map_.n, 0), fixed_(std::move(fixed)),
+      penalties_(std::move(penalties)) {
   lambda_ = patch_fairness_weights(map_, points, smoothing);
   // Thin-plate band of one patch, in the data term's half band (see solve).
   fairness_ = detail::thin_plate_band(map_.degree, map_.n);
@@ -76,30 +78,31 @@ void PatchFitter::check_fixed_unknowns() {
 }
 
 void PatchFitter::choose_condensation() {
-  const int n = map_.n;
+  const int n = map_.n, rows = map_.boundary_rows;
   const std::size_t n_patches = map_.patch.size();
-  // Static condensation: each patch's interior unknowns (numbered last, (n-2)^2 per patch in local
-  // order) couple only to that patch, so they are eliminated per patch with a dense Cholesky
-  // factorization and only the boundary unknowns (corners and curves) form the sparse system.
-  const int m_interior = (n - 2) * (n - 2);
-  n_boundary_ = map_.n_unknowns - n_patches * static_cast<std::size_t>(std::max(m_interior, 0));
-  condensed_ = n > 2 && m_interior <= max_condensed_interior;
+  // Static condensation: each patch's interior unknowns (numbered last, (n - 2 rows)^2 per patch in
+  // local order) couple only to that patch, so they are eliminated per patch with a dense Cholesky
+  // factorization and only the boundary unknowns (corners, curves and, with two boundary rows, the
+  // rows next to the sides) form the sparse system.
+  const int inner = std::max(n - 2 * rows, 0), m_interior = inner * inner;
+  n_boundary_ = map_.n_unknowns - n_patches * static_cast<std::size_t>(m_interior);
+  auto in_boundary = [&](int a) { return std::min({a / n, a % n, n - 1 - a / n, n - 1 - a % n}) < rows; };
+  condensed_ = m_interior > 0 && m_interior <= max_condensed_interior;
   for (std::size_t q = 0; q < n_patches && condensed_; ++q)
-    for (int i = 1; i + 1 < n; ++i)
-      for (int j = 1; j + 1 < n; ++j)
+    for (int i = rows; i + rows < n; ++i)
+      for (int j = rows; j + rows < n; ++j)
         if (static_cast<std::size_t>(map_.patch[q][static_cast<std::size_t>(i * n + j)]) !=
-            n_boundary_ + q * static_cast<std::size_t>(m_interior) + static_cast<std::size_t>((i - 1) * (n - 2) + (j - 1)))
+            n_boundary_ + q * static_cast<std::size_t>(m_interior) + static_cast<std::size_t>((i - rows) * inner + (j - rows)))
           condensed_ = false;
   for (std::size_t q = 0; q < n_patches && condensed_; ++q) {  // one unknown per local boundary control point
     std::vector<std::int32_t> ids;
     for (int a = 0; a < n * n; ++a)
-      if (a / n == 0 || a / n == n - 1 || a % n == 0 || a % n == n - 1) ids.push_back(map_.patch[q][static_cast<std::size_t>(a)]);
+      if (in_boundary(a)) ids.push_back(map_.patch[q][static_cast<std::size_t>(a)]);
     std::sort(ids.begin(), ids.end());
     condensed_ = std::adjacent_find(ids.begin(), ids.end()) == ids.end();
   }
   if (condensed_) {
-    for (int a = 0; a < n * n; ++a)
-      (a / n == 0 || a / n == n - 1 || a % n == 0 || a % n == n - 1 ? boundary_local_ : interior_local_).push_back(a);
+    for (int a = 0; a < n * n; ++a) (in_boundary(a) ? boundary_local_ : interior_local_).push_back(a);
   }
 }
 
@@ -132,6 +135,13 @@ void PatchFitter::build_pattern() {
         const int k = i + d;
         if (k < 0 || k >= n) continue;
         add_pair(map_.curve[c][static_cast<std::size_t>(i)], map_.curve[c][static_cast<std::size_t>(k)]);
+      }
+  for (const QuadraticTerm& t : penalties_)
+    for (const std::int32_t r : t.unknowns)
+      for (const std::int32_t c : t.unknowns) {
+        MESHFIT_ENSURE(!condensed_ || (static_cast<std::size_t>(r) < n_boundary_ && static_cast<std::size_t>(c) < n_boundary_),
+                       "a penalty term couples an unknown that is condensed");
+        add_pair(r, c);
       }
   const auto size = static_cast<Eigen::Index>(condensed_ ? n_boundary_ : map_.n_unknowns);
   matrix_.resize(size, size);
@@ -172,6 +182,17 @@ void PatchFitter::build_pattern() {
       slots[e] = slot(g, other);
       if (g == other && a != c) patch_twice_[q].push_back(static_cast<std::int32_t>(e));
     });
+  }
+  // The penalty terms' entries, summed per slot (in slot order) once: they do not depend on the parameters.
+  {
+    std::map<std::int32_t, double> sums;
+    for (const QuadraticTerm& t : penalties_) {
+      const std::size_t m = t.unknowns.size();
+      for (std::size_t a = 0; a < m; ++a)
+        for (std::size_t b2 = 0; b2 < m; ++b2)
+          if (t.unknowns[a] >= t.unknowns[b2] && t.matrix[a * m + b2] != 0) sums[slot(t.unknowns[a], t.unknowns[b2])] += t.matrix[a * m + b2];
+    }
+    penalty_entries_.assign(sums.begin(), sums.end());
   }
   // The entries in a fixed unknown's row or column (all rows of matrix_ below n_boundary_ hold it).
   for (Eigen::Index c = 0; c < matrix_.outerSize() && !fixed_.empty(); ++c)
@@ -309,6 +330,7 @@ void PatchFitter::eliminate_fixed(Eigen::MatrixX3d& rhs) {
 }
 
 void PatchFitter::add_curves(double* values, Eigen::MatrixX3d& rhs) const {
+  for (const auto& [slot, value] : penalty_entries_) values[slot] += value;
   const std::size_t curve_band = static_cast<std::size_t>(map_.n * (map_.degree + 1));
   for (std::size_t c = 0; c < map_.curve.size(); ++c) {
     if (map_.curve[c].empty()) continue;

@@ -14,6 +14,7 @@
 
 #include "meshfit/core/error.h"
 #include "meshfit/core/types.h"
+#include "meshfit/fit/continuity.h"
 #include "meshfit/fit/control_point_map.h"
 #include "meshfit/fit/fit_input.h"
 #include "meshfit/fit/linear_solver.h"
@@ -61,7 +62,7 @@ struct FixedUnknowns {
 //! numerically (SparseCholesky, linear_solver.h), reusing the ordering and symbolic analysis of
 //! the first call.
 //! Each patch's interior unknowns couple only to that patch: where a patch has at most 484 of them
-//! (n <= 24) they are eliminated per patch (static condensation, dense Cholesky, in parallel) and
+//! (n <= 24 with one boundary row, n <= 26 with two) they are eliminated per patch (static condensation, dense Cholesky, in parallel) and
 //! only the corners' and curves' unknowns form the sparse system.
 //! Fixed unknowns (FixedUnknowns) are eliminated from the sparse system: A_free,fixed x_fixed moves
 //! to the right-hand side and their rows and columns become those of the identity (the pattern,
@@ -77,7 +78,11 @@ class PatchFitter {
   //!      parameters may change between solves).
   //! \throw InvalidInputError when a fixed unknown is out of range, repeated, not a corner or curve
   //!        unknown, or its value is not finite.
-  PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing, FixedUnknowns fixed = {});
+  //! `penalties`: quadratic forms x^T M x added to the objective (the same for x, y and z and for
+  //! every solve, e.g. continuity.h's G1 conditions); with condensation their unknowns must all be
+  //! boundary unknowns (ControlPointMap::boundary_rows 2 for terms on the rows next to the sides).
+  PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing, FixedUnknowns fixed = {},
+              std::vector<QuadraticTerm> penalties = {});
 
   //! Control points of all unknowns at the points' current parameters: result.size() == n_unknowns;
   //! fixed unknowns are bitwise their given values.
@@ -152,6 +157,9 @@ class PatchFitter {
   std::vector<std::vector<double>> patch_a_, curve_a_;
   std::vector<std::vector<Vec3>> patch_r_, curve_r_;
   FixedUnknowns fixed_;
+  std::vector<QuadraticTerm> penalties_;
+  //! The penalties summed per slot of matrix_ (ascending slots): added at every solve.
+  std::vector<std::pair<std::int32_t, double>> penalty_entries_;
   std::vector<std::int32_t> fixed_index_;  //!< per row of matrix_: its index in fixed_, -1 when free
   //! Entries of matrix_ in a fixed unknown's row or column: slot, row, column.
   struct FixedEntry {
