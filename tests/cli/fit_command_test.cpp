@@ -115,6 +115,27 @@ TEST(FitCommand, results_do_not_depend_on_the_thread_count) {
   EXPECT_EQ(test::read_file(dir / "one.json"), test::read_file(dir / "two.json"));
 }
 
+// --continuity: g1 (the default) takes the smooth torus's normal jumps to zero but next to the
+// layout's extraordinary corners; c0 reports the paper's fit's jumps.
+TEST(FitCommand, report_gives_the_continuity_of_g1_and_c0_fits) {
+  test::TempDir dir;
+  const Fitted g1 = fit("shape:torus", dir);
+  ASSERT_EQ(g1.run.exit_code, 0) << g1.run.err;
+  const Fitted c0 = fit("shape:torus", dir, {"--continuity", "c0"});
+  ASSERT_EQ(c0.run.exit_code, 0) << c0.run.err;
+  const nlohmann::json& a = g1.report["continuity"];
+  const nlohmann::json& b = c0.report["continuity"];
+  EXPECT_EQ(a["mode"], "g1");
+  EXPECT_EQ(b["mode"], "c0");
+  EXPECT_EQ(a["crease_curves"].get<int>(), 0);
+  EXPECT_GT(a["g1_curves"].get<int>(), 0);
+  EXPECT_EQ(b["g1_curves"].get<int>(), 0);
+  EXPECT_EQ(a["curves"].size(), a["smooth_curves"].get<std::size_t>());
+  EXPECT_LT(a["smooth_median"].get<double>(), 1e-3);
+  EXPECT_GT(b["smooth_median"].get<double>(), 0.1);
+  EXPECT_LT(a["smooth_p95"].get<double>(), b["smooth_p95"].get<double>());
+}
+
 TEST(FitCommand, report_times_every_stage_in_wall_and_cpu_seconds) {
   test::TempDir dir;
   const Fitted f = fit("shape:torus", dir, {"-o", (dir / "t.step").string()});
