@@ -239,6 +239,10 @@ std::optional<PartialRefit> refit_changed_patches(const LayoutFit& previous, con
   sub_options.control_points = n;
   sub_options.tolerance.reset();
   sub_options.progress = {};
+  // The changed patches' corners on the held curves have only part of their fan in the sub-problem,
+  // whose G1 conditions there would pull the free legs against the held ones (and the fit well past
+  // a full fit's error): the changed patches are fitted C0.
+  sub_options.continuity = Continuity::c0;
   FitResult part;
   if (refit.refitted > 0) part = fit_patches(sub.mesh, sub.input, sub_options, sub.fixed);
 
