@@ -335,6 +335,8 @@ FitSettings fit_settings(const py::kwargs& kwargs) {
     else if (key == "corrections") s.corrections = as_int(option, v);
     else if (key == "min_improvement") s.min_improvement = as_double(option, v);
     else if (key == "relaxation") s.relaxation = as_double(option, v);
+    else if (key == "continuity") s.continuity = as_choice<Continuity>(option, v, {{"g1", Continuity::g1}, {"c0", Continuity::c0}});
+    else if (key == "g1_weight") s.g1_weight = as_double(option, v);
     else if (key == "degree") s.degree = as_int(option, v);
     else if (key == "threads") s.threads = as_int(option, v);
     else if (key == "output") {
@@ -636,7 +638,7 @@ PYBIND11_MODULE(meshfit, m) {
         "corner_tolerance, seed, disk_test, max_refinements, no_smooth, no_walk, patch_size, min_patch_faces,\n"
         "crease_angle, layout (a Layout or a path), edits (a list of operations, a document or a path), control_points,\n"
         "tolerance, absolute, max_control_points, subdivide, max_subdivisions, parametrization, smoothing, corrections,\n"
-        "min_improvement, relaxation, degree, threads, output (a path or a list), deviation, deviation_scale, units,\n"
+        "min_improvement, relaxation, continuity, g1_weight, degree, threads, output (a path or a list), deviation, deviation_scale, units,\n"
         "product, obj_resolution, report (a path), repair; progress= a function progress(stage, fraction) called as\n"
         "the fit goes (0 as each stage starts). ValueError for a bad option, InputError for bad input.");
 }

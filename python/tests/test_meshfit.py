@@ -187,6 +187,8 @@ OPTION_CASES = {
     "corrections": (["--corrections", "2"], {"corrections": 2}),
     "min-improvement": (["--min-improvement", "0.1"], {"min_improvement": 0.1}),
     "relaxation": (["--relaxation", "1.5"], {"relaxation": 1.5}),
+    "continuity": (["--continuity", "c0"], {"continuity": "c0"}),
+    "g1-weight": (["--g1-weight", "10"], {"g1_weight": 10.0}),
     "degree": (["--degree", "2"], {"degree": 2}),
     "threads": (["--threads", "3"], {"threads": 3}),
     "output": (["-o", "{tmp}/x.obj"], {"output": "{tmp}/x.obj"}),
@@ -231,7 +233,7 @@ def test_every_cli_option_is_a_keyword(tmp_path):
         assert result_of(report) == result_of(cli_report), option
         for path, content in files.items():
             assert read_output(path) == content, f"{option}: {path} differs from the tool's"
-        if option in ("control-points", "degree", "parametrization", "relaxation", "subdivide", "tolerance", "patch-size",
+        if option in ("control-points", "degree", "parametrization", "relaxation", "continuity", "g1-weight", "subdivide", "tolerance", "patch-size",
                       "corners", "smoothing", "seed", "no-smooth", "min-patch-faces"):
             assert result_of(report) != default, f"{option} made no difference"
 
@@ -252,6 +254,8 @@ def test_bad_options_raise_value_error():
         ({"max_control_points": 201}, "--max-control-points 201"),
         ({"degree": 0}, "--degree 0"),
         ({"relaxation": 3.0}, "--relaxation 3"),
+        ({"continuity": "c2"}, "--continuity 'c2': expected one of g1, c0"),
+        ({"g1_weight": 0}, "--g1-weight 0"),
         ({"min_improvement": 2}, "--min-improvement 2"),
         ({"smoothing": -1e-3}, "--smoothing -0.001"),
         ({"threads": -2}, "--threads -2"),

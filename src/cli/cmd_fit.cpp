@@ -64,6 +64,10 @@ int run_fit(const FitArgs& args) {
     if (fr.tolerance)
       std::cout << "tolerance: " << *fr.tolerance << (fr.tolerance_met ? " met" : " NOT met (raise --max-control-points)") << "\n";
     std::cout << "C0 gap between neighbouring patches: " << fr.c0_gap << "\n";
+    const ContinuityReport& cr = fr.continuity;
+    std::cout << "continuity: " << continuity_name(cr.continuity) << "; normal jump over " << cr.smooth_curves << " smooth curves: median "
+              << cr.smooth_median << ", p95 " << cr.smooth_p95 << ", max " << cr.smooth_max << " degrees; " << cr.crease_curves
+              << " crease curves\n";
     if (shape)
       std::cout << "shape: " << shape->faces << " faces, " << shape->shells << " shells (" << shape->closed_shells << " closed), "
                 << shape->solids << " solids, " << shape->free_edges << " free edges\n";
@@ -126,6 +130,14 @@ Command add_fit_command(CLI::App& parent) {
                   "over-relaxed parameter correction: from the second correction on, every point's parameters move this many times"
                   " the way its projection moved them (1: the paper's plain correction; a refit that is no better is redone plain)")
       ->check(CLI::Range(FitSettings::min_relaxation, FitSettings::max_relaxation))->capture_default_str();
+  const std::map<std::string, Continuity> continuities{{"g1", Continuity::g1}, {"c0", Continuity::c0}};
+  app->add_option("--continuity", args->settings.continuity,
+                  "across curves the mesh is smooth along: g1 (tangent planes agree) or c0 (positions only, the paper's fit);"
+                  " curves along creases sharper than --crease-angle stay c0")
+      ->transform(CLI::CheckedTransformer(continuities, CLI::ignore_case))
+      ->default_str("g1");
+  app->add_option("--g1-weight", args->settings.g1_weight, "weight of the G1 conditions against the data term of their curve's patches")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   app->add_option("--degree", args->settings.degree,
                   "spline degree in u and v (3: cubic, the paper's); --control-points must be at least degree + 1")
       ->check(CLI::Range(FitSettings::degree_range.min, FitSettings::degree_range.max))->capture_default_str();

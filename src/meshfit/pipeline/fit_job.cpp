@@ -48,6 +48,21 @@ nlohmann::json quality_json(const QuadQuality& q) {
           {"side_ratio_max", q.ratio_max}, {"side_ratio_median", q.ratio_median}};
 }
 
+//! The report's continuity: the totals, and per used curve id its class and normal jumps (degrees).
+nlohmann::json continuity_json(const ContinuityReport& c) {
+  nlohmann::json curves = nlohmann::json::array();
+  for (std::size_t id = 0; id < c.curves.size(); ++id) {
+    const CurveContinuity& cc = c.curves[id];
+    if (!cc.shared) continue;
+    curves.push_back({{"curve", id}, {"kind", cc.crease ? "crease" : "smooth"}, {"dihedral", cc.dihedral},
+                      {"max_jump", cc.max_jump}, {"median_jump", cc.median_jump}});
+  }
+  return {{"mode", continuity_name(c.continuity)}, {"crease_angle", c.crease_angle}, {"smooth_curves", c.smooth_curves},
+          {"crease_curves", c.crease_curves}, {"g1_curves", c.g1_curves}, {"smooth_samples", c.smooth_samples},
+          {"smooth_median", c.smooth_median}, {"smooth_p95", c.smooth_p95}, {"smooth_max", c.smooth_max},
+          {"crease_max_difference", c.crease_max_difference}, {"curves", curves}};
+}
+
 }  // namespace
 
 void SegmentationSettings::check() const {
@@ -118,6 +133,9 @@ void check_fit_settings(const FitSettings& s) {
   check_range("--min-improvement", s.min_improvement, 0.0, 1.0);
   check_range("--relaxation", s.relaxation, FitSettings::min_relaxation, FitSettings::max_relaxation);
   check_range("--degree", s.degree, FitSettings::degree_range);
+  if (s.continuity != Continuity::g1 && s.continuity != Continuity::c0) throw OptionError("--continuity: expected g1 or c0");
+  if (!(s.g1_weight > 0 && std::isfinite(s.g1_weight)))
+    throw OptionError("--g1-weight " + number_text(s.g1_weight) + ": expected a positive number");
   if (s.threads < 0) throw OptionError("--threads " + std::to_string(s.threads) + ": expected a number >= 0");
   check_positive("--deviation-scale", s.deviation_scale);
   check_range("--obj-resolution", s.obj_resolution, FitSettings::obj_resolution_range);
@@ -142,6 +160,11 @@ FitJob prepare_fit_job(const FitSettings& s) {
   fit_options.max_corrections = s.corrections;
   fit_options.min_improvement = s.min_improvement;
   fit_options.relaxation = s.relaxation;
+  fit_options.continuity = s.continuity;
+  fit_options.g1_weight = s.g1_weight;
+  // Creases of the continuity: the segmentation's crease angle when it is on, else the default one.
+  const std::optional<double>& crease = s.segmentation.crease_angle;
+  fit_options.crease_angle = crease && *crease > 0 ? *crease : SegmentationSettings::default_crease_angle;
   options.fit.quadrangulate = s.segmentation.quadrangulate_options();
   options.fit.subdivide = s.subdivide;
   options.fit.max_subdivisions = s.max_subdivisions;
@@ -268,6 +291,7 @@ FitJobResult run_fit_job(FitJob job, std::shared_ptr<const LoadedMesh> mesh, con
   j["tolerance"] = fr.tolerance ? nlohmann::json(*fr.tolerance) : nlohmann::json(nullptr);
   j["tolerance_met"] = fr.tolerance_met;
   j["c0_gap"] = fr.c0_gap;
+  j["continuity"] = continuity_json(fr.continuity);
   j["flipped_faces"] = fr.flipped_faces;
   j["fit_points"] = {{"count", fr.n_points}, {"max", fr.max_distance}, {"rms", fr.rms_distance},
                      {"max_relative", fr.max_relative()}, {"rms_relative", fr.rms_relative()}};

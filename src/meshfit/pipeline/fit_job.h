@@ -100,6 +100,8 @@ struct FitSettings {
   int corrections = FitOptions{}.max_corrections;
   double min_improvement = FitOptions{}.min_improvement;
   double relaxation = FitOptions{}.relaxation;
+  Continuity continuity = FitOptions{}.continuity;
+  double g1_weight = FitOptions{}.g1_weight;
   int threads = 0;  //!< worker threads; 0: all cores
   std::vector<std::string> outputs;
   std::string deviation;  //!< a deviation PLY to write
