@@ -4,6 +4,7 @@
 #include <charconv>
 #include <filesystem>
 #include <functional>
+#include <iostream>
 
 #include "meshfit/layout/edit_transaction.h"
 #include "meshfit/layout/layout_json.h"
@@ -16,7 +17,11 @@ namespace {
 
 constexpr const char* json_type = "application/json; charset=utf-8";
 
-ApiResponse json_response(const nlohmann::json& j, int status = 200) { return {status, json_type, j.dump(), {}}; }
+// Strings a response carries (a file name as title, a message quoting a request) may hold bytes that
+// are not UTF-8: they are sent as U+FFFD rather than failing the answer.
+ApiResponse json_response(const nlohmann::json& j, int status = 200) {
+  return {status, json_type, j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), {}};
+}
 
 ApiResponse download(std::string body, const std::string& file_name) {
   return {200, json_type, std::move(body), {{"Content-Disposition", "attachment; filename=\"" + file_name + "\""}}};
@@ -35,10 +40,68 @@ bool is_json_content(const std::string& content_type) {
   return t == "application/json";
 }
 
+//! The request body as JSON (null when empty).
+//! \throw MalformedOp for a body that is not UTF-8, not JSON, or holds a number beyond a double's range.
+nlohmann::json parse_body(const std::string& body) {
+  if (body.empty()) return nullptr;
+  if (const auto bad = invalid_utf8_offset(body))
+    throw MalformedOp("the request body is not valid UTF-8: byte " + std::to_string(static_cast<unsigned char>(body[*bad])) +
+                      " at offset " + std::to_string(*bad));
+  try {
+    return nlohmann::json::parse(body);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw MalformedOp(std::string("malformed JSON: ") + e.what());
+  } catch (const nlohmann::json::out_of_range& e) {
+    // The parser's only out_of_range: a number that overflows a double ("1e999").
+    throw MalformedOp(std::string("a number in the request is too large (numbers must be finite doubles): ") + e.what());
+  }
+}
+
 }  // namespace
 
 ApiResponse error_response(int status, const std::string& message) {
   return json_response({{"error", message}, {"status", status}}, status);
+}
+
+std::optional<std::size_t> invalid_utf8_offset(std::string_view text) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const unsigned char c = byte(i);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t n = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // the allowed range of the second byte (RFC 3629 table)
+    if (c >= 0xC2 && c <= 0xDF) {
+      n = 1;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      n = 2;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      n = 3;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return i;
+    }
+    if (i + n >= text.size()) return i;  // the sequence is cut off by the end
+    if (byte(i + 1) < lo || byte(i + 1) > hi) return i;
+    for (std::size_t k = 2; k <= n; ++k)
+      if (byte(i + k) < 0x80 || byte(i + k) > 0xBF) return i;
+    i += n + 1;
+  }
+  return std::nullopt;
+}
+
+void ViewApi::log(const std::string& line) const {
+  if (options_.log) {
+    options_.log(line);
+  } else {
+    std::cerr << line << std::endl;
+  }
 }
 
 ViewApi::ViewApi(ViewSession session, WebAssets assets, ApiOptions options)
@@ -58,8 +121,15 @@ ApiResponse ViewApi::handle(const ApiRequest& request) {
   else if (request.body.size() > options_.max_body)
     response = error_response(413, "request body of " + std::to_string(request.body.size()) + " bytes is larger than the limit of " +
                                        std::to_string(options_.max_body));
-  else
-    response = route(request);
+  else {
+    try {
+      response = route(request);
+    } catch (const std::exception& e) {
+      // Not the request's fault: every refusal of a request is caught in route.
+      log("meshfit view: internal error answering " + request.method + " " + request.path + ": " + e.what());
+      response = error_response(500, std::string("internal error: ") + e.what());
+    }
+  }
   response.headers.emplace_back("Cache-Control", "no-store");
   response.headers.emplace_back("X-Content-Type-Options", "nosniff");
   return response;
@@ -132,6 +202,7 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
     } catch (const TopologyError& e) {
       return error_response(422, e.what());
     } catch (const IoError& e) {
+      log("meshfit view: internal error answering " + request.method + " " + path + ": " + e.what());
       return error_response(500, e.what());
     }
   };
@@ -157,16 +228,8 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
 
   // Changes: the body is JSON; refusals leave the session as it was.
   const auto guarded = [&](const std::function<ApiResponse(const nlohmann::json&)>& act) -> ApiResponse {
-    nlohmann::json body;
-    if (!request.body.empty()) {
-      try {
-        body = nlohmann::json::parse(request.body);
-      } catch (const nlohmann::json::parse_error& e) {
-        return error_response(400, std::string("malformed JSON: ") + e.what());
-      }
-    }
     try {
-      return act(body);
+      return act(parse_body(request.body));
     } catch (const MalformedOp& e) {
       return error_response(400, e.what());
     } catch (const InvalidInputError& e) {

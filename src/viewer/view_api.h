@@ -25,9 +25,19 @@
 //! `max_body` get 413; POST bodies must be `application/json` (415 otherwise: a page of another
 //! site cannot send that without the browser asking first, which this server never allows);
 //! a Host header other than the allowed ones gets 403 (DNS rebinding).
+//!
+//! A bad request is the client's fault and gets a 4xx with the reason: a body that is not UTF-8 or
+//! not JSON, or holds a number too large for a double (`1e999`), is 400 before any route sees it;
+//! non-finite, ill-typed or out-of-range values are the routes' 400 / 422. Error messages are
+//! valid UTF-8 whatever bytes the request held (invalid bytes become U+FFFD). 500 means a fault of
+//! the server itself (an exception no route expects): it is logged through ApiOptions::log with the
+//! request's method and path.
 
+#include <functional>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -60,6 +70,8 @@ struct ApiOptions {
   std::size_t max_body = 1 << 20;        //!< larger request bodies get 413
   std::vector<std::string> allowed_hosts;  //!< Host headers accepted; empty: any
   std::string title = "mesh";            //!< the input's name, shown by the page
+  //! Where internal faults (the 500 answers) are reported, one line each; empty: standard error.
+  std::function<void(const std::string&)> log;
 };
 
 class ViewApi {
@@ -75,6 +87,7 @@ class ViewApi {
 
  private:
   ApiResponse route(const ApiRequest& request);
+  void log(const std::string& line) const;
   nlohmann::json summary() const;
   //! The last fit is of a state other than the current one.
   bool fit_stale() const;
@@ -86,7 +99,11 @@ class ViewApi {
   ApiOptions options_;
 };
 
-//! The JSON error body and status.
+//! The JSON error body and status; bytes of `message` that are not UTF-8 become U+FFFD.
 ApiResponse error_response(int status, const std::string& message);
+
+//! The offset of the first byte of `text` that is not part of a well-formed UTF-8 sequence
+//! (overlong forms, surrogates and code points past U+10FFFF are not), or nothing when it is all UTF-8.
+std::optional<std::size_t> invalid_utf8_offset(std::string_view text);
 
 }  // namespace meshfit::view

@@ -1,5 +1,7 @@
 #include "viewer/view_server.h"
 
+#include <iostream>
+
 #include <httplib.h>
 
 #include "meshfit/core/error.h"
@@ -8,6 +10,18 @@ namespace meshfit::view {
 namespace {
 
 constexpr const char* loopback = "127.0.0.1";
+
+// The reason of a request httplib refuses before the API sees it.
+std::string refusal_reason(int status) {
+  switch (status) {
+    case 400: return "malformed HTTP request (request line, headers or chunked body)";
+    case 413: return "request body larger than the limit";
+    case 414: return "request URI too long";
+    case 416: return "requested range not satisfiable";
+    case 431: return "request headers too large";
+    default: return "request refused (HTTP " + std::to_string(status) + ")";
+  }
+}
 
 void send(const ApiResponse& r, httplib::Response& res) {
   res.status = r.status;
@@ -33,8 +47,19 @@ ViewServer::ViewServer(ViewApi& api) : api_(api), server_(std::make_unique<httpl
   // httplib's own refusals (413 for a too large body, 400 for a broken request) get a JSON body too.
   server_->set_error_handler([](const httplib::Request&, httplib::Response& res) {
     if (!res.body.empty()) return;
-    const std::string message = res.status == 413 ? "request body larger than the limit" : "request refused (HTTP " + std::to_string(res.status) + ")";
-    send(error_response(res.status, message), res);
+    send(error_response(res.status, refusal_reason(res.status)), res);
+  });
+  // ViewApi::handle answers every request itself; an exception reaching httplib is a fault of ours.
+  server_->set_exception_handler([](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+    std::string what = "unknown exception";
+    try {
+      std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    std::cerr << "meshfit view: internal error answering " << req.method << " " << req.path << ": " << what << std::endl;
+    send(error_response(500, "internal error: " + what), res);
   });
 }
 
