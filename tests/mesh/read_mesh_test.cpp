@@ -1,11 +1,14 @@
 #include "meshfit/mesh/read_mesh.h"
 
+#include <atomic>
 #include <filesystem>
 #include <random>
+#include <thread>
 #include <grp.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "meshfit/mesh/shapes.h"
 #include "meshfit/mesh/write_mesh.h"
 
 #include "mesh_test_util.h"
@@ -67,6 +70,36 @@ TEST(ReadMesh, unreadable_file_is_io_error) {
   // Then the reader refused it with an IoError naming the file.
   EXPECT_EQ(WEXITSTATUS(status), 0) << "10: could not become nobody, 11: the read succeeded, 12: an IoError without the file's "
                                        "name or \"cannot open\", 13: another error";
+}
+
+// The reader reads files (it does not map them), so a file another process truncates while it is
+// being read gives a soup of what was there or InvalidInputError, never SIGBUS.
+TEST(ReadMesh, a_file_truncated_while_it_is_read_is_refused_or_read) {
+  test::TempDir dir;
+  const auto path = dir / "grid.off";
+  write_mesh(path, shapes::plane_grid(300, 300));
+  const std::string full = test::read_file(path);
+  std::atomic<bool> done{false};
+  std::thread shrinker([&] {
+    while (!done) {
+      for (const std::size_t size : {full.size() / 2, std::size_t{0}, full.size()}) {
+        if (::truncate(path.c_str(), static_cast<off_t>(size)) != 0) return;
+        if (size == full.size()) test::write_file(path, full);
+      }
+    }
+  });
+  int read = 0, refused = 0;
+  for (int i = 0; i < 40; ++i) {
+    try {
+      (void)read_mesh(path);
+      ++read;
+    } catch (const InvalidInputError&) {
+      ++refused;
+    }
+  }
+  done = true;
+  shrinker.join();
+  EXPECT_EQ(read + refused, 40);
 }
 
 TEST(ReadMesh, empty_file_is_invalid_input) {

@@ -2,10 +2,11 @@
 
 #include <cerrno>
 #include <cstring>
+#include <limits>
+#include <memory>
 #include <string>
 
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -24,58 +25,60 @@ std::string lower(std::string s) {
   return s;
 }
 
-// The whole file in memory: mapped when it is a regular file, read otherwise (pipes, devices).
+// The whole file in memory, read (not mapped: a mapped file that another process truncates would
+// end the reader with SIGBUS). Regular files are read into one buffer of their size, which grows if
+// the file does; whatever the file holds when the reading ends is what is parsed.
 class FileData {
  public:
-  explicit FileData(const fs::path& path) {
-    const std::string name = path.string();
+  explicit FileData(const fs::path& path) : name_(path.string()) {
     std::error_code ec;
     const fs::file_status status = fs::status(path, ec);
-    if (status.type() == fs::file_type::not_found) throw IoError(name + ": no such file");
-    if (ec) throw IoError(name + ": cannot read: " + ec.message());
-    if (status.type() == fs::file_type::directory) throw IoError(name + ": is a directory, not a mesh file");
+    if (status.type() == fs::file_type::not_found) throw IoError(name_ + ": no such file");
+    if (ec) throw IoError(name_ + ": cannot read: " + ec.message());
+    if (status.type() == fs::file_type::directory) throw IoError(name_ + ": is a directory, not a mesh file");
     // Devices (/dev/zero) would never end; pipes are fine.
     if (status.type() != fs::file_type::regular && status.type() != fs::file_type::fifo) {
-      throw IoError(name + ": is not a regular file");
+      throw IoError(name_ + ": is not a regular file");
     }
 
-    fd_ = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd_ < 0) throw IoError(name + ": cannot open: " + std::strerror(errno));
+    fd_ = ::open(name_.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw IoError(name_ + ": cannot open: " + std::strerror(errno));
     struct stat st {};
-    if (::fstat(fd_, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
-      size_ = static_cast<std::size_t>(st.st_size);
-      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_, 0);
-      if (p != MAP_FAILED) {
-        map_ = p;
-        return;
-      }
-    }
-    // Not mappable: read it in chunks.
-    char buffer[1 << 16];
+    std::size_t expected = 1 << 16;
+    if (::fstat(fd_, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) expected = static_cast<std::size_t>(st.st_size);
+    // One byte more than expected, so that a file of the expected size ends with a read of 0 bytes.
+    capacity_ = expected + 1;
+    data_ = std::make_unique_for_overwrite<char[]>(capacity_);
     for (;;) {
-      const ssize_t n = ::read(fd_, buffer, sizeof buffer);
+      if (size_ == capacity_) grow();
+      const ssize_t n = ::read(fd_, data_.get() + size_, capacity_ - size_);
       if (n < 0 && errno == EINTR) continue;
-      if (n < 0) throw IoError(name + ": read failed: " + std::strerror(errno));
+      if (n < 0) throw IoError(name_ + ": read failed: " + std::strerror(errno));
       if (n == 0) break;
-      content_.append(buffer, static_cast<std::size_t>(n));
+      size_ += static_cast<std::size_t>(n);
     }
   }
   ~FileData() {
-    if (map_ != nullptr) ::munmap(map_, size_);
     if (fd_ >= 0) ::close(fd_);
   }
   FileData(const FileData&) = delete;
   FileData& operator=(const FileData&) = delete;
 
-  std::string_view view() const {
-    return map_ != nullptr ? std::string_view(static_cast<const char*>(map_), size_) : std::string_view(content_);
-  }
+  std::string_view view() const { return {data_.get(), size_}; }
 
  private:
+  void grow() {
+    if (capacity_ > std::numeric_limits<std::size_t>::max() / 2) throw IoError(name_ + ": file too large to read");
+    auto bigger = std::make_unique_for_overwrite<char[]>(2 * capacity_);
+    std::memcpy(bigger.get(), data_.get(), size_);
+    data_ = std::move(bigger);
+    capacity_ *= 2;
+  }
+
+  std::string name_;
   int fd_ = -1;
-  void* map_ = nullptr;
-  std::size_t size_ = 0;
-  std::string content_;
+  std::unique_ptr<char[]> data_;
+  std::size_t size_ = 0, capacity_ = 0;
 };
 
 // The format from the first bytes, for files without a known extension.
