@@ -127,6 +127,26 @@ TEST(ReadPly, truncated_binary_names_element_record_and_offset) {
                                   {"v.ply: truncated", "element 'vertex'", "at record 1", "(byte offset "});
 }
 
+// As in OFF, data after the elements the header announces means its counts are wrong: refused.
+TEST(ReadPly, ascii_data_after_the_last_element_is_refused) {
+  expect_error<InvalidInputError>([&] { read_ply_text(std::string(square_ascii) + "3 1 2 3\n"); },
+                                  {"t.ply:19:", "more data after the 4 'vertex' and 2 'face' records the header announces",
+                                   "counts are wrong"});
+  // Blank lines and spaces at the end are not data.
+  EXPECT_EQ(read_ply_text(std::string(square_ascii) + "\n  \r\n\n").n_faces(), 2u);
+}
+
+TEST(ReadPly, binary_data_after_the_last_element_is_refused) {
+  for (const bool big : {false, true}) {
+    const std::string full = binary_square(big);
+    expect_error<InvalidInputError>([&] { read_mesh_buffer(full + "\x01\x02\x03", MeshFormat::ply_ascii, "b.ply"); },
+                                    {"b.ply: 3 bytes of data after the 4 'vertex', 2 'face' and 1 'edge' records the header announces",
+                                     "at byte offset " + std::to_string(full.size()), "counts or property types are wrong"});
+    // A final newline is not data.
+    EXPECT_EQ(read_mesh_buffer(full + "\n", MeshFormat::ply_ascii, "b.ply").n_faces(), 2u);
+  }
+}
+
 TEST(ReadPly, truncated_ascii_names_the_line) {
   const std::string text = std::string(square_ascii).substr(0, std::string(square_ascii).size() - 4);
   expect_error<InvalidInputError>([&] { read_ply_text(text); }, {"t.ply:18:", "truncated", "face 1"});

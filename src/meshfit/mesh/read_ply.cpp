@@ -388,6 +388,15 @@ class PlyReader {
         finish_record(el, p, 0);
       }
     }
+    // As in OFF: more after the last element means the header's counts (or types) are wrong, so
+    // refuse rather than drop data. Trailing whitespace (a final newline some writers add) is fine.
+    std::size_t end = data_.size();
+    while (end > pos_ && is_blank(data_[end - 1])) --end;
+    if (end > pos_) {
+      throw InvalidInputError(soup_.source + ": " + std::to_string(data_.size() - pos_) + " bytes of data after the " +
+                              elements_announced() + " the header announces, at byte offset " + std::to_string(pos_) +
+                              ": the header's counts or property types are wrong (nothing was read past this offset)");
+    }
   }
 
   // --- ASCII
@@ -446,6 +455,11 @@ class PlyReader {
         finish_record(el, p, record_line);
       }
     }
+    // As in OFF: more after the last element means the header's counts are wrong.
+    if (!in.token().empty()) {
+      fail_ascii("more data after the " + elements_announced() +
+                 " the header announces: the header's counts are wrong (nothing was read past this line)");
+    }
     in_ = nullptr;
   }
 
@@ -477,6 +491,18 @@ class PlyReader {
   }
 
   // --- shared
+
+  static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+  // "3 'vertex' and 1 'face' records" for messages.
+  std::string elements_announced() const {
+    std::string s;
+    for (std::size_t e = 0; e < header_.elements.size(); ++e) {
+      const PlyElement& el = header_.elements[e];
+      s += (e == 0 ? "" : e + 1 == header_.elements.size() ? " and " : ", ") + std::to_string(el.count) + " '" + el.name + "'";
+    }
+    return (s.empty() ? "no" : s) + " records";
+  }
 
   void check_face_size(std::int64_t n, std::uint64_t r, std::size_t record_start, std::uint64_t line) const {
     if (n >= 3) return;
