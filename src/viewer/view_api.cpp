@@ -6,6 +6,7 @@
 #include <functional>
 #include <iostream>
 
+#include "meshfit/core/json_file.h"
 #include "meshfit/layout/edit_transaction.h"
 #include "meshfit/layout/layout_json.h"
 #include "viewer/view_fit.h"
@@ -48,12 +49,9 @@ nlohmann::json parse_body(const std::string& body) {
     throw MalformedOp("the request body is not valid UTF-8: byte " + std::to_string(static_cast<unsigned char>(body[*bad])) +
                       " at offset " + std::to_string(*bad));
   try {
-    return nlohmann::json::parse(body);
-  } catch (const nlohmann::json::parse_error& e) {
+    return parse_json_text(body, "the request body");
+  } catch (const InvalidInputError& e) {
     throw MalformedOp(std::string("malformed JSON: ") + e.what());
-  } catch (const nlohmann::json::out_of_range& e) {
-    // The parser's only out_of_range: a number that overflows a double ("1e999").
-    throw MalformedOp(std::string("a number in the request is too large (numbers must be finite doubles): ") + e.what());
   }
 }
 

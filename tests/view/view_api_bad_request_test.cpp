@@ -46,7 +46,7 @@ class ViewApiBadRequestTest : public ::testing::Test {
 
 TEST_F(ViewApiBadRequestTest, numbers_beyond_a_double_are_400_with_the_reason) {
   const std::uint64_t before = revision();
-  const char* too_large = "too large (numbers must be finite doubles)";
+  const char* too_large = "numbers must be finite doubles";
   expect_refused(post("/api/edit", R"({"op": "add_corner", "at": [1e999, 0, 0]})"), 400, too_large);
   expect_refused(post("/api/edit", R"({"op": "move_corner", "corner": 0, "to": [0, -1e400, 0]})"), 400, too_large);
   expect_refused(post("/api/edit", R"({"op": "merge", "patches": [1e999, 0]})"), 400, too_large);
@@ -74,7 +74,7 @@ TEST_F(ViewApiBadRequestTest, bodies_that_are_not_utf8_are_400_with_the_offset) 
 TEST_F(ViewApiBadRequestTest, undo_and_redo_with_a_bad_body_are_400_and_change_nothing) {
   ASSERT_EQ(post("/api/edit", test::point_op("add_corner", Vec3(0, 0, 1.0004)).dump()).status, 200);
   const std::uint64_t before = revision();
-  expect_refused(post("/api/undo", "[1e999]"), 400, "too large");
+  expect_refused(post("/api/undo", "[1e999]"), 400, "numbers must be finite doubles");
   expect_refused(post("/api/undo", "\xfe"), 400, "not valid UTF-8");
   EXPECT_EQ(revision(), before);
   ASSERT_EQ(post("/api/undo", "").status, 200);
@@ -161,7 +161,7 @@ TEST(ViewServerBadRequest, bad_bodies_over_http_are_400_with_the_reason) {
   thread.join();
   ASSERT_TRUE(big);
   EXPECT_EQ(big->status, 400) << big->body;
-  EXPECT_NE(nlohmann::json::parse(big->body)["error"].get<std::string>().find("too large"), std::string::npos);
+  EXPECT_NE(nlohmann::json::parse(big->body)["error"].get<std::string>().find("numbers must be finite doubles"), std::string::npos);
   ASSERT_TRUE(bytes);
   EXPECT_EQ(bytes->status, 400) << bytes->body;
   EXPECT_NE(nlohmann::json::parse(bytes->body)["error"].get<std::string>().find("not valid UTF-8"), std::string::npos);

@@ -7,13 +7,19 @@
 
 namespace meshfit {
 
-nlohmann::json read_json_file(const std::filesystem::path& path, const char* kind) {
-  const std::string text = read_text_file(path, std::string("a ") + kind);
+nlohmann::json parse_json_text(std::string_view text, const std::string& source) {
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw InvalidInputError(path.string() + ": not valid JSON (" + e.what() + ")");
+    throw InvalidInputError(source + ": not valid JSON (" + e.what() + ")");
+  } catch (const nlohmann::json::out_of_range& e) {
+    // The parser's only out_of_range: a number that overflows a double.
+    throw InvalidInputError(source + ": not valid JSON (" + e.what() + "; numbers must be finite doubles)");
   }
+}
+
+nlohmann::json read_json_file(const std::filesystem::path& path, const char* kind) {
+  return parse_json_text(read_text_file(path, std::string("a ") + kind), path.string());
 }
 
 }  // namespace meshfit

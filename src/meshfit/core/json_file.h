@@ -3,10 +3,17 @@
 //! Reading a JSON document from a file, with clear errors.
 
 #include <filesystem>
+#include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
 namespace meshfit {
+
+//! Parses JSON text; `source` names it in messages (a file name).
+//! \throw InvalidInputError "<source>: not valid JSON (<the parser's reason and position>)" for text
+//!        that is not JSON or holds a number beyond a double's range ("1e999").
+nlohmann::json parse_json_text(std::string_view text, const std::string& source);
 
 //! Parses the file at `path`; `kind` names what it should be in messages ("layout file").
 //! \throw IoError when the file is missing, a directory or unreadable; InvalidInputError when it is

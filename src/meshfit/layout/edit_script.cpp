@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "meshfit/core/json_file.h"
 #include "meshfit/core/text_file.h"
 #include "meshfit/layout/edit_corner.h"
 #include "meshfit/layout/edit_curve.h"
@@ -20,6 +21,8 @@ template <class... F>
 struct Overloaded : F... {
   using F::operator()...;
 };
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;  // for compilers without C++20's aggregate deduction (clang 14)
 
 // Reading one edit: every failure names the script, the edit's index and its op.
 class EditReader {
@@ -199,13 +202,7 @@ EditScript parse_edit_script(const json& j, const std::string& source) {
 }
 
 EditScript parse_edit_script_text(std::string_view text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InvalidInputError(source + ": not valid JSON (" + e.what() + ")");
-  }
-  return parse_edit_script(j, source);
+  return parse_edit_script(parse_json_text(text, source), source);
 }
 
 EditScript read_edit_script(const std::filesystem::path& path) {

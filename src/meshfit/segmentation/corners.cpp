@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "meshfit/core/error.h"
+#include "meshfit/core/json_file.h"
 
 namespace meshfit {
 
@@ -30,12 +31,7 @@ std::string point_text(const Vec3& p) {
 namespace {
 
 std::vector<CornerPoint> parse_json(std::string_view text, const std::string& source) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InvalidInputError(source + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json j = parse_json_text(text, source);
   const nlohmann::json* list = &j;
   if (j.is_object()) {
     if (!j.contains("corners")) throw InvalidInputError(source + ": the JSON object has no \"corners\" array");
