@@ -18,6 +18,12 @@ set(sanitizers address,undefined)
 string(APPEND CMAKE_CXX_FLAGS " -fsanitize=fuzzer-no-link,${sanitizers} -fno-sanitize-recover=all -fno-omit-frame-pointer")
 
 add_subdirectory(.. meshfit EXCLUDE_FROM_ALL)
+# The fitting and export modules are linked by the API harness (the viewer calls them) but never run
+# by it (fits are skipped, so nothing is exported): built fast, unoptimized and unchecked, they keep
+# the cold build small.
+foreach(linked_only meshfit_spline meshfit_fit meshfit_export)
+  target_compile_options(${linked_only} PRIVATE -O0 -g0 -fno-sanitize=all)
+endforeach()
 
 add_library(meshfit_fuzz_support STATIC fuzz_support.cpp)
 target_include_directories(meshfit_fuzz_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
