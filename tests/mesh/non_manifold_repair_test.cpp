@@ -211,7 +211,9 @@ TEST(NonManifoldRepair, random_tangles_are_repaired_into_manifold_meshes_or_refu
     if (!r.usable()) {
       // Only a surface no orientation fits (a Moebius-like loop of faces) is left to refuse.
       for (const auto& p : r.problems)
-        if (p.action == ProblemAction::refused) EXPECT_TRUE(p.kind == MeshProblem::non_orientable || p.kind == MeshProblem::empty_mesh) << p.message;
+        if (p.action == ProblemAction::refused) {
+          EXPECT_TRUE(p.kind == MeshProblem::non_orientable || p.kind == MeshProblem::empty_mesh) << p.message;
+        }
       continue;
     }
     // A manifold mesh: the same triangles again make a valid SurfaceMesh on their own.

@@ -34,7 +34,9 @@ void expect_reads_back(const std::filesystem::path& file, const std::string& byt
   SCOPED_TRACE(file.filename().string());
   EXPECT_TRUE(s.valid) << s.check_message;
   EXPECT_EQ(s.faces, fit["patches"].get<std::size_t>());
-  if (file.extension() == ".step") EXPECT_EQ(bytes.rfind("ISO-10303-21", 0), 0u);
+  if (file.extension() == ".step") {
+    EXPECT_EQ(bytes.rfind("ISO-10303-21", 0), 0u);
+  }
   EXPECT_EQ(s.solids, 1u);
   EXPECT_EQ(s.shells, 1u);
   EXPECT_EQ(s.closed_shells, 1u);
