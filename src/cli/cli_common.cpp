@@ -66,7 +66,8 @@ CLI::Option* SegmentationArgs::add_to(CLI::App& app, bool with_corners) {
   app.add_option("--disk-test", disk_test, "exact (default) or paper (the paper's literal test)")
       ->transform(CLI::CheckedTransformer(tests, CLI::ignore_case));
   app.add_option("--max-refinements", max_refinements,
-                 "refine the mesh (midpoint splits) at most this many times where the tiles, and again where the curves, run out of room; 0: never")
+                 "refine the mesh (midpoint splits) at most this many times where the tiles, and again where the curves, run out of room; 0: never "
+                 "(and no working mesh)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag("--no-smooth", no_smooth, "keep every curve's shortest path (no plane smoothing, Fig. 2)");
@@ -82,6 +83,10 @@ CLI::Option* SegmentationArgs::add_to(CLI::App& app, bool with_corners) {
                  "--patch-size adds no corner once there is a tile per this many faces (finer tiles than the mesh's data "
                  "fit worse); 0: no limit")
       ->capture_default_str();
+  app.add_option("--working-edge", working_edge,
+                 "segment on a working mesh with no edge longer than this fraction of the patch size (long edges split at their "
+                 "midpoints, so it lies on the input surface); 0: on the input itself")
+      ->capture_default_str();
   app.add_option("--crease-angle", crease_angle,
                  "put corners where creases (edges whose faces' normals differ by more than this many degrees) meet or end, "
                  "and along them every 2 x --patch-size; 0: off (default " + number_text(default_crease_angle) + ", or 0 with --corners)");
@@ -96,6 +101,8 @@ SegmentLayoutOptions SegmentationArgs::options() const {
     throw InvalidInputError("--patch-size " + number_text(size) + ": expected a fraction of the diagonal in [0, 10] (0: off)");
   if (!(min_patch_faces >= 0 && min_patch_faces <= 1e9))
     throw InvalidInputError("--min-patch-faces " + number_text(min_patch_faces) + ": expected a number of faces >= 0 (0: no limit)");
+  if (!(working_edge >= 0 && working_edge <= 1e6))
+    throw InvalidInputError("--working-edge " + number_text(working_edge) + ": expected a fraction of the patch size >= 0 (0: off)");
   if (!(angle == 0 || (angle > 0 && angle < 180)))
     throw InvalidInputError("--crease-angle " + number_text(angle) + ": expected degrees in (0, 180), or 0 for off");
   SegmentLayoutOptions o;
@@ -109,6 +116,7 @@ SegmentLayoutOptions SegmentationArgs::options() const {
   if (!corners.empty()) o.tiles.corners = read_corner_points(corners);  // IoError (exit 3) for a missing file
   o.layout.smooth = !no_smooth;
   o.max_layout_refinements = max_refinements;
+  o.working_edge = working_edge;
   return o;
 }
 

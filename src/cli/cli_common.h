@@ -50,6 +50,7 @@ struct SegmentationArgs {
   std::optional<double> crease_angle;
   //! TileOptions::min_tile_faces.
   double min_patch_faces = default_min_patch_faces;
+  double working_edge = SegmentLayoutOptions{}.working_edge;
   static constexpr double default_patch_size = 0.1;
   static constexpr double default_min_patch_faces = 200;
   static constexpr double default_crease_angle = 45;

@@ -10,6 +10,7 @@
 #include "meshfit/core/error.h"
 #include "meshfit/layout/edit_script.h"
 #include "meshfit/layout/layout_json.h"
+#include "meshfit/layout/segment_layout.h"
 #include "meshfit/mesh/mesh_hash.h"
 #include "meshfit/mesh/write_mesh.h"
 
@@ -46,7 +47,8 @@ int run_edit(const EditArgs& args) {
   const LoadedMesh loaded = load_mesh_or_throw(args.mesh, load);
   // Not owning: `loaded` outlives every layout here.
   const std::shared_ptr<const SurfaceMesh> mesh(std::shared_ptr<const SurfaceMesh>(), &loaded.build.mesh);
-  PatchLayout layout = load_layout(args.layout, mesh);  // InvalidInputError (exit 3) for another mesh or an invalid layout
+  // On the mesh or its working mesh; InvalidInputError (exit 3) for another mesh or an invalid layout.
+  PatchLayout layout = load_layout_for(args.layout, mesh, args.segmentation.options());
   const EditScript script = read_edit_script(args.ops);
   const nlohmann::json before = layout_summary(layout);
 

@@ -112,7 +112,7 @@ int run_fit(const FitArgs& args) {
   if (!args.layout.empty()) {
     progress.stage("layout");
     t = {};
-    options.layout = load_layout(args.layout, input);
+    options.layout = load_layout_for(args.layout, input, segment_options);  // on the input or its working mesh
     wall["layout"] = t.wall_seconds();
     cpu["layout"] = t.cpu_seconds();
   }
@@ -190,6 +190,8 @@ int run_fit(const FitArgs& args) {
     j["diagonal"] = diagonal;
     j["tiles"] = mesh_fit.tiles;
     j["refinements"] = mesh_fit.refinements;
+    j["working_mesh"] = {{"vertices", mesh_fit.working_vertices}, {"faces", mesh_fit.working_faces}, {"split_edges", mesh_fit.working_split_edges},
+                         {"because", mesh_fit.working_because}};
     j["corners"] = fit.fitted.n_alive_corners();
     j["corners_before_quadrangulation"] = mesh_fit.corners;
     j["patches"] = fit.input.n_patches();
@@ -231,6 +233,9 @@ int run_fit(const FitArgs& args) {
 
   if (!args.progress.quiet) {
     std::cout << "mesh: " << input->n_faces() << " faces, " << info.components.size() << " components, diagonal " << diagonal << "\n";
+    if (mesh_fit.working_faces != input->n_faces())
+      std::cout << "working mesh: " << mesh_fit.working_faces << " faces (" << mesh_fit.working_split_edges << " long edges split, "
+                << mesh_fit.refinements << " refinement passes)\n";
     std::cout << "patches: " << fit.input.n_patches() << " quads (" << quads.triangles_before << " triangles merged or split";
     if (fit.subdivisions) std::cout << ", subdivided " << fit.subdivisions << " times";
     std::cout << "), " << fit.fitted.n_alive_corners() << " corners\n";

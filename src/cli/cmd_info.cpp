@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "meshfit/layout/segment_layout.h"
 #include "meshfit/mesh/mesh_info.h"
 
 namespace meshfit::cli {
@@ -41,6 +42,10 @@ int run_info(const InfoArgs& args) {
     j["components"] = comps;
     j["bounding_box"] = {{"min", vec_json(info.bbox_min)}, {"max", vec_json(info.bbox_max)}, {"diagonal", info.diagonal}};
     j["mean_edge_length"] = info.mean_edge_length;
+    // The working mesh `meshfit segment` and `meshfit fit` start from with their default options.
+    const std::shared_ptr<const SurfaceMesh> mesh(std::shared_ptr<const SurfaceMesh>(), &build.mesh);
+    const WorkingMesh working = working_mesh_for(mesh, SegmentationArgs{}.options());
+    j["working_mesh"] = {{"vertices", working.mesh->n_vertices()}, {"faces", working.mesh->n_faces()}, {"split_edges", working.split_edges}};
   }
 
   if (args.json) {
@@ -53,7 +58,9 @@ int run_info(const InfoArgs& args) {
                 << "faces:           " << j["faces"] << "\n"
                 << "edges:           " << j["edges"] << "\n"
                 << "boundary loops:  " << j["boundary_loops"] << "\n"
-                << "components:      " << j["components"].size() << "\n";
+                << "components:      " << j["components"].size() << "\n"
+                << "working mesh:    " << j["working_mesh"]["faces"] << " faces (" << j["working_mesh"]["split_edges"]
+                << " long edges split for the default patch size)\n";
       std::size_t i = 0;
       for (const auto& c : j["components"])
         std::cout << "  component " << i++ << ": " << c["faces"] << " faces, " << c["vertices"] << " vertices, genus " << c["genus"]

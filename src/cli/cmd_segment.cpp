@@ -2,6 +2,7 @@
 //                 [-o LAYOUT.json] [--tiles OUT.ply] [--colored OUT.ply] [--curves OUT.obj] [--no-smooth] [--quads]
 //                 [--patch-size S] [--min-patch-faces F] [--crease-angle A] [--report FILE]
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <iostream>
@@ -130,17 +131,37 @@ int run_segment(const SegmentArgs& args) {
   t0 = std::chrono::steady_clock::now();
   std::optional<SegmentedLayout> segmented;
   TiledMesh tiles_only;
+  std::size_t working_split_edges = 0;
   progress.stage("segment");
   if (args.wants_layout()) {
     if (progress.enabled()) layout_options.progress = [&progress](double f) { progress.fraction(f); };
     segmented = segment_layout(input, layout_options);  // TopologyError: exit 3
     layout_options.progress = {};                       // the edits below segment again, each on its own
     seconds["tiles"] = segmented->tiles_seconds;
+    working_split_edges = segmented->working_split_edges;
     seconds["layout"] = segmented->layout_seconds;
   } else {
     SegmentTilesOptions tile_options = options;
     if (progress.enabled()) tile_options.progress = [&progress](double f) { progress.fraction(f); };
-    tiles_only = segment_tiles(input, tile_options);
+    // As segment_layout does: the input with a few refinement passes, else the working mesh.
+    WorkingMesh working = working_mesh_for(input, layout_options);
+    bool on_input = working.mesh == input;
+    if (!on_input && layout_options.input_refinements >= 0) {
+      SegmentTilesOptions first = tile_options;
+      first.max_refinements = std::min(first.max_refinements, layout_options.input_refinements);
+      try {
+        tiles_only = segment_tiles(input, first);
+        on_input = true;
+      } catch (const TopologyError&) {
+      }
+    }
+    if (working.mesh == input) {
+      tiles_only = segment_tiles(input, tile_options);
+    } else if (!on_input) {
+      working_split_edges = working.split_edges;
+      tiles_only = segment_tiles(working.mesh, tile_options);
+      for (Face& f : tiles_only.face_origin) f = working.face_origin[f.index()];
+    }
     seconds["tiles"] = seconds_since(t0);
   }
   const TiledMesh& tiled = segmented ? segmented->tiled : tiles_only;
@@ -226,6 +247,7 @@ int run_segment(const SegmentArgs& args) {
     j["input_faces"] = input->n_faces();
     j["faces"] = mesh.n_faces();  // of the partitioned (written) mesh
     j["mesh_hash"] = mesh_hash(mesh);  // of the same; a layout file records it
+    j["working_split_edges"] = working_split_edges;  // long edges split to make the working mesh
     j["refinements"] = refined_because.size();
     j["refined_faces"] = tiled.refined_faces;
     j["refined_because"] = refined_because;
@@ -256,15 +278,17 @@ int run_segment(const SegmentArgs& args) {
       j["embedded_tiles"] = r.embedded_tiles;
       j["routed_whole"] = r.routed_by_search;
       if (layout->cut) j["cut_faces"] = layout->cut->mesh.n_faces();
-      // The mesh the layout belongs to (load_layout checks it): the input, or the refined mesh,
-      // which only --tiles writes.
+      // The mesh the layout belongs to (load_layout checks it): the input or its working mesh
+      // (which `fit --layout` and `edit` make again from INPUT), or after refinement passes the
+      // refined mesh, which only --tiles writes.
+      const bool loadable_from_input = refined_because.empty();
       j["layout_mesh"] = {{"refined", refined},
                           {"hash", mesh_hash(mesh)},
                           {"vertices", mesh.n_vertices()},
                           {"faces", mesh.n_faces()},
-                          {"file", !refined             ? nlohmann::json(loaded.source)
-                                   : args.tiles.empty()   ? nlohmann::json(nullptr)
-                                                          : nlohmann::json(args.tiles)}};
+                          {"file", loadable_from_input  ? nlohmann::json(loaded.source)
+                                   : args.tiles.empty() ? nlohmann::json(nullptr)
+                                                        : nlohmann::json(args.tiles)}};
     }
     j["valid"] = validation.valid() && (!layout || layout_valid);
     j["violations"] = violations;
@@ -274,6 +298,8 @@ int run_segment(const SegmentArgs& args) {
     write_json_file(args.report, j);
   }
   const bool summary = !args.progress.quiet;
+  if (working_split_edges > 0 && summary)
+    std::cout << "working mesh: " << working_split_edges << " long edges split\n";
   if (refined && summary)
     std::cout << "refined: " << refined_because.size() << " passes, " << mesh.n_faces() << " faces now (from " << input->n_faces()
               << ")\n";
@@ -309,7 +335,9 @@ int run_segment(const SegmentArgs& args) {
   if (edited.applied > 0 && summary) std::cout << "edits: " << edited.applied << " applied from " << args.edits << "\n";
   if (edited.mesh_changed)
     std::cerr << "meshfit: warning: the edits segmented again on a refined mesh; the layout belongs to that mesh, which is not written\n";
-  if (layout && refined) {
+  // A layout on the working mesh alone is loaded again against INPUT (load_layout_for); after
+  // refinement passes it belongs to a mesh only --tiles writes.
+  if (layout && !refined_because.empty()) {
     if (args.tiles.empty())
       std::cerr << "meshfit: warning: the mesh was refined, so the layout belongs to the refined mesh, which was not written:"
                    " add --tiles OUT.ply to be able to load the layout again\n";

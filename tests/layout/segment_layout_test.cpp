@@ -8,7 +8,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <random>
 
+#include <Eigen/Geometry>
+
+#include "meshfit/core/error.h"
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/load_mesh.h"
 #include "meshfit/mesh/mesh_info.h"
@@ -146,6 +151,96 @@ TEST(SegmentLayout, user_corners_at_vertices_become_corners_at_those_vertices) {
   }
   std::sort(got.begin(), got.end());
   EXPECT_EQ(got, wanted);
+}
+
+//! The options `meshfit segment` and `meshfit fit` use by default.
+SegmentLayoutOptions default_command_options() {
+  SegmentLayoutOptions o;
+  o.tiles.tiles.max_tile_radius = 0.1;
+  o.tiles.tiles.crease_angle = 45;
+  o.tiles.tiles.min_tile_faces = 200;
+  return o;
+}
+
+std::shared_ptr<const SurfaceMesh> corpus_mesh(const std::string& name) {
+  return std::make_shared<const SurfaceMesh>(load_mesh_or_throw(test::corpus_mesh(name).string()).build.mesh);
+}
+
+TEST(SegmentLayoutCorpus, meshes_too_coarse_for_their_tiles_get_a_working_mesh_and_a_valid_layout) {
+  // Corpus meshes whose faces are large or long next to the tiles (an open pipe of long slivers,
+  // a gear's teeth, boundary loops a few faces long): the working mesh and the recovery passes
+  // give them room.
+  for (const std::string name : {"pipe.off", "pinion.off", "blob.off", "pig.off", "double-torus-3-holes.off"}) {
+    SCOPED_TRACE(name);
+    const auto mesh = corpus_mesh(name);
+    const SegmentedLayout s = segment_layout(mesh, default_command_options());
+    expect_valid(mesh, s);
+    EXPECT_GE(s.tiled.mesh->n_faces(), mesh->n_faces());
+    // Bounded: far from the budget of 16 x the input's faces.
+    EXPECT_LE(s.tiled.mesh->n_faces(), 16 * mesh->n_faces());
+  }
+}
+
+TEST(SegmentLayoutCorpus, a_working_mesh_keeps_the_input_vertices_first) {
+  const auto mesh = corpus_mesh("pipe.off");
+  const SegmentedLayout s = segment_layout(mesh, default_command_options());
+  ASSERT_GT(s.working_split_edges, 0u);
+  for (std::size_t v = 0; v < mesh->n_vertices(); ++v) ASSERT_EQ(s.tiled.mesh->position(Vertex(v)), mesh->position(Vertex(v)));
+}
+
+TEST(SegmentLayoutCorpus, at_the_refinement_bound_the_error_names_the_place) {
+  // The gear needs several recovery passes; allowed none, it stops with a topology error (exit 3
+  // in the command) that says where, not an internal one.
+  const auto mesh = corpus_mesh("pinion.off");
+  SegmentLayoutOptions o = default_command_options();
+  o.tiles.max_refinements = 0;
+  o.max_layout_refinements = 0;
+  try {
+    segment_layout(mesh, o);
+    FAIL() << "pinion.off was laid out without a refinement pass";
+  } catch (const InternalError& e) {
+    FAIL() << "internal error: " << e.what();
+  } catch (const TopologyError& e) {
+    EXPECT_NE(std::string(e.what()).find(" at ("), std::string::npos) << "the message names no place: " << e.what();
+  }
+}
+
+//! `mesh` with its vertices and faces in a random order, each face starting at a random corner,
+//! rotated and moved rigidly (a random rotation, a translation of the size of the mesh).
+std::shared_ptr<const SurfaceMesh> shuffled(const SurfaceMesh& mesh, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<std::int32_t> order(mesh.n_vertices());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);  // order[new] = old
+  std::vector<std::int32_t> new_of(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) new_of[static_cast<std::size_t>(order[i])] = static_cast<std::int32_t>(i);
+  std::normal_distribution<double> normal;
+  const Eigen::Quaterniond q = Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
+  const Eigen::Matrix3d rotation = q.toRotationMatrix();
+  const Vec3 shift(normal(rng), normal(rng), normal(rng));
+  std::vector<Vec3> positions(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) positions[i] = rotation * mesh.position(Vertex(order[i])) + shift;
+  std::vector<std::array<std::int32_t, 3>> triangles;
+  for (const auto& t : mesh.triangles()) {
+    const int k = static_cast<int>(rng() % 3);
+    triangles.push_back({new_of[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])], new_of[static_cast<std::size_t>(t[static_cast<std::size_t>((k + 1) % 3)])],
+                         new_of[static_cast<std::size_t>(t[static_cast<std::size_t>((k + 2) % 3)])]});
+  }
+  std::shuffle(triangles.begin(), triangles.end(), rng);
+  return std::make_shared<const SurfaceMesh>(SurfaceMesh::from_triangles(std::move(positions), std::move(triangles)));
+}
+
+TEST(SegmentLayoutCorpus, shuffled_and_moved_meshes_get_valid_layouts) {
+  // Stress: the result must not depend on luck in the vertex or face order or the placement.
+  for (const std::string name : {"pipe.off", "blob.off", "mushroom.off", "sphere966.off", "rotor.off"}) {
+    const auto mesh = corpus_mesh(name);
+    for (std::uint32_t seed : {1u, 2u}) {
+      SCOPED_TRACE(name + " seed " + std::to_string(seed));
+      const auto moved = shuffled(*mesh, seed);
+      const SegmentedLayout s = segment_layout(moved, default_command_options());
+      expect_valid(moved, s);
+    }
+  }
 }
 
 TEST(SegmentLayoutCorpus, every_dev_mesh_gets_a_valid_layout) {

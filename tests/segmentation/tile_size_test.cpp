@@ -12,6 +12,7 @@
 #include "meshfit/core/error.h"
 #include "meshfit/layout/patch_layout.h"
 #include "meshfit/layout/rough_layout.h"
+#include "meshfit/layout/segment_layout.h"
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/shapes.h"
 #include "meshfit/segmentation/creases.h"
@@ -106,19 +107,26 @@ TEST(TileSize, a_torus_and_a_plane_keep_valid_tiles_of_bounded_radius_and_their_
   }
 }
 
-TEST(TileSize, the_open_cylinders_bounded_tiles_have_no_rough_layout_yet) {
-  // A failing case of the segmentation work that is to take any triangle mesh in: on the open
-  // cylinder the bounded tiles are valid, but the rough layout of them stops where two tiles'
-  // corners lie on a boundary loop with no arc of it between them. When that work makes this
-  // layout build, this test fails: then check it as the torus and the plane are checked above.
+TEST(TileSize, the_open_cylinders_bounded_tiles_get_a_rough_layout_after_a_recovery_pass) {
+  // On the open cylinder the bounded tiles are valid, but tiles along the boundary loops are too
+  // thin to own a boundary vertex for their corner: the layout alone stops there, naming the
+  // place, and segment_layout refines the mesh around it and lays the tiles out again.
   const auto mesh = std::make_shared<const SurfaceMesh>(mesh_of(shapes::open_cylinder(48, 24)));
   const TilePartition p = bounded_tiles(*mesh);
   try {
     build_rough_layout(mesh, p);
-    ADD_FAILURE() << "the rough layout of the open cylinder's bounded tiles builds now";
-  } catch (const TopologyError& e) {
-    EXPECT_NE(std::string(e.what()).find("no boundary arc joins the corners of tiles"), std::string::npos) << e.what();
+    ADD_FAILURE() << "the layout of the open cylinder's bounded tiles builds without refinement: check it as the torus's above";
+  } catch (const RoughLayoutError& e) {
+    EXPECT_FALSE(e.vertices().empty() && e.faces().empty()) << "no place named: " << e.what();
   }
+  SegmentLayoutOptions o;
+  o.tiles.tiles.max_tile_radius = 0.08;
+  o.tiles.tiles.max_corners = mesh->n_faces();
+  const SegmentedLayout s = segment_layout(mesh, o);
+  for (const LayoutViolation& v : validate_layout(s.rough.layout)) ADD_FAILURE() << v.message;
+  EXPECT_EQ(s.rough.corner_of_tile.size(), s.tiled.tiles.n_tiles());
+  EXPECT_TRUE(validate_tiles(*s.tiled.mesh, s.tiled.tiles).valid());
+  EXPECT_NEAR(area(*s.tiled.mesh), area(*mesh), 1e-9 * area(*mesh));
 }
 
 TEST(TileSize, the_face_count_limit_caps_the_size_corners) {

@@ -228,6 +228,8 @@ MeshFit fit_mesh(std::shared_ptr<const SurfaceMesh> mesh, const FitMeshOptions& 
         result.segment_cpu_seconds += t.cpu_seconds();
         result.tiles = segmented.tiled.tiles.n_tiles();
         result.refinements = segmented.tiled.refined_because.size() + segmented.refined_because.size();
+        result.working_split_edges = segmented.working_split_edges;
+        result.working_because = segmented.working_because;
         layout = std::move(segmented.rough.layout);
       }
       if (options.edits) {
@@ -241,6 +243,8 @@ MeshFit fit_mesh(std::shared_ptr<const SurfaceMesh> mesh, const FitMeshOptions& 
         result.edits_cpu_seconds = t.cpu_seconds();
       }
       result.corners = layout.n_alive_corners();
+      result.working_vertices = layout.base().n_vertices();
+      result.working_faces = layout.base().n_faces();
       fit.quadrangulation = {};
       cut = make_quads(fit, layout, options.fit, nullptr, false);
       result.segmentation = i;

@@ -123,6 +123,10 @@ struct MeshFit {
   std::vector<std::string> fallbacks;  //!< why each earlier segmentation was given up
   std::size_t tiles = 0;               //!< of the segmentation (0 for a given layout)
   std::size_t refinements = 0;         //!< mesh refinement passes of the segmentation
+  //! The working mesh the layout, cut and fit points live on (segment_layout.h; the given layout's
+  //! mesh): its size, and the edges split to make it before any refinement pass.
+  std::size_t working_vertices = 0, working_faces = 0, working_split_edges = 0;
+  std::string working_because;  //!< why the input itself had no room (SegmentedLayout::working_because)
   std::size_t corners = 0;             //!< of the layout after the edits, before quadrangulation
   //! Wall seconds of the segmentation's tiles and layout; CPU seconds of the whole segmentation
   //! (all attempts); wall and CPU seconds of the edits.

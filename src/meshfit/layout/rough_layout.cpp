@@ -23,11 +23,11 @@ namespace {
 
 using TilePair = std::pair<int, int>;  // smaller tile id first
 
-std::string at(const SurfaceMesh& m, Vertex v) {
-  const Vec3& p = m.position(v);
-  return "vertex " + std::to_string(v.value()) + " at (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
-         std::to_string(p.z()) + ")";
+std::string position_text(const Vec3& p) {
+  return "(" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) + ")";
 }
+
+std::string at(const SurfaceMesh& m, Vertex v) { return "vertex " + std::to_string(v.value()) + " at " + position_text(m.position(v)); }
 
 // The shared boundary of two adjacent tiles: a chain of edges with tile `a` on the left.
 struct Chain {
@@ -266,6 +266,7 @@ class Builder {
       for (int t : tiles_around(v)) {
         const auto ts = static_cast<std::size_t>(t);
         if (best[ts].valid() && owner_[best[ts].index()] == t) continue;
+        if (boundary_tile[ts]) continue;  // its corner must be on the mesh boundary, for the boundary arcs
         const double d = (m_.position(v) - m_.centroid(tiles_.site(TileId(ts)))).squaredNorm();
         if (chosen_for[vs] < 0 && d < best_d[ts]) {
           if (best[ts].valid()) chosen_for[best[ts].index()] = -1;
@@ -288,7 +289,8 @@ class Builder {
     for (std::size_t t = 0; t < n_tiles; ++t)
       if (!best[t].valid()) {
         if (stuck.empty())
-          first = "tile " + std::to_string(t) + " (site face " + std::to_string(tiles_.site(TileId(t)).value()) + ")" +
+          first = "tile " + std::to_string(t) + " (site face " + std::to_string(tiles_.site(TileId(t)).value()) + " at " +
+                  position_text(m_.centroid(tiles_.site(TileId(t)))) + ")" +
                   (boundary_tile[t] ? " on the mesh boundary" : "");
         stuck.push_back(tiles_.site(TileId(t)));
       }
@@ -563,9 +565,10 @@ class Builder {
     for (auto& [pair, c] : chains_) {
       if (!m_.is_boundary(c.vertices.front()) && !m_.is_boundary(c.vertices.back())) continue;
       if (m_.is_boundary(c.vertices.front()) && m_.is_boundary(c.vertices.back()))
-        throw TopologyError("rough layout: tiles " + std::to_string(c.a) + " and " + std::to_string(c.b) +
-                            " share a boundary that runs from the mesh boundary to the mesh boundary (" +
-                            at(m_, c.vertices.front()) + ", " + at(m_, c.vertices.back()) + ")");
+        throw RoughLayoutError("rough layout: tiles " + std::to_string(c.a) + " and " + std::to_string(c.b) +
+                                   " share a boundary that runs from the mesh boundary to the mesh boundary (" + at(m_, c.vertices.front()) +
+                                   ", " + at(m_, c.vertices.back()) + ")",
+                               {}, c.vertices);
       const Vertex ca = corner_vertex(r, c.a), cb = corner_vertex(r, c.b);
       CornerId start = r.corner_of_tile[static_cast<std::size_t>(c.a)], end = r.corner_of_tile[static_cast<std::size_t>(c.b)];
       auto path = boundary_walk(ca, cb, c.a, c.b);
@@ -573,9 +576,15 @@ class Builder {
         path = boundary_walk(cb, ca, c.a, c.b);
         std::swap(start, end);
       }
-      if (path.empty())
-        throw TopologyError("rough layout: no boundary arc joins the corners of tiles " + std::to_string(c.a) + " and " +
-                            std::to_string(c.b));
+      if (path.empty()) {
+        std::vector<Vertex> where = c.vertices;
+        where.push_back(ca);
+        where.push_back(cb);
+        throw RoughLayoutError("rough layout: no boundary arc joins the corners of tiles " + std::to_string(c.a) + " and " +
+                                   std::to_string(c.b) + " (" + at(m_, ca) + ", " + at(m_, cb) + ")",
+                               {tiles_.site(TileId(static_cast<std::size_t>(c.a))), tiles_.site(TileId(static_cast<std::size_t>(c.b)))},
+                               std::move(where));
+      }
       std::vector<SurfacePoint> pts;
       for (Vertex v : path) pts.push_back(SurfacePoint::at_vertex(v));
       c.curve = r.layout.add_curve(start, end, std::move(pts));
@@ -729,14 +738,16 @@ class Builder {
       if (m_.is_boundary(v) || n_around_[vs] < 3) continue;
       const auto around = tiles_around(v);
       if (around.size() > 4)
-        throw TopologyError("rough layout: " + std::to_string(around.size()) + " tiles meet at " + at(m_, v) + " (at most 4 allowed)");
+        throw RoughLayoutError("rough layout: " + std::to_string(around.size()) + " tiles meet at " + at(m_, v) + " (at most 4 allowed)", {},
+                               {v});
       std::vector<PatchSide> sides;
       for (std::size_t i = 0; i < around.size(); ++i) {
         const int ta = around[i], tb = around[(i + 1) % around.size()];
         const auto it = chains_.find({std::min(ta, tb), std::max(ta, tb)});
         if (it == chains_.end() || !it->second.curve.valid())
-          throw TopologyError("rough layout: tiles " + std::to_string(ta) + " and " + std::to_string(tb) + " meet at " + at(m_, v) +
-                              " but share no curve");
+          throw RoughLayoutError("rough layout: tiles " + std::to_string(ta) + " and " + std::to_string(tb) + " meet at " + at(m_, v) +
+                                     " but share no curve",
+                                 {}, {v});
         const CurveId k = it->second.curve;
         sides.push_back({k, r.layout.curve(k).start == r.corner_of_tile[static_cast<std::size_t>(ta)]});
       }

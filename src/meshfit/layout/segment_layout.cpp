@@ -3,18 +3,57 @@
 #include <chrono>
 
 #include "meshfit/core/assert.h"
+#include "meshfit/core/json_file.h"
+#include "meshfit/layout/layout_json.h"
+#include "meshfit/mesh/mesh_hash.h"
 #include "meshfit/core/progress.h"
 #include "meshfit/core/stopwatch.h"
 #include "meshfit/mesh/refine.h"
+#include "meshfit/mesh/working_mesh.h"
 
 namespace meshfit {
+namespace {
 
-SegmentedLayout segment_layout(std::shared_ptr<const SurfaceMesh> mesh, const SegmentLayoutOptions& options) {
-  MESHFIT_ENSURE(mesh != nullptr, "segment_layout: no mesh");
+double diagonal_of(const SurfaceMesh& mesh) {
+  if (mesh.n_vertices() == 0) return 0;
+  Vec3 lo = mesh.position(Vertex(0)), hi = lo;
+  for (const Vec3& p : mesh.positions()) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return (hi - lo).norm();
+}
+
+}  // namespace
+
+WorkingMesh working_mesh_for(std::shared_ptr<const SurfaceMesh> mesh, const SegmentLayoutOptions& options) {
+  // No refinement allowed at all: no working mesh either.
+  const bool never = options.tiles.max_refinements <= 0 && options.max_layout_refinements <= 0;
+  const double tile_radius = never ? 0.0 : options.tiles.tiles.max_tile_radius * diagonal_of(*mesh);
+  return make_working_mesh(std::move(mesh), tile_radius, options.working_edge);
+}
+
+PatchLayout load_layout_for(const std::filesystem::path& path, std::shared_ptr<const SurfaceMesh> input, const SegmentLayoutOptions& options) {
+  const nlohmann::json j = read_json_file(path, "layout file");
+  const auto mesh = j.is_object() ? j.find("mesh") : j.end();
+  if (mesh != j.end() && mesh->is_object() && mesh->contains("hash") && (*mesh)["hash"].is_string()) {
+    const std::string want = (*mesh)["hash"].get<std::string>();
+    if (want != mesh_hash(*input)) {
+      WorkingMesh working = working_mesh_for(input, options);
+      if (working.mesh != input && want == mesh_hash(*working.mesh)) return layout_from_json(j, std::move(working.mesh), path.string());
+    }
+  }
+  return layout_from_json(j, std::move(input), path.string());
+}
+
+namespace {
+
+//! Tiles and layout on `current` (whose faces lie in the input faces `origin`, empty when it is the
+//! input), refining around each failing place: tile growth's passes up to
+//! `options.tiles.max_refinements`, the layout's up to `options.max_layout_refinements`.
+SegmentedLayout segment_on(std::shared_ptr<const SurfaceMesh> current, std::vector<Face> origin, const SegmentLayoutOptions& options,
+                           const ProgressSpan& progress) {
   SegmentedLayout result;
-  std::shared_ptr<const SurfaceMesh> current = std::move(mesh);
-  std::vector<Face> origin;  // per face of `current`, the input face; empty while `current` is the input
-  const ProgressSpan progress(options.progress);
   SegmentTilesOptions tile_options = options.tiles;
   RoughLayoutOptions layout_options = options.layout;
   for (int pass = 0;; ++pass) {
@@ -41,7 +80,8 @@ SegmentedLayout segment_layout(std::shared_ptr<const SurfaceMesh> mesh, const Se
         throw RoughLayoutError(std::string(e.what()) + " (after " + std::to_string(pass) + " refinement passes for the layout)", e.faces(),
                                e.vertices());
       const SurfaceMesh& m = *result.tiled.mesh;
-      const std::vector<char> marked = mark_faces_near(m, e.faces(), e.vertices(), options.refine_rings);
+      // A place that fails again gets a wider neighbourhood: one more ring per pass.
+      const std::vector<char> marked = mark_faces_near(m, e.faces(), e.vertices(), options.refine_rings + pass);
       RefineResult refined = refine_faces(m, marked);
       std::vector<Face> next_origin(refined.face_origin.size());
       for (std::size_t f = 0; f < next_origin.size(); ++f) next_origin[f] = result.tiled.face_origin[refined.face_origin[f].index()];
@@ -51,6 +91,34 @@ SegmentedLayout segment_layout(std::shared_ptr<const SurfaceMesh> mesh, const Se
       result.refined_because.push_back(e.what());
     }
   }
+}
+
+}  // namespace
+
+SegmentedLayout segment_layout(std::shared_ptr<const SurfaceMesh> mesh, const SegmentLayoutOptions& options) {
+  MESHFIT_ENSURE(mesh != nullptr, "segment_layout: no mesh");
+  const ProgressSpan progress(options.progress);
+  WorkingMesh working = working_mesh_for(mesh, options);
+  if (working.mesh == mesh) return segment_on(std::move(mesh), {}, options, progress);
+  // The input first, with at most `input_refinements` local passes each: where it has room the
+  // result is the input's own; else the working mesh, with the full bounds.
+  std::string input_failure;
+  if (options.input_refinements >= 0) {
+    SegmentLayoutOptions on_input = options;
+    on_input.tiles.max_refinements = std::min(options.tiles.max_refinements, options.input_refinements);
+    on_input.max_layout_refinements = std::min(options.max_layout_refinements, options.input_refinements);
+    try {
+      SegmentedLayout result = segment_on(mesh, {}, on_input, progress.sub(0.0, 0.5));
+      progress.report(1.0);
+      return result;
+    } catch (const TopologyError& e) {
+      input_failure = e.what();
+    }
+  }
+  SegmentedLayout result = segment_on(std::move(working.mesh), std::move(working.face_origin), options, progress.rest());
+  result.working_split_edges = working.split_edges;
+  result.working_because = std::move(input_failure);
+  return result;
 }
 
 }  // namespace meshfit

@@ -16,5 +16,6 @@ meshfit_module(mesh
     shapes.cpp
     load_mesh.cpp
     refine.cpp
+    working_mesh.cpp
     mesh_hash.cpp
   DEPS meshfit_core)

@@ -42,6 +42,7 @@ const char* growth_bound_name(GrowthBound bound) {
     case GrowthBound::no_free_face: return "no_free_face";
     case GrowthBound::rounds: return "rounds";
     case GrowthBound::corners: return "corners";
+    case GrowthBound::invalid_tiles: return "invalid_tiles";
   }
   return "unknown";
 }

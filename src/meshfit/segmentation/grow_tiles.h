@@ -80,6 +80,9 @@ enum class GrowthBound {
   no_free_face,
   rounds,   //!< TileOptions::max_rounds
   corners,  //!< TileOptions::max_corners
+  //! Growth converged but the tiles fail validate_tiles somewhere (segment_tiles checks): the
+  //! incremental checks missed a configuration the mesh is too coarse to resolve there.
+  invalid_tiles,
 };
 
 const char* growth_bound_name(GrowthBound bound);

@@ -7,6 +7,7 @@
 #include "meshfit/core/error.h"
 #include "meshfit/core/progress.h"
 #include "meshfit/mesh/refine.h"
+#include "meshfit/segmentation/validate_tiles.h"
 
 namespace meshfit {
 namespace {
@@ -22,7 +23,31 @@ std::vector<char> faces_near(const SurfaceMesh& mesh, const std::vector<GrowthFa
   return mark_faces_near(mesh, faces, vertices, rings);
 }
 
-bool refinement_may_help(GrowthBound bound) { return bound == GrowthBound::no_free_face || bound == GrowthBound::corners; }
+bool refinement_may_help(GrowthBound bound) {
+  return bound == GrowthBound::no_free_face || bound == GrowthBound::corners || bound == GrowthBound::invalid_tiles;
+}
+
+//! The growth condition a validate_tiles violation kind stands for.
+CornerReason reason_of(const std::string& kind) {
+  if (kind == "boundary_arcs" || kind == "boundary_site") return CornerReason::boundary_arcs;
+  if (kind == "more_than_four") return CornerReason::more_than_four;
+  if (kind == "few_tile_vertices") return CornerReason::few_tile_vertices;
+  if (kind == "shared_chains") return CornerReason::shared_boundary;
+  if (kind == "closed_chain") return CornerReason::closed_chain;
+  return CornerReason::non_disk;
+}
+
+//! Growth converged to tiles that validate_tiles rejects: the same error as a growth failure, with
+//! the places of the violations.
+void throw_if_invalid(const SurfaceMesh& mesh, const TilePartition& tiles) {
+  const TileValidation validation = validate_tiles(mesh, tiles);
+  if (validation.valid()) return;
+  std::vector<GrowthFailure> failures;
+  for (const TileViolation& v : validation.violations) failures.push_back({reason_of(v.kind), v.face, v.vertex});
+  std::string first = validation.violations.front().kind + ": " + validation.violations.front().message;
+  throw TileGrowthError("the tiles break their invariants (" + std::to_string(validation.n_violations) + " violations, first: " + first + ")",
+                        GrowthBound::invalid_tiles, std::move(failures));
+}
 
 }  // namespace
 
@@ -48,6 +73,7 @@ TiledMesh segment_tiles(std::shared_ptr<const SurfaceMesh> mesh, const SegmentTi
       }
     try {
       result.tiles = grow_tiles(*result.mesh, tile_options);
+      throw_if_invalid(*result.mesh, result.tiles);
       progress.report(1.0);
       break;
     } catch (const TileGrowthError& e) {
@@ -58,7 +84,8 @@ TiledMesh segment_tiles(std::shared_ptr<const SurfaceMesh> mesh, const SegmentTi
                               e.bound(), e.failures());
       }
       // Refine around every failing place and grow again on the finer mesh.
-      const std::vector<char> marked = faces_near(*result.mesh, e.failures(), options.refine_rings);
+      // A place that fails again gets a wider neighbourhood: one more ring per pass.
+      const std::vector<char> marked = faces_near(*result.mesh, e.failures(), options.refine_rings + result.refinements);
       RefineResult refined = refine_faces(*result.mesh, marked);
       for (Face& f : refined.face_origin) f = result.face_origin[f.index()];
       result.face_origin = std::move(refined.face_origin);

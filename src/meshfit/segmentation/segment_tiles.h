@@ -24,7 +24,7 @@ struct SegmentTilesOptions {
   std::vector<CornerPoint> corners;
   SnapOptions snap;
   //! At most this many refinement passes; 0: never refine (grow_tiles' errors pass through).
-  int max_refinements = 3;
+  int max_refinements = 8;
   //! A pass refines the faces within this many vertex rings of each failing place.
   int refine_rings = 3;
   //! When set, called from the calling thread with the fraction in [0, 1] of the partition done,

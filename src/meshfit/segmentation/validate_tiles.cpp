@@ -27,9 +27,13 @@ class Validator {
   TileValidation run();
 
  private:
-  void report(const std::string& kind, const std::string& message) {
+  void report(const std::string& kind, const std::string& message, Vertex v = Vertex(), Face f = Face()) {
     ++result_.n_violations;
-    if (++count_[kind] <= max_reported_) result_.violations.push_back({kind, message});
+    if (++count_[kind] <= max_reported_) result_.violations.push_back({kind, message, v, f});
+  }
+  Face site_of(std::size_t t) const {
+    const Face f = t < p_.corners.size() ? p_.corners[t].face : Face();
+    return f.valid() && f.index() < mesh_.n_faces() ? f : Face();
   }
   std::int32_t tile(std::size_t f) const { return p_.tile_of_face[f].value(); }
   std::string vertex_text(Vertex v) const {
@@ -88,7 +92,7 @@ TileValidation Validator::run() {
     else if (root[t] != r && !disconnected[t]) {
       disconnected[t] = 1;
       report("disconnected", "tile " + std::to_string(t) + " has faces " + std::to_string(root[t]) + " and " + std::to_string(f) +
-                                 " with no path between them inside the tile");
+                                 " with no path between them inside the tile", Vertex(), Face(f));
     }
   }
   for (std::size_t t = 0; t < nt; ++t)
@@ -138,11 +142,11 @@ TileValidation Validator::run() {
       }
       if (runs == 0) runs = 1;  // the whole ring
       if (runs > 1)
-        report("pinched_vertex", "tile " + std::to_string(t) + " meets " + vertex_text(v) + " in " + std::to_string(runs) + " fans");
+        report("pinched_vertex", "tile " + std::to_string(t) + " meets " + vertex_text(v) + " in " + std::to_string(runs) + " fans", v);
     }
     n_tiles_at[vi] = static_cast<std::int32_t>(distinct.size());
     if (distinct.size() > 4)
-      report("more_than_four", std::to_string(distinct.size()) + " tiles meet at " + vertex_text(v));
+      report("more_than_four", std::to_string(distinct.size()) + " tiles meet at " + vertex_text(v), v);
     if (distinct.size() >= 3 || (on_boundary && distinct.size() >= 2)) {
       is_tile_vertex[vi] = 1;
       for (const std::int32_t t : distinct) ++tile_vertices[static_cast<std::size_t>(t)];
@@ -151,7 +155,7 @@ TileValidation Validator::run() {
     if (on_boundary)
       for (const std::int32_t t : distinct)
         if (t != ring.front() && t != ring.back())
-          report("boundary_arcs", "tile " + std::to_string(t) + " touches the mesh boundary only at " + vertex_text(v));
+          report("boundary_arcs", "tile " + std::to_string(t) + " touches the mesh boundary only at " + vertex_text(v), v);
   }
 
   // Euler characteristic and boundary loops per tile.
@@ -179,11 +183,11 @@ TileValidation Validator::run() {
     const long chi = n_v[t] - n_e[t] + n_f[t];
     if (chi != 1)
       report("euler", "tile " + std::to_string(t) + " has V-E+F = " + std::to_string(n_v[t]) + "-" + std::to_string(n_e[t]) + "+" +
-                          std::to_string(n_f[t]) + " = " + std::to_string(chi) + ", not 1");
-    if (n_loops[t] != 1) report("boundary_loops", "tile " + std::to_string(t) + " has " + std::to_string(n_loops[t]) + " boundary loops");
+                          std::to_string(n_f[t]) + " = " + std::to_string(chi) + ", not 1", Vertex(), site_of(t));
+    if (n_loops[t] != 1) report("boundary_loops", "tile " + std::to_string(t) + " has " + std::to_string(n_loops[t]) + " boundary loops", Vertex(), site_of(t));
     if (tile_vertices[t] < 3)
       report("few_tile_vertices", "tile " + std::to_string(t) + " has " + std::to_string(tile_vertices[t]) +
-                                      " tile vertices (need 3 to be a corner of the rough layout)");
+                                      " tile vertices (need 3 to be a corner of the rough layout)", Vertex(), site_of(t));
   }
 
   // Chains: the edges between each pair of tiles form exactly one path between two tile vertices.
@@ -216,7 +220,7 @@ TileValidation Validator::run() {
     }
     std::size_t components = 0;
     for (std::size_t k = 0; k < verts.size(); ++k) components += uf.find(static_cast<std::int32_t>(k)) == static_cast<std::int32_t>(k);
-    if (components > 1) report("shared_chains", pair + " share " + std::to_string(components) + " boundary chains");
+    if (components > 1) report("shared_chains", pair + " share " + std::to_string(components) + " boundary chains", Vertex(verts.front()));
     bool ends = false, branches = false;
     for (std::size_t k = 0; k < verts.size(); ++k) {
       if (degree[k] > 2) branches = true;
@@ -224,11 +228,11 @@ TileValidation Validator::run() {
         ends = true;
         if (!is_tile_vertex[static_cast<std::size_t>(verts[k])])
           report("chain_end", "the chain between " + pair + " ends at " + vertex_text(Vertex(verts[k])) +
-                                  ", which is not a tile vertex");
+                                  ", which is not a tile vertex", Vertex(verts[k]));
       }
     }
-    if (branches) report("chain_branches", "the boundary between " + pair + " branches");
-    if (components == 1 && !ends && !branches) report("closed_chain", pair + " share a boundary chain that is a closed loop");
+    if (branches) report("chain_branches", "the boundary between " + pair + " branches", Vertex(verts.front()));
+    if (components == 1 && !ends && !branches) report("closed_chain", pair + " share a boundary chain that is a closed loop", Vertex(verts.front()));
     i = j;
   }
 
@@ -239,7 +243,8 @@ TileValidation Validator::run() {
     for (const Vertex v : mesh_.vertices(p_.corners[t].face)) site_ok = site_ok || mesh_.is_boundary(v);
     if (!site_ok)
       report("boundary_site", "tile " + std::to_string(t) + " touches the mesh boundary but its site face " +
-                                  std::to_string(p_.corners[t].face.value()) + " has no boundary vertex");
+                                  std::to_string(p_.corners[t].face.value()) + " has no boundary vertex",
+             Vertex(), site_of(t));
   }
   std::vector<long> arcs(nt, 0);
   for (const auto& loop : boundary_loops(mesh_)) {
@@ -255,7 +260,7 @@ TileValidation Validator::run() {
       ++arcs[static_cast<std::size_t>(t0)];
   }
   for (std::size_t t = 0; t < nt; ++t)
-    if (arcs[t] > 1) report("boundary_arcs", "tile " + std::to_string(t) + " meets the mesh boundary in " + std::to_string(arcs[t]) + " arcs");
+    if (arcs[t] > 1) report("boundary_arcs", "tile " + std::to_string(t) + " meets the mesh boundary in " + std::to_string(arcs[t]) + " arcs", Vertex(), site_of(t));
   return result_;
 }
 

@@ -17,6 +17,10 @@ struct TileViolation {
   //! boundary_site, boundary_arcs
   std::string kind;
   std::string message;  //!< names the tile(s) and the face or vertex
+  //! Where, for a caller that refines the mesh there: the vertex named (for vertex and chain
+  //! violations), else the face of the tile's site; either may be invalid.
+  Vertex vertex;
+  Face face;
 };
 
 struct TileValidation {
