@@ -89,21 +89,20 @@ TEST(FitDefaults, bunny00_is_fitted_with_its_hundreds_of_small_patches) {
   EXPECT_EQ(j["flipped_faces"].get<int>(), 0);
 }
 
-TEST(FitDefaults, default_crease_corners_that_crowd_a_mesh_are_given_up_but_explicit_ones_are_not) {
-  // joint.off (not in the dev set, same package): its crease corners leave two tiles without a
-  // vertex for their corner even after refinement.
-  test::TempDir dir;
-  const auto by_default = fit("joint.off", dir);
-  ASSERT_EQ(by_default.exit_code, 0) << by_default.err;
-  const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
-  ASSERT_EQ(j["segmentation_fallbacks"].size(), 1u);
-  EXPECT_NE(by_default.err.find("segmented again with --crease-angle 0"), std::string::npos) << by_default.err;
-  // Asked for explicitly (with the size, or the default size is given up instead), they are not
-  // given up: the error is the user's to see.
-  test::TempDir other;
-  const auto explicit_angle = fit("joint.off", other, {"--crease-angle", "45", "--patch-size", "0.1"});
-  EXPECT_EQ(explicit_angle.exit_code, 3);
-  EXPECT_FALSE(std::filesystem::exists(other / "out.step"));
+TEST(FitDefaults, crease_corners_that_crowd_a_coarse_mesh_get_a_working_mesh_not_a_fallback) {
+  // joint.off (not in the dev set, same package): its crease corners leave tiles without a vertex
+  // for their corner and curves without room on the input; the working mesh gives them room, so no
+  // corners are given up, by default or asked for explicitly.
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{}, std::vector<std::string>{"--crease-angle", "45", "--patch-size", "0.1"}}) {
+    test::TempDir dir;
+    const auto r = fit("joint.off", dir, extra);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
+    EXPECT_TRUE(j["segmentation_fallbacks"].empty()) << j["segmentation_fallbacks"].dump();
+    EXPECT_GT(j["working_mesh"]["faces"].get<std::size_t>(), j["faces"].get<std::size_t>());
+    EXPECT_FALSE(j["working_mesh"]["because"].get<std::string>().empty());
+    EXPECT_LT(j["deviation"]["max"].get<double>() / j["diagonal"].get<double>(), 0.01);
+  }
 }
 
 }  // namespace
