@@ -290,12 +290,13 @@ void set_segmentation(SegmentationSettings& s, const std::string& key, py::handl
   else if (key == "no_walk") s.no_walk = as_bool(option, v);
   else if (key == "patch_size") s.patch_size = as_double(option, v);
   else if (key == "min_patch_faces") s.min_patch_faces = as_double(option, v);
+  else if (key == "working_edge") s.working_edge = as_double(option, v);
   else if (key == "crease_angle") s.crease_angle = as_double(option, v);
   else throw py::type_error("unexpected keyword argument '" + key + "'");
 }
 
 const char* const segmentation_keys[] = {"corners", "corner_tolerance", "seed", "disk_test", "max_refinements", "no_smooth",
-                                         "no_walk", "patch_size", "min_patch_faces", "crease_angle"};
+                                         "no_walk", "patch_size", "min_patch_faces", "working_edge", "crease_angle"};
 
 bool is_segmentation_key(const std::string& key) {
   return std::find(std::begin(segmentation_keys), std::end(segmentation_keys), key) != std::end(segmentation_keys);
@@ -587,7 +588,7 @@ PYBIND11_MODULE(meshfit, m) {
       py::arg("mesh"), py::arg("faces") = py::none(), py::pos_only(),
       "The automatic layout (paper 2.1-2.3) of a Mesh or of vertices and faces arrays, as `meshfit segment -o`:\n"
       "keywords are segment's options (corners= a path or an (k, 3) array, corner_tolerance, seed, disk_test,\n"
-      "max_refinements, no_smooth, no_walk, patch_size, min_patch_faces, crease_angle, quads, edits, repair).");
+      "max_refinements, no_smooth, no_walk, patch_size, min_patch_faces, working_edge, crease_angle, quads, edits, repair).");
 
   m.def("load_layout", [](py::handle path, const Mesh& mesh) {
         const std::string p = as_path("path", path);
@@ -635,7 +636,7 @@ PYBIND11_MODULE(meshfit, m) {
   m.def("fit", &fit, py::arg("mesh") = py::none(), py::arg("faces") = py::none(), py::pos_only(),
         "Fits a network to a Mesh, to vertices and faces arrays, or to layout=Layout's own mesh: the job of `meshfit fit`.\n"
         "Every option of `meshfit fit` is a keyword, its name with '_' for '-': corners (a path or a (k, 3) array),\n"
-        "corner_tolerance, seed, disk_test, max_refinements, no_smooth, no_walk, patch_size, min_patch_faces,\n"
+        "corner_tolerance, seed, disk_test, max_refinements, no_smooth, no_walk, patch_size, min_patch_faces, working_edge,\n"
         "crease_angle, layout (a Layout or a path), edits (a list of operations, a document or a path), control_points,\n"
         "tolerance, absolute, max_control_points, subdivide, max_subdivisions, parametrization, smoothing, corrections,\n"
         "min_improvement, relaxation, continuity, g1_weight, degree, threads, output (a path or a list), deviation, deviation_scale, units,\n"

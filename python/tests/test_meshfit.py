@@ -171,6 +171,7 @@ OPTION_CASES = {
     "patch-size": (["--patch-size", "0.3"], {"patch_size": 0.3}),
     "min-patch-faces": (["--min-patch-faces", "50"], {"min_patch_faces": 50}),
     "crease-angle": (["--crease-angle", "30"], {"crease_angle": 30.0}),
+    "working-edge": (["--working-edge", "0.5"], {"working_edge": 0.5}),
     "repair": (["--repair"], {"repair": True}),
     "layout": (["--layout", "{tmp}/layout.json"], {"layout": "{tmp}/layout.json"}),
     "edits": (["--edits", "{tmp}/edits.json"], {"edits": "{tmp}/edits.json"}),

@@ -48,7 +48,8 @@ CLI::Option* add_segmentation_options(CLI::App& app, SegmentationSettings& setti
   app.add_option("--disk-test", settings.disk_test, "exact (default) or paper (the paper's literal test)")
       ->transform(CLI::CheckedTransformer(tests, CLI::ignore_case));
   app.add_option("--max-refinements", settings.max_refinements,
-                 "refine the mesh (midpoint splits) at most this many times where the tiles, and again where the curves, run out of room; 0: never")
+                 "refine the mesh (midpoint splits) at most this many times where the tiles, and again where the curves, run out of room; 0: never "
+                 "(and no working mesh)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag("--no-smooth", settings.no_smooth, "keep every curve's shortest path (no plane smoothing, Fig. 2)");
@@ -63,6 +64,10 @@ CLI::Option* add_segmentation_options(CLI::App& app, SegmentationSettings& setti
   app.add_option("--min-patch-faces", settings.min_patch_faces,
                  "--patch-size adds no corner once there is a tile per this many faces (finer tiles than the mesh's data "
                  "fit worse); 0: no limit")
+      ->capture_default_str();
+  app.add_option("--working-edge", settings.working_edge,
+                 "segment on a working mesh with no edge longer than this fraction of the patch size (long edges split at their "
+                 "midpoints, so it lies on the input surface); 0: on the input itself")
       ->capture_default_str();
   app.add_option("--crease-angle", settings.crease_angle,
                  "put corners where creases (edges whose faces' normals differ by more than this many degrees) meet or end, "

@@ -54,6 +54,9 @@ int run_fit(const FitArgs& args) {
     for (const auto& p : loaded.build.problems)
       if (p.action == ProblemAction::repaired && (p.kind == MeshProblem::non_manifold_edge || p.kind == MeshProblem::non_manifold_vertex))
         std::cout << "repaired: " << p.message << "\n";
+    if (mesh_fit.working_faces != input.n_faces())
+      std::cout << "working mesh: " << mesh_fit.working_faces << " faces (" << mesh_fit.working_split_edges << " long edges split, "
+                << mesh_fit.refinements << " refinement passes)\n";
     std::cout << "patches: " << fit.input.n_patches() << " quads (" << quads.triangles_before << " triangles merged or split";
     if (fit.subdivisions) std::cout << ", subdivided " << fit.subdivisions << " times";
     std::cout << "), " << fit.fitted.n_alive_corners() << " corners\n";

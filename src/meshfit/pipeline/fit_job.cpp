@@ -79,6 +79,8 @@ SegmentLayoutOptions SegmentationSettings::options() const {
     throw OptionError("--patch-size " + number_text(size) + ": expected a fraction of the diagonal in [0, 10] (0: off)");
   if (!(min_patch_faces >= 0 && min_patch_faces <= 1e9))
     throw OptionError("--min-patch-faces " + number_text(min_patch_faces) + ": expected a number of faces >= 0 (0: no limit)");
+  if (!(working_edge >= 0 && working_edge <= 1e6))
+    throw OptionError("--working-edge " + number_text(working_edge) + ": expected a fraction of the patch size >= 0 (0: off)");
   if (!(angle == 0 || (angle > 0 && angle < 180)))
     throw OptionError("--crease-angle " + number_text(angle) + ": expected degrees in (0, 180), or 0 for off");
   SegmentLayoutOptions o;
@@ -93,6 +95,7 @@ SegmentLayoutOptions SegmentationSettings::options() const {
   else if (!corners.empty()) o.tiles.corners = read_corner_points(corners);  // IoError (exit 3) for a missing file
   o.layout.smooth = !no_smooth;
   o.max_layout_refinements = max_refinements;
+  o.working_edge = working_edge;
   return o;
 }
 
@@ -208,7 +211,7 @@ FitJobResult run_fit_job(FitJob job, std::shared_ptr<const LoadedMesh> mesh, con
   if (!s.layout.empty()) {
     stage("layout");
     t = {};
-    options.layout = load_layout(s.layout, input);
+    options.layout = load_layout_for(s.layout, input, segment_options);  // on the input or its working mesh
     wall["layout"] = t.wall_seconds();
     cpu["layout"] = t.cpu_seconds();
   }
@@ -273,6 +276,8 @@ FitJobResult run_fit_job(FitJob job, std::shared_ptr<const LoadedMesh> mesh, con
   j["diagonal"] = diagonal;
   j["tiles"] = mesh_fit.tiles;
   j["refinements"] = mesh_fit.refinements;
+  j["working_mesh"] = {{"vertices", mesh_fit.working_vertices}, {"faces", mesh_fit.working_faces}, {"split_edges", mesh_fit.working_split_edges},
+                       {"because", mesh_fit.working_because}};
   j["corners"] = fit.fitted.n_alive_corners();
   j["corners_before_quadrangulation"] = mesh_fit.corners;
   j["patches"] = fit.input.n_patches();
