@@ -155,7 +155,7 @@ def test_tolerance_and_corners_identical_to_cli(tmp_path):
 def cli_fit_options():
     """The long options of `meshfit fit --help`."""
     text = cli("fit", "--help").stdout
-    return sorted(set(re.findall(r"^\s+(?:-[a-zA-Z],)?--([a-z][a-z-]*)", text, re.M)))
+    return sorted(set(re.findall(r"^\s+(?:-[a-zA-Z],)?--([a-z][a-z0-9-]*)", text, re.M)))
 
 
 # Per option of `meshfit fit`: the command-line arguments and the keywords of a value that is not
@@ -188,8 +188,8 @@ OPTION_CASES = {
     "corrections": (["--corrections", "2"], {"corrections": 2}),
     "min-improvement": (["--min-improvement", "0.1"], {"min_improvement": 0.1}),
     "relaxation": (["--relaxation", "1.5"], {"relaxation": 1.5}),
-    "continuity": (["--continuity", "c0"], {"continuity": "c0"}),
-    "g1-weight": (["--g1-weight", "10"], {"g1_weight": 10.0}),
+    "continuity": (["--continuity", "g1"], {"continuity": "g1"}),
+    "g1-weight": (["--continuity", "g1", "--g1-weight", "10"], {"continuity": "g1", "g1_weight": 10.0}),
     "degree": (["--degree", "2"], {"degree": 2}),
     "threads": (["--threads", "3"], {"threads": 3}),
     "output": (["-o", "{tmp}/x.obj"], {"output": "{tmp}/x.obj"}),
@@ -213,15 +213,17 @@ def test_every_cli_option_is_a_keyword(tmp_path):
     cli("segment", BLOBBY, "-o", tmp_path / "layout.json")
     edits = {"format": "meshfit-edits/1", "edits": [{"op": "quadrangulate", "walk": False}]}
     (tmp_path / "edits.json").write_text(json.dumps(edits))
-    base = ["--corrections", "2"]
-    default = result_of(meshfit.fit(mesh, corrections=2).report)
+    # C0 fits unless a case asks for G1, to keep the many fits of this test short.
+    default = result_of(meshfit.fit(mesh, corrections=2, continuity="c0").report)
     for option, (arguments, keywords) in OPTION_CASES.items():
         arguments = [a.replace("{tmp}", str(tmp_path)) for a in arguments]
         keywords = {k: v.replace("{tmp}", str(tmp_path)) if isinstance(v, str) else v for k, v in keywords.items()}
         keywords.setdefault("corrections", 2)
+        keywords.setdefault("continuity", "c0")
+        base = ([] if "--corrections" in arguments else ["--corrections", "2"]) + ([] if "--continuity" in arguments else ["--continuity", "c0"])
         if "--report" not in arguments:
             arguments += ["--report", str(tmp_path / "cli.json")]
-        r = cli("fit", BLOBBY, *([] if "--corrections" in arguments else base), *arguments, "-q", check=False)
+        r = cli("fit", BLOBBY, *base, *arguments, "-q", check=False)
         if r.returncode == 3:  # the same error
             with pytest.raises(meshfit.InputError) as e:
                 meshfit.fit(mesh, **keywords)

@@ -29,7 +29,10 @@ void expect_same(const NetworkDocument& doc, const test::FittedNetwork& f) {
 
 TEST(NetworkJson, round_trip_is_exact) {
   const test::TempDir dir;
-  const auto f = fit_test_network(test::disjoint_union(cube_network(4, true), test::grid_network(6, 6, 2, 3), Vec3(3, 0, 0)));
+  // The file keeps the C0 numbering of the control points (ControlPointMap with one row per side
+  // numbered with the boundary); a G1 fit numbers two rows there, which the file does not record.
+  const auto f = fit_test_network(test::disjoint_union(cube_network(4, true), test::grid_network(6, 6, 2, 3), Vec3(3, 0, 0)),
+                                  {.control_points = 6, .continuity = Continuity::c0});
   write_network_json(dir / "n.json", f.network, f.input.patch_sides);
   const NetworkDocument doc = read_network_json(dir / "n.json");
   expect_same(doc, f);

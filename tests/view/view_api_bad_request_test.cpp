@@ -122,7 +122,7 @@ TEST_F(ViewApiBadRequestTest, values_out_of_range_are_4xx_with_the_reason) {
 
 TEST_F(ViewApiBadRequestTest, a_fault_of_the_server_is_500_and_logged) {
   // Given a fit, a download that cannot write its temporary file is the server's fault, not the request's.
-  ASSERT_EQ(post("/api/fit", R"({"control_points": 4, "corrections": 0})").status, 200);
+  ASSERT_EQ(test::fit_and_wait(api_, R"({"control_points": 4, "corrections": 0})").status, 200);
   const char* old = std::getenv("TMPDIR");
   const std::string saved = old ? old : "";
   setenv("TMPDIR", "/nonexistent/meshfit-test", 1);
