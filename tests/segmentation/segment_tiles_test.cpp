@@ -106,6 +106,22 @@ TEST(SegmentTiles, too_few_passes_say_how_many_were_done) {
   }
 }
 
+TEST(SegmentTiles, the_paper_disk_tests_corner_bound_is_not_refined) {
+  // Given the paper's literal disk test, which needs more corners than a closed mesh's faces allow at
+  // any resolution, when growth stops at the corner bound, then segment_tiles fails at once on the
+  // input (no refinement pass: each would only enlarge the mesh and the corners it needs).
+  const auto mesh = mesh_of(shapes::torus(48, 16));
+  SegmentTilesOptions o;
+  o.tiles.disk_test = DiskTest::paper;
+  try {
+    segment_tiles(mesh, o);
+    FAIL() << "expected a TileGrowthError";
+  } catch (const TileGrowthError& e) {
+    EXPECT_EQ(e.bound(), GrowthBound::corners) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("refinement passes"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SegmentTiles, user_corner_points_are_snapped_on_the_refined_mesh) {
   // Given corner points at two face centroids of a mesh that needs refinement,
   const auto mesh = mesh_of(shapes::holed_plate(2, 1));

@@ -23,8 +23,12 @@ std::vector<char> faces_near(const SurfaceMesh& mesh, const std::vector<GrowthFa
   return mark_faces_near(mesh, faces, vertices, rings);
 }
 
-bool refinement_may_help(GrowthBound bound) {
-  return bound == GrowthBound::no_free_face || bound == GrowthBound::corners || bound == GrowthBound::invalid_tiles;
+//! Whether finer faces around the failing places can let growth succeed. Under the paper's disk
+//! test the corner bound is not a lack of room: that test fires on notch faces at any resolution,
+//! so its corners grow with the faces and refining only makes each pass larger and slower.
+bool refinement_may_help(GrowthBound bound, DiskTest test) {
+  if (bound == GrowthBound::corners) return test != DiskTest::paper;
+  return bound == GrowthBound::no_free_face || bound == GrowthBound::invalid_tiles;
 }
 
 //! The growth condition a validate_tiles violation kind stands for.
@@ -77,7 +81,7 @@ TiledMesh segment_tiles(std::shared_ptr<const SurfaceMesh> mesh, const SegmentTi
       progress.report(1.0);
       break;
     } catch (const TileGrowthError& e) {
-      if (!refinement_may_help(e.bound()) || result.refinements >= options.max_refinements) {
+      if (!refinement_may_help(e.bound(), options.tiles.disk_test) || result.refinements >= options.max_refinements) {
         if (result.refinements == 0) throw;
         throw TileGrowthError(std::string(e.what()) + " (after " + std::to_string(result.refinements) + " refinement passes, " +
                                   std::to_string(result.mesh->n_faces()) + " faces)",
