@@ -261,6 +261,7 @@ def test_bad_options_raise_value_error():
         ({"g1_weight": 0}, "--g1-weight 0"),
         ({"min_improvement": 2}, "--min-improvement 2"),
         ({"smoothing": -1e-3}, "--smoothing -0.001"),
+        ({"smoothing": 1e308}, "--smoothing 1e+308: expected a number from 0 to 1e+06"),
         ({"threads": -2}, "--threads -2"),
         ({"subdivide": 7}, "--subdivide 7"),
         ({"obj_resolution": 0}, "--obj-resolution 0"),

@@ -121,7 +121,7 @@ Command add_fit_command(CLI::App& parent) {
                   "initial parameters: coons (the paper's projection onto the boundary surface), harmonic (mean-value map, never folds)"
                   " or auto (coons unless it folds)")
       ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case));
-  app->add_option("--smoothing", args->settings.smoothing, "thin-plate fairness weight (scale-free; 0: none)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app->add_option("--smoothing", args->settings.smoothing, "thin-plate fairness weight (scale-free; 0: none)")->check(CLI::Range(0.0, FitOptions::max_smoothing))->capture_default_str();
   app->add_option("--corrections", args->settings.corrections,
                   "parameter corrections at most (paper 3.2, Step 2: every point projected onto its fitted patch, then refitted;"
                   " the best fit is kept); 0: fit once at the initial parameters")

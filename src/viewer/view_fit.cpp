@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "meshfit/core/json_file.h"
 #include "meshfit/core/text_file.h"
 #include "meshfit/export/export_network.h"
 #include "meshfit/layout/edit_transaction.h"
@@ -51,8 +52,8 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
       o.tolerance = number_option(value, "tolerance", "null or a positive number (a fraction of the bounding-box diagonal)");
       if (!(*o.tolerance > 0)) throw MalformedOp("fit: \"tolerance\" must be null or a positive number (a fraction of the bounding-box diagonal)");
     } else if (key == "smoothing") {
-      o.smoothing = number_option(value, "smoothing", "a number >= 0");
-      if (o.smoothing < 0) throw MalformedOp("fit: \"smoothing\" must be a number >= 0");
+      o.smoothing = number_option(value, "smoothing", "a number from 0 to 1e6");
+      if (!(o.smoothing >= 0 && o.smoothing <= FitOptions::max_smoothing)) throw MalformedOp("fit: \"smoothing\" must be a number from 0 to 1e6");
     } else if (key == "corrections") {
       o.corrections = count_option(value, "corrections", 0, 1000);
     } else if (key == "relaxation") {
@@ -66,8 +67,8 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
       if (!method) throw MalformedOp("fit: \"parametrization\" must be \"harmonic\", \"coons\" or \"auto\"");
       o.parametrization = *method;
     } else {
-      throw MalformedOp("fit: unknown option \"" + key +
-                        "\" (known: control_points, tolerance, max_control_points, max_subdivisions, parametrization, smoothing, corrections, relaxation, walk)");
+      throw MalformedOp("fit: unknown option " + json_quoted(key) +
+                        " (known: control_points, tolerance, max_control_points, max_subdivisions, parametrization, smoothing, corrections, relaxation, walk)");
     }
   }
   if (o.tolerance && o.max_control_points < o.control_points)

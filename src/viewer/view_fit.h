@@ -45,7 +45,7 @@ struct ViewFitOptions {
 FitLayoutOptions layout_fit_options(const ViewFitOptions& options);
 
 //! Reads {"control_points": 4..200, "tolerance": null | > 0, "max_control_points": 4..200, "max_subdivisions": 0..6,
-//! "parametrization": "harmonic" | "coons" | "auto", "smoothing": >= 0, "corrections": 0..1000,
+//! "parametrization": "harmonic" | "coons" | "auto", "smoothing": 0..1e6, "corrections": 0..1000,
 //! "relaxation": 1..2, "walk": true | false};
 //! every key optional, no others.
 //! \throw MalformedOp for another key, a wrong type or a value out of range (naming the key).

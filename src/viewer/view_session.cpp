@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "meshfit/core/json_file.h"
 #include "meshfit/mesh/mesh_hash.h"
 #include "meshfit/segmentation/corners.h"
 #include "viewer/view_ops.h"
@@ -75,7 +76,7 @@ void ViewSession::apply(const nlohmann::json& op) {
   if (it == ops.end()) {
     std::string known;
     for (const auto& [n, f] : ops) known += (known.empty() ? "" : ", ") + n;
-    throw InvalidInputError("unknown operation \"" + name + "\" (known: " + known + ")");
+    throw InvalidInputError("unknown operation " + json_quoted(name) + " (known: " + known + ")");
   }
   ViewState next = it->second(*this, current(), op);
   next.ops = current().ops;

@@ -231,6 +231,15 @@ TEST(FitCommand, relaxation_over_relaxes_the_parameter_corrections) {
   EXPECT_EQ(fit("shape:torus", dir, {"--relaxation", "2.5"}).run.exit_code, 2);
 }
 
+TEST(FitCommand, smoothing_past_its_range_is_a_bad_option_not_a_solver_failure) {
+  // Given a smoothing weight past 1e6 (near 1e15 the normal matrix loses the data term and the
+  // solver failed with exit 1), the tool refuses the option before any work.
+  test::TempDir dir;
+  const Fitted f = fit("shape:torus", dir, {"--smoothing", "1e308"});
+  EXPECT_EQ(f.run.exit_code, 2);
+  EXPECT_NE(f.run.err.find("--smoothing"), std::string::npos) << f.run.err;
+}
+
 TEST(FitCommand, degree_sets_the_splines_degree_and_the_fewest_control_points_it_needs) {
   test::TempDir dir;
   const Fitted cubic = fit("shape:torus", dir);

@@ -15,3 +15,7 @@ target_compile_definitions(cad_meshes_test PRIVATE
 # write-cad-meshes FOLDER: the generated meshes as STL files (scripts/corpus-report, benchmarks).
 add_executable(write-cad-meshes write_cad_meshes.cpp)
 target_link_libraries(write-cad-meshes PRIVATE meshfit_cad_meshes meshfit_options)
+
+# check-cad MESH CAD_FILE: the independent check of a written CAD file as JSON (scripts/corpus-report).
+add_executable(check-cad check_cad.cpp)
+target_link_libraries(check-cad PRIVATE meshfit_cad_checker meshfit_options)

@@ -477,6 +477,7 @@ TEST(FitPatches, invalid_options_and_inputs_are_refused) {
   const auto net = test::grid_network(4, 4, 2, 2);
   EXPECT_THROW(fit_patches(net.mesh, net.input, {.control_points = 3}), InvalidInputError);
   EXPECT_THROW(fit_patches(net.mesh, net.input, {.smoothing = -1}), InvalidInputError);
+  EXPECT_THROW(fit_patches(net.mesh, net.input, {.smoothing = 1e308}), InvalidInputError);
   EXPECT_THROW(fit_patches(net.mesh, net.input, {.relaxation = 0.9}), InvalidInputError);
   EXPECT_THROW(fit_patches(net.mesh, net.input, {.relaxation = 2.1}), InvalidInputError);
   FitInput broken = net.input;

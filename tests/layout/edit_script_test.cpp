@@ -180,6 +180,10 @@ TEST(EditScript, malformed_scripts_give_clear_errors) {
   EXPECT_NE(parse_error(R"({"format": "meshfit-edits/1", "edits": [], "extra": 1})").find("unknown key \"extra\""), std::string::npos);
   EXPECT_NE(parse_error(head + R"({"op": "twist"}]})").find("EDITS.json: edit 0 (twist): unknown op \"twist\""), std::string::npos);
   EXPECT_NE(parse_error(head + R"({"corner": 1}]})").find("edit 0: missing \"op\""), std::string::npos);
+  // A NUL in a name is shown escaped: the message is not cut short where it is read as a C string.
+  const std::string nul = parse_error(head + R"({"op": "tw\u0000ist", "x\u0000": 1}]})");
+  EXPECT_EQ(nul.find('\0'), std::string::npos);
+  EXPECT_NE(std::string(nul.c_str()).find(R"(edit 0 (tw\u0000ist): unknown op "tw\u0000ist" (known: move_corner)"), std::string::npos) << nul;
   EXPECT_NE(parse_error(head + R"(7]})").find("edit 0: expected an object"), std::string::npos);
   const std::string ok = R"({"op": "quadrangulate"}, )";
   EXPECT_NE(parse_error(head + ok + ok + ok + R"({"op": "move_corner", "corner": "3", "to": [0, 0, 0]}]})")

@@ -101,6 +101,21 @@ TEST(SnapCorners, a_point_off_the_mesh_is_named_with_its_distance) {
   }
 }
 
+TEST(SnapCorners, a_point_too_far_to_square_is_named_with_a_finite_distance) {
+  const SurfaceMesh mesh = build_mesh_or_throw(shapes::icosphere(2)).mesh;
+  const std::vector<CornerPoint> points{{Vec3(0, 0, 1e300), "c.txt line 1"}};
+  try {
+    snap_corners(mesh, points);
+    FAIL();
+  } catch (const InvalidInputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("c.txt line 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("outside its bounding box"), std::string::npos) << what;
+    EXPECT_EQ(what.find("inf"), std::string::npos) << what;
+    EXPECT_EQ(what.find("-1"), std::string::npos) << what;
+  }
+}
+
 TEST(ClosestPointOnTriangle, regions) {
   const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
   EXPECT_TRUE(closest_point_on_triangle(Vec3(0.2, 0.2, 5), a, b, c).isApprox(Vec3(0.2, 0.2, 0)));

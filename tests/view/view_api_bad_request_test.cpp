@@ -68,6 +68,9 @@ TEST_F(ViewApiBadRequestTest, bodies_that_are_not_utf8_are_400_with_the_offset) 
   // Well-formed multi-byte text passes on to the operation, which names it back.
   expect_refused(post("/api/edit", "{\"op\": \"caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80\"}"), 422,
                  "unknown operation \"caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80\"");
+  // A NUL is named escaped, whole.
+  expect_refused(post("/api/edit", R"({"op": "me\u0000rge"})"), 422, R"(unknown operation "me\u0000rge" (known: add_corner)");
+  expect_refused(post("/api/fit", R"({"kn\u0000ots": 1})"), 400, R"(unknown option "kn\u0000ots" (known: control_points)");
   EXPECT_EQ(revision(), before);
 }
 
@@ -115,7 +118,8 @@ TEST_F(ViewApiBadRequestTest, values_out_of_range_are_4xx_with_the_reason) {
   expect_refused(post("/api/fit", R"({"max_subdivisions": 7})"), 400, "from 0 to 6");
   expect_refused(post("/api/fit", R"({"relaxation": 2.5})"), 400, "from 1 to 2");
   expect_refused(post("/api/fit", R"({"tolerance": -1})"), 400, "positive number");
-  expect_refused(post("/api/fit", R"({"smoothing": -1})"), 400, ">= 0");
+  expect_refused(post("/api/fit", R"({"smoothing": -1})"), 400, "from 0 to 1e6");
+  expect_refused(post("/api/fit", R"({"smoothing": 1e308})"), 400, "from 0 to 1e6");
   expect_refused(api_.handle({"GET", "/api/patches/99999999999999999999", "", "", ""}), 404, "ids are numbers");
   EXPECT_EQ(revision(), before);
 }

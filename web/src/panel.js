@@ -54,7 +54,7 @@ export class Panel {
     if (o.tolerance !== null && !(o.tolerance > 0)) return this.message('fit: the tolerance must be empty or a positive number', true);
     if (!Number.isInteger(o.corrections) || o.corrections < 0) return this.message('fit: the parameter corrections must be a whole number >= 0', true);
     if ($('fit-relaxation').value.trim() === '' || !(o.relaxation >= 1 && o.relaxation <= 2)) return this.message('fit: the relaxation must be a number from 1 to 2', true);
-    if ($('fit-smoothing').value.trim() === '' || !(o.smoothing >= 0)) return this.message('fit: the smoothing must be a number >= 0', true);
+    if ($('fit-smoothing').value.trim() === '' || !(o.smoothing >= 0 && o.smoothing <= 1e6)) return this.message('fit: the smoothing must be a number from 0 to 1e6', true);
     this.ctx.fit(o);
   }
 

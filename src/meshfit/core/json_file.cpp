@@ -18,6 +18,10 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& source)
   }
 }
 
+std::string json_quoted(std::string_view text) {
+  return nlohmann::json(std::string(text)).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 nlohmann::json read_json_file(const std::filesystem::path& path, const char* kind) {
   return parse_json_text(read_text_file(path, std::string("a ") + kind), path.string());
 }

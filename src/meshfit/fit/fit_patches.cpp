@@ -173,7 +173,7 @@ void check_options(const FitOptions& o) {
   else if (o.control_points < o.degree + 1) m << "control points per side must be at least degree + 1 = " << o.degree + 1;
   else if (o.tolerance && !(*o.tolerance > 0)) m << "tolerance must be positive";
   else if (o.tolerance && o.max_control_points < o.control_points) m << "max control points must be at least control points";
-  else if (!(o.smoothing >= 0) || !std::isfinite(o.smoothing)) m << "smoothing must be finite and >= 0";
+  else if (!(o.smoothing >= 0 && o.smoothing <= FitOptions::max_smoothing)) m << "smoothing must be from 0 to " << FitOptions::max_smoothing;
   else if (o.max_corrections < 0) m << "max corrections must be >= 0";
   else if (!(o.relaxation >= 1.0 && o.relaxation <= 2.0)) m << "relaxation must be in [1, 2]";
   else if (!(o.crease_angle > 0 && o.crease_angle < 180)) m << "crease angle must be in (0, 180) degrees";

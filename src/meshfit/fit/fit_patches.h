@@ -29,8 +29,12 @@ struct FitOptions {
   //! Highest n tried in tolerance mode.
   int max_control_points = 40;
   Parametrization parametrization = Parametrization::harmonic;
-  //! Thin-plate weight, scale-free (see PatchFitter): 0 turns fairness off.
+  //! Thin-plate weight, scale-free (see PatchFitter): 0 turns fairness off; at most max_smoothing.
   double smoothing = 1e-5;
+  //! Past this weight the fit is the fairest surface whatever the data (on the corpus the
+  //! deviation stops changing from about 1e6), and near 1e15 the data term is lost in rounding,
+  //! so the normal matrix is no longer positive definite.
+  static constexpr double max_smoothing = 1e6;
   //! Parameter corrections (paper Step 2) at most, per n.
   int max_corrections = 20;
   //! Stop correcting when the RMS distance falls by less than this fraction.

@@ -30,7 +30,8 @@ class EditReader {
   EditReader(const json& e, const std::string& source, std::size_t index) : e_(e), source_(source), index_(index) {}
 
   [[noreturn]] void fail(const std::string& what) const {
-    throw InvalidInputError(source_ + ": edit " + std::to_string(index_) + (op_.empty() ? "" : " (" + op_ + ")") + ": " + what);
+    const std::string op = json_quoted(op_);  // escaped, shown without its quotes
+    throw InvalidInputError(source_ + ": edit " + std::to_string(index_) + (op_.empty() ? "" : " (" + op.substr(1, op.size() - 2) + ")") + ": " + what);
   }
 
   std::string op() {
@@ -56,7 +57,7 @@ class EditReader {
         known = known || key == k;
         list += std::string(list.empty() ? "" : ", ") + k;
       }
-      if (!known) fail("unknown key \"" + key + "\" (" + op_ + " takes " + (list.empty() ? std::string("none") : list) + ")");
+      if (!known) fail("unknown key " + json_quoted(key) + " (" + op_ + " takes " + (list.empty() ? std::string("none") : list) + ")");
     }
   }
 
@@ -157,8 +158,8 @@ LayoutEdit read_edit(const json& e, const std::string& source, std::size_t index
     }
     return q;
   }
-  r.fail("unknown op \"" + op +
-         "\" (known: move_corner, reroute_curve, replace_segment, add_corner, remove_corner, merge, split, quadrangulate)");
+  r.fail("unknown op " + json_quoted(op) +
+         " (known: move_corner, reroute_curve, replace_segment, add_corner, remove_corner, merge, split, quadrangulate)");
 }
 
 json position_json(const Vec3& p) { return {p.x(), p.y(), p.z()}; }

@@ -39,12 +39,7 @@ void remove_user_corner(PatchLayout& layout, const Vec3& at, const SegmentLayout
   std::size_t nearest = 0;
   for (std::size_t i = 1; i < corners.size(); ++i)
     if ((corners[i] - at).norm() < (corners[nearest] - at).norm()) nearest = i;
-  Vec3 lo = mesh.position(Vertex(0)), hi = lo;
-  for (const Vec3& p : mesh.positions()) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const double tolerance = 0.01 * (hi - lo).norm(), distance = (corners[nearest] - at).norm();
+  const double tolerance = 0.01 * mesh.bounding_box().diagonal(), distance = (corners[nearest] - at).norm();
   if (distance > tolerance)
     throw InvalidInputError(std::string(op) + ": no user corner near " + detail::format_position(at) + ": the nearest, user corner " +
                             std::to_string(nearest) + " at " + detail::format_position(corners[nearest]) + ", is " +

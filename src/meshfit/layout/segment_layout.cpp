@@ -12,24 +12,11 @@
 #include "meshfit/mesh/working_mesh.h"
 
 namespace meshfit {
-namespace {
-
-double diagonal_of(const SurfaceMesh& mesh) {
-  if (mesh.n_vertices() == 0) return 0;
-  Vec3 lo = mesh.position(Vertex(0)), hi = lo;
-  for (const Vec3& p : mesh.positions()) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  return (hi - lo).norm();
-}
-
-}  // namespace
 
 WorkingMesh working_mesh_for(std::shared_ptr<const SurfaceMesh> mesh, const SegmentLayoutOptions& options) {
   // No refinement allowed at all: no working mesh either.
   const bool never = options.tiles.max_refinements <= 0 && options.max_layout_refinements <= 0;
-  const double tile_radius = never ? 0.0 : options.tiles.tiles.max_tile_radius * diagonal_of(*mesh);
+  const double tile_radius = never ? 0.0 : options.tiles.tiles.max_tile_radius * mesh->bounding_box().diagonal();
   return make_working_mesh(std::move(mesh), tile_radius, options.working_edge);
 }
 

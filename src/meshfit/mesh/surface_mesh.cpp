@@ -120,6 +120,17 @@ Vec3 SurfaceMesh::face_normal(Face f) const {
   return len > 0 ? Vec3(n / len) : Vec3::Zero();
 }
 
+SurfaceMesh::Box SurfaceMesh::bounding_box() const {
+  Box box;
+  if (positions_.empty()) return box;
+  box.lo = box.hi = positions_.front();
+  for (const Vec3& p : positions_) {
+    box.lo = box.lo.cwiseMin(p);
+    box.hi = box.hi.cwiseMax(p);
+  }
+  return box;
+}
+
 double SurfaceMesh::face_area(Face f) const {
   const auto& t = triangles_[f.index()];
   const Vec3& a = positions_[static_cast<std::size_t>(t[0])];

@@ -85,6 +85,13 @@ class SurfaceMesh {
   Vec3 face_normal(Face f) const;  //!< unit normal (zero for a degenerate face)
   double face_area(Face f) const;
 
+  //! Axis-aligned bounding box of the vertices; both corners zero for a mesh without vertices.
+  struct Box {
+    Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+    double diagonal() const { return (hi - lo).norm(); }
+  };
+  Box bounding_box() const;
+
   //! Calls fn(h) for every outgoing halfedge of v, counter-clockwise, starting at vertex_halfedge(v).
   template <class Fn>
   void for_each_outgoing(Vertex v, Fn&& fn) const {

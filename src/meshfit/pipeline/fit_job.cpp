@@ -130,8 +130,7 @@ void check_fit_settings(const FitSettings& s) {
   if (s.parametrization != Parametrization::coons && s.parametrization != Parametrization::harmonic &&
       s.parametrization != Parametrization::automatic)
     throw OptionError("--parametrization: expected coons, harmonic or auto");
-  if (!(s.smoothing >= 0 && std::isfinite(s.smoothing)))
-    throw OptionError("--smoothing " + number_text(s.smoothing) + ": expected a number >= 0");
+  check_range("--smoothing", s.smoothing, 0.0, FitOptions::max_smoothing);
   check_range("--corrections", s.corrections, FitSettings::corrections_range);
   check_range("--min-improvement", s.min_improvement, 0.0, 1.0);
   check_range("--relaxation", s.relaxation, FitSettings::min_relaxation, FitSettings::max_relaxation);

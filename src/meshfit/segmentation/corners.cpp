@@ -243,12 +243,7 @@ std::vector<CornerPoint> read_corner_points(const std::filesystem::path& path) {
 double snap_tolerance(const SurfaceMesh& mesh, const SnapOptions& options) {
   if (options.tolerance) return *options.tolerance;
   if (mesh.empty()) return 0;
-  Vec3 lo = mesh.position(Vertex(0)), hi = lo;
-  for (const Vec3& p : mesh.positions()) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  return options.relative_tolerance * (hi - lo).norm();
+  return options.relative_tolerance * mesh.bounding_box().diagonal();
 }
 
 std::vector<SnappedCorner> snap_corners(const SurfaceMesh& mesh, const std::vector<CornerPoint>& points, const SnapOptions& options) {
@@ -263,8 +258,17 @@ std::vector<SnappedCorner> snap_corners(const SurfaceMesh& mesh, const std::vect
     if (!s.face.valid() || s.distance > tolerance) {
       const SnappedCorner exact = grid.brute_force(cp.position);
       std::ostringstream msg;
-      msg << cp.where << ": corner point " << point_text(cp.position) << " is " << exact.distance
-          << " from the mesh (nearest face " << exact.face.value() << "), farther than the tolerance " << tolerance;
+      msg << cp.where << ": corner point " << point_text(cp.position);
+      if (exact.face.valid() && std::isfinite(exact.distance)) {
+        msg << " is " << exact.distance << " from the mesh (nearest face " << exact.face.value() << ")";
+      } else {
+        // So far out that squared distances overflow: the distance to the bounding box, which
+        // stableNorm measures without squaring.
+        const SurfaceMesh::Box box = mesh.bounding_box();
+        const Vec3 outside = cp.position - cp.position.cwiseMax(box.lo).cwiseMin(box.hi);
+        msg << " is at least " << outside.stableNorm() << " from the mesh (outside its bounding box)";
+      }
+      msg << ", farther than the tolerance " << tolerance;
       throw InvalidInputError(msg.str());
     }
     result.push_back(s);

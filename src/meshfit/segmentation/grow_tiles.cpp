@@ -143,7 +143,6 @@ class TileGrower {
     return "vertex " + std::to_string(v.value()) + " at " + vec_text(mesh_.position(v));
   }
   void add_size_corners(double radius, const ProgressSpan& progress);
-  double bounding_diagonal() const;
   [[noreturn]] void fail(GrowthBound bound, const std::string& text, const std::vector<Candidate>& found) const;
 
   const SurfaceMesh& mesh_;
@@ -553,15 +552,6 @@ void TileGrower::fail(GrowthBound bound, const std::string& text, const std::vec
   throw TileGrowthError(s.str(), bound, std::move(failures));
 }
 
-double TileGrower::bounding_diagonal() const {
-  Vec3 lo = mesh_.position(Vertex(0)), hi = lo;
-  for (const Vec3& p : mesh_.positions()) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  return (hi - lo).norm();
-}
-
 // Farthest-point sampling: the face farthest from every site, (distance, face) the largest in
 // lexicographic order, becomes the next site while it is farther than the radius. Distances only
 // fall as sites are added, so a lazy max-heap of upper bounds finds it: of blocks of consecutive
@@ -633,7 +623,7 @@ TilePartition TileGrower::run() {
     }
     initial.push_back({CornerReason::user, f.value(), -1, "", at.valid() ? at.value() : -1});
   }
-  const double diagonal = bounding_diagonal();
+  const double diagonal = mesh_.bounding_box().diagonal();
   if (options_.crease_angle != 0) {
     // Corners where creases meet or end and along them (after the user's, whose faces they keep off).
     const double spacing = options_.crease_spacing > 0     ? options_.crease_spacing * diagonal
