@@ -1,6 +1,6 @@
 // How often corner moves and curve re-routes apply on segmented meshes, the way a user drags them
 // in `meshfit view`. Deterministic: the same meshes give the same table.
-//   example_edit_landing MESH...
+//   example_edit_landing [--why] MESH...      (--why: print each refusal on stderr)
 //
 // Per mesh, on the default segmentation (segment_layout's rough layout), up to 20 corners inside
 // the mesh and 20 interior curves, evenly spread over their ids:
@@ -32,10 +32,13 @@ namespace {
 
 using namespace meshfit;
 
+bool print_refusals = false;  // --why: each refusal's message on stderr
+
 struct Tally {
   std::size_t tried = 0, applied = 0, exact = 0, internal = 0;
   double progress = 0;
   void refused(const std::string& why) {
+    if (print_refusals) std::cerr << "  refused: " << why << "\n";
     if (why.find("no plane reaches") != std::string::npos || why.find("normal section") != std::string::npos ||
         why.find("cut:") != std::string::npos)
       ++internal;
@@ -182,7 +185,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    for (int i = 1; i < argc; ++i) survey(argv[i]);
+    for (int i = 1; i < argc; ++i) {
+      if (std::string(argv[i]) == "--why")
+        print_refusals = true;
+      else
+        survey(argv[i]);
+    }
   } catch (const std::exception& e) {
     std::cerr << e.what() << "\n";
     return exit_code(e);

@@ -165,12 +165,56 @@ TEST(MoveCorner, odd_valence_on_a_flat_grid) {
   test::expect_valid_cover(l);
 }
 
-TEST(MoveCorner, refusals_leave_the_layout_as_it_was) {
+TEST(MoveCorner, lands_at_the_allowed_point_nearest_a_goal_it_cannot_reach) {
+  // Given the four quads; when the centre corner is dragged onto the mesh boundary, then it stops
+  // at the vertex inside its patches nearest there, (7/8, 1/4), and says why.
   PatchLayout l = test::four_quads(8);
-  test::expect_refused(l, [](PatchLayout& x) { move_corner(x, CornerId(8), Vec3(1, 0.5, 0)); }, "onto the mesh boundary");
+  const CornerMove moved = move_corner(l, CornerId(8), Vec3(1, 0.3, 0));
+  EXPECT_EQ(test::corner_vertex(l, CornerId(8)), grid_vertex(8, 7, 2));
+  EXPECT_TRUE(moved.landed.is_vertex() && moved.landed.vertex == grid_vertex(8, 7, 2));
+  EXPECT_FALSE(moved.exact);
+  EXPECT_NE(moved.why_not_exact.find("cannot move onto the mesh boundary"), std::string::npos) << moved.why_not_exact;
+  test::expect_valid_cover(l);
+  // Given the octahedron; when corner 4 is dragged onto corner 0, then it stops short of it.
   PatchLayout o = test::octahedron(3);
   const Vec3 plus_x = o.base().position(test::corner_vertex(o, CornerId(0)));
-  test::expect_refused(o, [&](PatchLayout& x) { move_corner(x, CornerId(4), plus_x); }, "is where corner 0 is");
+  const Vec3 start = o.base().position(test::corner_vertex(o, CornerId(4)));
+  const CornerMove onto = move_corner(o, CornerId(4), plus_x);
+  EXPECT_FALSE(onto.exact);
+  EXPECT_NE(onto.why_not_exact.find("corner 0 is there"), std::string::npos) << onto.why_not_exact;
+  const Vec3 landed = onto.landed.position(o.base());
+  EXPECT_LT((landed - plus_x).norm(), (start - plus_x).norm() / 2) << "more than half the way";
+  test::expect_valid_cover(o);
+}
+
+TEST(MoveCorner, a_move_that_cannot_land_is_refused_in_the_users_terms) {
+  // Given four quads of one grid square each, the centre corner has no vertex to go to: every
+  // other vertex is a corner.
+  PatchLayout l = test::four_quads(2);
+  test::expect_refused(l, [](PatchLayout& x) { move_corner(x, CornerId(8), Vec3(0.1, 0.1, 0)); },
+                       "move_corner: corner 8 cannot move to (0.1, 0.1, 0): corner 0 is there at (0, 0, 0)");
+}
+
+TEST(MoveCorner, replays_to_the_same_layout) {
+  // The landing depends only on the layout and the request: moving twice from the same layout gives
+  // the same layout, as `meshfit edit` replaying the recorded request does.
+  PatchLayout a = test::octahedron(3), b = a;
+  const Vec3 to = a.base().position(test::corner_vertex(a, CornerId(0)));
+  move_corner(a, CornerId(4), to);
+  move_corner(b, CornerId(4), to);
+  test::expect_same_layout(a, b);
+}
+
+TEST(RoutingRefusals, internal_reasons_are_said_in_the_users_terms) {
+  const auto mesh = test::make_mesh(shapes::plane_grid(2, 2));
+  const SurfaceMesh& m = *mesh;
+  const std::string cut = detail::user_reason(m, "move_corner refused, it would break the layout:\n  cut: curves cross inside face 0");
+  EXPECT_EQ(cut.rfind("two curves would cross at (", 0), 0u) << cut;
+  const std::string plane = detail::user_reason(
+      m, "move_corner: curve 3: no plane reaches (1, 0, 0) from (0, 0, 0) inside the patches it may use (the normal section ...: left)");
+  EXPECT_EQ(plane, "its curves cannot be drawn inside its patches (none reaches (1, 0, 0))");
+  EXPECT_EQ(detail::user_reason(m, "move_corner refused, it would break the layout:\n  curves 1 and 2 meet at (0.5, 0.5, 0), away from a shared corner"),
+            "two curves would cross at (0.5, 0.5, 0)");
 }
 
 TEST(MoveCorner, bad_arguments_are_invalid_input) {

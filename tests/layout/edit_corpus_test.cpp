@@ -110,6 +110,7 @@ TEST_P(EditCorpus, edits_are_valid_or_refused_cleanly_and_most_apply) {
     } catch (const EditRefused& e) {
       ++refused;
       std::cout << "  refused: " << e.what() << "\n";
+      test::expect_users_terms(e.what());
       test::expect_same_layout(layout, before);
       return false;
     }
@@ -142,23 +143,77 @@ TEST_P(EditCorpus, edits_are_valid_or_refused_cleanly_and_most_apply) {
     }
     const auto to = move_target(layout, CornerId(c));
     if (!all_smoothed || !to || m.is_boundary(*to)) continue;
-    if (attempt([&](PatchLayout& l) { move_corner(l, CornerId(c), m.position(*to)); })) {
-      EXPECT_EQ(test::corner_vertex(layout, CornerId(c)), *to);
+    CornerMove moved;
+    if (attempt([&](PatchLayout& l) { moved = move_corner(l, CornerId(c), m.position(*to)); })) {
+      // There, or as near as the layout allows, saying why not there.
+      EXPECT_EQ(test::corner_vertex(layout, CornerId(c)), moved.landed.vertex);
+      if (moved.exact)
+        EXPECT_EQ(moved.landed.vertex, *to);
+      else
+        EXPECT_FALSE(moved.why_not_exact.empty());
     }
     ++corners;
   }
   const std::size_t attempted = curves + corners;
-  if (GetParam() == "elephant.off") {
-    // A failing case of the editing work: on elephant most of these edits are refused (the new
-    // curves cross others inside a face next to a corner, or no plane stays in the patches). When
-    // that work makes most of them apply, this fails: then drop the case.
-    EXPECT_LE(2 * applied, attempted) << applied << " of " << attempted << " applied";
-  } else {
-    EXPECT_GT(2 * applied, attempted) << applied << " of " << attempted << " applied";
-  }
+  EXPECT_GT(2 * applied, attempted) << applied << " of " << attempted << " applied";
   RecordProperty("applied", static_cast<int>(applied));
   RecordProperty("refused", static_cast<int>(refused));
   std::cout << GetParam() << ": " << applied << " edits applied, " << refused << " refused\n";
+}
+
+TEST_P(EditCorpus, drags_towards_a_patch_centre_mostly_land) {
+  // Given the default segmentation; when up to 8 corners inside the mesh are each dragged 30 % of
+  // the way towards the centroid of one of their patches (on the surface), then at least half the
+  // moves land (there, or on the way there), each a valid layout, and a refusal
+  // says why in the user's terms.
+  const auto mesh = std::make_shared<const SurfaceMesh>(load_mesh_or_throw(test::corpus_mesh(GetParam()).string()).build.mesh);
+  const PatchLayout layout = segment_layout(mesh).rough.layout;
+  const SurfaceMesh& m = layout.base();
+  const CutLayout cut = layout.cut();
+  const std::vector<char> all(m.n_faces(), 1);
+  std::size_t tried = 0, landed = 0;
+  for (std::size_t c = 0; c < layout.corners().size() && tried < 8; ++c) {
+    const SurfacePoint here = layout.corners()[c].point;
+    if (!layout.corners()[c].alive || !here.is_vertex() || m.is_boundary(here.vertex)) continue;
+    PatchId patch;
+    for (std::size_t p = 0; p < layout.patches().size() && !patch.valid(); ++p)
+      for (const PatchSide& s : layout.patches()[p].sides)
+        if (layout.patches()[p].alive && layout.side_start(s) == CornerId(c)) patch = PatchId(p);
+    ASSERT_TRUE(patch.valid());
+    Vec3 sum = Vec3::Zero();
+    double area = 0;
+    for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f) {
+      if (cut.face_patch[f] != patch) continue;
+      const auto v = cut.mesh.vertices(Face(f));
+      const double a = cut.mesh.face_area(Face(f));
+      sum += a * (cut.mesh.position(v[0]) + cut.mesh.position(v[1]) + cut.mesh.position(v[2])) / 3;
+      area += a;
+    }
+    const Vec3 from = here.position(m);
+    const Vec3 to = *detail::closest_on_faces(m, all, from + 0.3 * (*detail::closest_on_faces(m, all, sum / area) - from));
+    if (detail::snap_to_mesh(m, to, "target").vertex == here.vertex) continue;  // not a move
+    ++tried;
+    PatchLayout l = layout;
+    try {
+      const CornerMove moved = move_corner(l, CornerId(c), to);
+      ++landed;
+      test::expect_valid_cover(l);
+      EXPECT_NE(moved.landed.vertex, here.vertex) << "corner " << c << " did not move";
+    } catch (const EditRefused& e) {
+      std::cout << "  refused: " << e.what() << "\n";
+      test::expect_users_terms(e.what());
+    }
+  }
+  if (GetParam() == "femur.off") {
+    // A failing case of the editing work: femur's corners crowd on a coarse part of the mesh (up to
+    // ten curves at a corner, patches with no vertex inside), where neither the planes nor paths
+    // along mesh edges find room. When a finer routing makes most of these land, this fails: then
+    // drop the case.
+    EXPECT_LT(2 * landed, tried) << landed << " of " << tried << " landed";
+  } else {
+    EXPECT_GE(2 * landed, tried) << landed << " of " << tried << " landed";
+  }
+  std::cout << GetParam() << ": " << landed << " of " << tried << " drags landed\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, EditCorpus, testing::ValuesIn(test::dev_corpus()), test::CorpusTestName{});

@@ -60,7 +60,7 @@ TEST(RerouteCurve, on_a_sphere_the_plane_through_the_ends_and_the_point) {
 
 TEST(RerouteCurve, refusals) {
   PatchLayout l = test::four_quads(8);
-  // A boundary curve, a point in neither of the curve's patches, a point at the curve's end.
+  // A boundary curve, a point at the curve's end.
   std::size_t boundary = 0;
   while (!l.curves()[boundary].on_mesh_boundary()) ++boundary;
   test::expect_refused(l, [&](PatchLayout& x) { reroute_curve(x, CurveId(boundary), Vec3(0.3, 0.3, 0)); }, "mesh boundary");
@@ -68,10 +68,28 @@ TEST(RerouteCurve, refusals) {
   for (std::size_t i = 0; i < l.curves().size(); ++i)
     if ((l.curves()[i].start == CornerId(8) && l.curves()[i].end == CornerId(1)) || (l.curves()[i].start == CornerId(1) && l.curves()[i].end == CornerId(8)))
       k = CurveId(i);
-  test::expect_refused(l, [&](PatchLayout& x) { reroute_curve(x, k, Vec3(0.25, 0.75, 0)); }, "allowed faces");
   test::expect_refused(l, [&](PatchLayout& x) { reroute_curve(x, k, Vec3(0.5, 0.49, 0)); }, "is an end of curve");
   EXPECT_THROW(reroute_curve(l, CurveId(77), Vec3(0.5, 0.5, 0)), InvalidInputError);
 }
+
+TEST(RerouteCurve, a_point_outside_its_patches_goes_to_their_nearest_vertex) {
+  // Given the curve from the centre to (1/2, 0) between patches SW and SE; when it is to pass
+  // through (1/4, 3/4), in neither, then it passes through their vertex nearest that point.
+  PatchLayout l = test::four_quads(8);
+  CurveId k;
+  for (std::size_t i = 0; i < l.curves().size(); ++i)
+    if ((l.curves()[i].start == CornerId(8) && l.curves()[i].end == CornerId(1)) || (l.curves()[i].start == CornerId(1) && l.curves()[i].end == CornerId(8)))
+      k = CurveId(i);
+  const CurveReroute r = reroute_curve(l, k, Vec3(0.25, 0.75, 0));
+  EXPECT_FALSE(r.exact);
+  EXPECT_NE(r.why_not_exact.find("cannot leave its two patches"), std::string::npos) << r.why_not_exact;
+  ASSERT_TRUE(r.through.is_vertex());
+  EXPECT_EQ(r.through.vertex, grid_vertex(8, 2, 3)) << "the vertex of SW and SE nearest (1/4, 3/4), off every other curve";
+  const auto& path = l.curve(k).path;
+  EXPECT_TRUE(std::any_of(path.begin(), path.end(), [&](const SurfacePoint& q) { return q.is_vertex() && q.vertex == r.through.vertex; }));
+  test::expect_valid_cover(l);
+}
+
 
 TEST(ReplaceSegment, through_via_points) {
   // The anti-diagonal of two_triangles (curve 0, from (1, 0) to (0, 1)), its middle part replaced by

@@ -82,7 +82,7 @@ TEST(EditScript, stops_at_the_first_failing_edit_and_leaves_the_layout_as_before
   const PatchLayout before = l;
   const EditScript script = parse_edit_script_text(R"({"format": "meshfit-edits/1", "edits": [
       {"op": "move_corner", "corner": 8, "to": [0.63, 0.37, 0]},
-      {"op": "move_corner", "corner": 8, "to": [1, 0.5, 0]},
+      {"op": "reroute_curve", "curve": 0, "through": [0.3, 0.3, 0]},
       {"op": "move_corner", "corner": 8, "to": [0.5, 0.5, 0]}]})",
                                                    "EDITS.json");
   try {
@@ -90,8 +90,8 @@ TEST(EditScript, stops_at_the_first_failing_edit_and_leaves_the_layout_as_before
     FAIL() << "not refused";
   } catch (const EditScriptError& e) {
     EXPECT_EQ(e.index(), 1u);
-    EXPECT_EQ(e.operation(), "move_corner");
-    EXPECT_NE(std::string(e.what()).find("EDITS.json: edit 1 (move_corner): corner 8 is inside the mesh and cannot move onto the mesh boundary"),
+    EXPECT_EQ(e.operation(), "reroute_curve");
+    EXPECT_NE(std::string(e.what()).find("EDITS.json: edit 1 (reroute_curve): curve 0 lies on the mesh boundary"),
               std::string::npos)
         << e.what();
   }

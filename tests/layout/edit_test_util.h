@@ -45,4 +45,10 @@ void expect_refused(PatchLayout& layout, Edit&& edit, const std::string& part) {
   expect_same_layout(layout, before);
 }
 
+//! A refusal's message in the user's terms: none of the routing's or the cut's own words.
+inline void expect_users_terms(const std::string& message) {
+  for (const char* internal : {"no plane reaches", "normal section", "cut:", "inside face"})
+    EXPECT_EQ(message.find(internal), std::string::npos) << message;
+}
+
 }  // namespace meshfit::test

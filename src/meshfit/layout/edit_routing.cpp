@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <queue>
+#include <regex>
 
 #include "meshfit/core/error.h"
 #include "meshfit/layout/detail/curve_cut.h"
@@ -83,6 +85,160 @@ std::vector<SurfacePoint> route_on_planes(const SurfaceMesh& mesh, const Surface
   }
   throw TopologyError(what + ": no plane reaches " + point_text(mesh, b) + " from " + point_text(mesh, a) +
                       " inside the patches it may use (" + (failures.empty() ? "no plane" : failures) + ")");
+}
+
+Barriers barriers_of(const PatchLayout& layout, std::span<const CurveId> rerouted) {
+  const SurfaceMesh& mesh = layout.base();
+  Barriers b{std::vector<char>(mesh.n_vertices(), 0), std::vector<char>(mesh.n_edges(), 0)};
+  for (std::size_t v = 0; v < mesh.n_vertices(); ++v) b.vertex[v] = mesh.is_boundary(Vertex(v)) ? 1 : 0;
+  for (std::size_t k = 0; k < layout.curves().size(); ++k) {
+    const Curve& curve = layout.curves()[k];
+    if (!curve.alive || std::find(rerouted.begin(), rerouted.end(), CurveId(k)) != rerouted.end()) continue;
+    for (const SurfacePoint& p : snap_path(mesh, curve.path, CutOptions{}.snap_fraction)) {
+      if (p.is_vertex())
+        b.vertex[p.vertex.index()] = 1;
+      else
+        b.edge[mesh.edge(p.halfedge).index()] = 1;
+    }
+  }
+  return b;
+}
+
+std::vector<char> vertices_inside(const PatchLayout& layout, const CutLayout& cut, std::span<const PatchId> patches, const Barriers& barriers) {
+  const std::size_t nv = layout.base().n_vertices();
+  std::vector<char> in_set(layout.patches().size(), 0);
+  for (const PatchId p : patches) in_set[p.index()] = 1;
+  std::vector<char> seen(nv, 0), outside(nv, 0);
+  for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f)
+    for (const Vertex v : cut.mesh.vertices(Face(f))) {
+      if (v.index() >= nv) continue;  // a vertex the cut made on a base edge
+      seen[v.index()] = 1;
+      if (!in_set[cut.face_patch[f].index()]) outside[v.index()] = 1;
+    }
+  std::vector<char> inside(nv, 0);
+  for (std::size_t v = 0; v < nv; ++v) inside[v] = seen[v] && !outside[v] && !barriers.vertex[v];
+  return inside;
+}
+
+std::vector<SurfacePoint> shortest_inside(const SurfaceMesh& mesh, const SurfacePoint& a, const SurfacePoint& b, Barriers& barriers) {
+  // The vertices a path may start from and end at: the end itself, or its edge's two ends.
+  auto ends_of = [&](const SurfacePoint& p) {
+    std::vector<Vertex> out;
+    if (p.is_vertex()) {
+      out.push_back(p.vertex);
+    } else {
+      for (const Vertex v : {mesh.from_vertex(p.halfedge), mesh.to_vertex(p.halfedge)})
+        if (!barriers.vertex[v.index()]) out.push_back(v);
+    }
+    return out;
+  };
+  const std::vector<Vertex> sources = ends_of(a), goals = ends_of(b);
+  const Vec3 pa = a.position(mesh), pb = b.position(mesh);
+  std::vector<double> dist(mesh.n_vertices(), std::numeric_limits<double>::infinity());
+  std::vector<std::int32_t> parent(mesh.n_vertices(), -1);
+  std::vector<char> goal(mesh.n_vertices(), 0);
+  for (const Vertex g : goals) goal[g.index()] = 1;
+  using Item = std::pair<double, std::int32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  for (const Vertex s : sources) {
+    const double d = (mesh.position(s) - pa).norm();
+    if (d < dist[s.index()]) dist[s.index()] = d, queue.push({d, s.value()});
+  }
+  Vertex reached;
+  double best = std::numeric_limits<double>::infinity();
+  while (!queue.empty()) {
+    const auto [d, vi] = queue.top();
+    queue.pop();
+    const Vertex v(vi);
+    if (d > dist[v.index()] || d >= best) continue;
+    if (goal[v.index()]) {
+      // An end inside an edge is one more step away.
+      const double total = d + (pb - mesh.position(v)).norm();
+      if (total < best) best = total, reached = v;
+      continue;
+    }
+    // Only the ends may be barred: a barred start is left, a barred vertex is never entered.
+    mesh.for_each_outgoing(v, [&](Halfedge h) {
+      const Vertex w = mesh.to_vertex(h);
+      if (barriers.edge[mesh.edge(h).index()] || (barriers.vertex[w.index()] && !goal[w.index()])) return;
+      const double dw = d + (mesh.position(w) - mesh.position(v)).norm();
+      if (dw < dist[w.index()]) {
+        dist[w.index()] = dw;
+        parent[w.index()] = v.value();
+        queue.push({dw, w.value()});
+      }
+    });
+  }
+  if (!reached.valid()) return {};
+  std::vector<SurfacePoint> path;
+  if (!b.is_vertex()) path.push_back(b);
+  for (Vertex v = reached; v.valid(); v = parent[v.index()] >= 0 ? Vertex(parent[v.index()]) : Vertex()) path.push_back(SurfacePoint::at_vertex(v));
+  if (!a.is_vertex()) path.push_back(a);
+  std::reverse(path.begin(), path.end());
+  for (std::size_t i = 1; i + 1 < path.size(); ++i)
+    if (path[i].is_vertex()) barriers.vertex[path[i].vertex.index()] = 1;
+  return path;
+}
+
+void bar_points(const SurfaceMesh& mesh, std::span<const SurfacePoint> points, Barriers& barriers) {
+  for (const SurfacePoint& p : points) {
+    if (p.is_vertex())
+      barriers.vertex[p.vertex.index()] = 1;
+    else
+      barriers.edge[mesh.edge(p.halfedge).index()] = 1;
+  }
+}
+
+std::optional<Joint> joining_point(const SurfaceMesh& mesh, const std::vector<SurfacePoint>& old, const std::vector<char>& inside,
+                                   const Barriers& barriers) {
+  auto free = [&](Vertex v) { return inside[v.index()] && !barriers.vertex[v.index()]; };
+  for (std::size_t i = old.size() - 1; i-- > 0;) {
+    const SurfacePoint& p = old[i];
+    if (p.is_vertex()) {
+      if (free(p.vertex)) return Joint{i, p.vertex};
+      continue;
+    }
+    Vertex best;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (const Halfedge h : {p.halfedge, mesh.opposite(p.halfedge)}) {
+      if (!h.valid()) continue;
+      for (const Vertex v : mesh.vertices(mesh.face(h)))
+        if (free(v))
+          if (const double d = (mesh.position(v) - p.position(mesh)).squaredNorm(); d < best_d) best_d = d, best = v;
+    }
+    if (best.valid()) return Joint{i, best};
+  }
+  return std::nullopt;
+}
+
+std::string user_reason(const SurfaceMesh& mesh, const std::string& internal) {
+  auto has = [&](const char* part) { return internal.find(part) != std::string::npos; };
+  // The place: the face the cut names, or the first position the message gives.
+  std::string place;
+  std::smatch m;
+  static const std::regex face_re("inside face ([0-9]+)"), position_re("\\([-+0-9.eE]+, [-+0-9.eE]+, [-+0-9.eE]+\\)");
+  if (std::regex_search(internal, m, face_re)) {
+    const std::size_t f = std::stoul(m[1].str());
+    if (f < mesh.n_faces()) {
+      const auto v = mesh.vertices(Face(f));
+      place = format_position((mesh.position(v[0]) + mesh.position(v[1]) + mesh.position(v[2])) / 3);
+    }
+  } else if (std::regex_search(internal, m, position_re)) {
+    place = m[0].str();
+  }
+  const std::string at = place.empty() ? "" : " at " + place;
+  if (has("cross") || has(" meet at ") || has(" share ") || has("twice") || has("passes through corner")) return "two curves would cross" + at;
+  if (has("outside the patches beside")) return "the curve cannot leave its two patches" + (place.empty() ? "" : " (" + place + " is outside them)");
+  if (has("before the point")) return "the curve would reach its end before the point" + at;
+  if (has("outside the patches")) return "the corner cannot leave its patches here" + (place.empty() ? "" : " (" + place + " is outside them)");
+  if (has("onto the mesh boundary")) return "a corner inside the mesh cannot move onto the mesh boundary" + at;
+  if (std::regex_search(internal, m, std::regex("is where corner ([0-9]+) is"))) return "corner " + m[1].str() + " is there" + at;
+  if (has("no plane reaches") || has("no path inside"))
+    return "its curves cannot be drawn inside its patches" + (place.empty() ? "" : " (none reaches " + place + ")");
+  if (has("sides") || has("disk") || has("enclose")) return "a patch next to it would fold over";
+  // Already the user's terms: the reason after the operation's name.
+  const std::size_t colon = internal.find(": ");
+  return colon == std::string::npos ? internal : internal.substr(colon + 2);
 }
 
 void append_path(const SurfaceMesh& mesh, std::vector<SurfacePoint>& path, const std::vector<SurfacePoint>& more) {
