@@ -3,6 +3,8 @@
 // and the session's script replayed by the library (as `meshfit fit --edits` does) gives the same
 // layout.
 
+#include <iostream>
+
 #include <gtest/gtest.h>
 
 #include "meshfit/layout/edit_script.h"
@@ -204,6 +206,59 @@ TEST_F(ViewOpsTest, reroute_curve_passes_the_curve_through_the_point) {
   expect_refused({{"op", "reroute_curve"}, {"curve", k["id"]}}, 400, "\"through\"");
 }
 
+TEST_F(ViewOpsTest, a_drag_onto_a_neighbouring_corner_lands_short_of_it_and_replays) {
+  // Given an interior curve's two corners,
+  const nlohmann::json l = layout();
+  const nlohmann::json& k = l["curves"][0];
+  const long c = k["start"].get<long>(), b = k["end"].get<long>();
+  const Vec3 from = point(corner(l, c)["position"]), onto = point(corner(l, b)["position"]);
+  // when the first is dragged onto the second (where it may not go),
+  const ApiResponse r = edit({{"op", "move_corner"}, {"corner", c}, {"to", json_point(onto)}});
+  // then the move is applied, not refused: the corner sits between, nearer the second than it was,
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json after = layout();
+  const Vec3 landed = point(corner(after, c)["position"]);
+  EXPECT_NE(corner(after, c)["vertex"], corner(after, b)["vertex"]);
+  EXPECT_LT((landed - onto).norm(), (from - onto).norm());
+  // the script records the request, and replaying it lands the same way.
+  const nlohmann::json script = get("/api/edits.json").json();
+  EXPECT_EQ(point(script["edits"][0]["to"]), onto);
+  EXPECT_EQ(replayed_layout(), get("/api/layout.json").body);
+}
+
+TEST_F(ViewOpsTest, refusals_of_moves_and_reroutes_are_said_in_the_users_terms) {
+  // Every corner dragged half way to each far end of its curves, every curve re-routed through a
+  // point 40 % of the way from its middle towards its left patch's centre: refusals (422) name
+  // what the edit would do, never the routing's or the cut's own words.
+  const nlohmann::json l = layout();
+  std::size_t refused = 0, tried = 0;
+  for (const auto& k : l["curves"]) {
+    const Vec3 a = point(corner(l, k["start"].get<long>())["position"]), b = point(corner(l, k["end"].get<long>())["position"]);
+    const nlohmann::json& left = patch(l, k["left"].get<long>());
+    Vec3 centre = Vec3::Zero();
+    for (const auto& c : left["corners"]) centre += point(corner(l, c.get<long>())["position"]);
+    centre /= static_cast<double>(left["corners"].size());
+    const std::vector<Vec3> path = curve_points(k);
+    const Vec3 middle = path[path.size() / 2];
+    for (const nlohmann::json& op : {nlohmann::json{{"op", "move_corner"}, {"corner", k["start"]}, {"to", json_point((a + 0.5 * (b - a)).normalized())}},
+                                     nlohmann::json{{"op", "reroute_curve"}, {"curve", k["id"]}, {"through", json_point((middle + 0.4 * (centre - middle)).normalized())}}}) {
+      ++tried;
+      const ApiResponse r = edit(op);
+      if (r.status == 200) {
+        ASSERT_EQ(api_.handle({"POST", "/api/undo", "", "application/json", ""}).status, 200);
+        continue;
+      }
+      ++refused;
+      EXPECT_EQ(r.status, 422) << r.body;
+      const std::string why = r.json()["error"].get<std::string>();
+      for (const char* internal : {"no plane reaches", "normal section", "cut:", "inside face"})
+        EXPECT_EQ(why.find(internal), std::string::npos) << why;
+    }
+  }
+  EXPECT_LT(4 * refused, tried) << refused << " of " << tried << " refused";
+  std::cout << refused << " of " << tried << " refused\n";
+}
+
 TEST_F(ViewOpsTest, a_session_of_every_kind_of_edit_replays_to_the_same_layout) {
   // add a corner, merge, move a corner, undo one, quadrangulate: the script holds what is current.
   const Vec3 at = 1.0005 * mesh_->position(Vertex(17));
@@ -242,6 +297,13 @@ TEST(ViewOps, the_downloaded_script_replayed_by_the_command_gives_the_session_s_
   ASSERT_EQ(post({{"op", "merge"}, {"patches", {a, b}}}).status, 200);
   const Vec3 at = 1.0005 * mesh->position(Vertex(5));
   ASSERT_EQ(post(test::point_op("add_corner", at)).status, 200);
+  // A drag onto a neighbouring corner, which lands short of it.
+  const nlohmann::json moved = api.handle({"GET", "/api/layout", "", "", ""}).json();
+  const nlohmann::json& k = moved["curves"][0];
+  nlohmann::json onto;
+  for (const auto& c : moved["corners"])
+    if (c["id"] == k["end"]) onto = c["position"];
+  ASSERT_EQ(post({{"op", "move_corner"}, {"corner", k["start"]}, {"to", onto}}).status, 200);
 
   test::TempDir dir;
   test::write_file(dir / "edits.json", api.handle({"GET", "/api/edits.json", "", "", ""}).body);
