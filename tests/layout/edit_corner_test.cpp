@@ -1,8 +1,11 @@
 #include "meshfit/layout/edit_corner.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "edit_test_util.h"
+#include "meshfit/layout/detail/edit_routing.h"
 #include "meshfit/segmentation/corners.h"
 
 namespace meshfit {
@@ -193,6 +196,73 @@ TEST(MoveCorner, a_move_that_cannot_land_is_refused_in_the_users_terms) {
   PatchLayout l = test::four_quads(2);
   test::expect_refused(l, [](PatchLayout& x) { move_corner(x, CornerId(8), Vec3(0.1, 0.1, 0)); },
                        "move_corner: corner 8 cannot move to (0.1, 0.1, 0): corner 0 is there at (0, 0, 0)");
+}
+
+TEST(MoveCorner, a_refusal_gives_the_place_it_names) {
+  // Given the refusal above: its place is corner 0's point, the one the message names.
+  PatchLayout l = test::four_quads(2);
+  try {
+    move_corner(l, CornerId(8), Vec3(0.1, 0.1, 0));
+    FAIL() << "not refused";
+  } catch (const EditRefused& e) {
+    ASSERT_TRUE(e.place().has_value()) << e.what();
+    EXPECT_EQ(*e.place(), Vec3(0, 0, 0));
+  }
+  // A reason naming no place has none; the cut's face is given by its centroid.
+  const auto mesh = test::make_mesh(shapes::plane_grid(2, 2));
+  EXPECT_FALSE(detail::user_refusal(*mesh, "move_corner: corner 3 is the end of no curve").place.has_value());
+  const auto v = mesh->vertices(Face(0));
+  const detail::UserReason cut = detail::user_refusal(*mesh, "move_corner refused, it would break the layout:\n  cut: curves cross inside face 0");
+  ASSERT_TRUE(cut.place.has_value());
+  EXPECT_LT((*cut.place - (mesh->position(v[0]) + mesh->position(v[1]) + mesh->position(v[2])) / 3).norm(), 1e-15);
+}
+
+TEST(CornerMoveRegion, is_where_a_move_goes_as_asked) {
+  // Given the four quads' centre corner and the region it may be moved to,
+  PatchLayout l = test::four_quads(8);
+  const CornerId c(8);
+  const CornerMoveRegion region = corner_move_region(l, c);
+  EXPECT_FALSE(region.on_boundary);
+  const auto in_region = [&](Vertex v) { return std::find(region.vertices.begin(), region.vertices.end(), v) != region.vertices.end(); };
+  // (every interior vertex of the grid: its own curves may move, the others are on the boundary),
+  EXPECT_EQ(region.vertices.size(), 7u * 7u);
+  EXPECT_TRUE(in_region(test::corner_vertex(l, c)));
+  EXPECT_TRUE(std::is_sorted(region.vertices.begin(), region.vertices.end(), [](Vertex a, Vertex b) { return a.index() < b.index(); }));
+  // when it is moved to each vertex of the grid, then it goes exactly there when the vertex is in
+  // the region, and lands in the region otherwise.
+  const SurfaceMesh& m = l.base();
+  for (std::size_t v = 0; v < m.n_vertices(); ++v) {
+    PatchLayout moved = l;
+    CornerMove result;
+    try {
+      result = move_corner(moved, c, m.position(Vertex(v)));
+    } catch (const EditRefused& e) {
+      ADD_FAILURE() << v << ": " << e.what();
+      continue;
+    }
+    EXPECT_TRUE(in_region(result.landed.vertex)) << v;
+    EXPECT_EQ(result.exact, in_region(Vertex(v))) << v << ": " << result.why_not_exact;
+  }
+}
+
+TEST(CornerMoveRegion, of_a_boundary_corner_is_along_its_boundary_curves) {
+  // Given a corner on the boundary between two quads, its region is the boundary vertices
+  // between the far ends of its two boundary curves (the corner's own place included).
+  PatchLayout l = test::four_quads(8);
+  const SurfaceMesh& m = l.base();
+  std::size_t boundary_corners = 0;
+  for (std::size_t c = 0; c < l.corners().size(); ++c) {
+    const Vertex at = test::corner_vertex(l, CornerId(c));
+    if (!m.is_boundary(at) || curves_at(l, CornerId(c)).size() != 3) continue;
+    ++boundary_corners;
+    const CornerMoveRegion region = corner_move_region(l, CornerId(c));
+    EXPECT_TRUE(region.on_boundary);
+    EXPECT_EQ(region.vertices.size(), 7u) << c;
+    for (const Vertex v : region.vertices) EXPECT_TRUE(m.is_boundary(v)) << c;
+    EXPECT_NE(std::find(region.vertices.begin(), region.vertices.end(), at), region.vertices.end());
+  }
+  EXPECT_EQ(boundary_corners, 4u);  // the middles of the four sides
+  EXPECT_THROW(corner_move_region(l, CornerId(99)), InvalidInputError);
 }
 
 TEST(MoveCorner, replays_to_the_same_layout) {

@@ -215,7 +215,51 @@ std::optional<PatchLayout> try_place(const PatchLayout& layout, CornerId c, cons
   return std::nullopt;
 }
 
+// The plan of a move of c.
+// \throw TopologyError when the corner's curves and patches do not go round it as a layout's do.
+MovePlan plan_move(const PatchLayout& layout, CornerId c) {
+  MovePlan plan;
+  plan.star = corner_star(layout, c);
+  const CutLayout cut = layout.cut();
+  plan.allowed = detail::base_faces_of(layout, cut, plan.star.patches);
+  std::vector<CurveId> interior;
+  for (const CurveId k : plan.star.curves)
+    if (!layout.curve(k).on_mesh_boundary()) interior.push_back(k);
+  plan.barriers = detail::barriers_of(layout, interior);
+  for (const CurveId k : plan.star.curves) plan.old_paths.push_back(layout.curve(k).path);
+  plan.inside = detail::vertices_inside(layout, cut, plan.star.patches, plan.barriers);
+  if (plan.star.on_boundary) plan.chain = boundary_chain(layout, c, plan.star);
+  return plan;
+}
+
+// A refusal of the move in the user's terms, with the place its reason names.
+EditRefused refusal(const std::string& request, const detail::UserReason& reason) {
+  return EditRefused(std::string(op) + ": " + request + ": " + reason.text, reason.place);
+}
+
 }  // namespace
+
+CornerMoveRegion corner_move_region(const PatchLayout& layout, CornerId c) {
+  live_corner(layout, c, op);
+  MovePlan plan;
+  try {
+    plan = plan_move(layout, c);
+  } catch (const TopologyError& e) {
+    throw EditRefused(std::string(op) + ": " + e.what());
+  }
+  CornerMoveRegion region;
+  region.on_boundary = plan.star.on_boundary;
+  if (plan.star.on_boundary) {
+    for (std::size_t i = 1; i + 1 < plan.chain.size(); ++i)
+      if (plan.chain[i].is_vertex()) region.vertices.push_back(plan.chain[i].vertex);
+    std::sort(region.vertices.begin(), region.vertices.end(), [](Vertex a, Vertex b) { return a.index() < b.index(); });
+    region.vertices.erase(std::unique(region.vertices.begin(), region.vertices.end()), region.vertices.end());
+  } else {
+    for (std::size_t v = 0; v < plan.inside.size(); ++v)
+      if (plan.inside[v]) region.vertices.push_back(Vertex(v));
+  }
+  return region;
+}
 
 CornerMove move_corner(PatchLayout& layout, CornerId c, const Vec3& to) {
   live_corner(layout, c, op);
@@ -225,18 +269,9 @@ CornerMove move_corner(PatchLayout& layout, CornerId c, const Vec3& to) {
   std::vector<Vertex> way;  // from the corner's place (excluded) to the goal
   std::string goal_problem;
   try {
-    plan.star = corner_star(layout, c);
-    const CutLayout cut = layout.cut();
-    plan.allowed = detail::base_faces_of(layout, cut, plan.star.patches);
-    std::vector<CurveId> interior;
-    for (const CurveId k : plan.star.curves)
-      if (!layout.curve(k).on_mesh_boundary()) interior.push_back(k);
-    plan.barriers = detail::barriers_of(layout, interior);
-    for (const CurveId k : plan.star.curves) plan.old_paths.push_back(layout.curve(k).path);
-    plan.inside = detail::vertices_inside(layout, cut, plan.star.patches, plan.barriers);
+    plan = plan_move(layout, c);
     if (plan.star.on_boundary) {
       // Along the boundary, to the chain's vertex nearest the request.
-      plan.chain = boundary_chain(layout, c, plan.star);
       const std::size_t here = plan.star.curves.size() ? layout.curve(plan.star.curves.back()).path.size() - 1 : 0;
       std::size_t best = 0;
       for (std::size_t i = 1; i + 1 < plan.chain.size(); ++i)
@@ -286,7 +321,7 @@ CornerMove move_corner(PatchLayout& layout, CornerId c, const Vec3& to) {
     throw EditRefused(std::string(op) + ": " + e.what());
   }
   const std::string request = "corner " + str(c) + " cannot move to " + detail::format_position(target.closest);
-  if (way.empty()) throw EditRefused(std::string(op) + ": " + request + ": " + detail::user_reason(mesh, goal_problem));
+  if (way.empty()) throw refusal(request, detail::user_refusal(mesh, goal_problem));
 
   // The goal first; when refused, the last point of the way that is allowed, by bisection.
   std::string why_goal, why;
@@ -306,10 +341,11 @@ CornerMove move_corner(PatchLayout& layout, CornerId c, const Vec3& to) {
       }
     }
     if (!landed) {
-      std::string reason = detail::user_reason(mesh, goal_problem.empty() ? why_goal : goal_problem);
-      const std::string step = detail::user_reason(mesh, why_step);
-      if (step != reason) reason += "; and it cannot move any way there: " + step;
-      throw EditRefused(std::string(op) + ": " + request + ": " + reason);
+      detail::UserReason reason = detail::user_refusal(mesh, goal_problem.empty() ? why_goal : goal_problem);
+      const detail::UserReason step = detail::user_refusal(mesh, why_step);
+      if (step.text != reason.text) reason.text += "; and it cannot move any way there: " + step.text;
+      if (!reason.place) reason.place = step.place;
+      throw refusal(request, reason);
     }
     at = static_cast<std::size_t>(lo);
   }

@@ -4,6 +4,7 @@
 //! is re-routed by plane intersection inside the patches around it.
 
 #include <string>
+#include <vector>
 
 #include "meshfit/layout/edit_transaction.h"
 
@@ -15,6 +16,21 @@ struct CornerMove {
   bool exact = false;          //!< whether it is the point asked for (below)
   std::string why_not_exact;   //!< when not exact: why the point asked for is not allowed, in the user's terms
 };
+
+//! Where a corner may be moved to (move_corner's rule below): the mesh vertices a move takes as its
+//! goal as asked, sorted by index.
+struct CornerMoveRegion {
+  bool on_boundary = false;     //!< the corner is on the mesh boundary and moves along it
+  std::vector<Vertex> vertices; //!< interior corner: the vertices inside its patches, off the mesh boundary
+                                //!< and the other curves (its own place included); boundary corner: the
+                                //!< vertices of its two boundary curves between their far ends
+};
+
+//! The region corner `c` may be moved to. A move to one of its vertices may still land short of it
+//! when the curves cannot be routed there (move_corner).
+//! \throw InvalidInputError for an unknown corner; EditRefused when the corner's curves and patches
+//!        do not go round it as a layout's do.
+CornerMoveRegion corner_move_region(const PatchLayout& layout, CornerId c);
 
 //! Moves corner `c` to the mesh vertex nearest to `to`, or as near it as the layout allows, and
 //! re-routes its curves.
@@ -51,7 +67,7 @@ struct CornerMove {
 //! \throw InvalidInputError for an unknown corner, or `to` off the mesh.
 //! \throw EditRefused when the corner cannot move at all towards the goal, with the reason in the
 //!        user's terms ("the corner cannot leave its patches here", "two curves would cross at
-//!        (x, y, z)", ...). The layout is unchanged then; otherwise only the corner and its curves change.
+//!        (x, y, z)", ...) and the place it names as EditRefused::place. The layout is unchanged then; otherwise only the corner and its curves change.
 CornerMove move_corner(PatchLayout& layout, CornerId c, const Vec3& to);
 
 }  // namespace meshfit

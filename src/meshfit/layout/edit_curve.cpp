@@ -57,7 +57,8 @@ CurveReroute reroute_curve(PatchLayout& layout, CurveId k, const Vec3& through) 
     for (const CornerId end : {c.start, c.end})
       if (same_point(mesh, corner_point(layout, end), SurfacePoint::at_vertex(goal)))
         throw EditRefused(std::string(op) + ": the point " + detail::format_position(mesh.position(goal)) + " (vertex " +
-                          std::to_string(goal.value()) + ") is an end of curve " + str(k));
+                          std::to_string(goal.value()) + ") is an end of curve " + str(k),
+                          mesh.position(goal));
     const CurveId self[] = {k};
     const PatchId sides[] = {c.left, c.right};
     const std::vector<char> inside = detail::vertices_inside(layout, layout.cut(), sides, detail::barriers_of(layout, self));
@@ -138,7 +139,8 @@ CurveReroute reroute_curve(PatchLayout& layout, CurveId k, const Vec3& through) 
       if (fallback && std::string(e.what()).find("outside the patches") != std::string::npos) why = e.what();
     }
   }
-  throw EditRefused(std::string(op) + ": curve " + str(k) + " cannot pass through " + point_text(mesh, p) + ": " + detail::user_reason(mesh, why));
+  const detail::UserReason reason = detail::user_refusal(mesh, why);
+  throw EditRefused(std::string(op) + ": curve " + str(k) + " cannot pass through " + point_text(mesh, p) + ": " + reason.text, reason.place);
 }
 
 void replace_segment(PatchLayout& layout, CurveId k, const Vec3& from, const Vec3& to, const std::vector<Vec3>& via) {

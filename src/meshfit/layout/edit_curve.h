@@ -29,7 +29,8 @@ struct CurveReroute {
 //! old path enters its end. The result depends only on the layout and `through`.
 //! \throw InvalidInputError for an unknown curve, or `through` off the mesh.
 //! \throw EditRefused for a curve on the mesh boundary, a point at one of its ends, or when neither
-//!        way gives a valid layout, with the reason in the user's terms; the layout is unchanged then.
+//!        way gives a valid layout, with the reason in the user's terms and the place it names as
+//!        EditRefused::place; the layout is unchanged then.
 CurveReroute reroute_curve(PatchLayout& layout, CurveId k, const Vec3& through);
 
 //! Replaces the part of the interior curve `k` between two of its points — the points of its path

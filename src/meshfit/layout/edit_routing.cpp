@@ -211,34 +211,39 @@ std::optional<Joint> joining_point(const SurfaceMesh& mesh, const std::vector<Su
   return std::nullopt;
 }
 
-std::string user_reason(const SurfaceMesh& mesh, const std::string& internal) {
+std::string user_reason(const SurfaceMesh& mesh, const std::string& internal) { return user_refusal(mesh, internal).text; }
+
+UserReason user_refusal(const SurfaceMesh& mesh, const std::string& internal) {
   auto has = [&](const char* part) { return internal.find(part) != std::string::npos; };
   // The place: the face the cut names, or the first position the message gives.
-  std::string place;
+  std::optional<Vec3> where;
   std::smatch m;
-  static const std::regex face_re("inside face ([0-9]+)"), position_re("\\([-+0-9.eE]+, [-+0-9.eE]+, [-+0-9.eE]+\\)");
+  static const std::regex face_re("inside face ([0-9]+)"),
+      position_re("\\(([-+0-9.eE]+), ([-+0-9.eE]+), ([-+0-9.eE]+)\\)");
   if (std::regex_search(internal, m, face_re)) {
     const std::size_t f = std::stoul(m[1].str());
     if (f < mesh.n_faces()) {
       const auto v = mesh.vertices(Face(f));
-      place = format_position((mesh.position(v[0]) + mesh.position(v[1]) + mesh.position(v[2])) / 3);
+      where = (mesh.position(v[0]) + mesh.position(v[1]) + mesh.position(v[2])) / 3;
     }
   } else if (std::regex_search(internal, m, position_re)) {
-    place = m[0].str();
+    where = Vec3(std::stod(m[1].str()), std::stod(m[2].str()), std::stod(m[3].str()));
   }
+  const std::string place = where ? format_position(*where) : "";
   const std::string at = place.empty() ? "" : " at " + place;
-  if (has("cross") || has(" meet at ") || has(" share ") || has("twice") || has("passes through corner")) return "two curves would cross" + at;
-  if (has("outside the patches beside")) return "the curve cannot leave its two patches" + (place.empty() ? "" : " (" + place + " is outside them)");
-  if (has("before the point")) return "the curve would reach its end before the point" + at;
-  if (has("outside the patches")) return "the corner cannot leave its patches here" + (place.empty() ? "" : " (" + place + " is outside them)");
-  if (has("onto the mesh boundary")) return "a corner inside the mesh cannot move onto the mesh boundary" + at;
-  if (std::regex_search(internal, m, std::regex("is where corner ([0-9]+) is"))) return "corner " + m[1].str() + " is there" + at;
+  const auto said = [&](std::string text) { return UserReason{std::move(text), where}; };
+  if (has("cross") || has(" meet at ") || has(" share ") || has("twice") || has("passes through corner")) return said("two curves would cross" + at);
+  if (has("outside the patches beside")) return said("the curve cannot leave its two patches" + (place.empty() ? "" : " (" + place + " is outside them)"));
+  if (has("before the point")) return said("the curve would reach its end before the point" + at);
+  if (has("outside the patches")) return said("the corner cannot leave its patches here" + (place.empty() ? "" : " (" + place + " is outside them)"));
+  if (has("onto the mesh boundary")) return said("a corner inside the mesh cannot move onto the mesh boundary" + at);
+  if (std::regex_search(internal, m, std::regex("is where corner ([0-9]+) is"))) return said("corner " + m[1].str() + " is there" + at);
   if (has("no plane reaches") || has("no path inside"))
-    return "its curves cannot be drawn inside its patches" + (place.empty() ? "" : " (none reaches " + place + ")");
-  if (has("sides") || has("disk") || has("enclose")) return "a patch next to it would fold over";
+    return said("its curves cannot be drawn inside its patches" + (place.empty() ? "" : " (none reaches " + place + ")"));
+  if (has("sides") || has("disk") || has("enclose")) return said("a patch next to it would fold over");
   // Already the user's terms: the reason after the operation's name.
   const std::size_t colon = internal.find(": ");
-  return colon == std::string::npos ? internal : internal.substr(colon + 2);
+  return said(colon == std::string::npos ? internal : internal.substr(colon + 2));
 }
 
 void append_path(const SurfaceMesh& mesh, std::vector<SurfacePoint>& path, const std::vector<SurfacePoint>& more) {

@@ -19,6 +19,13 @@ namespace meshfit {
 class EditRefused : public TopologyError {
  public:
   using TopologyError::TopologyError;
+  //! A refusal whose reason names a place on the surface ("two curves would cross at (x, y, z)").
+  EditRefused(const std::string& what, std::optional<Vec3> place) : TopologyError(what), place_(std::move(place)) {}
+  //! The place the reason names, when it names one.
+  const std::optional<Vec3>& place() const { return place_; }
+
+ private:
+  std::optional<Vec3> place_;
 };
 
 namespace detail {

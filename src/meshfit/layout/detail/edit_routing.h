@@ -100,6 +100,13 @@ std::optional<Joint> joining_point(const SurfaceMesh& mesh, const std::vector<Su
 //! edit would do, with the place when the message names one ("two curves would cross at (x, y, z)").
 std::string user_reason(const SurfaceMesh& mesh, const std::string& internal);
 
+//! user_reason's text and the place it names (the face's centroid, or the position the message gives).
+struct UserReason {
+  std::string text;
+  std::optional<Vec3> place;
+};
+UserReason user_refusal(const SurfaceMesh& mesh, const std::string& internal);
+
 //! Appends `more` to `path`, without repeating the point where they join.
 void append_path(const SurfaceMesh& mesh, std::vector<SurfacePoint>& path, const std::vector<SurfacePoint>& more);
 
