@@ -61,6 +61,12 @@ ApiResponse error_response(int status, const std::string& message) {
   return json_response({{"error", message}, {"status", status}}, status);
 }
 
+ApiResponse refused_response(const EditRefused& e) {
+  nlohmann::json j = {{"error", e.what()}, {"status", 422}};
+  if (const auto& p = e.place()) j["at"] = {p->x(), p->y(), p->z()};
+  return json_response(j, 422);
+}
+
 std::optional<std::size_t> invalid_utf8_offset(std::string_view text) {
   const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
   std::size_t i = 0;
@@ -233,6 +239,24 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
     return json_response(patch_json(state, PatchId(static_cast<std::size_t>(id))));
   }
 
+  // Where a corner may be moved to.
+  constexpr std::string_view corners_prefix = "/api/corners/";
+  constexpr std::string_view region_suffix = "/region";
+  if (path.starts_with(corners_prefix) && path.ends_with(region_suffix) && path.size() > corners_prefix.size() + region_suffix.size()) {
+    if (request.method != "GET") return error_response(405, request.method + " " + path + ": only GET");
+    const std::string text = path.substr(corners_prefix.size(), path.size() - corners_prefix.size() - region_suffix.size());
+    const long id = parse_id(text);
+    if (id < 0) return error_response(404, "no corner \"" + text + "\": ids are numbers");
+    if (static_cast<std::size_t>(id) >= state.layout.corners().size() || !state.layout.corners()[static_cast<std::size_t>(id)].alive)
+      return error_response(404, "no corner " + std::to_string(id) + " in the layout (" + std::to_string(state.layout.n_alive_corners()) +
+                                     " live corners, ids below " + std::to_string(state.layout.corners().size()) + ")");
+    try {
+      return json_response(corner_region_json(state, CornerId(static_cast<std::size_t>(id))));
+    } catch (const EditRefused& e) {
+      return refused_response(e);
+    }
+  }
+
   // The fit.
   const auto no_fit = [] { return error_response(404, "no fit yet: POST /api/fit fits the layout"); };
   const auto cad_download = [&](const std::string& extension, const std::string& type) -> ApiResponse {
@@ -277,6 +301,8 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
       return error_response(400, e.what());
     } catch (const InvalidInputError& e) {
       return error_response(422, e.what());
+    } catch (const EditRefused& e) {
+      return refused_response(e);
     } catch (const TopologyError& e) {
       return error_response(422, e.what());
     } catch (const SolverError& e) {
@@ -294,7 +320,16 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
     });
   };
   const std::vector<std::pair<std::string, Handler>> posts{
-      {"/api/edit", [&] { return change([&](const nlohmann::json& op) { session_.apply(op); }); }},
+      {"/api/edit",
+       [&] {
+         if (job_) return fit_running();
+         return guarded([&](const nlohmann::json& op) {
+           session_.apply(op);
+           nlohmann::json answer = summary();
+           answer["applied"] = session_.current().applied;
+           return json_response(answer);
+         });
+       }},
       {"/api/undo",
        [&] {
          if (job_) return fit_running();

@@ -12,7 +12,8 @@
 //! | GET /api/tiles | per face of that mesh its tile (base64 int32) and a colour per tile; 404 without tiles |
 //! | GET /api/layout | corners, user corners, curves (polylines, base64 float32), patches (kind, sides, area, colour), the cut mesh and its face_patch |
 //! | GET /api/patches/ID | one patch's information; 404 for an unknown or removed id |
-//! | POST /api/edit | body: one edit-script operation; 200 with the session summary, 400 malformed, 422 refused (state unchanged) |
+//! | GET /api/corners/ID/region | where corner ID may be moved to (corner_region_json); 404 for an unknown or removed id |
+//! | POST /api/edit | body: one edit-script operation; 200 with the session summary and "applied" (how it applied: view_ops.h, or null), 400 malformed, 422 refused (state unchanged; "at": [x, y, z] when the reason names a place) |
 //! | POST /api/undo, /api/redo | 200 with the session summary; 409 when there is nothing to undo / redo |
 //! | GET /api/layout.json | download: the layout (meshfit-layout/1) |
 //! | GET /api/edits.json | download: the edit script of the session so far (meshfit-edits/1) |
@@ -49,6 +50,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "meshfit/layout/edit_transaction.h"
 #include "viewer/fit_job.h"
 #include "viewer/view_fit.h"
 #include "viewer/view_session.h"
@@ -131,6 +133,8 @@ class ViewApi {
 
 //! The JSON error body and status; bytes of `message` that are not UTF-8 become U+FFFD.
 ApiResponse error_response(int status, const std::string& message);
+//! A refused edit: 422 with the reason and, when it names a place, "at": [x, y, z].
+ApiResponse refused_response(const EditRefused& e);
 
 //! The offset of the first byte of `text` that is not part of a well-formed UTF-8 sequence
 //! (overlong forms, surrogates and code points past U+10FFFF are not), or nothing when it is all UTF-8.

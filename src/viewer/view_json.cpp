@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "meshfit/core/palette.h"
+#include "meshfit/layout/edit_corner.h"
 #include "viewer/base64.h"
 
 namespace meshfit::view {
@@ -172,5 +173,13 @@ nlohmann::json layout_view_json(const ViewState& state) {
 }
 
 nlohmann::json patch_json(const ViewState& state, PatchId p) { return patch_json(state, p, measure_patches(state)); }
+
+nlohmann::json corner_region_json(const ViewState& state, CornerId c) {
+  const CornerMoveRegion region = corner_move_region(state.layout, c);
+  std::vector<std::uint32_t> ids;
+  ids.reserve(region.vertices.size());
+  for (const Vertex v : region.vertices) ids.push_back(static_cast<std::uint32_t>(v.index()));
+  return {{"corner", c.value()}, {"on_boundary", region.on_boundary}, {"count", ids.size()}, {"vertices", base64_uint32(ids)}};
+}
 
 }  // namespace meshfit::view

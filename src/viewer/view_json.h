@@ -32,6 +32,11 @@ nlohmann::json tiles_json(const ViewState& state);
 //! Only live elements are listed.
 nlohmann::json layout_view_json(const ViewState& state);
 
+//! {"corner", "on_boundary", "count", "vertices": b64 uint32 (the ids of the state's mesh vertices,
+//!  ascending)}: where the corner may be moved to (corner_move_region).
+//! \throw InvalidInputError for an unknown corner; EditRefused as corner_move_region.
+nlohmann::json corner_region_json(const ViewState& state, CornerId c);
+
 //! {"id", "kind": "triangle"|"quad", "sides": [{"curve", "forward"}], "corners": [ids], "neighbours": [ids],
 //!  "faces", "area", "color": [r, g, b]}
 //! \pre `p` is a live patch of state.layout

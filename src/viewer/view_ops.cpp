@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "meshfit/layout/edit_corner.h"
+#include "meshfit/layout/edit_curve.h"
 #include "meshfit/layout/edit_script.h"
 #include "meshfit/layout/edit_user_corners.h"
 #include "meshfit/mesh/mesh_hash.h"
@@ -29,6 +31,34 @@ ViewState layout_edit(const ViewSession& session, const ViewState& state, const 
   PatchLayout layout = state.layout;
   apply_layout_edit(layout, edit, {.segment = session.options()});
   return with_layout(state, std::move(layout));
+}
+
+//! Where an edit put a point of the layout, for the state's `applied`.
+nlohmann::json landing_json(const char* what, std::size_t id, const SurfaceMesh& mesh, const SurfacePoint& at, bool exact,
+                            const std::string& why) {
+  const Vec3 p = at.position(mesh);
+  nlohmann::json j = {{what, id}, {"position", {p.x(), p.y(), p.z()}}, {"vertex", at.vertex.value()}, {"exact", exact}};
+  if (!exact) j["why"] = why;
+  return j;
+}
+
+//! move_corner and reroute_curve: the library's edit on a copy, keeping the tiles, and where it
+//! put the corner or the curve.
+ViewState landing_edit(const ViewSession&, const ViewState& state, const nlohmann::json& op) {
+  const LayoutEdit edit = parse_op(op);
+  PatchLayout layout = state.layout;
+  nlohmann::json applied;
+  if (const auto* move = std::get_if<MoveCornerEdit>(&edit)) {
+    const CornerMove r = move_corner(layout, move->corner, move->to);
+    applied = landing_json("corner", move->corner.value(), layout.base(), r.landed, r.exact, r.why_not_exact);
+  } else {
+    const auto& reroute = std::get<RerouteCurveEdit>(edit);
+    const CurveReroute r = reroute_curve(layout, reroute.curve, reroute.through);
+    applied = landing_json("curve", reroute.curve.value(), layout.base(), r.through, r.exact, r.why_not_exact);
+  }
+  ViewState next = with_layout(state, std::move(layout));
+  next.applied = std::move(applied);
+  return next;
 }
 
 //! The state of a new segmentation made by add_user_corner / remove_user_corner.
@@ -88,7 +118,7 @@ ViewState remove_corner(const ViewSession& session, const ViewState& state, cons
 const std::map<std::string, ViewOp>& view_operations() {
   static const std::map<std::string, ViewOp> ops{
       {"add_corner", add_corner},      {"remove_corner", remove_corner},     {"merge", layout_edit},
-      {"split", layout_edit},          {"move_corner", layout_edit},         {"reroute_curve", layout_edit},
+      {"split", layout_edit},          {"move_corner", landing_edit},        {"reroute_curve", landing_edit},
       {"replace_segment", layout_edit}, {"quadrangulate", layout_edit}};
   return ops;
 }

@@ -9,8 +9,12 @@
 //! - add_corner / remove_corner: add_user_corner / remove_user_corner (paper §2.1), which segment
 //!   again (§2.2–2.3); the state keeps the new tiles. Removing a corner the segmentation placed is
 //!   refused with the reason that it would come back.
-//! - merge, split, move_corner, reroute_curve, replace_segment, quadrangulate: apply_layout_edit
-//!   (merge_triangles, split_patch, move_corner, reroute_curve, ...); the tiles are kept.
+//! - merge, split, replace_segment, quadrangulate: apply_layout_edit (merge_triangles,
+//!   split_patch, ...); the tiles are kept.
+//! - move_corner, reroute_curve: the library's move_corner / reroute_curve (what apply_layout_edit
+//!   calls for them), keeping the tiles; the state's `applied` says where the corner landed
+//!   ({"corner", "position", "vertex", "exact", "why"}) or where the curve passes
+//!   ({"curve", "position", "vertex", "exact", "why"}); "why" (when not exact) in the user's terms.
 //! A refusal (EditRefused, InvalidInputError) leaves the state as it was; an op the format cannot
 //! read is MalformedOp.
 

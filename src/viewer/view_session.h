@@ -44,6 +44,8 @@ struct ViewState {
   std::vector<std::string> refined_because; //!< per refinement pass of the segmentation, why
   //! The edit-script operations from the start of the session to this state.
   std::vector<nlohmann::json> ops;
+  //! How the last of them applied, for the page (view_ops.h says which ops report it); null otherwise.
+  nlohmann::json applied;
 };
 
 //! An edit-script operation the session can apply: returns the new state, or throws (the session

@@ -3,8 +3,10 @@
 // segmentation runs again), checks through the API that the layout changed, removes the corner by
 // clicking it, tries to remove a corner the segmentation placed (refused: the page shows the
 // server's reason), undoes, downloads the layout; merges two triangle patches by clicking them,
-// drags a corner, splits a patch and re-routes a curve by clicking (each on a target the server is
-// first seen to accept through the API, and then required to apply), fits, shows the fitted
+// drags a corner (its move region shown, the preview and the move snapped to it), splits a patch
+// and re-routes a curve by clicking (each on a target the server is first seen to accept through
+// the API, and then required to apply), sees where a re-route lands other than asked and the place
+// a refusal names marked, fits, shows the fitted
 // surfaces and their statistics on hover, downloads the STEP file and checks it with the export
 // tests' read-back (view_cad_check), takes a screenshot and checks it is not blank, and stops the
 // server with SIGTERM. Every wait polls a condition.
@@ -382,24 +384,52 @@ try {
     }
   }
   check(candidates.length > 0, `corners to drag are visible (${candidates.length} tries possible)`);
-  let dragged = null;
+  // While a corner is dragged, the page shows where it may go (the region the server gives) and
+  // the preview snaps to the region's vertex nearest the pointer; the move asks for that vertex.
+  const meshPositions = decode(JSON.parse((await api('/api/mesh')).text).positions, Float32Array);
+  const meshVertex = (v) => [meshPositions[3 * v], meshPositions[3 * v + 1], meshPositions[3 * v + 2]];
+  let dragged = null, regionShown = null;
   const refusedMoves = [];
   for (const c of candidates.slice(0, 12)) {
     await g.onPage(`corner ${c.id}`, c.position, c.from, { kind: 'corner', id: c.id });
     const before = await session();
     const n = await changes();
+    const region = JSON.parse((await api(`/api/corners/${c.id}/region`)).text);
+    const regionIds = Array.from(decode(region.vertices, Uint32Array));
     await page.mouse.move(box.x + c.from[0], box.y + c.from[1]);
     await page.mouse.down();
+    await page.waitForFunction((id) => window.meshfit.view.objects.region?.userData.corner === id, c.id, { timeout: 10000 });
     await page.mouse.move(box.x + c.to[0], box.y + c.to[1], { steps: 6 });
+    await page.waitForTimeout(100);
+    const shown = await page.evaluate(() => {
+      const v = window.meshfit.view, r = v.objects.region;
+      return { corner: r.userData.corner, vertices: Array.from(r.userData.vertices), visible: r.visible, faces: r.geometry.index.count / 3,
+               preview: v.objects.selectionPoints?.userData.dots.points.at(-1) ?? null };
+    });
     await page.mouse.up();
     await waitChanges(n + 1);
+    regionShown ??= { c, region, regionIds, shown };
+    const preview = shown.preview;
+    const snapped = preview && regionIds.find((v) => V.dist(meshVertex(v), preview) === 0);
+    check(snapped !== undefined, `the drag preview of corner ${c.id} is snapped to a vertex of its region (${JSON.stringify(preview)})`);
     if ((await session()).revision === before.revision + 1) {
-      dragged = c;
+      dragged = { ...c, snapped, regionIds };
       break;
     }
     refusedMoves.push(await lastMessage());
   }
+  {
+    const { c, region, regionIds, shown } = regionShown;
+    check(shown.corner === c.id && shown.visible && shown.vertices.length === region.count && shown.vertices.every((v, i) => v === regionIds[i]) && shown.faces > 0,
+      `while corner ${c.id} is dragged its region is shown: ${shown.vertices.length} vertices (the server's ${region.count}), ${shown.faces} faces`);
+  }
   check(dragged !== null, `dragging a corner moves it (refused before: ${refusedMoves.join(' | ')})`);
+  {
+    const moveEdit = JSON.parse((await api('/api/edits.json')).text).edits.at(-1);
+    check(moveEdit.op === 'move_corner' && V.dist(moveEdit.to, meshVertex(dragged.snapped)) === 0,
+      `the move asks for the snapped vertex ${dragged.snapped} (${JSON.stringify(moveEdit.to)})`);
+    check(await page.evaluate(() => !window.meshfit.view.objects.region), 'the region is hidden once the corner is dropped');
+  }
   const movedCorner = (await layout()).corners.find((c) => c.id === dragged.id);
   check(movedCorner && movedCorner.vertex !== dragged.vertex, `corner ${dragged.id} is on another vertex (${dragged.vertex} -> ${movedCorner?.vertex})`);
   let n;
@@ -614,6 +644,65 @@ try {
   await page.click('#command-undo');
   await waitChanges(n + 1);
   check((await layoutText()) === beforeRerouteText, 'undo takes the re-route back');
+
+  // Where an edit lands other than asked, and the place a refusal names: a re-route through the
+  // middle of a patch beside the curve's two is applied through their vertex nearest it (the page
+  // marks it blue and says so), and one the server refuses naming a place (422 with "at") is
+  // marked red there. Targets are found through the API first (and undone), then clicked.
+  let landed = null, placed = null, markTries = 0;
+  const refusedPlaces = [], markCounts = { exact: 0, landed: 0, placed: 0 };
+  for (const c of beforeReroute.curves.filter((c) => !c.boundary && c.left !== null && c.right !== null).sort((a, b) => b.length - a.length)) {
+    if ((landed && placed) || markTries >= 60) break;
+    const pick = curvePick(c);
+    if (!pick) continue;
+    // Its two patches, then their neighbours.
+    const beside = [c.left, c.right].flatMap((q) => patchById.get(q).neighbours).filter((q) => q !== null && q !== c.left && q !== c.right);
+    for (const q of [c.left, c.right, ...new Set(beside)]) {
+      if ((landed && placed) || markTries >= 60) break;
+      for (const through of middleOf(q, c, 1)) {
+        ++markTries;
+        const r = await post('/api/edit', { op: 'reroute_curve', curve: c.id, through: through.point });
+        const j = JSON.parse(r.text);
+        if (r.status === 200) {
+          check((await post('/api/undo')).status === 200 && (await layoutText()) === beforeRerouteText, 'the re-route tried through the API is undone');
+          if (!landed && !j.applied.exact) landed = { c, pick, through, applied: j.applied };
+          markCounts[j.applied.exact ? 'exact' : 'landed'] += 1;
+        } else if (r.status === 422 && j.at) {
+          placed ??= { c, pick, through, at: j.at, error: j.error };
+          markCounts.placed += 1;
+        } else {
+          refusedPlaces.push(`HTTP ${r.status}: ${j.error}`);
+        }
+      }
+    }
+  }
+  const markOnPage = () => page.evaluate(() => {
+    const m = window.meshfit.view.objects.mark;
+    return m ? { kind: m.userData.kind, point: m.userData.dots.points[0] } : null;
+  });
+  const markTried = `tried ${markTries} through the API: ${JSON.stringify(markCounts)}, refused without a place: ${refusedPlaces.slice(0, 3).join(' | ')}`;
+  check(landed !== null, `a re-route through a point outside the curve's patches lands beside it (${markTried})`);
+  n = await changes();
+  await page.mouse.click(box.x + landed.pick.at[0], box.y + landed.pick.at[1]);
+  await page.mouse.click(box.x + landed.through.at[0], box.y + landed.through.at[1]);
+  await waitChanges(n + 1);
+  const landedMark = await markOnPage();
+  check((await status()) === '200' && landedMark?.kind === 'landed' && V.dist(landedMark.point, landed.applied.position) === 0 &&
+    /not where asked/.test(await lastMessage()),
+    `the page marks where curve ${landed.c.id} passes, not where asked (${JSON.stringify(landedMark)}, the server's ${JSON.stringify(landed.applied.position)}): "${await lastMessage()}"`);
+  n = await changes();
+  await page.click('#command-undo');
+  await waitChanges(n + 1);
+  check((await markOnPage()) === null && (await layoutText()) === beforeRerouteText, 'the next change clears the mark; undo takes the re-route back');
+  check(placed !== null, `a re-route is refused naming a place (${markTried})`);
+  n = await changes();
+  await page.mouse.click(box.x + placed.pick.at[0], box.y + placed.pick.at[1]);
+  await page.mouse.click(box.x + placed.through.at[0], box.y + placed.through.at[1]);
+  await waitChanges(n + 1);
+  const placeMark = await markOnPage();
+  check((await status()) === '422' && placeMark?.kind === 'refused' && V.dist(placeMark.point, placed.at) === 0 && (await layoutText()) === beforeRerouteText &&
+    (await lastMessage()).includes('marked red'),
+    `a refusal's place is marked red (${JSON.stringify(placeMark)}, the server's ${JSON.stringify(placed.at)}): "${await lastMessage()}"`);
 
   // Fit with 6 control points; the surfaces can be shown by deviation; a patch's statistics on hover.
   await page.fill('#fit-control-points', '6');

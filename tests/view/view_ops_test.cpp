@@ -3,7 +3,10 @@
 // and the session's script replayed by the library (as `meshfit fit --edits` does) gives the same
 // layout.
 
+#include <algorithm>
 #include <iostream>
+#include <limits>
+#include <regex>
 
 #include <gtest/gtest.h>
 
@@ -257,6 +260,184 @@ TEST_F(ViewOpsTest, refusals_of_moves_and_reroutes_are_said_in_the_users_terms) 
   }
   EXPECT_LT(4 * refused, tried) << refused << " of " << tried << " refused";
   std::cout << refused << " of " << tried << " refused\n";
+}
+
+// The region a corner may be moved to (GET /api/corners/ID/region): ascending vertex ids.
+std::vector<std::uint32_t> region_vertices(const ApiResponse& r) {
+  const nlohmann::json j = r.json();
+  std::vector<std::uint32_t> ids = test::decode<std::uint32_t>(j["vertices"]);
+  EXPECT_EQ(ids.size(), j["count"].get<std::size_t>());
+  return ids;
+}
+
+TEST_F(ViewOpsTest, a_move_into_the_corner_s_region_goes_where_asked_and_one_outside_lands_inside_it) {
+  // Given an interior corner and the region it may be moved to,
+  const nlohmann::json l = layout();
+  const nlohmann::json& c = l["corners"][3];
+  const std::string id = std::to_string(c["id"].get<long>());
+  const ApiResponse r = get("/api/corners/" + id + "/region");
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_FALSE(r.json()["on_boundary"].get<bool>());
+  const std::vector<std::uint32_t> region = region_vertices(r);
+  ASSERT_FALSE(region.empty());
+  EXPECT_TRUE(std::is_sorted(region.begin(), region.end()));
+  EXPECT_LT(region.back(), mesh_->n_vertices());
+  const auto in_region = [&](std::uint32_t v) { return std::binary_search(region.begin(), region.end(), v); };
+  // its own vertex is in it, the other corners' are not;
+  for (const auto& other : l["corners"]) EXPECT_EQ(in_region(other["vertex"].get<std::uint32_t>()), other["id"] == c["id"]) << other.dump();
+  // when it is moved to vertices of the mesh (every 5th),
+  std::size_t inside = 0, outside = 0;
+  for (std::uint32_t v = 0; v < mesh_->n_vertices(); v += 5) {
+    const Vec3 to = mesh_->position(Vertex(std::size_t{v}));
+    const ApiResponse m = edit({{"op", "move_corner"}, {"corner", c["id"]}, {"to", json_point(to)}});
+    ASSERT_EQ(m.status, 200) << m.body;
+    const nlohmann::json applied = m.json()["applied"];
+    SCOPED_TRACE(applied.dump());
+    // then it lands at a vertex of its region, where the layout now has it,
+    EXPECT_EQ(applied["corner"], c["id"]);
+    EXPECT_TRUE(in_region(applied["vertex"].get<std::uint32_t>()));
+    const nlohmann::json after = layout();
+    const nlohmann::json& now = corner(after, c["id"].get<long>());
+    EXPECT_EQ(applied["vertex"], now["vertex"]);
+    EXPECT_EQ(applied["position"], now["position"]);
+    // exactly there when the vertex is in the region and the curves can be routed to it, never
+    // when it is outside; a landing elsewhere says why.
+    if (in_region(v)) {
+      ++inside;
+      EXPECT_EQ(applied["exact"].get<bool>(), applied["vertex"].get<std::uint32_t>() == v);
+    } else {
+      ++outside;
+      EXPECT_FALSE(applied["exact"].get<bool>());
+    }
+    if (!applied["exact"].get<bool>()) EXPECT_FALSE(applied["why"].get<std::string>().empty());
+    ASSERT_EQ(api_.handle({"POST", "/api/undo", "", "application/json", ""}).status, 200);
+  }
+  EXPECT_GT(inside, 0u);
+  EXPECT_GT(outside, 0u);
+}
+
+TEST(ViewOps, a_boundary_corner_s_region_is_its_two_boundary_curves) {
+  // Given a corner on the boundary of an open cylinder and its two boundary curves,
+  const auto mesh = test::shape_mesh(shapes::open_cylinder(24, 8));
+  view::ViewApi api(view::ViewSession(mesh, {}), test::small_page());
+  const auto get = [&](const std::string& path) { return api.handle({"GET", path, "", "", ""}); };
+  const nlohmann::json l = get("/api/layout").json();
+  nlohmann::json boundary_corner;
+  std::vector<nlohmann::json> curves;
+  for (const auto& k : l["curves"])
+    if (k["boundary"].get<bool>()) {
+      if (boundary_corner.is_null()) boundary_corner = k["start"];
+      if (k["start"] == boundary_corner || k["end"] == boundary_corner) curves.push_back(k);
+    }
+  ASSERT_FALSE(boundary_corner.is_null());
+  ASSERT_EQ(curves.size(), 2u);
+  // when its region is asked for,
+  const ApiResponse r = get("/api/corners/" + boundary_corner.dump() + "/region");
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_TRUE(r.json()["on_boundary"].get<bool>());
+  // then it is the vertices along the two curves, their far ends excluded: boundary vertices on them.
+  const std::vector<std::uint32_t> region = region_vertices(r);
+  std::size_t on_curves = 0;
+  for (const nlohmann::json& k : curves) on_curves += curve_points(k).size() - 1;
+  EXPECT_EQ(region.size() + 1, on_curves);  // the corner's own point ends both
+  for (const std::uint32_t v : region) {
+    EXPECT_TRUE(mesh->is_boundary(Vertex(std::size_t{v}))) << v;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const nlohmann::json& k : curves)
+      for (const Vec3& p : curve_points(k)) nearest = std::min(nearest, (p - mesh->position(Vertex(std::size_t{v}))).norm());
+    EXPECT_LT(nearest, 1e-6) << v;
+  }
+}
+
+TEST_F(ViewOpsTest, the_region_route_answers_bad_ids_with_404_and_other_methods_with_405) {
+  EXPECT_EQ(get("/api/corners/9999/region").status, 404);
+  EXPECT_EQ(get("/api/corners/x/region").status, 404);
+  EXPECT_EQ(get("/api/corners/-1/region").status, 404);
+  EXPECT_EQ(get("/api/corners//region").status, 404);
+  EXPECT_EQ(api_.handle({"POST", "/api/corners/0/region", "{}", "application/json", ""}).status, 405);
+}
+
+TEST_F(ViewOpsTest, a_reroute_says_where_the_curve_passes) {
+  // Given an interior curve and a vertex in the middle of its left patch,
+  const nlohmann::json l = layout();
+  const nlohmann::json& k = l["curves"][0];
+  const std::vector<Vec3> path = curve_points(k);
+  const Vec3 middle = path[path.size() / 2];
+  const nlohmann::json& left = patch(l, k["left"].get<long>());
+  Vec3 centre = Vec3::Zero();
+  for (const auto& c : left["corners"]) centre += point(corner(l, c.get<long>())["position"]);
+  centre = (centre / static_cast<double>(left["corners"].size())).normalized();
+  const Vec3 through = (middle + 0.3 * (centre - middle)).normalized();
+  // when the curve is re-routed through it,
+  const ApiResponse r = edit({{"op", "reroute_curve"}, {"curve", k["id"]}, {"through", json_point(through)}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  // then the answer says which vertex it passes through, a point of its new path.
+  const nlohmann::json applied = r.json()["applied"];
+  EXPECT_EQ(applied["curve"], k["id"]);
+  const Vec3 at = point(applied["position"]);
+  EXPECT_EQ(at, mesh_->position(Vertex(applied["vertex"].get<std::size_t>())));
+  double nearest = std::numeric_limits<double>::infinity();
+  const nlohmann::json after = layout();
+  for (const Vec3& p : curve_points(curve(after, k["id"].get<long>()))) nearest = std::min(nearest, (p - at).norm());
+  EXPECT_LT(nearest, 1e-6);
+  if (!applied["exact"].get<bool>()) EXPECT_FALSE(applied["why"].get<std::string>().empty());
+  // Edits that land nowhere in particular report nothing.
+  const auto [a, b] = triangle_pair(layout());
+  ASSERT_GE(a, 0);
+  EXPECT_TRUE(edit({{"op", "merge"}, {"patches", {a, b}}}).json()["applied"].is_null());
+}
+
+TEST_F(ViewOpsTest, a_refusal_that_names_a_place_gives_it_as_at) {
+  // Every corner dragged beyond each far end of its curves, every curve re-routed through points
+  // of its patches: a 422 whose reason names a place ("... at (x, y, z)") has it as "at", the same
+  // point; one that names none has no "at".
+  const nlohmann::json l = layout();
+  std::size_t with_place = 0, refused = 0;
+  const std::regex place_re("\\(([-+0-9.eE]+), ([-+0-9.eE]+), ([-+0-9.eE]+)\\)");
+  // Requests at mesh vertices, so that none is refused for being off the mesh.
+  const auto on_mesh = [&](const Vec3& p) {
+    Vertex best;
+    for (std::size_t v = 0; v < mesh_->n_vertices(); ++v)
+      if (!best.valid() || (mesh_->position(Vertex(v)) - p).norm() < (mesh_->position(best) - p).norm()) best = Vertex(v);
+    return json_point(mesh_->position(best));
+  };
+  const auto check = [&](const nlohmann::json& op) {
+    const ApiResponse r = edit(op);
+    if (r.status == 200) {
+      ASSERT_EQ(api_.handle({"POST", "/api/undo", "", "application/json", ""}).status, 200);
+      return;
+    }
+    ASSERT_EQ(r.status, 422) << r.body;
+    ++refused;
+    const nlohmann::json j = r.json();
+    const std::string why = j["error"].get<std::string>();
+    // The request's own point is quoted first ("cannot move to (...)"): the place is after it.
+    const std::size_t reason = why.find("): ");
+    std::smatch m;
+    const std::string rest = reason == std::string::npos ? why : why.substr(reason + 3);
+    if (std::regex_search(rest, m, place_re)) {
+      ++with_place;
+      ASSERT_TRUE(j.contains("at")) << why;
+      const Vec3 at = point(j["at"]);
+      EXPECT_LT((at - Vec3(std::stod(m[1].str()), std::stod(m[2].str()), std::stod(m[3].str()))).norm(), 1e-4) << why;
+    } else {
+      EXPECT_FALSE(j.contains("at")) << why;
+    }
+  };
+  for (const auto& k : l["curves"]) {
+    const Vec3 a = point(corner(l, k["start"].get<long>())["position"]), b = point(corner(l, k["end"].get<long>())["position"]);
+    for (const double t : {0.5, 1.0, 1.5}) check({{"op", "move_corner"}, {"corner", k["start"]}, {"to", on_mesh((a + t * (b - a)).normalized())}});
+    const std::vector<Vec3> path = curve_points(k);
+    for (const char* side : {"left", "right"}) {
+      const nlohmann::json& p = patch(l, k[side].get<long>());
+      for (const auto& c : p["corners"]) {
+        const Vec3 q = point(corner(l, c.get<long>())["position"]);
+        check({{"op", "reroute_curve"}, {"curve", k["id"]}, {"through", on_mesh((path[path.size() / 2] + 0.8 * (q - path[path.size() / 2])).normalized())}});
+      }
+    }
+  }
+  std::cout << refused << " refused, " << with_place << " naming a place\n";
+  EXPECT_GT(with_place, 0u) << refused << " refused";
 }
 
 TEST_F(ViewOpsTest, a_session_of_every_kind_of_edit_replays_to_the_same_layout) {

@@ -1,9 +1,11 @@
 // The server's JSON API (src/viewer/view_api.h lists the routes).
 
+// A refusal: the HTTP status, the server's reason, and the place it names ([x, y, z] or null).
 export class ApiError extends Error {
-  constructor(status, message) {
+  constructor(status, message, at = null) {
     super(message);
     this.status = status;
+    this.at = at;
   }
 }
 
@@ -15,7 +17,7 @@ async function answer(response) {
   } catch {
     throw new ApiError(response.status, `the server sent something that is not JSON (HTTP ${response.status})`);
   }
-  if (!response.ok) throw new ApiError(response.status, body.error ?? `HTTP ${response.status}`);
+  if (!response.ok) throw new ApiError(response.status, body.error ?? `HTTP ${response.status}`, body.at ?? null);
   return body;
 }
 

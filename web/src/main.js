@@ -6,6 +6,7 @@ import { Panel } from './panel.js';
 
 const view = new View(document.getElementById('canvas'));
 let meshHash = null;
+let regionFor = null;  // the corner whose move region is shown or asked for
 let panel;
 
 function busy(on) {
@@ -52,9 +53,22 @@ async function waitForFit() {
   }
 }
 
-// Posts a change (an edit, undo, redo, fit); a refusal shows the server's reason and changes nothing.
+// How an edit applied, when it put a point other than where it was asked (the server's
+// "applied": move_corner, reroute_curve): marked on the view and said.
+function landing(op, applied) {
+  if (!applied || applied.exact) return null;
+  view.mark('landed', applied.position);
+  const where = `(${applied.position.map((x) => x.toPrecision(4)).join(', ')})`;
+  return applied.corner !== undefined
+    ? `move_corner: corner ${applied.corner} landed at ${where} (blue), not where asked: ${applied.why}`
+    : `reroute_curve: curve ${applied.curve} passes through ${where} (blue), not where asked: ${applied.why}`;
+}
+
+// Posts a change (an edit, undo, redo, fit); a refusal shows the server's reason and changes
+// nothing, and a place it names is marked red.
 async function change(path, body, done) {
   busy(true);
+  view.mark(null);
   try {
     let answer = await api.post(path, body);
     if (path === '/api/fit') {
@@ -65,10 +79,11 @@ async function change(path, body, done) {
       }
     }
     await refresh(path === '/api/fit');
-    panel.message(done ? done(answer) : body?.op ? `${body.op}: done` : `${path.split('/').pop()}: done`);
+    panel.message(done ? done(answer) : landing(body?.op, answer.applied) ?? (body?.op ? `${body.op}: done` : `${path.split('/').pop()}: done`));
     document.body.dataset.status = '200';
   } catch (e) {
-    panel.message(e.message, true);
+    if (e.at) view.mark('refused', e.at);
+    panel.message(e.at ? `${e.message} (marked red)` : e.message, true);
     document.body.dataset.status = String(e.status ?? 'failed');
   } finally {
     // Counts finished changes, applied or refused, and keeps the last one's HTTP status (for the
@@ -86,6 +101,15 @@ const ctx = {
   download: api.download,
   layout: () => view.layout,
   select: (selection) => view.select(selection),
+  // Where the corner may go, from the server; the answer of a corner no longer selected is dropped.
+  showRegion: (corner) => {
+    regionFor = corner;
+    if (corner === null) return view.showRegion(null);
+    api.get(`/api/corners/${corner}/region`)
+      .then((region) => { if (regionFor === corner) view.showRegion(region); })
+      .catch((e) => panel.message(e.message, true));
+  },
+  snap: (point) => view.snapToRegion(point),
   note: (text) => panel.message(text),
 };
 panel = new Panel(ctx);
@@ -112,6 +136,7 @@ canvas.addEventListener('pointerdown', (e) => {
   const hit = view.pick(e.offsetX, e.offsetY);
   if (hit?.kind === 'corner') {
     dragging = hit;
+    ctx.showRegion(hit.id);
     view.controls.enabled = false;
     canvas.setPointerCapture(e.pointerId);
   }
@@ -144,7 +169,7 @@ canvas.addEventListener('pointermove', (e) => {
   hoverFrame = requestAnimationFrame(() => {
     hoverFrame = null;
     const hit = view.pick(e.offsetX, e.offsetY, dragging !== null);
-    if (dragging) view.select({ points: hit ? [dragging.position, hit.point] : [dragging.position] });
+    if (dragging) view.select({ points: hit ? [dragging.position, ctx.snap(hit.point)] : [dragging.position] });
     view.hoverPatch(hit?.kind === 'surface' && hit.patch ? hit.patch.id : null);
     panel.hover(hit);
   });

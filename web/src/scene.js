@@ -30,6 +30,9 @@ function faceColoredGeometry(positions, triangles, faceColor) {
 
 const rgb = (c) => [c[0] / 255, c[1] / 255, c[2] / 255];
 const selectionColor = new THREE.Color(0xffb000);
+const regionColor = new THREE.Color(0x20b050);
+// Where an edit landed other than asked (blue), and the place a refusal names (red).
+const markColors = { landed: new THREE.Color(0x1060ff), refused: new THREE.Color(0xff1010) };
 // Corner dots' diameter on the screen in CSS pixels (user corners 35 % larger).
 const cornerPixels = 10;
 
@@ -226,6 +229,57 @@ export class View {
     this.render();
   }
 
+  // Where a corner may be moved to (GET /api/corners/ID/region: its vertices of the mesh), shown
+  // as the faces between them and a dot at each; null hides it.
+  showRegion(region) {
+    let object = null;
+    if (region && this.mesh) {
+      const ids = uint32(region.vertices);
+      const inRegion = new Uint8Array(this.mesh.positions.length / 3);
+      for (const v of ids) inRegion[v] = 1;
+      const t = this.mesh.triangles, keep = [];
+      for (let f = 0; 3 * f < t.length; ++f) if (inRegion[t[3 * f]] && inRegion[t[3 * f + 1]] && inRegion[t[3 * f + 2]]) keep.push(t[3 * f], t[3 * f + 1], t[3 * f + 2]);
+      const position = new THREE.BufferAttribute(this.mesh.positions, 3);
+      const faces = new THREE.BufferGeometry();
+      faces.setAttribute('position', position);
+      faces.setIndex(keep);
+      object = new THREE.Mesh(faces, new THREE.MeshBasicMaterial({ color: regionColor, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false }));
+      const dots = new THREE.BufferGeometry();
+      dots.setAttribute('position', position);
+      dots.setIndex(Array.from(ids));
+      object.add(new THREE.Points(dots, new THREE.PointsMaterial({ color: regionColor, size: 4, sizeAttenuation: false })));
+      object.userData = { corner: region.corner, vertices: ids };
+    }
+    this.replace('region', object);
+    this.render();
+  }
+
+  // The point of the shown region nearest to p (p itself when no region is shown).
+  snapToRegion(p) {
+    const ids = this.objects.region?.userData.vertices;
+    if (!ids?.length) return p;
+    const x = this.mesh.positions;
+    let best = ids[0], bestD = Infinity;
+    for (const v of ids) {
+      const d = (x[3 * v] - p[0]) ** 2 + (x[3 * v + 1] - p[1]) ** 2 + (x[3 * v + 2] - p[2]) ** 2;
+      if (d < bestD) bestD = d, best = v;
+    }
+    return [x[3 * best], x[3 * best + 1], x[3 * best + 2]];
+  }
+
+  // A mark at `point`: 'landed' (where an edit put a point, other than asked) or 'refused' (the
+  // place a refusal names); null removes it.
+  mark(kind, point) {
+    const dot = kind ? this.dots([point], 1.8 * cornerPixels, () => markColors[kind]) : null;
+    if (dot) {
+      dot.material.depthTest = false;
+      dot.renderOrder = 10;
+      dot.userData.kind = kind;
+    }
+    this.replace('mark', dot);
+    this.render();
+  }
+
   // Spheres at `points` that keep `pixels` across on the screen whatever the zoom: scaleDots
   // sizes each by its distance to the camera before every frame and pick.
   // The patch under the pointer drawn lighter over the layout (id, or null for none).
@@ -256,7 +310,7 @@ export class View {
   }
 
   // A sphere of radius (pixels / 2) × the world size of a pixel at its distance from the eye.
-  scaleDots(meshes = [this.objects.corners, this.objects.userCorners, this.objects.selectionPoints]) {
+  scaleDots(meshes = [this.objects.corners, this.objects.userCorners, this.objects.selectionPoints, this.objects.mark]) {
     const perPixel = (2 * Math.tan((this.camera.fov * Math.PI) / 360)) / Math.max(1, this.canvas.getBoundingClientRect().height);
     const eye = this.camera.position, m = new THREE.Matrix4();
     for (const mesh of meshes) {

@@ -10,7 +10,8 @@
 // Tools that need several picks (merge: two patches; split: two boundary points) keep their own
 // selection between calls and return the operation on the last pick; ctx.select shows it.
 // A tool with onDrag(from, hit, ctx) takes a press on a corner, a drag and a release on the surface.
-// ctx.layout() is the layout shown (/api/layout).
+// ctx.layout() is the layout shown (/api/layout); ctx.showRegion(corner id or null) shows where a
+// corner may be moved to, ctx.snap(point) is the point of that region nearest to a point.
 
 const v3 = { sub: (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]], dot: (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2] };
 
@@ -97,23 +98,25 @@ export const tools = [
   {
     id: 'move',
     label: 'Move corner',
-    help: 'Drag a corner over the surface to its new place (or click it, then click where it goes); its curves are re-routed.',
-    reset(ctx) { this.corner = null; ctx.select(null); },
+    help: 'Drag a corner over the surface to its new place (or click it, then click where it goes); the green region is where it may go, and it snaps to it; its curves are re-routed.',
+    reset(ctx) { this.corner = null; ctx.select(null); ctx.showRegion(null); },
     onPick(hit, ctx) {
       if (hit.kind === 'corner') {
         this.corner = hit.id;
         ctx.select({ points: [hit.position] });
-        ctx.note(`move: corner ${hit.id} selected; click where it goes`);
+        ctx.showRegion(hit.id);
+        ctx.note(`move: corner ${hit.id} selected; click where it goes (in the green region)`);
         return null;
       }
       if (hit.kind !== 'surface' || this.corner == null) return null;
-      const op = { op: 'move_corner', corner: this.corner, to: hit.point };
+      const op = { op: 'move_corner', corner: this.corner, to: ctx.snap(hit.point) };
       this.reset(ctx);
       return op;
     },
     onDrag(from, hit, ctx) {
+      const op = from.kind === 'corner' && hit?.kind === 'surface' ? { op: 'move_corner', corner: from.id, to: ctx.snap(hit.point) } : null;
       this.reset(ctx);
-      return from.kind === 'corner' && hit?.kind === 'surface' ? { op: 'move_corner', corner: from.id, to: hit.point } : null;
+      return op;
     },
   },
   {
