@@ -305,8 +305,13 @@ TEST(WebAssets, the_page_loads_from_the_web_folder_and_missing_files_say_how_to_
   EXPECT_GT(assets.find("/vendor/three.module.js")->body.size(), 100000u);
   EXPECT_EQ(assets.find("/index.html"), nullptr);
   // Every module the page imports is served.
-  for (const char* route : {"/main.js", "/api.js", "/scene.js", "/tools.js", "/panel.js", "/style.css", "/vendor/OrbitControls.js"})
+  for (const char* route : {"/main.js", "/api.js", "/scene.js", "/tools.js", "/panel.js", "/style.css", "/vendor/OrbitControls.js",
+                            "/vendor/lines/LineSegments2.js", "/vendor/lines/LineSegmentsGeometry.js", "/vendor/lines/LineMaterial.js"})
     EXPECT_NE(assets.find(route), nullptr) << route;
+  // The wide lines import each other by relative paths, which resolve to routes served.
+  for (const char* route : {"/vendor/lines/LineSegments2.js"})
+    for (const char* imported : {"'../lines/LineSegmentsGeometry.js'", "'../lines/LineMaterial.js'"})
+      EXPECT_NE(assets.find(route)->body.find(imported), std::string::npos) << route << " imports " << imported;
 
   test::TempDir dir;
   try {

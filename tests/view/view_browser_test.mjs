@@ -96,6 +96,15 @@ try {
   await page.waitForSelector('body[data-state="ready"]', { timeout: 60000 });
   check(pageErrors.length === 0, `the page loads without errors ${pageErrors.join('; ')}`);
 
+  // Curves are drawn 2.5 px wide on the screen (wide lines whose width is in the canvas's pixels).
+  const curveLines = await page.evaluate(() => {
+    const v = window.meshfit.view, m = v.objects.curves.material, r = v.canvas.getBoundingClientRect();
+    return { wide: m.isLineMaterial === true, width: m.linewidth, resolution: [m.resolution.x, m.resolution.y], canvas: [r.width, r.height],
+             segments: v.objects.curves.geometry.attributes.instanceStart.count, points: v.layout.curves.reduce((n, c) => n + c.positions.length - 1, 0) };
+  });
+  check(curveLines.wide && curveLines.width === 2.5 && curveLines.resolution.every((x, i) => x === curveLines.canvas[i]) && curveLines.segments === curveLines.points,
+    `the layout's ${curveLines.segments} curve segments are drawn 2.5 px wide: ${JSON.stringify(curveLines)}`);
+
   const layout0 = (await api('/api/layout.json')).text;
   const s0 = await session();
   const box = await page.locator('#canvas').boundingBox();
@@ -721,6 +730,33 @@ try {
     `the panel's walk option reaches the fit and its summary: ${JSON.stringify(fit.quadrangulation)}`);
   check(fit.control_points === 6 && fit.per_patch.length === fit.patches && fit.c0_gap === 0,
     `the fit has statistics for each of its ${fit.patches} patches, max deviation ${fit.deviation.max.toPrecision(3)}`);
+  // After the fit the view shows the fitted surfaces with their quads' boundaries (the edges of
+  // the fitted surfaces' mesh between two fitted patches, or of one triangle), wide lines in place
+  // of the layout's curves and corners; the legend lists every fitted patch, the worst first.
+  const shownFit = await page.evaluate(() => {
+    const o = window.meshfit.view.objects;
+    return { checked: document.getElementById('show-fit').checked, fit: o.fit?.visible, curves: o.curves?.visible, corners: o.corners?.visible,
+             boundaries: o.fitBoundaries?.visible, wide: o.fitBoundaries?.material.isLineMaterial === true && o.fitBoundaries.material.linewidth,
+             segments: o.fitBoundaries?.geometry.attributes.instanceStart.count };
+  });
+  const fitSurface = JSON.parse((await api('/api/fit/surface')).text);
+  const surfaceTri = decode(fitSurface.triangles, Uint32Array), surfacePatch = decode(fitSurface.face_patch, Int32Array);
+  const edgePatches = new Map();
+  for (let f = 0; 3 * f < surfaceTri.length; ++f)
+    for (let k = 0; k < 3; ++k) {
+      const a = surfaceTri[3 * f + k], b = surfaceTri[3 * f + ((k + 1) % 3)];
+      const e = a < b ? `${a},${b}` : `${b},${a}`;
+      edgePatches.set(e, [...(edgePatches.get(e) ?? []), surfacePatch[f]]);
+    }
+  const boundaryEdges = [...edgePatches.values()].filter((p) => p.length === 1 || p[0] !== p[1]).length;
+  check(shownFit.checked && shownFit.fit && shownFit.boundaries && !shownFit.curves && !shownFit.corners && shownFit.wide === 2.5 &&
+    shownFit.segments === boundaryEdges && boundaryEdges > 0,
+    `after the fit the view shows the fitted surfaces and their quads' ${shownFit.segments} boundary edges (${boundaryEdges} between two fitted patches), 2.5 px wide, not the layout's curves: ${JSON.stringify(shownFit)}`);
+  const rows = await page.$$eval('#fit-patches tbody tr', (trs) => trs.map((tr) => [...tr.cells].slice(1).map((td) => td.textContent)));
+  const worst = [...fit.per_patch].sort((a, b) => b.max - a.max || a.id - b.id);
+  check(await page.isVisible('#fit-patches') && rows.length === fit.patches &&
+    rows.every((r, i) => r[0] === String(worst[i].id) && r[1] === worst[i].max.toPrecision(3) && r[2] === worst[i].rms.toPrecision(3) && r[3] === String(worst[i].points)),
+    `beside the legend, the ${rows.length} fitted patches' statistics, the worst first (${JSON.stringify(rows.slice(0, 2))})`);
   check(await page.isEnabled('#show-fit'), 'the fitted surfaces can be shown');
   await page.check('#show-fit');
   check(await page.isVisible('#fit-legend'), 'with the deviation legend');

@@ -3,8 +3,12 @@
 // the STEP and IGES downloads read back by OpenCASCADE, bad requests, and the partial refit after
 // an edit (only the changed patches fitted, the others kept bitwise).
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <optional>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -121,6 +125,49 @@ TEST_F(ViewFitTest, a_fit_reports_every_patch_and_its_deviation) {
   for (const float d : deviation) largest = std::max(largest, static_cast<double>(d));
   EXPECT_NEAR(largest_of_mesh, max, 1e-6);
   EXPECT_NEAR(s["scale"].get<double>(), largest, 1e-6);  // the colour scale: the largest deviation shown
+}
+
+TEST_F(ViewFitTest, the_edges_between_fitted_patches_outline_each_of_them) {
+  // The page draws the fitted quads' boundaries as the edges of the fitted surfaces' mesh between
+  // triangles of two fitted patches: around every fitted patch they close up (each vertex on them
+  // has an even number of them), and a patch's triangles are one piece inside them.
+  ASSERT_EQ(fit({{"control_points", 5}}).status, 200);
+  const nlohmann::json s = get("/api/fit/surface").json();
+  const std::vector<std::uint32_t> tri = test::decode<std::uint32_t>(s["triangles"]);
+  const std::vector<std::int32_t> face_patch = test::decode<std::int32_t>(s["face_patch"]);
+  const std::size_t n_faces = tri.size() / 3;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::size_t>> faces_of_edge;
+  for (std::size_t f = 0; f < n_faces; ++f)
+    for (std::size_t k = 0; k < 3; ++k) faces_of_edge[std::minmax(tri[3 * f + k], tri[3 * f + (k + 1) % 3])].push_back(f);
+  const std::int32_t n_patches = get("/api/fit").json()["patches"].get<std::int32_t>();
+  // Per patch, the number of its boundary edges at each vertex; and its faces joined across inner edges.
+  std::vector<std::map<std::uint32_t, int>> degree(static_cast<std::size_t>(n_patches));
+  std::vector<std::size_t> piece(n_faces);
+  for (std::size_t f = 0; f < n_faces; ++f) piece[f] = f;
+  const auto root = [&](std::size_t f) {
+    while (piece[f] != f) f = piece[f] = piece[piece[f]];
+    return f;
+  };
+  for (const auto& [e, faces] : faces_of_edge) {
+    ASSERT_EQ(faces.size(), 2u) << "the sphere's mesh is closed";
+    const std::int32_t p = face_patch[faces[0]], q = face_patch[faces[1]];
+    ASSERT_TRUE(p >= 0 && p < n_patches && q >= 0 && q < n_patches);
+    if (p == q) {
+      piece[root(faces[0])] = root(faces[1]);
+      continue;
+    }
+    for (const std::int32_t side : {p, q}) {
+      ++degree[static_cast<std::size_t>(side)][e.first];
+      ++degree[static_cast<std::size_t>(side)][e.second];
+    }
+  }
+  std::vector<std::set<std::size_t>> pieces(static_cast<std::size_t>(n_patches));
+  for (std::size_t f = 0; f < n_faces; ++f) pieces[static_cast<std::size_t>(face_patch[f])].insert(root(f));
+  for (std::size_t p = 0; p < degree.size(); ++p) {
+    EXPECT_GE(degree[p].size(), 4u) << "patch " << p << " has an outline";
+    for (const auto& [v, n] : degree[p]) EXPECT_EQ(n % 2, 0) << "patch " << p << ", vertex " << v;
+    EXPECT_EQ(pieces[p].size(), 1u) << "patch " << p;
+  }
 }
 
 TEST_F(ViewFitTest, an_unchanged_layout_reuses_the_fit_and_an_edit_makes_it_stale) {

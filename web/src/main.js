@@ -79,6 +79,9 @@ async function change(path, body, done) {
       }
     }
     await refresh(path === '/api/fit');
+    // After a fit the view shows the fitted surfaces and their quads' boundaries.
+    const showFit = document.getElementById('show-fit');
+    if (path === '/api/fit' && !showFit.checked) showFit.click();
     panel.message(done ? done(answer) : landing(body?.op, answer.applied) ?? (body?.op ? `${body.op}: done` : `${path.split('/').pop()}: done`));
     document.body.dataset.status = '200';
   } catch (e) {

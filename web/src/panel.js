@@ -1,5 +1,6 @@
 // The side panel: tool and command buttons, counts, messages, per-patch information on hover.
 import { tools, commands } from './tools.js';
+import { deviationColor } from './scene.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -75,6 +76,26 @@ export class Panel {
       (f.tolerance !== null ? `tolerance ${f.tolerance.toPrecision(3)} ${f.tolerance_met ? 'met' : 'NOT met'}\n` : '') +
       (f.stale ? 'the layout changed since this fit: fit again' : `${f.refitted ? (f.refitted < f.patches ? `${f.refitted} of ${f.patches} patches refitted (the others kept)` : `${f.refitted} patches fitted`) : 'reused'} in ${f.seconds.toFixed(2)} s`);
     $('fit-legend-max').textContent = (f.tolerance ?? d.max).toPrecision(3);
+    this.showPatchStatistics(f, f.tolerance ?? d.max);
+  }
+
+  // Per fitted patch, its largest and rms deviation and its points, the worst first, each with
+  // its largest deviation's colour on the legend's scale.
+  showPatchStatistics(f, scale) {
+    const table = $('fit-patches');
+    table.querySelector('caption').textContent = `${f.per_patch.length} fitted patches, the worst first`;
+    const body = table.querySelector('tbody');
+    body.replaceChildren();
+    const rgb = (c) => `rgb(${c.map((x) => Math.round(255 * x)).join(', ')})`;
+    for (const p of [...f.per_patch].sort((a, b) => b.max - a.max || a.id - b.id)) {
+      const row = body.insertRow();
+      row.dataset.patch = String(p.id);
+      const swatch = document.createElement('span');
+      swatch.className = 'swatch';
+      swatch.style.background = rgb(deviationColor(p.max, scale > 0 ? scale : 1));
+      row.insertCell().appendChild(swatch);
+      for (const text of [String(p.id), p.max.toPrecision(3), p.rms.toPrecision(3), String(p.points)]) row.insertCell().textContent = text;
+    }
   }
 
   button(parent, label, id, onClick) {

@@ -1,6 +1,9 @@
 // The 3D view: the mesh (plain, by tile or by patch), curves, corners, picking.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { LineSegments2 } from 'three/addons/lines/LineSegments2.js';
+import { LineSegmentsGeometry } from 'three/addons/lines/LineSegmentsGeometry.js';
+import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
 import { float32, uint32, int32 } from './api.js';
 
 const plainColor = [0.72, 0.75, 0.8];
@@ -35,6 +38,38 @@ const regionColor = new THREE.Color(0x20b050);
 const markColors = { landed: new THREE.Color(0x1060ff), refused: new THREE.Color(0xff1010) };
 // Corner dots' diameter on the screen in CSS pixels (user corners 35 % larger).
 const cornerPixels = 10;
+// Curves' width on the screen in CSS pixels (selected ones wider).
+export const curvePixels = 2.5;
+
+// Line segments (x, y, z pairs, flat) drawn `pixels` wide on the screen whatever the zoom; View
+// keeps their materials' resolution at the canvas's size (sizeLines).
+function wideLines(segments, color, pixels, onTop = false) {
+  const g = new LineSegmentsGeometry();
+  g.setPositions(segments);
+  const line = new LineSegments2(g, new LineMaterial({ color, linewidth: pixels, depthTest: !onTop }));
+  line.userData.pixels = pixels;
+  return line;
+}
+
+// The patches' boundaries in a triangle mesh with a patch per face: the edges between faces of
+// two patches and the edges of one face, as segments of `positions`.
+function boundarySegments(positions, triangles, facePatch) {
+  const patches = new Map();  // per edge, the patches of its faces
+  for (let f = 0; 3 * f < triangles.length; ++f)
+    for (let k = 0; k < 3; ++k) {
+      const a = triangles[3 * f + k], b = triangles[3 * f + ((k + 1) % 3)];
+      const key = a < b ? `${a},${b}` : `${b},${a}`;
+      if (!patches.has(key)) patches.set(key, []);
+      patches.get(key).push(facePatch[f]);
+    }
+  const segments = [];
+  for (const [key, p] of patches) {
+    if (p.length === 2 && p[0] === p[1]) continue;
+    const [a, b] = key.split(',').map(Number);
+    segments.push(positions[3 * a], positions[3 * a + 1], positions[3 * a + 2], positions[3 * b], positions[3 * b + 1], positions[3 * b + 2]);
+  }
+  return segments;
+}
 
 // The deviation colour scale of `meshfit fit --deviation` (deviation_color in
 // src/meshfit/export/deviation.h): blue at 0, cyan, green, yellow, red at the scale; magenta above.
@@ -85,7 +120,14 @@ export class View {
     this.renderer.setSize(el.clientWidth, el.clientHeight, false);
     this.camera.aspect = el.clientWidth / Math.max(1, el.clientHeight);
     this.camera.updateProjectionMatrix();
+    this.sizeLines(Object.values(this.objects));
     this.render();
+  }
+
+  // Wide lines' widths are in pixels of their material's resolution: the canvas's CSS pixels.
+  sizeLines(objects) {
+    const r = this.canvas.getBoundingClientRect();
+    for (const o of objects) if (o?.material?.isLineMaterial) o.material.resolution.set(r.width, r.height);
   }
 
   render() {
@@ -106,6 +148,7 @@ export class View {
       old.material?.dispose();
     }
     this.objects[name] = object;
+    this.sizeLines([object]);
     if (object) this.scene.add(object);
     this.updateVisibility();
   }
@@ -161,9 +204,7 @@ export class View {
       for (let i = 0; i + 2 < p.length; i += 3) curve.positions.push([p[i], p[i + 1], p[i + 2]]);
       for (let i = 0; i + 5 < p.length; i += 3) segments.push(p[i], p[i + 1], p[i + 2], p[i + 3], p[i + 4], p[i + 5]);
     }
-    const lines = new THREE.BufferGeometry();
-    lines.setAttribute('position', new THREE.Float32BufferAttribute(segments, 3));
-    this.replace('curves', new THREE.LineSegments(lines, new THREE.LineBasicMaterial({ color: 0x111111 })));
+    this.replace('curves', wideLines(segments, 0x111111, curvePixels));
 
     this.replace('corners', this.dots(layout.corners.map((c) => c.position), cornerPixels, (i) => (layout.corners[i].user ? userCornerColor : autoCornerColor)));
     this.replace('userCorners', this.dots(layout.user_corners.map((c) => c.at), 1.35 * cornerPixels, () => userCornerColor));
@@ -177,6 +218,7 @@ export class View {
   setFit(surface, summary) {
     if (!surface) {
       this.fit = null;
+      this.replace('fitBoundaries', null);
       return this.replace('fit', null);
     }
     const positions = float32(surface.positions);
@@ -195,6 +237,7 @@ export class View {
     });
     this.fit = { facePatch: int32(surface.face_patch), deviation, scale, summary };
     this.replace('fit', new THREE.Mesh(g, material));
+    this.replace('fitBoundaries', wideLines(boundarySegments(positions, uint32(surface.triangles), this.fit.facePatch), 0x111111, curvePixels));
   }
 
   // What a tool has picked so far, drawn over the layout: { patches: [ids], points: [[x,y,z]], curves: [ids] } or null.
@@ -221,9 +264,7 @@ export class View {
         if (!sel.curves.includes(c.id)) continue;
         for (let i = 0; i + 1 < c.positions.length; ++i) segments.push(...c.positions[i], ...c.positions[i + 1]);
       }
-      const lines = new THREE.BufferGeometry();
-      lines.setAttribute('position', new THREE.Float32BufferAttribute(segments, 3));
-      curveLines = new THREE.LineSegments(lines, new THREE.LineBasicMaterial({ color: selectionColor, depthTest: false }));
+      curveLines = wideLines(segments, selectionColor, 1.6 * curvePixels, true);
     }
     this.replace('selectionCurves', curveLines);
     this.render();
@@ -340,8 +381,11 @@ export class View {
     const surface = this.show.fit && o.fit ? 'fit'
       : this.coloring === 'tiles' && o.tiles ? 'tiles' : this.coloring === 'patches' && o.patches ? 'patches' : 'base';
     for (const name of ['base', 'tiles', 'patches', 'fit']) if (o[name]) o[name].visible = name === surface;
-    if (o.curves) o.curves.visible = this.show.curves;
-    for (const name of ['corners', 'userCorners']) if (o[name]) o[name].visible = this.show.corners;
+    // Over the fitted surfaces, their quads' boundaries take the place of the layout's curves and corners.
+    const fitted = surface === 'fit';
+    if (o.curves) o.curves.visible = this.show.curves && !fitted;
+    if (o.fitBoundaries) o.fitBoundaries.visible = this.show.curves && fitted;
+    for (const name of ['corners', 'userCorners']) if (o[name]) o[name].visible = this.show.corners && !fitted;
     this.visibleSurface = o[surface];
     this.render();
   }
