@@ -5,8 +5,8 @@
 // server's reason), undoes, downloads the layout; merges two triangle patches by clicking them,
 // drags a corner (its move region shown, the preview and the move snapped to it), splits a patch
 // and re-routes a curve by clicking (each on a target the server is first seen to accept through
-// the API, and then required to apply), sees where a re-route lands other than asked and the place
-// a refusal names marked, fits, shows the fitted
+// the API, and then required to apply), sees where a move and a re-route land other than asked
+// and the place a refusal names marked, fits, shows the fitted
 // surfaces and their statistics on hover, downloads the STEP file and checks it with the export
 // tests' read-back (view_cad_check), takes a screenshot and checks it is not blank, and stops the
 // server with SIGTERM. Every wait polls a condition.
@@ -446,13 +446,64 @@ try {
   const ops = script.edits.map((e) => e.op);
   check(ops.includes('merge') && ops[ops.length - 1] === 'move_corner', `the edit script records the merge and the move (${ops.join(', ')})`);
 
-  // Split and re-route, each on a target the server accepts: the operation the two clicks will
-  // make is tried through the API first (and undone), then made by clicking, and must be applied
-  // with the same result.
+  // A drag to a far vertex of the region, where the corner's curves cannot be routed: the corner
+  // lands short of it, and the page marks where (blue) and says why. The target is found through
+  // the API first (and undone): a vertex on the screen that the snap picks at its own pixel.
   const post = async (path, body = {}) => {
     const r = await fetch(new URL(path, url), { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
     return { status: r.status, text: await r.text() };
   };
+  g = await geometry();
+  const beforeShort = (await api('/api/layout.json')).text;
+  let short = null, shortTries = 0;
+  for (const c of g.lay.corners) {
+    if (short || shortTries >= 40) break;
+    const from = g.cornerTarget(c);
+    if (!from) continue;
+    const ids = Array.from(decode(JSON.parse((await api(`/api/corners/${c.id}/region`)).text).vertices, Uint32Array));
+    const far = [...ids].sort((a, b) => V.dist(meshVertex(b), c.position) - V.dist(meshVertex(a), c.position)).slice(0, 8);
+    for (const v of far) {
+      const [x, y] = g.project(meshVertex(v));
+      if (x < 5 || y < 5 || x > box.width - 5 || y > box.height - 5) continue;
+      const hit = g.hitAt(x, y, true);
+      if (hit?.kind !== 'surface' || V.dist(hit.point, meshVertex(v)) > 0.5 * g.pixel(hit.point)) continue;
+      const nearest = ids.reduce((a, b) => (V.dist(meshVertex(b), hit.point) < V.dist(meshVertex(a), hit.point) ? b : a));
+      if (nearest !== v) continue;
+      if (++shortTries > 40) break;
+      const r = await post('/api/edit', { op: 'move_corner', corner: c.id, to: meshVertex(v) });
+      if (r.status !== 200) continue;
+      check((await post('/api/undo')).status === 200 && (await api('/api/layout.json')).text === beforeShort, 'the move tried through the API is undone');
+      const applied = JSON.parse(r.text).applied;
+      if (!applied.exact) {
+        short = { c, from, to: [x, y], v, applied };
+        break;
+      }
+    }
+  }
+  check(short !== null, `a drag to a far vertex of a corner's region lands short of it (tried ${shortTries} through the API)`);
+  n = await changes();
+  await page.mouse.move(box.x + short.from[0], box.y + short.from[1]);
+  await page.mouse.down();
+  await page.waitForFunction((id) => window.meshfit.view.objects.region?.userData.corner === id, short.c.id, { timeout: 10000 });
+  await page.mouse.move(box.x + short.to[0], box.y + short.to[1], { steps: 6 });
+  await page.mouse.up();
+  await waitChanges(n + 1);
+  const shortMark = await page.evaluate(() => {
+    const m = window.meshfit.view.objects.mark;
+    return m ? { kind: m.userData.kind, point: m.userData.dots.points[0] } : null;
+  });
+  const shortEdit = JSON.parse((await api('/api/edits.json')).text).edits.at(-1);
+  check((await status()) === '200' && V.dist(shortEdit.to, meshVertex(short.v)) === 0 && shortMark?.kind === 'landed' &&
+    V.dist(shortMark.point, short.applied.position) === 0 && /landed at .* not where asked/.test(await lastMessage()),
+    `the page marks where corner ${short.c.id} landed short of vertex ${short.v} (${JSON.stringify(shortMark)}): "${await lastMessage()}"`);
+  n = await changes();
+  await page.click('#command-undo');
+  await waitChanges(n + 1);
+  check((await api('/api/layout.json')).text === beforeShort, 'undo takes the short move back');
+
+  // Split and re-route, each on a target the server accepts: the operation the two clicks will
+  // make is tried through the API first (and undone), then made by clicking, and must be applied
+  // with the same result.
   const layoutText = async () => (await api('/api/layout.json')).text;
   const errorOf = (r) => { try { return JSON.parse(r.text).error; } catch { return r.text; } };
   // Tries `op` through the API: null when refused (its reason in `refused`), else the layout it
