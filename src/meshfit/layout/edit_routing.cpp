@@ -147,9 +147,11 @@ std::vector<SurfacePoint> shortest_inside(const SurfaceMesh& mesh, const Surface
   Vertex reached;
   double best = std::numeric_limits<double>::infinity();
   while (!queue.empty()) {
-    const auto [d, vi] = queue.top();
+    // Plain copies, not a structured binding: the lambda below captures d (clang before 16 cannot
+    // capture a binding).
+    const double d = queue.top().first;
+    const Vertex v(queue.top().second);
     queue.pop();
-    const Vertex v(vi);
     if (d > dist[v.index()] || d >= best) continue;
     if (goal[v.index()]) {
       // An end inside an edge is one more step away.

@@ -463,13 +463,11 @@ class Checker {
     // 4. Every face in exactly one patch.
     std::vector<PatchId> label(n_faces);
     {
-      std::size_t unclaimed_faces = 0;
       std::vector<std::int32_t> region_size(region_first.size(), 0);
       for (std::size_t f = 0; f < n_faces; ++f) ++region_size[static_cast<std::size_t>(region[f])];
       for (std::size_t r = 0; r < claims.size(); ++r) {
         if (claims[r].size() == 1) continue;
         if (claims[r].empty()) {
-          unclaimed_faces += static_cast<std::size_t>(region_size[r]);
           add(str(region_size[r]) + " faces of the cut mesh, " + region_text(static_cast<std::int32_t>(r)) + " (base face " +
               str(given_cut_ ? given_cut_->face_origin.at(static_cast<std::size_t>(region_first[r])) : own.face_origin[static_cast<std::size_t>(region_first[r])]) +
               "), are in no patch");
