@@ -112,6 +112,7 @@ void survey(const std::string& file) {
     }
   };
   Tally along_t, toward_t;
+  const CutLayout cut = layout.cut();  // every move is tried on a copy: the layout stays as it is
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const CornerId c(corners[i]);
     std::vector<PatchId> patches;
@@ -129,17 +130,7 @@ void survey(const std::string& file) {
     if (patches.empty()) continue;
     // The centroid of the patch's base faces (area-weighted), put on the surface.
     const PatchId p = patches[i % patches.size()];
-    const CutLayout cut = layout.cut();
-    Vec3 sum = Vec3::Zero();
-    double area = 0;
-    for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f) {
-      if (cut.face_patch[f] != p) continue;
-      const double a = cut.mesh.face_area(Face(f));
-      const auto v = cut.mesh.vertices(Face(f));
-      sum += a * (cut.mesh.position(v[0]) + cut.mesh.position(v[1]) + cut.mesh.position(v[2])) / 3;
-      area += a;
-    }
-    const Vec3 from = layout.corner(c).point.position(m), centre = on_surface(sum / area);
+    const Vec3 from = layout.corner(c).point.position(m), centre = on_surface(cut.patch_centroid(p));
     for (const double t : {0.15, 0.3, 0.5}) move(toward_t, c, on_surface(from + t * (centre - from)));
   }
   along_t.print(name, "along 25%", true);

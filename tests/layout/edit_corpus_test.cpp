@@ -180,17 +180,9 @@ TEST_P(EditCorpus, drags_towards_a_patch_centre_mostly_land) {
       for (const PatchSide& s : layout.patches()[p].sides)
         if (layout.patches()[p].alive && layout.side_start(s) == CornerId(c)) patch = PatchId(p);
     ASSERT_TRUE(patch.valid());
-    Vec3 sum = Vec3::Zero();
-    double area = 0;
-    for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f) {
-      if (cut.face_patch[f] != patch) continue;
-      const auto v = cut.mesh.vertices(Face(f));
-      const double a = cut.mesh.face_area(Face(f));
-      sum += a * (cut.mesh.position(v[0]) + cut.mesh.position(v[1]) + cut.mesh.position(v[2])) / 3;
-      area += a;
-    }
+    const Vec3 centroid = cut.patch_centroid(patch);
     const Vec3 from = here.position(m);
-    const Vec3 to = *detail::closest_on_faces(m, all, from + 0.3 * (*detail::closest_on_faces(m, all, sum / area) - from));
+    const Vec3 to = *detail::closest_on_faces(m, all, from + 0.3 * (*detail::closest_on_faces(m, all, centroid) - from));
     if (detail::snap_to_mesh(m, to, "target").vertex == here.vertex) continue;  // not a move
     ++tried;
     PatchLayout l = layout;

@@ -260,6 +260,18 @@ std::size_t PatchLayout::n_alive_corners() const {
   return static_cast<std::size_t>(std::count_if(corners().begin(), corners().end(), [](const LayoutCorner& c) { return c.alive; }));
 }
 
+Vec3 CutLayout::patch_centroid(PatchId p) const {
+  Vec3 sum = Vec3::Zero();
+  double area = 0;
+  for (std::size_t f = 0; f < mesh.n_faces(); ++f) {
+    if (face_patch[f] != p) continue;
+    const double a = mesh.face_area(Face(f));
+    sum += a * mesh.centroid(Face(f));
+    area += a;
+  }
+  return area > 0 ? Vec3(sum / area) : Vec3::Zero();
+}
+
 CutLayout PatchLayout::cut() const {
   CutResult r = detail::cut_along_curves(*this);
   CutLayout out;

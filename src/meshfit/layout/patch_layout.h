@@ -77,6 +77,9 @@ struct CutLayout {
   std::vector<Face> face_origin;               //!< per cut face, the base face it lies in
   std::vector<PatchId> face_patch;             //!< per cut face, its patch
   std::vector<std::vector<Vertex>> curve_vertices;  //!< per curve id, its chain of cut-mesh vertices (empty if dead)
+  //! The area-weighted centroid of patch p's faces (in space, not on the surface); the origin when
+  //! it has no area.
+  Vec3 patch_centroid(PatchId p) const;
 };
 
 //! The three tables of a layout, indexed by id. Stored as given by `PatchLayout::adopt`; otherwise
