@@ -222,7 +222,8 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
            {{"pairs_merged", fit.quadrangulation.pairs_merged},
             {"triangles_walked", fit.quadrangulation.triangles_walked},
             {"triangles_to_boundary", fit.quadrangulation.triangles_to_boundary},
-            {"triangles_split", fit.quadrangulation.triangles_split}}},
+            {"triangles_split", fit.quadrangulation.triangles_split},
+            {"doublet_corners", fit.quadrangulation.doublet_corners}}},
           {"options", fit_options_json(o)},
           {"per_patch", per_patch}};
 }

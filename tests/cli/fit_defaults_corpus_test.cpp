@@ -1,6 +1,10 @@
 // `meshfit fit` with default options on corpus meshes: the default segmentation (size and crease
 // corners, docs/defaults.md) and its fallbacks.
 
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -106,6 +110,54 @@ TEST(FitDefaults, crease_corners_that_crowd_a_coarse_mesh_get_a_working_mesh_not
     EXPECT_FALSE(j["working_mesh"]["because"].get<std::string>().empty());
     EXPECT_LT(j["deviation"]["max"].get<double>() / j["diagonal"].get<double>(), 0.01);
   }
+}
+
+// The report says where the largest normal jump across a smooth curve is, and how many corners
+// the quads leave inside only two patches (where such jumps come from). Both are checked against
+// the written network: the corner count from its patches' sides, the place against the curve list.
+TEST(FitDefaults, the_report_names_the_largest_smooth_jump_and_the_corners_inside_two_patches) {
+  test::TempDir dir;
+  const auto r = fit("sphere966.off", dir, {"-o", (dir / "net.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
+  const auto net = nlohmann::json::parse(test::read_file(dir / "net.json"));
+  // Patches around each corner, and whether a curve with one side (the mesh boundary) ends there.
+  std::map<int, std::pair<int, int>> curve_ends;
+  for (const auto& c : net["curves"]) curve_ends[c["id"].get<int>()] = {c["start"].get<int>(), c["end"].get<int>()};
+  std::map<int, std::set<std::size_t>> around;
+  std::map<int, int> sides_per_curve;
+  for (std::size_t p = 0; p < net["patches"].size(); ++p)
+    for (const auto& side : net["patches"][p]["sides"]) {
+      const int k = side[0].get<int>();
+      ++sides_per_curve[k];
+      around[curve_ends.at(k).first].insert(p);
+      around[curve_ends.at(k).second].insert(p);
+    }
+  std::set<int> on_boundary;
+  for (const auto& [k, n] : sides_per_curve)
+    if (n == 1) on_boundary.insert(curve_ends.at(k).first), on_boundary.insert(curve_ends.at(k).second);
+  std::size_t in_two = 0;
+  for (const auto& [c, patches] : around) in_two += patches.size() == 2 && !on_boundary.count(c);
+  EXPECT_EQ(j["quadrangulation"]["doublet_corners"].get<std::size_t>(), in_two);
+  const auto& c = j["continuity"];
+  ASSERT_TRUE(c["smooth_max_curve"].is_number());
+  bool found = false;
+  for (const auto& curve : c["curves"])
+    if (curve["curve"] == c["smooth_max_curve"]) {
+      found = true;
+      EXPECT_EQ(curve["kind"], "smooth");
+      EXPECT_DOUBLE_EQ(curve["max_jump"].get<double>(), c["smooth_max"].get<double>());
+    }
+  EXPECT_TRUE(found);
+  // The place is on the surface, near the mesh (a vertex within 5 % of the diagonal).
+  const test::CheckMesh mesh = test::check_mesh_from_file(test::corpus_mesh("sphere966.off"));
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& q : mesh.points) {
+    double d2 = 0;
+    for (int i = 0; i < 3; ++i) d2 += std::pow(q[static_cast<std::size_t>(i)] - c["smooth_max_point"][static_cast<std::size_t>(i)].get<double>(), 2);
+    nearest = std::min(nearest, std::sqrt(d2));
+  }
+  EXPECT_LT(nearest, 0.05 * j["diagonal"].get<double>());
 }
 
 }  // namespace

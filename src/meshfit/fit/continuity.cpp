@@ -236,6 +236,8 @@ ContinuityReport measure_continuity(const PatchNetwork& network, const FitInput&
     cc.crease = classes[c].crease;
     cc.dihedral = classes[c].dihedral;
     std::vector<double> jumps;
+    double largest = -1;
+    Vec3 largest_at = Vec3::Zero();
     for (int i = 0; i < continuity_samples_per_curve; ++i) {
       const double t = std::clamp(static_cast<double>(i) / (continuity_samples_per_curve - 1), continuity_corner_offset,
                                   1.0 - continuity_corner_offset);
@@ -246,6 +248,17 @@ ContinuityReport measure_continuity(const PatchNetwork& network, const FitInput&
         normal[s] = network.patches[side.patch].normal(uv.x(), uv.y());
       }
       jumps.push_back(angle_between(normal[0], normal[1]));
+      if (jumps.back() > largest) {
+        largest = jumps.back();
+        const CurveSideRef& side = sides[c][0];
+        const Vec2 uv = side_to_square(side.side, side.forward ? t : 1.0 - t);
+        largest_at = network.patches[side.patch].evaluate(uv.x(), uv.y());
+      }
+    }
+    if (!cc.crease && (r.smooth_max_curve == static_cast<std::size_t>(-1) || largest > r.smooth_max)) {
+      r.smooth_max = largest;
+      r.smooth_max_curve = c;
+      r.smooth_max_point = largest_at;
     }
     cc.max_jump = *std::max_element(jumps.begin(), jumps.end());
     if (!cc.crease) smooth.insert(smooth.end(), jumps.begin(), jumps.end());

@@ -114,6 +114,10 @@ struct ContinuityReport {
   //! Over every sample of every smooth curve (samples_per_curve each, ends included).
   std::size_t smooth_samples = 0;
   double smooth_median = 0, smooth_p95 = 0, smooth_max = 0;
+  //! Where smooth_max is: the curve id and the point of the first patch's surface there (the
+  //! curve is invalid when there is no smooth curve).
+  std::size_t smooth_max_curve = static_cast<std::size_t>(-1);
+  Vec3 smooth_max_point = Vec3::Zero();
   //! Over crease curves: the largest |median jump - the mesh's dihedral|.
   double crease_max_difference = 0;
 };

@@ -504,6 +504,20 @@ void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options,
 
 }  // namespace
 
+std::size_t doublet_corners(const PatchLayout& layout) {
+  std::vector<std::int32_t> patches(layout.corners().size(), 0);
+  std::vector<char> boundary(layout.corners().size(), 0);
+  for (const Patch& p : layout.patches())
+    if (p.alive)
+      for (const PatchSide& s : p.sides) ++patches[layout.side_start(s).index()];
+  for (const Curve& c : layout.curves())
+    if (c.alive && c.on_mesh_boundary()) boundary[c.start.index()] = boundary[c.end.index()] = 1;
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < patches.size(); ++c)
+    if (layout.corners()[c].alive && !boundary[c] && patches[c] == 2) ++n;
+  return n;
+}
+
 QuadQuality quad_quality(const PatchLayout& layout) {
   QuadQuality q;
   std::vector<double> angles, ratios;
@@ -551,6 +565,7 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
   }
   report.after = quad_quality(layout);
   report.quads_after = report.after.quads;
+  report.doublet_corners = doublet_corners(layout);
   return report;
 }
 

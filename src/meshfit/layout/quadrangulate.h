@@ -78,6 +78,8 @@ struct QuadrangulateReport {
   std::size_t quads_after = 0;
   std::size_t smoothed = 0;           //!< strip curves replaced by their plane curve
   std::size_t embedded_patches = 0;   //!< split patches routed in their Tutte embedding (the others by search)
+  //! Corners of the result off the mesh boundary inside exactly two patches (doublet_corners).
+  std::size_t doublet_corners = 0;
   QuadQuality before, after;          //!< of the input's quads, of the result's
 };
 
@@ -100,6 +102,12 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
 //! the old one's vertices first and the same point set.
 //! \throw EditRefused as quadrangulate (a patch too coarse for a centre corner); `layout` is unchanged.
 QuadrangulateReport subdivide_layout(PatchLayout& layout, QuadrangulateOptions options = {}, std::optional<CutLayout>* cut = nullptr);
+
+//! The corners off the mesh boundary inside exactly two patches (doublets). The two patches cover
+//! the whole turn around such a corner, so each is nearly flat there (a corner angle near 180
+//! degrees) and the fitted surfaces fold or lose their normal next to it; the pairing of triangles
+//! makes them where it merges across curves at a corner with three triangles.
+std::size_t doublet_corners(const PatchLayout& layout);
 
 //! The quad-shape statistics of a layout.
 QuadQuality quad_quality(const PatchLayout& layout);

@@ -60,7 +60,10 @@ nlohmann::json continuity_json(const ContinuityReport& c) {
   return {{"mode", continuity_name(c.continuity)}, {"crease_angle", c.crease_angle}, {"smooth_curves", c.smooth_curves},
           {"crease_curves", c.crease_curves}, {"g1_curves", c.g1_curves}, {"smooth_samples", c.smooth_samples},
           {"smooth_median", c.smooth_median}, {"smooth_p95", c.smooth_p95}, {"smooth_max", c.smooth_max},
-          {"crease_max_difference", c.crease_max_difference}, {"curves", curves}};
+          {"crease_max_difference", c.crease_max_difference},
+          {"smooth_max_curve", c.smooth_curves ? nlohmann::json(c.smooth_max_curve) : nlohmann::json()},
+          {"smooth_max_point", c.smooth_curves ? nlohmann::json{c.smooth_max_point.x(), c.smooth_max_point.y(), c.smooth_max_point.z()} : nlohmann::json()},
+          {"curves", curves}};
 }
 
 }  // namespace
@@ -320,7 +323,7 @@ FitJobResult run_fit_job(FitJob job, std::shared_ptr<const LoadedMesh> mesh, con
 
 nlohmann::json quadrangulate_json(const QuadrangulateReport& r) {
   return {{"triangles_before", r.triangles_before}, {"quads_before", r.quads_before}, {"pairs_merged", r.pairs_merged},
-          {"triangles_walked", r.triangles_walked}, {"triangles_to_boundary", r.triangles_to_boundary}, {"quads_walked", r.quads_walked}, {"triangles_split", r.triangles_split},
+          {"triangles_walked", r.triangles_walked}, {"triangles_to_boundary", r.triangles_to_boundary}, {"quads_walked", r.quads_walked}, {"triangles_split", r.triangles_split}, {"doublet_corners", r.doublet_corners},
           {"quads_split_two", r.quads_split_two}, {"quads_split_four", r.quads_split_four}, {"quads_after", r.quads_after},
           {"smoothed", r.smoothed}, {"embedded_patches", r.embedded_patches}, {"quality_before", quality_json(r.before)},
           {"quality_after", quality_json(r.after)}};
