@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -31,22 +32,28 @@ TEST(ViewApiConcurrency, edits_undos_and_fits_at_once_keep_the_revisions_consist
     return r;
   };
   //! A change request: its revision kept when it was applied.
+  // Edits wait while a fit runs (409), so the fits start once one change is in or the edits are
+  // over: otherwise, on a loaded machine, three fits can cover every edit and undo.
+  std::atomic<bool> changed{false}, edits_done{false};
   auto change = [&](const char* path, const std::string& body) {
     const view::ApiResponse r = post(path, body);
     if (r.status != 200) return;
     std::lock_guard lock(mutex);
     revisions.push_back(r.json()["revision"].get<long long>());
     ++changes;
+    changed = true;
   };
   // when one thread edits, one undoes and redoes, and one fits, all at once,
   std::vector<std::thread> threads;
   threads.emplace_back([&] {
     for (int i = 0; i < 12; ++i) change("/api/edit", move->dump());
+    edits_done = true;
   });
   threads.emplace_back([&] {
     for (int i = 0; i < 24; ++i) change(i % 2 ? "/api/redo" : "/api/undo", "{}");
   });
   threads.emplace_back([&] {
+    while (!changed && !edits_done) std::this_thread::yield();
     for (int i = 0; i < 3; ++i) {
       const view::ApiResponse r = test::fit_and_wait(api, R"({"control_points": 4, "corrections": 0})");
       ASSERT_EQ(r.status, 200) << r.body;
