@@ -316,7 +316,7 @@ int run_segment(const SegmentArgs& args) {
     if (quadrangulation) {
       const QuadrangulateReport& q = *quadrangulation;
       std::cout << "quads: " << q.quads_after << " (" << q.pairs_merged << " triangle pairs merged, " << q.triangles_walked
-                << " triangles joined and " << q.triangles_to_boundary << " walked to the boundary through " << q.quads_walked << " quads, " << q.triangles_split << " triangles split into three, " << q.doublet_corners << " corners inside two patches only; corner angles " << std::lround(q.after.angle_min) << ".." << std::lround(q.after.angle_max)
+                << " triangles joined and " << q.triangles_to_boundary << " walked to the boundary through " << q.quads_walked << " quads, " << q.triangles_split << " triangles split into three, " << q.doublet_corners << " corners inside two patches only" << (q.corners_kept_in_three ? "" : " (pairing as many triangles as possible: keeping corners in three patches split more)") << "; corner angles " << std::lround(q.after.angle_min) << ".." << std::lround(q.after.angle_max)
                 << " degrees, median " << std::lround(q.after.angle_median) << "; side ratio median " << q.after.ratio_median << ", max "
                 << q.after.ratio_max << "), curves: " << layout->rough.layout.n_alive_curves() << "\n";
     }

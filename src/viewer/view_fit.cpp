@@ -223,7 +223,8 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
             {"triangles_walked", fit.quadrangulation.triangles_walked},
             {"triangles_to_boundary", fit.quadrangulation.triangles_to_boundary},
             {"triangles_split", fit.quadrangulation.triangles_split},
-            {"doublet_corners", fit.quadrangulation.doublet_corners}}},
+            {"doublet_corners", fit.quadrangulation.doublet_corners},
+            {"corners_kept_in_three", fit.quadrangulation.corners_kept_in_three}}},
           {"options", fit_options_json(o)},
           {"per_patch", per_patch}};
 }

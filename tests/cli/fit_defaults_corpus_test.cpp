@@ -40,18 +40,23 @@ TEST(FitDefaults, fandisk_is_fitted_within_half_a_percent_with_no_options) {
   EXPECT_TRUE(j["segmentation_fallbacks"].empty());
 }
 
-TEST(FitDefaults, bunny00s_triangles_are_all_paired_and_its_quads_left_whole) {
+TEST(FitDefaults, bunny00s_triangles_are_all_paired_or_walked_and_its_quads_left_whole) {
   // The default segmentation gives 164 triangles and 3 quads. A matching that stopped short of the
   // maximum once left two triangles over, whose three-quad splits ran on through every quad (342
-  // patches, angles down to 9 degrees); the triangle graph has a perfect matching.
+  // patches, angles down to 9 degrees). Pairing all of them leaves two corners inside two patches
+  // (doublets, where the fit folds); the pairing that keeps every corner in three patches leaves
+  // four triangles, walked together through the quads between them, and no more doublets.
   test::TempDir dir;
   const auto r = fit("bunny00.off", dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
   const auto& q = j["quadrangulation"];
+  EXPECT_TRUE(q["corners_kept_in_three"].get<bool>());
   EXPECT_EQ(q["triangles_split"].get<int>(), 0);
-  EXPECT_EQ(2 * q["pairs_merged"].get<int>(), q["triangles_before"].get<int>());
-  EXPECT_EQ(j["patches"].get<int>(), q["pairs_merged"].get<int>() + q["quads_before"].get<int>());
+  EXPECT_EQ(2 * q["pairs_merged"].get<int>() + q["triangles_walked"].get<int>(), q["triangles_before"].get<int>());
+  EXPECT_EQ(j["patches"].get<int>(), q["pairs_merged"].get<int>() + q["triangles_walked"].get<int>() / 2 + q["quads_before"].get<int>() -
+                                          q["doublets_merged"].get<int>());
+  EXPECT_LT(q["doublet_corners"].get<int>(), 2);
   EXPECT_LT(j["deviation"]["max"].get<double>() / j["diagonal"].get<double>(), 5e-3);
   EXPECT_EQ(j["flipped_faces"].get<int>(), 0);
 }

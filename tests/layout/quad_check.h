@@ -23,11 +23,12 @@ inline QuadrangulateReport expect_quadrangulated(PatchLayout& layout, const Quad
   EXPECT_EQ(r.quads_after, layout.n_alive_patches());
   EXPECT_EQ(r.triangles_before + r.quads_before, patches_before);
   // Each step's patch count: a merge -1, a walk (two triangles and the quads between) -1, a split
-  // triangle +2, a crossed quad +1, a doubly crossed one +3.
+  // triangle +2, a crossed quad +1, a doubly crossed one +3, two quads merged at a doublet -1.
   EXPECT_EQ(r.triangles_walked % 2, 0u);
   EXPECT_LE(r.triangles_walked / 2, r.quads_walked);
   // (A walk to the boundary keeps the count: the triangle becomes a quad.)
-  EXPECT_EQ(patches_before - r.pairs_merged - r.triangles_walked / 2 + 2 * r.triangles_split + r.quads_split_two + 3 * r.quads_split_four,
+  EXPECT_EQ(patches_before - r.pairs_merged - r.triangles_walked / 2 + 2 * r.triangles_split + r.quads_split_two + 3 * r.quads_split_four -
+                r.doublets_merged,
             r.quads_after);
   EXPECT_EQ(r.triangles_before, 2 * r.pairs_merged + r.triangles_walked + r.triangles_to_boundary + r.triangles_split);
   // The Euler characteristic is kept.

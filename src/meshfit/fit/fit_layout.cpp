@@ -19,7 +19,7 @@ auto fit_key(const FitOptions& o) {
 }
 
 auto quadrangulate_key(const QuadrangulateOptions& o) {
-  return std::tie(o.merge, o.walk_triangles, o.split_all, o.smooth, o.max_length_ratio, o.max_embedded_faces);
+  return std::tie(o.merge, o.walk_triangles, o.split_all, o.keep_corners_in_three, o.crease_angle, o.smooth, o.max_length_ratio, o.max_embedded_faces);
 }
 
 //! Adds the time since `since` to a stage of both clocks.

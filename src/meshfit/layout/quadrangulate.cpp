@@ -1,8 +1,10 @@
 #include "meshfit/layout/quadrangulate.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -13,6 +15,7 @@
 #include "meshfit/layout/merge_patches.h"
 #include "meshfit/layout/refine_layout.h"
 #include "meshfit/layout/cut_mesh.h"
+#include "meshfit/segmentation/creases.h"
 
 namespace meshfit {
 namespace {
@@ -80,6 +83,7 @@ struct Candidate {
   bool preferred;  // across a curve QuadrangulateOptions::prefer_merge_across accepts: matched first
   double score;
   PatchId a, b;
+  CurveId across;  // the curve between them
 };
 
 // How far from a good quad the merge of triangles a and b (sharing curve k) would be: the corner
@@ -105,9 +109,43 @@ double merge_score(const PatchLayout& l, PatchId a, PatchId b, CurveId k) {
   return score + (lo > 0 ? std::log(hi / lo) : 10.0);
 }
 
+// Per corner, the live patches around it (a patch counted once per time it passes the corner),
+// and whether a curve on the mesh boundary ends there.
+struct CornerPatches {
+  std::vector<std::int32_t> patches;
+  std::vector<char> on_boundary;
+};
+
+CornerPatches corner_patches(const PatchLayout& l) {
+  CornerPatches r{std::vector<std::int32_t>(l.corners().size(), 0), std::vector<char>(l.corners().size(), 0)};
+  for (const Patch& p : l.patches())
+    if (p.alive)
+      for (const PatchSide& s : p.sides) ++r.patches[l.side_start(s).index()];
+  for (const Curve& c : l.curves())
+    if (c.alive && c.on_mesh_boundary()) r.on_boundary[c.start.index()] = r.on_boundary[c.end.index()] = 1;
+  return r;
+}
+
+// How many merges each corner can take: a merge across a curve takes one patch from each of its
+// ends, and a corner off the mesh boundary left in two patches is a doublet (see doublet_corners),
+// so with `options.keep_corners_in_three` such a corner takes at most its patch count minus three.
+// Corners on the mesh boundary, and every corner without that option, take any number.
+std::vector<std::int32_t> merge_capacity(const PatchLayout& l, const QuadrangulateOptions& options) {
+  constexpr std::int32_t unlimited = std::numeric_limits<std::int32_t>::max();
+  const CornerPatches around = corner_patches(l);
+  std::vector<std::int32_t> capacity(l.corners().size(), unlimited);
+  if (options.keep_corners_in_three)
+    for (std::size_t c = 0; c < capacity.size(); ++c)
+      if (!around.on_boundary[c]) capacity[c] = std::max(0, around.patches[c] - 3);
+  return capacity;
+}
+
 // A maximum matching of adjacent triangles: preferred then best-shaped pairs first, enlarged by
-// augmenting paths that leave the preferred pairs as they are.
+// augmenting paths that leave the preferred pairs as they are; then, worst-shaped first, the pairs
+// that would leave a corner in two patches are given up (their triangles are walked or split).
 std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l, const QuadrangulateOptions& options) {
+  const std::vector<std::int32_t> capacity = merge_capacity(l, options);
+  auto ends = [&](CurveId k) { return std::array<std::size_t, 2>{l.curve(k).start.index(), l.curve(k).end.index()}; };
   std::vector<Candidate> candidates;
   std::vector<std::vector<std::int32_t>> adjacent(l.patches().size());
   for (std::size_t ps = 0; ps < l.patches().size(); ++ps) {
@@ -118,8 +156,9 @@ std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l, c
       const PatchId other = s.forward ? c.right : c.left;
       if (!other.valid() || other.index() <= ps || !l.patch(other).alive || !l.patch(other).is_triangle()) continue;
       if (detail::shared_curves(l, PatchId(ps), other).size() != 1) continue;
+      if (capacity[c.start.index()] == 0 || capacity[c.end.index()] == 0) continue;
       const bool preferred = options.prefer_merge_across && options.prefer_merge_across(l, s.curve);
-      candidates.push_back({preferred, merge_score(l, PatchId(ps), other, s.curve), PatchId(ps), other});
+      candidates.push_back({preferred, merge_score(l, PatchId(ps), other, s.curve), PatchId(ps), other, s.curve});
       adjacent[ps].push_back(other.value());
       adjacent[other.index()].push_back(static_cast<std::int32_t>(ps));
     }
@@ -129,15 +168,32 @@ std::vector<std::pair<PatchId, PatchId>> match_triangles(const PatchLayout& l, c
   });
   std::vector<std::int32_t> mate(l.patches().size(), -1);
   std::vector<char> locked(l.patches().size(), 0);  // matched as preferred: augmenting paths leave them
-  for (const Candidate& c : candidates)
-    if (mate[c.a.index()] < 0 && mate[c.b.index()] < 0) {
+  std::vector<std::int32_t> used(l.corners().size(), 0);
+  for (const Candidate& c : candidates) {
+    const auto e = ends(c.across);
+    if (mate[c.a.index()] < 0 && mate[c.b.index()] < 0 && used[e[0]] < capacity[e[0]] && used[e[1]] < capacity[e[1]]) {
       mate[c.a.index()] = c.b.value();
       mate[c.b.index()] = c.a.value();
       locked[c.a.index()] = locked[c.b.index()] = c.preferred;
+      ++used[e[0]], ++used[e[1]];
     }
+  }
   // Then to a maximum matching by augmenting paths, through odd cycles of triangles too (a
   // triangle left over costs a strip of splits through the quads beyond it).
   detail::maximum_matching(adjacent, mate, locked);
+  std::fill(used.begin(), used.end(), 0);
+  std::vector<const Candidate*> matched;
+  for (const Candidate& c : candidates)
+    if (mate[c.a.index()] == c.b.value()) {
+      matched.push_back(&c);
+      for (std::size_t e : ends(c.across)) ++used[e];
+    }
+  for (auto it = matched.rbegin(); it != matched.rend(); ++it) {
+    const auto e = ends((*it)->across);
+    if (used[e[0]] <= capacity[e[0]] && used[e[1]] <= capacity[e[1]]) continue;
+    mate[(*it)->a.index()] = mate[(*it)->b.index()] = -1;
+    --used[e[0]], --used[e[1]];
+  }
   std::vector<std::pair<PatchId, PatchId>> pairs;
   for (std::size_t p = 0; p < mate.size(); ++p)
     if (mate[p] > static_cast<std::int32_t>(p)) pairs.emplace_back(PatchId(p), PatchId(mate[p]));
@@ -285,11 +341,24 @@ void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& option
     std::vector<PatchId> patches;  //!< the walking triangle, then the quads on the way
     PatchId partner;               //!< the triangle it merges with at the end; or
     CurveId boundary;              //!< the last patch's side on the mesh boundary, split at its middle
+    bool strict = true;            //!< keeps every corner in three patches or more
   };
   std::vector<Walk> walks;
   std::vector<std::int32_t> from(np, -1), seen(np, -1);
-  auto search = [&](std::size_t t, bool to_boundary) -> std::optional<Walk> {
-    const auto stamp = static_cast<std::int32_t>(to_boundary ? np + t : t);
+  // Whether a walk may pass quad x from its side towards `from[x]` out through side `exit` (and,
+  // with `merge`, merge there): the corners that lose a patch on the way have one to spare (see
+  // step 2; the walk as a whole is checked there).
+  const std::vector<std::int32_t> capacity = merge_capacity(l, options);
+  auto can_pass = [&](PatchId x, std::size_t exit, bool merge) {
+    const auto& sides = l.patch(x).sides;
+    const std::size_t entry = side_towards(l, x, PatchId(from[x.index()]));
+    const std::size_t turn = (exit + 4 - entry) % 4;
+    auto spare = [&](std::size_t j) { return capacity[l.side_start(sides[(entry + j) % 4]).index()] >= 1; };
+    const bool step = turn == 1 ? spare(0) : turn == 3 ? spare(1) : spare(0) || spare(1);
+    return step && (!merge || (spare(turn) && spare((turn + 1) % 4)));
+  };
+  auto search = [&](std::size_t t, bool to_boundary, bool strict) -> std::optional<Walk> {
+    const auto stamp = static_cast<std::int32_t>((strict ? 0 : 2 * np) + (to_boundary ? np + t : t));
     auto path_to = [&](PatchId last) {
       std::vector<PatchId> path;
       for (PatchId q = last; q.index() != t; q = PatchId(from[q.index()])) path.push_back(q);
@@ -310,19 +379,21 @@ void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& option
           if ((s.forward ? c.right : c.left).valid()) continue;
           if (const double d = path_length(m, c.path); d > length) longest = s.curve, length = d;
         }
-        if (longest.valid()) return Walk{path_to(x), PatchId(), longest};
+        if (longest.valid() && (!strict || x.index() == t || can_pass(x, l.patch(x).side_along(longest), false)))
+          return Walk{path_to(x), PatchId(), longest, strict};
       }
       for (const PatchSide& s : l.patch(x).sides) {
         const Curve& c = l.curve(s.curve);
         const PatchId y = s.forward ? c.right : c.left;
         if (!y.valid() || !l.patch(y).alive || seen[y.index()] == stamp || used[y.index()]) continue;
         if (detail::shared_curves(l, x, y).size() != 1) continue;
+        const bool passes = !strict || x.index() == t || can_pass(x, l.patch(x).side_along(s.curve), left_over[y.index()] != 0);
         if (left_over[y.index()]) {
-          // Adjacent to t: the matching would have paired them.
-          if (to_boundary || x.index() == t) continue;
-          return Walk{path_to(x), y, CurveId()};
+          // Adjacent to t: the matching would have paired them (or not, to keep a corner from two patches).
+          if (to_boundary || x.index() == t || !passes) continue;
+          return Walk{path_to(x), y, CurveId(), strict};
         }
-        if (!l.patch(y).is_quad()) continue;
+        if (!l.patch(y).is_quad() || !passes) continue;
         seen[y.index()] = stamp;
         from[y.index()] = x.value();
         queue.push_back(y);
@@ -330,10 +401,13 @@ void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& option
     }
     return std::nullopt;
   };
+  // Walks that keep every corner in three patches first; where there is none, the nearest walk
+  // (a corner left in two patches costs less than the strips of splits of a triangle left over).
+  for (const bool strict : {true, false})
   for (const bool to_boundary : {false, true})
     for (std::size_t t = 0; t < np; ++t) {
       if (!left_over[t] || used[t]) continue;
-      std::optional<Walk> walk = search(t, to_boundary);
+      std::optional<Walk> walk = search(t, to_boundary, strict);
       if (!walk) continue;
       for (PatchId q : walk->patches) used[q.index()] = 1;
       if (walk->partner.valid()) used[walk->partner.index()] = 1;
@@ -341,7 +415,12 @@ void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& option
     }
   if (walks.empty()) return;
   // 2. Each quad's diagonal: the triangle split off beside the walking one holds the entry side,
-  // the other the exit side (and one more); across the quad, the shorter diagonal.
+  // the other the exit side (and one more); across the quad, the shorter diagonal unless the other
+  // one keeps a corner from two patches. A step takes a patch from the entry side's end off the
+  // diagonal and gives one to the far end of the diagonal; the last merge takes one from both ends
+  // of the exit side. A walk found as keeping every corner in three patches (see merge_capacity)
+  // that would not as a whole is not taken; its triangles are split.
+  std::vector<std::int32_t> spare = merge_capacity(l, options);
   struct Step {
     PatchId quad;
     CornerId a, b;  //!< split_patch_along(quad, a, b): the quad keeps the exit's piece
@@ -353,7 +432,10 @@ void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& option
   for (Walk& walk : walks) {
     const std::vector<PatchId>& path = walk.patches;
     std::vector<Step> steps;
-    for (std::size_t i = 1; i < path.size(); ++i) {
+    std::vector<std::int32_t> after = spare;
+    auto take = [&](CornerId c) { return --after[c.index()] >= 0; };
+    bool room = true;
+    for (std::size_t i = 1; i < path.size() && room; ++i) {
       const PatchId q = path[i];
       const auto& sides = l.patch(q).sides;
       const std::size_t entry = side_towards(l, q, path[i - 1]);
@@ -363,14 +445,24 @@ void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& option
       auto corner = [&](std::size_t j) { return l.side_start(sides[(entry + j) % 4]); };
       auto at = [&](CornerId c) { return l.corner(c).point.position(m); };
       const std::size_t turn = (exit + 4 - entry) % 4;
-      const bool through_1_3 = turn == 1 || (turn == 2 && (at(corner(1)) - at(corner(3))).norm() <= (at(corner(0)) - at(corner(2))).norm());
+      bool through_1_3 = turn == 1 || (turn == 2 && (at(corner(1)) - at(corner(3))).norm() <= (at(corner(0)) - at(corner(2))).norm());
+      // Through 1-3 the entry side's end 0 loses a patch, through 0-2 its end 1.
+      if (turn == 2 && after[(through_1_3 ? corner(0) : corner(1)).index()] < 1) through_1_3 = !through_1_3;
       const CornerId a = through_1_3 ? corner(1) : corner(2), b = through_1_3 ? corner(3) : corner(0);
+      if (after[b.index()] < std::numeric_limits<std::int32_t>::max()) ++after[b.index()];
+      if (!take(through_1_3 ? corner(0) : corner(1))) room = !walk.strict;
+      if (i + 1 == path.size() && walk.partner.valid() && !(take(corner(turn)) && take(corner((turn + 1) % 4))))
+        room = !walk.strict;
+      if (!room) break;
       const SurfacePoint &xa = l.corner(a).point, &xb = l.corner(b).point;
       Chord chord = route_chord(router, q, router.cut_vertex(xa), router.cut_vertex(xb), xa, xb, options, report);
       if (chord.path.empty()) break;
       steps.push_back({q, a, b, std::move(chord.path)});
     }
-    if (steps.size() + 1 == path.size()) planned.emplace_back(std::move(walk), std::move(steps));
+    if (room && steps.size() + 1 == path.size()) {
+      spare = std::move(after);
+      planned.emplace_back(std::move(walk), std::move(steps));
+    }
   }
   // 3. Split and merge along each walk; at its end, the merge with the partner or the boundary
   // side's middle corner.
@@ -505,16 +597,10 @@ void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options,
 }  // namespace
 
 std::size_t doublet_corners(const PatchLayout& layout) {
-  std::vector<std::int32_t> patches(layout.corners().size(), 0);
-  std::vector<char> boundary(layout.corners().size(), 0);
-  for (const Patch& p : layout.patches())
-    if (p.alive)
-      for (const PatchSide& s : p.sides) ++patches[layout.side_start(s).index()];
-  for (const Curve& c : layout.curves())
-    if (c.alive && c.on_mesh_boundary()) boundary[c.start.index()] = boundary[c.end.index()] = 1;
+  const CornerPatches around = corner_patches(layout);
   std::size_t n = 0;
-  for (std::size_t c = 0; c < patches.size(); ++c)
-    if (layout.corners()[c].alive && !boundary[c] && patches[c] == 2) ++n;
+  for (std::size_t c = 0; c < around.patches.size(); ++c)
+    if (layout.corners()[c].alive && !around.on_boundary[c] && around.patches[c] == 2) ++n;
   return n;
 }
 
@@ -538,7 +624,74 @@ QuadQuality quad_quality(const PatchLayout& layout) {
   return q;
 }
 
-QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOptions& options, std::optional<CutLayout>* cut) {
+namespace {
+
+// The doublets of a layout the kept-in-three pairing's walks changed (they take a route that
+// leaves one where they find no other): the two quads at each become one (their other four sides;
+// the corner and its two curves go) when both far ends keep three patches or more, and the corner
+// is not on a crease line (two or more mesh edges at it sharper than `crease_angle`: the crease
+// may be what its curves follow). The merged quad keeps the smaller patch id. Returns the number
+// of merges.
+std::size_t merge_at_doublets(PatchLayout& l, double crease_angle) {
+  const SurfaceMesh& m = l.base();
+  const Creases creases = find_creases(m, crease_angle);
+  auto on_crease_line = [&](const LayoutCorner& c) {
+    return c.point.is_vertex() ? creases.degree[c.point.vertex.index()] >= 2 : creases.is_crease[m.edge(c.point.halfedge).index()] != 0;
+  };
+  std::size_t merged = 0;
+  for (bool again = true; again;) {
+    again = false;
+    // Live curves per corner, as they are now.
+    std::vector<std::vector<CurveId>> at(l.corners().size());
+    for (std::size_t k = 0; k < l.curves().size(); ++k) {
+      const Curve& c = l.curves()[k];
+      if (!c.alive) continue;
+      at[c.start.index()].push_back(CurveId(k));
+      if (c.end != c.start) at[c.end.index()].push_back(CurveId(k));
+    }
+    for (std::size_t v = 0; v < at.size(); ++v) {
+      if (!l.corners()[v].alive || at[v].size() != 2) continue;
+      const Curve &k1 = l.curve(at[v][0]), &k2 = l.curve(at[v][1]);
+      if (k1.on_mesh_boundary() || k2.on_mesh_boundary() || k1.start == k1.end || k2.start == k2.end) continue;
+      const PatchId a = std::min(k1.left, k1.right), b = std::max(k1.left, k1.right);
+      if (a == b || std::min(k2.left, k2.right) != a || std::max(k2.left, k2.right) != b) continue;
+      if (!l.patch(a).is_quad() || !l.patch(b).is_quad() || detail::shared_curves(l, a, b).size() != 2) continue;
+      if (on_crease_line(l.corners()[v])) continue;
+      // The far ends lose a patch each: a doublet is not traded for another one.
+      const CornerId ea = k1.start.index() == v ? k1.end : k1.start, eb = k2.start.index() == v ? k2.end : k2.start;
+      if (ea == eb || at[ea.index()].size() < 4 || at[eb.index()].size() < 4) continue;
+      // Each quad's other two sides, in order from the side after the pair: a's run from one far
+      // end of the pair to the other, then b's back.
+      auto rest = [&](PatchId p) {
+        const auto& sides = l.patch(p).sides;
+        std::size_t i = 0;
+        auto shared = [&](std::size_t j) { return sides[j % 4].curve == at[v][0] || sides[j % 4].curve == at[v][1]; };
+        while (!(shared(i) && shared(i + 1))) ++i;
+        return std::vector<PatchSide>{sides[(i + 2) % 4], sides[(i + 3) % 4]};
+      };
+      std::vector<PatchSide> quad = rest(a);
+      for (const PatchSide& s : rest(b)) quad.push_back(s);
+      std::vector<CornerId> ends;
+      for (const PatchSide& s : quad) ends.push_back(l.side_start(s));
+      std::sort(ends.begin(), ends.end());
+      if (std::adjacent_find(ends.begin(), ends.end()) != ends.end()) continue;
+      const CurveId c1 = at[v][0], c2 = at[v][1];
+      l.remove_patch(b);
+      l.set_sides(a, std::move(quad));
+      l.remove_curve(c1);
+      l.remove_curve(c2);
+      l.remove_corner(CornerId(v));
+      ++merged;
+      again = true;
+      break;
+    }
+  }
+  return merged;
+}
+
+// One quadrangulation of `layout` with `options` (see quadrangulate): with walks, and without them
+// when the walks' result is refused.
+QuadrangulateReport quadrangulate_once(PatchLayout& layout, const QuadrangulateOptions& options, std::optional<CutLayout>* cut) {
   QuadrangulateReport report;
   for (const Patch& p : layout.patches())
     if (p.alive) (p.is_triangle() ? report.triangles_before : report.quads_before)++;
@@ -549,8 +702,9 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
       report.pairs_merged = report.triangles_walked = report.triangles_to_boundary = report.quads_walked = report.triangles_split =
           report.quads_split_two = report.quads_split_four = report.smoothed = 0;
       report.merged_across.clear();
-      report.embedded_patches = 0;
+      report.embedded_patches = report.doublets_merged = 0;
       quadrangulate_in_place(l, o, report, walked);
+      if (o.keep_corners_in_three && o.walk_triangles && walked) report.doublets_merged = merge_at_doublets(l, o.crease_angle);
     }, cut);
   };
   try {
@@ -566,7 +720,41 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
   report.after = quad_quality(layout);
   report.quads_after = report.after.quads;
   report.doublet_corners = doublet_corners(layout);
+  report.corners_kept_in_three = options.keep_corners_in_three;
   return report;
+}
+
+}  // namespace
+
+QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOptions& options, std::optional<CutLayout>* cut) {
+  constexpr double min_corner_angle = 2;  // degrees (QuadQuality)
+  QuadrangulateOptions plain = options;
+  plain.keep_corners_in_three = false;
+  if (!options.keep_corners_in_three || !options.merge || options.split_all) return quadrangulate_once(layout, plain, cut);
+  // Both pairings; the one that keeps every corner in three patches unless it splits more triangles
+  // (each split runs strips through the quads beyond), its walks make a quad corner degenerate
+  // (under min_corner_angle degrees where the other pairing has none) or it is refused.
+  PatchLayout kept = layout;
+  std::optional<CutLayout> kept_cut;
+  std::optional<QuadrangulateReport> kept_report;
+  try {
+    kept_report = quadrangulate_once(kept, options, cut ? &kept_cut : nullptr);
+  } catch (const EditRefused&) {
+  }
+  PatchLayout other = layout;
+  std::optional<CutLayout> other_cut;
+  QuadrangulateReport other_report;
+  try {
+    other_report = quadrangulate_once(other, plain, cut ? &other_cut : nullptr);
+  } catch (const EditRefused&) {
+    if (!kept_report) throw;
+    other_report.triangles_split = std::numeric_limits<std::size_t>::max();
+  }
+  const bool keep = kept_report && kept_report->triangles_split <= other_report.triangles_split &&
+                    !(kept_report->after.angle_min < min_corner_angle && other_report.after.angle_min >= min_corner_angle);
+  layout = std::move(keep ? kept : other);
+  if (cut) *cut = std::move(keep ? kept_cut : other_cut);
+  return keep ? *kept_report : other_report;
 }
 
 QuadrangulateReport subdivide_layout(PatchLayout& layout, QuadrangulateOptions options, std::optional<CutLayout>* cut) {

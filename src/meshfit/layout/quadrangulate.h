@@ -42,6 +42,17 @@ struct QuadrangulateOptions {
   //! Split every curve at its middle, not only those of left-over triangles and their strips:
   //! every quad becomes four quads and every triangle three (see subdivide_layout).
   bool split_all = false;
+  //! Pair so that every corner off the mesh boundary stays inside three patches or more (no
+  //! doublet, see doublet_corners): a merge across a curve takes a patch from both its ends, so a
+  //! corner takes at most its triangle count minus three; walks choose routes and diagonals that
+  //! keep it, and take a route that does not only where there is none. This pairing leaves more
+  //! triangles unpaired; quadrangulate keeps its result unless it splits more triangles than the
+  //! pairing without it, has a quad corner under 2 degrees where that one has none, or is refused.
+  //! Off: pair as many triangles as possible.
+  bool keep_corners_in_three = true;
+  //! Mesh edges sharper than this (degrees) are creases: with keep_corners_in_three, a doublet a
+  //! walk leaves is merged into one quad unless its corner is on a crease line.
+  double crease_angle = 45;
   //! Smooth the curves that cross a quad by plane intersection (§2.3) when the plane curve stays
   //! inside the quad and is at most max_length_ratio times the straight route.
   bool smooth = true;
@@ -80,6 +91,9 @@ struct QuadrangulateReport {
   std::size_t embedded_patches = 0;   //!< split patches routed in their Tutte embedding (the others by search)
   //! Corners of the result off the mesh boundary inside exactly two patches (doublet_corners).
   std::size_t doublet_corners = 0;
+  //! Whether the result is that of the pairing with QuadrangulateOptions::keep_corners_in_three.
+  bool corners_kept_in_three = false;
+  std::size_t doublets_merged = 0;  //!< doublets left by its walks, their two quads merged into one
   QuadQuality before, after;          //!< of the input's quads, of the result's
 };
 
@@ -105,8 +119,8 @@ QuadrangulateReport subdivide_layout(PatchLayout& layout, QuadrangulateOptions o
 
 //! The corners off the mesh boundary inside exactly two patches (doublets). The two patches cover
 //! the whole turn around such a corner, so each is nearly flat there (a corner angle near 180
-//! degrees) and the fitted surfaces fold or lose their normal next to it; the pairing of triangles
-//! makes them where it merges across curves at a corner with three triangles.
+//! degrees) and the fitted surfaces fold or lose their normal next to it; pairing triangles makes
+//! them where it merges across curves at a corner of three triangles (see keep_corners_in_three).
 std::size_t doublet_corners(const PatchLayout& layout);
 
 //! The quad-shape statistics of a layout.

@@ -105,6 +105,7 @@ SegmentLayoutOptions SegmentationSettings::options() const {
 QuadrangulateOptions SegmentationSettings::quadrangulate_options() const {
   QuadrangulateOptions o;
   o.walk_triangles = !no_walk;
+  o.crease_angle = crease_angle && *crease_angle > 0 ? *crease_angle : default_crease_angle;
   return o;
 }
 
@@ -324,6 +325,7 @@ FitJobResult run_fit_job(FitJob job, std::shared_ptr<const LoadedMesh> mesh, con
 nlohmann::json quadrangulate_json(const QuadrangulateReport& r) {
   return {{"triangles_before", r.triangles_before}, {"quads_before", r.quads_before}, {"pairs_merged", r.pairs_merged},
           {"triangles_walked", r.triangles_walked}, {"triangles_to_boundary", r.triangles_to_boundary}, {"quads_walked", r.quads_walked}, {"triangles_split", r.triangles_split}, {"doublet_corners", r.doublet_corners},
+          {"corners_kept_in_three", r.corners_kept_in_three}, {"doublets_merged", r.doublets_merged},
           {"quads_split_two", r.quads_split_two}, {"quads_split_four", r.quads_split_four}, {"quads_after", r.quads_after},
           {"smoothed", r.smoothed}, {"embedded_patches", r.embedded_patches}, {"quality_before", quality_json(r.before)},
           {"quality_after", quality_json(r.after)}};
