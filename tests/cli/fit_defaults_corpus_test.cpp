@@ -118,11 +118,12 @@ TEST(FitDefaults, crease_corners_that_crowd_a_coarse_mesh_get_a_working_mesh_not
 }
 
 // The report says where the largest normal jump across a smooth curve is, and how many corners
-// the quads leave inside only two patches (where such jumps come from). Both are checked against
-// the written network: the corner count from its patches' sides, the place against the curve list.
+// the quads leave inside only two patches (where such jumps come from; femur keeps a few). Both
+// are checked against the written network: the corner count from its patches' sides, the place
+// against the curve list.
 TEST(FitDefaults, the_report_names_the_largest_smooth_jump_and_the_corners_inside_two_patches) {
   test::TempDir dir;
-  const auto r = fit("sphere966.off", dir, {"-o", (dir / "net.json").string()});
+  const auto r = fit("femur.off", dir, {"-o", (dir / "net.json").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
   const auto net = nlohmann::json::parse(test::read_file(dir / "net.json"));
@@ -155,7 +156,7 @@ TEST(FitDefaults, the_report_names_the_largest_smooth_jump_and_the_corners_insid
     }
   EXPECT_TRUE(found);
   // The place is on the surface, near the mesh (a vertex within 5 % of the diagonal).
-  const test::CheckMesh mesh = test::check_mesh_from_file(test::corpus_mesh("sphere966.off"));
+  const test::CheckMesh mesh = test::check_mesh_from_file(test::corpus_mesh("femur.off"));
   double nearest = std::numeric_limits<double>::infinity();
   for (const auto& q : mesh.points) {
     double d2 = 0;

@@ -229,6 +229,7 @@ ContinuityReport measure_continuity(const PatchNetwork& network, const FitInput&
   r.curves.resize(input.n_curves());
   const auto sides = curve_side_refs(input);
   std::vector<double> smooth;
+  double worst_smooth = 0;  // the largest smooth curve's max_jump so far
   for (std::size_t c = 0; c < input.n_curves(); ++c) {
     if (sides[c].size() != 2) continue;
     CurveContinuity& cc = r.curves[c];
@@ -236,8 +237,7 @@ ContinuityReport measure_continuity(const PatchNetwork& network, const FitInput&
     cc.crease = classes[c].crease;
     cc.dihedral = classes[c].dihedral;
     std::vector<double> jumps;
-    double largest = -1;
-    Vec3 largest_at = Vec3::Zero();
+    double largest_t = 0;  // the sample of the curve's largest jump
     for (int i = 0; i < continuity_samples_per_curve; ++i) {
       const double t = std::clamp(static_cast<double>(i) / (continuity_samples_per_curve - 1), continuity_corner_offset,
                                   1.0 - continuity_corner_offset);
@@ -248,19 +248,15 @@ ContinuityReport measure_continuity(const PatchNetwork& network, const FitInput&
         normal[s] = network.patches[side.patch].normal(uv.x(), uv.y());
       }
       jumps.push_back(angle_between(normal[0], normal[1]));
-      if (jumps.back() > largest) {
-        largest = jumps.back();
-        const CurveSideRef& side = sides[c][0];
-        const Vec2 uv = side_to_square(side.side, side.forward ? t : 1.0 - t);
-        largest_at = network.patches[side.patch].evaluate(uv.x(), uv.y());
-      }
+      if (jumps.size() == 1 || jumps.back() > cc.max_jump) cc.max_jump = jumps.back(), largest_t = t;
     }
-    if (!cc.crease && (r.smooth_max_curve == static_cast<std::size_t>(-1) || largest > r.smooth_max)) {
-      r.smooth_max = largest;
+    if (!cc.crease && (r.smooth_max_curve == static_cast<std::size_t>(-1) || cc.max_jump > worst_smooth)) {
+      worst_smooth = cc.max_jump;
       r.smooth_max_curve = c;
-      r.smooth_max_point = largest_at;
+      const CurveSideRef& side = sides[c][0];
+      const Vec2 uv = side_to_square(side.side, side.forward ? largest_t : 1.0 - largest_t);
+      r.smooth_max_point = network.patches[side.patch].evaluate(uv.x(), uv.y());
     }
-    cc.max_jump = *std::max_element(jumps.begin(), jumps.end());
     if (!cc.crease) smooth.insert(smooth.end(), jumps.begin(), jumps.end());
     cc.median_jump = median(jumps);
     if (cc.crease) {

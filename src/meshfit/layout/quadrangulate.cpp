@@ -420,7 +420,7 @@ void walk_left_over_triangles(PatchLayout& l, const QuadrangulateOptions& option
   // diagonal and gives one to the far end of the diagonal; the last merge takes one from both ends
   // of the exit side. A walk found as keeping every corner in three patches (see merge_capacity)
   // that would not as a whole is not taken; its triangles are split.
-  std::vector<std::int32_t> spare = merge_capacity(l, options);
+  std::vector<std::int32_t> spare = capacity;
   struct Step {
     PatchId quad;
     CornerId a, b;  //!< split_patch_along(quad, a, b): the quad keeps the exit's piece
@@ -666,11 +666,12 @@ std::size_t merge_at_doublets(PatchLayout& l, double crease_angle) {
         const auto& sides = l.patch(p).sides;
         std::size_t i = 0;
         auto shared = [&](std::size_t j) { return sides[j % 4].curve == at[v][0] || sides[j % 4].curve == at[v][1]; };
-        while (!(shared(i) && shared(i + 1))) ++i;
-        return std::vector<PatchSide>{sides[(i + 2) % 4], sides[(i + 3) % 4]};
+        while (i < 4 && !(shared(i) && shared(i + 1))) ++i;
+        return i < 4 ? std::vector<PatchSide>{sides[(i + 2) % 4], sides[(i + 3) % 4]} : std::vector<PatchSide>{};
       };
       std::vector<PatchSide> quad = rest(a);
       for (const PatchSide& s : rest(b)) quad.push_back(s);
+      if (quad.size() != 4) continue;
       std::vector<CornerId> ends;
       for (const PatchSide& s : quad) ends.push_back(l.side_start(s));
       std::sort(ends.begin(), ends.end());
@@ -731,6 +732,9 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
   QuadrangulateOptions plain = options;
   plain.keep_corners_in_three = false;
   if (!options.keep_corners_in_three || !options.merge || options.split_all) return quadrangulate_once(layout, plain, cut);
+  // With no triangle to pair both pairings give the same layout: one run.
+  if (std::none_of(layout.patches().begin(), layout.patches().end(), [](const Patch& p) { return p.alive && p.is_triangle(); }))
+    return quadrangulate_once(layout, options, cut);
   // Both pairings; the one that keeps every corner in three patches unless it splits more triangles
   // (each split runs strips through the quads beyond), its walks make a quad corner degenerate
   // (under min_corner_angle degrees where the other pairing has none) or it is refused.

@@ -105,7 +105,7 @@ SegmentLayoutOptions SegmentationSettings::options() const {
 QuadrangulateOptions SegmentationSettings::quadrangulate_options() const {
   QuadrangulateOptions o;
   o.walk_triangles = !no_walk;
-  o.crease_angle = crease_angle && *crease_angle > 0 ? *crease_angle : default_crease_angle;
+  o.crease_angle = fit_crease_angle();
   return o;
 }
 
@@ -169,8 +169,7 @@ FitJob prepare_fit_job(const FitSettings& s) {
   fit_options.continuity = s.continuity;
   fit_options.g1_weight = s.g1_weight;
   // Creases of the continuity: the segmentation's crease angle when it is on, else the default one.
-  const std::optional<double>& crease = s.segmentation.crease_angle;
-  fit_options.crease_angle = crease && *crease > 0 ? *crease : SegmentationSettings::default_crease_angle;
+  fit_options.crease_angle = s.segmentation.fit_crease_angle();
   options.fit.quadrangulate = s.segmentation.quadrangulate_options();
   options.fit.subdivide = s.subdivide;
   options.fit.max_subdivisions = s.max_subdivisions;

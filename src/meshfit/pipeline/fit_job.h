@@ -67,6 +67,9 @@ struct SegmentationSettings {
   static constexpr double default_min_patch_faces = 200;
   static constexpr double default_crease_angle = 45;
 
+  //! The crease angle of the fit's continuity and the quadrangulation: crease_angle when it is on,
+  //! else the default one (creases stay C0 even when no corners are put on them).
+  double fit_crease_angle() const { return crease_angle && *crease_angle > 0 ? *crease_angle : default_crease_angle; }
   //! Whether user corners were given (a file or points).
   bool has_corners() const { return !corners.empty() || corner_points.has_value(); }
   //! Checks the bounds the command-line parser checks: a positive corner tolerance, a
