@@ -105,10 +105,6 @@ function(meshfit_install)
           DESTINATION ${MESHFIT_WEB_INSTALL_DIR}/node_modules/three/build)
   install(FILES ${web}/node_modules/three/examples/jsm/controls/OrbitControls.js
           DESTINATION ${MESHFIT_WEB_INSTALL_DIR}/node_modules/three/examples/jsm/controls)
-  install(FILES ${web}/node_modules/three/examples/jsm/lines/LineSegments2.js
-                ${web}/node_modules/three/examples/jsm/lines/LineSegmentsGeometry.js
-                ${web}/node_modules/three/examples/jsm/lines/LineMaterial.js
-          DESTINATION ${MESHFIT_WEB_INSTALL_DIR}/node_modules/three/examples/jsm/lines)
 
   install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 endfunction()

@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "fuzz_support.h"
+#include "meshfit/core/error.h"
+#include "viewer/array_bundle.h"
 #include "viewer/view_api.h"
 #include "viewer/view_fit.h"
 
@@ -67,8 +69,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const meshfit::view::ApiResponse response = api.handle(request);
     if (response.status < 200 || response.status >= 500) std::abort();
     if (page.find(request.path) == nullptr || request.method != "GET") {
-      // Every API answer is JSON (the page's files are not).
-      if (nlohmann::json::parse(response.body, nullptr, false).is_discarded()) std::abort();
+      // Every API answer is JSON or an array bundle that reads back (the page's files are neither).
+      if (response.content_type == meshfit::view::array_bundle_content_type) {
+        try {
+          (void)meshfit::view::read_array_bundle(response.body);
+        } catch (const meshfit::InvalidInputError&) {
+          std::abort();
+        }
+      } else if (nlohmann::json::parse(response.body, nullptr, false).is_discarded()) {
+        std::abort();
+      }
     }
   }
   return 0;

@@ -4,6 +4,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 
 add_library(meshfit_viewer STATIC
   base64.cpp
+  array_bundle.cpp
   view_session.cpp
   view_ops.cpp
   view_fit.cpp

@@ -28,11 +28,11 @@ void append_le(std::vector<std::uint8_t>& out, T value) {
 }
 
 template <class T, class In>
-std::string encode_as(std::span<const In> values) {
+std::vector<std::uint8_t> bytes_as(std::span<const In> values) {
   std::vector<std::uint8_t> bytes;
   bytes.reserve(4 * values.size());
   for (const In v : values) append_le(bytes, static_cast<T>(v));
-  return base64_encode(bytes);
+  return bytes;
 }
 
 }  // namespace
@@ -76,8 +76,12 @@ std::vector<std::uint8_t> base64_decode(std::string_view text) {
   return out;
 }
 
-std::string base64_float32(std::span<const double> values) { return encode_as<float>(values); }
-std::string base64_uint32(std::span<const std::uint32_t> values) { return encode_as<std::uint32_t>(values); }
-std::string base64_int32(std::span<const std::int32_t> values) { return encode_as<std::int32_t>(values); }
+std::vector<std::uint8_t> float32_bytes(std::span<const double> values) { return bytes_as<float>(values); }
+std::vector<std::uint8_t> uint32_bytes(std::span<const std::uint32_t> values) { return bytes_as<std::uint32_t>(values); }
+std::vector<std::uint8_t> int32_bytes(std::span<const std::int32_t> values) { return bytes_as<std::int32_t>(values); }
+
+std::string base64_float32(std::span<const double> values) { return base64_encode(float32_bytes(values)); }
+std::string base64_uint32(std::span<const std::uint32_t> values) { return base64_encode(uint32_bytes(values)); }
+std::string base64_int32(std::span<const std::int32_t> values) { return base64_encode(int32_bytes(values)); }
 
 }  // namespace meshfit::view

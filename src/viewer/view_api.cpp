@@ -9,6 +9,7 @@
 #include "meshfit/core/json_file.h"
 #include "meshfit/layout/edit_transaction.h"
 #include "meshfit/layout/layout_json.h"
+#include "viewer/array_bundle.h"
 #include "viewer/view_fit.h"
 #include "viewer/view_json.h"
 #include "viewer/view_ops.h"
@@ -138,10 +139,13 @@ nlohmann::json ViewApi::fit_progress() const {
 }
 
 std::size_t ViewApi::quad_patches(const ViewFitOptions& options) {
-  const ViewState* state = &session_.current();
-  if (quad_count_.state != state || quad_count_.walk != options.walk)
-    quad_count_ = {state, options.walk, quad_patch_count(state->layout, options)};
-  return quad_count_.quads;
+  const std::shared_ptr<const ViewState>& state = session_.current_ptr();
+  // States that left the history (and whose address a new one may take) are forgotten first.
+  std::erase_if(quad_counts_, [](const QuadCount& c) { return c.state.expired(); });
+  for (const QuadCount& c : quad_counts_)
+    if (c.state.lock() == state && c.walk == options.walk) return c.quads;
+  quad_counts_.push_back({state, options.walk, quad_patch_count(state->layout, options)});
+  return quad_counts_.back().quads;
 }
 
 nlohmann::json ViewApi::fit_limits() {
@@ -181,7 +185,7 @@ ApiResponse ViewApi::handle(const ApiRequest& request) {
   return response;
 }
 
-nlohmann::json ViewApi::summary() {
+nlohmann::json ViewApi::summary(bool with_limits) {
   const ViewState& state = session_.current();
   std::size_t triangles = 0, quads = 0;
   for (const Patch& p : state.layout.patches())
@@ -206,8 +210,9 @@ nlohmann::json ViewApi::summary() {
           {"user_corners", state.layout.user_corners.size()},
           {"fit", fit_ ? nlohmann::json({{"stale", fit_stale()}, {"patches", fit_->input.n_patches()}}) : nlohmann::json(nullptr)},
           {"fit_job", fit_progress()},
-          {"fit_limits", fit_limits()},
+          {"fit_limits", with_limits ? fit_limits() : nlohmann::json(nullptr)},
           {"tiles", state.tiles ? nlohmann::json(state.tiles->n_tiles()) : nlohmann::json(nullptr)},
+          {"tiles_hash", state.tiles ? nlohmann::json(tiles_hash(state)) : nlohmann::json(nullptr)},
           {"layout",
            {{"corners", state.layout.n_alive_corners()},
             {"curves", state.layout.n_alive_curves()},
@@ -283,11 +288,12 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
            return error_response(404, "no tiles: the layout was loaded from a file; tiles exist once an edit segments again");
          return json_response(tiles_json(state));
        }},
-      {"/api/layout", [&] { return json_response(layout_view_json(state)); }},
+      {"/api/layout", [&] { return ApiResponse{200, array_bundle_content_type, layout_view_bundle(state), {}}; }},
       {"/api/layout.json", [&] { return download(layout_to_text(state.layout), "layout.json"); }},
       {"/api/edits.json", [&] { return download(session_.edit_script().dump(2) + "\n", "edits.json"); }},
       {"/api/fit", [&] { return fit_ ? json_response(fit_summary_json(*fit_, fit_stale())) : no_fit(); }},
       {"/api/fit/progress", [&] { return json_response(fit_progress()); }},
+      {"/api/fit/limits", [&] { return json_response(fit_limits()); }},
       {"/api/fit/surface", [&] { return fit_ ? json_response(fit_surface_json(*fit_)) : no_fit(); }},
       {"/api/fit.step", [&] { return cad_download("step", "model/step"); }},
       {"/api/fit.iges", [&] { return cad_download("iges", "model/iges"); }},
@@ -316,7 +322,7 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
     if (job_) return fit_running();
     return guarded([&](const nlohmann::json& body) {
       act(body);
-      return json_response(summary());
+      return json_response(summary(false));
     });
   };
   const std::vector<std::pair<std::string, Handler>> posts{
@@ -325,7 +331,7 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
          if (job_) return fit_running();
          return guarded([&](const nlohmann::json& op) {
            session_.apply(op);
-           nlohmann::json answer = summary();
+           nlohmann::json answer = summary(false);
            answer["applied"] = session_.current().applied;
            return json_response(answer);
          });

@@ -7,17 +7,18 @@
 //! | route | what |
 //! |---|---|
 //! | GET /, /main.js, ... | the page (WebAssets: a fixed list) |
-//! | GET /api/session | revision, mesh hash and size, history, counts, known operations |
+//! | GET /api/session | revision, mesh hash and size, tiles hash, history, counts, known operations, fit limits |
 //! | GET /api/mesh | the layout's mesh: positions (base64 float32, 3 per vertex), triangles (base64 uint32, 3 per face) |
-//! | GET /api/tiles | per face of that mesh its tile (base64 int32) and a colour per tile; 404 without tiles |
-//! | GET /api/layout | corners, user corners, curves (polylines, base64 float32), patches (kind, sides, area, colour), the cut mesh and its face_patch |
+//! | GET /api/tiles | per face of that mesh its tile (base64 int32) and a colour per tile, their hash; 404 without tiles |
+//! | GET /api/layout | an array bundle (array_bundle.h, layout_view_bundle): corners, user corners, curves and their points, patches (kind, sides, area, colour), the cut mesh (the vertices it adds to the mesh, its triangles) and its face_patch |
 //! | GET /api/patches/ID | one patch's information; 404 for an unknown or removed id |
 //! | GET /api/corners/ID/region | where corner ID may be moved to (corner_region_json); 404 for an unknown or removed id |
-//! | POST /api/edit | body: one edit-script operation; 200 with the session summary and "applied" (how it applied: view_ops.h, or null), 400 malformed, 422 refused (state unchanged; "at": [x, y, z] when the reason names a place) |
-//! | POST /api/undo, /api/redo | 200 with the session summary; 409 when there is nothing to undo / redo |
+//! | POST /api/edit | body: one edit-script operation; 200 with the session summary (its "fit_limits" null) and "applied" (how it applied: view_ops.h, or null), 400 malformed, 422 refused (state unchanged; "at": [x, y, z] when the reason names a place) |
+//! | POST /api/undo, /api/redo | 200 with the session summary (its "fit_limits" null); 409 when there is nothing to undo / redo |
 //! | GET /api/layout.json | download: the layout (meshfit-layout/1) |
 //! | GET /api/edits.json | download: the edit script of the session so far (meshfit-edits/1) |
 //! | POST /api/fit | body: fit options (view_fit.h); starts fitting the current layout in the background (FitJob): 202 with its progress, 400 bad options, 409 while a fit runs, 422 when its memory estimate exceeds the budget |
+//! | GET /api/fit/limits | what the page bounds its fit options by: {"memory_budget", "quads", "largest_control_points"} |
 //! | GET /api/fit/progress | the running fit's progress, else how the last one ended (FitJob::progress_json), else {"state": "idle"} |
 //! | POST /api/fit/cancel | stops the running fit: 200 with its progress ("cancelling"), 409 when none runs |
 //! | GET /api/fit | the last fit's summary (stale when the layout changed since); 404 before the first fit |
@@ -104,14 +105,16 @@ class ViewApi {
  private:
   ApiResponse route(const ApiRequest& request);
   void log(const std::string& line) const;
-  nlohmann::json summary();
+  //! The session's summary; "fit_limits" is null unless `with_limits` (it quadrangulates a copy of
+  //! a layout not seen before: a tenth of a second on 100k faces, which an edit's answer leaves out).
+  nlohmann::json summary(bool with_limits = true);
   //! The last fit is of a state other than the current one.
   bool fit_stale() const;
   //! Takes the outcome of a fit that has ended: its fit becomes the last fit.
   void collect_fit();
   //! The running fit's progress, else the last one's end, else {"state": "idle"}.
   nlohmann::json fit_progress() const;
-  //! The current layout's patches made all quads (cached per state and quadrangulation option).
+  //! The current layout's patches made all quads (kept per state and quadrangulation option).
   std::size_t quad_patches(const ViewFitOptions& options);
   //! {"memory_budget", "quads", "largest_control_points"}: what the page bounds its fit options by.
   nlohmann::json fit_limits();
@@ -122,11 +125,13 @@ class ViewApi {
   std::unique_ptr<FitJob> job_;          //!< the running fit (or one ended, not collected yet), or null
   nlohmann::json last_job_;              //!< the progress of the last fit that ended, or null
   std::size_t memory_budget_ = 0;
+  //! Per state of the history (and quadrangulation option) seen, its patches made all quads.
   struct QuadCount {
-    const ViewState* state = nullptr;
+    std::weak_ptr<const ViewState> state;
     bool walk = false;
     std::size_t quads = 0;
-  } quad_count_;
+  };
+  std::vector<QuadCount> quad_counts_;
   WebAssets assets_;
   ApiOptions options_;
 };

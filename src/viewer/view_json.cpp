@@ -1,9 +1,12 @@
 #include "viewer/view_json.h"
 
+#include <cstdio>
 #include <limits>
 
 #include "meshfit/core/palette.h"
 #include "meshfit/layout/edit_corner.h"
+#include "meshfit/mesh/topology.h"
+#include "viewer/array_bundle.h"
 #include "viewer/base64.h"
 
 namespace meshfit::view {
@@ -71,11 +74,34 @@ nlohmann::json patch_json(const ViewState& state, PatchId p, const PatchMeasures
 
 }  // namespace
 
+std::string mesh_facing(const SurfaceMesh& mesh) {
+  const FaceComponents components = face_components(mesh);
+  std::vector<double> volume(components.count, 0.0);
+  std::vector<Vec3> origin(components.count);
+  std::vector<bool> seen(components.count, false), closed(components.count, true);
+  for (std::size_t f = 0; f < mesh.n_faces(); ++f) {
+    const std::size_t c = static_cast<std::size_t>(components.component[f]);
+    const auto& t = mesh.triangles()[f];
+    const Vec3& a = mesh.position(Vertex(t[0]));
+    if (!seen[c]) origin[c] = a, seen[c] = true;  // volumes about a point of the component, for precision
+    volume[c] += (a - origin[c]).dot((mesh.position(Vertex(t[1])) - origin[c]).cross(mesh.position(Vertex(t[2])) - origin[c]));
+    for (int i = 0; i < 3; ++i)
+      if (mesh.is_boundary(mesh.halfedge(Face(f), i))) closed[c] = false;
+  }
+  bool outward = components.count > 0, inward = components.count > 0;
+  for (std::size_t c = 0; c < components.count; ++c) {
+    outward = outward && closed[c] && volume[c] > 0;
+    inward = inward && closed[c] && volume[c] < 0;
+  }
+  return outward ? "outward" : inward ? "inward" : "both";
+}
+
 nlohmann::json mesh_json(const SurfaceMesh& mesh, const std::string& hash) {
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const Vec3& p : mesh.positions()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   if (mesh.n_vertices() == 0) lo = hi = Vec3::Zero();
   return {{"hash", hash},
+          {"facing", mesh_facing(mesh)},
           {"vertices", mesh.n_vertices()},
           {"faces", mesh.n_faces()},
           {"positions", positions_b64(mesh.positions())},
@@ -97,10 +123,24 @@ nlohmann::json tiles_json(const ViewState& state) {
                      {"reason", corner_reason_name(tiles.corners[t].reason)},
                      {"corner", id_json(c.value())}});
   }
-  return {{"hash", state.mesh_hash}, {"tiles", tiles.n_tiles()}, {"face_tile", base64_int32(face_tile)}, {"colors", colors}, {"sites", sites}};
+  return {{"hash", state.mesh_hash}, {"tiles_hash", tiles_hash(state)}, {"tiles", tiles.n_tiles()}, {"face_tile", base64_int32(face_tile)}, {"colors", colors}, {"sites", sites}};
 }
 
-nlohmann::json layout_view_json(const ViewState& state) {
+std::string tiles_hash(const ViewState& state) {
+  if (!state.tiles) return "";
+  // 64-bit FNV-1a over the tile count and every face's tile.
+  std::uint64_t h = 14695981039346656037ull;
+  const auto mix = [&h](std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) h = (h ^ ((v >> (8 * i)) & 0xffu)) * 1099511628211ull;
+  };
+  mix(static_cast<std::uint32_t>(state.tiles->n_tiles()));
+  for (const TileId t : state.tiles->tile_of_face) mix(static_cast<std::uint32_t>(t.value()));
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+std::string layout_view_bundle(const ViewState& state) {
   const PatchLayout& layout = state.layout;
   const SurfaceMesh& mesh = *state.mesh;
 
@@ -129,16 +169,20 @@ nlohmann::json layout_view_json(const ViewState& state) {
                        {"position", point_json(p.position(mesh))}, {"user", bool(user[c])}});
   }
 
+  const SurfaceMesh& cut = state.cut.mesh;
   nlohmann::json curves = nlohmann::json::array();
+  std::vector<double> curve_points;
   for (std::size_t k = 0; k < layout.curves().size(); ++k) {
     const Curve& curve = layout.curves()[k];
     if (!curve.alive) continue;
-    std::vector<Vec3> points;
+    const std::size_t first = curve_points.size() / 3;
     double length = 0;
+    const Vec3* last = nullptr;
     for (const Vertex v : state.cut.curve_vertices[k]) {
-      const Vec3& p = state.cut.mesh.position(v);
-      if (!points.empty()) length += (p - points.back()).norm();
-      points.push_back(p);
+      const Vec3& p = cut.position(v);
+      if (last) length += (p - *last).norm();
+      last = &p;
+      curve_points.insert(curve_points.end(), {p.x(), p.y(), p.z()});
     }
     curves.push_back({{"id", k},
                       {"start", curve.start.value()},
@@ -147,7 +191,7 @@ nlohmann::json layout_view_json(const ViewState& state) {
                       {"right", id_json(curve.right.value())},
                       {"boundary", curve.on_mesh_boundary()},
                       {"length", length},
-                      {"points", positions_b64(points)}});
+                      {"points", {first, curve_points.size() / 3 - first}}});
   }
 
   const PatchMeasures measures = measure_patches(state);
@@ -158,18 +202,46 @@ nlohmann::json layout_view_json(const ViewState& state) {
   std::vector<std::int32_t> face_patch;
   face_patch.reserve(state.cut.face_patch.size());
   for (const PatchId p : state.cut.face_patch) face_patch.push_back(p.value());
-  const SurfaceMesh& cut = state.cut.mesh;
-  return {{"hash", state.mesh_hash},
-          {"corners", corners},
-          {"user_corners", user_corners},
-          {"curves", curves},
-          {"patches", patches},
-          {"cut",
-           {{"vertices", cut.n_vertices()},
-            {"faces", cut.n_faces()},
-            {"positions", positions_b64(cut.positions())},
-            {"triangles", triangles_b64(cut)},
-            {"face_patch", base64_int32(face_patch)}}}};
+  // The cut keeps the mesh's vertices with their indices; only the ones it adds are sent.
+  const std::size_t base = mesh.n_vertices();
+  std::vector<double> added;
+  added.reserve(3 * (cut.n_vertices() - base));
+  for (std::size_t v = base; v < cut.n_vertices(); ++v) {
+    const Vec3& p = cut.position(Vertex(v));
+    added.insert(added.end(), {p.x(), p.y(), p.z()});
+  }
+  // The cut's faces are the mesh's in order, each face a curve crosses replaced by the triangles
+  // it is split into: only those are sent.
+  std::vector<std::uint32_t> split_faces, split_ends, split_triangles;
+  const auto& tris = cut.triangles();
+  for (std::size_t f = 0; f < cut.n_faces();) {
+    const Face origin = state.cut.face_origin[f];
+    std::size_t end = f + 1;
+    while (end < cut.n_faces() && state.cut.face_origin[end] == origin) ++end;
+    if (end - f == 1 && tris[f] == mesh.triangles()[origin.index()]) {
+      f = end;
+      continue;
+    }
+    split_faces.push_back(static_cast<std::uint32_t>(origin.index()));
+    for (; f < end; ++f)
+      for (const std::int32_t v : tris[f]) split_triangles.push_back(static_cast<std::uint32_t>(v));
+    split_ends.push_back(static_cast<std::uint32_t>(split_triangles.size() / 3));
+  }
+
+  ArrayBundle bundle;
+  bundle.add_float32("curve_points", curve_points);
+  bundle.add_float32("cut_added_positions", added);
+  bundle.add_uint32("cut_split_faces", split_faces);
+  bundle.add_uint32("cut_split_ends", split_ends);
+  bundle.add_uint32("cut_split_triangles", split_triangles);
+  bundle.add_int32("cut_face_patch", face_patch);
+  return bundle.bytes({{"hash", state.mesh_hash},
+                       {"tiles_hash", tiles_hash(state)},
+                       {"corners", corners},
+                       {"user_corners", user_corners},
+                       {"curves", curves},
+                       {"patches", patches},
+                       {"cut", {{"vertices", cut.n_vertices()}, {"base_vertices", base}, {"faces", cut.n_faces()}}}});
 }
 
 nlohmann::json patch_json(const ViewState& state, PatchId p) { return patch_json(state, p, measure_patches(state)); }

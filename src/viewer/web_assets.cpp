@@ -31,12 +31,10 @@ constexpr AssetFile asset_files[] = {
     {"/scene.js", "src/scene.js", javascript},
     {"/tools.js", "src/tools.js", javascript},
     {"/panel.js", "src/panel.js", javascript},
+    {"/lines.js", "src/lines.js", javascript},
+    {"/materials.js", "src/materials.js", javascript},
     {"/vendor/three.module.js", "node_modules/three/build/three.module.js", javascript},
     {"/vendor/OrbitControls.js", "node_modules/three/examples/jsm/controls/OrbitControls.js", javascript},
-    // Lines some pixels wide (WebGL draws plain lines 1 pixel wide); they import each other as ../lines/.
-    {"/vendor/lines/LineSegments2.js", "node_modules/three/examples/jsm/lines/LineSegments2.js", javascript},
-    {"/vendor/lines/LineSegmentsGeometry.js", "node_modules/three/examples/jsm/lines/LineSegmentsGeometry.js", javascript},
-    {"/vendor/lines/LineMaterial.js", "node_modules/three/examples/jsm/lines/LineMaterial.js", javascript},
 };
 // The file whose presence says that a folder holds the page (default_web_dir).
 static_assert(std::string_view(asset_files[0].route) == "/");

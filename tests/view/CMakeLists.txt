@@ -1,5 +1,5 @@
 meshfit_test(view_session_test SOURCES view_session_test.cpp DEPS meshfit_viewer)
-meshfit_test(view_api_test SOURCES view_api_test.cpp DEPS meshfit_viewer)
+meshfit_test(view_api_test SOURCES view_api_test.cpp array_bundle_test.cpp DEPS meshfit_viewer)
 meshfit_test(view_server_test SOURCES view_server_test.cpp DEPS meshfit_viewer PkgConfig::HTTPLIB)
 meshfit_test(view_ops_test SOURCES view_ops_test.cpp DEPS meshfit_viewer)
 meshfit_test(view_api_concurrency_test SOURCES view_api_concurrency_test.cpp DEPS meshfit_viewer)

@@ -14,6 +14,7 @@
 #include "support/test_support.h"
 #include "view_test_util.h"
 #include "viewer/base64.h"
+#include "viewer/view_json.h"
 
 namespace meshfit {
 namespace {
@@ -77,6 +78,31 @@ TEST_F(ViewApiTest, mesh_is_the_positions_and_triangles_as_typed_arrays) {
   EXPECT_NEAR(m["bbox"]["diagonal"].get<double>(), 2 * std::sqrt(3.0), 0.2);
 }
 
+TEST(ViewMeshFacing, a_closed_mesh_is_seen_from_outside_on_one_side_of_its_faces_an_open_one_on_both) {
+  // Given a sphere as made (faces outward), the same sphere with every face turned, two spheres
+  // one of them turned, and an open cylinder
+  PolygonSoup out = shapes::icosphere(2), in = out;
+  for (std::size_t f = 0; f + 1 < in.face_offsets.size(); ++f)
+    std::reverse(in.face_indices.begin() + static_cast<std::ptrdiff_t>(in.face_offsets[f]), in.face_indices.begin() + static_cast<std::ptrdiff_t>(in.face_offsets[f + 1]));
+  PolygonSoup both = out;
+  const auto n = static_cast<std::int64_t>(both.positions.size());
+  for (const Vec3& p : in.positions) both.positions.push_back(p + Vec3(5, 0, 0));
+  for (std::size_t f = 0; f + 1 < in.face_offsets.size(); ++f) {
+    for (std::uint64_t i = in.face_offsets[f]; i < in.face_offsets[f + 1]; ++i) both.face_indices.push_back(in.face_indices[i] + n);
+    both.face_offsets.push_back(both.face_indices.size());
+  }
+  // (built as they are: reading a file turns closed components outward unless told not to)
+  BuildOptions as_given;
+  as_given.orient_closed_outward = false;
+  const auto built = [&](const PolygonSoup& soup) { return build_mesh_or_throw(soup, as_given).mesh; };
+  // then the page draws the outer side of closed ones, both sides of the others.
+  EXPECT_EQ(view::mesh_facing(built(out)), "outward");
+  EXPECT_EQ(view::mesh_facing(built(in)), "inward");
+  EXPECT_EQ(view::mesh_facing(built(both)), "both");
+  EXPECT_EQ(view::mesh_facing(*test::shape_mesh(both)), "outward");
+  EXPECT_EQ(view::mesh_facing(*test::shape_mesh(shapes::open_cylinder(24, 8))), "both");
+}
+
 TEST_F(ViewApiTest, tiles_give_every_face_a_tile) {
   const nlohmann::json t = get("/api/tiles").json();
   const std::vector<std::int32_t> face_tile = decode<std::int32_t>(t["face_tile"]);
@@ -90,7 +116,7 @@ TEST_F(ViewApiTest, tiles_give_every_face_a_tile) {
 }
 
 TEST_F(ViewApiTest, layout_lists_patches_covering_the_surface_and_curves_between_their_corners) {
-  const nlohmann::json l = get("/api/layout").json();
+  const nlohmann::json l = test::layout_document(api_);
   double mesh_area = 0, patch_area = 0;
   for (std::size_t f = 0; f < mesh_->n_faces(); ++f) mesh_area += mesh_->face_area(Face(f));
   std::set<std::int32_t> ids;
@@ -102,15 +128,15 @@ TEST_F(ViewApiTest, layout_lists_patches_covering_the_surface_and_curves_between
   }
   EXPECT_NEAR(patch_area, mesh_area, 1e-9 * mesh_area);
   // Every cut face belongs to a listed patch.
-  const std::vector<std::int32_t> face_patch = decode<std::int32_t>(l["cut"]["face_patch"]);
+  const std::vector<std::int32_t> face_patch = l["cut"]["face_patch"].get<std::vector<std::int32_t>>();
   ASSERT_EQ(face_patch.size(), l["cut"]["faces"].get<std::size_t>());
   for (const std::int32_t p : face_patch) ASSERT_TRUE(ids.count(p)) << p;
-  EXPECT_EQ(decode<std::uint32_t>(l["cut"]["triangles"]).size(), 3 * face_patch.size());
+  EXPECT_EQ(l["cut"]["triangles"].get<std::vector<std::uint32_t>>().size(), 3 * face_patch.size());
   // A curve's polyline runs from its start corner to its end corner.
   std::map<std::int32_t, Vec3> corner_at;
   for (const auto& c : l["corners"]) corner_at[c["id"].get<std::int32_t>()] = Vec3(c["position"][0], c["position"][1], c["position"][2]);
   for (const auto& k : l["curves"]) {
-    const std::vector<float> pts = decode<float>(k["points"]);
+    const std::vector<float> pts = k["xyz"].get<std::vector<float>>();
     ASSERT_GE(pts.size(), 6u);
     const Vec3 first(pts[0], pts[1], pts[2]), last(pts[pts.size() - 3], pts[pts.size() - 2], pts[pts.size() - 1]);
     EXPECT_LT((first - corner_at.at(k["start"].get<std::int32_t>())).norm(), 1e-6);
@@ -120,8 +146,83 @@ TEST_F(ViewApiTest, layout_lists_patches_covering_the_surface_and_curves_between
   EXPECT_TRUE(l["user_corners"].empty());
 }
 
+TEST_F(ViewApiTest, the_layout_is_a_bundle_that_sends_of_the_cut_only_what_it_adds_to_the_mesh) {
+  const ApiResponse r = get("/api/layout");
+  const nlohmann::json l = test::layout_document(api_);
+  const view::ViewSession same(mesh_, {});  // the session's state, made again (segmentation is deterministic)
+  const CutLayout& cut = same.current().cut;
+  // The vertices: the mesh's with their indices, then the ones the cut adds.
+  const std::size_t base = l["cut"]["base_vertices"], n = l["cut"]["vertices"];
+  EXPECT_EQ(base, mesh_->n_vertices());
+  EXPECT_EQ(n, cut.mesh.n_vertices());
+  ASSERT_EQ(l["cut"]["added_positions"].size(), 3 * (n - base));
+  EXPECT_GT(n, base);
+  for (std::size_t v = base; v < n; ++v)
+    for (int i = 0; i < 3; ++i)
+      EXPECT_FLOAT_EQ(l["cut"]["added_positions"][3 * (v - base) + static_cast<std::size_t>(i)].get<float>(),
+                      static_cast<float>(cut.mesh.position(Vertex(v))[i]));
+  // The faces: the mesh's, those a curve splits replaced by their pieces, are the cut's faces.
+  const std::vector<std::uint32_t> triangles = l["cut"]["triangles"];
+  ASSERT_EQ(triangles.size(), 3 * cut.mesh.n_faces());
+  for (std::size_t f = 0; f < cut.mesh.n_faces(); ++f)
+    for (std::size_t i = 0; i < 3; ++i) ASSERT_EQ(triangles[3 * f + i], static_cast<std::uint32_t>(cut.mesh.triangles()[f][i])) << f;
+  const view::ReadBundle b = view::read_array_bundle(r.body);
+  const std::size_t split = b.arrays.at("cut_split_faces").count;
+  EXPECT_GT(split, 0u);
+  EXPECT_LT(split, mesh_->n_faces() / 2);
+  // Compact: the cut's geometry (the vertices it adds, the split faces and their pieces) takes less
+  // than its triangles alone would (on a mesh this coarse the curves cross many of its faces).
+  std::size_t geometry = 0;
+  for (const char* name : {"cut_added_positions", "cut_split_faces", "cut_split_ends", "cut_split_triangles"}) geometry += 4 * b.arrays.at(name).count;
+  EXPECT_LT(geometry, 12 * cut.mesh.n_faces());
+  // Curves' point ranges tile the one array of points.
+  std::size_t next = 0;
+  for (const auto& c : l["curves"]) {
+    EXPECT_EQ(c["points"][0].get<std::size_t>(), next);
+    next += c["points"][1].get<std::size_t>();
+  }
+  EXPECT_EQ(3 * next, b.arrays.at("curve_points").count);
+}
+
+TEST_F(ViewApiTest, an_edit_s_answer_leaves_the_fit_limits_to_their_own_route) {
+  const nlohmann::json limits = get("/api/fit/limits").json();
+  EXPECT_EQ(session()["fit_limits"], limits);
+  EXPECT_GT(limits["quads"].get<int>(), 0);
+  const ApiResponse added = edit(test::point_op("add_corner", above(0)));
+  ASSERT_EQ(added.status, 200) << added.body;
+  EXPECT_TRUE(added.json()["fit_limits"].is_null());
+  const nlohmann::json after = get("/api/fit/limits").json();
+  EXPECT_EQ(session()["fit_limits"], after);
+  const ApiResponse undone = post("/api/undo", "{}");
+  ASSERT_EQ(undone.status, 200) << undone.body;
+  EXPECT_TRUE(undone.json()["fit_limits"].is_null());
+  EXPECT_EQ(get("/api/fit/limits").json(), limits);
+}
+
+TEST_F(ViewApiTest, the_tiles_hash_names_the_segmentation_and_changes_only_when_it_does) {
+  const std::string tiles = get("/api/session").json()["tiles_hash"];
+  EXPECT_EQ(tiles.size(), 16u);
+  EXPECT_EQ(get("/api/tiles").json()["tiles_hash"], tiles);
+  EXPECT_EQ(test::layout_document(api_)["tiles_hash"], tiles);
+  // A merge keeps the tiles; adding a corner segments again.
+  const nlohmann::json l = test::layout_document(api_);
+  std::int32_t a = -1, b = -1;
+  for (const auto& p : l["patches"])
+    for (const auto& q : p["neighbours"])
+      if (a < 0 && !q.is_null() && p["kind"] == "triangle") a = p["id"], b = q;
+  ASSERT_GE(a, 0);
+  const ApiResponse merged = edit({{"op", "merge"}, {"patches", {a, b}}});
+  ASSERT_EQ(merged.status, 200) << merged.body;
+  EXPECT_EQ(merged.json()["tiles_hash"], tiles);
+  const ApiResponse added = edit(test::point_op("add_corner", above(0)));
+  ASSERT_EQ(added.status, 200) << added.body;
+  const std::string after = added.json()["tiles_hash"];
+  EXPECT_NE(after, tiles);
+  EXPECT_EQ(get("/api/tiles").json()["tiles_hash"], after);
+}
+
 TEST_F(ViewApiTest, one_patch_by_id_and_unknown_ids_are_404) {
-  const nlohmann::json layout = get("/api/layout").json();
+  const nlohmann::json layout = test::layout_document(api_);
   const nlohmann::json first = layout["patches"][0];
   const ApiResponse r = get("/api/patches/" + std::to_string(first["id"].get<int>()));
   ASSERT_EQ(r.status, 200) << r.body;
@@ -144,7 +245,7 @@ TEST_F(ViewApiTest, an_edit_changes_the_layout_and_returns_the_summary) {
   EXPECT_EQ(s["revision"], 1);
   EXPECT_EQ(s["history"]["can_undo"], true);
   EXPECT_NE(get("/api/layout.json").body, before);
-  const nlohmann::json l = get("/api/layout").json();
+  const nlohmann::json l = test::layout_document(api_);
   ASSERT_EQ(l["user_corners"].size(), 1u);
   const nlohmann::json& uc = l["user_corners"][0];
   EXPECT_LT((Vec3(uc["at"][0], uc["at"][1], uc["at"][2]) - at).norm(), 1e-3);
@@ -305,13 +406,11 @@ TEST(WebAssets, the_page_loads_from_the_web_folder_and_missing_files_say_how_to_
   EXPECT_GT(assets.find("/vendor/three.module.js")->body.size(), 100000u);
   EXPECT_EQ(assets.find("/index.html"), nullptr);
   // Every module the page imports is served.
-  for (const char* route : {"/main.js", "/api.js", "/scene.js", "/tools.js", "/panel.js", "/style.css", "/vendor/OrbitControls.js",
-                            "/vendor/lines/LineSegments2.js", "/vendor/lines/LineSegmentsGeometry.js", "/vendor/lines/LineMaterial.js"})
+  for (const char* route : {"/main.js", "/api.js", "/scene.js", "/tools.js", "/panel.js", "/lines.js", "/materials.js", "/style.css", "/vendor/OrbitControls.js"})
     EXPECT_NE(assets.find(route), nullptr) << route;
-  // The wide lines import each other by relative paths, which resolve to routes served.
-  for (const char* route : {"/vendor/lines/LineSegments2.js"})
-    for (const char* imported : {"'../lines/LineSegmentsGeometry.js'", "'../lines/LineMaterial.js'"})
-      EXPECT_NE(assets.find(route)->body.find(imported), std::string::npos) << route << " imports " << imported;
+  // The page's modules import each other by these relative paths.
+  EXPECT_NE(assets.find("/scene.js")->body.find("from './lines.js'"), std::string::npos);
+  EXPECT_NE(assets.find("/lines.js")->body.find("from './materials.js'"), std::string::npos);
 
   test::TempDir dir;
   try {

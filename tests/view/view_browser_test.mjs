@@ -98,9 +98,9 @@ try {
 
   // Curves are drawn 2.5 px wide on the screen (wide lines whose width is in the canvas's pixels).
   const curveLines = await page.evaluate(() => {
-    const v = window.meshfit.view, m = v.objects.curves.material, r = v.canvas.getBoundingClientRect();
-    return { wide: m.isLineMaterial === true, width: m.linewidth, resolution: [m.resolution.x, m.resolution.y], canvas: [r.width, r.height],
-             segments: v.objects.curves.geometry.attributes.instanceStart.count, points: v.layout.curves.reduce((n, c) => n + c.positions.length - 1, 0) };
+    const v = window.meshfit.view, m = v.objects.curves.material, r = v.canvas.getBoundingClientRect(), res = m.uniforms.resolution.value;
+    return { wide: m.isScreenLines === true, width: m.uniforms.linewidth.value, resolution: [res.x, res.y], canvas: [r.width, r.height],
+             segments: v.objects.curves.geometry.userData.segments, points: v.layout.curves.reduce((n, c) => n + c.positions.length - 1, 0) };
   });
   check(curveLines.wide && curveLines.width === 2.5 && curveLines.resolution.every((x, i) => x === curveLines.canvas[i]) && curveLines.segments === curveLines.points,
     `the layout's ${curveLines.segments} curve segments are drawn 2.5 px wide: ${JSON.stringify(curveLines)}`);
@@ -113,7 +113,37 @@ try {
   // Changes finish (applied or refused) one by one; the page counts them.
   const changes = async () => Number(await page.evaluate(() => document.body.dataset.changes));
   const waitChanges = (n) => page.waitForSelector(`body[data-state="ready"][data-changes="${n}"]`, { timeout: 60000 });
-  const layout = async () => JSON.parse((await api('/api/layout')).text);
+  // The layout (an array bundle: "MFBUNDLE", the JSON's length, the JSON padded to 4 bytes, the
+  // arrays), read here on its own: each curve's points as `xyz`, the cut's positions (the mesh's,
+  // then the ones the cut adds), triangles and face_patch as typed arrays.
+  const layout = async () => {
+    const [r, m] = await Promise.all([fetch(new URL('/api/layout', url)), api('/api/mesh')]);
+    const bytes = Buffer.from(await r.arrayBuffer());
+    if (r.headers.get('content-type') !== 'application/vnd.meshfit.bundle' || bytes.toString('latin1', 0, 8) !== 'MFBUNDLE') fail(`GET /api/layout is not an array bundle (${r.headers.get('content-type')})`);
+    const n = bytes.readUInt32LE(8), start = 12 + 4 * Math.ceil(n / 4);
+    const l = JSON.parse(bytes.toString('utf8', 12, 12 + n));
+    const array = (name, Type) => {
+      const a = l.arrays[name];
+      return new Type(bytes.buffer.slice(bytes.byteOffset + start + a.offset, bytes.byteOffset + start + a.offset + 4 * a.count));
+    };
+    const points = array('curve_points', Float32Array);
+    for (const c of l.curves) c.xyz = points.subarray(3 * c.points[0], 3 * (c.points[0] + c.points[1]));
+    const mesh = JSON.parse(m.text), base = decode(mesh.positions, Float32Array), added = array('cut_added_positions', Float32Array);
+    if (mesh.hash !== l.hash || l.cut.base_vertices !== base.length / 3) fail(`the layout (mesh ${l.hash}, ${l.cut.base_vertices} vertices of it) is not on the mesh (${mesh.hash}, ${base.length / 3})`);
+    const positions = new Float32Array(base.length + added.length);
+    positions.set(base);
+    positions.set(added, base.length);
+    // The cut's faces: the mesh's in order, each split face replaced by its pieces.
+    const meshTri = decode(mesh.triangles, Uint32Array), split = array('cut_split_faces', Uint32Array), ends = array('cut_split_ends', Uint32Array);
+    const pieces = array('cut_split_triangles', Uint32Array), triangles = [];
+    for (let f = 0, k = 0; 3 * f < meshTri.length; ++f) {
+      if (split[k] === f) triangles.push(...pieces.subarray(3 * (k ? ends[k - 1] : 0), 3 * ends[k++]));
+      else triangles.push(meshTri[3 * f], meshTri[3 * f + 1], meshTri[3 * f + 2]);
+    }
+    if (triangles.length !== 3 * l.cut.faces) fail(`the layout's cut has ${l.cut.faces} faces, its arrays make ${triangles.length / 3}`);
+    l.cut = { ...l.cut, positions, triangles: Uint32Array.from(triangles), face_patch: array('cut_face_patch', Int32Array) };
+    return l;
+  };
   const lastMessage = () => page.locator('#message').textContent();
   const status = () => page.evaluate(() => document.body.dataset.status);
 
@@ -164,8 +194,8 @@ try {
     const poseOff = Math.max(...[0, 1, 2].flatMap((i) => [0, 1, 2].map((j) => Math.abs(V.dot(axes[i], axes[j]) - (i === j ? 1 : 0)))));
     check(poseOff < 1e-6 && m[3] === 0 && m[7] === 0 && m[11] === 0 && m[15] === 1, `the camera's pose is a rotation and a translation (off by ${poseOff.toExponential(1)})`);
 
-    const pos = decode(lay.cut.positions, Float32Array), tri = decode(lay.cut.triangles, Uint32Array);
-    const facePatch = decode(lay.cut.face_patch, Int32Array);
+    const pos = lay.cut.positions, tri = lay.cut.triangles;
+    const facePatch = lay.cut.face_patch;
     const nFaces = tri.length / 3;
     const vertex = (i) => [pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]];
     const corners3 = (f) => [vertex(tri[3 * f]), vertex(tri[3 * f + 1]), vertex(tri[3 * f + 2])];
@@ -180,7 +210,7 @@ try {
     const spheres = [...lay.corners.map((c) => ({ center: c.position, radius: r(c.position), corner: c.id })),
                      ...lay.user_corners.map((u) => ({ center: u.at, radius: 1.35 * r(u.at), user: u.index }))];
     const curves = new Map(lay.curves.map((c) => {
-      const p = decode(c.points, Float32Array);
+      const p = c.xyz;
       const pts = [];
       for (let i = 0; i + 2 < p.length; i += 3) pts.push([p[i], p[i + 1], p[i + 2]]);
       return [c.id, { ...c, pts }];
@@ -362,12 +392,16 @@ try {
     const [pa, pb] = [ta.at, tb.at];
     const before = await session();
     const n = await changes();
+    const asked = [];
+    const onRequest = (r) => asked.push(new URL(r.url()).pathname);
+    page.on('request', onRequest);
     await page.mouse.click(box.x + pa[0], box.y + pa[1]);
     await page.mouse.click(box.x + pb[0], box.y + pb[1]);
     await waitChanges(n + 1);
+    page.off('request', onRequest);
     const after = await session();
     if (after.revision === before.revision + 1) {
-      merged = { a, b, before, after };
+      merged = { a, b, before, after, asked };
       break;
     }
     refusedMerges.push(await lastMessage());
@@ -376,6 +410,11 @@ try {
   check(merged !== null, `clicking two neighbouring triangles merges them (refused before: ${refusedMerges.join(' | ')})`);
   check(merged.after.layout.patches.quads === merged.before.layout.patches.quads + 1 &&
         merged.after.layout.patches.triangles === merged.before.layout.patches.triangles - 2, 'one quad more, two triangles fewer');
+  // The page asks for what the merge changed only: the edit's answer is the session's summary, the
+  // mesh and the tiles are the same (same hashes), the layout comes as one array bundle; the fit
+  // limits (left out of the answer) are asked for once the edit is drawn.
+  check(JSON.stringify(merged.asked) === JSON.stringify(['/api/edit', '/api/layout', '/api/fit/limits']),
+    `after the merge the page fetched only the layout, then the fit limits (${merged.asked.join(', ')})`);
   check((await api(`/api/patches/${merged.b}`)).status === 404 && JSON.parse((await api(`/api/patches/${merged.a}`)).text).kind === 'quad',
     `patch ${merged.a} is the quad, patch ${merged.b} is gone`);
 
@@ -658,7 +697,7 @@ try {
   // Whether curve c of layout l passes through the vertex (it is a point of its path).
   const passes = (l, c, vertex) => {
     const k = l.curves.find((x) => x.id === c);
-    const p = k ? decode(k.points, Float32Array) : [];
+    const p = k ? k.xyz : [];
     let d = Infinity;
     for (let i = 0; i + 2 < p.length; i += 3) d = Math.min(d, V.dist([p[i], p[i + 1], p[i + 2]], vertex));
     return d;
@@ -787,8 +826,8 @@ try {
   const shownFit = await page.evaluate(() => {
     const o = window.meshfit.view.objects;
     return { checked: document.getElementById('show-fit').checked, fit: o.fit?.visible, curves: o.curves?.visible, corners: o.corners?.visible,
-             boundaries: o.fitBoundaries?.visible, wide: o.fitBoundaries?.material.isLineMaterial === true && o.fitBoundaries.material.linewidth,
-             segments: o.fitBoundaries?.geometry.attributes.instanceStart.count };
+             boundaries: o.fitBoundaries?.visible, wide: o.fitBoundaries?.material.isScreenLines === true && o.fitBoundaries.material.uniforms.linewidth.value,
+             segments: o.fitBoundaries?.geometry.userData.segments };
   });
   const fitSurface = JSON.parse((await api('/api/fit/surface')).text);
   const surfaceTri = decode(fitSurface.triangles, Uint32Array), surfacePatch = decode(fitSurface.face_patch, Int32Array);
@@ -843,6 +882,8 @@ try {
   // the server keeps answering while edits wait; Cancel stops the fit within half a second.
   const limits = (await session()).fit_limits;
   const most = Math.max(4, Math.min(200, limits.largest_control_points));
+  // (the page asks for them after each edit and shows them when they come)
+  await page.waitForFunction((m) => document.getElementById('fit-limit').textContent.includes(`at most ${m} control points`), most, { timeout: 30000 }).catch(() => {});
   check(most < 200 && Number(await page.getAttribute('#fit-control-points', 'max')) === most &&
     (await page.textContent('#fit-limit')).includes(`at most ${most} control points`),
     `the panel bounds the control points by the memory budget: at most ${most} (${JSON.stringify(limits)})`);

@@ -22,7 +22,7 @@ namespace {
 using view::ApiResponse;
 
 std::vector<Vec3> curve_points(const nlohmann::json& curve) {
-  const std::vector<float> xyz = test::decode<float>(curve["points"]);
+  const std::vector<float> xyz = curve["xyz"].get<std::vector<float>>();
   std::vector<Vec3> points;
   for (std::size_t i = 0; i + 2 < xyz.size(); i += 3) points.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
   return points;
@@ -38,7 +38,7 @@ class ViewOpsTest : public ::testing::Test {
   ApiResponse get(const std::string& path) { return api_.handle({"GET", path, "", "", ""}); }
   ApiResponse edit(const nlohmann::json& op) { return api_.handle({"POST", "/api/edit", op.dump(), "application/json", ""}); }
   ApiResponse edit_text(const std::string& body) { return api_.handle({"POST", "/api/edit", body, "application/json", ""}); }
-  nlohmann::json layout() { return get("/api/layout").json(); }
+  nlohmann::json layout() { return test::layout_document(api_); }
   nlohmann::json session() { return get("/api/session").json(); }
 
   const nlohmann::json& patch(const nlohmann::json& l, long id) {
@@ -309,7 +309,9 @@ TEST_F(ViewOpsTest, a_move_into_the_corner_s_region_goes_where_asked_and_one_out
       ++outside;
       EXPECT_FALSE(applied["exact"].get<bool>());
     }
-    if (!applied["exact"].get<bool>()) EXPECT_FALSE(applied["why"].get<std::string>().empty());
+    if (!applied["exact"].get<bool>()) {
+      EXPECT_FALSE(applied["why"].get<std::string>().empty());
+    }
     ASSERT_EQ(api_.handle({"POST", "/api/undo", "", "application/json", ""}).status, 200);
   }
   EXPECT_GT(inside, 0u);
@@ -321,7 +323,7 @@ TEST(ViewOps, a_boundary_corner_s_region_is_its_two_boundary_curves) {
   const auto mesh = test::shape_mesh(shapes::open_cylinder(24, 8));
   view::ViewApi api(view::ViewSession(mesh, {}), test::small_page());
   const auto get = [&](const std::string& path) { return api.handle({"GET", path, "", "", ""}); };
-  const nlohmann::json l = get("/api/layout").json();
+  const nlohmann::json l = test::layout_document(api);
   nlohmann::json boundary_corner;
   std::vector<nlohmann::json> curves;
   for (const auto& k : l["curves"])
@@ -380,7 +382,9 @@ TEST_F(ViewOpsTest, a_reroute_says_where_the_curve_passes) {
   const nlohmann::json after = layout();
   for (const Vec3& p : curve_points(curve(after, k["id"].get<long>()))) nearest = std::min(nearest, (p - at).norm());
   EXPECT_LT(nearest, 1e-6);
-  if (!applied["exact"].get<bool>()) EXPECT_FALSE(applied["why"].get<std::string>().empty());
+  if (!applied["exact"].get<bool>()) {
+    EXPECT_FALSE(applied["why"].get<std::string>().empty());
+  }
   // Edits that land nowhere in particular report nothing.
   const auto [a, b] = triangle_pair(layout());
   ASSERT_GE(a, 0);
@@ -467,7 +471,7 @@ TEST(ViewOps, the_downloaded_script_replayed_by_the_command_gives_the_session_s_
   const auto mesh = test::shape_mesh(shapes::by_name("icosphere"));  // what `shape:icosphere` loads
   view::ViewApi api(view::ViewSession(mesh, {}), test::small_page());
   const auto post = [&](const nlohmann::json& op) { return api.handle({"POST", "/api/edit", op.dump(), "application/json", ""}); };
-  const nlohmann::json l = api.handle({"GET", "/api/layout", "", "", ""}).json();
+  const nlohmann::json l = test::layout_document(api);
   long a = -1, b = -1;
   for (const auto& p : l["patches"])
     for (const auto& n : p["neighbours"])
@@ -479,7 +483,7 @@ TEST(ViewOps, the_downloaded_script_replayed_by_the_command_gives_the_session_s_
   const Vec3 at = 1.0005 * mesh->position(Vertex(5));
   ASSERT_EQ(post(test::point_op("add_corner", at)).status, 200);
   // A drag onto a neighbouring corner, which lands short of it.
-  const nlohmann::json moved = api.handle({"GET", "/api/layout", "", "", ""}).json();
+  const nlohmann::json moved = test::layout_document(api);
   const nlohmann::json& k = moved["curves"][0];
   nlohmann::json onto;
   for (const auto& c : moved["corners"])

@@ -25,6 +25,25 @@ export async function get(path) {
   return answer(await fetch(path, { cache: 'no-store' }));
 }
 
+// An array bundle (src/viewer/array_bundle.h): its JSON, with "arrays" holding each array as a
+// typed array over the bytes received (no copy).
+export function readBundle(buffer) {
+  const text = (at, n) => new TextDecoder().decode(new Uint8Array(buffer, at, n));
+  if (buffer.byteLength < 12 || text(0, 8) !== 'MFBUNDLE') throw new ApiError(0, 'the server sent something that is not an array bundle');
+  const n = new DataView(buffer).getUint32(8, true);
+  const doc = JSON.parse(text(12, n));
+  const start = 12 + 4 * Math.ceil(n / 4);
+  const types = { float32: Float32Array, uint32: Uint32Array, int32: Int32Array };
+  for (const [name, a] of Object.entries(doc.arrays)) doc.arrays[name] = new types[a.type](buffer, start + a.offset, a.count);
+  return doc;
+}
+
+export async function bundle(path) {
+  const response = await fetch(path, { cache: 'no-store' });
+  if (!response.ok) return answer(response);
+  return readBundle(await response.arrayBuffer());
+}
+
 // POST a JSON body (the server refuses anything but application/json).
 export async function post(path, body = {}) {
   return answer(await fetch(path, {

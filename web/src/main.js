@@ -26,17 +26,34 @@ async function refreshFit(session, surface) {
   panel.showFit(summary);
 }
 
-// Reloads what changed: the mesh only when its hash did (a segmentation may refine it).
-async function refresh(fitted = false) {
-  const session = await api.get('/api/session');
+// Reloads what changed since the page last drew: the mesh and the tiles only when their hashes did
+// (a segmentation may refine the mesh; edits other than adding or removing a corner keep the
+// tiles), the layout (one array bundle) always. `session` is the summary a change was answered
+// with (else it is fetched); the layout is fetched alongside the rest.
+async function refresh(fitted = false, session = null) {
+  const layout = api.bundle('/api/layout');
+  layout.catch(() => {});  // awaited below; a failure is reported there
+  session ??= await api.get('/api/session');
   if (session.mesh.hash !== meshHash) {
     view.setMesh(await api.get('/api/mesh'), meshHash === null);
     meshHash = session.mesh.hash;
+    view.setTiles(null);
   }
-  view.setTiles(session.tiles === null ? null : await api.get('/api/tiles'));
-  view.setLayout(await api.get('/api/layout'));
+  if ((session.tiles_hash ?? null) !== view.tilesHash) view.setTiles(session.tiles === null ? null : await api.get('/api/tiles'));
+  const l = await layout;
+  // Another page of the session may have changed it in between: the layout must be on this mesh.
+  if (l.hash !== meshHash) return refresh(fitted);
+  view.setLayout(l);
   await refreshFit(session, fitted);
   panel.showSession(session);
+  // An edit's answer leaves the fit limits out (they quadrangulate the layout): asked for once the
+  // edit is drawn, and shown when they come.
+  if (!session.fit_limits) {
+    const revision = String(session.revision);
+    api.get('/api/fit/limits')
+      .then((l) => { if (document.body.dataset.revision === revision) panel.showFitLimits(l); })
+      .catch((e) => panel.message(e.message, true));
+  }
   return session;
 }
 
@@ -78,7 +95,8 @@ async function change(path, body, done) {
         panel.showFitProgress(null);
       }
     }
-    await refresh(path === '/api/fit');
+    // Edits, undo and redo are answered with the session's summary.
+    await refresh(path === '/api/fit', path === '/api/fit' ? null : answer);
     // After a fit the view shows the fitted surfaces and their quads' boundaries.
     const showFit = document.getElementById('show-fit');
     if (path === '/api/fit' && !showFit.checked) showFit.click();

@@ -129,8 +129,12 @@ export class Panel {
       `${p.quads} quads, ${p.triangles} triangles · ${s.layout.curves} curves · ${s.layout.corners} corners ` +
       `(${s.user_corners} user) · ${s.edits} edits`;
     document.body.dataset.revision = String(s.revision);
-    // The control points a fit of this layout may have within the server's memory budget.
-    const l = s.fit_limits;
+    if (s.fit_limits) this.showFitLimits(s.fit_limits);
+  }
+
+  // The control points a fit of this layout may have within the server's memory budget
+  // (GET /api/fit/limits, or the session's "fit_limits").
+  showFitLimits(l) {
     const most = Math.max(4, Math.min(200, l.largest_control_points));
     $('fit-control-points').max = String(most);
     $('fit-limit').textContent = `at most ${most} control points per side for ${l.quads} quads within the memory budget of ${(l.memory_budget / 1e9).toFixed(1)} GB`;

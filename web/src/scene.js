@@ -1,33 +1,105 @@
 // The 3D view: the mesh (plain, by tile or by patch), curves, corners, picking.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { LineSegments2 } from 'three/addons/lines/LineSegments2.js';
-import { LineSegmentsGeometry } from 'three/addons/lines/LineSegmentsGeometry.js';
-import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
 import { float32, uint32, int32 } from './api.js';
+import { screenLines } from './lines.js';
+import { sharedMaterial } from './materials.js';
 
 const plainColor = [0.72, 0.75, 0.8];
 const userCornerColor = new THREE.Color(0xe0201a);
 const autoCornerColor = new THREE.Color(0x222222);
 
-// Non-indexed triangles with a colour per face (flat shading shows the facets).
-function faceColoredGeometry(positions, triangles, faceColor) {
-  const n = triangles.length / 3;
-  const pos = new Float32Array(9 * n);
-  const col = new Float32Array(9 * n);
-  for (let f = 0; f < n; ++f) {
-    const c = faceColor(f);
+// Indexed triangles coloured by region (faceRegion[f]: the region of face f, or none: one region),
+// flat-shaded. A vertex shared by faces of several regions is copied once per further region, so
+// each face shows its region's colour while the vertices inside a region stay shared: a third of
+// the vertices to draw and upload of non-indexed triangles. Faces keep their order (a pick's
+// faceIndex is the face).
+function regionColoredGeometry(positions, triangles, faceRegion, colorOf) {
+  const nv = positions.length / 3, nf = triangles.length / 3;
+  const region = new Int32Array(nv).fill(-1);  // the region of a vertex's first face, -1 before any
+  // Per vertex its copies for further regions, as lists: firstCopy[v], then nextCopy[c]; copy c
+  // (vertex nv + c) is of vertex copyOf[c] for region copyRegion[c].
+  const firstCopy = new Int32Array(nv).fill(-1);
+  let nextCopy = new Int32Array(1024), copyOf = new Int32Array(1024), copyRegion = new Int32Array(1024);
+  let copies = 0;
+  const index = new Uint32Array(3 * nf);
+  for (let f = 0; f < nf; ++f) {
+    const r = faceRegion ? faceRegion[f] : 0;
     for (let k = 0; k < 3; ++k) {
       const v = triangles[3 * f + k];
-      pos.set(positions.subarray(3 * v, 3 * v + 3), 9 * f + 3 * k);
-      col.set(c, 9 * f + 3 * k);
+      if (region[v] === -1) region[v] = r;
+      if (region[v] === r) {
+        index[3 * f + k] = v;
+        continue;
+      }
+      let c = firstCopy[v];
+      while (c !== -1 && copyRegion[c] !== r) c = nextCopy[c];
+      if (c === -1) {
+        if (copies === copyOf.length) {
+          const grow = (a) => { const b = new Int32Array(2 * a.length); b.set(a); return b; };
+          nextCopy = grow(nextCopy), copyOf = grow(copyOf), copyRegion = grow(copyRegion);
+        }
+        c = copies++;
+        copyOf[c] = v, copyRegion[c] = r, nextCopy[c] = firstCopy[v], firstCopy[v] = c;
+      }
+      index[3 * f + k] = nv + c;
     }
+  }
+  const n = nv + copies;
+  const pos = new Float32Array(3 * n);
+  pos.set(positions.subarray(0, 3 * nv));
+  const col = new Uint8Array(3 * n);
+  const byRegion = new Map();
+  const paint = (at, r) => {
+    let c = byRegion.get(r);
+    if (!c) byRegion.set(r, (c = Uint8Array.from(colorOf(r), (x) => Math.round(255 * x))));
+    col[3 * at] = c[0], col[3 * at + 1] = c[1], col[3 * at + 2] = c[2];
+  };
+  for (let v = 0; v < nv; ++v) if (region[v] !== -1) paint(v, region[v]);
+  for (let c = 0; c < copies; ++c) {
+    const v = copyOf[c], at = 3 * (nv + c);
+    pos[at] = positions[3 * v], pos[at + 1] = positions[3 * v + 1], pos[at + 2] = positions[3 * v + 2];
+    paint(nv + c, copyRegion[c]);
   }
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(pos, 3));
-  g.setAttribute('color', new THREE.BufferAttribute(col, 3));
-  g.computeVertexNormals();
+  g.setAttribute('color', new THREE.BufferAttribute(col, 3, true));
+  g.setIndex(new THREE.BufferAttribute(index, 1));
   g.computeBoundingSphere();
+  return g;
+}
+
+// The cut mesh's triangles (`faces` of them): the mesh's, in order, with each face in `split`
+// (ascending) replaced by its pieces, those of split face k ending at ends[k] in `pieces`.
+function cutTriangles(meshTriangles, faces, split, ends, pieces) {
+  const out = new Uint32Array(3 * faces);
+  let at = 0, from = 0, piece = 0;  // next output face, next mesh face, next piece
+  for (let k = 0; k <= split.length; ++k) {
+    const to = k < split.length ? split[k] : meshTriangles.length / 3;
+    out.set(meshTriangles.subarray(3 * from, 3 * to), 3 * at);
+    at += to - from;
+    if (k === split.length) break;
+    out.set(pieces.subarray(3 * piece, 3 * ends[k]), 3 * at);
+    at += ends[k] - piece;
+    piece = ends[k];
+    from = to + 1;
+  }
+  if (at !== faces) throw new Error(`the layout's cut has ${faces} faces, its arrays make ${at}`);
+  return out;
+}
+
+// The faces for which keep(f) holds, as their own small geometry (non-indexed positions).
+function facesGeometry(positions, triangles, keep) {
+  const out = [];
+  for (let f = 0; 3 * f < triangles.length; ++f) {
+    if (!keep(f)) continue;
+    for (let k = 0; k < 3; ++k) {
+      const v = triangles[3 * f + k];
+      out.push(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+    }
+  }
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(new Float32Array(out), 3));
   return g;
 }
 
@@ -40,16 +112,6 @@ const markColors = { landed: new THREE.Color(0x1060ff), refused: new THREE.Color
 const cornerPixels = 10;
 // Curves' width on the screen in CSS pixels (selected ones wider).
 export const curvePixels = 2.5;
-
-// Line segments (x, y, z pairs, flat) drawn `pixels` wide on the screen whatever the zoom; View
-// keeps their materials' resolution at the canvas's size (sizeLines).
-function wideLines(segments, color, pixels, onTop = false) {
-  const g = new LineSegmentsGeometry();
-  g.setPositions(segments);
-  const line = new LineSegments2(g, new LineMaterial({ color, linewidth: pixels, depthTest: !onTop }));
-  line.userData.pixels = pixels;
-  return line;
-}
 
 // The patches' boundaries in a triangle mesh with a patch per face: the edges between faces of
 // two patches and the edges of one face, as segments of `positions`.
@@ -83,18 +145,39 @@ export function deviationColor(distance, scale) {
   return [0, 1, 2].map((k) => (1 - w) * rampStops[i][k] + w * rampStops[i + 1][k]);
 }
 
-function surfaceMaterial() {
-  // Offset so that curves drawn on the surface are not hidden by it.
-  return new THREE.MeshLambertMaterial({
-    vertexColors: true, flatShading: true, side: THREE.DoubleSide,
-    polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
-  });
+// The sides of the mesh's faces drawn, by GET /api/mesh's "facing": only those seen from outside
+// a closed mesh (the others would be hidden behind them; not rasterizing them makes a frame a
+// quarter cheaper on a software rasterizer), both otherwise.
+const sides = { outward: THREE.FrontSide, inward: THREE.BackSide, both: THREE.DoubleSide };
+
+// Offset so that curves drawn on the surface are not hidden by it.
+const surfaceMaterial = (facing) => sharedMaterial(`surface ${facing}`, () => new THREE.MeshLambertMaterial({
+  vertexColors: true, flatShading: true, side: sides[facing] ?? THREE.DoubleSide,
+  polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
+}));
+
+// A see-through highlight over the surface (selection, hover, move region).
+const overlayMaterial = (color, opacity) => sharedMaterial(`overlay ${color} ${opacity}`, () => new THREE.MeshBasicMaterial({
+  color, transparent: true, opacity, side: THREE.DoubleSide, depthWrite: false,
+}));
+
+// Whether WebGL runs on a software rasterizer (SwiftShader, llvmpipe): multisampling costs one
+// there about twice the rest of a frame (a 112k-triangle layout: 320 ms a frame with it, 110 ms
+// without), so the view draws without it.
+function softwareRenderer() {
+  const gl = document.createElement('canvas').getContext('webgl2');
+  if (!gl) return false;
+  const info = gl.getExtension('WEBGL_debug_renderer_info');
+  const name = String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+  gl.getExtension('WEBGL_lose_context')?.loseContext();
+  return /swiftshader|llvmpipe|softpipe|software/i.test(name);
 }
 
 export class View {
   constructor(canvas) {
     this.canvas = canvas;
-    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
+    this.software = softwareRenderer();
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: !this.software });
     this.renderer.setPixelRatio(window.devicePixelRatio);
     this.renderer.setClearColor(0xffffff);
     this.scene = new THREE.Scene();
@@ -127,7 +210,7 @@ export class View {
   // Wide lines' widths are in pixels of their material's resolution: the canvas's CSS pixels.
   sizeLines(objects) {
     const r = this.canvas.getBoundingClientRect();
-    for (const o of objects) if (o?.material?.isLineMaterial) o.material.resolution.set(r.width, r.height);
+    for (const o of objects) if (o?.material?.isScreenLines) o.material.uniforms.resolution.value.set(r.width, r.height);
   }
 
   render() {
@@ -145,7 +228,7 @@ export class View {
     if (old) {
       this.scene.remove(old);
       old.geometry?.dispose();
-      old.material?.dispose();
+      if (!old.material?.userData.shared) old.material?.dispose();
     }
     this.objects[name] = object;
     this.sizeLines([object]);
@@ -155,10 +238,10 @@ export class View {
 
   // The mesh of the session (/api/mesh). Frames it when `frame`.
   setMesh(mesh, frame) {
-    this.mesh = { positions: float32(mesh.positions), triangles: uint32(mesh.triangles) };
+    this.mesh = { positions: float32(mesh.positions), triangles: uint32(mesh.triangles), hash: mesh.hash, facing: mesh.facing };
     this.diagonal = mesh.bbox.diagonal || 1;
-    const g = faceColoredGeometry(this.mesh.positions, this.mesh.triangles, () => plainColor);
-    this.replace('base', new THREE.Mesh(g, surfaceMaterial()));
+    const g = regionColoredGeometry(this.mesh.positions, this.mesh.triangles, null, () => plainColor);
+    this.replace('base', new THREE.Mesh(g, surfaceMaterial(this.mesh.facing)));
     this.bbox = mesh.bbox;
     if (frame) this.frame();
     this.render();
@@ -178,33 +261,52 @@ export class View {
     this.render();
   }
 
-  // Tiles (/api/tiles) on the session's mesh, or null.
+  // Tiles (/api/tiles) on the session's mesh, or null; `tilesHash` says which are shown.
   setTiles(tiles) {
+    this.tilesHash = tiles?.tiles_hash ?? null;
     if (!tiles) return this.replace('tiles', null);
-    const faceTile = int32(tiles.face_tile);
     const colors = tiles.colors.map(rgb);
-    const g = faceColoredGeometry(this.mesh.positions, this.mesh.triangles, (f) => colors[faceTile[f]]);
-    this.replace('tiles', new THREE.Mesh(g, surfaceMaterial()));
+    const g = regionColoredGeometry(this.mesh.positions, this.mesh.triangles, int32(tiles.face_tile), (t) => colors[t]);
+    this.replace('tiles', new THREE.Mesh(g, surfaceMaterial(this.mesh.facing)));
   }
 
-  // The layout (/api/layout): the cut mesh by patch, curves, corners.
+  // The layout (/api/layout, an array bundle read by api.bundle): the cut mesh by patch, curves,
+  // corners. The cut shares the vertices of the mesh shown (setMesh) and adds its own.
   setLayout(layout) {
+    if (layout.hash !== this.mesh?.hash) throw new Error(`the layout is on mesh ${layout.hash}, the page has ${this.mesh?.hash}`);
     this.layout = layout;
     this.patchById = new Map(layout.patches.map((p) => [p.id, p]));
-    const cut = layout.cut;
-    this.facePatch = int32(cut.face_patch);
-    const cutPositions = float32(cut.positions);
-    const g = faceColoredGeometry(cutPositions, uint32(cut.triangles), (f) => rgb(this.patchById.get(this.facePatch[f])?.color ?? [128, 128, 128]));
-    this.replace('patches', new THREE.Mesh(g, surfaceMaterial()));
+    const a = layout.arrays;
+    const base = this.mesh.positions;
+    const positions = new Float32Array(base.length + a.cut_added_positions.length);
+    positions.set(base);
+    positions.set(a.cut_added_positions, base.length);
+    const triangles = cutTriangles(this.mesh.triangles, layout.cut.faces, a.cut_split_faces, a.cut_split_ends, a.cut_split_triangles);
+    this.cut = { positions, triangles };
+    this.facePatch = a.cut_face_patch;
+    const g = regionColoredGeometry(positions, triangles, this.facePatch, (p) => rgb(this.patchById.get(p)?.color ?? [128, 128, 128]));
+    this.replace('patches', new THREE.Mesh(g, surfaceMaterial(this.mesh.facing)));
 
-    const segments = [];
+    // Each curve's points: `xyz` (3 numbers each), and as [x, y, z] arrays (`positions`, made when
+    // first asked for: the tools and the selection ask for a few curves).
+    const p = a.curve_points;
+    let n = 0;
     for (const curve of layout.curves) {
-      const p = float32(curve.points);
-      curve.positions = [];
-      for (let i = 0; i + 2 < p.length; i += 3) curve.positions.push([p[i], p[i + 1], p[i + 2]]);
-      for (let i = 0; i + 5 < p.length; i += 3) segments.push(p[i], p[i + 1], p[i + 2], p[i + 3], p[i + 4], p[i + 5]);
+      const [first, count] = curve.points;
+      const xyz = p.subarray(3 * first, 3 * (first + count));
+      let positions = null;
+      curve.xyz = xyz;
+      Object.defineProperty(curve, 'positions', {
+        configurable: true,
+        get: () => (positions ??= Array.from({ length: count }, (_, i) => [xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]])),
+      });
+      n += Math.max(0, count - 1);
     }
-    this.replace('curves', wideLines(segments, 0x111111, curvePixels));
+    const segments = new Float32Array(6 * n);
+    let at = 0;
+    for (const { xyz } of layout.curves)
+      for (let i = 0; i + 3 < xyz.length; i += 3, at += 6) segments.set(xyz.subarray(i, i + 6), at);
+    this.replace('curves', screenLines(segments, 0x111111, curvePixels));
 
     this.replace('corners', this.dots(layout.corners.map((c) => c.position), cornerPixels, (i) => (layout.corners[i].user ? userCornerColor : autoCornerColor)));
     this.replace('userCorners', this.dots(layout.user_corners.map((c) => c.at), 1.35 * cornerPixels, () => userCornerColor));
@@ -232,12 +334,12 @@ export class View {
     g.setIndex(new THREE.BufferAttribute(uint32(surface.triangles), 1));
     g.computeVertexNormals();
     g.computeBoundingSphere();
-    const material = new THREE.MeshLambertMaterial({
+    const material = sharedMaterial('fit', () => new THREE.MeshLambertMaterial({
       vertexColors: true, side: THREE.DoubleSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
-    });
+    }));
     this.fit = { facePatch: int32(surface.face_patch), deviation, scale, summary };
     this.replace('fit', new THREE.Mesh(g, material));
-    this.replace('fitBoundaries', wideLines(boundarySegments(positions, uint32(surface.triangles), this.fit.facePatch), 0x111111, curvePixels));
+    this.replace('fitBoundaries', screenLines(boundarySegments(positions, uint32(surface.triangles), this.fit.facePatch), 0x111111, curvePixels));
   }
 
   // What a tool has picked so far, drawn over the layout: { patches: [ids], points: [[x,y,z]], curves: [ids] } or null.
@@ -245,15 +347,9 @@ export class View {
     const sel = selection ?? {};
     let patchMesh = null;
     if (sel.patches?.length && this.layout) {
-      const cut = this.layout.cut;
-      const positions = float32(cut.positions);
-      const triangles = uint32(cut.triangles);
-      const keep = [];
-      for (let f = 0; f < this.facePatch.length; ++f) if (sel.patches.includes(this.facePatch[f])) keep.push(triangles[3 * f], triangles[3 * f + 1], triangles[3 * f + 2]);
-      const g = new THREE.BufferGeometry();
-      g.setAttribute('position', new THREE.BufferAttribute(positions, 3));
-      g.setIndex(keep);
-      patchMesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: selectionColor, transparent: true, opacity: 0.45, side: THREE.DoubleSide, depthWrite: false }));
+      const chosen = new Set(sel.patches);
+      const g = facesGeometry(this.cut.positions, this.cut.triangles, (f) => chosen.has(this.facePatch[f]));
+      patchMesh = new THREE.Mesh(g, overlayMaterial(selectionColor, 0.45));
     }
     this.replace('selectionPatches', patchMesh);
     this.replace('selectionPoints', sel.points?.length ? this.dots(sel.points, 1.4 * cornerPixels, () => selectionColor) : null);
@@ -264,7 +360,7 @@ export class View {
         if (!sel.curves.includes(c.id)) continue;
         for (let i = 0; i + 1 < c.positions.length; ++i) segments.push(...c.positions[i], ...c.positions[i + 1]);
       }
-      curveLines = wideLines(segments, selectionColor, 1.6 * curvePixels, true);
+      curveLines = screenLines(segments, selectionColor, 1.6 * curvePixels, true);
     }
     this.replace('selectionCurves', curveLines);
     this.render();
@@ -284,11 +380,11 @@ export class View {
       const faces = new THREE.BufferGeometry();
       faces.setAttribute('position', position);
       faces.setIndex(keep);
-      object = new THREE.Mesh(faces, new THREE.MeshBasicMaterial({ color: regionColor, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false }));
+      object = new THREE.Mesh(faces, overlayMaterial(regionColor, 0.35));
       const dots = new THREE.BufferGeometry();
       dots.setAttribute('position', position);
       dots.setIndex(Array.from(ids));
-      object.add(new THREE.Points(dots, new THREE.PointsMaterial({ color: regionColor, size: 4, sizeAttenuation: false })));
+      object.add(new THREE.Points(dots, sharedMaterial('region points', () => new THREE.PointsMaterial({ color: regionColor, size: 4, sizeAttenuation: false }))));
       object.userData = { corner: region.corner, vertices: ids };
     }
     this.replace('region', object);
@@ -311,9 +407,8 @@ export class View {
   // A mark at `point`: 'landed' (where an edit put a point, other than asked) or 'refused' (the
   // place a refusal names); null removes it.
   mark(kind, point) {
-    const dot = kind ? this.dots([point], 1.8 * cornerPixels, () => markColors[kind]) : null;
+    const dot = kind ? this.dots([point], 1.8 * cornerPixels, () => markColors[kind], true) : null;
     if (dot) {
-      dot.material.depthTest = false;
       dot.renderOrder = 10;
       dot.userData.kind = kind;
     }
@@ -328,22 +423,18 @@ export class View {
     if ((this.objects.hover?.userData.patch ?? null) === id) return;
     let mesh = null;
     if (id !== null && this.layout) {
-      const triangles = uint32(this.layout.cut.triangles);
-      const keep = [];
-      for (let f = 0; f < this.facePatch.length; ++f) if (this.facePatch[f] === id) keep.push(triangles[3 * f], triangles[3 * f + 1], triangles[3 * f + 2]);
-      const g = new THREE.BufferGeometry();
-      g.setAttribute('position', new THREE.BufferAttribute(float32(this.layout.cut.positions), 3));
-      g.setIndex(keep);
-      mesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false }));
+      const g = facesGeometry(this.cut.positions, this.cut.triangles, (f) => this.facePatch[f] === id);
+      mesh = new THREE.Mesh(g, overlayMaterial(0xffffff, 0.35));
       mesh.userData.patch = id;
     }
     this.replace('hover', mesh);
     this.render();
   }
 
-  dots(points, pixels, color) {
+  dots(points, pixels, color, onTop = false) {
     if (!points.length) return null;
-    const mesh = new THREE.InstancedMesh(new THREE.SphereGeometry(1, 12, 8), new THREE.MeshLambertMaterial(), points.length);
+    const material = sharedMaterial(`dots ${onTop}`, () => new THREE.MeshLambertMaterial({ depthTest: !onTop }));
+    const mesh = new THREE.InstancedMesh(new THREE.SphereGeometry(1, 12, 8), material, points.length);
     points.forEach((p, i) => mesh.setColorAt(i, color(i)));
     mesh.userData.dots = { points, pixels };
     this.scaleDots([mesh]);

@@ -17,7 +17,8 @@ struct CutOptions {
 };
 
 struct CutResult {
-  //! The cut mesh: the old vertices keep their indices, new ones (on old edges) follow.
+  //! The cut mesh: the old vertices keep their indices, new ones (on old edges) follow. Its faces
+  //! are in the order of the old faces they lie in; an old face no curve crosses is copied as it was.
   //! It covers exactly the same point set as the input.
   SurfaceMesh mesh;
   std::vector<Face> face_origin;           //!< per new face, the old face it lies in

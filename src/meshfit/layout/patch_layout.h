@@ -74,7 +74,7 @@ struct Patch {
 //! The cut mesh derived from a layout.
 struct CutLayout {
   SurfaceMesh mesh;                            //!< base vertices first (same indices), then new ones on base edges
-  std::vector<Face> face_origin;               //!< per cut face, the base face it lies in
+  std::vector<Face> face_origin;               //!< per cut face, the base face it lies in (ascending: cut_mesh's order)
   std::vector<PatchId> face_patch;             //!< per cut face, its patch
   std::vector<std::vector<Vertex>> curve_vertices;  //!< per curve id, its chain of cut-mesh vertices (empty if dead)
   //! The area-weighted centroid of patch p's faces (in space, not on the surface); the origin when
