@@ -83,7 +83,10 @@ ReadBundle read_array_bundle(std::string_view bytes) {
   b.document = parse_json_text(bytes.substr(text_at, n), "bundle");
   if (!b.document.is_object() || !b.document.contains("arrays") || !b.document["arrays"].is_object())
     throw InvalidInputError("bundle: its JSON is not an object with \"arrays\"");
-  for (const auto& [name, a] : b.document["arrays"].items()) {
+  for (const auto& item : b.document["arrays"].items()) {
+    // Named variables, not a structured binding: clang 14 cannot capture one in a lambda.
+    const std::string name = item.key();
+    const nlohmann::json& a = item.value();
     const auto field = [&](const char* key) -> std::size_t {
       if (!a.is_object() || !a.contains(key) || !a[key].is_number_unsigned()) throw InvalidInputError("bundle: array \"" + name + "\" has no " + key);
       return a[key].get<std::size_t>();

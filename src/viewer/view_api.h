@@ -8,7 +8,7 @@
 //! |---|---|
 //! | GET /, /main.js, ... | the page (WebAssets: a fixed list) |
 //! | GET /api/session | revision, mesh hash and size, tiles hash, history, counts, known operations, fit limits |
-//! | GET /api/mesh | the layout's mesh: positions (base64 float32, 3 per vertex), triangles (base64 uint32, 3 per face) |
+//! | GET /api/mesh | the layout's mesh: positions (base64 float32, 3 per vertex), triangles (base64 uint32, 3 per face), which sides of its faces show (mesh_facing) |
 //! | GET /api/tiles | per face of that mesh its tile (base64 int32) and a colour per tile, their hash; 404 without tiles |
 //! | GET /api/layout | an array bundle (array_bundle.h, layout_view_bundle): corners, user corners, curves and their points, patches (kind, sides, area, colour), the cut mesh (the vertices it adds to the mesh, its triangles) and its face_patch |
 //! | GET /api/patches/ID | one patch's information; 404 for an unknown or removed id |
