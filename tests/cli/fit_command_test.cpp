@@ -51,6 +51,19 @@ void expect_deviation_matches(const std::string& input, const BrepShape& shape, 
   EXPECT_LE(rms, report_rms + 1e-9 * diagonal);
   EXPECT_GT(max, 0.9 * report_max);
   EXPECT_GT(rms, 0.9 * report_rms);
+  // The other way, surface -> mesh: the report's samples, its worst patch the one of the largest
+  // per-patch figure, relative to the diagonal like the deviation.
+  const nlohmann::json& s2m = report["surface_to_mesh"];
+  EXPECT_GT(s2m["samples"].get<std::size_t>(), 16 * report["patches"].get<std::size_t>());
+  EXPECT_GT(s2m["max"].get<double>(), 0);
+  EXPECT_NEAR(s2m["max_relative"].get<double>(), s2m["max"].get<double>() / diagonal, 1e-12);
+  EXPECT_LE(s2m["rms"].get<double>(), s2m["max"].get<double>());
+  double patch_max = 0;
+  std::size_t worst = 0;
+  for (std::size_t p = 0; p < report["per_patch"].size(); ++p)
+    if (const double m = report["per_patch"][p]["surface_to_mesh_max"].get<double>(); m > patch_max) patch_max = m, worst = p;
+  EXPECT_EQ(patch_max, s2m["max"].get<double>());
+  EXPECT_EQ(worst, s2m["worst_patch"].get<std::size_t>());
 }
 
 TEST(FitCommand, closed_mesh_gives_a_valid_closed_solid_in_step_and_iges) {

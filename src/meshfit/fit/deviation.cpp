@@ -10,6 +10,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "meshfit/mesh/closest_face.h"
+
 #include "meshfit/core/error.h"
 
 namespace meshfit {
@@ -81,6 +83,58 @@ std::vector<double> vertex_deviation(const SurfaceMesh& mesh, const FitInput& in
   std::vector<double> distances(closest.size());
   for (std::size_t v = 0; v < closest.size(); ++v) distances[v] = closest[v].closest.distance;
   return distances;
+}
+
+namespace {
+
+//! The parameters of a grid on [lo, hi] of `steps` per span between consecutive distinct knots.
+std::vector<double> sample_parameters(const std::vector<double>& knots, double lo, double hi, int steps) {
+  std::vector<double> breaks;
+  for (const double k : knots)
+    if (k >= lo && k <= hi && (breaks.empty() || k > breaks.back())) breaks.push_back(k);
+  std::vector<double> t;
+  for (std::size_t i = 0; i + 1 < breaks.size(); ++i)
+    for (int s = 0; s < steps; ++s) t.push_back(breaks[i] + (breaks[i + 1] - breaks[i]) * s / steps);
+  t.push_back(hi);
+  return t;
+}
+
+}  // namespace
+
+SurfaceToMesh surface_to_mesh(const SurfaceMesh& mesh, const PatchNetwork& network, int samples_per_span) {
+  const FaceGrid grid(mesh);
+  struct PatchSamples {
+    double max = 0, sum2 = 0;
+    std::size_t count = 0;
+    Vec3 worst = Vec3::Zero();
+  };
+  std::vector<PatchSamples> per_patch(network.patches.size());
+  tbb::parallel_for(std::size_t{0}, network.patches.size(), [&](std::size_t p) {
+    const BSplineSurface& s = network.patches[p];
+    const std::vector<double> us = sample_parameters(s.knots_u(), s.u_min(), s.u_max(), samples_per_span);
+    const std::vector<double> vs = sample_parameters(s.knots_v(), s.v_min(), s.v_max(), samples_per_span);
+    PatchSamples& r = per_patch[p];
+    for (const double u : us)
+      for (const double v : vs) {
+        const Vec3 x = s.evaluate(u, v);
+        const double d = grid.closest(x).distance;
+        r.sum2 += d * d;
+        ++r.count;
+        if (d > r.max || r.count == 1) r.max = d, r.worst = x;
+      }
+  });
+  SurfaceToMesh out;
+  double sum2 = 0;
+  out.patch_max.reserve(per_patch.size());
+  for (std::size_t p = 0; p < per_patch.size(); ++p) {
+    const PatchSamples& r = per_patch[p];
+    out.patch_max.push_back(r.max);
+    sum2 += r.sum2;
+    out.samples += r.count;
+    if (r.max > out.max) out.max = r.max, out.worst_patch = p, out.worst_point = r.worst;
+  }
+  out.rms = out.samples ? std::sqrt(sum2 / static_cast<double>(out.samples)) : 0.0;
+  return out;
 }
 
 }  // namespace meshfit

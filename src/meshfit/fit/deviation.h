@@ -1,7 +1,9 @@
 #pragma once
 //! \file
-//! Deviation of a mesh from its fitted patch network: per vertex, the closest point on the surfaces
-//! of the patches it belongs to, and its distance.
+//! Deviation of a mesh from its fitted patch network, both ways: per vertex, the closest point on
+//! the surfaces of the patches it belongs to, and its distance (mesh -> surface); and samples of
+//! the surfaces to the closest point of the mesh (surface -> mesh), which sees where a surface
+//! bulges away from the mesh between its fitting points.
 
 #include <functional>
 #include <vector>
@@ -56,5 +58,20 @@ std::vector<VertexClosestPoint> closest_points_of_vertices(const SurfaceMesh& me
 std::vector<double> vertex_deviation(const SurfaceMesh& mesh, const FitInput& input, const PatchNetwork& network,
                                      const ClosestPointOptions& options = deviation_projection(),
                                      const std::function<void(double)>& progress = {});
+
+//! How far the fitted surfaces come from the mesh.
+struct SurfaceToMesh {
+  double max = 0, rms = 0;          //!< over the samples
+  std::size_t samples = 0;
+  std::size_t worst_patch = 0;      //!< the patch of the farthest sample
+  Vec3 worst_point = Vec3::Zero();  //!< the farthest sample
+  std::vector<double> patch_max;    //!< per patch, its farthest sample's distance
+};
+
+//! Samples every patch of `network` on a grid of `samples_per_span` steps per knot span in u and
+//! in v (the patch's boundary included) and measures each sample's distance to the closest point
+//! of `mesh` (FaceGrid). Parallel over patches (TBB); the result does not depend on the thread count.
+//! \pre the mesh has a face; samples_per_span >= 1
+SurfaceToMesh surface_to_mesh(const SurfaceMesh& mesh, const PatchNetwork& network, int samples_per_span = 4);
 
 }  // namespace meshfit

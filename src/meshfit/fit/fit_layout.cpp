@@ -53,11 +53,13 @@ CutLayout make_quads(LayoutFit& fit, const PatchLayout& layout, const FitLayoutO
   return cut ? std::move(*cut) : fit.quads.cut();
 }
 
-//! The deviation of the input layout's mesh vertices (the first ones of the cut mesh).
+//! The deviation of the input layout's mesh vertices (the first ones of the cut mesh), and of the
+//! surfaces from the input layout's mesh.
 void summarize_deviation(LayoutFit& fit, std::size_t input_vertices) {
   fit.deviation_vertices = std::min(input_vertices, fit.closest.size());
   const std::vector<double> d = fit.vertex_distances();
   fit.deviation = max_rms(d);
+  fit.surface_to_mesh = surface_to_mesh(fit.quads.base(), fit.result.network);
 }
 
 //! Whether `previous` is a fit of the same options on the same mesh as `options` and `quads`: what
@@ -116,7 +118,9 @@ void fit_quads(LayoutFit& fit, CutLayout cut, std::size_t input_vertices, const 
         fit.wall.fit += refit->fit_seconds;
         fit.wall.deviation += refit->deviation_seconds;
         fit.cpu.fit += t.cpu_seconds();  // the refit's deviation included
+        const Stopwatch summary;
         summarize_deviation(fit, input_vertices);
+        add_time(fit, &FitStageSeconds::deviation, summary);
         return;
       }
       add_time(fit, &FitStageSeconds::fit, t);

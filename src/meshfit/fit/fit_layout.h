@@ -83,6 +83,8 @@ struct LayoutFit {
   //! The vertices of the input layout's mesh (the first ones of cut.mesh) and their deviation.
   std::size_t deviation_vertices = 0;
   MaxRms deviation;
+  //! The other way: the fitted surfaces sampled against the input layout's mesh (surface_to_mesh).
+  SurfaceToMesh surface_to_mesh;
   //! Patches fitted by the call that made this: 0 when reused whole, all of them for a full fit.
   std::size_t refitted = 0;
   FitStageSeconds wall, cpu;  //!< of the call that made this (all 0 but the total when reused)

@@ -18,4 +18,5 @@ meshfit_module(mesh
     refine.cpp
     working_mesh.cpp
     mesh_hash.cpp
+    closest_face.cpp
   DEPS meshfit_core)

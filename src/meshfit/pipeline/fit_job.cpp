@@ -304,9 +304,16 @@ FitJobResult run_fit_job(FitJob job, std::shared_ptr<const LoadedMesh> mesh, con
                      {"max_relative", fr.max_relative()}, {"rms_relative", fr.rms_relative()}};
   j["deviation"] = {{"vertices", fit.deviation_vertices}, {"max", dev.max}, {"rms", dev.rms},
                     {"max_relative", relative(dev.max)}, {"rms_relative", relative(dev.rms)}};
+  const SurfaceToMesh& s2m = fit.surface_to_mesh;
+  j["surface_to_mesh"] = {{"samples", s2m.samples}, {"max", s2m.max}, {"rms", s2m.rms}, {"max_relative", relative(s2m.max)},
+                          {"rms_relative", relative(s2m.rms)}, {"worst_patch", s2m.worst_patch},
+                          {"worst_point", {s2m.worst_point.x(), s2m.worst_point.y(), s2m.worst_point.z()}}};
   nlohmann::json per_patch = nlohmann::json::array();
-  for (const auto& p : fr.patches)
-    per_patch.push_back({{"points", p.n_points}, {"max", p.max_distance}, {"rms", p.rms_distance}, {"flipped_faces", p.flipped_faces}});
+  for (std::size_t i = 0; i < fr.patches.size(); ++i) {
+    const auto& p = fr.patches[i];
+    per_patch.push_back({{"points", p.n_points}, {"max", p.max_distance}, {"rms", p.rms_distance}, {"flipped_faces", p.flipped_faces},
+                         {"surface_to_mesh_max", i < s2m.patch_max.size() ? s2m.patch_max[i] : 0.0}});
+  }
   j["per_patch"] = per_patch;
   if (result.shape) j["shape"] = shape_json(*result.shape);
   j["outputs"] = s.outputs;

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "meshfit/mesh/closest_face.h"
 #include "meshfit/mesh/surface_mesh.h"
 
 namespace meshfit {
@@ -39,12 +40,8 @@ struct SnapOptions {
 //! `relative_tolerance` times the bounding-box diagonal.
 double snap_tolerance(const SurfaceMesh& mesh, const SnapOptions& options = {});
 
-//! Where a corner point landed.
-struct SnappedCorner {
-  Face face;        //!< the face holding the closest point (ties: smallest index)
-  Vec3 closest;     //!< the closest point on the mesh
-  double distance;  //!< from the corner point to `closest`
-};
+//! Where a corner point landed: its closest point on the mesh.
+using SnappedCorner = ClosestFace;
 
 //! Finds, for every point, the closest point on the mesh (a uniform grid over face bounding boxes,
 //! so many points on a big mesh stay fast).
@@ -57,8 +54,5 @@ Vertex nearest_vertex_of_face(const SurfaceMesh& mesh, Face f, const Vec3& p);
 
 //! "(x, y, z)" with 10 significant digits, for messages.
 std::string point_text(const Vec3& p);
-
-//! The closest point to p on triangle (a, b, c).
-Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
 }  // namespace meshfit
