@@ -189,6 +189,7 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
                          {"points", q.n_points},
                          {"max", q.max_distance},
                          {"rms", q.rms_distance},
+                         {"surface_to_mesh_max", p < fit.surface_to_mesh.patch_max.size() ? fit.surface_to_mesh.patch_max[p] : 0.0},
                          {"flipped_faces", q.flipped_faces}});
   }
   const ViewFitOptions& o = fit.view_options;
@@ -217,6 +218,13 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
             {"rms", fit.deviation.rms},
             {"max_relative", relative(fit.deviation.max)},
             {"rms_relative", relative(fit.deviation.rms)}}},
+          {"surface_to_mesh",
+           {{"samples", fit.surface_to_mesh.samples},
+            {"max", fit.surface_to_mesh.max},
+            {"rms", fit.surface_to_mesh.rms},
+            {"max_relative", relative(fit.surface_to_mesh.max)},
+            {"rms_relative", relative(fit.surface_to_mesh.rms)},
+            {"worst_patch", fit.surface_to_mesh.worst_patch}}},
           {"c0_gap", r.c0_gap},
           {"quadrangulation",
            {{"pairs_merged", fit.quadrangulation.pairs_merged},

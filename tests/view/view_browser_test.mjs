@@ -845,8 +845,9 @@ try {
   const rows = await page.$$eval('#fit-patches tbody tr', (trs) => trs.map((tr) => [...tr.cells].slice(1).map((td) => td.textContent)));
   const worst = [...fit.per_patch].sort((a, b) => b.max - a.max || a.id - b.id);
   check(await page.isVisible('#fit-patches') && rows.length === fit.patches &&
-    rows.every((r, i) => r[0] === String(worst[i].id) && r[1] === worst[i].max.toPrecision(3) && r[2] === worst[i].rms.toPrecision(3) && r[3] === String(worst[i].points)),
-    `beside the legend, the ${rows.length} fitted patches' statistics, the worst first (${JSON.stringify(rows.slice(0, 2))})`);
+    rows.every((r, i) => r[0] === String(worst[i].id) && r[1] === worst[i].max.toPrecision(3) && r[2] === worst[i].rms.toPrecision(3) && r[3] === String(worst[i].points) &&
+                         r[4] === worst[i].surface_to_mesh_max.toPrecision(3)),
+    `beside the legend, the ${rows.length} fitted patches' statistics (with how far each surface comes from the mesh), the worst first (${JSON.stringify(rows.slice(0, 2))})`);
   check(await page.isEnabled('#show-fit'), 'the fitted surfaces can be shown');
   await page.check('#show-fit');
   check(await page.isVisible('#fit-legend'), 'with the deviation legend');

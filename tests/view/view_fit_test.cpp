@@ -92,11 +92,18 @@ TEST_F(ViewFitTest, a_fit_reports_every_patch_and_its_deviation) {
   EXPECT_EQ(f["refitted"].get<std::size_t>(), patches);
   ASSERT_EQ(f["per_patch"].size(), patches);
   EXPECT_EQ(f["c0_gap"].get<double>(), 0.0);
+  double bulge = 0;
   for (const auto& p : f["per_patch"]) {
     EXPECT_GT(p["points"].get<std::size_t>(), 0u);
     EXPECT_GE(p["max"].get<double>(), p["rms"].get<double>());
     EXPECT_GE(p["rms"].get<double>(), 0.0);
+    bulge = std::max(bulge, p["surface_to_mesh_max"].get<double>());
   }
+  // and the other way, the surfaces sampled against the mesh: the largest of the patches'.
+  EXPECT_GT(bulge, 0.0);
+  EXPECT_EQ(f["surface_to_mesh"]["max"].get<double>(), bulge);
+  EXPECT_EQ(f["per_patch"][f["surface_to_mesh"]["worst_patch"].get<std::size_t>()]["surface_to_mesh_max"].get<double>(), bulge);
+  EXPECT_LT(f["surface_to_mesh"]["max_relative"].get<double>(), 0.05);
   const double max = f["deviation"]["max"].get<double>();
   EXPECT_GT(max, 0.0);
   EXPECT_LT(max, 0.05);  // a unit sphere with 6 x 6 control points per quad

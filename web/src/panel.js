@@ -73,14 +73,16 @@ export class Panel {
       `${f.patches} quad patches, ${f.control_points}×${f.control_points} control points (${f.parametrization}, ${f.corrections} parameter corrections)\n` +
       `quadrangulation: ${f.quadrangulation.pairs_merged} triangle pairs merged, ${f.quadrangulation.triangles_walked} triangles joined through quads, ${f.quadrangulation.triangles_to_boundary} walked to the boundary, ${f.quadrangulation.triangles_split} split into three\n` +
       `deviation max ${d.max.toPrecision(3)} (${(100 * d.max_relative).toPrecision(3)}% of the diagonal), rms ${d.rms.toPrecision(3)}\n` +
+      `surface to mesh max ${f.surface_to_mesh.max.toPrecision(3)} (${(100 * f.surface_to_mesh.max_relative).toPrecision(3)}%, patch ${f.surface_to_mesh.worst_patch})\n` +
       (f.tolerance !== null ? `tolerance ${f.tolerance.toPrecision(3)} ${f.tolerance_met ? 'met' : 'NOT met'}\n` : '') +
       (f.stale ? 'the layout changed since this fit: fit again' : `${f.refitted ? (f.refitted < f.patches ? `${f.refitted} of ${f.patches} patches refitted (the others kept)` : `${f.refitted} patches fitted`) : 'reused'} in ${f.seconds.toFixed(2)} s`);
     $('fit-legend-max').textContent = (f.tolerance ?? d.max).toPrecision(3);
     this.showPatchStatistics(f, f.tolerance ?? d.max);
   }
 
-  // Per fitted patch, its largest and rms deviation and its points, the worst first, each with
-  // its largest deviation's colour on the legend's scale.
+  // Per fitted patch, its largest and rms deviation, its points and how far its surface comes from
+  // the mesh (a bulge between the points), the worst first, each with its largest deviation's
+  // colour on the legend's scale.
   showPatchStatistics(f, scale) {
     const table = $('fit-patches');
     table.querySelector('caption').textContent = `${f.per_patch.length} fitted patches, the worst first`;
@@ -94,7 +96,7 @@ export class Panel {
       swatch.className = 'swatch';
       swatch.style.background = rgb(deviationColor(p.max, scale > 0 ? scale : 1));
       row.insertCell().appendChild(swatch);
-      for (const text of [String(p.id), p.max.toPrecision(3), p.rms.toPrecision(3), String(p.points)]) row.insertCell().textContent = text;
+      for (const text of [String(p.id), p.max.toPrecision(3), p.rms.toPrecision(3), String(p.points), p.surface_to_mesh_max.toPrecision(3)]) row.insertCell().textContent = text;
     }
   }
 

@@ -11,9 +11,9 @@ const autoCornerColor = new THREE.Color(0x222222);
 
 // Indexed triangles coloured by region (faceRegion[f]: the region of face f, or none: one region),
 // flat-shaded. A vertex shared by faces of several regions is copied once per further region, so
-// each face shows its region's colour while the vertices inside a region stay shared: a third of
-// the vertices to draw and upload of non-indexed triangles. Faces keep their order (a pick's
-// faceIndex is the face).
+// each face shows its region's colour while the vertices inside a region stay shared: a fifth of
+// the vertices that non-indexed triangles would draw and upload (the elephant's layout: 69,589 for
+// 112,700 faces). Faces keep their order (a pick's faceIndex is the face).
 function regionColoredGeometry(positions, triangles, faceRegion, colorOf) {
   const nv = positions.length / 3, nf = triangles.length / 3;
   const region = new Int32Array(nv).fill(-1);  // the region of a vertex's first face, -1 before any
@@ -227,6 +227,7 @@ export class View {
     const old = this.objects[name];
     if (old) {
       this.scene.remove(old);
+      old.traverse((o) => { if (o !== old) o.geometry?.dispose(); });  // the move region's dots
       old.geometry?.dispose();
       if (!old.material?.userData.shared) old.material?.dispose();
     }
