@@ -1,8 +1,8 @@
 #include "viewer/view_json.h"
 
-#include <cstdio>
 #include <limits>
 
+#include "meshfit/core/fnv1a.h"
 #include "meshfit/core/palette.h"
 #include "meshfit/layout/edit_corner.h"
 #include "meshfit/mesh/topology.h"
@@ -128,16 +128,11 @@ nlohmann::json tiles_json(const ViewState& state) {
 
 std::string tiles_hash(const ViewState& state) {
   if (!state.tiles) return "";
-  // 64-bit FNV-1a over the tile count and every face's tile.
-  std::uint64_t h = 14695981039346656037ull;
-  const auto mix = [&h](std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) h = (h ^ ((v >> (8 * i)) & 0xffu)) * 1099511628211ull;
-  };
-  mix(static_cast<std::uint32_t>(state.tiles->n_tiles()));
-  for (const TileId t : state.tiles->tile_of_face) mix(static_cast<std::uint32_t>(t.value()));
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
-  return text;
+  // FNV-1a over the tile count and every face's tile.
+  Fnv1a h;
+  h.add(state.tiles->n_tiles(), 4);
+  for (const TileId t : state.tiles->tile_of_face) h.add(static_cast<std::uint32_t>(t.value()), 4);
+  return hex16(h.value());
 }
 
 std::string layout_view_bundle(const ViewState& state) {

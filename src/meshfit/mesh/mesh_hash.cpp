@@ -2,24 +2,9 @@
 
 #include <bit>
 
+#include "meshfit/core/fnv1a.h"
+
 namespace meshfit {
-namespace {
-
-class Fnv1a {
- public:
-  void add(std::uint64_t value, int n_bytes) {
-    for (int i = 0; i < n_bytes; ++i) {
-      h_ ^= (value >> (8 * i)) & 0xffu;
-      h_ *= 0x100000001b3ull;
-    }
-  }
-  std::uint64_t value() const { return h_; }
-
- private:
-  std::uint64_t h_ = 0xcbf29ce484222325ull;
-};
-
-}  // namespace
 
 std::uint64_t mesh_hash_value(const SurfaceMesh& mesh) {
   Fnv1a h;
@@ -32,12 +17,6 @@ std::uint64_t mesh_hash_value(const SurfaceMesh& mesh) {
   return h.value();
 }
 
-std::string mesh_hash(const SurfaceMesh& mesh) {
-  static constexpr char digits[] = "0123456789abcdef";
-  const std::uint64_t v = mesh_hash_value(mesh);
-  std::string s(16, '0');
-  for (int i = 0; i < 16; ++i) s[static_cast<std::size_t>(15 - i)] = digits[(v >> (4 * i)) & 0xfu];
-  return s;
-}
+std::string mesh_hash(const SurfaceMesh& mesh) { return hex16(mesh_hash_value(mesh)); }
 
 }  // namespace meshfit
