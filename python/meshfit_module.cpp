@@ -227,7 +227,7 @@ MeshPtr mesh_of(const PatchLayout& layout, const MeshPtr& source) {
 struct Layout {
   MeshPtr mesh;                               //!< owns the layout's base mesh
   std::shared_ptr<const PatchLayout> layout;  //!< on mesh->build.mesh
-  SegmentationSettings segmentation;          //!< what add_corner / remove_corner segment with
+  SegmentationSettings segmentation;          //!< what add_corner / remove_corner segment the whole mesh with, when they do
 };
 
 EditScript as_edit_script(py::handle edits) {

@@ -25,8 +25,9 @@ struct EditArgs {
   std::string output;
   std::string mesh_out;
   std::string report;
-  //! For add_corner / remove_corner, which segment again: the options and defaults of segment and
-  //! fit (so a script gives the same layout here as with `meshfit fit --layout L --edits E`).
+  //! For add_corner / remove_corner when they segment the whole mesh again: the options and
+  //! defaults of segment and fit (so a script gives the same layout here as with `meshfit fit
+  //! --layout L --edits E`).
   SegmentationArgs segmentation;
 };
 
@@ -82,6 +83,9 @@ int run_edit(const EditArgs& args) {
   report["failed"] = nullptr;
   report["after"] = layout_summary(layout);
   report["mesh_changed"] = applied.mesh_changed;
+  nlohmann::json whole = nlohmann::json::array();
+  for (const WholeSegmentation& w : applied.whole_segmentations) whole.push_back({{"index", w.index}, {"why", w.why}});
+  report["whole_segmentations"] = std::move(whole);
   report["layout_mesh"] = {{"hash", mesh_hash(result_mesh)},
                            {"vertices", result_mesh.n_vertices()},
                            {"faces", result_mesh.n_faces()},
@@ -96,8 +100,10 @@ int run_edit(const EditArgs& args) {
             << after["patches"]["triangles"] << " triangles, " << after["patches"]["quads"] << " quads), curves: " << after["curves"]
             << "\nwritten: " << args.output << "\n";
   if (!args.mesh_out.empty()) std::cout << "written: " << args.mesh_out << "\n";
+  for (const WholeSegmentation& w : applied.whole_segmentations)
+    std::cerr << "meshfit: warning: edit " << w.index << " segmented the whole mesh again, replacing the edits before it: " << w.why << "\n";
   if (applied.mesh_changed && args.mesh_out.empty())
-    std::cerr << "meshfit: warning: segmenting again refined the mesh, so the layout belongs to the refined mesh, which was not"
+    std::cerr << "meshfit: warning: an edit refined the mesh, so the layout belongs to the refined mesh, which was not"
                  " written: add --mesh-out OUT.ply to be able to load the layout again\n";
   return 0;
 }
@@ -118,7 +124,7 @@ Command add_edit_command(CLI::App& parent) {
   app->add_flag("--repair", args->repair, "cut non-manifold edges and split non-manifold vertices (as when the layout was made)");
   app->add_option("--ops", args->ops, "the edit script (meshfit-edits/1 JSON)")->required();
   app->add_option("-o,--output", args->output, "output JSON: the edited layout")->required();
-  app->add_option("--mesh-out", args->mesh_out, "output mesh: the mesh the edited layout belongs to (refined if segmenting again refined it)");
+  app->add_option("--mesh-out", args->mesh_out, "output mesh: the mesh the edited layout belongs to (refined if an edit refined it)");
   args->segmentation.add_to(*app, false);
   app->add_option("--report", args->report, "write a JSON report (also when an edit fails: which one and why)");
   return {app, [args] { return run_edit(*args); }};

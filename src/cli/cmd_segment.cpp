@@ -136,7 +136,7 @@ int run_segment(const SegmentArgs& args) {
   if (args.wants_layout()) {
     if (progress.enabled()) layout_options.progress = [&progress](double f) { progress.fraction(f); };
     segmented = segment_layout(input, layout_options);  // TopologyError: exit 3
-    layout_options.progress = {};                       // the edits below segment again, each on its own
+    layout_options.progress = {};                       // an edit below that segments the whole mesh again reports nothing
     seconds["tiles"] = segmented->tiles_seconds;
     working_split_edges = segmented->working_split_edges;
     seconds["layout"] = segmented->layout_seconds;
@@ -333,8 +333,10 @@ int run_segment(const SegmentArgs& args) {
   for (const std::string* path : {&args.tiles, &args.layout, &args.colored, &args.curves})
     if (!path->empty() && summary) std::cout << "written: " << *path << "\n";
   if (edited.applied > 0 && summary) std::cout << "edits: " << edited.applied << " applied from " << args.edits << "\n";
+  for (const WholeSegmentation& w : edited.whole_segmentations)
+    std::cerr << "meshfit: warning: edit " << w.index << " segmented the whole mesh again, replacing the edits before it: " << w.why << "\n";
   if (edited.mesh_changed)
-    std::cerr << "meshfit: warning: the edits segmented again on a refined mesh; the layout belongs to that mesh, which is not written\n";
+    std::cerr << "meshfit: warning: the edits refined the mesh; the layout belongs to that mesh, which is not written\n";
   // A layout on the working mesh alone is loaded again against INPUT (load_layout_for); after
   // refinement passes it belongs to a mesh only --tiles writes.
   if (layout && !refined_because.empty()) {

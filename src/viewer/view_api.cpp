@@ -285,7 +285,7 @@ ApiResponse ViewApi::route(const ApiRequest& request) {
       {"/api/tiles",
        [&] {
          if (!state.tiles)
-           return error_response(404, "no tiles: the layout was loaded from a file; tiles exist once an edit segments again");
+           return error_response(404, "no tiles: the layout was loaded from a file; tiles exist once an edit segments the whole mesh again");
          return json_response(tiles_json(state));
        }},
       {"/api/layout", [&] { return ApiResponse{200, array_bundle_content_type, layout_view_bundle(state), {}}; }},

@@ -5,6 +5,7 @@
 #include "meshfit/core/fnv1a.h"
 #include "meshfit/core/palette.h"
 #include "meshfit/layout/edit_corner.h"
+#include "meshfit/layout/edit_user_corners.h"
 #include "meshfit/mesh/topology.h"
 #include "viewer/array_bundle.h"
 #include "viewer/base64.h"
@@ -139,20 +140,13 @@ std::string layout_view_bundle(const ViewState& state) {
   const PatchLayout& layout = state.layout;
   const SurfaceMesh& mesh = *state.mesh;
 
-  // Which layout corners stand for user corners: the corners of the tiles whose site is a user corner.
+  // Which layout corners stand for user corners (edit_user_corners.h).
   std::vector<bool> user(layout.corners().size(), false);
   nlohmann::json user_corners = nlohmann::json::array();
-  std::vector<CornerId> user_corner_ids;
-  if (state.tiles) {
-    for (std::size_t t = 0; t < state.tiles->n_tiles() && t < state.corner_of_tile.size(); ++t)
-      if (state.tiles->corners[t].reason == CornerReason::user) {
-        user_corner_ids.push_back(state.corner_of_tile[t]);
-        if (state.corner_of_tile[t].valid()) user[state.corner_of_tile[t].index()] = true;
-      }
-  }
+  const std::vector<CornerId> user_corner_id = user_corner_ids(layout);
   for (std::size_t i = 0; i < state.layout.user_corners.size(); ++i) {
-    // User sites are the first tiles, in the order of the corners given.
-    const CornerId c = i < user_corner_ids.size() ? user_corner_ids[i] : CornerId();
+    const CornerId c = user_corner_id[i];
+    if (c.valid()) user[c.index()] = true;
     user_corners.push_back({{"index", i}, {"at", point_json(state.layout.user_corners[i])}, {"corner", id_json(c.value())}});
   }
 

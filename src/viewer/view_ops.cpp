@@ -25,7 +25,7 @@ LayoutEdit parse_op(const nlohmann::json& op) {
 }
 
 //! `state` with its layout changed by `edit` (the library's own operation on a copy), keeping the
-//! tiles. Used for the edits that do not segment again.
+//! tiles. Used for the edits other than add_corner / remove_corner.
 ViewState layout_edit(const ViewSession& session, const ViewState& state, const nlohmann::json& op) {
   const LayoutEdit edit = parse_op(op);
   PatchLayout layout = state.layout;
@@ -77,20 +77,41 @@ ViewState segmented_state(const ViewState& state, PatchLayout layout, SegmentedL
   return next;
 }
 
+//! What adding or removing a user corner did, for the state's `applied`: the corner and the
+//! patches taken and made, or that the whole mesh was segmented again and why.
+nlohmann::json user_corner_json(const UserCornerEdit& r) {
+  if (r.whole) return {{"whole", true}, {"why", r.why_whole}};
+  auto ids = [](const std::vector<PatchId>& ps) {
+    nlohmann::json a = nlohmann::json::array();
+    for (PatchId p : ps) a.push_back(p.value());
+    return a;
+  };
+  return {{"whole", false}, {"corner", r.corner.value()}, {"replaced", ids(r.replaced)}, {"rebuilt", ids(r.rebuilt)}};
+}
+
+//! The state after add_user_corner / remove_user_corner: a local edit keeps the tiles (those of
+//! the last whole segmentation), a whole segmentation brings its own.
+ViewState user_corner_state(const ViewState& state, PatchLayout layout, SegmentedLayout segmented, const UserCornerEdit& r) {
+  ViewState next = r.whole ? segmented_state(state, std::move(layout), std::move(segmented)) : with_layout(state, std::move(layout));
+  next.applied = user_corner_json(r);
+  return next;
+}
+
 ViewState add_corner(const ViewSession& session, const ViewState& state, const nlohmann::json& op) {
   const auto edit = std::get<AddCornerEdit>(parse_op(op));
   PatchLayout layout = state.layout;
   SegmentedLayout segmented;
-  add_user_corner(layout, edit.at, session.options(), &segmented);
-  return segmented_state(state, std::move(layout), std::move(segmented));
+  const UserCornerEdit r = add_user_corner(layout, edit.at, session.options(), &segmented);
+  return user_corner_state(state, std::move(layout), std::move(segmented), r);
 }
 
 ViewState remove_corner(const ViewSession& session, const ViewState& state, const nlohmann::json& op) {
   const auto edit = std::get<RemoveCornerEdit>(parse_op(op));
   PatchLayout layout = state.layout;
   SegmentedLayout segmented;
+  UserCornerEdit r;
   try {
-    remove_user_corner(layout, edit.at, session.options(), &segmented);
+    r = remove_user_corner(layout, edit.at, session.options(), &segmented);
   } catch (const EditRefused&) {
     throw;
   } catch (const InvalidInputError& e) {
@@ -110,7 +131,7 @@ ViewState remove_corner(const ViewSession& session, const ViewState& state, cons
                               " was placed by the segmentation, not by the user, and would come back: move it instead");
     throw;
   }
-  return segmented_state(state, std::move(layout), std::move(segmented));
+  return user_corner_state(state, std::move(layout), std::move(segmented), r);
 }
 
 }  // namespace

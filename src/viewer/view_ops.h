@@ -6,9 +6,11 @@
 //! Every operation is one of the edit-script format's (docs/edit-scripts.md), parsed by the
 //! library's parse_edit_script and applied by the library's own edit on a copy of the layout, so a
 //! session's ops replayed by `meshfit fit --edits` give the same layout:
-//! - add_corner / remove_corner: add_user_corner / remove_user_corner (paper §2.1), which segment
-//!   again (§2.2–2.3); the state keeps the new tiles. Removing a corner the segmentation placed is
-//!   refused with the reason that it would come back.
+//! - add_corner / remove_corner: add_user_corner / remove_user_corner (paper §2.1, a local edit of
+//!   the patches around the corner, or a whole segmentation when that cannot be made); the state's
+//!   `applied` says which ({"whole": false, "corner", "replaced", "rebuilt"} or {"whole": true,
+//!   "why"}); a whole segmentation's state has its new tiles. Removing a corner the segmentation
+//!   placed is refused with the reason that it would come back.
 //! - merge, split, replace_segment, quadrangulate: apply_layout_edit (merge_triangles,
 //!   split_patch, ...); the tiles are kept.
 //! - move_corner, reroute_curve: the library's move_corner / reroute_curve (what apply_layout_edit

@@ -60,7 +60,7 @@ class ViewSession {
   //!        segmentation fails).
   ViewSession(std::shared_ptr<const SurfaceMesh> input, std::vector<CornerPoint> corners, SegmentLayoutOptions options = {});
   //! Starts from a layout of `input` (e.g. loaded from a file); there are no tiles until an edit
-  //! re-segments.
+  //! segments the whole mesh again.
   //! \throw InvalidInputError when the layout is not on `input`; TopologyError when it cannot be cut.
   static ViewSession from_layout(std::shared_ptr<const SurfaceMesh> input, PatchLayout layout, SegmentLayoutOptions options = {});
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "edit_test_util.h"
+#include "meshfit/layout/edit_corner.h"
 
 namespace meshfit {
 namespace {
@@ -15,29 +16,119 @@ double nearest_corner_distance(const PatchLayout& l, const Vec3& p) {
   return best;
 }
 
+//! The live elements of `a` are those of `b` with the same ids and data (`a` may have more dead ones).
+void expect_same_live(const PatchLayout& a, const PatchLayout& b) {
+  std::size_t n = 0;
+  for (std::size_t p = 0; p < b.patches().size(); ++p) {
+    if (!b.patches()[p].alive) continue;
+    ++n;
+    ASSERT_TRUE(a.patches()[p].alive) << "patch " << p;
+    EXPECT_EQ(a.patches()[p].sides, b.patches()[p].sides) << "patch " << p;
+    for (const PatchSide& s : b.patches()[p].sides) {
+      const Curve &x = a.curve(s.curve), &y = b.curve(s.curve);
+      EXPECT_EQ(x.start, y.start);
+      EXPECT_EQ(x.end, y.end);
+      ASSERT_EQ(x.path.size(), y.path.size()) << "curve " << s.curve.value();
+      for (std::size_t i = 0; i < x.path.size(); ++i) EXPECT_TRUE(same_point(a.base(), x.path[i], y.path[i]));
+    }
+  }
+  EXPECT_EQ(a.n_alive_patches(), n);
+  EXPECT_EQ(a.n_alive_corners(), b.n_alive_corners());
+  EXPECT_EQ(a.n_alive_curves(), b.n_alive_curves());
+}
+
 class UserCorners : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(UserCorners, add_then_remove_gives_the_automatic_layout_back) {
+TEST_P(UserCorners, a_corner_splits_the_patches_around_it_and_removing_it_gives_them_back) {
   const auto mesh = test::make_mesh(shapes::by_name(GetParam()));
   PatchLayout automatic = segment_layout(mesh).rough.layout;
   ASSERT_TRUE(automatic.user_corners.empty());
   // A point on the mesh: the centroid of a face in the middle of the face list.
   const Vec3 at = mesh->centroid(Face(mesh->n_faces() / 3));
   PatchLayout l = automatic;
-  add_user_corner(l, at);
-  ASSERT_EQ(l.user_corners.size(), 1u);
-  EXPECT_LT((l.user_corners[0] - at).norm(), 1e-12);
+  const UserCornerEdit added = add_user_corner(l, at);
+  ASSERT_FALSE(added.whole) << added.why_whole;
   test::expect_valid_cover(l);
-  // The user corner's tile's site is its face, moved to a vertex: a corner within an edge of it.
+  // The new corner is at a vertex of the face, and the user corner is where it is.
+  ASSERT_TRUE(added.corner.valid());
   EXPECT_LT(nearest_corner_distance(l, at), test::longest_edge(l.base()));
-  // Removing it again segments as if it had never been there (segmentation is deterministic).
-  remove_user_corner(l, at + Vec3(1e-4, 0, 0));
+  ASSERT_EQ(l.user_corners.size(), 1u);
+  EXPECT_EQ(l.user_corners[0], l.base().position(test::corner_vertex(l, added.corner)));
+  EXPECT_EQ(user_corner_ids(l), std::vector<CornerId>{added.corner});
+  // It takes at least the patch it lies in and makes a fan of triangles around itself, one per
+  // corner on the region's boundary; the first patch's id is reused, nothing else changes.
+  ASSERT_FALSE(added.replaced.empty());
+  EXPECT_EQ(added.rebuilt.front(), added.replaced.front());
+  EXPECT_GE(added.rebuilt.size(), 3u);
+  for (PatchId p : added.rebuilt) EXPECT_TRUE(l.patch(p).is_triangle());
+  EXPECT_EQ(l.n_alive_patches(), automatic.n_alive_patches() - added.replaced.size() + added.rebuilt.size());
+  for (std::size_t p = 0; p < automatic.patches().size(); ++p)
+    if (!std::binary_search(added.replaced.begin(), added.replaced.end(), PatchId(p)))
+      EXPECT_EQ(l.patches()[p].sides, automatic.patches()[p].sides) << "patch " << p;
+  // Removing it (the click a little off) merges the fan again: with one patch taken, that is the
+  // patch as it was.
+  const UserCornerEdit removed = remove_user_corner(l, at + Vec3(1e-4, 0, 0));
+  ASSERT_FALSE(removed.whole) << removed.why_whole;
+  EXPECT_EQ(removed.corner, added.corner);
+  EXPECT_EQ(removed.replaced, added.rebuilt);
   EXPECT_TRUE(l.user_corners.empty());
-  if (l.base_ptr() == automatic.base_ptr()) test::expect_same_layout(l, automatic);
   test::expect_valid_cover(l);
+  if (added.replaced.size() == 1) expect_same_live(l, automatic);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, UserCorners, ::testing::Values("icosphere", "plane"));
+
+TEST(UserCornersLocal, removing_a_corner_with_many_neighbours_leaves_quads) {
+  // Two corners in one patch's region, the second inside the first's fan: removing the first
+  // merges its fan (with the second's triangles in it) into a region of five or more corners,
+  // which is split into quads and at most one triangle.
+  const auto mesh = test::make_mesh(shapes::icosphere(4));
+  PatchLayout l = segment_layout(mesh).rough.layout;
+  const Vec3 a = mesh->centroid(Face(100));
+  const UserCornerEdit first = add_user_corner(l, a);
+  ASSERT_FALSE(first.whole) << first.why_whole;
+  // A point in a fan triangle: the middle of a spoke's path, moved a little into a triangle.
+  const Curve& spoke = [&]() -> const Curve& {
+    for (const Curve& k : l.curves())
+      if (k.alive && k.start == first.corner) return k;
+    throw std::logic_error("no spoke");
+  }();
+  const Vec3 b = spoke.path[spoke.path.size() / 2].position(*mesh);
+  const UserCornerEdit second = add_user_corner(l, b);
+  ASSERT_FALSE(second.whole) << second.why_whole;
+  test::expect_valid_cover(l);
+  const PatchLayout before = l;
+  const UserCornerEdit removed = remove_user_corner(l, l.user_corners[0]);
+  ASSERT_FALSE(removed.whole) << removed.why_whole;
+  test::expect_valid_cover(l);
+  EXPECT_EQ(removed.corner, first.corner);
+  std::size_t triangles = 0;
+  for (PatchId p : removed.rebuilt) triangles += l.patch(p).is_triangle();
+  EXPECT_LE(triangles, 1u);
+  EXPECT_EQ(user_corner_ids(l), std::vector<CornerId>{second.corner});
+}
+
+TEST(UserCornersLocal, a_corner_moved_away_from_its_point_is_removed_by_segmenting_again) {
+  const auto mesh = test::make_mesh(shapes::icosphere(5));
+  PatchLayout l = segment_layout(mesh).rough.layout;
+  const UserCornerEdit added = add_user_corner(l, mesh->centroid(Face(10)));
+  ASSERT_FALSE(added.whole);
+  const Vec3 point = l.user_corners[0];
+  // Moved a third of the way to a neighbouring corner: no longer within reach of its point.
+  CornerId other;
+  for (const Curve& k : l.curves())
+    if (k.alive && k.start == added.corner) other = k.end;
+  const Vec3 to = (2 * point + l.corner(other).point.position(*mesh)) / 3;
+  move_corner(l, added.corner, to.normalized());
+  ASSERT_FALSE(user_corner_ids(l)[0].valid());
+  SegmentedLayout segmentation;
+  const UserCornerEdit removed = remove_user_corner(l, point, {}, &segmentation);
+  EXPECT_TRUE(removed.whole);
+  EXPECT_NE(removed.why_whole.find("no longer a corner of the layout"), std::string::npos) << removed.why_whole;
+  EXPECT_TRUE(l.user_corners.empty());
+  EXPECT_GT(segmentation.tiled.tiles.n_tiles(), 0u);
+  test::expect_valid_cover(l);
+}
 
 TEST(UserCornersErrors, bad_points_leave_the_layout_as_it_was) {
   const auto mesh = test::make_mesh(shapes::icosphere(2));

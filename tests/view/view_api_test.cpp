@@ -204,7 +204,8 @@ TEST_F(ViewApiTest, the_tiles_hash_names_the_segmentation_and_changes_only_when_
   EXPECT_EQ(tiles.size(), 16u);
   EXPECT_EQ(get("/api/tiles").json()["tiles_hash"], tiles);
   EXPECT_EQ(test::layout_document(api_)["tiles_hash"], tiles);
-  // A merge keeps the tiles; adding a corner segments again.
+  // A merge keeps the tiles; so does adding a corner, a local edit (segmenting the whole mesh
+  // again is ViewSession's test).
   const nlohmann::json l = test::layout_document(api_);
   std::int32_t a = -1, b = -1;
   for (const auto& p : l["patches"])
@@ -216,9 +217,8 @@ TEST_F(ViewApiTest, the_tiles_hash_names_the_segmentation_and_changes_only_when_
   EXPECT_EQ(merged.json()["tiles_hash"], tiles);
   const ApiResponse added = edit(test::point_op("add_corner", above(0)));
   ASSERT_EQ(added.status, 200) << added.body;
-  const std::string after = added.json()["tiles_hash"];
-  EXPECT_NE(after, tiles);
-  EXPECT_EQ(get("/api/tiles").json()["tiles_hash"], after);
+  EXPECT_EQ(added.json()["tiles_hash"], tiles);
+  EXPECT_EQ(get("/api/tiles").json()["tiles_hash"], tiles);
 }
 
 TEST_F(ViewApiTest, one_patch_by_id_and_unknown_ids_are_404) {

@@ -1,6 +1,6 @@
 // End-to-end test of `meshfit view` in a real browser: Debian's chromium, driven by playwright-core.
 // Starts the server on a free port, opens the page, adds a user corner by clicking the mesh (the
-// segmentation runs again), checks through the API that the layout changed, removes the corner by
+// patches around it are rebuilt, the rest kept), checks through the API that the layout changed, removes the corner by
 // clicking it, tries to remove a corner the segmentation placed (refused: the page shows the
 // server's reason), undoes, downloads the layout; merges two triangle patches by clicking them,
 // drags a corner (its move region shown, the preview and the move snapped to it), splits a patch
@@ -322,6 +322,17 @@ try {
   check(layout1 !== layout0, 'the layout changed');
   const edits = JSON.parse((await api('/api/edits.json')).text);
   check(edits.format === 'meshfit-edits/1' && edits.edits.length === 1 && edits.edits[0].op === 'add_corner', 'the edit script records add_corner');
+  // The corner is a local edit: the page says which patches were rebuilt, the others are as they were.
+  const added = await page.locator('#message').textContent();
+  const rebuilt = /corner (\d+) added; patches ([\d, ]+) rebuilt as ([\d, ]+), the rest kept/.exec(added);
+  check(rebuilt !== null, `the page says the corner was added locally: "${added}"`);
+  if (rebuilt) {
+    const replaced = new Set(rebuilt[2].split(', ').map(Number));
+    const sides = (doc) => new Map(JSON.parse(doc).patches.map((p) => [p.id, JSON.stringify(p.sides)]));
+    const before = sides(layout0), after = sides(layout1);
+    const changed = [...before].filter(([id, s]) => !replaced.has(id) && after.get(id) !== s).map(([id]) => id);
+    check(changed.length === 0 && before.size > replaced.size, `the patches the corner did not take are kept (changed: ${changed.join(', ')})`);
+  }
 
   // When the user corner (now under the pointer) is clicked, it is removed.
   await page.mouse.click(...center);

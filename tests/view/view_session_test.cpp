@@ -8,6 +8,7 @@
 #include "meshfit/layout/layout_json.h"
 #include "meshfit/mesh/mesh_hash.h"
 #include "view_test_util.h"
+#include "viewer/view_json.h"
 
 namespace meshfit {
 namespace {
@@ -44,18 +45,26 @@ TEST(ViewSession, starts_with_a_valid_segmentation_and_no_edits) {
   EXPECT_FALSE(s.can_redo());
 }
 
-TEST(ViewSession, add_corner_puts_a_user_corner_on_the_surface_and_segments_again) {
+TEST(ViewSession, add_corner_puts_a_user_corner_near_the_point_and_rebuilds_only_its_patches) {
   ViewSession s = test::sphere_session();
+  const view::ViewState& before = s.current();
+  const std::string tiles = view::tiles_hash(before);
   const Vec3 at = above_vertex(s, 0);
   s.apply(test::point_op("add_corner", at));
   const view::ViewState& st = s.current();
   ASSERT_EQ(st.layout.user_corners.size(), 1u);
-  // The stored point is on the surface, next to where it was put.
-  EXPECT_LT((st.layout.user_corners[0] - at).norm(), 1e-3);
-  EXPECT_LT((st.layout.user_corners[0] - s.input().position(Vertex(0))).norm(), (at - s.input().position(Vertex(0))).norm() + 1e-12);
-  // It is a tile site: the first tile's, marked as the user's.
-  ASSERT_TRUE(st.tiles);
-  EXPECT_EQ(st.tiles->corners[0].reason, CornerReason::user);
+  // The stored point is on the surface, at the new corner, a vertex next to where it was put.
+  const nlohmann::json& applied = st.applied;
+  ASSERT_EQ(applied["whole"], false) << applied.dump();
+  const CornerId c(applied["corner"].get<std::int32_t>());
+  EXPECT_EQ(st.layout.user_corners[0], st.layout.corner(c).point.position(*st.mesh));
+  EXPECT_LT((st.layout.user_corners[0] - s.input().position(Vertex(0))).norm(), 0.2);
+  // The tiles are the segmentation's; the patches it did not take are as they were.
+  EXPECT_EQ(view::tiles_hash(st), tiles);
+  std::vector<std::int32_t> replaced = applied["replaced"].get<std::vector<std::int32_t>>();
+  for (std::size_t p = 0; p < before.layout.patches().size(); ++p)
+    if (std::find(replaced.begin(), replaced.end(), static_cast<std::int32_t>(p)) == replaced.end())
+      EXPECT_EQ(st.layout.patches()[p].sides, before.layout.patches()[p].sides) << "patch " << p;
   EXPECT_TRUE(validate_layout(st.layout, &st.cut).empty());
   EXPECT_EQ(st.ops.size(), 1u);
   EXPECT_TRUE(s.can_undo());
@@ -169,13 +178,41 @@ TEST(ViewSession, a_mesh_refined_by_the_segmentation_becomes_the_state_s_mesh) {
   EXPECT_EQ(&st.layout.base(), st.mesh.get());
 }
 
-TEST(ViewSession, a_session_from_a_layout_has_tiles_once_an_edit_segments) {
+TEST(ViewSession, a_session_from_a_layout_has_no_tiles_and_edits_it_locally) {
   const ViewSession segmented = test::sphere_session();
   ViewSession s = ViewSession::from_layout(segmented.input_ptr(), segmented.current().layout);
   EXPECT_FALSE(s.current().tiles);
   EXPECT_EQ(layout_to_text(s.current().layout), layout_to_text(segmented.current().layout));
   s.apply(test::point_op("add_corner", above_vertex(s, 0)));
-  EXPECT_TRUE(s.current().tiles);
+  EXPECT_EQ(s.current().applied["whole"], false);
+  EXPECT_FALSE(s.current().tiles);
+}
+
+TEST(ViewSession, an_edit_that_segments_the_whole_mesh_again_brings_its_tiles) {
+  // Two user corners; the second, moved away from its point, is removed by segmenting again
+  // (edit_user_corners.h) with the first as a tile site.
+  ViewSession s(test::shape_mesh(shapes::icosphere(5)), {});
+  const std::string tiles = view::tiles_hash(s.current());
+  s.apply(test::point_op("add_corner", above_vertex(s, 0)));
+  s.apply(test::point_op("add_corner", above_vertex(s, 100)));
+  ASSERT_EQ(s.current().applied["whole"], false);
+  EXPECT_EQ(view::tiles_hash(s.current()), tiles);
+  const CornerId c(s.current().applied["corner"].get<std::int32_t>());
+  const PatchLayout& l = s.current().layout;
+  CornerId other;
+  for (const Curve& k : l.curves())
+    if (k.alive && k.start == c) other = k.end;
+  const Vec3 point = l.user_corners[1];
+  const Vec3 to = ((2 * point + l.corner(other).point.position(*s.current().mesh)) / 3).normalized();
+  s.apply({{"op", "move_corner"}, {"corner", c.value()}, {"to", {to.x(), to.y(), to.z()}}});
+  s.apply(test::point_op("remove_corner", point));
+  const view::ViewState& st = s.current();
+  EXPECT_EQ(st.applied["whole"], true) << st.applied.dump();
+  ASSERT_EQ(st.layout.user_corners.size(), 1u);
+  ASSERT_TRUE(st.tiles);
+  EXPECT_NE(view::tiles_hash(st), tiles);
+  EXPECT_EQ(st.tiles->corners[0].reason, CornerReason::user);
+  EXPECT_TRUE(validate_layout(st.layout, &st.cut).empty());
 }
 
 TEST(ViewSession, initial_corners_are_user_corners_on_the_surface) {

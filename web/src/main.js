@@ -70,10 +70,17 @@ async function waitForFit() {
   }
 }
 
-// How an edit applied, when it put a point other than where it was asked (the server's
-// "applied": move_corner, reroute_curve): marked on the view and said.
+// How an edit applied (the server's "applied"): for add_corner and remove_corner, which patches
+// were rebuilt or that the whole mesh was segmented again; for move_corner and reroute_curve,
+// where a point other than the one asked for was taken, marked on the view.
 function landing(op, applied) {
-  if (!applied || applied.exact) return null;
+  if (!applied) return null;
+  if (applied.whole !== undefined) {
+    if (applied.whole) return `${op}: the whole mesh was segmented again, replacing earlier edits (no local edit: ${applied.why})`;
+    const what = op === 'add_corner' ? `corner ${applied.corner} added` : `corner ${applied.corner} removed`;
+    return `${op}: ${what}; patches ${applied.replaced.join(', ')} rebuilt as ${applied.rebuilt.join(', ')}, the rest kept`;
+  }
+  if (applied.exact) return null;
   view.mark('landed', applied.position);
   const where = `(${applied.position.map((x) => x.toPrecision(4)).join(', ')})`;
   return applied.corner !== undefined

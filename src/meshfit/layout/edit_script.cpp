@@ -236,12 +236,13 @@ json edit_script_to_json(const EditScript& script) {
   return {{"format", edit_script_format}, {"edits", std::move(edits)}};
 }
 
-void apply_layout_edit(PatchLayout& layout, const LayoutEdit& edit, const EditScriptOptions& options) {
+UserCornerEdit apply_layout_edit(PatchLayout& layout, const LayoutEdit& edit, const EditScriptOptions& options) {
+  UserCornerEdit result;
   std::visit(Overloaded{[&](const MoveCornerEdit& x) { move_corner(layout, x.corner, x.to); },
                         [&](const RerouteCurveEdit& x) { reroute_curve(layout, x.curve, x.through); },
                         [&](const ReplaceSegmentEdit& x) { replace_segment(layout, x.curve, x.from, x.to, x.via); },
-                        [&](const AddCornerEdit& x) { add_user_corner(layout, x.at, options.segment); },
-                        [&](const RemoveCornerEdit& x) { remove_user_corner(layout, x.at, options.segment); },
+                        [&](const AddCornerEdit& x) { result = add_user_corner(layout, x.at, options.segment); },
+                        [&](const RemoveCornerEdit& x) { result = remove_user_corner(layout, x.at, options.segment); },
                         [&](const MergeEdit& x) { merge_triangles(layout, x.a, x.b); },
                         [&](const SplitEdit& x) { split_patch(layout, x.patch, x.from, x.to); },
                         [&](const QuadrangulateEdit& x) {
@@ -250,6 +251,7 @@ void apply_layout_edit(PatchLayout& layout, const LayoutEdit& edit, const EditSc
                           quadrangulate(layout, o);
                         }},
              edit);
+  return result;
 }
 
 EditScriptReport apply_edit_script(PatchLayout& layout, const EditScript& script, const EditScriptOptions& options) {
@@ -258,7 +260,8 @@ EditScriptReport apply_edit_script(PatchLayout& layout, const EditScript& script
   for (std::size_t i = 0; i < script.edits.size(); ++i) {
     const std::string op = edit_name(script.edits[i]);
     try {
-      apply_layout_edit(work, script.edits[i], options);
+      if (const UserCornerEdit r = apply_layout_edit(work, script.edits[i], options); r.whole)
+        report.whole_segmentations.push_back({i, r.why_whole});
     } catch (const InvalidInputError& e) {
       throw EditScriptError(script.source + ": edit " + std::to_string(i) + " (" + op + "): " + without_prefix(e.what(), op), i, op);
     } catch (const TopologyError& e) {

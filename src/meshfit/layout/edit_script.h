@@ -27,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include "meshfit/layout/edit_transaction.h"
+#include "meshfit/layout/edit_user_corners.h"
 #include "meshfit/layout/segment_layout.h"
 
 namespace meshfit {
@@ -92,8 +93,8 @@ EditScript read_edit_script(const std::filesystem::path& path);
 nlohmann::json edit_script_to_json(const EditScript& script);
 
 struct EditScriptOptions {
-  //! For add_corner / remove_corner, which segment again: the segmentation's options (its corner
-  //! points are replaced by the layout's user corners).
+  //! For add_corner / remove_corner when they cannot be local edits and segment the whole mesh
+  //! again: the segmentation's options (its corner points are replaced by the layout's user corners).
   SegmentLayoutOptions segment;
 };
 
@@ -110,14 +111,22 @@ class EditScriptError : public InvalidInputError {
   std::string operation_;
 };
 
-struct EditScriptReport {
-  std::size_t applied = 0;    //!< edits applied (all of them: a script applies whole or not at all)
-  bool mesh_changed = false;  //!< a re-segmentation refined the mesh: `layout.base_ptr()` is a new mesh
+//! An add_corner or remove_corner that segmented the whole mesh again (edit_user_corners.h).
+struct WholeSegmentation {
+  std::size_t index;  //!< of the edit, from 0
+  std::string why;    //!< why it could not be a local edit
 };
 
-//! Applies one edit with the library operation of its kind (move_corner, ...).
+struct EditScriptReport {
+  std::size_t applied = 0;    //!< edits applied (all of them: a script applies whole or not at all)
+  bool mesh_changed = false;  //!< an edit refined the mesh: `layout.base_ptr()` is a new mesh
+  std::vector<WholeSegmentation> whole_segmentations;  //!< in order
+};
+
+//! Applies one edit with the library operation of its kind (move_corner, ...). For add_corner and
+//! remove_corner, returns what add_user_corner / remove_user_corner did; an empty result otherwise.
 //! \throw as that operation: InvalidInputError, EditRefused.
-void apply_layout_edit(PatchLayout& layout, const LayoutEdit& edit, const EditScriptOptions& options = {});
+UserCornerEdit apply_layout_edit(PatchLayout& layout, const LayoutEdit& edit, const EditScriptOptions& options = {});
 
 //! Applies the script's edits in order, all or nothing: at the first edit that fails, `layout` is
 //! left as it was before the script.

@@ -128,8 +128,8 @@ class PatchLayout {
   const Patch& patch(PatchId p) const { return tables_.patches[p.index()]; }
 
   //! The user's corner points (paper §2.1) the layout was segmented with, as points on the mesh;
-  //! kept so that adding or removing one can segment again (see edit_user_corners.h). Empty for a
-  //! layout made without them.
+  //! kept so that adding or removing one can find its corner or segment the whole mesh again
+  //! (see edit_user_corners.h). Empty for a layout made without them.
   std::vector<Vec3> user_corners;
 
   //! A new corner at `p` (stored in canonical form).

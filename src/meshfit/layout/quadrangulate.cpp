@@ -22,12 +22,6 @@ namespace {
 
 constexpr double pi = 3.14159265358979323846;
 
-double path_length(const SurfaceMesh& m, const std::vector<SurfacePoint>& path) {
-  double total = 0;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) total += (path[i + 1].position(m) - path[i].position(m)).norm();
-  return total;
-}
-
 // The unit direction a side leaves its corner in: towards its point at 20% of its arc length.
 Vec3 leaving(const SurfaceMesh& m, const std::vector<SurfacePoint>& path, bool from_start) {
   const double target = 0.2 * path_length(m, path);
@@ -549,26 +543,13 @@ void quadrangulate_in_place(PatchLayout& l, const QuadrangulateOptions& options,
     } else if (ms.size() == 3 || ms.size() == 4) {
       Star star{p, {}, ms, {}};
       if (search_first) {
-        // Spokes one after the other from the vertex nearest to all side middles, each keeping off
-        // the ones before (vertex-disjoint paths in a disk leave the centre in the boundary's order).
-        // A spoke hugging the boundary can shut a later one out: each spoke is tried first in turn.
+        // Spokes along edges from the vertex nearest to all side middles.
         if (const Vertex c = router.search_centre(vs); c.valid()) {
           star.centre = router.base_point(c);
-          std::vector<char> blocked;
-          for (std::size_t first = 0; first < ms.size() && star.paths.empty(); ++first) {
-            blocked.assign(router.n_cut_vertices(), 0);
-            blocked[c.index()] = 1;
-            std::vector<std::vector<SurfacePoint>> paths(ms.size());
-            bool ok = true;
-            for (std::size_t j = 0; j < ms.size() && ok; ++j) {
-              const std::size_t i = (first + j) % ms.size();
-              paths[i] = router.search(c, vs[i], star.centre, l.corner(ms[i]).point, &blocked);
-              ok = !paths[i].empty();
-            }
-            if (ok) star.paths = std::move(paths);
-          }
+          std::vector<SurfacePoint> points;
+          for (CornerId m : ms) points.push_back(l.corner(m).point);
+          star.paths = router.search_spokes(c, vs, points);
         }
-        if (star.paths.size() != ms.size()) star.paths.clear();
       }
       if (star.paths.empty()) {
         embed();

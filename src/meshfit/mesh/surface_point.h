@@ -2,6 +2,7 @@
 //! \file
 //! A point on a mesh's edge graph: a vertex, or a point inside an edge.
 
+#include <span>
 #include <vector>
 
 #include "meshfit/mesh/surface_mesh.h"
@@ -52,6 +53,13 @@ inline void faces_containing(const SurfaceMesh& mesh, const SurfacePoint& p, std
     out.push_back(mesh.face(p.halfedge));
     if (!mesh.is_boundary(p.halfedge)) out.push_back(mesh.face(mesh.opposite(p.halfedge)));
   }
+}
+
+//! The length of a path of surface points: the sum of its segments' lengths in space.
+inline double path_length(const SurfaceMesh& mesh, std::span<const SurfacePoint> path) {
+  double total = 0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) total += (path[i + 1].position(mesh) - path[i].position(mesh)).norm();
+  return total;
 }
 
 }  // namespace meshfit

@@ -105,6 +105,25 @@ Vertex PatchRouter::cut_vertex(const SurfacePoint& point) const {
   return it == at_edge_point_.end() ? Vertex() : it->second;
 }
 
+std::vector<std::vector<SurfacePoint>> PatchRouter::search_spokes(Vertex centre, const std::vector<Vertex>& targets,
+                                                                  const std::vector<SurfacePoint>& target_points) const {
+  const SurfacePoint& from = base_point_[centre.index()];
+  std::vector<char> blocked;
+  for (std::size_t first = 0; first < targets.size(); ++first) {
+    blocked.assign(n_cut_vertices(), 0);
+    blocked[centre.index()] = 1;
+    std::vector<std::vector<SurfacePoint>> paths(targets.size());
+    bool ok = true;
+    for (std::size_t j = 0; j < targets.size() && ok; ++j) {
+      const std::size_t i = (first + j) % targets.size();
+      paths[i] = search(centre, targets[i], from, target_points[i], &blocked);
+      ok = !paths[i].empty();
+    }
+    if (ok) return paths;
+  }
+  return {};
+}
+
 std::optional<PatchRouter::Centre> PatchRouter::centre(const std::vector<Vertex>& targets) const {
   Vec2 mid = Vec2::Zero();
   for (Vertex t : targets) mid += embedding_.uv(t);
@@ -244,13 +263,6 @@ std::vector<SurfacePoint> PatchRouter::route(Vertex from, const SurfacePoint& to
   return to_base_path(embedding_.trace(from, to, [&](Face f) { return cut_.face_patch[f.index()] == p; }), from_point, to_point);
 }
 
-namespace {
-double path_length(const SurfaceMesh& m, const std::vector<SurfacePoint>& path) {
-  double total = 0;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) total += (path[i + 1].position(m) - path[i].position(m)).norm();
-  return total;
-}
-}  // namespace
 
 std::vector<SurfacePoint> PatchRouter::smoothed(Vertex from, Vertex to, const std::vector<SurfacePoint>& path, double max_length_ratio) const {
   const SurfaceMesh& base = layout_.base();

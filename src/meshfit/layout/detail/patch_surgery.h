@@ -49,6 +49,14 @@ class PatchRouter {
   //! added to `blocked` when given, so later searches keep off it.
   std::vector<SurfacePoint> search(Vertex from, Vertex to, const SurfacePoint& from_point, const SurfacePoint& to_point,
                                    std::vector<char>* blocked = nullptr) const;
+  //! Vertex-disjoint paths along cut-mesh edges from `centre` (a vertex inside the selected patch)
+  //! to each of `targets` (cut vertices of its boundary, counter-clockwise; `target_points` their
+  //! base points), one after the other, each keeping off the ones before (vertex-disjoint paths in
+  //! a disk leave the centre in the boundary's order). A spoke hugging the boundary can shut a
+  //! later one out: each spoke is tried first in turn. Path i runs from the centre to target i;
+  //! empty when no order succeeds.
+  std::vector<std::vector<SurfacePoint>> search_spokes(Vertex centre, const std::vector<Vertex>& targets,
+                                                       const std::vector<SurfacePoint>& target_points) const;
   //! A vertex inside the selected patch minimizing the largest distance to `targets`; invalid if none.
   Vertex search_centre(const std::vector<Vertex>& targets) const;
   std::size_t n_cut_vertices() const { return base_point_.size(); }
