@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <map>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -254,6 +255,41 @@ TEST_F(ViewApiTest, an_edit_changes_the_layout_and_returns_the_summary) {
   for (const auto& c : l["corners"])
     if (c["id"] == uc["corner"]) flagged = c["user"];
   EXPECT_TRUE(flagged);
+}
+
+TEST_F(ViewApiTest, adding_a_corner_rebuilds_only_its_patches_and_keeps_earlier_edits) {
+  // A merge first, then a corner away from it.
+  const nlohmann::json l = test::layout_document(api_);
+  std::int32_t a = -1, b = -1;
+  for (const auto& p : l["patches"])
+    for (const auto& q : p["neighbours"])
+      if (a < 0 && !q.is_null() && p["kind"] == "triangle") a = p["id"], b = q;
+  ASSERT_GE(a, 0);
+  ASSERT_EQ(edit({{"op", "merge"}, {"patches", {a, b}}}).status, 200);
+  const nlohmann::json before = nlohmann::json::parse(get("/api/layout.json").body);
+  const ApiResponse r = edit(test::point_op("add_corner", -above(0)));
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json applied = r.json()["applied"];
+  ASSERT_EQ(applied["whole"], false) << applied.dump();
+  const auto replaced = applied["replaced"].get<std::vector<std::int32_t>>(), rebuilt = applied["rebuilt"].get<std::vector<std::int32_t>>();
+  ASSERT_FALSE(replaced.empty());
+  EXPECT_GE(rebuilt.size(), 3u);
+  const nlohmann::json after = nlohmann::json::parse(get("/api/layout.json").body);
+  std::map<std::int32_t, nlohmann::json> sides_after;
+  for (const auto& p : after["patches"]) sides_after[p["id"]] = p["sides"];
+  std::size_t kept = 0;
+  for (const auto& p : before["patches"]) {
+    if (!p.contains("sides") || std::find(replaced.begin(), replaced.end(), p["id"].get<std::int32_t>()) != replaced.end()) continue;
+    EXPECT_EQ(sides_after[p["id"]], p["sides"]) << "patch " << p["id"];
+    ++kept;
+  }
+  EXPECT_GT(kept, 0u);
+  // The merged quad is among the kept patches unless the corner took it.
+  if (std::find(replaced.begin(), replaced.end(), a) == replaced.end()) EXPECT_EQ(sides_after[a].size(), 4u);
+  // The edit script records both (ViewOps replays such a script with the command).
+  const nlohmann::json script = nlohmann::json::parse(get("/api/edits.json").body);
+  ASSERT_EQ(script["edits"].size(), 2u);
+  EXPECT_EQ(script["edits"][1]["op"], "add_corner");
 }
 
 TEST_F(ViewApiTest, malformed_requests_are_400_and_change_nothing) {
