@@ -333,6 +333,7 @@ FitSettings fit_settings(const py::kwargs& kwargs) {
       s.parametrization = as_choice<Parametrization>(
           option, v, {{"coons", Parametrization::coons}, {"harmonic", Parametrization::harmonic}, {"auto", Parametrization::automatic}});
     else if (key == "smoothing") s.smoothing = as_double(option, v);
+    else if (key == "fairness_rounds") s.fairness_rounds = as_int(option, v);
     else if (key == "corrections") s.corrections = as_int(option, v);
     else if (key == "min_improvement") s.min_improvement = as_double(option, v);
     else if (key == "relaxation") s.relaxation = as_double(option, v);
@@ -638,8 +639,8 @@ PYBIND11_MODULE(meshfit, m) {
         "Every option of `meshfit fit` is a keyword, its name with '_' for '-': corners (a path or a (k, 3) array),\n"
         "corner_tolerance, seed, disk_test, max_refinements, no_smooth, no_walk, patch_size, min_patch_faces, working_edge,\n"
         "crease_angle, layout (a Layout or a path), edits (a list of operations, a document or a path), control_points,\n"
-        "tolerance, absolute, max_control_points, subdivide, max_subdivisions, parametrization, smoothing, corrections,\n"
-        "min_improvement, relaxation, continuity, g1_weight, degree, threads, output (a path or a list), deviation, deviation_scale, units,\n"
+        "tolerance, absolute, max_control_points, subdivide, max_subdivisions, parametrization, smoothing, fairness_rounds,\n"
+        "corrections, min_improvement, relaxation, continuity, g1_weight, degree, threads, output (a path or a list), deviation, deviation_scale, units,\n"
         "product, obj_resolution, report (a path), repair; progress= a function progress(stage, fraction) called as\n"
         "the fit goes (0 as each stage starts). ValueError for a bad option, InputError for bad input.");
 }

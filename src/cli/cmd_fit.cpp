@@ -122,6 +122,11 @@ Command add_fit_command(CLI::App& parent) {
                   " or auto (coons unless it folds)")
       ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case));
   app->add_option("--smoothing", args->settings.smoothing, "thin-plate fairness weight (scale-free; 0: none)")->check(CLI::Range(0.0, FitOptions::max_smoothing))->capture_default_str();
+  app->add_option("--fairness-rounds", args->settings.fairness_rounds,
+                  "refits at most, each raising the fairness weight 5x on the patches whose surface comes more than twice as far"
+                  " from the mesh between their points as their points are from it (bulges); the round with the least two-sided"
+                  " deviation is kept; 0: one weight for all patches")
+      ->check(CLI::Range(FitSettings::fairness_rounds_range.min, FitSettings::fairness_rounds_range.max))->capture_default_str();
   app->add_option("--corrections", args->settings.corrections,
                   "parameter corrections at most (paper 3.2, Step 2: every point projected onto its fitted patch, then refitted;"
                   " the best fit is kept); 0: fit once at the initial parameters")

@@ -1,6 +1,7 @@
 // `meshfit fit` with default options on corpus meshes: the default segmentation (size and crease
 // corners, docs/defaults.md) and its fallbacks.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -38,6 +39,35 @@ TEST(FitDefaults, fandisk_is_fitted_within_half_a_percent_with_no_options) {
   const auto j = nlohmann::json::parse(test::read_file(dir / "r.json"));
   EXPECT_LT(j["deviation"]["max"].get<double>() / j["diagonal"].get<double>(), 5e-3);
   EXPECT_TRUE(j["segmentation_fallbacks"].empty());
+}
+
+TEST(FitFairness, rounds_raise_the_weight_where_the_surface_bulges_and_take_the_bulges_out) {
+  // The plain fit comes up to 4-5 times as far from the mesh between its points as its points are
+  // from it (fandisk's surface 2.3 % of the diagonal off, its points 0.46 %; cow 2.4 % and 0.54 %).
+  // The fairness rounds raise the weight of those patches until the two directions agree within 2x.
+  for (const char* mesh : {"fandisk.off", "cow.off"}) {
+    SCOPED_TRACE(mesh);
+    test::TempDir plain_dir, fair_dir, one_thread_dir;
+    ASSERT_EQ(fit(mesh, plain_dir).exit_code, 0);
+    ASSERT_EQ(fit(mesh, fair_dir, {"--fairness-rounds", "6"}).exit_code, 0);
+    const auto plain = nlohmann::json::parse(test::read_file(plain_dir / "r.json"));
+    const auto fair = nlohmann::json::parse(test::read_file(fair_dir / "r.json"));
+    const auto two_sided = [](const nlohmann::json& j) {
+      return std::max(j["deviation"]["max_relative"].get<double>(), j["surface_to_mesh"]["max_relative"].get<double>());
+    };
+    EXPECT_EQ(plain["fairness"]["rounds"], 0);
+    EXPECT_GT(fair["fairness"]["rounds"].get<int>(), 0);
+    EXPECT_GT(fair["fairness"]["raised_patches"].get<int>(), 0);
+    EXPECT_LT(two_sided(fair), 0.45 * two_sided(plain)) << two_sided(fair) << " vs " << two_sided(plain);
+    EXPECT_LE(fair["surface_to_mesh"]["max_relative"].get<double>(), 2 * fair["deviation"]["max_relative"].get<double>());
+    std::size_t raised = 0;
+    for (const auto& p : fair["per_patch"]) raised += p["fairness_scale"].get<double>() > 1;
+    EXPECT_EQ(raised, fair["fairness"]["raised_patches"].get<std::size_t>());
+    // Deterministic whatever the thread count.
+    ASSERT_EQ(fit(mesh, one_thread_dir, {"--fairness-rounds", "6", "--threads", "1"}).exit_code, 0);
+    const auto one_thread = nlohmann::json::parse(test::read_file(one_thread_dir / "r.json"));
+    for (const char* key : {"fairness", "deviation", "surface_to_mesh", "per_patch"}) EXPECT_EQ(one_thread[key], fair[key]) << key;
+  }
 }
 
 TEST(FitDefaults, bunny00s_triangles_are_all_paired_or_walked_and_its_quads_left_whole) {

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <map>
 #include <set>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -24,6 +25,14 @@ using view::ApiRequest;
 using view::ApiResponse;
 
 using test::decode;
+
+//! A triangle patch of the view's layout document and a neighbour of it; (-1, -1) when there is none.
+std::pair<std::int32_t, std::int32_t> triangle_and_neighbour(const nlohmann::json& layout) {
+  for (const auto& p : layout["patches"])
+    for (const auto& q : p["neighbours"])
+      if (!q.is_null() && p["kind"] == "triangle") return {p["id"].get<std::int32_t>(), q.get<std::int32_t>()};
+  return {-1, -1};
+}
 
 class ViewApiTest : public ::testing::Test {
  protected:
@@ -207,11 +216,7 @@ TEST_F(ViewApiTest, the_tiles_hash_names_the_segmentation_and_changes_only_when_
   EXPECT_EQ(test::layout_document(api_)["tiles_hash"], tiles);
   // A merge keeps the tiles; so does adding a corner, a local edit (segmenting the whole mesh
   // again is ViewSession's test).
-  const nlohmann::json l = test::layout_document(api_);
-  std::int32_t a = -1, b = -1;
-  for (const auto& p : l["patches"])
-    for (const auto& q : p["neighbours"])
-      if (a < 0 && !q.is_null() && p["kind"] == "triangle") a = p["id"], b = q;
+  const auto [a, b] = triangle_and_neighbour(test::layout_document(api_));
   ASSERT_GE(a, 0);
   const ApiResponse merged = edit({{"op", "merge"}, {"patches", {a, b}}});
   ASSERT_EQ(merged.status, 200) << merged.body;
@@ -259,11 +264,7 @@ TEST_F(ViewApiTest, an_edit_changes_the_layout_and_returns_the_summary) {
 
 TEST_F(ViewApiTest, adding_a_corner_rebuilds_only_its_patches_and_keeps_earlier_edits) {
   // A merge first, then a corner away from it.
-  const nlohmann::json l = test::layout_document(api_);
-  std::int32_t a = -1, b = -1;
-  for (const auto& p : l["patches"])
-    for (const auto& q : p["neighbours"])
-      if (a < 0 && !q.is_null() && p["kind"] == "triangle") a = p["id"], b = q;
+  const auto [a, b] = triangle_and_neighbour(test::layout_document(api_));
   ASSERT_GE(a, 0);
   ASSERT_EQ(edit({{"op", "merge"}, {"patches", {a, b}}}).status, 200);
   const nlohmann::json before = nlohmann::json::parse(get("/api/layout.json").body);

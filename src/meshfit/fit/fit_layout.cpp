@@ -15,7 +15,7 @@ namespace {
 auto fit_key(const FitOptions& o) {
   return std::tie(o.degree, o.control_points, o.tolerance, o.absolute_tolerance, o.max_control_points, o.parametrization, o.smoothing,
                   o.max_corrections, o.min_improvement, o.relaxation, o.min_points_per_control_point, o.projection, o.continuity,
-                  o.crease_angle, o.g1_weight);
+                  o.crease_angle, o.g1_weight, o.fairness_rounds, o.bulge_ratio, o.fairness_step, o.bulge_floor);
 }
 
 auto quadrangulate_key(const QuadrangulateOptions& o) {

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <tuple>
 #include <unordered_map>
@@ -17,6 +18,7 @@
 #include "meshfit/core/error.h"
 #include "meshfit/core/statistics.h"
 #include "meshfit/core/stopwatch.h"
+#include "meshfit/fit/deviation.h"
 #include "meshfit/fit/vertex_index.h"
 #include "meshfit/spline/knot_vector.h"
 #include "meshfit/spline/uniform_basis.h"
@@ -174,6 +176,10 @@ void check_options(const FitOptions& o) {
   else if (o.tolerance && !(*o.tolerance > 0)) m << "tolerance must be positive";
   else if (o.tolerance && o.max_control_points < o.control_points) m << "max control points must be at least control points";
   else if (!(o.smoothing >= 0 && o.smoothing <= FitOptions::max_smoothing)) m << "smoothing must be from 0 to " << FitOptions::max_smoothing;
+  else if (o.fairness_rounds < 0 || o.fairness_rounds > 100) m << "fairness rounds must be from 0 to 100";
+  else if (o.fairness_rounds > 0 && !(o.fairness_step > 1 && o.fairness_step <= 1e3)) m << "the fairness step must be above 1 and at most 1000";
+  else if (o.fairness_rounds > 0 && !(o.bulge_ratio >= 1 && std::isfinite(o.bulge_ratio))) m << "the bulge ratio must be at least 1";
+  else if (o.fairness_rounds > 0 && !(o.bulge_floor >= 0 && o.bulge_floor < 1)) m << "the bulge floor must be from 0 to below 1";
   else if (o.max_corrections < 0) m << "max corrections must be >= 0";
   else if (!(o.relaxation >= 1.0 && o.relaxation <= 2.0)) m << "relaxation must be in [1, 2]";
   else if (!(o.crease_angle > 0 && o.crease_angle < 180)) m << "crease angle must be in (0, 180) degrees";
@@ -407,6 +413,71 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
       corrections = k;
       if (small_gain) break;
     }
+    // Fairness that follows the data: raise the weight of the patches that bulge, refit, keep the best round.
+    std::vector<double> scale(input.n_patches(), 1.0);
+    FitReport::Fairness fairness;
+    if (options.fairness_rounds > 0 && options.smoothing > 0) {
+      struct Round {
+        PatchNetwork net;
+        Projection pr;
+        FitPoints pts;
+        std::vector<double> scale;
+        std::vector<double> surface_max;
+      };
+      std::optional<Round> best;
+      double best_score = std::numeric_limits<double>::infinity();
+      const double floor = options.bulge_floor * report.diagonal;
+      for (int round = 0;; ++round) {
+        throw_if_cancelled(options.cancel);
+        SurfaceToMesh sm = surface_to_mesh(mesh, net);
+        if (const double score = std::max(sm.max, pr.max); score < best_score) {
+          best_score = score;
+          best = Round{net, pr, pts, scale, std::move(sm.patch_max)};
+          fairness.kept = round;
+        }
+        if (round == options.fairness_rounds) break;
+        const std::vector<double>& surface_max = fairness.kept == round ? best->surface_max : sm.patch_max;
+        std::size_t bulging = 0;
+        for (std::size_t p = 0; p < input.n_patches(); ++p) {
+          double point_max = 0;
+          for (std::size_t k = pts.patch_begin[p]; k < pts.patch_begin[p + 1]; ++k) point_max = std::max(point_max, pr.patch_distance[k]);
+          if (surface_max[p] > options.bulge_ratio * point_max && surface_max[p] > floor) {
+            fitter.scale_fairness(p, options.fairness_step);
+            scale[p] *= options.fairness_step;
+            ++bulging;
+          }
+        }
+        if (bulging == 0) break;
+        fairness.rounds = round + 1;
+        std::tie(net, pr) = fit_once(pts);
+        // Its parameter corrections, as long as they help.
+        for (int k = 0; k < options.max_corrections; ++k) {
+          std::vector<Vec2> kept_uv = pts.patch_uv;
+          std::vector<double> kept_t = pts.curve_t;
+          auto [next_net, next_pr] = fit_once(pts);
+          if (!(next_pr.rms <= pr.rms)) {
+            pts.patch_uv = std::move(kept_uv);
+            pts.curve_t = std::move(kept_t);
+            break;
+          }
+          const bool small_gain = pr.rms - next_pr.rms < options.min_improvement * pr.rms;
+          net = std::move(next_net);
+          pr = std::move(next_pr);
+          if (small_gain) break;
+        }
+      }
+      net = std::move(best->net);
+      pr = std::move(best->pr);
+      pts = std::move(best->pts);
+      scale = std::move(best->scale);
+      report.patches.resize(input.n_patches());
+      for (std::size_t p = 0; p < input.n_patches(); ++p) {
+        report.patches[p].surface_to_mesh_max = best->surface_max[p];
+        report.patches[p].fairness_scale = scale[p];
+      }
+      fairness.raised_patches = static_cast<std::size_t>(std::count_if(scale.begin(), scale.end(), [](double x) { return x != 1.0; }));
+    }
+    report.fairness = fairness;
     result.network = std::move(net);
     final_points = std::move(pts);
     final_projection = std::move(pr);

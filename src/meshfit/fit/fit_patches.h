@@ -35,6 +35,18 @@ struct FitOptions {
   //! deviation stops changing from about 1e6), and near 1e15 the data term is lost in rounding,
   //! so the normal matrix is no longer positive definite.
   static constexpr double max_smoothing = 1e6;
+  //! Fairness that follows the data: after the fit (and its corrections), every patch whose surface
+  //! comes farther from the mesh between its points (surface_to_mesh's samples) than `bulge_ratio`
+  //! times its farthest point does, and farther than `bulge_floor` times the diagonal, gets
+  //! `fairness_step` times its thin-plate weight, and the network is fitted again with its
+  //! corrections; at most `fairness_rounds` times, keeping the round whose larger direction of the
+  //! deviation (surface to mesh, points to surface) is least. 0: one weight for all patches (the
+  //! paper's single fit; the default while the corpus verdicts measure one direction only, see
+  //! docs/design.md "Fairness that follows the data").
+  int fairness_rounds = 0;
+  double bulge_ratio = 2.0;
+  double fairness_step = 5.0;
+  double bulge_floor = 1e-3;
   //! Parameter corrections (paper Step 2) at most, per n.
   int max_corrections = 20;
   //! Stop correcting when the RMS distance falls by less than this fraction.
@@ -121,6 +133,11 @@ struct PatchFitReport {
   //! Faces the Coons map folded when it was tried (coons, automatic; else 0): with automatic, a
   //! positive count is why the patch got the harmonic map.
   std::size_t coons_flipped_faces = 0;
+  //! Its thin-plate weight over FitOptions::smoothing's (1 unless the fairness rounds raised it).
+  double fairness_scale = 1.0;
+  //! Its surface's farthest sample from the mesh (surface_to_mesh), at the final n; 0 without
+  //! fairness rounds.
+  double surface_to_mesh_max = 0;
 };
 
 //! A curve's points (FitPoints: its chain's interior vertices and edge midpoints, not its corners)
@@ -167,6 +184,12 @@ struct FitReport {
   std::vector<CurveFitReport> curves;
   //! Normal jumps along the shared curves (measure_continuity), smooth and crease curves apart.
   ContinuityReport continuity;
+  //! The fairness rounds at the final n (FitOptions::fairness_rounds): how many refits were made,
+  //! which was kept (0: the plain fit), and how many patches got a raised weight in the kept one.
+  struct Fairness {
+    int rounds = 0, kept = 0;
+    std::size_t raised_patches = 0;
+  } fairness;
   struct Seconds {
     double parametrization = 0, assembly = 0, solve = 0, projection = 0, total = 0;
   } seconds;

@@ -100,6 +100,9 @@ class PatchFitter {
   const ControlPointMap& map() const { return map_; }
   //! The fairness weights lambda_p.
   const std::vector<double>& fairness_weights() const { return lambda_; }
+  //! Multiplies patch `patch`'s fairness weight by `factor` (> 0) for the solves from now on; the
+  //! pattern and the symbolic factorization stay.
+  void scale_fairness(std::size_t patch, double factor) { lambda_[patch] *= factor; }
   //! Seconds spent in the last solve: assembling, and factorizing + solving.
   double assembly_seconds() const { return assembly_seconds_; }
   double solve_seconds() const { return solve_seconds_; }

@@ -135,6 +135,7 @@ void check_fit_settings(const FitSettings& s) {
       s.parametrization != Parametrization::automatic)
     throw OptionError("--parametrization: expected coons, harmonic or auto");
   check_range("--smoothing", s.smoothing, 0.0, FitOptions::max_smoothing);
+  check_range("--fairness-rounds", s.fairness_rounds, FitSettings::fairness_rounds_range);
   check_range("--corrections", s.corrections, FitSettings::corrections_range);
   check_range("--min-improvement", s.min_improvement, 0.0, 1.0);
   check_range("--relaxation", s.relaxation, FitSettings::min_relaxation, FitSettings::max_relaxation);
@@ -162,6 +163,7 @@ FitJob prepare_fit_job(const FitSettings& s) {
   fit_options.max_control_points = s.max_control_points;
   fit_options.parametrization = s.parametrization;
   fit_options.smoothing = s.smoothing;
+  fit_options.fairness_rounds = s.fairness_rounds;
   fit_options.degree = s.degree;
   fit_options.max_corrections = s.corrections;
   fit_options.min_improvement = s.min_improvement;
@@ -291,6 +293,7 @@ FitJobResult run_fit_job(FitJob job, std::shared_ptr<const LoadedMesh> mesh, con
   j["degree"] = fr.degree;
   j["parametrization"] = parametrization_name(fr.parametrization);
   j["corrections"] = fr.corrections;
+  j["fairness"] = {{"rounds", fr.fairness.rounds}, {"kept", fr.fairness.kept}, {"raised_patches", fr.fairness.raised_patches}};
   j["relaxation"] = fr.relaxation;
   j["relaxation_retries"] = fr.relaxation_retries;
   j["tried_control_points"] = fr.tried_control_points;
@@ -312,7 +315,7 @@ FitJobResult run_fit_job(FitJob job, std::shared_ptr<const LoadedMesh> mesh, con
   for (std::size_t i = 0; i < fr.patches.size(); ++i) {
     const auto& p = fr.patches[i];
     per_patch.push_back({{"points", p.n_points}, {"max", p.max_distance}, {"rms", p.rms_distance}, {"flipped_faces", p.flipped_faces},
-                         {"surface_to_mesh_max", i < s2m.patch_max.size() ? s2m.patch_max[i] : 0.0}});
+                         {"surface_to_mesh_max", i < s2m.patch_max.size() ? s2m.patch_max[i] : 0.0}, {"fairness_scale", p.fairness_scale}});
   }
   j["per_patch"] = per_patch;
   if (result.shape) j["shape"] = shape_json(*result.shape);

@@ -100,6 +100,7 @@ struct FitSettings {
   bool absolute = false;
   Parametrization parametrization = FitOptions{}.parametrization;
   double smoothing = FitOptions{}.smoothing;
+  int fairness_rounds = FitOptions{}.fairness_rounds;
   int max_control_points = FitOptions{}.max_control_points;
   int degree = FitOptions{}.degree;
   int corrections = FitOptions{}.max_corrections;
@@ -122,6 +123,7 @@ struct FitSettings {
   static constexpr IntRange subdivide_range{0, 6};
   static constexpr IntRange degree_range{1, max_spline_degree};
   static constexpr IntRange corrections_range{0, 1000};
+  static constexpr IntRange fairness_rounds_range{0, 100};
   static constexpr IntRange obj_resolution_range{1, 1000};
   static constexpr double min_relaxation = 1, max_relaxation = 2;
 };
