@@ -42,7 +42,7 @@ struct FitOptions {
   //! corrections; at most `fairness_rounds` times, keeping the round whose larger direction of the
   //! deviation (surface to mesh, points to surface) is least. 0: one weight for all patches (the
   //! paper's single fit; the default while the corpus verdicts measure one direction only, see
-  //! docs/design.md "Fairness that follows the data").
+  //! docs/smooth-surfaces.md "Fairness that follows the data").
   int fairness_rounds = 0;
   double bulge_ratio = 2.0;
   double fairness_step = 5.0;
