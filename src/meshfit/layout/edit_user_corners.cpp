@@ -350,11 +350,20 @@ double user_corner_reach(const SurfaceMesh& mesh, const std::optional<Face>& fac
   return reach;
 }
 
-//! The faces the points lie on (nothing for a point off the mesh).
+//! The faces the points lie on (nothing for a point off the mesh): one face grid for all of them,
+//! one per point only when some point is off the mesh.
 std::vector<std::optional<Face>> faces_under(const SurfaceMesh& mesh, const std::vector<Vec3>& points) {
+  std::vector<CornerPoint> all;
+  for (const Vec3& p : points) all.push_back({p, "point"});
   std::vector<std::optional<Face>> faces;
-  for (const Vec3& p : points) try {
-      faces.push_back(snap_corners(mesh, {CornerPoint{p, "point"}}).front().face);
+  try {
+    for (const SnappedCorner& s : snap_corners(mesh, all)) faces.push_back(s.face);
+    return faces;
+  } catch (const InvalidInputError&) {
+    faces.clear();
+  }
+  for (const CornerPoint& p : all) try {
+      faces.push_back(snap_corners(mesh, {p}).front().face);
     } catch (const InvalidInputError&) {
       faces.emplace_back();
     }
