@@ -116,6 +116,10 @@ TEST_P(UserCornersCorpus, adding_and_removing_corners_keeps_the_layout_outside_t
     std::cout << GetParam() << (start == &rough ? " rough" : " quads") << ": added " << t.added_locally << "/" << t.added << " locally, removed "
               << t.removed_locally << "/" << t.removed << " locally\n";
     for (const std::string& w : t.whole) std::cout << "  whole: " << w << "\n";
+    // Most additions are local (on the dev corpus all but one layout's one point, a closed layout
+    // of two quads), and every removal of a corner added locally is.
+    EXPECT_GE(10 * t.added_locally, 9 * t.added);
+    EXPECT_EQ(t.removed_locally, t.removed);
   }
 }
 
