@@ -18,6 +18,7 @@
 #include "meshfit/mesh/load_mesh.h"
 #include "meshfit/mesh/mesh_info.h"
 #include "meshfit/mesh/shapes.h"
+#include "meshfit/pipeline/fit_job.h"
 #include "support/test_support.h"
 
 namespace meshfit {
@@ -74,6 +75,38 @@ TEST(SegmentLayout, coarse_handles_are_refined_until_the_layout_fits) {
       EXPECT_GT(s.tiled.mesh->n_faces(), mesh->n_faces());  // torus(40, 3) needs it
     }
   }
+}
+
+TEST(SegmentLayout, many_small_holes_closer_together_than_the_tiles) {
+  // Spheres with holes of 5 or 6 edges a few edges apart, with the default settings of `meshfit
+  // fit`. The paper's rules put ever more corners around some boundary vertex and give up on most;
+  // grown again with boundary fans (TileOptions::boundary_fans) nearly all are laid out, and the
+  // rest fail with an error that names the place.
+  const SegmentLayoutOptions o = SegmentationSettings{}.options();
+  int laid_out = 0, with_fans = 0, tried = 0;
+  std::size_t fewest_holes = SIZE_MAX, most_holes = 0;
+  for (const int spacing : {5, 6, 7})
+    for (const std::uint64_t seed : {1, 2, 3, 4}) {
+      const PolygonSoup soup = shapes::perforated_sphere(4, spacing, seed);
+      SCOPED_TRACE("spacing " + std::to_string(spacing) + ", seed " + std::to_string(seed));
+      const auto mesh = std::make_shared<const SurfaceMesh>(build_mesh_or_throw(soup).mesh);
+      ++tried;
+      const std::size_t holes = compute_mesh_info(*mesh).boundary_loops;
+      fewest_holes = std::min(fewest_holes, holes);
+      most_holes = std::max(most_holes, holes);
+      try {
+        const SegmentedLayout s = segment_layout(mesh, o);
+        expect_valid(mesh, s);
+        ++laid_out;
+        with_fans += !s.boundary_fans_because.empty();
+        EXPECT_EQ(s.tiled.boundary_fans, !s.boundary_fans_because.empty());
+      } catch (const TopologyError& e) {
+        EXPECT_NE(std::string(e.what()).find(" at ("), std::string::npos) << "the message names no place: " << e.what();
+      }
+    }
+  std::printf("%zu to %zu holes: laid out %d of %d, %d with boundary fans\n", fewest_holes, most_holes, laid_out, tried, with_fans);
+  EXPECT_GE(laid_out, 10);
+  EXPECT_GE(with_fans, 6);
 }
 
 TEST(SegmentLayout, without_refinement_a_coarse_mesh_fails_clearly) {

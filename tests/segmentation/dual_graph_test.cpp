@@ -2,6 +2,8 @@
 
 #include "meshfit/segmentation/dual_graph.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "meshfit/mesh/build_mesh.h"
@@ -51,6 +53,32 @@ TEST(MultiSourceDijkstra, incremental_equals_from_scratch) {
     EXPECT_EQ(all.distance(static_cast<std::int32_t>(f)), step.distance(static_cast<std::int32_t>(f))) << f;
     EXPECT_EQ(all.source(static_cast<std::int32_t>(f)), step.source(static_cast<std::int32_t>(f))) << f;
   }
+}
+
+TEST(MultiSourceDijkstra, removing_sources_equals_never_adding_them) {
+  const SurfaceMesh mesh = build_mesh_or_throw(shapes::torus(40, 16)).mesh;
+  const DualGraph g = build_dual_graph(mesh);
+  const std::vector<std::int32_t> kept{5, 700, 1100}, removed{300, 701, 702};
+  MultiSourceDijkstra scratch(g), edited(g);
+  std::vector<std::int32_t> changed;
+  scratch.add_sources(kept, changed);
+  std::vector<std::int32_t> all = kept;
+  all.insert(all.end(), removed.begin(), removed.end());
+  edited.add_sources(all, changed);
+  changed.clear();
+  edited.remove_sources(removed, changed);
+  std::sort(changed.begin(), changed.end());
+  EXPECT_EQ(changed, (std::vector<std::int32_t>{5, 700, 1100}));  // each took faces of a removed cell
+  for (std::size_t f = 0; f < mesh.n_faces(); ++f) {
+    EXPECT_EQ(scratch.distance(static_cast<std::int32_t>(f)), edited.distance(static_cast<std::int32_t>(f))) << f;
+    EXPECT_EQ(scratch.source(static_cast<std::int32_t>(f)), edited.source(static_cast<std::int32_t>(f))) << f;
+  }
+  // Removing and adding again is the state before.
+  changed.clear();
+  edited.add_sources(removed, changed);
+  MultiSourceDijkstra again(g);
+  again.add_sources(all, changed);
+  for (std::size_t f = 0; f < mesh.n_faces(); ++f) EXPECT_EQ(again.source(static_cast<std::int32_t>(f)), edited.source(static_cast<std::int32_t>(f))) << f;
 }
 
 TEST(MultiSourceDijkstra, distances_satisfy_the_shortest_path_equations) {

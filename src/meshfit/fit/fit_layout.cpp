@@ -234,6 +234,7 @@ MeshFit fit_mesh(std::shared_ptr<const SurfaceMesh> mesh, const FitMeshOptions& 
         result.segment_cpu_seconds += t.cpu_seconds();
         result.tiles = segmented.tiled.tiles.n_tiles();
         result.refinements = segmented.tiled.refined_because.size() + segmented.refined_because.size();
+        result.boundary_fans_because = segmented.boundary_fans_because;
         result.working_split_edges = segmented.working_split_edges;
         result.working_because = segmented.working_because;
         layout = std::move(segmented.rough.layout);

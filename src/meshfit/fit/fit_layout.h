@@ -125,6 +125,7 @@ struct MeshFit {
   std::vector<std::string> fallbacks;  //!< why each earlier segmentation was given up
   std::size_t tiles = 0;               //!< of the segmentation (0 for a given layout)
   std::size_t refinements = 0;         //!< mesh refinement passes of the segmentation
+  std::string boundary_fans_because;   //!< SegmentedLayout::boundary_fans_because
   //! The working mesh the layout, cut and fit points live on (segment_layout.h; the given layout's
   //! mesh): its size, and the edges split to make it before any refinement pass.
   std::size_t working_vertices = 0, working_faces = 0, working_split_edges = 0;

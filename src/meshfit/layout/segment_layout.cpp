@@ -1,6 +1,7 @@
 #include "meshfit/layout/segment_layout.h"
 
 #include <chrono>
+#include <exception>
 
 #include "meshfit/core/assert.h"
 #include "meshfit/core/json_file.h"
@@ -82,9 +83,9 @@ SegmentedLayout segment_on(std::shared_ptr<const SurfaceMesh> current, std::vect
 
 }  // namespace
 
-SegmentedLayout segment_layout(std::shared_ptr<const SurfaceMesh> mesh, const SegmentLayoutOptions& options) {
-  MESHFIT_ENSURE(mesh != nullptr, "segment_layout: no mesh");
-  const ProgressSpan progress(options.progress);
+namespace {
+
+SegmentedLayout segment_layout_with(std::shared_ptr<const SurfaceMesh> mesh, const SegmentLayoutOptions& options, const ProgressSpan& progress) {
   WorkingMesh working = working_mesh_for(mesh, options);
   if (working.mesh == mesh) return segment_on(std::move(mesh), {}, options, progress);
   // The input first, with at most `input_refinements` local passes each: where it has room the
@@ -106,6 +107,36 @@ SegmentedLayout segment_layout(std::shared_ptr<const SurfaceMesh> mesh, const Se
   result.working_split_edges = working.split_edges;
   result.working_because = std::move(input_failure);
   return result;
+}
+
+}  // namespace
+
+SegmentedLayout segment_layout(std::shared_ptr<const SurfaceMesh> mesh, const SegmentLayoutOptions& options) {
+  MESHFIT_ENSURE(mesh != nullptr, "segment_layout: no mesh");
+  const ProgressSpan progress(options.progress);
+  bool boundary = false;
+  for (std::size_t v = 0; v < mesh->n_vertices() && !boundary; ++v) boundary = mesh->is_boundary(Vertex(v));
+  if (!boundary || options.tiles.tiles.boundary_fans) return segment_layout_with(std::move(mesh), options, progress);
+  // The paper's rules first: meshes they handle keep their layout. Where they fail on a mesh with
+  // a boundary (holes small and close together, most often), the tiles are grown again from the
+  // input with boundary fans (TileOptions::boundary_fans).
+  std::exception_ptr first;
+  std::string because;
+  try {
+    return segment_layout_with(mesh, options, progress);
+  } catch (const TopologyError& e) {
+    first = std::current_exception();
+    because = e.what();
+  }
+  SegmentLayoutOptions fans = options;
+  fans.tiles.tiles.boundary_fans = true;
+  try {
+    SegmentedLayout result = segment_layout_with(std::move(mesh), fans, progress.rest());
+    result.boundary_fans_because = std::move(because);
+    return result;
+  } catch (const TopologyError&) {
+    std::rethrow_exception(first);
+  }
 }
 
 }  // namespace meshfit

@@ -85,6 +85,62 @@ PolygonSoup icosphere(int level) {
   return s;
 }
 
+PolygonSoup perforated_sphere(int level, int spacing, std::uint64_t seed) {
+  if (spacing < 3) throw InvalidInputError("shape: the holes of a perforated sphere need a spacing of at least 3 edges");
+  const PolygonSoup sphere = icosphere(level);
+  const std::size_t nv = sphere.positions.size(), nf = sphere.n_faces();
+  std::vector<std::vector<std::int64_t>> adjacent(nv);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const auto face = sphere.face(f);
+    for (std::size_t i = 0; i < 3; ++i) adjacent[static_cast<std::size_t>(face[i])].push_back(face[(i + 1) % 3]);
+  }
+  std::vector<std::size_t> order(nv);
+  for (std::size_t v = 0; v < nv; ++v) order[v] = v;
+  std::uint64_t state = seed;
+  auto next = [&] {  // splitmix64
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  };
+  for (std::size_t i = nv; i > 1; --i) std::swap(order[i - 1], order[next() % i]);
+  std::vector<char> blocked(nv, 0), hole(nv, 0);
+  for (const std::size_t v : order) {
+    if (blocked[v]) continue;
+    hole[v] = 1;
+    // Block every vertex fewer than `spacing` edges away.
+    std::vector<std::size_t> front{v}, seen{v};
+    blocked[v] = 1;
+    for (int ring = 1; ring < spacing; ++ring) {
+      std::vector<std::size_t> next_front;
+      for (const std::size_t u : front)
+        for (const std::int64_t w : adjacent[u])
+          if (!blocked[static_cast<std::size_t>(w)]) {
+            blocked[static_cast<std::size_t>(w)] = 1;
+            next_front.push_back(static_cast<std::size_t>(w));
+          }
+      front = std::move(next_front);
+    }
+  }
+  PolygonSoup s = named("perforated_sphere");
+  std::vector<std::int64_t> index(nv, -1);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const auto face = sphere.face(f);
+    if (hole[static_cast<std::size_t>(face[0])] || hole[static_cast<std::size_t>(face[1])] || hole[static_cast<std::size_t>(face[2])]) continue;
+    std::array<std::int64_t, 3> t{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      auto& k = index[static_cast<std::size_t>(face[i])];
+      if (k < 0) {
+        k = static_cast<std::int64_t>(s.positions.size());
+        s.positions.push_back(sphere.positions[static_cast<std::size_t>(face[i])]);
+      }
+      t[i] = k;
+    }
+    add_tri(s, t[0], t[1], t[2]);
+  }
+  return s;
+}
+
 PolygonSoup open_cylinder(int n_around, int n_along, double height) {
   if (n_around < 3 || n_along < 1) throw InvalidInputError("shape: a cylinder needs n_around >= 3 and n_along >= 1");
   PolygonSoup s = named("open_cylinder");
@@ -178,6 +234,7 @@ std::vector<std::pair<std::string, std::string>> catalogue() {
           {"height_field", "wavy height field over the unit square, 48x48 cells (disk)"},
           {"icosphere", "unit sphere, icosahedron subdivided 4 times (genus 0)"},
           {"cylinder", "open cylinder, 48 around x 24 along (two boundary loops)"},
+          {"perforated_sphere", "icosphere (4 subdivisions) with 59 holes of 5 or 6 edges, 6 edges apart (genus 0)"},
           {"torus", "torus 64 x 24 (genus 1)"},
           {"genus2", "thick plate with two holes, resolution 4 (genus 2)"},
           {"two_spheres", "two icospheres (two components)"}};
@@ -190,6 +247,7 @@ PolygonSoup by_name(const std::string& name) {
     s = height_field(48, 48, [](double x, double y) { return 0.1 * std::sin(2 * std::numbers::pi * x) * std::cos(std::numbers::pi * y); });
   else if (name == "icosphere") s = icosphere(4);
   else if (name == "cylinder") s = open_cylinder(48, 24);
+  else if (name == "perforated_sphere") s = perforated_sphere(4, 6, 1);
   else if (name == "torus") s = torus(64, 24);
   else if (name == "genus2") s = holed_plate(2, 4);
   else if (name == "two_spheres") s = disjoint_union({icosphere(3), icosphere(3)});

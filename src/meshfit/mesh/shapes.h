@@ -17,6 +17,11 @@ PolygonSoup plane_grid(int nx, int ny);
 PolygonSoup height_field(int nx, int ny, const std::function<double(double, double)>& height);
 //! Unit sphere: icosahedron subdivided `level` times (20·4^level faces). Genus 0, closed.
 PolygonSoup icosphere(int level);
+//! The icosphere with holes: the faces around a set of vertices at least `spacing` (>= 3) edges
+//! apart removed, each leaving a hole of 5 or 6 edges; the vertices are picked greedily in an order
+//! shuffled by `seed`. Genus 0, as many boundary loops as holes, the holes closer together than
+//! typical tiles when `spacing` is small.
+PolygonSoup perforated_sphere(int level, int spacing, std::uint64_t seed);
 //! Cylinder of radius 1 and height `height` open at both ends. χ = 0, two boundary loops.
 PolygonSoup open_cylinder(int n_around, int n_along, double height = 2.0);
 //! Torus with radii R > r. Genus 1, closed.

@@ -280,6 +280,7 @@ FitJobResult run_fit_job(FitJob job, std::shared_ptr<const LoadedMesh> mesh, con
   j["diagonal"] = diagonal;
   j["tiles"] = mesh_fit.tiles;
   j["refinements"] = mesh_fit.refinements;
+  j["boundary_fans"] = {{"used", !mesh_fit.boundary_fans_because.empty()}, {"because", mesh_fit.boundary_fans_because}};
   j["working_mesh"] = {{"vertices", mesh_fit.working_vertices}, {"faces", mesh_fit.working_faces}, {"split_edges", mesh_fit.working_split_edges},
                        {"because", mesh_fit.working_because}};
   j["corners"] = fit.fitted.n_alive_corners();

@@ -42,27 +42,18 @@ struct Later {
 };
 }  // namespace
 
-void MultiSourceDijkstra::add_sources(std::span<const std::int32_t> sources, std::vector<std::int32_t>& changed_sources) {
-  const std::size_t first_changed = changed_sources.size();
-  heap_.clear();
-  auto note_loss = [&](std::int32_t old_source) {
-    if (old_source < 0) return;
-    auto& flag = lost_flag_[static_cast<std::size_t>(old_source)];
-    if (!flag) {
-      flag = 1;
-      changed_sources.push_back(old_source);
-    }
-  };
-  for (const std::int32_t s : sources) {
-    MESHFIT_ENSURE(s >= 0 && static_cast<std::size_t>(s) < dist_.size(), "source face " << s << " out of range");
-    const auto su = static_cast<std::size_t>(s);
-    MESHFIT_ENSURE(source_[su] != s, "face " << s << " is already a source");
-    note_loss(source_[su]);
-    dist_[su] = 0.0;
-    source_[su] = s;
-    heap_.push_back({0.0, s, s});
+void MultiSourceDijkstra::note_change(std::int32_t source, std::vector<std::int32_t>& changed_sources) {
+  if (source < 0) return;
+  auto& flag = lost_flag_[static_cast<std::size_t>(source)];
+  if (!flag) {
+    flag = 1;
+    changed_sources.push_back(source);
   }
-  std::make_heap(heap_.begin(), heap_.end(), Later{});
+}
+
+// Dijkstra from the entries in heap_ (a heap): a face takes the nearer source, on equal distance
+// the smaller one. Every source that loses a face is noted.
+void MultiSourceDijkstra::propagate(std::vector<std::int32_t>& changed_sources) {
   const auto& nbr = graph_->neighbors;
   const auto& cost = graph_->costs;
   while (!heap_.empty()) {
@@ -77,7 +68,7 @@ void MultiSourceDijkstra::add_sources(std::span<const std::int32_t> sources, std
       const auto gu = static_cast<std::size_t>(g);
       const double d = e.dist + cost[k];
       if (d < dist_[gu] || (d == dist_[gu] && e.source < source_[gu])) {
-        if (source_[gu] != e.source) note_loss(source_[gu]);
+        if (source_[gu] != e.source) note_change(source_[gu], changed_sources);
         dist_[gu] = d;
         source_[gu] = e.source;
         heap_.push_back({d, e.source, g});
@@ -85,6 +76,74 @@ void MultiSourceDijkstra::add_sources(std::span<const std::int32_t> sources, std
       }
     }
   }
+}
+
+void MultiSourceDijkstra::remove_sources(std::span<const std::int32_t> sources, std::vector<std::int32_t>& changed_sources) {
+  const std::size_t first_changed = changed_sources.size();
+  const auto& nbr = graph_->neighbors;
+  const auto& cost = graph_->costs;
+  // The cells of the removed sources (each connected: its faces' shortest paths stay inside it).
+  std::vector<std::int32_t> cell;
+  for (const std::int32_t s : sources) {
+    MESHFIT_ENSURE(s >= 0 && static_cast<std::size_t>(s) < dist_.size() && source_[static_cast<std::size_t>(s)] == s,
+                   "face " << s << " is not a source");
+    const std::size_t begin = cell.size();
+    cell.push_back(s);
+    source_[static_cast<std::size_t>(s)] = -2;  // visited
+    for (std::size_t i = begin; i < cell.size(); ++i) {
+      const auto fu = static_cast<std::size_t>(cell[i]);
+      for (std::size_t k = 3 * fu; k < 3 * fu + 3; ++k) {
+        const std::int32_t g = nbr[k];
+        if (g >= 0 && source_[static_cast<std::size_t>(g)] == s) {
+          source_[static_cast<std::size_t>(g)] = -2;
+          cell.push_back(g);
+        }
+      }
+    }
+  }
+  for (const std::int32_t f : cell) {
+    dist_[static_cast<std::size_t>(f)] = std::numeric_limits<double>::infinity();
+    source_[static_cast<std::size_t>(f)] = -1;
+  }
+  // The faces around the cells offer their distances into them.
+  heap_.clear();
+  for (const std::int32_t f : cell) {
+    const auto fu = static_cast<std::size_t>(f);
+    for (std::size_t k = 3 * fu; k < 3 * fu + 3; ++k) {
+      const std::int32_t g = nbr[k];
+      if (g < 0 || source_[static_cast<std::size_t>(g)] < 0) continue;
+      const auto gu = static_cast<std::size_t>(g);
+      const double d = dist_[gu] + cost[k];
+      if (d < dist_[fu] || (d == dist_[fu] && source_[gu] < source_[fu])) {
+        dist_[fu] = d;
+        source_[fu] = source_[gu];
+      }
+    }
+    if (source_[fu] >= 0) {
+      note_change(source_[fu], changed_sources);
+      heap_.push_back({dist_[fu], source_[fu], f});
+    }
+  }
+  std::make_heap(heap_.begin(), heap_.end(), Later{});
+  propagate(changed_sources);
+  for (std::size_t i = first_changed; i < changed_sources.size(); ++i)
+    lost_flag_[static_cast<std::size_t>(changed_sources[i])] = 0;
+}
+
+void MultiSourceDijkstra::add_sources(std::span<const std::int32_t> sources, std::vector<std::int32_t>& changed_sources) {
+  const std::size_t first_changed = changed_sources.size();
+  heap_.clear();
+  for (const std::int32_t s : sources) {
+    MESHFIT_ENSURE(s >= 0 && static_cast<std::size_t>(s) < dist_.size(), "source face " << s << " out of range");
+    const auto su = static_cast<std::size_t>(s);
+    MESHFIT_ENSURE(source_[su] != s, "face " << s << " is already a source");
+    note_change(source_[su], changed_sources);
+    dist_[su] = 0.0;
+    source_[su] = s;
+    heap_.push_back({0.0, s, s});
+  }
+  std::make_heap(heap_.begin(), heap_.end(), Later{});
+  propagate(changed_sources);
   for (std::size_t i = first_changed; i < changed_sources.size(); ++i)
     lost_flag_[static_cast<std::size_t>(changed_sources[i])] = 0;
 }

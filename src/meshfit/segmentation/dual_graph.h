@@ -37,6 +37,12 @@ class MultiSourceDijkstra {
   //! \pre every face in `sources` is not yet a source.
   void add_sources(std::span<const std::int32_t> sources, std::vector<std::int32_t>& changed_sources);
 
+  //! Makes `sources` faces like any other again: the faces of their cells go to the nearest
+  //! remaining sources. Appends to `changed_sources` each source that gained faces (once each, in
+  //! no fixed order). Work is proportional to the faces that change (times log).
+  //! \pre every face in `sources` is a source.
+  void remove_sources(std::span<const std::int32_t> sources, std::vector<std::int32_t>& changed_sources);
+
   //! Distance from face f to its source (infinity when no source reaches it).
   double distance(std::int32_t f) const { return dist_[static_cast<std::size_t>(f)]; }
   //! The source face nearest to f, -1 when none reaches it.
@@ -50,6 +56,9 @@ class MultiSourceDijkstra {
     std::int32_t source;
     std::int32_t face;
   };
+  void note_change(std::int32_t source, std::vector<std::int32_t>& changed_sources);
+  void propagate(std::vector<std::int32_t>& changed_sources);
+
   const DualGraph* graph_;
   std::vector<double> dist_;
   std::vector<std::int32_t> source_;

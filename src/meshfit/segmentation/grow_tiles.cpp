@@ -103,14 +103,25 @@ class TileGrower {
         tile_of_site_(nf_, -1),
         boundary_face_(nf_, 0),
         boundary_vertex_(mesh.n_vertices(), 0),
+        near_boundary_(nf_, 0),
         face_stamp_(nf_, 0),
         vertex_stamp_(mesh.n_vertices(), 0),
         fan_count_(mesh.n_vertices(), 0),
+        claim_dropped_(mesh.n_vertices(), 0),
         progress_(options.progress) {
     for (std::size_t v = 0; v < mesh.n_vertices(); ++v) boundary_vertex_[v] = mesh.is_boundary(Vertex(v)) ? 1 : 0;
     for (std::size_t f = 0; f < nf_; ++f)
       for (const Vertex v : mesh.vertices(Face(f)))
         if (boundary_vertex_[v.index()]) boundary_face_[f] = 1;
+    // Faces off the boundary that share a vertex with a boundary face.
+    std::vector<std::uint8_t> ring(mesh.n_vertices(), 0);
+    for (std::size_t f = 0; f < nf_; ++f)
+      if (boundary_face_[f])
+        for (const Vertex v : mesh.vertices(Face(f))) ring[v.index()] = 1;
+    for (std::size_t f = 0; f < nf_; ++f)
+      if (!boundary_face_[f])
+        for (const Vertex v : mesh.vertices(Face(f)))
+          if (ring[v.index()]) near_boundary_[f] = 1;
     max_corners_ = options.max_corners ? options.max_corners : std::max<std::size_t>(64, nf_ / 8);
   }
 
@@ -129,8 +140,15 @@ class TileGrower {
     return o.valid() ? tile_of(mesh_.face(o).value()) : kMeshBoundary;
   }
   bool is_site(std::int32_t f) const { return dijkstra_.source(f) == f; }
+  std::int32_t boundary_site(const Candidate& c) const;
 
   void add_corners(const std::vector<Candidate>& found, int round);
+  bool claim_fan(std::int32_t tile, Vertex v);
+  void add_claims();
+  void drop_claims(const std::vector<std::int32_t>& tiles);
+  std::int32_t move_target(std::int32_t tile) const;
+  void move_sites();
+  bool apply_pending();
   void mark_changed(std::int32_t tile);
   bool replay(std::int32_t tile, Candidate& failure);
   void walk_loop(std::int32_t tile, std::vector<Halfedge>& loop) const;
@@ -156,6 +174,7 @@ class TileGrower {
   std::vector<Corner> corners_;
   std::vector<std::uint8_t> boundary_face_;    // per face: has a mesh-boundary vertex
   std::vector<std::uint8_t> boundary_vertex_;  // per vertex
+  std::vector<std::uint8_t> near_boundary_;    // per face: off the boundary, sharing a vertex with a boundary face
 
   // Replay scratch: face_stamp_ == 2s queued in replay s, 2s+1 added; vertex_stamp_ == s: in the tile.
   std::vector<std::uint32_t> face_stamp_;
@@ -170,6 +189,14 @@ class TileGrower {
   std::vector<std::uint8_t> needs_replay_, needs_check_, in_check_set_;
   std::vector<std::int32_t> replay_list_, check_list_;
   std::vector<std::int32_t> changed_sources_;
+  struct Claim {
+    std::int32_t face, tile, vertex;
+  };
+  std::vector<Claim> claims_;                    // sources to add to existing tiles (claim_fan)
+  std::vector<std::vector<Claim>> extra_sites_;  // per tile: its sites besides its corner's face
+  std::vector<std::uint8_t> claim_dropped_;      // per vertex: a claim there was given up
+  std::vector<std::int32_t> drops_;              // tiles to give up their claims (claim_fan)
+  std::vector<std::pair<std::int32_t, std::int32_t>> moves_;  // (tile, face): its site moves there
   ProgressSpan progress_;  // see TileOptions::progress for the shares
 };
 
@@ -185,7 +212,104 @@ void TileGrower::mark_changed(std::int32_t tile) {
   }
 }
 
-void TileGrower::add_corners(const std::vector<Candidate>& found, int round) {
+// Where a corner asked for near the mesh boundary goes. A tile meets the boundary in one arc of
+// at least one edge, so around a boundary vertex only the tiles of its two faces with a boundary
+// edge may have faces. A site on a face that touches the boundary at a vertex only makes a third
+// tile there whenever those two faces are other tiles' (a lone boundary vertex), and a site one
+// ring off the boundary grows a tile that reaches the boundary at once and asks for a boundary
+// corner round after round until every face around that vertex is a site. Refining does not help:
+// the vertex stays, with as many faces around it. So, but for the user's and the crease corners:
+// - a corner on a face off the boundary that shares a vertex with a boundary face goes on the
+//   boundary: the face with a boundary edge, not a site, at the boundary vertex nearest it;
+// - a corner on a boundary face without a boundary edge goes on a face with one at its boundary
+//   vertex, not a site, reached from it around that vertex (the fan between them) sooner than
+//   its tile's site reaches it, so the new tile takes it (the paper's boundary rule: the new site
+//   takes the face the tile reached), for the boundary rule's corners; the nearer one for others;
+// else it stays where it was asked for.
+std::int32_t TileGrower::boundary_site(const Candidate& c) const {
+  if (c.reason == CornerReason::user || c.reason == CornerReason::crease || c.face < 0) return c.face;
+  if (!options_.boundary_fans) return c.face;
+  const std::int32_t f = c.face;
+  const auto fu = static_cast<std::size_t>(f);
+  if (!boundary_face_[fu] && !near_boundary_[fu]) return f;
+  for (int i = 0; i < 3; ++i)
+    if (mesh_.is_boundary(mesh_.halfedge(Face(f), i))) return f;
+  const Vec3 centre = mesh_.centroid(Face(f));
+  std::int32_t best = -1;
+  double best_distance = std::numeric_limits<double>::infinity();
+  std::vector<std::int32_t> fan;
+  auto consider = [&](Vertex v) {
+    // The faces around v in order, from the one with the leaving boundary edge to the one with
+    // the entering boundary edge.
+    fan.clear();
+    mesh_.for_each_outgoing(v, [&](Halfedge h) { fan.push_back(mesh_.face(h).value()); });
+    if (fan.empty()) return;
+    const auto at = std::find(fan.begin(), fan.end(), f);
+    for (const std::size_t end : {std::size_t{0}, fan.size() - 1}) {
+      const std::int32_t e = fan[end];
+      if (is_site(e)) continue;
+      double d = 0;
+      if (at != fan.end()) {
+        // Along the fan from e to f: an upper bound of e's distance to f.
+        const auto k = static_cast<std::size_t>(at - fan.begin());
+        for (std::size_t i = std::min(k, end); i < std::max(k, end); ++i)
+          d += (mesh_.centroid(Face(fan[i])) - mesh_.centroid(Face(fan[i + 1]))).norm();
+        if (c.reason == CornerReason::boundary && !(d < dist(f))) continue;
+      } else {
+        d = (mesh_.centroid(Face(e)) - centre).norm();
+      }
+      if (d < best_distance || (d == best_distance && e < best)) {
+        best_distance = d;
+        best = e;
+      }
+    }
+  };
+  if (boundary_face_[fu]) {
+    for (const Vertex v : mesh_.vertices(Face(f)))
+      if (boundary_vertex_[v.index()]) consider(v);
+  } else {
+    // The boundary vertex nearest f among those of the boundary faces around it.
+    Vertex nearest;
+    double nearest_distance = std::numeric_limits<double>::infinity();
+    for (const Vertex u : mesh_.vertices(Face(f)))
+      mesh_.for_each_outgoing(u, [&](Halfedge h) {
+        for (const Vertex w : mesh_.vertices(mesh_.face(h))) {
+          if (!boundary_vertex_[w.index()]) continue;
+          const double d = (mesh_.position(w) - centre).squaredNorm();
+          if (d < nearest_distance || (d == nearest_distance && w < nearest)) {
+            nearest_distance = d;
+            nearest = w;
+          }
+        }
+      });
+    if (nearest.valid()) consider(nearest);
+  }
+  return best >= 0 ? best : f;
+}
+
+void TileGrower::add_corners(const std::vector<Candidate>& asked, int round) {
+  // Move corners near the boundary (boundary_site); one that would land on a face taken already
+  // stays where it was asked for, and is dropped when that face is taken too (its tile grows
+  // again and asks again).
+  std::vector<Candidate> found;
+  found.reserve(asked.size());
+  {
+    std::vector<std::int32_t> taken;
+    for (const Candidate& c : asked) taken.push_back(c.face);
+    std::sort(taken.begin(), taken.end());
+    std::vector<std::int32_t> used;
+    for (const Candidate& c : asked) {
+      Candidate moved = c;
+      moved.face = boundary_site(c);
+      if (moved.face != c.face && std::binary_search(taken.begin(), taken.end(), moved.face)) moved.face = c.face;
+      if (is_site(moved.face) || std::find(used.begin(), used.end(), moved.face) != used.end()) {
+        if (c.blamed_tile >= 0) mark_changed(c.blamed_tile);
+        continue;
+      }
+      used.push_back(moved.face);
+      found.push_back(moved);
+    }
+  }
   std::vector<std::int32_t> faces;
   faces.reserve(found.size());
   for (const auto& c : found) {
@@ -194,6 +318,7 @@ void TileGrower::add_corners(const std::vector<Candidate>& found, int round) {
                         Vertex(c.reason == CornerReason::crease || c.reason == CornerReason::user ? c.vertex : -1)});
     tile_of_site_[static_cast<std::size_t>(c.face)] = id;
     loop_face_.push_back(-1);
+    extra_sites_.emplace_back();
     needs_replay_.push_back(0);
     needs_check_.push_back(0);
     in_check_set_.push_back(0);
@@ -202,6 +327,137 @@ void TileGrower::add_corners(const std::vector<Candidate>& found, int round) {
   }
   changed_sources_.clear();
   dijkstra_.add_sources(faces, changed_sources_);
+  for (const std::int32_t s : changed_sources_) mark_changed(tile_of_site_[static_cast<std::size_t>(s)]);
+}
+
+// A tile that touches the mesh boundary at a lone vertex v (no boundary edge of it there) sits in
+// v's fan between the tiles of v's two faces with a boundary edge. No new corner can fix that: a
+// site on a face there without a boundary edge makes one more such tile, and the faces with the
+// edges are often sites already. Instead its faces at v go to those two tiles (each the side of
+// the fan nearer its own faces), as extra sites of theirs: a tile is the union of the Voronoi
+// cells of its sites. False when that cannot be done (a face there is a site itself).
+bool TileGrower::claim_fan(std::int32_t tile, Vertex v) {
+  if (!options_.boundary_fans) return false;
+  std::vector<std::int32_t> fan;  // from the face with the leaving boundary edge to the entering one
+  mesh_.for_each_outgoing(v, [&](Halfedge h) { fan.push_back(mesh_.face(h).value()); });
+  if (fan.size() < 3 || claim_dropped_[v.index()]) return false;
+  const std::int32_t a = tile_of(fan.front()), b = tile_of(fan.back());
+  if (a == tile || b == tile) return false;
+  // Faces of other tiles between a's faces and b's: each goes to the nearer end's tile, by count.
+  std::size_t first = 0, last = fan.size() - 1;
+  while (first + 1 < fan.size() && tile_of(fan[first + 1]) == a) ++first;
+  while (last > 0 && tile_of(fan[last - 1]) == b) --last;
+  if (first >= last) return false;
+  std::vector<Claim> claims;
+  for (std::size_t i = first + 1; i < last; ++i) {
+    if (is_site(fan[i])) {
+      // A site of the tile itself: its claims are given up, or its corner moves off the boundary
+      // (move_target); then the tile is checked again. Another tile's: that tile's own check.
+      if (tile_of(fan[i]) != tile) return false;
+      if (fan[i] != corners_[static_cast<std::size_t>(tile)].face.value()) {
+        drops_.push_back(tile);
+        return true;
+      }
+      const std::int32_t to = move_target(tile);
+      if (to < 0) return false;
+      moves_.push_back({tile, to});
+      return true;
+    }
+    claims.push_back({fan[i], i - first <= last - i ? a : b, v.value()});
+  }
+  claims_.insert(claims_.end(), claims.begin(), claims.end());
+  return true;
+}
+
+void TileGrower::add_claims() {
+  std::sort(claims_.begin(), claims_.end(), [](const Claim& x, const Claim& y) { return x.face < y.face; });
+  claims_.erase(std::unique(claims_.begin(), claims_.end(), [](const Claim& x, const Claim& y) { return x.face == y.face; }),
+                claims_.end());
+  std::vector<std::int32_t> faces;
+  for (const Claim& c : claims_) {
+    tile_of_site_[static_cast<std::size_t>(c.face)] = c.tile;
+    extra_sites_[static_cast<std::size_t>(c.tile)].push_back(c);
+    mark_changed(c.tile);
+    faces.push_back(c.face);
+  }
+  claims_.clear();
+  changed_sources_.clear();
+  dijkstra_.add_sources(faces, changed_sources_);
+  for (const std::int32_t s : changed_sources_) mark_changed(tile_of_site_[static_cast<std::size_t>(s)]);
+}
+
+//! The face of the tile's corner's cell nearest it that is neither a boundary face nor shares a
+//! vertex with one; -1 when there is none.
+std::int32_t TileGrower::move_target(std::int32_t tile) const {
+  const std::int32_t site = corners_[static_cast<std::size_t>(tile)].face.value();
+  std::int32_t best = -1;
+  std::vector<std::int32_t> cell{site};
+  std::vector<std::uint8_t> seen(nf_, 0);  // cold path: a lone vertex at the tile's own corner
+  seen[static_cast<std::size_t>(site)] = 1;
+  for (std::size_t i = 0; i < cell.size(); ++i) {
+    const auto fu = static_cast<std::size_t>(cell[i]);
+    if (!boundary_face_[fu] && !near_boundary_[fu] && (best < 0 || farther(best, cell[i]))) best = cell[i];
+    for (std::size_t k = 3 * fu; k < 3 * fu + 3; ++k) {
+      const std::int32_t g = graph_.neighbors[k];
+      if (g >= 0 && !seen[static_cast<std::size_t>(g)] && dijkstra_.source(g) == site) {
+        seen[static_cast<std::size_t>(g)] = 1;
+        cell.push_back(g);
+      }
+    }
+  }
+  return best;
+}
+
+void TileGrower::move_sites() {
+  std::sort(moves_.begin(), moves_.end());
+  moves_.erase(std::unique(moves_.begin(), moves_.end(), [](const auto& x, const auto& y) { return x.first == y.first; }), moves_.end());
+  std::vector<std::int32_t> from, to;
+  for (const auto& [tile, face] : moves_) {
+    const std::int32_t site = corners_[static_cast<std::size_t>(tile)].face.value();
+    from.push_back(site);
+    to.push_back(face);
+    tile_of_site_[static_cast<std::size_t>(site)] = -1;
+    tile_of_site_[static_cast<std::size_t>(face)] = tile;
+    corners_[static_cast<std::size_t>(tile)].face = Face(face);
+    mark_changed(tile);
+  }
+  moves_.clear();
+  changed_sources_.clear();
+  dijkstra_.remove_sources(from, changed_sources_);
+  dijkstra_.add_sources(to, changed_sources_);
+  for (const std::int32_t s : changed_sources_)
+    if (tile_of_site_[static_cast<std::size_t>(s)] >= 0) mark_changed(tile_of_site_[static_cast<std::size_t>(s)]);
+}
+
+//! Applies the drops, moves and claims claim_fan asked for; whether there were any.
+bool TileGrower::apply_pending() {
+  const bool any = !claims_.empty() || !drops_.empty() || !moves_.empty();
+  if (!drops_.empty()) {
+    std::sort(drops_.begin(), drops_.end());
+    drops_.erase(std::unique(drops_.begin(), drops_.end()), drops_.end());
+    drop_claims(drops_);
+    drops_.clear();
+  }
+  if (!moves_.empty()) move_sites();
+  if (!claims_.empty()) add_claims();
+  return any;
+}
+
+// A tile that is no disk with its claimed faces gives them up, and their vertices are not claimed
+// again (their tiles then ask for corners as without claims).
+void TileGrower::drop_claims(const std::vector<std::int32_t>& tiles) {
+  std::vector<std::int32_t> faces;
+  for (const std::int32_t t : tiles) {
+    for (const Claim& c : extra_sites_[static_cast<std::size_t>(t)]) {
+      faces.push_back(c.face);
+      tile_of_site_[static_cast<std::size_t>(c.face)] = -1;
+      claim_dropped_[static_cast<std::size_t>(c.vertex)] = 1;
+    }
+    extra_sites_[static_cast<std::size_t>(t)].clear();
+    mark_changed(t);
+  }
+  changed_sources_.clear();
+  dijkstra_.remove_sources(faces, changed_sources_);
   for (const std::int32_t s : changed_sources_) mark_changed(tile_of_site_[static_cast<std::size_t>(s)]);
 }
 
@@ -229,6 +485,11 @@ bool TileGrower::replay(std::int32_t tile, Candidate& failure) {
   order_.clear();
   heap_.push_back({0.0, site});
   face_stamp_[static_cast<std::size_t>(site)] = queued;
+  for (const Claim& c : extra_sites_[static_cast<std::size_t>(tile)]) {
+    heap_.push_back({0.0, c.face});
+    face_stamp_[static_cast<std::size_t>(c.face)] = queued;
+  }
+  std::make_heap(heap_.begin(), heap_.end(), later);
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end(), later);
     const std::int32_t f = heap_.back().second;
@@ -277,7 +538,7 @@ bool TileGrower::replay(std::int32_t tile, Candidate& failure) {
     else if (broken_at < 0) broken_at = f;
     for (std::size_t k = 3 * fu; k < 3 * fu + 3; ++k) {
       const std::int32_t g = nbr[k];
-      if (g < 0 || face_stamp_[static_cast<std::size_t>(g)] >= queued || dijkstra_.source(g) != site) continue;
+      if (g < 0 || face_stamp_[static_cast<std::size_t>(g)] >= queued || tile_of(g) != tile) continue;
       face_stamp_[static_cast<std::size_t>(g)] = queued;
       heap_.push_back({dist(g), g});
       std::push_heap(heap_.begin(), heap_.end(), later);
@@ -434,34 +695,41 @@ void TileGrower::check_tiles(std::vector<Candidate>& found) {
 
     // Mesh boundary: one arc of at least one edge, no lone boundary vertex on the loop.
     if (changed) {
-      std::vector<std::pair<std::int32_t, std::string>> contacts;  // nearest tile face of each contact
+      struct Contact {
+        std::int32_t nearest = -1;  // the contact's tile face nearest a site: growth order
+        std::int32_t free = -1;     // the nearest that is not a site (extra sites of a tile: claim_fan)
+        std::string where;
+      };
+      std::vector<Contact> contacts;
+      auto consider = [&](Contact& c, std::int32_t f) {
+        if (c.nearest < 0 || farther(c.nearest, f)) c.nearest = f;
+        if (!is_site(f) && (c.free < 0 || farther(c.free, f))) c.free = f;
+      };
       for (const Run& r : runs) {
         if (r.label != kMeshBoundary) continue;
-        std::int32_t best = -1;
-        for (std::size_t k = 0; k < r.length; ++k) {
-          const std::int32_t c = mesh_.face(loop[(r.start + k) % n]).value();
-          if (best < 0 || farther(best, c)) best = c;
-        }
-        contacts.push_back({best, "an arc near " + face_where(best)});
+        Contact c;
+        for (std::size_t k = 0; k < r.length; ++k) consider(c, mesh_.face(loop[(r.start + k) % n]).value());
+        c.where = "an arc near " + face_where(c.nearest);
+        contacts.push_back(std::move(c));
       }
       for (std::size_t i = 0; i < n; ++i) {
         const Vertex v = mesh_.from_vertex(loop[i]);
         if (!boundary_vertex_[v.index()] || labels[i] == kMeshBoundary || labels[(i + n - 1) % n] == kMeshBoundary) continue;
-        std::int32_t best = -1;
+        if (claim_fan(t, v)) continue;
+        Contact c;
         mesh_.for_each_outgoing(v, [&](Halfedge h) {
-          const std::int32_t c = mesh_.face(h).value();
-          if (tile_of(c) == t && (best < 0 || farther(best, c))) best = c;
+          const std::int32_t f = mesh_.face(h).value();
+          if (tile_of(f) == t) consider(c, f);
         });
-        contacts.push_back({best, "a lone boundary " + vertex_where(v)});
+        c.where = "a lone boundary " + vertex_where(v);
+        contacts.push_back(std::move(c));
       }
-      std::sort(contacts.begin(), contacts.end(),
-                [&](const auto& a, const auto& b) { return farther(b.first, a.first); });
+      std::sort(contacts.begin(), contacts.end(), [&](const Contact& a, const Contact& b) { return farther(b.nearest, a.nearest); });
       if (contacts.size() > 1) {
         // The second contact in growth order gets a site, as the paper's rule for the first one.
-        std::int32_t face = contacts[1].first;
-        if (is_site(face)) face = -1;
-        found.push_back({CornerReason::boundary_arcs, face, t, "tile " + std::to_string(t) + " at " + contacts[1].second, -1,
-                         contacts[1].first});
+        // On its nearest face that is not a site (the tile's corner, or extra sites: claim_fan).
+        const Contact& c = contacts[1];
+        found.push_back({CornerReason::boundary_arcs, c.free, t, "tile " + std::to_string(t) + " at " + c.where, -1, c.nearest});
       } else if (contacts.size() == 1 && runs.size() >= 1 &&
                  std::none_of(runs.begin(), runs.end(), [](const Run& r) { return r.label == kMeshBoundary; })) {
         // Only a lone vertex: a site on a face there with a boundary edge.
@@ -478,7 +746,7 @@ void TileGrower::check_tiles(std::vector<Candidate>& found) {
           if (edge && !is_site(c) && (face < 0 || farther(c, face))) face = c;
         });
         found.push_back({CornerReason::boundary_arcs, face, face >= 0 ? tile_of(face) : t,
-                         "tile " + std::to_string(t) + " at " + contacts[0].second, v.value(), contacts[0].first});
+                         "tile " + std::to_string(t) + " at " + contacts[0].where, v.value(), contacts[0].nearest});
       }
     }
 
@@ -669,18 +937,37 @@ TilePartition TileGrower::run() {
     rounds = rounds.sub(round == 1 ? 0.6 : 0.5, 1.0);
     found.clear();
     std::sort(replay_list_.begin(), replay_list_.end());
+    std::vector<std::int32_t> drop;
     for (std::size_t i = 0; i < replay_list_.size(); ++i) {
       const std::int32_t t = replay_list_[i];
       needs_replay_[static_cast<std::size_t>(t)] = 0;
       Candidate c;
-      if (!replay(t, c)) found.push_back(c);
+      if (!replay(t, c)) {
+        if (extra_sites_[static_cast<std::size_t>(t)].empty()) found.push_back(c);
+        else drop.push_back(t);
+      }
       this_round.report(static_cast<double>(i + 1) / static_cast<double>(replay_list_.size()));
     }
     replay_list_.clear();
+    if (!drop.empty()) {
+      drop_claims(drop);
+      if (found.empty()) {
+        if (round >= options_.max_rounds) fail(GrowthBound::rounds, std::to_string(options_.max_rounds) + " rounds", found);
+        continue;
+      }
+    }
+    // A failed tile grows again next round even when its new corner goes on another tile's face
+    // (add_corners, boundary_site).
+    for (const Candidate& c : found) mark_changed(c.blamed_tile);
 
     // Phase 2: when every tile is a disk, check how the tiles meet.
     if (found.empty()) {
       check_tiles(found);
+      const bool claimed = apply_pending();
+      if (found.empty() && claimed) {
+        if (round >= options_.max_rounds) fail(GrowthBound::rounds, std::to_string(options_.max_rounds) + " rounds", found);
+        continue;
+      }
       if (found.empty()) {
         TilePartition p;
         p.tile_of_face.resize(nf_);
@@ -699,11 +986,19 @@ TilePartition TileGrower::run() {
       // refine them all at once.
       std::vector<Candidate> stuck;
       std::copy_if(found.begin(), found.end(), std::back_inserter(stuck), [](const Candidate& c) { return c.face < 0; });
-      if (!stuck.empty()) fail(GrowthBound::no_free_face, "no face left to put a corner on", stuck);
+      // With boundary_fans, a claim or a move elsewhere can free the place: fail only when no
+      // candidate is left.
+      if (!stuck.empty() && (!options_.boundary_fans || stuck.size() == found.size()))
+        fail(GrowthBound::no_free_face, "no face left to put a corner on", stuck);
       std::vector<Candidate> kept;
       std::vector<std::uint8_t> blamed(corners_.size(), 0);
       for (const auto& c : found) {
-        if (blamed[static_cast<std::size_t>(c.blamed_tile)] || is_site(c.face)) continue;
+        if (c.face < 0 || is_site(c.face)) {
+          // Checked again next round, after the corners added elsewhere.
+          if (options_.boundary_fans && c.blamed_tile >= 0) mark_changed(c.blamed_tile);
+          continue;
+        }
+        if (blamed[static_cast<std::size_t>(c.blamed_tile)]) continue;
         blamed[static_cast<std::size_t>(c.blamed_tile)] = 1;
         // Two reasons may pick the same face in different tiles' checks: add it once.
         if (std::any_of(kept.begin(), kept.end(), [&](const Candidate& k) { return k.face == c.face; })) continue;

@@ -61,6 +61,13 @@ struct TileOptions {
   //! ... and no size corner is added once there are #F / min_tile_faces tiles: finer tiles than the
   //! data supports (fewer mesh vertices per patch than control points) fit worse, not better. 0: no limit.
   double min_tile_faces = 0;
+  //! Sites near the mesh boundary on faces with a boundary edge, and the faces of a tile that
+  //! touches the boundary at a lone vertex given to the tiles of that vertex's faces with boundary
+  //! edges (extra sites of theirs) or its corner moved off the boundary, instead of new corners
+  //! there. For meshes whose holes are small and close together, where the paper's rules put
+  //! ever more corners around one boundary vertex (segment_tiles turns it on when growth without
+  //! it fails on a mesh with a boundary).
+  bool boundary_fans = false;
   //! When set, called from the calling thread with the fraction in [0, 1] of the growth done,
   //! never decreasing, about every 1 % and last with 1 on success. The share of each phase is
   //! fixed (from its time on a 1.2M-face mesh): 0.3 for the dual graph and the first growth from

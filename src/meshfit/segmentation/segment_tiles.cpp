@@ -62,6 +62,7 @@ TiledMesh segment_tiles(std::shared_ptr<const SurfaceMesh> mesh, const SegmentTi
 
   TiledMesh result;
   result.mesh = std::move(mesh);
+  result.boundary_fans = options.tiles.boundary_fans;
   const std::size_t n_input_faces = result.mesh->n_faces();
   result.face_origin.resize(n_input_faces);
   for (std::size_t f = 0; f < n_input_faces; ++f) result.face_origin[f] = Face(f);

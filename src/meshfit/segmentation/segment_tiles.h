@@ -44,6 +44,7 @@ struct TiledMesh {
   int refinements = 0;                       //!< refinement passes done
   std::size_t refined_faces = 0;             //!< input faces that were split
   std::vector<std::string> refined_because;  //!< per pass: the growth failure that asked for it
+  bool boundary_fans = false;                //!< grown with TileOptions::boundary_fans
 };
 
 //! Partitions the mesh into disk-topology tiles, refining it where growth runs out of faces.
