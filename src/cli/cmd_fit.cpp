@@ -83,6 +83,9 @@ int run_fit(const FitArgs& args) {
     std::cerr << "meshfit: note: segmented again with --crease-angle " << segmented_with.tiles.tiles.crease_angle << " --patch-size "
               << segmented_with.tiles.tiles.max_tile_radius << " (" << mesh_fit.fallbacks.back() << ")\n";
   }
+  if (!mesh_fit.boundary_fans_because.empty() && !args.progress.quiet)
+    std::cerr << "meshfit: note: tiles grown with boundary fans, the paper's rules failed on this mesh's holes ("
+              << mesh_fit.boundary_fans_because << ")\n";
   if (!fit.subdivision_stopped.empty() && !args.progress.quiet)
     std::cerr << "meshfit: note: the layout could not be subdivided further (" << fit.subdivision_stopped << "); raised n instead\n";
   if (!fr.tolerance_met)

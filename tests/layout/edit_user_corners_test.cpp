@@ -63,8 +63,9 @@ TEST_P(UserCorners, a_corner_splits_the_patches_around_it_and_removing_it_gives_
   for (PatchId p : added.rebuilt) EXPECT_TRUE(l.patch(p).is_triangle());
   EXPECT_EQ(l.n_alive_patches(), automatic.n_alive_patches() - added.replaced.size() + added.rebuilt.size());
   for (std::size_t p = 0; p < automatic.patches().size(); ++p)
-    if (!std::binary_search(added.replaced.begin(), added.replaced.end(), PatchId(p)))
+    if (!std::binary_search(added.replaced.begin(), added.replaced.end(), PatchId(p))) {
       EXPECT_EQ(l.patches()[p].sides, automatic.patches()[p].sides) << "patch " << p;
+    }
   // Removing it (the click a little off) merges the fan again: with one patch taken, that is the
   // patch as it was.
   const UserCornerEdit removed = remove_user_corner(l, at + Vec3(1e-4, 0, 0));

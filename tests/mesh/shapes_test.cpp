@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "meshfit/core/error.h"
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/mesh_info.h"
 
@@ -92,6 +93,30 @@ TEST(Shapes, disjoint_union_keeps_components_apart) {
   EXPECT_EQ(info.components[0].genus, 0);
   EXPECT_EQ(info.components[1].genus, 1);
   EXPECT_EQ(info.components[2].boundary_loops, 1u);
+}
+
+TEST(Shapes, perforated_sphere_has_separate_holes_of_five_or_six_edges) {
+  for (const int spacing : {3, 6}) {
+    SCOPED_TRACE("spacing " + std::to_string(spacing));
+    BuildResult built;
+    const MeshInfo info = info_of(shapes::perforated_sphere(3, spacing, 7), &built);
+    ASSERT_TRUE(built.usable());
+    ASSERT_EQ(info.components.size(), 1u);
+    EXPECT_EQ(info.components[0].genus, 0);
+    EXPECT_GE(info.boundary_loops, spacing == 3 ? 40u : 8u);
+    const SurfaceMesh& m = built.mesh;
+    // Every boundary vertex on one hole (no two holes touch) and each hole 5 or 6 edges.
+    std::size_t boundary_edges = 0;
+    for (std::size_t e = 0; e < m.n_edges(); ++e) boundary_edges += m.is_boundary(Edge(e));
+    EXPECT_GE(boundary_edges, 5 * info.boundary_loops);
+    EXPECT_LE(boundary_edges, 6 * info.boundary_loops);
+    for (std::size_t v = 0; v < m.n_vertices(); ++v) {
+      int boundary_out = 0;
+      m.for_each_outgoing(Vertex(v), [&](Halfedge h) { boundary_out += m.is_boundary(h); });
+      EXPECT_LE(boundary_out, 1) << "vertex " << v;
+    }
+  }
+  EXPECT_THROW(shapes::perforated_sphere(3, 2, 1), InvalidInputError);
 }
 
 TEST(Shapes, by_name_knows_its_catalogue) {

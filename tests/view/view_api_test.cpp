@@ -286,7 +286,9 @@ TEST_F(ViewApiTest, adding_a_corner_rebuilds_only_its_patches_and_keeps_earlier_
   }
   EXPECT_GT(kept, 0u);
   // The merged quad is among the kept patches unless the corner took it.
-  if (std::find(replaced.begin(), replaced.end(), a) == replaced.end()) EXPECT_EQ(sides_after[a].size(), 4u);
+  if (std::find(replaced.begin(), replaced.end(), a) == replaced.end()) {
+    EXPECT_EQ(sides_after[a].size(), 4u);
+  }
   // The edit script records both (ViewOps replays such a script with the command).
   const nlohmann::json script = nlohmann::json::parse(get("/api/edits.json").body);
   ASSERT_EQ(script["edits"].size(), 2u);

@@ -63,8 +63,9 @@ TEST(ViewSession, add_corner_puts_a_user_corner_near_the_point_and_rebuilds_only
   EXPECT_EQ(view::tiles_hash(st), tiles);
   std::vector<std::int32_t> replaced = applied["replaced"].get<std::vector<std::int32_t>>();
   for (std::size_t p = 0; p < before.layout.patches().size(); ++p)
-    if (std::find(replaced.begin(), replaced.end(), static_cast<std::int32_t>(p)) == replaced.end())
+    if (std::find(replaced.begin(), replaced.end(), static_cast<std::int32_t>(p)) == replaced.end()) {
       EXPECT_EQ(st.layout.patches()[p].sides, before.layout.patches()[p].sides) << "patch " << p;
+    }
   EXPECT_TRUE(validate_layout(st.layout, &st.cut).empty());
   EXPECT_EQ(st.ops.size(), 1u);
   EXPECT_TRUE(s.can_undo());

@@ -105,20 +105,24 @@ PolygonSoup perforated_sphere(int level, int spacing, std::uint64_t seed) {
   };
   for (std::size_t i = nv; i > 1; --i) std::swap(order[i - 1], order[next() % i]);
   std::vector<char> blocked(nv, 0), hole(nv, 0);
+  std::vector<std::size_t> seen(nv, nv);  // the hole whose rings last reached the vertex
   for (const std::size_t v : order) {
     if (blocked[v]) continue;
     hole[v] = 1;
     // Block every vertex fewer than `spacing` edges away.
-    std::vector<std::size_t> front{v}, seen{v};
+    std::vector<std::size_t> front{v};
     blocked[v] = 1;
+    seen[v] = v;
     for (int ring = 1; ring < spacing; ++ring) {
       std::vector<std::size_t> next_front;
       for (const std::size_t u : front)
-        for (const std::int64_t w : adjacent[u])
-          if (!blocked[static_cast<std::size_t>(w)]) {
-            blocked[static_cast<std::size_t>(w)] = 1;
-            next_front.push_back(static_cast<std::size_t>(w));
-          }
+        for (const std::int64_t w : adjacent[u]) {
+          const auto wu = static_cast<std::size_t>(w);
+          if (seen[wu] == v) continue;
+          seen[wu] = v;
+          blocked[wu] = 1;
+          next_front.push_back(wu);
+        }
       front = std::move(next_front);
     }
   }
@@ -234,7 +238,7 @@ std::vector<std::pair<std::string, std::string>> catalogue() {
           {"height_field", "wavy height field over the unit square, 48x48 cells (disk)"},
           {"icosphere", "unit sphere, icosahedron subdivided 4 times (genus 0)"},
           {"cylinder", "open cylinder, 48 around x 24 along (two boundary loops)"},
-          {"perforated_sphere", "icosphere (4 subdivisions) with 59 holes of 5 or 6 edges, 6 edges apart (genus 0)"},
+          {"perforated_sphere", "icosphere (4 subdivisions) with 54 holes of 5 or 6 edges, 6 edges apart (genus 0)"},
           {"torus", "torus 64 x 24 (genus 1)"},
           {"genus2", "thick plate with two holes, resolution 4 (genus 2)"},
           {"two_spheres", "two icospheres (two components)"}};
@@ -247,7 +251,7 @@ PolygonSoup by_name(const std::string& name) {
     s = height_field(48, 48, [](double x, double y) { return 0.1 * std::sin(2 * std::numbers::pi * x) * std::cos(std::numbers::pi * y); });
   else if (name == "icosphere") s = icosphere(4);
   else if (name == "cylinder") s = open_cylinder(48, 24);
-  else if (name == "perforated_sphere") s = perforated_sphere(4, 6, 1);
+  else if (name == "perforated_sphere") s = perforated_sphere(4, 6, 2);
   else if (name == "torus") s = torus(64, 24);
   else if (name == "genus2") s = holed_plate(2, 4);
   else if (name == "two_spheres") s = disjoint_union({icosphere(3), icosphere(3)});
