@@ -54,6 +54,8 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
     } else if (key == "smoothing") {
       o.smoothing = number_option(value, "smoothing", "a number from 0 to 1e6");
       if (!(o.smoothing >= 0 && o.smoothing <= FitOptions::max_smoothing)) throw MalformedOp("fit: \"smoothing\" must be a number from 0 to 1e6");
+    } else if (key == "fairness_rounds") {
+      o.fairness_rounds = count_option(value, "fairness_rounds", 0, FitOptions::max_fairness_rounds);
     } else if (key == "corrections") {
       o.corrections = count_option(value, "corrections", 0, 1000);
     } else if (key == "relaxation") {
@@ -68,7 +70,8 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
       o.parametrization = *method;
     } else {
       throw MalformedOp("fit: unknown option " + json_quoted(key) +
-                        " (known: control_points, tolerance, max_control_points, max_subdivisions, parametrization, smoothing, corrections, relaxation, walk)");
+                        " (known: control_points, tolerance, max_control_points, max_subdivisions, parametrization, smoothing, fairness_rounds, corrections, "
+                        "relaxation, walk)");
     }
   }
   if (o.tolerance && o.max_control_points < o.control_points)
@@ -83,6 +86,7 @@ FitLayoutOptions layout_fit_options(const ViewFitOptions& options) {
   o.fit.max_control_points = options.max_control_points;
   o.fit.parametrization = options.parametrization;
   o.fit.smoothing = options.smoothing;
+  o.fit.fairness_rounds = options.fairness_rounds;
   o.fit.max_corrections = options.corrections;
   o.fit.relaxation = options.relaxation;
   o.quadrangulate.walk_triangles = options.walk;
@@ -172,6 +176,7 @@ nlohmann::json fit_options_json(const ViewFitOptions& o) {
           {"max_subdivisions", o.max_subdivisions},
           {"parametrization", parametrization_name(o.parametrization)},
           {"smoothing", o.smoothing},
+          {"fairness_rounds", o.fairness_rounds},
           {"corrections", o.corrections},
           {"relaxation", o.relaxation},
           {"walk", o.walk}};
@@ -198,6 +203,7 @@ nlohmann::json fit_summary_json(const ViewFit& fit, bool stale) {
           {"degree", r.degree},
           {"corrections", r.corrections},
           {"relaxation_retries", r.relaxation_retries},
+          {"fairness", {{"rounds", r.fairness.rounds}, {"kept", r.fairness.kept}, {"raised_patches", r.fairness.raised_patches}}},
           {"parametrization", parametrization_name(r.parametrization)},
           {"tolerance", r.tolerance ? nlohmann::json(*r.tolerance) : nlohmann::json(nullptr)},
           {"tolerance_met", r.tolerance_met},

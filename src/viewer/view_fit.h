@@ -31,6 +31,8 @@ struct ViewFitOptions {
   int max_subdivisions = FitLayoutOptions{}.max_subdivisions;
   Parametrization parametrization = FitOptions{}.parametrization;
   double smoothing = FitOptions{}.smoothing;
+  //! Rounds of fairness that follows the data (FitOptions::fairness_rounds; 0: none).
+  int fairness_rounds = FitOptions{}.fairness_rounds;
   //! Parameter corrections at most (paper §3.2, Step 2); 0: fit once at the initial parameters.
   int corrections = FitOptions{}.max_corrections;
   //! Over-relaxation of the parameter correction, in [1, 2] (FitOptions::relaxation; 1: plain).
@@ -45,7 +47,7 @@ struct ViewFitOptions {
 FitLayoutOptions layout_fit_options(const ViewFitOptions& options);
 
 //! Reads {"control_points": 4..200, "tolerance": null | > 0, "max_control_points": 4..200, "max_subdivisions": 0..6,
-//! "parametrization": "harmonic" | "coons" | "auto", "smoothing": 0..1e6, "corrections": 0..1000,
+//! "parametrization": "harmonic" | "coons" | "auto", "smoothing": 0..1e6, "fairness_rounds": 0..100, "corrections": 0..1000,
 //! "relaxation": 1..2, "walk": true | false};
 //! every key optional, no others.
 //! \throw MalformedOp for another key, a wrong type or a value out of range (naming the key).

@@ -818,6 +818,7 @@ try {
   await page.fill('#fit-control-points', '6');
   await page.fill('#fit-corrections', '3');
   await page.fill('#fit-relaxation', '1.5');
+  await page.fill('#fit-fairness-rounds', '2');
   n = await changes();
   await page.click('#fit-run');
   await waitChanges(n + 1);
@@ -827,6 +828,10 @@ try {
   check(fit.options.corrections === 3 && fit.corrections >= 1 && fit.corrections <= 3,
     `the panel's parameter corrections reach the fit: at most ${fit.options.corrections}, ${fit.corrections} done`);
   check(fit.options.relaxation === 1.5, `the panel's relaxation reaches the fit: ${fit.options.relaxation}`);
+  check(fit.options.fairness_rounds === 2 && fit.fairness.rounds <= 2 &&
+    (fit.fairness.rounds === 0 || (await page.textContent('#fit-summary')).includes(`fairness: ${fit.fairness.rounds} rounds`)),
+    `the panel's fairness rounds reach the fit and its summary: ${JSON.stringify(fit.fairness)}`);
+  await page.fill('#fit-fairness-rounds', '0');
   check(fit.options.walk === true && (await page.textContent('#fit-summary')).includes('triangles joined through quads'),
     `the panel's walk option reaches the fit and its summary: ${JSON.stringify(fit.quadrangulation)}`);
   check(fit.control_points === 6 && fit.per_patch.length === fit.patches && fit.c0_gap === 0,

@@ -37,6 +37,7 @@ TEST(ViewCliParity, the_same_layout_and_options_give_the_same_fit) {
   const std::vector<ParityCase> cases{
       {{"--control-points", "6"}, {.control_points = 6}},
       {{"--no-walk", "--corrections", "3", "--relaxation", "1.5"}, {.corrections = 3, .relaxation = 1.5, .walk = false}},
+      {{"--control-points", "6", "--fairness-rounds", "2"}, {.control_points = 6, .fairness_rounds = 2}},
       // A tolerance the first fit misses: the layout is subdivided with n fixed, then n raised.
       {{"--control-points", "4", "--tolerance", "2e-3", "--max-control-points", "6", "--max-subdivisions", "1"},
        {.control_points = 4, .tolerance = 2e-3, .max_control_points = 6, .max_subdivisions = 1}},

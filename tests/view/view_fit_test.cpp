@@ -228,6 +228,22 @@ TEST_F(ViewFitTest, the_relaxation_of_the_corrections_is_an_option_of_the_fit) {
   EXPECT_LT(relaxed["deviation"]["rms"].get<double>(), plain["deviation"]["rms"].get<double>());
 }
 
+TEST_F(ViewFitTest, fairness_rounds_are_an_option_of_the_fit_and_keep_the_best_round) {
+  const nlohmann::json plain = fit({{"control_points", 8}}).json();
+  EXPECT_EQ(plain["options"]["fairness_rounds"].get<int>(), 0);
+  EXPECT_EQ(plain["fairness"]["rounds"].get<int>(), 0);
+  const nlohmann::json fair = fit({{"control_points", 8}, {"fairness_rounds", 3}}).json();
+  EXPECT_EQ(fair["options"]["fairness_rounds"].get<int>(), 3);
+  EXPECT_EQ(fair["refitted"], fair["patches"]);  // another option: every patch fitted again
+  EXPECT_LE(fair["fairness"]["rounds"].get<int>(), 3);
+  EXPECT_LE(fair["fairness"]["kept"].get<int>(), fair["fairness"]["rounds"].get<int>());
+  // The round kept is the one whose larger direction of the deviation is least: never worse than the plain fit.
+  const auto larger = [](const nlohmann::json& f) {
+    return std::max(f["deviation"]["max"].get<double>(), f["surface_to_mesh"]["max"].get<double>());
+  };
+  EXPECT_LE(larger(fair), larger(plain) * (1 + 1e-9));
+}
+
 TEST_F(ViewFitTest, step_and_iges_downloads_read_back_as_one_face_per_patch) {
   const nlohmann::json f = fit({{"control_points", 5}}).json();
   test::TempDir dir;
@@ -251,6 +267,9 @@ TEST_F(ViewFitTest, bad_fit_requests_are_refused_and_change_nothing) {
   expect_error(fit({{"tolerance", -1}}), 400, "tolerance");
   expect_error(fit({{"tolerance", "small"}}), 400, "tolerance");
   expect_error(fit({{"smoothing", -1}}), 400, "smoothing");
+  expect_error(fit({{"fairness_rounds", -1}}), 400, "fairness_rounds");
+  expect_error(fit({{"fairness_rounds", 101}}), 400, "fairness_rounds");
+  expect_error(fit({{"fairness_rounds", 1.5}}), 400, "fairness_rounds");
   expect_error(fit({{"parametrization", "spectral"}}), 400, "parametrization");
   expect_error(fit({{"corrections", -1}}), 400, "corrections");
   expect_error(fit({{"corrections", 2.5}}), 400, "corrections");

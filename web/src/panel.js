@@ -40,6 +40,7 @@ export class Panel {
       corrections: Number($('fit-corrections').value),
       relaxation: Number($('fit-relaxation').value.trim()),
       smoothing: Number($('fit-smoothing').value.trim()),
+      fairness_rounds: Number($('fit-fairness-rounds').value),
       walk: $('fit-walk').checked,
     };
     const t = $('fit-tolerance').value.trim();
@@ -56,6 +57,7 @@ export class Panel {
     if (!Number.isInteger(o.corrections) || o.corrections < 0) return this.message('fit: the parameter corrections must be a whole number >= 0', true);
     if ($('fit-relaxation').value.trim() === '' || !(o.relaxation >= 1 && o.relaxation <= 2)) return this.message('fit: the relaxation must be a number from 1 to 2', true);
     if ($('fit-smoothing').value.trim() === '' || !(o.smoothing >= 0 && o.smoothing <= 1e6)) return this.message('fit: the smoothing must be a number from 0 to 1e6', true);
+    if (!Number.isInteger(o.fairness_rounds) || o.fairness_rounds < 0 || o.fairness_rounds > 100) return this.message('fit: the fairness rounds must be a whole number from 0 to 100', true);
     this.ctx.fit(o);
   }
 
@@ -74,6 +76,7 @@ export class Panel {
       `quadrangulation: ${f.quadrangulation.pairs_merged} triangle pairs merged, ${f.quadrangulation.triangles_walked} triangles joined through quads, ${f.quadrangulation.triangles_to_boundary} walked to the boundary, ${f.quadrangulation.triangles_split} split into three\n` +
       `deviation max ${d.max.toPrecision(3)} (${(100 * d.max_relative).toPrecision(3)}% of the diagonal), rms ${d.rms.toPrecision(3)}\n` +
       `surface to mesh max ${f.surface_to_mesh.max.toPrecision(3)} (${(100 * f.surface_to_mesh.max_relative).toPrecision(3)}%, patch ${f.surface_to_mesh.worst_patch})\n` +
+      (f.fairness.rounds > 0 ? `fairness: ${f.fairness.rounds} rounds, round ${f.fairness.kept} kept, ${f.fairness.raised_patches} patches stiffer\n` : '') +
       (f.tolerance !== null ? `tolerance ${f.tolerance.toPrecision(3)} ${f.tolerance_met ? 'met' : 'NOT met'}\n` : '') +
       (f.stale ? 'the layout changed since this fit: fit again' : `${f.refitted ? (f.refitted < f.patches ? `${f.refitted} of ${f.patches} patches refitted (the others kept)` : `${f.refitted} patches fitted`) : 'reused'} in ${f.seconds.toFixed(2)} s`);
     $('fit-legend-max').textContent = (f.tolerance ?? d.max).toPrecision(3);

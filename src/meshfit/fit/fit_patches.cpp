@@ -176,7 +176,8 @@ void check_options(const FitOptions& o) {
   else if (o.tolerance && !(*o.tolerance > 0)) m << "tolerance must be positive";
   else if (o.tolerance && o.max_control_points < o.control_points) m << "max control points must be at least control points";
   else if (!(o.smoothing >= 0 && o.smoothing <= FitOptions::max_smoothing)) m << "smoothing must be from 0 to " << FitOptions::max_smoothing;
-  else if (o.fairness_rounds < 0 || o.fairness_rounds > 100) m << "fairness rounds must be from 0 to 100";
+  else if (o.fairness_rounds < 0 || o.fairness_rounds > FitOptions::max_fairness_rounds)
+    m << "fairness rounds must be from 0 to " << FitOptions::max_fairness_rounds;
   else if (o.fairness_rounds > 0 && !(o.fairness_step > 1 && o.fairness_step <= 1e3)) m << "the fairness step must be above 1 and at most 1000";
   else if (o.fairness_rounds > 0 && !(o.bulge_ratio >= 1 && std::isfinite(o.bulge_ratio))) m << "the bulge ratio must be at least 1";
   else if (o.fairness_rounds > 0 && !(o.bulge_floor >= 0 && o.bulge_floor < 1)) m << "the bulge floor must be from 0 to below 1";

@@ -44,6 +44,7 @@ struct FitOptions {
   //! paper's single fit; the default while the corpus verdicts measure one direction only, see
   //! docs/smooth-surfaces.md "Fairness that follows the data").
   int fairness_rounds = 0;
+  static constexpr int max_fairness_rounds = 100;
   double bulge_ratio = 2.0;
   double fairness_step = 5.0;
   double bulge_floor = 1e-3;

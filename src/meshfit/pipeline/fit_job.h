@@ -123,7 +123,7 @@ struct FitSettings {
   static constexpr IntRange subdivide_range{0, 6};
   static constexpr IntRange degree_range{1, max_spline_degree};
   static constexpr IntRange corrections_range{0, 1000};
-  static constexpr IntRange fairness_rounds_range{0, 100};
+  static constexpr IntRange fairness_rounds_range{0, FitOptions::max_fairness_rounds};
   static constexpr IntRange obj_resolution_range{1, 1000};
   static constexpr double min_relaxation = 1, max_relaxation = 2;
 };
