@@ -141,6 +141,12 @@ class TileGrower {
   }
   bool is_site(std::int32_t f) const { return dijkstra_.source(f) == f; }
   std::int32_t boundary_site(const Candidate& c) const;
+  //! The faces around boundary vertex v in order, from the one with the boundary edge leaving v to
+  //! the one with the boundary edge entering it.
+  void fan_of(Vertex v, std::vector<std::int32_t>& fan) const {
+    fan.clear();
+    mesh_.for_each_outgoing(v, [&](Halfedge h) { fan.push_back(mesh_.face(h).value()); });
+  }
 
   void add_corners(const std::vector<Candidate>& found, int round);
   bool claim_fan(std::int32_t tile, Vertex v);
@@ -239,10 +245,7 @@ std::int32_t TileGrower::boundary_site(const Candidate& c) const {
   double best_distance = std::numeric_limits<double>::infinity();
   std::vector<std::int32_t> fan;
   auto consider = [&](Vertex v) {
-    // The faces around v in order, from the one with the leaving boundary edge to the one with
-    // the entering boundary edge.
-    fan.clear();
-    mesh_.for_each_outgoing(v, [&](Halfedge h) { fan.push_back(mesh_.face(h).value()); });
+    fan_of(v, fan);
     if (fan.empty()) return;
     const auto at = std::find(fan.begin(), fan.end(), f);
     for (const std::size_t end : {std::size_t{0}, fan.size() - 1}) {
@@ -338,8 +341,8 @@ void TileGrower::add_corners(const std::vector<Candidate>& asked, int round) {
 // cells of its sites. False when that cannot be done (a face there is a site itself).
 bool TileGrower::claim_fan(std::int32_t tile, Vertex v) {
   if (!options_.boundary_fans) return false;
-  std::vector<std::int32_t> fan;  // from the face with the leaving boundary edge to the entering one
-  mesh_.for_each_outgoing(v, [&](Halfedge h) { fan.push_back(mesh_.face(h).value()); });
+  std::vector<std::int32_t> fan;
+  fan_of(v, fan);
   if (fan.size() < 3 || claim_dropped_[v.index()]) return false;
   const std::int32_t a = tile_of(fan.front()), b = tile_of(fan.back());
   if (a == tile || b == tile) return false;
