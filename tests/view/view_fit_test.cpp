@@ -228,20 +228,28 @@ TEST_F(ViewFitTest, the_relaxation_of_the_corrections_is_an_option_of_the_fit) {
   EXPECT_LT(relaxed["deviation"]["rms"].get<double>(), plain["deviation"]["rms"].get<double>());
 }
 
-TEST_F(ViewFitTest, fairness_rounds_are_an_option_of_the_fit_and_keep_the_best_round) {
-  const nlohmann::json plain = fit({{"control_points", 8}}).json();
+TEST(ViewFitFairness, rounds_are_an_option_of_the_fit_that_stiffens_bulging_patches_and_keeps_the_best_round) {
+  // A torus of 64 x 24 with 8 control points bulges between its fitting points (surface -> mesh over
+  // twice mesh -> surface on some patches); the sphere of the other tests does not, so it would run no round.
+  const auto mesh = test::shape_mesh(shapes::torus(64, 24));
+  view::ViewApi api(view::ViewSession(mesh, {}), test::small_page(), {});
+  const nlohmann::json plain = test::fit_and_wait(api, R"({"control_points": 8})").json();
   EXPECT_EQ(plain["options"]["fairness_rounds"].get<int>(), 0);
   EXPECT_EQ(plain["fairness"]["rounds"].get<int>(), 0);
-  const nlohmann::json fair = fit({{"control_points", 8}, {"fairness_rounds", 3}}).json();
+  EXPECT_EQ(plain["fairness"]["raised_patches"].get<int>(), 0);
+  const nlohmann::json fair = test::fit_and_wait(api, R"({"control_points": 8, "fairness_rounds": 3})").json();
   EXPECT_EQ(fair["options"]["fairness_rounds"].get<int>(), 3);
   EXPECT_EQ(fair["refitted"], fair["patches"]);  // another option: every patch fitted again
-  EXPECT_LE(fair["fairness"]["rounds"].get<int>(), 3);
+  EXPECT_EQ(fair["fairness"]["rounds"].get<int>(), 3);
+  EXPECT_GT(fair["fairness"]["raised_patches"].get<int>(), 0);
+  EXPECT_GE(fair["fairness"]["kept"].get<int>(), 1);
   EXPECT_LE(fair["fairness"]["kept"].get<int>(), fair["fairness"]["rounds"].get<int>());
-  // The round kept is the one whose larger direction of the deviation is least: never worse than the plain fit.
+  // The round kept is the one whose larger direction of the deviation is least; a round other than the
+  // plain fit is kept only when it is better.
   const auto larger = [](const nlohmann::json& f) {
     return std::max(f["deviation"]["max"].get<double>(), f["surface_to_mesh"]["max"].get<double>());
   };
-  EXPECT_LE(larger(fair), larger(plain) * (1 + 1e-9));
+  EXPECT_LT(larger(fair), larger(plain));
 }
 
 TEST_F(ViewFitTest, step_and_iges_downloads_read_back_as_one_face_per_patch) {

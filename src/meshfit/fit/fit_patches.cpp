@@ -371,49 +371,57 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
       report.seconds.projection += seconds_since(t_proj);
       return std::pair{std::move(net), std::move(pr)};
     };
+    // Parameter corrections (paper 3.3) as long as they help: each projects the points on the last
+    // fit and fits again; a refit no better than the one before is dropped with its parameters.
+    // With relaxation the step from the fit before is extrapolated; an overshoot repeats the
+    // correction from the projections, and the rest go without relaxation.
+    struct Corrections {
+      int done = 0;
+      int retries = 0;
+    };
+    auto correct = [&](PatchNetwork& net, Projection& pr, FitPoints& at, bool relax, std::vector<double>* history) {
+      Corrections c;
+      // With relaxation, the parameters of the fit before the last one, as the last projection left
+      // them: the start of the step that relaxation extrapolates (kept only while relaxing).
+      std::vector<Vec2> earlier_uv;
+      std::vector<double> earlier_t;
+      for (int k = 1; k <= options.max_corrections; ++k) {
+        // The projected parameters, put back if the refit is no better (the points stay).
+        std::vector<Vec2> kept_uv = at.patch_uv;
+        std::vector<double> kept_t = at.curve_t;
+        const bool relaxed = relax && k > 1;
+        if (relaxed) relax_parameters(at, earlier_uv, earlier_t, options.relaxation);
+        auto [next_net, next_pr] = fit_once(at);
+        if (!(next_pr.rms <= pr.rms) && relaxed) {
+          ++c.retries;
+          relax = false;
+          at.patch_uv = kept_uv;
+          at.curve_t = kept_t;
+          std::tie(next_net, next_pr) = fit_once(at);
+        }
+        if (history && options.progress) options.progress(static_cast<double>(k) / options.max_corrections);
+        if (!(next_pr.rms <= pr.rms)) {  // no better: keep the previous fit
+          at.patch_uv = std::move(kept_uv);
+          at.curve_t = std::move(kept_t);
+          break;
+        }
+        if (relax) {
+          earlier_uv = std::move(kept_uv);
+          earlier_t = std::move(kept_t);
+        }
+        const bool small_gain = pr.rms - next_pr.rms < options.min_improvement * pr.rms;
+        net = std::move(next_net);
+        pr = std::move(next_pr);
+        if (history) history->push_back(pr.rms);
+        c.done = k;
+        if (small_gain) break;
+      }
+      return c;
+    };
     if (options.progress) options.progress(0.0);
-    bool relax = options.relaxation != 1.0;
-    // With relaxation, the parameters of the fit before the last one, as the last projection left
-    // them: the start of the step that relaxation extrapolates (kept only while relaxing).
-    std::vector<Vec2> earlier_uv;
-    std::vector<double> earlier_t;
     auto [net, pr] = fit_once(pts);
     std::vector<double> history{pr.rms};
-    int corrections = 0;
-    int retries = 0;
-    for (int k = 1; k <= options.max_corrections; ++k) {
-      // The projected parameters, put back if the refit is no better (the points stay).
-      std::vector<Vec2> kept_uv = pts.patch_uv;
-      std::vector<double> kept_t = pts.curve_t;
-      const bool relaxed = relax && k > 1;
-      if (relaxed) relax_parameters(pts, earlier_uv, earlier_t, options.relaxation);
-      auto [next_net, next_pr] = fit_once(pts);
-      if (!(next_pr.rms <= pr.rms) && relaxed) {
-        // The extrapolated step overshot: this correction again from the projections, and plain
-        // corrections from here on.
-        ++retries;
-        relax = false;
-        pts.patch_uv = kept_uv;
-        pts.curve_t = kept_t;
-        std::tie(next_net, next_pr) = fit_once(pts);
-      }
-      if (options.progress) options.progress(static_cast<double>(k) / options.max_corrections);
-      if (!(next_pr.rms <= pr.rms)) {  // no better: keep the previous fit
-        pts.patch_uv = std::move(kept_uv);
-        pts.curve_t = std::move(kept_t);
-        break;
-      }
-      if (relax) {
-        earlier_uv = std::move(kept_uv);
-        earlier_t = std::move(kept_t);
-      }
-      const bool small_gain = pr.rms - next_pr.rms < options.min_improvement * pr.rms;
-      net = std::move(next_net);
-      pr = std::move(next_pr);
-      history.push_back(pr.rms);
-      corrections = k;
-      if (small_gain) break;
-    }
+    const Corrections corrections = correct(net, pr, pts, options.relaxation != 1.0, &history);
     // Fairness that follows the data: raise the weight of the patches that bulge, refit, keep the best round.
     std::vector<double> scale(input.n_patches(), 1.0);
     FitReport::Fairness fairness;
@@ -451,21 +459,7 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
         if (bulging == 0) break;
         fairness.rounds = round + 1;
         std::tie(net, pr) = fit_once(pts);
-        // Its parameter corrections, as long as they help.
-        for (int k = 0; k < options.max_corrections; ++k) {
-          std::vector<Vec2> kept_uv = pts.patch_uv;
-          std::vector<double> kept_t = pts.curve_t;
-          auto [next_net, next_pr] = fit_once(pts);
-          if (!(next_pr.rms <= pr.rms)) {
-            pts.patch_uv = std::move(kept_uv);
-            pts.curve_t = std::move(kept_t);
-            break;
-          }
-          const bool small_gain = pr.rms - next_pr.rms < options.min_improvement * pr.rms;
-          net = std::move(next_net);
-          pr = std::move(next_pr);
-          if (small_gain) break;
-        }
+        correct(net, pr, pts, false, nullptr);
       }
       net = std::move(best->net);
       pr = std::move(best->pr);
@@ -483,8 +477,8 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
     final_points = std::move(pts);
     final_projection = std::move(pr);
     report.control_points = n;
-    report.corrections = corrections;
-    report.relaxation_retries = retries;
+    report.corrections = corrections.done;
+    report.relaxation_retries = corrections.retries;
     report.rms_history = std::move(history);
     if (!report.tolerance || final_projection.max <= *report.tolerance) break;
     if (n >= options.max_control_points) {

@@ -701,6 +701,7 @@ void TileGrower::check_tiles(std::vector<Candidate>& found) {
       struct Contact {
         std::int32_t nearest = -1;  // the contact's tile face nearest a site: growth order
         std::int32_t free = -1;     // the nearest that is not a site (extra sites of a tile: claim_fan)
+        Vertex lone;                // a lone boundary vertex's contact: the vertex (invalid for an arc)
         std::string where;
       };
       std::vector<Contact> contacts;
@@ -724,6 +725,7 @@ void TileGrower::check_tiles(std::vector<Candidate>& found) {
           const std::int32_t f = mesh_.face(h).value();
           if (tile_of(f) == t) consider(c, f);
         });
+        c.lone = v;
         c.where = "a lone boundary " + vertex_where(v);
         contacts.push_back(std::move(c));
       }
@@ -736,11 +738,7 @@ void TileGrower::check_tiles(std::vector<Candidate>& found) {
       } else if (contacts.size() == 1 && runs.size() >= 1 &&
                  std::none_of(runs.begin(), runs.end(), [](const Run& r) { return r.label == kMeshBoundary; })) {
         // Only a lone vertex: a site on a face there with a boundary edge.
-        const Vertex v = [&] {
-          for (std::size_t i = 0; i < n; ++i)
-            if (boundary_vertex_[mesh_.from_vertex(loop[i]).index()]) return mesh_.from_vertex(loop[i]);
-          return Vertex();
-        }();
+        const Vertex v = contacts[0].lone;
         std::int32_t face = -1;
         mesh_.for_each_outgoing(v, [&](Halfedge h) {
           const std::int32_t c = mesh_.face(h).value();
