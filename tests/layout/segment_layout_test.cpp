@@ -79,34 +79,44 @@ TEST(SegmentLayout, coarse_handles_are_refined_until_the_layout_fits) {
 
 TEST(SegmentLayout, many_small_holes_closer_together_than_the_tiles) {
   // Spheres with holes of 5 or 6 edges a few edges apart, with the default settings of `meshfit
-  // fit`. The paper's rules put ever more corners around some boundary vertex and give up on all
-  // but one; grown again with boundary fans (TileOptions::boundary_fans) 7 of the 12 are laid out,
-  // and the rest fail with an error that names the place (boundary tiles whose arc is one edge).
-  const SegmentLayoutOptions o = SegmentationSettings{}.options();
-  int laid_out = 0, with_fans = 0, tried = 0;
-  std::size_t fewest_holes = SIZE_MAX, most_holes = 0;
-  for (const int spacing : {5, 6, 7})
-    for (const std::uint64_t seed : {1, 2, 3, 4}) {
-      const PolygonSoup soup = shapes::perforated_sphere(4, spacing, seed);
-      SCOPED_TRACE("spacing " + std::to_string(spacing) + ", seed " + std::to_string(seed));
-      const auto mesh = std::make_shared<const SurfaceMesh>(build_mesh_or_throw(soup).mesh);
-      ++tried;
-      const std::size_t holes = compute_mesh_info(*mesh).boundary_loops;
-      fewest_holes = std::min(fewest_holes, holes);
-      most_holes = std::max(most_holes, holes);
-      try {
-        const SegmentedLayout s = segment_layout(mesh, o);
-        expect_valid(mesh, s);
-        ++laid_out;
-        with_fans += !s.boundary_fans_because.empty();
-        EXPECT_EQ(s.tiled.boundary_fans, !s.boundary_fans_because.empty());
-      } catch (const TopologyError& e) {
-        EXPECT_NE(std::string(e.what()).find(" at ("), std::string::npos) << "the message names no place: " << e.what();
+  // fit`, and again with boundary fans from the start (TileOptions::boundary_fans, the recovery
+  // when the paper's rules fail). A boundary tile whose arc is a single edge owns no boundary vertex
+  // for its corner: that edge is split under the same tiles (RoughLayoutError::split_faces), where
+  // growing again on a refined mesh gave other tiles with the same trouble (5 of the 12 failed so).
+  for (const bool fans : {false, true}) {
+    SCOPED_TRACE(fans ? "boundary fans" : "the paper's rules first");
+    SegmentLayoutOptions o = SegmentationSettings{}.options();
+    o.tiles.tiles.boundary_fans = fans;
+    int laid_out = 0, with_fans = 0, split = 0, tried = 0;
+    std::size_t fewest_holes = SIZE_MAX, most_holes = 0;
+    for (const int spacing : {5, 6, 7})
+      for (const std::uint64_t seed : {1, 2, 3, 4}) {
+        const PolygonSoup soup = shapes::perforated_sphere(4, spacing, seed);
+        SCOPED_TRACE("spacing " + std::to_string(spacing) + ", seed " + std::to_string(seed));
+        const auto mesh = std::make_shared<const SurfaceMesh>(build_mesh_or_throw(soup).mesh);
+        ++tried;
+        const std::size_t holes = compute_mesh_info(*mesh).boundary_loops;
+        fewest_holes = std::min(fewest_holes, holes);
+        most_holes = std::max(most_holes, holes);
+        try {
+          const SegmentedLayout s = segment_layout(mesh, o);
+          expect_valid(mesh, s);
+          ++laid_out;
+          with_fans += s.tiled.boundary_fans;
+          split += s.split_passes > 0;
+          if (!fans) EXPECT_EQ(s.tiled.boundary_fans, !s.boundary_fans_because.empty());
+        } catch (const TopologyError& e) {
+          if (!fans) ADD_FAILURE() << e.what();
+          EXPECT_NE(std::string(e.what()).find(" at ("), std::string::npos) << "the message names no place: " << e.what();
+        }
       }
-    }
-  std::printf("%zu to %zu holes: laid out %d of %d, %d with boundary fans\n", fewest_holes, most_holes, laid_out, tried, with_fans);
-  EXPECT_GE(laid_out, 7);
-  EXPECT_GE(with_fans, 6);
+    std::printf("%s: %zu to %zu holes: laid out %d of %d, %d with boundary fans, %d with split boundary edges\n",
+                fans ? "fans" : "default", fewest_holes, most_holes, laid_out, tried, with_fans, split);
+    // With boundary fans from the start one of them runs out of faces for a shared_boundary corner.
+    EXPECT_GE(laid_out, fans ? tried - 1 : tried);
+    EXPECT_EQ(with_fans, fans ? laid_out : 0);
+    EXPECT_GT(split, 0);
+  }
 }
 
 TEST(SegmentLayout, without_refinement_a_coarse_mesh_fails_clearly) {

@@ -11,6 +11,7 @@
 #include "meshfit/core/error.h"
 #include "meshfit/mesh/build_mesh.h"
 #include "meshfit/mesh/mesh_info.h"
+#include "meshfit/mesh/refine.h"
 #include "meshfit/mesh/shapes.h"
 #include "meshfit/segmentation/corners.h"
 #include "meshfit/segmentation/validate_tiles.h"
@@ -161,6 +162,47 @@ TEST(SegmentTiles, progress_is_monotone_and_ends_at_one_without_size_corners_too
   test::expect_progress(fractions);
   options.progress = {};
   EXPECT_EQ(segment_tiles(mesh, options).tiles.tile_of_face, tiled.tiles.tile_of_face);
+}
+
+TEST(SegmentTiles, a_partition_carried_onto_a_refinement_keeps_its_tiles) {
+  // Given the tiles of an open cylinder (two boundary loops, sites on the boundary among them),
+  const auto mesh = mesh_of(shapes::open_cylinder(24, 8));
+  const TiledMesh tiled = segment_tiles(mesh);
+  ASSERT_EQ(tiled.mesh, mesh);
+  // when every face with a boundary edge and a few inner ones are split at their midpoints,
+  std::vector<char> marked(mesh->n_faces(), 0);
+  for (std::size_t h = 0; h < mesh->n_halfedges(); ++h)
+    if (mesh->is_boundary(Halfedge(h))) marked[h / 3] = 1;
+  for (std::size_t f = 0; f < mesh->n_faces(); f += 17) marked[f] = 1;
+  const RefineResult refined = refine_faces(*mesh, marked);
+  ASSERT_GT(refined.red_faces, 0u);
+  const TilePartition carried = partition_on_refined(tiled.tiles, *mesh, refined.mesh, refined.face_origin);
+  // then each face is in its parent's tile, each site lies in the old site (on the boundary where that
+  // was), the corners keep their reasons and vertices, and the partition is valid on the finer mesh.
+  ASSERT_EQ(carried.tile_of_face.size(), refined.mesh.n_faces());
+  for (std::size_t f = 0; f < refined.mesh.n_faces(); ++f)
+    EXPECT_EQ(carried.tile_of_face[f], tiled.tiles.tile_of_face[refined.face_origin[f].index()]);
+  ASSERT_EQ(carried.n_tiles(), tiled.tiles.n_tiles());
+  std::size_t boundary_sites = 0;
+  for (std::size_t t = 0; t < carried.n_tiles(); ++t) {
+    const Face old_site = tiled.tiles.corners[t].face, site = carried.corners[t].face;
+    EXPECT_EQ(refined.face_origin[site.index()], old_site);
+    EXPECT_EQ(carried.corners[t].reason, tiled.tiles.corners[t].reason);
+    EXPECT_EQ(carried.corners[t].vertex, tiled.tiles.corners[t].vertex);
+    const auto on_boundary = [](const SurfaceMesh& m, Face f) {
+      const auto vs = m.vertices(f);
+      return std::any_of(vs.begin(), vs.end(), [&](Vertex v) { return m.is_boundary(v); });
+    };
+    if (on_boundary(*mesh, old_site)) {
+      ++boundary_sites;
+      EXPECT_TRUE(on_boundary(refined.mesh, site)) << "tile " << t;
+    }
+  }
+  EXPECT_GT(boundary_sites, 0u);
+  const TileValidation v = validate_tiles(refined.mesh, carried);
+  EXPECT_TRUE(v.valid()) << v.summary();
+  // Sizes that do not belong together are refused.
+  EXPECT_THROW(partition_on_refined(tiled.tiles, refined.mesh, refined.mesh, refined.face_origin), InternalError);
 }
 
 TEST(SegmentTiles, deterministic) {

@@ -294,10 +294,16 @@ class Builder {
                   (boundary_tile[t] ? " on the mesh boundary" : "");
         stuck.push_back(tiles_.site(TileId(t)));
       }
-    if (!stuck.empty())
+    if (!stuck.empty()) {
+      // A boundary tile's corner goes on a boundary vertex of its own: splitting its boundary edges
+      // gives it one without changing any tile.
+      std::vector<Face> split;
+      for (std::size_t h = 0; h < m_.n_halfedges(); ++h)
+        if (m_.is_boundary(Halfedge(h)) && !best[static_cast<std::size_t>(tile_[h / 3])].valid()) split.push_back(Face(h / 3));
       throw RoughLayoutError("rough layout: " + std::to_string(stuck.size()) + " tiles have no vertex to put their corner on (first: " +
                                  first + "); the mesh is too coarse for its tiles",
-                             stuck, {});
+                             stuck, {}, std::move(split));
+    }
     for (std::size_t t = 0; t < n_tiles; ++t) {
       r.corner_of_tile.push_back(r.layout.add_corner(best[t]));
     }

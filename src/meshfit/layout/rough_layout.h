@@ -60,19 +60,27 @@ struct RoughLayout {
 //! refine the mesh there and try again (see segment_layout).
 class RoughLayoutError : public TopologyError {
  public:
-  RoughLayoutError(const std::string& message, std::vector<Face> faces, std::vector<Vertex> vertices)
-      : TopologyError(message), faces_(std::move(faces)), vertices_(std::move(vertices)) {}
+  RoughLayoutError(const std::string& message, std::vector<Face> faces, std::vector<Vertex> vertices, std::vector<Face> split_faces = {})
+      : TopologyError(message), faces_(std::move(faces)), vertices_(std::move(vertices)), split_faces_(std::move(split_faces)) {}
+  //! The failing places, to refine around before the tiles are grown again.
   const std::vector<Face>& faces() const { return faces_; }
   const std::vector<Vertex>& vertices() const { return vertices_; }
+  //! Faces whose midpoint split under the same tiles (partition_on_refined) gives the layout the
+  //! room it lacked: the mesh-boundary faces of tiles with no boundary vertex of their own.
+  //! Empty when the failure needs other tiles.
+  const std::vector<Face>& split_faces() const { return split_faces_; }
 
  private:
   std::vector<Face> faces_;
   std::vector<Vertex> vertices_;
+  std::vector<Face> split_faces_;
 };
 
 //! Builds the dual layout of a valid tile partition (see validate_tiles).
 //! \throw RoughLayoutError when a curve cannot be routed without touching another one, or a tile has
-//!        no vertex of its own for its corner; the message names the tiles and where.
+//!        no vertex of its own for its corner; the message names the tiles and where. A tile on the
+//!        mesh boundary whose arc there is a single edge owns no boundary vertex: its boundary
+//!        faces are the error's split_faces.
 RoughLayout build_rough_layout(std::shared_ptr<const SurfaceMesh> mesh, const TilePartition& tiles,
                                const RoughLayoutOptions& options = {});
 

@@ -36,6 +36,12 @@ PatchLayout load_layout_for(const std::filesystem::path& path, std::shared_ptr<c
 
 namespace {
 
+//! Passes in a row that grow the tiles again for a failure that a split of faces under the same
+//! tiles would mend (RoughLayoutError::split_faces) before the split is done instead. Most meshes
+//! get fitting tiles by growing again once or twice; keeping them from the first failure on gives
+//! others (ChineseDragon-10kv: routing then fails at the refinement bound).
+constexpr int regrowths_before_split = 2;
+
 //! Tiles and layout on `current` (whose faces lie in the input faces `origin`, empty when it is the
 //! input), refining around each failing place: tile growth's passes up to
 //! `options.tiles.max_refinements`, the layout's up to `options.max_layout_refinements`.
@@ -44,17 +50,22 @@ SegmentedLayout segment_on(std::shared_ptr<const SurfaceMesh> current, std::vect
   SegmentedLayout result;
   SegmentTilesOptions tile_options = options.tiles;
   RoughLayoutOptions layout_options = options.layout;
+  bool grow = true;       // false after a refinement that keeps the tiles
+  int split_streak = 0;   // consecutive passes that failed where a split under the tiles would do
   for (int pass = 0;; ++pass) {
     const ProgressSpan this_pass = progress.rest();
     tile_options.progress = this_pass.sub(0.0, 0.55).callback();
     layout_options.progress = this_pass.sub(0.55, 1.0).callback();
     auto t0 = std::chrono::steady_clock::now();
-    result.tiled = segment_tiles(current, tile_options);
+    if (grow) {
+      result.tiled = segment_tiles(current, tile_options);
+      if (!origin.empty())
+        for (Face& f : result.tiled.face_origin) f = origin[f.index()];
+    }
+    grow = true;
     result.tiles_seconds += seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
     auto layout_time = [&] { result.layout_seconds += seconds_since(t0); };
-    if (!origin.empty())
-      for (Face& f : result.tiled.face_origin) f = origin[f.index()];
     try {
       result.rough = build_rough_layout(result.tiled.mesh, result.tiled.tiles, layout_options);
       for (const SnappedCorner& s : snap_corners(*result.tiled.mesh, options.tiles.corners, options.tiles.snap))
@@ -68,15 +79,27 @@ SegmentedLayout segment_on(std::shared_ptr<const SurfaceMesh> current, std::vect
         throw RoughLayoutError(std::string(e.what()) + " (after " + std::to_string(pass) + " refinement passes for the layout)", e.faces(),
                                e.vertices());
       const SurfaceMesh& m = *result.tiled.mesh;
-      // A place that fails again gets a wider neighbourhood: one more ring per pass.
-      const std::vector<char> marked = mark_faces_near(m, e.faces(), e.vertices(), options.refine_rings + pass);
+      // The places are refined around, a place that fails again with one more ring per pass, and
+      // the tiles grown again. Where that has not helped twice in a row and a split of some faces
+      // is all the layout needs, they are split under the same tiles instead: around small holes
+      // close together growing again gives other tiles with the same trouble, pass after pass.
+      split_streak = e.split_faces().empty() ? 0 : split_streak + 1;
+      grow = split_streak <= regrowths_before_split;
+      const std::vector<char> marked = grow ? mark_faces_near(m, e.faces(), e.vertices(), options.refine_rings + pass)
+                                            : mark_faces_near(m, e.split_faces(), {}, 0);
       RefineResult refined = refine_faces(m, marked);
+      if (!grow) result.tiled.tiles = partition_on_refined(result.tiled.tiles, m, refined.mesh, refined.face_origin);
       std::vector<Face> next_origin(refined.face_origin.size());
       for (std::size_t f = 0; f < next_origin.size(); ++f) next_origin[f] = result.tiled.face_origin[refined.face_origin[f].index()];
       origin = std::move(next_origin);
       current = std::make_shared<const SurfaceMesh>(std::move(refined.mesh));
+      if (!grow) {
+        result.tiled.mesh = current;
+        result.tiled.face_origin = origin;
+      }
       result.layout_refinements = pass + 1;
-      result.refined_because.push_back(e.what());
+      result.refined_because.push_back(std::string(e.what()) + (grow ? "" : " (split under the tiles)"));
+      result.split_passes += !grow;
     }
   }
 }

@@ -49,6 +49,9 @@ struct SegmentedLayout {
   RoughLayout rough;                         //!< the layout, on `*tiled.mesh`; its user_corners are the corner points snapped to it
   int layout_refinements = 0;                //!< passes asked for by the layout
   std::vector<std::string> refined_because;  //!< per such pass, the failure that asked for it
+  //! Of those passes, the ones that split faces under the same tiles instead of growing them again
+  //! (RoughLayoutError::split_faces); their refined_because lines end in "(split under the tiles)".
+  int split_passes = 0;
   //! Not empty when the paper's rules failed on this mesh with a boundary and the tiles were grown
   //! with TileOptions::boundary_fans (tiled.boundary_fans): how the paper's rules failed.
   std::string boundary_fans_because;

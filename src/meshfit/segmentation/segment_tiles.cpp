@@ -1,6 +1,7 @@
 #include "meshfit/segmentation/segment_tiles.h"
 
 #include <algorithm>
+#include <limits>
 #include <utility>
 
 #include "meshfit/core/assert.h"
@@ -54,6 +55,37 @@ void throw_if_invalid(const SurfaceMesh& mesh, const TilePartition& tiles) {
 }
 
 }  // namespace
+
+TilePartition partition_on_refined(const TilePartition& tiles, const SurfaceMesh& parent, const SurfaceMesh& refined,
+                                   const std::vector<Face>& origin) {
+  MESHFIT_ENSURE(origin.size() == refined.n_faces() && tiles.tile_of_face.size() == parent.n_faces(),
+                 "partition_on_refined: the sizes of the meshes and the partition differ");
+  TilePartition out;
+  out.rounds = tiles.rounds;
+  out.corners = tiles.corners;
+  out.tile_of_face.resize(refined.n_faces());
+  auto has_boundary_vertex = [](const SurfaceMesh& m, Face f) {
+    for (const Vertex v : m.vertices(f))
+      if (m.is_boundary(v)) return true;
+    return false;
+  };
+  std::vector<double> best(tiles.n_tiles(), std::numeric_limits<double>::infinity());
+  std::vector<char> on_boundary(tiles.n_tiles(), 0);
+  for (std::size_t t = 0; t < tiles.n_tiles(); ++t) on_boundary[t] = has_boundary_vertex(parent, tiles.corners[t].face);
+  for (std::size_t f = 0; f < refined.n_faces(); ++f) {
+    const Face from = origin[f];
+    const TileId t = tiles.tile_of_face[from.index()];
+    out.tile_of_face[f] = t;
+    if (tiles.corners[t.index()].face != from) continue;
+    if (on_boundary[t.index()] && !has_boundary_vertex(refined, Face(f))) continue;
+    const double d = (refined.centroid(Face(f)) - parent.centroid(from)).squaredNorm();
+    if (d < best[t.index()]) {
+      best[t.index()] = d;
+      out.corners[t.index()].face = Face(f);
+    }
+  }
+  return out;
+}
 
 TiledMesh segment_tiles(std::shared_ptr<const SurfaceMesh> mesh, const SegmentTilesOptions& options) {
   MESHFIT_ENSURE(mesh != nullptr, "segment_tiles: no mesh");

@@ -47,6 +47,14 @@ struct TiledMesh {
   bool boundary_fans = false;                //!< grown with TileOptions::boundary_fans
 };
 
+//! The partition of `refined` (faces lying in the faces `origin` of the partitioned mesh, as
+//! refine_faces gives) with every face in its parent's tile: the same tiles on a finer mesh, so
+//! still valid (a face's children fill it). A site is the child of the old site whose centroid is
+//! nearest the parent's among those with a boundary vertex when the parent has one; corner
+//! vertices stay (refine_faces keeps the vertex indices).
+TilePartition partition_on_refined(const TilePartition& tiles, const SurfaceMesh& parent, const SurfaceMesh& refined,
+                                   const std::vector<Face>& origin);
+
 //! Partitions the mesh into disk-topology tiles, refining it where growth runs out of faces.
 //! A pass is triggered by a TileGrowthError whose bound is `no_free_face` or `corners` (both mean
 //! tiles too small for the faces there); it refines the faces within `refine_rings` vertex rings of
