@@ -735,7 +735,11 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
     if (!kept_report) throw;
     other_report.triangles_split = std::numeric_limits<std::size_t>::max();
   }
-  const bool keep = kept_report && kept_report->triangles_split <= other_report.triangles_split &&
+  const std::size_t patches_per_doublet = QuadrangulateOptions::patches_per_doublet;
+  const auto cheap = [&](const QuadrangulateReport& k) {
+    return k.doublet_corners < other_report.doublet_corners && k.quads_after <= other_report.quads_after + patches_per_doublet * (other_report.doublet_corners - k.doublet_corners);
+  };
+  const bool keep = kept_report && (kept_report->triangles_split <= other_report.triangles_split || cheap(*kept_report)) &&
                     !(kept_report->after.angle_min < min_corner_angle && other_report.after.angle_min >= min_corner_angle);
   layout = std::move(keep ? kept : other);
   if (cut) *cut = std::move(keep ? kept_cut : other_cut);

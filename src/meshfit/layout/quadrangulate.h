@@ -47,9 +47,12 @@ struct QuadrangulateOptions {
   //! corner takes at most its triangle count minus three; walks choose routes and diagonals that
   //! keep it, and take a route that does not only where there is none. This pairing leaves more
   //! triangles unpaired; quadrangulate keeps its result unless it splits more triangles than the
-  //! pairing without it, has a quad corner under 2 degrees where that one has none, or is refused.
-  //! Off: pair as many triangles as possible.
+  //! pairing without it and costs more than patches_per_doublet extra patches per doublet avoided,
+  //! has a quad corner under 2 degrees where that one has none, or is refused. (A closed surface
+  //! with four tiles, four triangles, pairs into a pillow of two quads with four doublets, or splits
+  //! into twelve quads with none.) Off: pair as many triangles as possible.
   bool keep_corners_in_three = true;
+  static constexpr std::size_t patches_per_doublet = 4;
   //! Mesh edges sharper than this (degrees) are creases: with keep_corners_in_three, a doublet a
   //! walk leaves is merged into one quad unless its corner is on a crease line.
   double crease_angle = 45;
