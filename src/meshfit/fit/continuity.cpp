@@ -164,10 +164,7 @@ std::vector<G1Curve> g1_curves(const SurfaceMesh& mesh, const FitInput& input, c
         at = next[0] == at ? next[1] : next[0];
       }
     }
-    if (cycle) {
-      const bool even = patches % 2 == 0, regular = patches == 4;
-      return {2.0 * std::cos(2.0 * std::numbers::pi / static_cast<double>(patches)), {patches > 2, patches > 2 && (regular || !even)}};
-    }
+    if (cycle) return {2.0 * std::cos(2.0 * std::numbers::pi / static_cast<double>(patches)), {patches > 2, patches > 2}};
     const double alpha = std::clamp(theta / static_cast<double>(std::max<std::size_t>(patches, 1)), 0.05, std::numbers::pi - 0.05);
     return {2.0 * std::cos(alpha), {true, true}};
   };

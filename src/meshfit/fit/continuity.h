@@ -25,13 +25,15 @@
 //! in between: D_A + D_B = N_0 l0 (C_1 - C_0) (p / h) there, parallel to C' only at the corner.
 //! Exact G1 there needs more freedom than one uniform knot vector has (Peters; the product of a
 //! scale and C' is not a C2 cubic spline): asking for it with a scale function over the first span
-//! flattens the curve at the first knot and costs the fit several times its C0 deviation. The
-//! twist row (k = 1) of a corner of even valence other than 4 has no condition (its twist system
-//! is singular, the vertex-enclosure constraint), nor do both rows at a valence-2 corner (G1 there
-//! would collapse the legs).
+//! flattens the curve at the first knot and costs the fit several times its C0 deviation. Both
+//! rows at a valence-2 corner have no condition (G1 there would collapse the legs).
 //!
 //! The conditions enter the least squares as a heavily weighted penalty (the sum of their squared
 //! residuals times the weight over n), since a fit with fixed curves may make them inconsistent.
+//! So the twist rows (k = 1) around a corner of even valence other than 4 keep theirs too: as exact
+//! constraints they would be singular (the vertex-enclosure constraint), as a penalty beside the
+//! data and the thin plate they are a least-squares compromise, and without them nothing would
+//! relate the two patches across the curve in the first span next to such a corner.
 
 #include <array>
 #include <cstddef>
