@@ -38,8 +38,8 @@ namespace {
 
 //! Passes in a row that grow the tiles again for a failure that a split of faces under the same
 //! tiles would mend (RoughLayoutError::split_faces) before the split is done instead. Most meshes
-//! get fitting tiles by growing again once or twice; keeping them from the first failure on gives
-//! others (ChineseDragon-10kv: routing then fails at the refinement bound).
+//! get fitting tiles by growing again once or twice; splitting from the first failure on makes some
+//! of them fail (ChineseDragon-10kv: its curves then cannot be routed within the refinement bound).
 constexpr int regrowths_before_split = 2;
 
 //! Tiles and layout on `current` (whose faces lie in the input faces `origin`, empty when it is the
