@@ -374,7 +374,9 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
     // Parameter corrections (paper 3.3) as long as they help: each projects the points on the last
     // fit and fits again; a refit no better than the one before is dropped with its parameters.
     // With relaxation the step from the fit before is extrapolated; an overshoot repeats the
-    // correction from the projections, and the rest go without relaxation.
+    // correction from the projections, and the rest go without relaxation. `history` is given for
+    // the fit's own corrections (not a fairness round's): it gets each kept rms, and progress is
+    // reported along them.
     struct Corrections {
       int done = 0;
       int retries = 0;

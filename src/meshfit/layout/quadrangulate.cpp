@@ -735,9 +735,11 @@ QuadrangulateReport quadrangulate(PatchLayout& layout, const QuadrangulateOption
     if (!kept_report) throw;
     other_report.triangles_split = std::numeric_limits<std::size_t>::max();
   }
-  const std::size_t patches_per_doublet = QuadrangulateOptions::patches_per_doublet;
+  // Few extra patches for the doublets it avoids (QuadrangulateOptions::patches_per_doublet).
   const auto cheap = [&](const QuadrangulateReport& k) {
-    return k.doublet_corners < other_report.doublet_corners && k.quads_after <= other_report.quads_after + patches_per_doublet * (other_report.doublet_corners - k.doublet_corners);
+    const std::size_t doublets = other_report.doublet_corners;
+    return k.doublet_corners < doublets &&
+           k.quads_after <= other_report.quads_after + QuadrangulateOptions::patches_per_doublet * (doublets - k.doublet_corners);
   };
   const bool keep = kept_report && (kept_report->triangles_split <= other_report.triangles_split || cheap(*kept_report)) &&
                     !(kept_report->after.angle_min < min_corner_angle && other_report.after.angle_min >= min_corner_angle);
