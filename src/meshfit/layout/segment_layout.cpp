@@ -50,7 +50,7 @@ SegmentedLayout segment_on(std::shared_ptr<const SurfaceMesh> current, std::vect
   SegmentedLayout result;
   SegmentTilesOptions tile_options = options.tiles;
   RoughLayoutOptions layout_options = options.layout;
-  bool grow = true;       // false after a refinement that keeps the tiles
+  bool grow = true;       // false after a refinement that keeps the tiles (each failure sets it)
   int split_streak = 0;   // consecutive passes that failed where a split under the tiles would do
   for (int pass = 0;; ++pass) {
     const ProgressSpan this_pass = progress.rest();
@@ -62,7 +62,6 @@ SegmentedLayout segment_on(std::shared_ptr<const SurfaceMesh> current, std::vect
       if (!origin.empty())
         for (Face& f : result.tiled.face_origin) f = origin[f.index()];
     }
-    grow = true;
     result.tiles_seconds += seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
     auto layout_time = [&] { result.layout_seconds += seconds_since(t0); };
@@ -77,7 +76,7 @@ SegmentedLayout segment_on(std::shared_ptr<const SurfaceMesh> current, std::vect
       layout_time();
       if (pass >= options.max_layout_refinements)
         throw RoughLayoutError(std::string(e.what()) + " (after " + std::to_string(pass) + " refinement passes for the layout)", e.faces(),
-                               e.vertices());
+                               e.vertices(), e.split_faces());
       const SurfaceMesh& m = *result.tiled.mesh;
       // The places are refined around, a place that fails again with one more ring per pass, and
       // the tiles grown again. Where that has not helped twice in a row and a split of some faces
