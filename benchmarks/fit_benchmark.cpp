@@ -51,7 +51,7 @@ constexpr int n_control = 10;
 void BM_fit_assembly_solve(benchmark::State& state) {
   const OnePatch p = noisy_wave(static_cast<int>(state.range(0)));
   const std::vector<PatchParametrization> params{parametrize_patch(p.mesh, p.input, 0)};
-  const FitPoints pts = make_fit_points(p.mesh, p.input, params, n_control, 2.0);
+  const FitPoints pts = make_fit_points(p.mesh, p.input, params, number_control_points(p.input, n_control, 3), 2.0);
   PatchFitter fitter(number_control_points(p.input, n_control, 3), pts, 1e-5);
   for (auto _ : state) benchmark::DoNotOptimize(fitter.solve(pts));
   state.counters["points"] = static_cast<double>(pts.size());
@@ -64,7 +64,7 @@ void BM_fit_parameter_correction(benchmark::State& state) {
   const OnePatch p = noisy_wave(static_cast<int>(state.range(0)));
   const FitResult fit = fit_patches(p.mesh, p.input, {.control_points = n_control, .max_corrections = 0});
   const std::vector<PatchParametrization> params{parametrize_patch(p.mesh, p.input, 0)};
-  const FitPoints pts = make_fit_points(p.mesh, p.input, params, n_control, 2.0);
+  const FitPoints pts = make_fit_points(p.mesh, p.input, params, number_control_points(p.input, n_control, 3), 2.0);
   std::vector<Vec2> uv(pts.patch_uv.size());
   const BSplineSurface& s = fit.network.patches[0];
   for (auto _ : state) {

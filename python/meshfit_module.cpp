@@ -326,6 +326,7 @@ FitSettings fit_settings(const py::kwargs& kwargs) {
     else if (key == "control_points") s.control_points = as_int(option, v);
     else if (key == "tolerance") s.tolerance = as_double(option, v);
     else if (key == "absolute") s.absolute = as_bool(option, v);
+    else if (key == "refine") s.refinement = as_choice<Refinement>(option, v, {{"uniform", Refinement::uniform}, {"strips", Refinement::strips}});
     else if (key == "max_control_points") s.max_control_points = as_int(option, v);
     else if (key == "subdivide") s.subdivide = as_int(option, v);
     else if (key == "max_subdivisions") s.max_subdivisions = as_int(option, v);
@@ -639,7 +640,7 @@ PYBIND11_MODULE(meshfit, m) {
         "Every option of `meshfit fit` is a keyword, its name with '_' for '-': corners (a path or a (k, 3) array),\n"
         "corner_tolerance, seed, disk_test, max_refinements, no_smooth, no_walk, patch_size, min_patch_faces, working_edge,\n"
         "crease_angle, layout (a Layout or a path), edits (a list of operations, a document or a path), control_points,\n"
-        "tolerance, absolute, max_control_points, subdivide, max_subdivisions, parametrization, smoothing, fairness_rounds,\n"
+        "tolerance, absolute, refine, max_control_points, subdivide, max_subdivisions, parametrization, smoothing, fairness_rounds,\n"
         "corrections, min_improvement, relaxation, continuity, g1_weight, degree, threads, output (a path or a list), deviation, deviation_scale, units,\n"
         "product, obj_resolution, report (a path), repair; progress= a function progress(stage, fraction) called as\n"
         "the fit goes (0 as each stage starts). ValueError for a bad option, InputError for bad input.");

@@ -181,6 +181,8 @@ OPTION_CASES = {
     "absolute": (["--tolerance", "0.02", "--absolute"], {"tolerance": 0.02, "absolute": True}),
     "max-control-points": (["--tolerance", "1e-4", "--control-points", "4", "--max-control-points", "5"],
                            {"tolerance": 1e-4, "control_points": 4, "max_control_points": 5}),
+    "refine": (["--tolerance", "3e-3", "--max-subdivisions", "0", "--refine", "uniform"],
+               {"tolerance": 3e-3, "max_subdivisions": 0, "refine": "uniform"}),
     "subdivide": (["--subdivide", "1"], {"subdivide": 1}),
     "max-subdivisions": (["--tolerance", "3e-3", "--max-subdivisions", "1"], {"tolerance": 3e-3, "max_subdivisions": 1}),
     "parametrization": (["--parametrization", "auto"], {"parametrization": "auto"}),

@@ -60,8 +60,11 @@ int run_fit(const FitArgs& args) {
     std::cout << "patches: " << fit.input.n_patches() << " quads (" << quads.triangles_before << " triangles merged or split";
     if (fit.subdivisions) std::cout << ", subdivided " << fit.subdivisions << " times";
     std::cout << "), " << fit.fitted.n_alive_corners() << " corners\n";
-    std::cout << "fit: " << fr.control_points << "x" << fr.control_points << " control points per patch, degree " << fr.degree << ", "
-              << parametrization_name(fr.parametrization) << " parameters, " << fr.corrections << " corrections\n";
+    std::cout << "fit: ";
+    if (fr.uniform) std::cout << fr.control_points << "x" << fr.control_points << " control points per patch";
+    else std::cout << "up to " << fr.control_points << " control points per side (per strip of patches, " << fr.strips << " strips)";
+    std::cout << ", degree " << fr.degree << ", " << parametrization_name(fr.parametrization) << " parameters, " << fr.corrections
+              << " corrections, " << fr.n_unknowns << " control points in all\n";
     std::cout << "deviation: max " << dev.max << " (" << relative(dev.max) << " of the diagonal), rms " << dev.rms << " ("
               << relative(dev.rms) << ")\n";
     if (fr.tolerance)
@@ -90,7 +93,7 @@ int run_fit(const FitArgs& args) {
     std::cerr << "meshfit: note: the layout could not be subdivided further (" << fit.subdivision_stopped << "); raised n instead\n";
   if (!fr.tolerance_met)
     std::cerr << "meshfit: warning: the tolerance " << *fr.tolerance << " was not met with up to " << s.max_control_points
-              << " control points per side (max deviation " << fr.max_distance << "); raise --max-control-points or segment finer\n";
+              << " control points per side (max vertex deviation " << fr.data_max_distance << "); raise --max-control-points or segment finer\n";
   return 0;
 }
 
@@ -107,9 +110,16 @@ Command add_fit_command(CLI::App& parent) {
                 ->check(CLI::Range(FitSettings::control_points_range.min, FitSettings::control_points_range.max));
   auto* t = app->add_option("--tolerance", args->settings.tolerance,
                             "largest allowed vertex deviation, relative to the bounding-box diagonal unless --absolute; "
-                            "raises the control points until it is met")
+                            "raises the control points until it is met (see --refine)")
                 ->check(CLI::PositiveNumber);
   app->add_flag("--absolute", args->settings.absolute, "--tolerance is a distance, not a fraction of the diagonal")->needs(t);
+  const std::map<std::string, Refinement> refinements{{"uniform", Refinement::uniform}, {"strips", Refinement::strips}};
+  app->add_option("--refine", args->settings.refinement,
+                  "with --tolerance: raise only the control points of the strips of patches that miss the tolerance "
+                  "(strips: a count per strip) or every patch's together (uniform: one count for all, the paper's fit)")
+      ->transform(CLI::CheckedTransformer(refinements, CLI::ignore_case))
+      ->default_str("strips")
+      ->needs(t);
   app->add_option("--max-control-points", args->settings.max_control_points, "highest control-point count tried for --tolerance")
       ->check(CLI::Range(FitSettings::control_points_range.min, FitSettings::control_points_range.max))->capture_default_str();
   app->add_option("--subdivide", args->settings.subdivide, "split every patch into four quads this many times before fitting")

@@ -51,6 +51,10 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
       if (value.is_null()) continue;
       o.tolerance = number_option(value, "tolerance", "null or a positive number (a fraction of the bounding-box diagonal)");
       if (!(*o.tolerance > 0)) throw MalformedOp("fit: \"tolerance\" must be null or a positive number (a fraction of the bounding-box diagonal)");
+    } else if (key == "refine") {
+      const std::string name = value.is_string() ? value.get<std::string>() : "";
+      if (name != "uniform" && name != "strips") throw MalformedOp("fit: \"refine\" must be \"uniform\" or \"strips\"");
+      o.refinement = name == "uniform" ? Refinement::uniform : Refinement::strips;
     } else if (key == "smoothing") {
       o.smoothing = number_option(value, "smoothing", "a number from 0 to 1e6");
       if (!(o.smoothing >= 0 && o.smoothing <= FitOptions::max_smoothing)) throw MalformedOp("fit: \"smoothing\" must be a number from 0 to 1e6");
@@ -70,7 +74,7 @@ ViewFitOptions fit_options_from_json(const nlohmann::json& j) {
       o.parametrization = *method;
     } else {
       throw MalformedOp("fit: unknown option " + json_quoted(key) +
-                        " (known: control_points, tolerance, max_control_points, max_subdivisions, parametrization, smoothing, fairness_rounds, corrections, "
+                        " (known: control_points, tolerance, refine, max_control_points, max_subdivisions, parametrization, smoothing, fairness_rounds, corrections, "
                         "relaxation, walk)");
     }
   }
@@ -83,6 +87,7 @@ FitLayoutOptions layout_fit_options(const ViewFitOptions& options) {
   FitLayoutOptions o;
   o.fit.control_points = options.control_points;
   o.fit.tolerance = options.tolerance;
+  o.fit.refinement = options.refinement;
   o.fit.max_control_points = options.max_control_points;
   o.fit.parametrization = options.parametrization;
   o.fit.smoothing = options.smoothing;
@@ -172,6 +177,7 @@ std::string format_bytes(std::size_t bytes) {
 nlohmann::json fit_options_json(const ViewFitOptions& o) {
   return {{"control_points", o.control_points},
           {"tolerance", o.tolerance ? nlohmann::json(*o.tolerance) : nlohmann::json(nullptr)},
+          {"refine", refinement_name(o.refinement)},
           {"max_control_points", o.max_control_points},
           {"max_subdivisions", o.max_subdivisions},
           {"parametrization", parametrization_name(o.parametrization)},

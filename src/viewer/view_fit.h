@@ -25,8 +25,10 @@ namespace meshfit::view {
 struct ViewFitOptions {
   int control_points = FitOptions{}.control_points;
   //! Largest vertex deviation relative to the bounding-box diagonal: the layout is subdivided up to
-  //! max_subdivisions times, then n raised up to max_control_points (as `meshfit fit --tolerance`).
+  //! max_subdivisions times, then the counts raised up to max_control_points (as `meshfit fit --tolerance`).
   std::optional<double> tolerance{};
+  //! With a tolerance: which strips get more control points (FitOptions::refinement).
+  Refinement refinement = FitOptions{}.refinement;
   int max_control_points = FitOptions{}.max_control_points;
   int max_subdivisions = FitLayoutOptions{}.max_subdivisions;
   Parametrization parametrization = FitOptions{}.parametrization;
@@ -46,7 +48,7 @@ struct ViewFitOptions {
 //! The pipeline's options for the page's: what `meshfit fit` runs with the same values.
 FitLayoutOptions layout_fit_options(const ViewFitOptions& options);
 
-//! Reads {"control_points": 4..200, "tolerance": null | > 0, "max_control_points": 4..200, "max_subdivisions": 0..6,
+//! Reads {"control_points": 4..200, "tolerance": null | > 0, "refine": "uniform" | "strips", "max_control_points": 4..200, "max_subdivisions": 0..6,
 //! "parametrization": "harmonic" | "coons" | "auto", "smoothing": 0..1e6, "fairness_rounds": 0..100, "corrections": 0..1000,
 //! "relaxation": 1..2, "walk": true | false};
 //! every key optional, no others.

@@ -147,6 +147,29 @@ TEST(FitPatches, tolerance_mode_meets_the_tolerance_on_a_sphere) {
   for (const auto& p : r.report.patches) EXPECT_LE(p.max_distance, r.report.max_distance);
 }
 
+TEST(FitPatches, a_tolerance_is_met_at_the_vertices_not_at_the_points_between_them_on_the_facets) {
+  // A coarse sphere: its face centroids and edge midpoints lie on the facets, farther inside the
+  // sphere than the tolerance; the vertices are on it. Held to the extra points a fit meets the
+  // vertices only by copying the facets, at n = 17.
+  const auto net = test::cube_network(6, true);
+  const double tol = 1e-3;
+  const FitResult r = fit_patches(net.mesh, net.input, {.control_points = 4, .tolerance = tol});
+  ASSERT_TRUE(r.report.tolerance_met);
+  EXPECT_LE(r.report.data_max_distance, tol * r.report.diagonal);
+  EXPECT_LE(r.report.control_points, 8);
+  for (const auto& p : r.report.patches) EXPECT_LE(p.data_max_distance, r.report.data_max_distance);
+  // Every vertex is a data point here: a vertex count of the mesh's makes no difference ...
+  FitOptions all{.control_points = 4, .tolerance = tol};
+  all.data_vertices = net.mesh.n_vertices();
+  EXPECT_EQ(fit_patches(net.mesh, net.input, all).report.data_max_distance, r.report.data_max_distance);
+  // ... and with none the tolerance has nothing to be checked at, so it is met at once.
+  all.data_vertices = 0;
+  const FitResult none = fit_patches(net.mesh, net.input, all);
+  EXPECT_TRUE(none.report.tolerance_met);
+  EXPECT_EQ(none.report.data_max_distance, 0.0);
+  EXPECT_EQ(none.report.tried_control_points.size(), 1u);
+}
+
 TEST(FitPatches, unmet_tolerance_is_reported) {
   const auto net = test::cube_network(8, true);
   const FitResult r = fit_patches(net.mesh, net.input, {.control_points = 4, .tolerance = 1e-9, .max_control_points = 6});

@@ -69,7 +69,7 @@ void expect_height_field_reproduced(int degree, const std::function<double(doubl
   std::vector<PatchParametrization> params;
   for (std::size_t p = 0; p < 4; ++p) params.push_back(parametrize_patch(net.mesh, net.input, p));
   // No densification: chord midpoints are not on the height field.
-  FitPoints pts = make_fit_points(net.mesh, net.input, params, n, 0.0);
+  FitPoints pts = make_fit_points(net.mesh, net.input, params, number_control_points(net.input, n, degree), 0.0);
   for (std::size_t p = 0; p < 4; ++p)
     for (std::size_t k = pts.patch_begin[p]; k < pts.patch_begin[p + 1]; ++k) {
       const Vec3& x = pts.patch_positions[k];
@@ -124,7 +124,7 @@ TEST(PatchFitter, normal_equations_of_scattered_points_match_a_dense_least_squar
     const auto net = test::grid_network(grid, grid, patches_u, 1);
     std::vector<PatchParametrization> params;
     for (std::size_t p = 0; p < net.input.n_patches(); ++p) params.push_back(parametrize_patch(net.mesh, net.input, p));
-    FitPoints pts = make_fit_points(net.mesh, net.input, params, n, 0.0);
+    FitPoints pts = make_fit_points(net.mesh, net.input, params, number_control_points(net.input, n, degree), 0.0);
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> unit(0.0, 1.0), noise(-0.05, 0.05);
     const double special[] = {0.0, 1.0, 0.25, 0.5, 0.75};  // the domain's edges, and knots of some of the cases
@@ -193,7 +193,7 @@ TEST(PatchFitter, too_few_points_without_smoothing_is_a_solver_error) {
   const auto net = test::grid_network(2, 2, 1, 1);
   std::vector<PatchParametrization> params{parametrize_patch(net.mesh, net.input, 0)};
   const int n = 12;
-  FitPoints pts = make_fit_points(net.mesh, net.input, params, n, 0.0);
+  FitPoints pts = make_fit_points(net.mesh, net.input, params, number_control_points(net.input, n, 3), 0.0);
   PatchFitter fitter(number_control_points(net.input, n, 3), pts, 0.0);
   EXPECT_THROW(fitter.solve(pts), SolverError);
   // With fairness the same data gives a finite answer.

@@ -441,7 +441,8 @@ TEST(ViewRefit, other_options_or_most_patches_changed_fit_every_patch) {
   const auto first = view::fit_view(before->state, tol);
   const auto again = view::fit_view(session.current_ptr(), tol, first.get());
   EXPECT_TRUE(again->result.report.tolerance_met);
-  EXPECT_LE(again->result.report.max_distance, *again->result.report.tolerance);
+  EXPECT_LE(again->result.report.data_max_distance, *again->result.report.tolerance);
+  EXPECT_LE(again->deviation.max, *again->result.report.tolerance);
   if (again->refitted < again->input.n_patches()) {
     EXPECT_EQ(again->result.report.control_points, first->result.report.control_points);
   }

@@ -70,18 +70,25 @@ json network_to_json(const PatchNetwork& network, const PatchSides& sides) {
   if (network.patches.empty()) throw InvalidInputError("network JSON: no patches");
   if (sides.size() != network.patches.size()) throw InvalidInputError("network JSON: patch side lists do not match the patches");
   const BSplineSurface& first = network.patches.front();
+  const bool one_count = network.map.uniform_count() > 0;
   for (std::size_t p = 0; p < network.patches.size(); ++p) {
     const BSplineSurface& s = network.patches[p];
-    if (s.degree_u() != first.degree_u() || s.degree_v() != first.degree_u() || s.knots_u() != first.knots_u() ||
-        s.knots_v() != first.knots_u())
-      throw InvalidInputError("network JSON: patch " + std::to_string(p) + " has another degree or knot vector than patch 0 "
-                              "(the format holds one, the same in u and v)");
+    if (s.degree_u() != first.degree_u() || s.degree_v() != first.degree_u())
+      throw InvalidInputError("network JSON: patch " + std::to_string(p) + " has another degree than patch 0 (the format holds one, the same in u and v)");
+    const bool knots_ok = one_count ? s.knots_u() == first.knots_u() && s.knots_v() == first.knots_u()
+                                    : s.knots_u() == clamped_uniform_knots(first.degree_u(), s.n_u()) &&
+                                          s.knots_v() == clamped_uniform_knots(first.degree_u(), s.n_v());
+    if (!knots_ok)
+      throw InvalidInputError("network JSON: patch " + std::to_string(p) + (one_count ? " has another knot vector than patch 0 (the format holds one, the same in u and v)"
+                                                                                     : " is not on clamped uniform knots (the format holds their counts)"));
   }
   json curves = json::array();
   for (std::size_t c = 0; c < network.map.curve.size(); ++c) {
     const auto& cps = network.map.curve[c];
     if (cps.empty()) continue;
-    curves.push_back({{"id", c}, {"start", cps.front()}, {"end", cps.back()}});
+    json curve = {{"id", c}, {"start", cps.front()}, {"end", cps.back()}};
+    if (!one_count) curve["control_points"] = cps.size();
+    curves.push_back(std::move(curve));
   }
   json patches = json::array();
   for (std::size_t p = 0; p < network.patches.size(); ++p) {
@@ -95,8 +102,10 @@ json network_to_json(const PatchNetwork& network, const PatchSides& sides) {
   j["format"] = network_format;
   j["generator"] = generator_name();
   j["degree"] = first.degree_u();
-  j["control_points_per_side"] = first.n_u();
-  j["knots"] = first.knots_u();
+  if (one_count) {
+    j["control_points_per_side"] = first.n_u();
+    j["knots"] = first.knots_u();
+  }
   j["corners"] = network.map.n_corners;
   j["curves"] = std::move(curves);
   j["patches"] = std::move(patches);
@@ -112,17 +121,24 @@ NetworkDocument network_from_json(const json& j, const std::string& source) {
   if (patches.empty()) r.fail("patches", "no patches");
   const std::size_t n_patches = patches.size();
   const int degree = static_cast<int>(r.integer(r.get(j, "degree", ""), "degree", 1, max_spline_degree));
-  // A patch's control net is n * n points; bound n before anything is allocated from it.
-  const int n = static_cast<int>(r.integer(r.get(j, "control_points_per_side", ""), "control_points_per_side", degree + 1, 4096));
-  const json& knots_json = r.array(r.get(j, "knots", ""), "knots");
+  // One count and knot vector for every side, or (without "control_points_per_side") a count per
+  // curve on clamped uniform knots. A patch's control net is n_u * n_v points; counts are bounded
+  // before anything is allocated from them.
+  constexpr int max_count = 4096;
+  const bool one_count = j.is_object() && j.contains("control_points_per_side");
+  int n = 0;
   std::vector<double> knots;
-  for (std::size_t i = 0; i < knots_json.size(); ++i) knots.push_back(r.number(knots_json[i], at("knots", i)));
-  try {
-    validate_knot_vector(knots, degree, n);
-  } catch (const InvalidInputError& e) {
-    r.fail("knots", e.what());
+  if (one_count) {
+    n = static_cast<int>(r.integer(r.get(j, "control_points_per_side", ""), "control_points_per_side", degree + 1, max_count));
+    const json& knots_json = r.array(r.get(j, "knots", ""), "knots");
+    for (std::size_t i = 0; i < knots_json.size(); ++i) knots.push_back(r.number(knots_json[i], at("knots", i)));
+    try {
+      validate_knot_vector(knots, degree, n);
+    } catch (const InvalidInputError& e) {
+      r.fail("knots", e.what());
+    }
+    if (!is_clamped(knots, degree)) r.fail("knots", "the knot vector is not clamped");
   }
-  if (!is_clamped(knots, degree)) r.fail("knots", "the knot vector is not clamped");
   const auto n_corners = static_cast<std::size_t>(r.integer(r.get(j, "corners", ""), "corners", 1, static_cast<std::int64_t>(4 * n_patches)));
 
   // Curves: ids increasing, bounded so that a huge id cannot make a huge table.
@@ -131,7 +147,6 @@ NetworkDocument network_from_json(const json& j, const std::string& source) {
   NetworkDocument doc;
   ControlPointMap& map = doc.network.map;
   map.degree = degree;
-  map.n = n;
   map.n_corners = n_corners;
   for (std::size_t i = 0; i < curves.size(); ++i) {
     const std::string where = at("curves", i);
@@ -139,7 +154,8 @@ NetworkDocument network_from_json(const json& j, const std::string& source) {
     if (id < map.curve.size()) r.fail(where + ".id", "curve ids must increase (" + std::to_string(id) + " after " + std::to_string(map.curve.size() - 1) + ")");
     map.curve.resize(id + 1);
     auto& cps = map.curve[id];
-    cps.assign(static_cast<std::size_t>(n), -1);
+    const int count = one_count ? n : static_cast<int>(r.integer(r.get(curves[i], "control_points", where), where + ".control_points", degree + 1, max_count));
+    cps.assign(static_cast<std::size_t>(count), -1);
     const auto corner_hi = static_cast<std::int64_t>(n_corners) - 1;
     cps.front() = static_cast<std::int32_t>(r.integer(r.get(curves[i], "start", where), where + ".start", 0, corner_hi));
     cps.back() = static_cast<std::int32_t>(r.integer(r.get(curves[i], "end", where), where + ".end", 0, corner_hi));
@@ -152,6 +168,7 @@ NetworkDocument network_from_json(const json& j, const std::string& source) {
   std::vector<int> uses(map.curve.size(), 0);
   doc.sides.resize(n_patches);
   map.patch.resize(n_patches);
+  map.size.resize(n_patches);
   for (std::size_t p = 0; p < n_patches; ++p) {
     const std::string where = at("patches", p);
     const json& sides = r.array(r.get(patches[p], "sides", where), where + ".sides");
@@ -175,15 +192,28 @@ NetworkDocument network_from_json(const json& j, const std::string& source) {
         r.fail(at(where + ".sides", k), "ends at corner " + std::to_string(end) + " but side " + std::to_string((k + 1) % 4) +
                                             " starts at corner " + std::to_string(start));
     }
+    const int n_u = static_cast<int>(map.curve[doc.sides[p][0].curve.index()].size());
+    const int n_v = static_cast<int>(map.curve[doc.sides[p][1].curve.index()].size());
+    for (std::size_t k = 2; k < 4; ++k)
+      if (const auto m = map.curve[doc.sides[p][k].curve.index()].size(); static_cast<int>(m) != side_count(static_cast<int>(k), n_u, n_v))
+        r.fail(at(where + ".sides", k), "curve " + std::to_string(doc.sides[p][k].curve.value()) + " has " + std::to_string(m) +
+                                            " control points, the opposite side " + std::to_string(side_count(static_cast<int>(k), n_u, n_v)));
+    map.size[p] = {n_u, n_v};
+    // The control points' count before the map is allocated from the counts.
+    const std::string cps_where = where + ".control_points";
+    if (const json& cps = r.array(r.get(patches[p], "control_points", where), cps_where); cps.size() != static_cast<std::size_t>(n_u) * static_cast<std::size_t>(n_v))
+      r.fail(cps_where, "expected " + std::to_string(static_cast<std::size_t>(n_u) * static_cast<std::size_t>(n_v)) + " control points (" +
+                            std::to_string(n_u) + " by " + std::to_string(n_v) + "), found " + std::to_string(cps.size()));
     auto& local = map.patch[p];
-    local.assign(static_cast<std::size_t>(n * n), -1);
+    local.assign(static_cast<std::size_t>(n_u) * static_cast<std::size_t>(n_v), -1);
     for (int side = 0; side < 4; ++side) {
       const PatchSide& s = doc.sides[p][static_cast<std::size_t>(side)];
-      for (int k = 0; k < n; ++k)
-        local[static_cast<std::size_t>(side_control_point(side, k, n))] = map.curve[s.curve.index()][static_cast<std::size_t>(s.forward ? k : n - 1 - k)];
+      const int m = side_count(side, n_u, n_v);
+      for (int k = 0; k < m; ++k)
+        local[static_cast<std::size_t>(side_control_point(side, k, n_u, n_v))] = map.curve[s.curve.index()][static_cast<std::size_t>(s.forward ? k : m - 1 - k)];
     }
-    for (int i = 1; i + 1 < n; ++i)
-      for (int jj = 1; jj + 1 < n; ++jj) local[static_cast<std::size_t>(i * n + jj)] = next++;
+    for (int i = 1; i + 1 < n_u; ++i)
+      for (int jj = 1; jj + 1 < n_v; ++jj) local[static_cast<std::size_t>(i * n_v + jj)] = next++;
   }
   for (std::size_t c = 0; c < uses.size(); ++c)
     if (!map.curve[c].empty() && uses[c] == 0) r.fail("curves", "curve " + std::to_string(c) + " is a side of no patch");
@@ -195,10 +225,8 @@ NetworkDocument network_from_json(const json& j, const std::string& source) {
   std::vector<std::pair<std::size_t, std::size_t>> set_by(map.n_unknowns, {n_patches, 0});  // (patch, index)
   for (std::size_t p = 0; p < n_patches; ++p) {
     const std::string where = at("patches", p) + ".control_points";
-    const json& cps = r.array(r.get(patches[p], "control_points", at("patches", p)), where);
-    if (cps.size() != static_cast<std::size_t>(n * n))
-      r.fail(where, "expected " + std::to_string(n * n) + " control points (" + std::to_string(n) + " by " + std::to_string(n) + "), found " +
-                        std::to_string(cps.size()));
+    const json& cps = patches[p]["control_points"];  // an array of n_u * n_v entries: checked with the sides
+    const int n_u = map.n_u(p), n_v = map.n_v(p);
     std::vector<Vec3> points;
     points.reserve(cps.size());
     for (std::size_t a = 0; a < cps.size(); ++a) {
@@ -213,7 +241,8 @@ NetworkDocument network_from_json(const json& j, const std::string& source) {
       }
       points.push_back(x);
     }
-    doc.network.patches.push_back(BSplineSurface(degree, degree, knots, knots, std::move(points)));
+    if (one_count) doc.network.patches.push_back(BSplineSurface(degree, degree, knots, knots, std::move(points)));
+    else doc.network.patches.push_back(BSplineSurface::clamped_uniform(degree, n_u, n_v, std::move(points)));
   }
   return doc;
 }

@@ -13,7 +13,11 @@
 //!               "control_points": [[x, y, z], ...]}, ...]}
 //! \endcode
 //! Every patch has n by n control points (n = control_points_per_side) on the same clamped knot
-//! vector in u and v, listed row-major: entry i * n + j is P_ij, i along u. Sides are
+//! vector in u and v, listed row-major: entry i * n + j is P_ij, i along u. A network whose strips
+//! have different counts (control_point_map.h) has neither "control_points_per_side" nor "knots":
+//! each curve has its count, `{"id": 0, "start": 0, "end": 1, "control_points": 9}`, every knot
+//! vector is clamped uniform, and a patch whose sides 0 and 1 have n_u and n_v control points has
+//! n_u by n_v of them (entry i * n_v + j is P_ij; its sides 2 and 3 must have n_u and n_v). Sides are
 //! [curve id, forward] counter-clockwise (fit_input.h's domain convention); a curve runs from corner
 //! `start` to corner `end` (corner ids 0 .. corners - 1) and is listed once, by increasing id, ids
 //! as in the topology the network was fitted on (possibly with gaps). A curve's control points are
@@ -38,14 +42,14 @@ struct NetworkDocument {
   PatchSides sides;
 };
 
-//! \throw InvalidInputError when the patches do not share one degree and knot vector (the same in
-//!        u and v), or `sides` does not match the network.
+//! \throw InvalidInputError when the patches do not share one degree and either one knot vector
+//!        (the same in u and v) or clamped uniform knots, or `sides` does not match the network.
 nlohmann::json network_to_json(const PatchNetwork& network, const PatchSides& sides);
 
 //! Reads a network document; `source` names it in messages.
 //! \throw InvalidInputError naming `source`, the entry (e.g. `patches[3].sides[1]`) and the reason:
 //!        another or no "format", a missing or mistyped key, a knot vector invalid for the degree,
-//!        a patch without n * n finite control points, a side naming an undeclared curve, consecutive
+//!        a patch without n_u * n_v finite control points, opposite sides of different counts, a side naming an undeclared curve, consecutive
 //!        sides that do not meet at a corner, a curve on no side or on more than two, or patches
 //!        whose control points on a shared curve or corner differ.
 NetworkDocument network_from_json(const nlohmann::json& json, const std::string& source);

@@ -49,16 +49,6 @@ double quantile(const std::vector<double>& sorted, double q) {
   return sorted[std::min(sorted.size() - 1, k == 0 ? 0 : k - 1)];
 }
 
-//! Local index offset from a side's control point to the one next to it inside the patch.
-int inward_offset(int side, int n) {
-  switch (side) {
-    case 0: return 1;
-    case 1: return -n;
-    case 2: return -1;
-    default: return n;
-  }
-}
-
 //! A patch's corner: the patch, and its two sides' curves there.
 struct PatchCorner {
   std::size_t patch;
@@ -183,20 +173,27 @@ std::vector<G1Curve> g1_curves(const SurfaceMesh& mesh, const FitInput& input, c
 }
 
 QuadraticTerm g1_penalty(const ControlPointMap& map, const G1Curve& g, double weight) {
-  const int n = map.n;
+  const int n = static_cast<int>(map.curve[g.curve].size()), p = map.degree;
   QuadraticTerm term;
   // Unknowns: the curve's n control points, then each side's row next to it, in curve order.
   const auto un = static_cast<std::size_t>(n);
   term.unknowns.resize(3 * un);
   for (std::size_t i = 0; i < un; ++i) term.unknowns[i] = map.curve[g.curve][i];
+  std::array<int, 2> across{};  // each side's knot spans across the curve
   for (std::size_t s = 0; s < 2; ++s) {
     const CurveSideRef& side = s == 0 ? g.a : g.b;
+    const int n_u = map.n_u(side.patch), n_v = map.n_v(side.patch);
+    across[s] = side_count(side.side + 1, n_u, n_v) - p;
     for (int i = 0; i < n; ++i) {
       const int j = side.forward ? i : n - 1 - i;
-      const int local = side_control_point(side.side, j, n) + inward_offset(side.side, n);
+      const int local = side_control_point(side.side, j, n_u, n_v) + inward_offset(side.side, n_v);
       term.unknowns[(s + 1) * un + static_cast<std::size_t>(i)] = map.patch[side.patch][static_cast<std::size_t>(local)];
     }
   }
+  // Each difference times its knot spans (over the largest of the three, so 1 when they agree): the
+  // conditions on derivatives, whatever the counts of the two patches across and of the curve.
+  const double top = std::max({across[0], across[1], n - p});
+  const double ca = across[0] / top, cb = across[1] / top, cc = (n - p) / top;
   const std::size_t m = term.unknowns.size();
   term.matrix.assign(m * m, 0.0);
   // Row k: A_k + B_k - 2 C_k, minus the corner scale's leg at the two ends; none where the corner
@@ -207,11 +204,11 @@ QuadraticTerm g1_penalty(const ControlPointMap& map, const G1Curve& g, double we
     const bool start = k == 0, end = k + 1 == un;
     if ((k == 0 && !g.start_rows[0]) || (k == 1 && !g.start_rows[1]) || (end && !g.end_rows[0]) || (k + 2 == un && !g.end_rows[1])) continue;
     std::fill(row.begin(), row.end(), 0.0);
-    row[k] = -2.0;
-    row[un + k] = 1.0;
-    row[2 * un + k] = 1.0;
-    if (start) row[0] += g.start_scale, row[1] -= g.start_scale;
-    if (end) row[un - 1] += g.end_scale, row[un - 2] -= g.end_scale;
+    row[k] = -ca - cb;
+    row[un + k] = ca;
+    row[2 * un + k] = cb;
+    if (start) row[0] += g.start_scale * cc, row[1] -= g.start_scale * cc;
+    if (end) row[un - 1] += g.end_scale * cc, row[un - 2] -= g.end_scale * cc;
     for (std::size_t a = 0; a < m; ++a)
       for (std::size_t b = 0; b < m && row[a] != 0; ++b) term.matrix[a * m + b] += w * row[a] * row[b];
   }

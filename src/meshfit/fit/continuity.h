@@ -5,13 +5,16 @@
 //! curves (patch_fitter.h's penalty terms), and the normal jumps of a network measured along every
 //! shared curve.
 //!
-//! The G1 conditions across a curve C shared by patches A and B (all patches have the same clamped
-//! uniform knots): with A_k, B_k the control points next to the curve's C_k in each patch (k along
-//! the curve), the cross-boundary derivatives are D_A = (p / h) sum N_k (A_k - C_k), likewise D_B,
-//! and the conditions are, per k,
-//!     (A_k - C_k) + (B_k - C_k) = 0                     for 0 < k < n - 1 (C1 with scale 1),
-//!     (A_0 - C_0) + (B_0 - C_0) = l0 (C_1 - C_0)        at the start corner,
+//! The G1 conditions across a curve C shared by patches A and B (clamped uniform knots; both have
+//! the curve's n control points along it, control_point_map.h): with A_k, B_k the control points
+//! next to the curve's C_k in each patch (k along the curve), the cross-boundary derivatives are
+//! D_A = p m_A sum N_k (A_k - C_k), m_A its knot spans across the curve, likewise D_B, and the
+//! conditions are, per k, with a = m_A / m, b = m_B / m, c = (n - p) / m (m the largest of the
+//! three spans, so all are 1 when the counts agree),
+//!     a (A_k - C_k) + b (B_k - C_k) = 0                   for 0 < k < n - 1 (C1 with scale 1),
+//!     a (A_0 - C_0) + b (B_0 - C_0) = l0 c (C_1 - C_0)    at the start corner,
 //!     likewise at the end corner with l1 and C_(n-2) - C_(n-1).
+//! (A_0 - C_0 is the first leg of A's other side at the corner, which has A's spans across.)
 //! They have scalar coefficients, so they are linear in the control points and the same for x, y
 //! and z: the one normal matrix with three right-hand sides stays. The corner condition reads
 //! t_prev + t_next = l t for the first legs t of the corner's curves: with l = 2 cos(2 pi / m) at a

@@ -13,7 +13,7 @@ namespace meshfit {
 namespace {
 
 auto fit_key(const FitOptions& o) {
-  return std::tie(o.degree, o.control_points, o.tolerance, o.absolute_tolerance, o.max_control_points, o.parametrization, o.smoothing,
+  return std::tie(o.degree, o.control_points, o.tolerance, o.absolute_tolerance, o.refinement, o.max_control_points, o.parametrization, o.smoothing,
                   o.max_corrections, o.min_improvement, o.relaxation, o.min_points_per_control_point, o.projection, o.continuity,
                   o.crease_angle, o.g1_weight, o.fairness_rounds, o.bulge_ratio, o.fairness_step, o.bulge_floor);
 }
@@ -70,7 +70,8 @@ bool fits_alike(const LayoutFit* previous, const FitLayoutOptions& options, cons
 
 //! The stages after make_quads: subdivision, cut, fit (with the tolerance's subdivisions), deviation.
 void fit_quads(LayoutFit& fit, CutLayout cut, std::size_t input_vertices, const FitLayoutOptions& options, const LayoutFit* previous) {
-  const FitOptions& fit_options = options.fit;
+  FitOptions fit_options = options.fit;
+  fit_options.data_vertices = input_vertices;  // the cut's vertices after them are on the input's faces
   FitOptions fixed_n = fit_options;
   fixed_n.tolerance.reset();
   fit.fitted = fit.quads;
@@ -139,7 +140,7 @@ void fit_quads(LayoutFit& fit, CutLayout cut, std::size_t input_vertices, const 
     fit.result = fit_patches(fitted_cut->mesh, fit.input, may_subdivide ? fixed_n : fit_options);
     add_time(fit, &FitStageSeconds::fit, t);
     if (!may_subdivide) break;
-    if (fit.result.report.max_distance <= absolute_tolerance) {
+    if (fit.result.report.data_max_distance <= absolute_tolerance) {
       fit.result.report.tolerance = absolute_tolerance;
       fit.result.report.tolerance_met = true;
       break;

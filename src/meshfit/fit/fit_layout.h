@@ -6,8 +6,9 @@
 //! surfaces for the deviation.
 //!
 //! Resolution: with FitOptions::tolerance, the layout is first subdivided (every quad into four) up
-//! to `max_subdivisions` times with n fixed, while the largest point distance misses the tolerance
-//! and the layout can be subdivided; then fit_patches raises n.
+//! to `max_subdivisions` times with n fixed, while the largest distance at the input's vertices
+//! (FitOptions::data_vertices: the cut's added vertices are not data) misses the tolerance and the
+//! layout can be subdivided; then fit_patches raises the counts.
 //!
 //! After an edit (`previous`: the fit of an earlier layout on the same mesh with the same options),
 //! triangles are paired as in the previous fit where the curve between a pair is still there, so an

@@ -25,6 +25,8 @@
 
 namespace meshfit {
 
+const char* refinement_name(Refinement r) { return r == Refinement::uniform ? "uniform" : "strips"; }
+
 BSplineCurve PatchNetwork::curve(std::size_t c) const {
   std::vector<Vec3> cps;
   cps.reserve(map.curve[c].size());
@@ -33,31 +35,31 @@ BSplineCurve PatchNetwork::curve(std::size_t c) const {
 }
 
 FitPoints make_fit_points(const SurfaceMesh& mesh, const FitInput& input, const std::vector<PatchParametrization>& params,
-                          int n, double min_points_per_control_point) {
+                          const ControlPointMap& map, double min_points_per_control_point, std::size_t data_vertices) {
   FitPoints pts;
   const double factor = min_points_per_control_point;
   // Curve points: interior chain vertices, each corner once, and edge midpoints where the chain is sparse.
-  std::vector<bool> used(input.n_curves(), false);
-  for (const auto& sides : input.patch_sides)
-    for (const PatchSide& s : sides) used[s.curve.index()] = true;
   std::unordered_set<std::int32_t> corner_done;
   pts.curve_begin.push_back(0);
   for (std::size_t c = 0; c < input.n_curves(); ++c) {
-    if (used[c]) {
+    if (!map.curve[c].empty()) {
+      const auto n = static_cast<double>(map.curve[c].size());
       const auto& chain = input.curve_vertices[c];
       const std::vector<double> t = arc_length_parameters(mesh, chain);
       const std::size_t m = chain.size();
-      auto add = [&](const Vec3& x, double tc, bool fixed) {
+      auto add = [&](const Vec3& x, double tc, bool fixed, bool data) {
         pts.curve_positions.push_back(x);
         pts.curve_t.push_back(tc);
         pts.curve_fixed.push_back(fixed ? 1 : 0);
+        pts.curve_data.push_back(data ? 1 : 0);
       };
-      if (corner_done.insert(chain.front().value()).second) add(mesh.position(chain.front()), 0.0, true);
-      if (corner_done.insert(chain.back().value()).second) add(mesh.position(chain.back()), 1.0, true);
-      for (std::size_t i = 1; i + 1 < m; ++i) add(mesh.position(chain[i]), t[i], false);
+      auto vertex = [&](Vertex v, double tc, bool fixed) { add(mesh.position(v), tc, fixed, v.index() < data_vertices); };
+      if (corner_done.insert(chain.front().value()).second) vertex(chain.front(), 0.0, true);
+      if (corner_done.insert(chain.back().value()).second) vertex(chain.back(), 1.0, true);
+      for (std::size_t i = 1; i + 1 < m; ++i) vertex(chain[i], t[i], false);
       if (static_cast<double>(m) - 2.0 < factor * n)
         for (std::size_t i = 0; i + 1 < m; ++i)
-          add(0.5 * (mesh.position(chain[i]) + mesh.position(chain[i + 1])), 0.5 * (t[i] + t[i + 1]), false);
+          add(0.5 * (mesh.position(chain[i]) + mesh.position(chain[i + 1])), 0.5 * (t[i] + t[i + 1]), false, false);
     }
     pts.curve_begin.push_back(pts.curve_positions.size());
   }
@@ -73,8 +75,9 @@ FitPoints make_fit_points(const SurfaceMesh& mesh, const FitInput& input, const 
     for (std::size_t i = disk.n_boundary; i < disk.vertices.size(); ++i) {
       pts.patch_positions.push_back(mesh.position(disk.vertices[i]));
       pts.patch_uv.push_back(pp.uv[i]);
+      pts.patch_data.push_back(disk.vertices[i].index() < data_vertices ? 1 : 0);
     }
-    const double wanted = factor * n * n;
+    const double wanted = factor * map.n_u(p) * map.n_v(p);
     if (static_cast<double>(disk.vertices.size()) < wanted) {
       const detail::VertexIndex index(mesh.n_vertices(), disk.vertices);
       auto uv_of = [&](Vertex v) { return pp.uv[static_cast<std::size_t>(index[v])]; };
@@ -82,6 +85,7 @@ FitPoints make_fit_points(const SurfaceMesh& mesh, const FitInput& input, const 
         const auto vs = mesh.vertices(f);
         pts.patch_positions.push_back(mesh.centroid(f));
         pts.patch_uv.push_back((uv_of(vs[0]) + uv_of(vs[1]) + uv_of(vs[2])) / 3.0);
+        pts.patch_data.push_back(0);
       }
       if (static_cast<double>(disk.vertices.size() + disk.faces.size()) < wanted)
         for (const Face f : disk.faces)
@@ -93,6 +97,7 @@ FitPoints make_fit_points(const SurfaceMesh& mesh, const FitInput& input, const 
             const Vertex a = mesh.from_vertex(h), b = mesh.to_vertex(h);
             pts.patch_positions.push_back(0.5 * (mesh.position(a) + mesh.position(b)));
             pts.patch_uv.push_back(0.5 * (uv_of(a) + uv_of(b)));
+            pts.patch_data.push_back(0);
           }
     }
     pts.patch_begin.push_back(pts.patch_positions.size());
@@ -120,6 +125,7 @@ BSplineCurve side_curve(const BSplineSurface& surface, int side, bool forward) {
 struct Projection {
   std::vector<double> patch_distance, curve_distance;
   double rms = 0, max = 0;
+  double data_max = 0;  //!< over the data points
 };
 
 Projection project(const PatchNetwork& net, FitPoints& pts, const ClosestPointOptions& options) {
@@ -152,6 +158,10 @@ Projection project(const PatchNetwork& net, FitPoints& pts, const ClosestPointOp
   const MaxRms m = max_rms({pr.patch_distance, pr.curve_distance});
   pr.max = m.max;
   pr.rms = m.rms;
+  for (std::size_t k = 0; k < pts.patch_data.size(); ++k)
+    if (pts.patch_data[k]) pr.data_max = std::max(pr.data_max, pr.patch_distance[k]);
+  for (std::size_t k = 0; k < pts.curve_data.size(); ++k)
+    if (pts.curve_data[k]) pr.data_max = std::max(pr.data_max, pr.curve_distance[k]);
   return pr;
 }
 
@@ -194,12 +204,11 @@ PatchNetwork make_patch_network(ControlPointMap map, std::vector<Vec3> unknowns)
   PatchNetwork net;
   net.map = std::move(map);
   net.unknowns = std::move(unknowns);
-  const int n = net.map.n;
-  for (const auto& local : net.map.patch) {
+  for (std::size_t p = 0; p < net.map.patch.size(); ++p) {
     std::vector<Vec3> cps;
-    cps.reserve(local.size());
-    for (const std::int32_t g : local) cps.push_back(net.unknowns[static_cast<std::size_t>(g)]);
-    net.patches.push_back(BSplineSurface::clamped_uniform(net.map.degree, n, n, std::move(cps)));
+    cps.reserve(net.map.patch[p].size());
+    for (const std::int32_t g : net.map.patch[p]) cps.push_back(net.unknowns[static_cast<std::size_t>(g)]);
+    net.patches.push_back(BSplineSurface::clamped_uniform(net.map.degree, net.map.n_u(p), net.map.n_v(p), std::move(cps)));
   }
   return net;
 }
@@ -238,8 +247,8 @@ FixedUnknowns fixed_unknowns(const FitInput& input, const ControlPointMap& map, 
       m << "fixed curves: curve " << c << " is not a side of any patch";
       break;
     }
-    if (cps.size() != static_cast<std::size_t>(map.n)) {
-      m << "fixed curves: curve " << c << " has " << cps.size() << " control points, the fit " << map.n;
+    if (cps.size() != map.curve[c].size()) {
+      m << "fixed curves: curve " << c << " has " << cps.size() << " control points, the fit " << map.curve[c].size();
       break;
     }
     for (std::size_t k = 0; k < cps.size(); ++k) {
@@ -310,6 +319,38 @@ void summarize_fit_totals(const FitInput& input, FitReport& report) {
   report.rms_distance = report.n_points ? std::sqrt(sum2 / static_cast<double>(report.n_points)) : 0.0;
 }
 
+namespace {
+
+//! Per patch, the largest distance of its data points: inside it and on its four sides (corners included).
+std::vector<double> patch_data_max_distances(const FitInput& input, const FitPoints& pts, const Projection& pr) {
+  std::vector<double> curve_max(input.n_curves(), 0.0), patch_max(input.n_patches(), 0.0);
+  for (std::size_t c = 0; c < input.n_curves(); ++c)
+    for (std::size_t k = pts.curve_begin[c]; k < pts.curve_begin[c + 1]; ++k)
+      if (pts.curve_data[k]) curve_max[c] = std::max(curve_max[c], pr.curve_distance[k]);
+  // A corner's point is on the first curve that ends there: give it to every curve that ends there.
+  std::unordered_map<std::int32_t, double> corner_max;
+  for (std::size_t c = 0; c < input.n_curves(); ++c)
+    for (std::size_t k = pts.curve_begin[c]; k < pts.curve_begin[c + 1]; ++k)
+      if (pts.curve_fixed[k] && pts.curve_data[k]) {
+        const Vertex v = pts.curve_t[k] == 0.0 ? input.curve_vertices[c].front() : input.curve_vertices[c].back();
+        double& m = corner_max[v.value()];
+        m = std::max(m, pr.curve_distance[k]);
+      }
+  for (std::size_t c = 0; c < input.n_curves(); ++c) {
+    if (input.curve_vertices[c].empty()) continue;
+    for (const Vertex v : {input.curve_vertices[c].front(), input.curve_vertices[c].back()})
+      if (auto it = corner_max.find(v.value()); it != corner_max.end()) curve_max[c] = std::max(curve_max[c], it->second);
+  }
+  for (std::size_t p = 0; p < input.n_patches(); ++p) {
+    for (std::size_t k = pts.patch_begin[p]; k < pts.patch_begin[p + 1]; ++k)
+      if (pts.patch_data[k]) patch_max[p] = std::max(patch_max[p], pr.patch_distance[k]);
+    for (const PatchSide& s : input.patch_sides[p]) patch_max[p] = std::max(patch_max[p], curve_max[s.curve.index()]);
+  }
+  return patch_max;
+}
+
+}  // namespace
+
 FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitOptions& options, const FixedCurves& fixed) {
   const auto t_start = std::chrono::steady_clock::now();
   check_options(options);
@@ -344,21 +385,25 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
   const std::vector<G1Curve> g1_conditions = g1 ? g1_curves(mesh, input, classes) : std::vector<G1Curve>{};
 
   if (options.tolerance) report.tolerance = options.absolute_tolerance ? *options.tolerance : *options.tolerance * report.diagonal;
-  int n = options.control_points;
+  // Control points per strip: all options.control_points at first; a tolerance raises them.
+  const CurveStrips strips = curve_strips(input);
+  std::vector<int> counts(strips.count, options.control_points);
   FitResult result;
   FitPoints final_points;
   Projection final_projection;
   for (;;) {
-    report.tried_control_points.push_back(n);
-    FitPoints pts = make_fit_points(mesh, input, params, n, options.min_points_per_control_point);
-    ControlPointMap map = number_control_points(input, n, options.degree, g1 ? 2 : 1);
+    ControlPointMap map = number_control_points(input, strips, counts, options.degree, g1 ? 2 : 1);
+    report.tried_control_points.push_back(map.max_count());
+    // With a tolerance, the vertices alone: see FitOptions::min_points_per_control_point.
+    const double extra = report.tolerance ? 0.0 : options.min_points_per_control_point;
+    FitPoints pts = make_fit_points(mesh, input, params, map, extra, options.data_vertices);
     FixedUnknowns held = fixed_unknowns(input, map, fixed);
     std::vector<QuadraticTerm> penalties;
     for (const G1Curve& g : g1_conditions) {
       const auto points_of = [&](std::size_t p) { return static_cast<double>(pts.patch_begin[p + 1] - pts.patch_begin[p]); };
       penalties.push_back(g1_penalty(map, g, options.g1_weight * (points_of(g.a.patch) + points_of(g.b.patch))));
     }
-    PatchFitter fitter(std::move(map), pts, options.smoothing, std::move(held), std::move(penalties));
+    PatchFitter fitter(std::move(map), pts, options.smoothing, std::move(held), std::move(penalties), report.tolerance ? 1.0 : 0.0);
     fitter.set_cancel(options.cancel);
     auto fit_once = [&](FitPoints& at) {
       throw_if_cancelled(options.cancel);
@@ -478,19 +523,37 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
     result.network = std::move(net);
     final_points = std::move(pts);
     final_projection = std::move(pr);
-    report.control_points = n;
+    report.control_points = result.network.map.max_count();
+    report.uniform = result.network.map.uniform_count() > 0;
+    report.strips = strips.count;
     report.corrections = corrections.done;
     report.relaxation_retries = corrections.retries;
     report.rms_history = std::move(history);
-    if (!report.tolerance || final_projection.max <= *report.tolerance) break;
-    if (n >= options.max_control_points) {
+    if (!report.tolerance || final_projection.data_max <= *report.tolerance) break;
+    // The next counts: per strip, predicted from the convergence order (degree + 1) and the worst
+    // ratio of distance to tolerance over its patches (every strip the worst patch's, when uniform),
+    // at least one more, at most twice as many; strips without a patch over the tolerance stay.
+    std::vector<double> strip_ratio(strips.count, 0.0);
+    const std::vector<double> patch_max = patch_data_max_distances(input, final_points, final_projection);
+    for (std::size_t p = 0; p < input.n_patches(); ++p) {
+      const double ratio = (options.refinement == Refinement::uniform ? final_projection.data_max : patch_max[p]) / *report.tolerance;
+      for (int d = 0; d < 2; ++d) {
+        double& r = strip_ratio[static_cast<std::size_t>(strips.strip[input.patch_sides[p][static_cast<std::size_t>(d)].curve.index()])];
+        r = std::max(r, ratio);
+      }
+    }
+    bool raised = false;
+    for (std::size_t k = 0; k < strips.count; ++k) {
+      int& n = counts[k];
+      if (!(strip_ratio[k] > 1) || n >= options.max_control_points) continue;
+      const int predicted = static_cast<int>(std::ceil(1.1 * n * std::pow(strip_ratio[k], 1.0 / (options.degree + 1))));
+      n = std::min(options.max_control_points, std::clamp(predicted, n + 1, 2 * n));
+      raised = true;
+    }
+    if (!raised) {
       report.tolerance_met = false;
       break;
     }
-    // Next n: predicted from the convergence order (degree + 1), at least n + 1, at most 2n.
-    const double ratio = final_projection.max / *report.tolerance;
-    const int predicted = static_cast<int>(std::ceil(1.1 * n * std::pow(ratio, 1.0 / (options.degree + 1))));
-    n = std::min(options.max_control_points, std::clamp(predicted, n + 1, 2 * n));
   }
 
   // Report.
@@ -498,6 +561,7 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
   report.n_unknowns = result.network.map.n_unknowns;
   report.max_distance = final_projection.max;
   report.rms_distance = final_projection.rms;
+  report.data_max_distance = final_projection.data_max;
   report.patches.resize(input.n_patches());
   report.curves.resize(input.n_curves());
   std::vector<double> inner2(input.n_patches(), 0.0), curve2(input.n_curves(), 0.0);
@@ -533,6 +597,10 @@ FitResult fit_patches(const SurfaceMesh& mesh, const FitInput& input, const FitO
     cr.end_distance = corner_distance.at(input.curve_vertices[c].back().value());
   }
   summarize_patch_reports(input, report);
+  {
+    const std::vector<double> data_max = patch_data_max_distances(input, final_points, final_projection);
+    for (std::size_t p = 0; p < input.n_patches(); ++p) report.patches[p].data_max_distance = data_max[p];
+  }
 
   // C0 gap: each side's boundary curve of its patch, taken in the curve's own direction, against the
   // network's curve, at the curve points' parameters and uniform samples.

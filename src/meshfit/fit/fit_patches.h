@@ -2,7 +2,8 @@
 //! \file
 //! Fitting a network of clamped uniform B-spline patches to a mesh split into quad patches
 //! (paper §3): initial parameters, global least squares with shared boundary unknowns (exact C0),
-//! thin-plate fairness, parameter correction, and resolution by control point count or tolerance.
+//! thin-plate fairness, parameter correction, and resolution by control point count or tolerance:
+//! per strip of patches (control_point_map.h), so that resolution goes where the error is.
 
 #include <atomic>
 #include <functional>
@@ -18,15 +19,30 @@
 
 namespace meshfit {
 
+//! How a tolerance raises the control points: strips, only the strips through a patch that misses
+//! it, each by its worst patch (FitOptions::tolerance); uniform, every strip together by the worst
+//! patch of all (the paper's one n for every patch).
+enum class Refinement { uniform, strips };
+const char* refinement_name(Refinement r);
+
 struct FitOptions {
   int degree = 3;
-  //! Control points per side (the same for all patches); with a tolerance, the first n tried.
+  //! Control points per side (the same for all patches); with a tolerance, every strip's first count.
   int control_points = 8;
-  //! Maximum point-to-surface distance to reach by raising n; relative to the bounding-box
-  //! diagonal unless `absolute_tolerance`. Unset: fit with `control_points` only.
+  //! Maximum point-to-surface distance to reach by raising the counts; relative to the bounding-box
+  //! diagonal unless `absolute_tolerance`. Unset: fit with `control_points` only. After each fit
+  //! (with its corrections) that misses it, the strips `refinement` picks get more control points:
+  //! as many more as the convergence order predicts from the ratio of their worst patch's distance
+  //! to the tolerance (the worst of all, for uniform), at least one, at most twice as many.
   std::optional<double> tolerance{};
   bool absolute_tolerance = false;
-  //! Highest n tried in tolerance mode.
+  Refinement refinement = Refinement::strips;
+  //! The mesh's vertices below this index are the data (the input's vertices; the rest were added
+  //! by cutting the layout's curves through faces): the tolerance is checked at the fit points on
+  //! them, not at the extra points between them (face centroids, edge midpoints, cut points),
+  //! which lie on the facets that the smooth surface is to stay close to but not copy.
+  std::size_t data_vertices = static_cast<std::size_t>(-1);
+  //! Highest count per side tried in tolerance mode.
   int max_control_points = 40;
   Parametrization parametrization = Parametrization::harmonic;
   //! Thin-plate weight, scale-free (see PatchFitter): 0 turns fairness off; at most max_smoothing.
@@ -61,7 +77,12 @@ struct FitOptions {
   double relaxation = 1.0;
   //! A patch with fewer than this many points per control point gets its face centroids, then its
   //! interior edges' midpoints, as extra points (paper §3.1); a curve with fewer than this many per
-  //! control point of its side gets its edges' midpoints.
+  //! control point of its side gets its edges' midpoints. Not with a tolerance: the extra points
+  //! lie on the facets, and held to them a surface meets a coarse mesh's vertices only by copying
+  //! its facets (at many control points); the fit points are then the vertices alone, and a patch
+  //! with fewer of them than control points gets the thin-plate weight of as many points as it
+  //! has control points (PatchFitter's min_weight_points 1), so that the fairest surface through
+  //! them is what fills it.
   double min_points_per_control_point = 2.0;
   //! Projection (parameter correction and error measurement). Newton stops when a step moves the
   //! parameter by less than 1e-9 of the domain: the distance is then exact to second order (its
@@ -124,6 +145,8 @@ struct PatchFitReport {
   std::size_t n_points = 0;
   double max_distance = 0;      //!< point to surface (closest point), absolute
   double rms_distance = 0;
+  //! The largest distance of those of its points that are at data vertices (FitOptions::data_vertices).
+  double data_max_distance = 0;
   //! The patch points alone (inside the patch, not on a side).
   std::size_t n_inner_points = 0;
   double inner_max_distance = 0, inner_rms_distance = 0;
@@ -150,7 +173,9 @@ struct CurveFitReport {
 };
 
 struct FitReport {
-  int control_points = 0;  //!< final n
+  int control_points = 0;  //!< the final largest count of any patch side (n, when uniform)
+  bool uniform = true;     //!< every patch has the same count in both directions
+  std::size_t strips = 0;  //!< of the quad layout (control_point_map.h)
   int degree = 3;
   Parametrization parametrization = Parametrization::harmonic;  //!< as asked (per patch: patches[p])
   int corrections = 0;     //!< parameter corrections at the final n
@@ -161,6 +186,8 @@ struct FitReport {
   double diagonal = 0;     //!< bounding-box diagonal of the mesh
   double max_distance = 0;  //!< over all points, absolute
   double rms_distance = 0;
+  //! Over the points at data vertices (FitOptions::data_vertices): what a tolerance is checked against.
+  double data_max_distance = 0;
   double max_relative() const { return diagonal > 0 ? max_distance / diagonal : 0.0; }
   double rms_relative() const { return diagonal > 0 ? rms_distance / diagonal : 0.0; }
   std::optional<double> tolerance;  //!< absolute tolerance, when one was asked for
@@ -178,7 +205,7 @@ struct FitReport {
   std::size_t n_points = 0;
   std::size_t n_unknowns = 0;
   std::vector<double> rms_history;  //!< RMS after the first solve and after each correction (final n)
-  std::vector<int> tried_control_points;
+  std::vector<int> tried_control_points;  //!< per fit tried, its largest count per side
   std::vector<PatchFitReport> patches;
   //! Per curve id of the input (all zero for an unused id). Every point is in exactly one of:
   //! a patch's inner points, a curve's points, a corner (several curves report the same corner).
@@ -234,9 +261,11 @@ void summarize_fit_totals(const FitInput& input, FitReport& report);
 //! against the network's curve at 33 uniform parameters and, when given, curve_t[c]'s parameters.
 double network_c0_gap(const PatchNetwork& network, const FitInput& input, const std::vector<std::vector<double>>& curve_t = {});
 
-//! Fitting points for n control points per side from the patches' parametrizations (see FitPoints
-//! and FitOptions::min_points_per_control_point). `params[p]` is patch p's.
+//! Fitting points for the control points of `map` from the patches' parametrizations (see FitPoints
+//! and FitOptions::min_points_per_control_point). `params[p]` is patch p's. Points at vertices
+//! below `data_vertices` are data points (FitPoints::patch_data, curve_data).
 FitPoints make_fit_points(const SurfaceMesh& mesh, const FitInput& input, const std::vector<PatchParametrization>& params,
-                          int n, double min_points_per_control_point);
+                          const ControlPointMap& map, double min_points_per_control_point,
+                          std::size_t data_vertices = static_cast<std::size_t>(-1));
 
 }  // namespace meshfit

@@ -187,7 +187,7 @@ SubProblem sub_problem(const SurfaceMesh& mesh, const FitInput& input, const std
   // Fixed: a sub curve that is also a side of an unchanged patch, at that patch's boundary control
   // points (side k of the old patch is side k of the new one), in the curve's direction.
   sub.fixed.control_points.resize(sub.input.n_curves());
-  const int n = old_network.map.n;
+  const int n = old_network.map.uniform_count();
   for (std::size_t p = 0; p < input.n_patches(); ++p) {
     if (changed[p]) continue;
     const BSplineSurface& old = old_network.patches[static_cast<std::size_t>(match[p])];
@@ -219,6 +219,9 @@ std::optional<PartialRefit> refit_changed_patches(const LayoutFit& previous, con
   const std::size_t n_patches = input.n_patches();
   if (old.report.curves.size() != previous.input.n_curves() || old.report.patches.size() != previous.input.n_patches())
     return std::nullopt;
+  // Held curves keep the previous counts, which a sub-fit of one count per side can only match
+  // when the previous network had one count everywhere.
+  if (old.network.map.uniform_count() == 0) return std::nullopt;
 
   // 1. Unchanged patches, and the changed ones grown to a manifold region.
   const std::vector<std::vector<Face>> faces = faces_of_patches(input);
@@ -238,6 +241,9 @@ std::optional<PartialRefit> refit_changed_patches(const LayoutFit& previous, con
   FitOptions sub_options = options;
   sub_options.control_points = n;
   sub_options.tolerance.reset();
+  // The sub-problem's mesh numbers its vertices anew, so its points at cut vertices count as data
+  // too: the tolerance check below is the stricter for it.
+  sub_options.data_vertices = static_cast<std::size_t>(-1);
   sub_options.progress = {};
   // The changed patches' corners on the held curves have only part of their fan in the sub-problem,
   // whose G1 conditions there would pull the free legs against the held ones (and the fit well past
@@ -294,9 +300,10 @@ std::optional<PartialRefit> refit_changed_patches(const LayoutFit& previous, con
     if (sub.curve[c] >= 0) r.curves[c] = part.report.curves[static_cast<std::size_t>(sub.curve[c])];
   summarize_patch_reports(input, r);
   summarize_fit_totals(input, r);  // every point once: inner points, curve points, corners
+  for (const PatchFitReport& pr : r.patches) r.data_max_distance = std::max(r.data_max_distance, pr.data_max_distance);
   if (options.tolerance) {
     r.tolerance = options.absolute_tolerance ? *options.tolerance : *options.tolerance * r.diagonal;
-    r.tolerance_met = r.max_distance <= *r.tolerance;
+    r.tolerance_met = r.data_max_distance <= *r.tolerance;
     if (!r.tolerance_met) return std::nullopt;
   }
   r.c0_gap = network_c0_gap(refit.result.network, input);

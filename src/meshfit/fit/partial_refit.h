@@ -37,8 +37,8 @@ struct PartialRefit {
 //! The fit of `input` on `mesh` (the cut mesh of a quad layout on the base mesh of `previous.fitted`, fitted with
 //! `options` as `previous` was) with only the changed patches refitted, at previous's n (in tolerance
 //! mode too: the tolerance is then checked on the whole network).
-//! Returns nullopt when a full fit is due instead: more than half of the patches changed, or the
-//! tolerance is missed.
+//! Returns nullopt when a full fit is due instead: more than half of the patches changed, the
+//! previous network's strips have different counts, or the tolerance is missed.
 //! \throw SolverError, TopologyError from fit_patches.
 std::optional<PartialRefit> refit_changed_patches(const LayoutFit& previous, const SurfaceMesh& mesh, const FitInput& input,
                                                   const FitOptions& options);

@@ -12,13 +12,13 @@
 namespace meshfit::detail {
 namespace {
 
-//! Adds knot cells' sums to the half band `a` and right-hand side `r` of a patch (n x n control
+//! Adds knot cells' sums to the half band `a` and right-hand side `r` of a patch (n_u x n_v control
 //! points, degree p). A cell's `uv` are the m x m sums U V^T (column-major, m = (p+1)(p+2)/2, U the
 //! distinct products Nu_i Nu_k for i <= k in row order, V likewise in v) and its `rhs` the sums of
 //! x Nu_i Nv_j, pp x 3 column-major with row i (p + 1) + j (pp = (p+1)^2).
 class BandScatter {
  public:
-  BandScatter(int p, int n, double* a, Vec3* r) : p_(p), n_(n), a_(a), r_(r) {
+  BandScatter(int p, int n_v, double* a, Vec3* r) : p_(p), n_v_(n_v), a_(a), r_(r) {
     for (int i = 0, e = 0; i <= p; ++i)
       for (int k = i; k <= p; ++k) tri_[static_cast<std::size_t>(i * (p + 1) + k)] = e++;
   }
@@ -27,7 +27,7 @@ class BandScatter {
     const int* tri = tri_.data();  // tri[i * p1 + k] (i <= k): index of Nu_i Nu_k among the m products
     for (int i = 0; i < p1; ++i)
       for (int j = 0; j < p1; ++j) {
-        const std::ptrdiff_t row = (iu + i) * n_ + (iv + j);
+        const std::ptrdiff_t row = (iu + i) * n_v_ + (iv + j);
         const int w = i * p1 + j;
         r_[row] += Vec3(rhs[w], rhs[pp + w], rhs[2 * pp + w]);
         double* band_row = a_ + row * half;
@@ -41,7 +41,7 @@ class BandScatter {
   }
 
  private:
-  int p_, n_;
+  int p_, n_v_;
   double* a_;
   Vec3* r_;
   std::array<int, (max_spline_degree + 1) * (max_spline_degree + 1)> tri_{};
@@ -93,8 +93,8 @@ class CellSums {
 //! band updates) and the right-hand side as (x Nu_i) Nv_j; each touched cell is added to the band
 //! once at the end (or when its scratch exceeds a bound, for high degrees), in first-touch order.
 template <int Fixed>
-void accumulate_patch_points(const UniformBasis& basis, const FitPoints& points, std::size_t begin, std::size_t end,
-                             double* a, Vec3* r) {
+void accumulate_patch_points(const UniformBasis& basis_u, const UniformBasis& basis_v, const FitPoints& points, std::size_t begin,
+                             std::size_t end, double* a, Vec3* r) {
   constexpr int max_p1 = max_spline_degree + 1, max_m = max_p1 * (max_p1 + 1) / 2;
   // Compile-time sizes for a fixed degree, else run-time sizes within the largest degree's.
   constexpr int P1 = Fixed > 0 ? Fixed + 1 : Eigen::Dynamic, M = Fixed > 0 ? (Fixed + 1) * (Fixed + 2) / 2 : Eigen::Dynamic;
@@ -102,14 +102,14 @@ void accumulate_patch_points(const UniformBasis& basis, const FitPoints& points,
   constexpr int max_products = Fixed > 0 ? M : max_m, max_values = Fixed > 0 ? P1 : max_p1;
   using Products = Eigen::Matrix<double, M, 1, 0, max_products, 1>;
   using Values = Eigen::Matrix<double, P1, 1, 0, max_values, 1>;
-  const int p = Fixed > 0 ? Fixed : basis.degree(), p1 = p + 1, n = basis.n(), spans = n - p;
+  const int p = Fixed > 0 ? Fixed : basis_u.degree(), p1 = p + 1, spans_u = basis_u.n() - p, spans_v = basis_v.n() - p;
   const int m = p1 * (p1 + 1) / 2, pp = p1 * p1;
   // Per cell: U V^T (m x m, column-major), then the right-hand side, pp x 3 column-major (row i p1 + j).
   const std::size_t block = static_cast<std::size_t>(m * m + 3 * pp);
-  CellSums sums(static_cast<std::size_t>(spans * spans), block);
-  const BandScatter band(p, n, a, r);
+  CellSums sums(static_cast<std::size_t>(spans_u * spans_v), block);
+  const BandScatter band(p, basis_v.n(), a, r);
   auto to_band = [&](std::size_t cell, const double* acc) {
-    band.add(static_cast<int>(cell) / spans, static_cast<int>(cell) % spans, acc, acc + m * m);
+    band.add(static_cast<int>(cell) / spans_v, static_cast<int>(cell) % spans_v, acc, acc + m * m);
   };
   constexpr std::size_t max_scratch = std::size_t{1} << 17;  // doubles (1 MiB); a cubic's 49 cells take 7,252
   // The basis values of a batch of points first (independent chains of Horner steps, which the
@@ -123,7 +123,7 @@ void accumulate_patch_points(const UniformBasis& basis, const FitPoints& points,
     const std::size_t count = std::min(batch, end - first);
     for (std::size_t q = 0; q < count; ++q) {
       const Vec2& uv = points.patch_uv[first + q];
-      cell[q] = basis.evaluate<Fixed>(uv.x(), 0, nu[q]) * spans + basis.evaluate<Fixed>(uv.y(), 0, nv[q]);
+      cell[q] = basis_u.evaluate<Fixed>(uv.x(), 0, nu[q]) * spans_v + basis_v.evaluate<Fixed>(uv.y(), 0, nv[q]);
     }
     for (std::size_t q = 0; q < count; ++q) {
       const auto at_cell = static_cast<std::size_t>(cell[q]);
@@ -191,14 +191,15 @@ struct CubicMoments {
 
 namespace {
 
-void accumulate_patch_moments(const UniformBasis& basis, const CubicMoments& tables, const FitPoints& points, std::size_t begin,
-                              std::size_t end, double* a, Vec3* r) {
+void accumulate_patch_moments(const UniformBasis& basis_u, const UniformBasis& basis_v, const CubicMoments& tables_u,
+                              const CubicMoments& tables_v, const FitPoints& points, std::size_t begin, std::size_t end, double* a,
+                              Vec3* r) {
   constexpr int p1 = CubicMoments::p1, m = CubicMoments::m, k2 = CubicMoments::k2, pp = CubicMoments::pp;
-  const int n = basis.n(), spans = n - 3;
+  const int spans_u = basis_u.n() - 3, spans_v = basis_v.n() - 3;
   // Per touched cell: the moments (7 x 7, column-major: (a, b) of c^a d^b at b * 7 + a), then per
   // coordinate x the 4 x 4 of x c^a d^b.
-  CellSums sums(static_cast<std::size_t>(spans * spans), k2 * k2 + 3 * pp);
-  sums.reserve(std::min<std::size_t>(static_cast<std::size_t>(spans * spans), end - begin));
+  CellSums sums(static_cast<std::size_t>(spans_u * spans_v), k2 * k2 + 3 * pp);
+  sums.reserve(std::min<std::size_t>(static_cast<std::size_t>(spans_u * spans_v), end - begin));
   // Up to `group` consecutive points of one cell are added together (their monomials as the
   // columns of mu and mv, the cell's sums += mu mv^T), so that the cell's 97 sums are loaded and
   // stored once per group rather than once per point (consecutive points mostly share a cell: mesh
@@ -212,8 +213,8 @@ void accumulate_patch_moments(const UniformBasis& basis, const CubicMoments& tab
     for (; g < group && k < end; ++g, ++k) {
       const Vec2& uv = points.patch_uv[k];
       double tu, tv;
-      const int qu = basis.locate(uv.x(), tu), qv = basis.locate(uv.y(), tv);
-      const int cell = qu * spans + qv;
+      const int qu = basis_u.locate(uv.x(), tu), qv = basis_v.locate(uv.y(), tv);
+      const int cell = qu * spans_v + qv;
       if (g == 0) group_cell = cell;
       else if (cell != group_cell) break;  // point k starts the next group
       mu(0, g) = 1.0, mv(0, g) = 1.0;
@@ -233,16 +234,16 @@ void accumulate_patch_moments(const UniformBasis& basis, const CubicMoments& tab
       rhs.noalias() += w.leftCols(g) * xs.topRows(g);
     }
   }
-  const BandScatter band(3, n, a, r);
+  const BandScatter band(3, basis_v.n(), a, r);
   sums.drain([&](std::size_t cell, const double* acc) {
-    const int iu = static_cast<int>(cell) / spans, iv = static_cast<int>(cell) % spans;
-    const auto& du = tables.d[static_cast<std::size_t>(iu)];
-    const auto& dv = tables.d[static_cast<std::size_t>(iv)];
+    const int iu = static_cast<int>(cell) / spans_v, iv = static_cast<int>(cell) % spans_v;
+    const auto& du = tables_u.d[static_cast<std::size_t>(iu)];
+    const auto& dv = tables_v.d[static_cast<std::size_t>(iv)];
     const Eigen::Matrix<double, m, m> uv_sums = du * Eigen::Map<const Eigen::Matrix<double, k2, k2>>(acc) * dv.transpose();
     // x Nu_i Nv_j at row i p1 + j: (Cu X Cv^T)(i, j), so the column-major (Cv X^T Cu^T).
     Eigen::Matrix<double, pp, 3> rhs_sums;
-    const Eigen::Matrix4d& cu = tables.c[static_cast<std::size_t>(iu)];
-    const Eigen::Matrix4d& cv = tables.c[static_cast<std::size_t>(iv)];
+    const Eigen::Matrix4d& cu = tables_u.c[static_cast<std::size_t>(iu)];
+    const Eigen::Matrix4d& cv = tables_v.c[static_cast<std::size_t>(iv)];
     for (int c = 0; c < 3; ++c) {
       const Eigen::Map<const Eigen::Matrix4d> xm(acc + k2 * k2 + c * pp);
       const Eigen::Matrix4d o = cv * xm.transpose() * cu.transpose();
@@ -254,8 +255,11 @@ void accumulate_patch_moments(const UniformBasis& basis, const CubicMoments& tab
 
 }  // namespace
 
-LocalAssembly::LocalAssembly(const UniformBasis& basis)
-    : basis_(basis), moments_(basis.degree() == 3 ? std::make_unique<const CubicMoments>(basis) : nullptr) {}
+LocalAssembly::LocalAssembly(const UniformBasis& basis_u, const UniformBasis& basis_v)
+    : basis_u_(basis_u),
+      basis_v_(basis_v),
+      moments_u_(basis_u.degree() == 3 ? std::make_unique<const CubicMoments>(basis_u) : nullptr),
+      moments_v_(basis_v.degree() == 3 && &basis_v != &basis_u ? std::make_unique<const CubicMoments>(basis_v) : nullptr) {}
 
 LocalAssembly::~LocalAssembly() = default;
 
@@ -264,18 +268,19 @@ void LocalAssembly::add_patch_points(const FitPoints& points, std::size_t begin,
   // each touched cell's moments cost about 1,600 multiply-adds to turn into products, which fewer
   // points do not repay.
   constexpr std::size_t moment_points_per_cell = 16;
-  const int n = basis_.n(), p = basis_.degree();
-  const auto cells = static_cast<std::size_t>((n - p) * (n - p));
-  if (p == 3 && end - begin >= moment_points_per_cell * cells) accumulate_patch_moments(basis_, *moments_, points, begin, end, a, r);
-  else if (p == 3) accumulate_patch_points<3>(basis_, points, begin, end, a, r);
-  else accumulate_patch_points<0>(basis_, points, begin, end, a, r);
+  const int p = basis_u_.degree();
+  const auto cells = static_cast<std::size_t>((basis_u_.n() - p) * (basis_v_.n() - p));
+  if (p == 3 && end - begin >= moment_points_per_cell * cells)
+    accumulate_patch_moments(basis_u_, basis_v_, *moments_u_, moments_v_ ? *moments_v_ : *moments_u_, points, begin, end, a, r);
+  else if (p == 3) accumulate_patch_points<3>(basis_u_, basis_v_, points, begin, end, a, r);
+  else accumulate_patch_points<0>(basis_u_, basis_v_, points, begin, end, a, r);
 }
 
 void LocalAssembly::add_curve_points(const FitPoints& points, std::size_t c, double* a, Vec3* r) const {
-  const int p1 = basis_.degree() + 1;
+  const int p1 = basis_u_.degree() + 1;
   std::array<double, max_spline_degree + 1> nt{};
   for (std::size_t k = points.curve_begin[c]; k < points.curve_begin[c + 1]; ++k) {
-    const int first = basis_.evaluate(points.curve_t[k], 0, nt);
+    const int first = basis_u_.evaluate(points.curve_t[k], 0, nt);
     for (int i = 0; i < p1; ++i) {
       const auto row = static_cast<std::size_t>(first + i);
       r[row] += nt[static_cast<std::size_t>(i)] * points.curve_positions[k];

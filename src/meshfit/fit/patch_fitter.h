@@ -1,13 +1,14 @@
 #pragma once
 //! \file
 //! Global least squares over a quad patch network with shared boundary unknowns (paper §3.2,
-//! Step 1): every patch n by n control points on the same clamped uniform knots; corners shared by
-//! all patches around them, curve-interior control points by the curve's two patches, the rest
-//! owned by one patch. One sparse SPD normal matrix, one factorization, three right-hand sides.
+//! Step 1): every patch n_u by n_v control points on clamped uniform knots (the counts per strip,
+//! control_point_map.h); corners shared by all patches around them, curve-interior control points
+//! by the curve's two patches, the rest owned by one patch. One sparse SPD normal matrix, one factorization, three right-hand sides.
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -37,6 +38,8 @@ struct FitPoints {
   std::vector<Vec3> curve_positions;
   std::vector<double> curve_t;            //!< in [0,1], curve direction
   std::vector<std::uint8_t> curve_fixed;  //!< 1 for corners: t stays 0 or 1
+  //! 1 for a point at a data vertex (make_fit_points), 0 for the extra points between them.
+  std::vector<std::uint8_t> patch_data, curve_data;
   std::size_t size() const { return patch_positions.size() + curve_positions.size(); }
 };
 
@@ -50,9 +53,9 @@ struct FixedUnknowns {
 
 //! Minimizes  sum_points |S(params) - point|^2 + sum_patches lambda_p E_tp(S_p)  over the shared
 //! unknowns, E_tp = integral over [0,1]^2 of |S_uu|^2 + 2 |S_uv|^2 + |S_vv|^2 (exact, Gauss-Legendre
-//! with degree + 1 nodes per knot span) and lambda_p = smoothing * N_p * h^4, N_p the points of
-//! patch p (including those on its sides) per unit domain area and h = 1 / (n - degree) the knot
-//! spacing. Normalization: both terms scale with length^2 (the domain is the unit square whatever
+//! with degree + 1 nodes per knot span) and lambda_p = smoothing * N_p * h_u^2 h_v^2, N_p the points
+//! of patch p (including those on its sides) per unit domain area and h_u = 1 / (n_u - degree),
+//! h_v = 1 / (n_v - degree) the knot spacings. Normalization: both terms scale with length^2 (the domain is the unit square whatever
 //! the patch's size), so the result scales with the mesh; N_p makes the weight independent of the
 //! sampling density and h^4 of the resolution (the thin-plate band of one control point grows like
 //! (n - degree)^2 while the data's shrinks like N_p / (n - degree)^2): the fairness term is about
@@ -62,8 +65,8 @@ struct FixedUnknowns {
 //! The normal matrix depends on the parameters: each `solve` re-assembles and refactorizes it
 //! numerically (SparseCholesky, linear_solver.h), reusing the ordering and symbolic analysis of
 //! the first call.
-//! Each patch's interior unknowns couple only to that patch: where a patch has at most 484 of them
-//! (n <= 24 with one boundary row, n <= 26 with two) they are eliminated per patch (static condensation, dense Cholesky, in parallel) and
+//! Each patch's interior unknowns couple only to that patch: where every patch has at most 484 of
+//! them (n <= 24 with one boundary row, n <= 26 with two) they are eliminated per patch (static condensation, dense Cholesky, in parallel) and
 //! only the corners' and curves' unknowns form the sparse system.
 //! Fixed unknowns (FixedUnknowns) are eliminated from the sparse system: A_free,fixed x_fixed moves
 //! to the right-hand side and their rows and columns become those of the identity (the pattern,
@@ -82,8 +85,10 @@ class PatchFitter {
   //! `penalties`: quadratic forms x^T M x added to the objective (the same for x, y and z and for
   //! every solve, e.g. continuity.h's G1 conditions); with condensation their unknowns must all be
   //! boundary unknowns (ControlPointMap::boundary_rows 2 for terms on the rows next to the sides).
+  //! `min_weight_points`: N_p of the fairness weight is at least this times the patch's control
+  //! points (for points too few to determine a patch, where the thin plate has to).
   PatchFitter(ControlPointMap map, const FitPoints& points, double smoothing, FixedUnknowns fixed = {},
-              std::vector<QuadraticTerm> penalties = {});
+              std::vector<QuadraticTerm> penalties = {}, double min_weight_points = 0);
 
   //! Control points of all unknowns at the points' current parameters: result.size() == n_unknowns;
   //! fixed unknowns are bitwise their given values.
@@ -118,6 +123,18 @@ class PatchFitter {
   //! Patches with at most this many interior control points are condensed (see the constructor).
   static constexpr int max_condensed_interior = 484;
 
+  //! What patches of one size n_u by n_v share: the thin-plate band and, with condensation, the
+  //! local indices i * n_v + j of the boundary and interior control points (ascending).
+  struct Shape {
+    int n_u = 0, n_v = 0;
+    std::vector<double> fairness;
+    std::vector<int> boundary_local, interior_local;
+    std::size_t band_size(int half) const { return static_cast<std::size_t>(n_u * n_v * half); }
+  };
+  const Shape& shape(std::size_t patch) const { return shapes_[shape_of_[patch]]; }
+  //! The basis of n control points (made by the constructor for every count of the map).
+  const UniformBasis& basis(int n) const { return bases_.at(n); }
+
   // The constructor's passes, in order.
   //! Sets condensed_, n_boundary_ and the local boundary / interior indices.
   void choose_condensation();
@@ -146,22 +163,22 @@ class PatchFitter {
 
   ControlPointMap map_;
   int band_;  //!< 2 * degree + 1
+  std::vector<Shape> shapes_;
+  std::vector<std::uint32_t> shape_of_;  //!< per patch
+  std::map<int, UniformBasis> bases_;    //!< per control point count
   //! Condensation: matrix_ then holds only the first n_boundary_ unknowns (corners and curves), and
   //! patch_slots_[q] the slots of the lower triangle of the patch's boundary block.
   bool condensed_ = false;
   std::size_t n_boundary_ = 0;
-  std::vector<int> boundary_local_, interior_local_;  //!< local indices i * n + j, ascending
   std::vector<Eigen::MatrixXd> condensed_l_;   //!< per patch: L, D_II = L L^T (lower triangle)
   std::vector<Eigen::MatrixXd> condensed_x_;   //!< per patch: L^-1 D_IB
   std::vector<Eigen::MatrixX3d> condensed_y_;  //!< per patch: L^-1 r_I (interiors: L^-T (y - X x_B))
-  UniformBasis basis_;
   std::vector<double> lambda_;
-  std::vector<double> fairness_;  //!< n^2 by half_band() local thin-plate band, the same for every patch
-  //! Per patch: n^2 * half_band() slots into matrix_ values (-1: outside the grid).
+  //! Per patch: n_u n_v * half_band() slots into matrix_ values (-1: outside the grid).
   std::vector<std::vector<std::int32_t>> patch_slots_;
   //! Per patch: entries whose two control points are one unknown off the diagonal (added twice).
   std::vector<std::vector<std::int32_t>> patch_twice_;
-  std::vector<std::vector<std::int32_t>> curve_slots_;  //!< per curve: n * (degree + 1), entry (i, i + d) at i * (degree + 1) + d
+  std::vector<std::vector<std::int32_t>> curve_slots_;  //!< per curve of n points: n * (degree + 1), entry (i, i + d) at i * (degree + 1) + d
   std::vector<std::vector<std::int32_t>> curve_twice_;
   //! Assembly buffers, kept across solves.
   std::vector<std::vector<double>> patch_a_, curve_a_;

@@ -63,13 +63,14 @@ std::array<std::vector<double>, 3> basis_gram_matrices(int degree, int n) {
 
 namespace detail {
 
-std::vector<double> thin_plate_band(int degree, int n) {
-  const auto gram = basis_gram_matrices(degree, n);
-  std::vector<double> band(static_cast<std::size_t>(n * n * half_band_size(degree)), 0.0);
-  for_each_half_band_pair(n, degree, [&](int a, int c, std::size_t e) {
-    // a = (i, j), c = (k, l): G_ik and G_jl.
-    const auto ik = static_cast<std::size_t>((a / n) * n + c / n), jl = static_cast<std::size_t>((a % n) * n + c % n);
-    band[e] = gram[2][ik] * gram[0][jl] + 2 * gram[1][ik] * gram[1][jl] + gram[0][ik] * gram[2][jl];
+std::vector<double> thin_plate_band(int degree, int n_u, int n_v) {
+  const auto gu = basis_gram_matrices(degree, n_u);
+  const auto gv = n_v == n_u ? gu : basis_gram_matrices(degree, n_v);
+  std::vector<double> band(static_cast<std::size_t>(n_u * n_v * half_band_size(degree)), 0.0);
+  for_each_half_band_pair(n_u, n_v, degree, [&](int a, int c, std::size_t e) {
+    // a = (i, j), c = (k, l): Gu_ik and Gv_jl.
+    const auto ik = static_cast<std::size_t>((a / n_v) * n_u + c / n_v), jl = static_cast<std::size_t>((a % n_v) * n_v + c % n_v);
+    band[e] = gu[2][ik] * gv[0][jl] + 2 * gu[1][ik] * gv[1][jl] + gu[0][ik] * gv[2][jl];
   });
   return band;
 }

@@ -128,6 +128,7 @@ void check_fit_settings(const FitSettings& s) {
   if (s.control_points) check_range("--control-points", *s.control_points, FitSettings::control_points_range);
   check_positive("--tolerance", s.tolerance);
   if (s.absolute && !s.tolerance) throw OptionError("--absolute requires --tolerance");
+  if (s.refinement != Refinement::uniform && s.refinement != Refinement::strips) throw OptionError("--refine: expected uniform or strips");
   check_range("--max-control-points", s.max_control_points, FitSettings::control_points_range);
   check_range("--subdivide", s.subdivide, FitSettings::subdivide_range);
   check_range("--max-subdivisions", s.max_subdivisions, FitSettings::subdivide_range);
@@ -160,6 +161,7 @@ FitJob prepare_fit_job(const FitSettings& s) {
   fit_options.control_points = s.control_points ? *s.control_points : std::max(fit_options.control_points, s.degree + 1);
   fit_options.tolerance = s.tolerance;
   fit_options.absolute_tolerance = s.absolute;
+  fit_options.refinement = s.refinement;
   fit_options.max_control_points = s.max_control_points;
   fit_options.parametrization = s.parametrization;
   fit_options.smoothing = s.smoothing;
@@ -291,6 +293,10 @@ FitJobResult run_fit_job(FitJob job, std::shared_ptr<const LoadedMesh> mesh, con
   j["subdivisions"] = fit.subdivisions;
   if (!fit.subdivision_stopped.empty()) j["subdivision_stopped"] = fit.subdivision_stopped;
   j["control_points"] = fr.control_points;
+  j["refinement"] = refinement_name(fit.options.fit.refinement);
+  j["uniform_control_points"] = fr.uniform;
+  j["strips"] = fr.strips;
+  j["total_control_points"] = fr.n_unknowns;
   j["degree"] = fr.degree;
   j["parametrization"] = parametrization_name(fr.parametrization);
   j["corrections"] = fr.corrections;

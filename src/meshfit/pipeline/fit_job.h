@@ -98,6 +98,7 @@ struct FitSettings {
   std::optional<int> control_points;
   std::optional<double> tolerance;
   bool absolute = false;
+  Refinement refinement = FitOptions{}.refinement;
   Parametrization parametrization = FitOptions{}.parametrization;
   double smoothing = FitOptions{}.smoothing;
   int fairness_rounds = FitOptions{}.fairness_rounds;
